@@ -1,0 +1,156 @@
+//! The platform model: constraints, kinematics and input matrices (spec §2).
+
+use std::f64::consts::PI;
+use std::sync::Arc;
+
+use nalgebra::SMatrix;
+
+use crate::{
+    Error, FactitiousColumns, Matrix2x5, Matrix3, Matrix5, Matrix5x2, Matrix5x3, PaperColumns,
+    PlatformParams, Vector3, Vector5,
+};
+
+/// Number of headings in `[-π, π)` at which a choice of columns is checked.
+const CHECK_HEADINGS: usize = 720;
+/// Relative tolerance of those checks.
+const CHECK_TOL: f64 = 1e-9;
+
+/// An immutable, validated platform description with its choice of factitious columns.
+#[derive(Clone, Debug)]
+pub struct Platform {
+    params: PlatformParams,
+    columns: Arc<dyn FactitiousColumns>,
+}
+
+impl Platform {
+    /// A platform with the paper's factitious columns ([`PaperColumns`]).
+    pub fn new(params: PlatformParams) -> Result<Self, Error> {
+        Self::with_columns(params, Arc::new(PaperColumns))
+    }
+
+    /// A platform with a user's choice of `(G3, B3)`, checked at 720 headings over a full turn
+    /// against the conditions of spec §2: `A G3 = 0`, rank `G` = 3, `det B_e* ≠ 0`, the
+    /// solvability `β · M_c* e3 ≠ 0` of spec §6.3 on the platform's inertia `Gᵀ M_p G`, and
+    /// `g3_dtheta` agreeing with a central difference of `g3`. The error names the condition
+    /// and the heading where it failed.
+    pub fn with_columns(
+        params: PlatformParams,
+        columns: Arc<dyn FactitiousColumns>,
+    ) -> Result<Self, Error> {
+        params.validate()?;
+        let platform = Self { params, columns };
+        for i in 0..CHECK_HEADINGS {
+            platform.check_columns_at(-PI + 2.0 * PI * i as f64 / CHECK_HEADINGS as f64)?;
+        }
+        Ok(platform)
+    }
+
+    fn check_columns_at(&self, theta: f64) -> Result<(), Error> {
+        let p = &self.params;
+        let g3 = self.columns.g3(p, theta);
+        let scale = 1.0 + g3.norm();
+        let residual = (self.constraint(theta) * g3).norm();
+        if !(residual <= CHECK_TOL * scale) {
+            return Err(Error::ConstraintViolated { theta, residual });
+        }
+        let g = self.kinematics(theta);
+        let gram = g.transpose() * g;
+        let sigma_min = gram.symmetric_eigenvalues().min().max(0.0).sqrt();
+        if !(sigma_min > CHECK_TOL * gram.norm().sqrt()) {
+            return Err(Error::RankDeficient { theta, sigma_min });
+        }
+        let b_e_star = self.b_e_star(theta);
+        let det = b_e_star.determinant();
+        let b_scale = b_e_star.column_iter().map(|c| c.norm()).product::<f64>();
+        let Some(b_inv) = b_e_star.try_inverse().filter(|_| det.abs() > CHECK_TOL * b_scale)
+        else {
+            return Err(Error::SingularBeStar { theta, det });
+        };
+        let m_c = g.transpose() * self.mass_matrix() * g;
+        let value = b_inv.row(2).dot(&m_c.column(2).transpose());
+        if !(value.abs() > CHECK_TOL * b_inv.row(2).norm() * m_c.column(2).norm()) {
+            return Err(Error::NotSolvable { theta, value });
+        }
+        let h = 1e-6;
+        let central = (self.columns.g3(p, theta + h) - self.columns.g3(p, theta - h)) / (2.0 * h);
+        let difference = (central - self.columns.g3_dtheta(p, theta)).norm();
+        if !(difference <= 1e-5 * scale) {
+            return Err(Error::WrongDerivative { theta, difference });
+        }
+        Ok(())
+    }
+
+    /// The parameters this platform was built from.
+    pub fn params(&self) -> &PlatformParams {
+        &self.params
+    }
+
+    /// The choice of factitious columns.
+    pub fn columns(&self) -> &dyn FactitiousColumns {
+        self.columns.as_ref()
+    }
+
+    /// The platform's mass matrix `M_p`.
+    pub fn mass_matrix(&self) -> Matrix5 {
+        self.params.mass_matrix()
+    }
+
+    /// The constraint matrix `A(θ)`, with `A q̇_m = 0` (no longitudinal slip of either side).
+    pub fn constraint(&self, theta: f64) -> Matrix2x5 {
+        let (s, co) = theta.sin_cos();
+        let (c, r) = (self.params.half_width, self.params.wheel_radius);
+        Matrix2x5::new(co, s, -c, -r, 0.0, co, s, c, 0.0, -r)
+    }
+
+    /// The kinematics `G(θ) = [G1 G2 G3]` with `q̇_m = G η`; left side first (erratum 1).
+    pub fn kinematics(&self, theta: f64) -> Matrix5x3 {
+        let (s, co) = theta.sin_cos();
+        let (c, r) = (self.params.half_width, self.params.wheel_radius);
+        let mut g = Matrix5x3::zeros();
+        g.set_column(0, &Vector5::new(co, s, -1.0 / c, 2.0 / r, 0.0));
+        g.set_column(1, &Vector5::new(co, s, 1.0 / c, 0.0, 2.0 / r));
+        g.set_column(2, &self.columns.g3(&self.params, theta));
+        g
+    }
+
+    /// The exact time derivative `Ġ = ∂G/∂θ · θ̇`.
+    pub fn kinematics_dot(&self, theta: f64, theta_dot: f64) -> Matrix5x3 {
+        let (s, co) = theta.sin_cos();
+        let mut g = Matrix5x3::zeros();
+        g.set_column(0, &Vector5::new(-s, co, 0.0, 0.0, 0.0));
+        g.set_column(1, &Vector5::new(-s, co, 0.0, 0.0, 0.0));
+        g.set_column(2, &self.columns.g3_dtheta(&self.params, theta));
+        g * theta_dot
+    }
+
+    /// The platform velocity `q̇_m = G(θ) η`.
+    pub fn velocity(&self, theta: f64, eta: &Vector3) -> Vector5 {
+        self.kinematics(theta) * eta
+    }
+
+    /// The input matrix `B = [e4 e5]`: u1 drives φ1 (left), u2 drives φ2 (right).
+    pub fn input_matrix(&self) -> Matrix5x2 {
+        let mut b = Matrix5x2::zeros();
+        b[(3, 0)] = 1.0;
+        b[(4, 1)] = 1.0;
+        b
+    }
+
+    /// The extended input matrix `B_e = [e4 e5 B3]` with the factitious column.
+    pub fn extended_input_matrix(&self, theta: f64) -> Matrix5x3 {
+        let mut b = Matrix5x3::zeros();
+        b.fixed_view_mut::<5, 2>(0, 0).copy_from(&self.input_matrix());
+        b.set_column(2, &self.columns.b3(&self.params, theta));
+        b
+    }
+
+    /// `B_e* = Gᵀ B_e`, square and invertible for an admissible choice of columns.
+    pub fn b_e_star(&self, theta: f64) -> Matrix3 {
+        self.kinematics(theta).transpose() * self.extended_input_matrix(theta)
+    }
+
+    /// `Gᵀ B`: how the two real side torques act on the auxiliary velocities.
+    pub fn real_input_map(&self, theta: f64) -> SMatrix<f64, 3, 2> {
+        self.kinematics(theta).transpose() * self.input_matrix()
+    }
+}
