@@ -1,14 +1,45 @@
-pub fn add(left: u64, right: u64) -> u64 {
-    left + right
-}
+//! Controllers for a skid-steering mobile manipulator, behind small traits (spec §6).
+//!
+//! - [`KinematicController`]: desired unicycle motion and the measured platform motion give the
+//!   reference auxiliary velocities `η1r, η2r` and their exact time derivatives. [`Samson`]
+//!   implements it (spec §6.1).
+//! - [`SlotineLi`]: the Slotine-Li reference `q̇_ref, q̈_ref` of the joints (spec §6.2).
+//! - [`DynamicController`]: the reduced model, the state and the references give side torques,
+//!   joint torques and the rate of the controller's own state. [`FactitiousForce`] implements it
+//!   (spec §6.3), holding the factitious input `u3` at zero for any admissible `(G3, B3)`.
+//! - Desired motions with exact derivatives: [`Circle`], [`Square`] for the platform
+//!   ([`PlatformTrajectory`]), [`SineArm`] for the joints ([`JointTrajectory`]).
+//!
+//! ```
+//! use mobman_controllers::{Circle, KinematicController, PlatformTrajectory, Samson};
+//!
+//! let circle = Circle::new(10.0, 0.1)?;
+//! let samson = Samson::new(1.0, 1.0, 0.387)?;
+//! let desired = circle.desired(0.0, 0);
+//! // On the desired path, at the desired speed, the reference is the desired motion itself.
+//! let r = samson.reference(&desired, &[0.0, 0.0, 0.0], &[1.0, 0.0, 0.0]);
+//! assert!((r.eta_r[0] + r.eta_r[1] - 1.0).abs() < 1e-12);
+//! # Ok::<(), mobman_controllers::Error>(())
+//! ```
+#![deny(missing_docs)]
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+mod arm;
+mod error;
+mod factitious;
+mod samson;
+mod trajectory;
 
-    #[test]
-    fn it_works() {
-        let result = add(2, 2);
-        assert_eq!(result, 4);
+pub use arm::{ArmReference, SlotineLi};
+pub use error::Error;
+pub use factitious::{ControlInput, ControlOutput, DynamicController, FactitiousForce};
+pub use samson::{KinematicController, KinematicReference, Samson, wrap_angle};
+pub use trajectory::{Circle, JointReference, JointTrajectory, PlatformTrajectory, SineArm, Square, Unicycle};
+
+/// Checks that a parameter is finite and > 0.
+fn positive(name: &'static str, value: f64) -> Result<f64, Error> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter { name, value, allowed: "a finite number > 0" })
     }
 }

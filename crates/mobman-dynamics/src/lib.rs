@@ -1,14 +1,33 @@
-pub fn add(left: u64, right: u64) -> u64 {
-    left + right
-}
+//! The assembled model of the REX platform carrying a 5R arm: the full ten-coordinate model
+//! `M q̈ + C q̇ + D + F = B_e u + Aᵀλ` (spec §4) and the reduced model in auxiliary velocities
+//! `M_c* ẇ + C_c* w + D_c* + F_c* = B_c* u` (spec §5).
+//!
+//! A [`Robot`] joins a [`rex_model::Platform`], the arm's [`arm5r_model::ArmParams`] and the
+//! [`rex_model::Terrain`]; it is immutable and `Sync`, so simulations running in parallel share
+//! one. [`Robot::full`] gives [`FullModel`] (M, C, D, F) and [`Robot::reduced`] gives
+//! [`Reduced`] (M_c*, C_c*, C_K, D_c*, F_c*, with `Ṁ_c*` computed exactly). Nothing on these
+//! paths allocates.
+//!
+//! ```
+//! use mobman_dynamics::{Robot, Vector10, Vector8};
+//!
+//! let robot = Robot::default();
+//! let q = Vector10::from_column_slice(&[0.5, -0.5, 0.3, 0.0, 0.0, 0.1, 0.5, 0.1, 0.1, 0.3]);
+//! let w = Vector8::from_column_slice(&[0.4, 0.6, -0.05, 0.2, 0.0, 0.0, 0.0, 0.1]);
+//! let r = robot.reduced(&q, &w);
+//! // Property (25) of the paper: Ṁ_c* = (C_c* + C_K) + (C_c* + C_K)ᵀ.
+//! let c = r.c_c + r.c_k;
+//! assert!((r.m_c_dot - c - c.transpose()).norm() < 1e-9);
+//! assert!(r.m_c.cholesky().is_some());
+//! ```
+#![deny(missing_docs)]
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+mod error;
+mod reduced;
+mod robot;
+mod types;
 
-    #[test]
-    fn it_works() {
-        let result = add(2, 2);
-        assert_eq!(result, 4);
-    }
-}
+pub use error::Error;
+pub use reduced::Reduced;
+pub use robot::{FullModel, Robot};
+pub use types::{Matrix8, Matrix8x2, Matrix10, Matrix10x8, Vector8, Vector10};

@@ -1,0 +1,24 @@
+//! Cost of the model terms at one state of the paper's robot.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use mobman_dynamics::{Robot, Vector8, Vector10};
+use std::hint::black_box;
+
+fn model(c: &mut Criterion) {
+    let robot = Robot::default();
+    let q = Vector10::from_column_slice(&[0.5, -0.5, 0.3, 0.0, 0.0, 0.2, 0.6, -0.4, 0.3, 0.1]);
+    let w = Vector8::from_column_slice(&[0.3, 0.7, 0.2, 0.5, -0.4, 0.6, 0.3, 1.0]);
+    let dq = robot.velocity(&q, &w);
+    c.bench_function("full_model (M, C, D, F at one state)", |b| {
+        b.iter(|| robot.full(black_box(&q), black_box(&dq)))
+    });
+    c.bench_function("full_model_arm_only (generated M, C, D)", |b| {
+        b.iter(|| arm5r_model::dynamics(robot.arm(), 9.81, black_box(&q), black_box(&dq)))
+    });
+    c.bench_function("reduced_model (everything of spec §5)", |b| {
+        b.iter(|| robot.reduced(black_box(&q), black_box(&w)))
+    });
+}
+
+criterion_group!(benches, model);
+criterion_main!(benches);

@@ -1,0 +1,74 @@
+//! The reduced model in auxiliary velocities (spec §5).
+
+use crate::{Matrix8, Matrix8x2, Robot, Vector8, Vector10};
+use rex_model::Matrix3;
+
+/// The reduced model at one state `(q, w)`:
+/// `M_c* ẇ + C_c* w + D_c* + F_c* = (Gᵀ B u_m, u_r)`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reduced {
+    /// `M_c* = Tᵀ M T` with `T = blockdiag(G, I5)`; symmetric positive definite.
+    pub m_c: Matrix8,
+    /// `C_c* = Tᵀ (C T + M Ṫ)`.
+    pub c_c: Matrix8,
+    /// The exact `Ṁ_c* = Ṫᵀ M T + Tᵀ Ṁ T + Tᵀ M Ṫ`, with `Ṁ = C + Cᵀ`.
+    pub m_c_dot: Matrix8,
+    /// The correction `C_K = ½ (Ṁ_c* − C_c* − C_c*ᵀ)`, symmetric (erratum 3). With the
+    /// Christoffel `C` it vanishes up to round-off: `Ṁ_c* = C_c* + C_c*ᵀ` already.
+    pub c_k: Matrix8,
+    /// `D_c* = (Gᵀ D_m, D_r)`.
+    pub d_c: Vector8,
+    /// `F_c* = (Gᵀ F_m, 0)` (erratum 4).
+    pub f_c: Vector8,
+    /// `B_e* = Gᵀ B_e`, the upper-left block of `B_c* = blockdiag(B_e*, I5)`.
+    pub b_e_star: Matrix3,
+    /// How the two real side torques enter the reduced dynamics: rows 0..3 are `Gᵀ B`.
+    pub real_input: Matrix8x2,
+    /// The full-model velocity `q̇ = (G η, q̇_r)` at this state.
+    pub dq: Vector10,
+}
+
+impl Robot {
+    /// Everything of spec §5 at `(q, w)`, from the full model evaluated at `q̇ = (G η, q̇_r)`.
+    pub fn reduced(&self, q: &Vector10, w: &Vector8) -> Reduced {
+        let theta = q[2];
+        let platform = self.platform();
+        let t = self.velocity_map(theta);
+        let dq = t * w;
+        let g_dot = platform.kinematics_dot(theta, dq[2]);
+        let full = self.full(q, &dq);
+        let m_t = full.m * t;
+        // Ṫ = blockdiag(Ġ, 0): only its first three columns are non-zero.
+        let m_g_dot = full.m.fixed_columns::<5>(0) * g_dot;
+        let tt = t.transpose();
+        let m_c = tt * m_t;
+        let mut c_c = tt * (full.c * t);
+        let mut t_m_t_dot = Matrix8::zeros();
+        t_m_t_dot.fixed_columns_mut::<3>(0).copy_from(&(tt * m_g_dot));
+        c_c += t_m_t_dot;
+        let m_dot = full.c + full.c.transpose();
+        let m_c_dot = t_m_t_dot.transpose() + tt * (m_dot * t) + t_m_t_dot;
+        let c_k = 0.5 * (m_c_dot - c_c - c_c.transpose());
+
+        let mut d_c = Vector8::zeros();
+        let mut f_c = Vector8::zeros();
+        let g_t = platform.kinematics(theta).transpose();
+        d_c.fixed_rows_mut::<3>(0).copy_from(&(g_t * full.d.fixed_rows::<5>(0)));
+        d_c.fixed_rows_mut::<5>(3).copy_from(&full.d.fixed_rows::<5>(5));
+        f_c.fixed_rows_mut::<3>(0).copy_from(&(g_t * full.f.fixed_rows::<5>(0)));
+        let mut real_input = Matrix8x2::zeros();
+        real_input.fixed_rows_mut::<3>(0).copy_from(&platform.real_input_map(theta));
+
+        Reduced {
+            m_c,
+            c_c,
+            m_c_dot,
+            c_k,
+            d_c,
+            f_c,
+            b_e_star: platform.b_e_star(theta),
+            real_input,
+            dq,
+        }
+    }
+}

@@ -1,0 +1,141 @@
+//! The robot description and its full ten-coordinate model (spec §4).
+
+use arm5r_model::ArmParams;
+use rex_model::{Platform, PlatformParams, Terrain, Vector3, Vector5};
+
+use crate::{Error, Matrix10, Matrix10x8, Vector8, Vector10};
+
+/// The platform, the arm it carries and the terrain it drives on. Immutable and `Sync`.
+#[derive(Clone, Debug)]
+pub struct Robot {
+    platform: Platform,
+    arm: ArmParams,
+    terrain: Terrain,
+    total_mass: f64,
+}
+
+/// The full model at one state: `M q̈ + C q̇ + D + F = B_e u ⊕ u_r + Aᵀλ`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FullModel {
+    /// Inertia `M(q)`: the arm on the moving base plus `blockdiag(M_p, 0)`.
+    pub m: Matrix10,
+    /// Coriolis matrix `C(q, q̇)` from the Christoffel symbols, so `Ṁ = C + Cᵀ`.
+    pub c: Matrix10,
+    /// Gravity `D(q)`.
+    pub d: Vector10,
+    /// Terrain resistance `F(q, q̇)`.
+    pub f: Vector10,
+}
+
+impl Default for Robot {
+    /// The paper's robot: Table 1 platform, the spec's arm and terrain.
+    fn default() -> Self {
+        Self::new(
+            Platform::new(PlatformParams::default()).expect("the default platform is valid"),
+            ArmParams::default(),
+            Terrain::default(),
+        )
+        .expect("the default robot is valid")
+    }
+}
+
+fn check_arm(arm: &ArmParams) -> Result<(), Error> {
+    let positive = [
+        ("link_lengths", &arm.link_lengths[..]),
+        ("link_masses", &arm.link_masses[..]),
+        ("gripper_box", &arm.gripper_box[..]),
+    ];
+    for (name, values) in positive {
+        if let Some((index, &value)) =
+            values.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v > 0.0))
+        {
+            let allowed = "a finite number > 0";
+            return Err(Error::InvalidArmParameter { name, index, value, allowed });
+        }
+    }
+    if let Some((index, &value)) = arm.mount.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        let allowed = "a finite number";
+        return Err(Error::InvalidArmParameter { name: "mount", index, value, allowed });
+    }
+    Ok(())
+}
+
+impl Robot {
+    /// Joins a platform, an arm and a terrain, checking the arm's and the terrain's parameters
+    /// (the platform checked its own).
+    pub fn new(platform: Platform, arm: ArmParams, terrain: Terrain) -> Result<Self, Error> {
+        check_arm(&arm)?;
+        terrain.validate().map_err(Error::Terrain)?;
+        let total_mass = platform.params().m_t() + arm.total_mass();
+        Ok(Self { platform, arm, terrain, total_mass })
+    }
+
+    /// The platform model.
+    pub fn platform(&self) -> &Platform {
+        &self.platform
+    }
+
+    /// The arm's parameters.
+    pub fn arm(&self) -> &ArmParams {
+        &self.arm
+    }
+
+    /// The terrain.
+    pub fn terrain(&self) -> &Terrain {
+        &self.terrain
+    }
+
+    /// Total mass resting on the wheels, `m_t + Σ m_i`.
+    pub fn total_mass(&self) -> f64 {
+        self.total_mass
+    }
+
+    /// `T(θ) = blockdiag(G(θ), I5)`, so that `q̇ = T w`.
+    pub fn velocity_map(&self, theta: f64) -> Matrix10x8 {
+        let mut t = Matrix10x8::zeros();
+        t.fixed_view_mut::<5, 3>(0, 0).copy_from(&self.platform.kinematics(theta));
+        t.fixed_view_mut::<5, 5>(5, 3).fill_with_identity();
+        t
+    }
+
+    /// The generalized velocity `q̇ = (G η, q̇_r)` of reduced velocities `w`.
+    pub fn velocity(&self, q: &Vector10, w: &Vector8) -> Vector10 {
+        let eta: Vector3 = w.fixed_rows::<3>(0).into_owned();
+        let mut dq = Vector10::zeros();
+        dq.fixed_rows_mut::<5>(0).copy_from(&self.platform.velocity(q[2], &eta));
+        dq.fixed_rows_mut::<5>(5).copy_from(&w.fixed_rows::<5>(3));
+        dq
+    }
+
+    /// The terrain's resistance `F(q, q̇)` on all ten coordinates.
+    pub fn resistance(&self, q: &Vector10, dq: &Vector10) -> Vector10 {
+        let dq_m: Vector5 = dq.fixed_rows::<5>(0).into_owned();
+        let f_m = self.terrain.resistance(self.platform.params(), self.total_mass, q[2], &dq_m);
+        let mut f = Vector10::zeros();
+        f.fixed_rows_mut::<5>(0).copy_from(&f_m);
+        f
+    }
+
+    /// M, C, D and F of the ten-coordinate model at `(q, q̇)`.
+    pub fn full(&self, q: &Vector10, dq: &Vector10) -> FullModel {
+        let arm = arm5r_model::dynamics(&self.arm, self.terrain.gravity, q, dq);
+        let mut m = arm.m;
+        self.add_platform_inertia(&mut m);
+        FullModel { m, c: arm.c, d: arm.d, f: self.resistance(q, dq) }
+    }
+
+    /// `M = M_arm + blockdiag(M_p, 0)`.
+    fn add_platform_inertia(&self, m: &mut Matrix10) {
+        let mut m_mm = m.fixed_view_mut::<5, 5>(0, 0);
+        m_mm += self.platform.mass_matrix();
+    }
+
+    /// Total mechanical energy `½ q̇ᵀ M q̇ + V(q)` at reduced velocities `w`.
+    pub fn energy(&self, q: &Vector10, w: &Vector8) -> f64 {
+        let dq = self.velocity(q, w);
+        let mut m = arm5r_model::mass_matrix(&self.arm, q);
+        self.add_platform_inertia(&mut m);
+        let kinetic = 0.5 * (dq.transpose() * m * dq)[(0, 0)];
+        kinetic + arm5r_model::potential_energy(&self.arm, self.terrain.gravity, q)
+    }
+}

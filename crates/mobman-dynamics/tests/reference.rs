@@ -1,0 +1,51 @@
+//! The default robot against independent values from Pinocchio (`../shared/reference`).
+
+use mobman_dynamics::{Robot, Vector8, Vector10};
+use serde_json::Value;
+
+const REFERENCE: &str = include_str!("data/model-default-robot.json");
+
+fn numbers(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Array(items) => items.iter().flat_map(numbers).collect(),
+        Value::Number(n) => vec![n.as_f64().unwrap()],
+        other => panic!("unexpected {other}"),
+    }
+}
+
+fn assert_close(name: &str, state: usize, ours: &[f64], theirs: &[f64]) {
+    assert_eq!(ours.len(), theirs.len(), "{name}: sizes differ");
+    for (i, (a, b)) in ours.iter().zip(theirs).enumerate() {
+        let tol = 1e-9 * (1.0 + b.abs());
+        assert!((a - b).abs() <= tol, "state {state}, {name}[{i}]: ours {a}, reference {b}");
+    }
+}
+
+/// Row-major entries of a nalgebra matrix, as the reference stores them.
+fn row_major<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> Vec<f64> {
+    m.transpose().iter().copied().collect()
+}
+
+#[test]
+fn every_term_matches_pinocchio_at_the_reference_states() {
+    let robot = Robot::default();
+    let cases: Vec<Value> = serde_json::from_str(REFERENCE).unwrap();
+    assert_eq!(cases.len(), 5);
+    for (k, case) in cases.iter().enumerate() {
+        let q = Vector10::from_column_slice(&numbers(&case["state"]["q"]));
+        let w = Vector8::from_column_slice(&numbers(&case["state"]["w"]));
+        let r = robot.reduced(&q, &w);
+        let full = robot.full(&q, &r.dq);
+        let check = |name: &str, ours: Vec<f64>| assert_close(name, k, &ours, &numbers(&case[name]));
+        check("M", row_major(&full.m));
+        check("C", row_major(&full.c));
+        check("D", full.d.iter().copied().collect());
+        check("F", full.f.iter().copied().collect());
+        check("G", row_major(&robot.platform().kinematics(q[2])));
+        check("M_c", row_major(&r.m_c));
+        check("C_c", row_major(&r.c_c));
+        check("C_K", row_major(&r.c_k));
+        check("D_c", r.d_c.iter().copied().collect());
+        check("F_c", r.f_c.iter().copied().collect());
+    }
+}
