@@ -24,7 +24,9 @@ pub struct SlotineLi {
 impl SlotineLi {
     /// `lambda > 0`.
     pub fn new(lambda: f64) -> Result<Self, Error> {
-        Ok(Self { lambda: positive("lambda", lambda)? })
+        Ok(Self {
+            lambda: positive("lambda", lambda)?,
+        })
     }
 
     /// The reference at measured joint angles `q_r` and rates `dq_r`.

@@ -27,7 +27,11 @@ pub enum Error {
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::InvalidParameter { name, value, allowed } => {
+            Error::InvalidParameter {
+                name,
+                value,
+                allowed,
+            } => {
                 write!(f, "`{name}` = {value} is not allowed: it must be {allowed}")
             }
             Error::SingularInput => write!(f, "B_e* is singular at this state"),

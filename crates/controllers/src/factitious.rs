@@ -50,7 +50,9 @@ pub struct FactitiousForce {
 impl FactitiousForce {
     /// `K_d = kd I_8` with `kd > 0`.
     pub fn new(kd: f64) -> Result<Self, Error> {
-        Ok(Self { kd: positive("kd", kd)? })
+        Ok(Self {
+            kd: positive("kd", kd)?,
+        })
     }
 }
 

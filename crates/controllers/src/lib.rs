@@ -33,13 +33,19 @@ pub use arm::{ArmReference, SlotineLi};
 pub use error::Error;
 pub use factitious::{ControlInput, ControlOutput, DynamicController, FactitiousForce};
 pub use samson::{KinematicController, KinematicReference, Samson, wrap_angle};
-pub use trajectory::{Circle, JointReference, JointTrajectory, PlatformTrajectory, SineArm, Square, Unicycle};
+pub use trajectory::{
+    Circle, JointReference, JointTrajectory, PlatformTrajectory, SineArm, Square, Unicycle,
+};
 
 /// Checks that a parameter is finite and > 0.
 fn positive(name: &'static str, value: f64) -> Result<f64, Error> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(Error::InvalidParameter { name, value, allowed: "a finite number > 0" })
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            allowed: "a finite number > 0",
+        })
     }
 }

@@ -18,8 +18,12 @@ pub struct KinematicReference {
 /// A kinematic controller: desired motion and measured platform motion → reference velocities.
 pub trait KinematicController: Send + Sync {
     /// The reference at the measured pose `(x, y, θ)` and velocity `(ẋ, ẏ, θ̇)`.
-    fn reference(&self, desired: &Unicycle, pose: &[f64; 3], velocity: &[f64; 3])
-    -> KinematicReference;
+    fn reference(
+        &self,
+        desired: &Unicycle,
+        pose: &[f64; 3],
+        velocity: &[f64; 3],
+    ) -> KinematicReference;
 }
 
 /// Samson's law: `v_r = k1 x_e + v_d cos θ_e`, `ω_r = ω_d + k2 θ_e + v_d y_e sinc θ_e`.
@@ -45,7 +49,11 @@ impl Samson {
 /// `θ` wrapped into (−π, π].
 pub fn wrap_angle(theta: f64) -> f64 {
     let wrapped = theta - TAU * (theta / TAU).round();
-    if wrapped <= -PI { wrapped + TAU } else { wrapped }
+    if wrapped <= -PI {
+        wrapped + TAU
+    } else {
+        wrapped
+    }
 }
 
 /// `sin x / x` and its derivative, with series near zero.
@@ -60,12 +68,7 @@ fn sinc(x: f64) -> (f64, f64) {
 }
 
 impl KinematicController for Samson {
-    fn reference(
-        &self,
-        d: &Unicycle,
-        pose: &[f64; 3],
-        velocity: &[f64; 3],
-    ) -> KinematicReference {
+    fn reference(&self, d: &Unicycle, pose: &[f64; 3], velocity: &[f64; 3]) -> KinematicReference {
         let [x, y, theta] = *pose;
         let [dx, dy, dtheta] = *velocity;
         let (s, c) = theta.sin_cos();

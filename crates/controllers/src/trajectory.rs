@@ -32,7 +32,8 @@ pub trait PlatformTrajectory: Send + Sync {
     /// formulas.
     fn desired(&self, t: f64, piece: usize) -> Unicycle;
 
-    /// The times in `(0, t_end)` at which the motion jumps; an integrator restarts there.
+    /// The times in `(0, t_end]` at which the motion jumps; an integrator restarts there, and
+    /// a sample at such a time (even at `t_end`) belongs to the new piece.
     fn discontinuities(&self, t_end: f64) -> Vec<f64> {
         let _ = t_end;
         Vec::new()
@@ -66,7 +67,14 @@ impl PlatformTrajectory for Circle {
     fn desired(&self, t: f64, _piece: usize) -> Unicycle {
         let (r, w) = (self.radius, self.rate);
         let (s, c) = (w * t).sin_cos();
-        Unicycle { x: r * s, y: r * (1.0 - c), theta: w * t, v: r * w, omega: w, ..Default::default() }
+        Unicycle {
+            x: r * s,
+            y: r * (1.0 - c),
+            theta: w * t,
+            v: r * w,
+            omega: w,
+            ..Default::default()
+        }
     }
 }
 
@@ -81,7 +89,10 @@ pub struct Square {
 impl Square {
     /// A square of side `side` > 0 driven at `speed` > 0.
     pub fn new(side: f64, speed: f64) -> Result<Self, Error> {
-        Ok(Self { side: positive("side", side)?, speed: positive("speed", speed)? })
+        Ok(Self {
+            side: positive("side", side)?,
+            speed: positive("speed", speed)?,
+        })
     }
 
     fn period(&self) -> f64 {
@@ -108,7 +119,10 @@ impl PlatformTrajectory for Square {
     }
 
     fn discontinuities(&self, t_end: f64) -> Vec<f64> {
-        (1..).map(|k| k as f64 * self.period()).take_while(|&t| t < t_end).collect()
+        (1..)
+            .map(|k| k as f64 * self.period())
+            .take_while(|&t| t <= t_end)
+            .collect()
     }
 }
 
@@ -142,7 +156,10 @@ pub struct SineArm {
 
 impl JointTrajectory for SineArm {
     fn desired(&self, t: f64) -> JointReference {
-        let mut r = JointReference { q: self.offset, ..Default::default() };
+        let mut r = JointReference {
+            q: self.offset,
+            ..Default::default()
+        };
         for i in 0..5 {
             let (a, w) = (self.amplitude[i], self.frequency[i]);
             let (s, c) = (w * t).sin_cos();
@@ -161,10 +178,16 @@ mod tests {
     #[test]
     fn square_visits_its_corners_and_jumps_its_heading() {
         let sq = Square::new(10.0, 1.0).unwrap();
-        assert_eq!(sq.discontinuities(60.0), vec![10.0, 20.0, 30.0, 40.0, 50.0]);
+        assert_eq!(
+            sq.discontinuities(60.0),
+            vec![10.0, 20.0, 30.0, 40.0, 50.0, 60.0]
+        );
         let end_of_first = sq.desired(10.0, 0);
         let start_of_second = sq.desired(10.0, 1);
-        assert_eq!((end_of_first.x, end_of_first.y, end_of_first.theta), (10.0, 0.0, 0.0));
+        assert_eq!(
+            (end_of_first.x, end_of_first.y, end_of_first.theta),
+            (10.0, 0.0, 0.0)
+        );
         assert_eq!((start_of_second.x, start_of_second.y), (10.0, 0.0));
         assert_eq!(start_of_second.theta, FRAC_PI_2);
         let back_home = sq.desired(40.0, 3);
@@ -185,7 +208,11 @@ mod tests {
             let d = traj.desired(t, piece);
             let h = 1e-6;
             let (a, b) = (traj.desired(t - h, piece), traj.desired(t + h, piece));
-            let (dx, dy, dth) = ((b.x - a.x) / (2.0 * h), (b.y - a.y) / (2.0 * h), (b.theta - a.theta) / (2.0 * h));
+            let (dx, dy, dth) = (
+                (b.x - a.x) / (2.0 * h),
+                (b.y - a.y) / (2.0 * h),
+                (b.theta - a.theta) / (2.0 * h),
+            );
             assert!((dx - d.v * d.theta.cos()).abs() < 1e-7, "ẋ_d = {dx}");
             assert!((dy - d.v * d.theta.sin()).abs() < 1e-7, "ẏ_d = {dy}");
             assert!((dth - d.omega).abs() < 1e-7, "θ̇_d = {dth}");

@@ -28,8 +28,16 @@ impl fmt::Display for Error {
         match self {
             Error::Platform(e) => write!(f, "platform: {e}"),
             Error::Terrain(e) => write!(f, "terrain: {e}"),
-            Error::InvalidArmParameter { name, index, value, allowed } => {
-                write!(f, "arm: `{name}[{index}]` = {value} is not allowed: it must be {allowed}")
+            Error::InvalidArmParameter {
+                name,
+                index,
+                value,
+                allowed,
+            } => {
+                write!(
+                    f,
+                    "arm: `{name}[{index}]` = {value} is not allowed: it must be {allowed}"
+                )
             }
         }
     }

@@ -44,7 +44,9 @@ impl Robot {
         let m_c = tt * m_t;
         let mut c_c = tt * (full.c * t);
         let mut t_m_t_dot = Matrix8::zeros();
-        t_m_t_dot.fixed_columns_mut::<3>(0).copy_from(&(tt * m_g_dot));
+        t_m_t_dot
+            .fixed_columns_mut::<3>(0)
+            .copy_from(&(tt * m_g_dot));
         c_c += t_m_t_dot;
         let m_dot = full.c + full.c.transpose();
         let m_c_dot = t_m_t_dot.transpose() + tt * (m_dot * t) + t_m_t_dot;
@@ -53,11 +55,16 @@ impl Robot {
         let mut d_c = Vector8::zeros();
         let mut f_c = Vector8::zeros();
         let g_t = platform.kinematics(theta).transpose();
-        d_c.fixed_rows_mut::<3>(0).copy_from(&(g_t * full.d.fixed_rows::<5>(0)));
-        d_c.fixed_rows_mut::<5>(3).copy_from(&full.d.fixed_rows::<5>(5));
-        f_c.fixed_rows_mut::<3>(0).copy_from(&(g_t * full.f.fixed_rows::<5>(0)));
+        d_c.fixed_rows_mut::<3>(0)
+            .copy_from(&(g_t * full.d.fixed_rows::<5>(0)));
+        d_c.fixed_rows_mut::<5>(3)
+            .copy_from(&full.d.fixed_rows::<5>(5));
+        f_c.fixed_rows_mut::<3>(0)
+            .copy_from(&(g_t * full.f.fixed_rows::<5>(0)));
         let mut real_input = Matrix8x2::zeros();
-        real_input.fixed_rows_mut::<3>(0).copy_from(&platform.real_input_map(theta));
+        real_input
+            .fixed_rows_mut::<3>(0)
+            .copy_from(&platform.real_input_map(theta));
 
         Reduced {
             m_c,

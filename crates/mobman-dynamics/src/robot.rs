@@ -46,16 +46,28 @@ fn check_arm(arm: &ArmParams) -> Result<(), Error> {
         ("gripper_box", &arm.gripper_box[..]),
     ];
     for (name, values) in positive {
-        if let Some((index, &value)) =
-            values.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v > 0.0))
+        if let Some((index, &value)) = values
+            .iter()
+            .enumerate()
+            .find(|(_, v)| !(v.is_finite() && **v > 0.0))
         {
             let allowed = "a finite number > 0";
-            return Err(Error::InvalidArmParameter { name, index, value, allowed });
+            return Err(Error::InvalidArmParameter {
+                name,
+                index,
+                value,
+                allowed,
+            });
         }
     }
     if let Some((index, &value)) = arm.mount.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         let allowed = "a finite number";
-        return Err(Error::InvalidArmParameter { name: "mount", index, value, allowed });
+        return Err(Error::InvalidArmParameter {
+            name: "mount",
+            index,
+            value,
+            allowed,
+        });
     }
     Ok(())
 }
@@ -67,7 +79,12 @@ impl Robot {
         check_arm(&arm)?;
         terrain.validate().map_err(Error::Terrain)?;
         let total_mass = platform.params().m_t() + arm.total_mass();
-        Ok(Self { platform, arm, terrain, total_mass })
+        Ok(Self {
+            platform,
+            arm,
+            terrain,
+            total_mass,
+        })
     }
 
     /// The platform model.
@@ -93,7 +110,8 @@ impl Robot {
     /// `T(θ) = blockdiag(G(θ), I5)`, so that `q̇ = T w`.
     pub fn velocity_map(&self, theta: f64) -> Matrix10x8 {
         let mut t = Matrix10x8::zeros();
-        t.fixed_view_mut::<5, 3>(0, 0).copy_from(&self.platform.kinematics(theta));
+        t.fixed_view_mut::<5, 3>(0, 0)
+            .copy_from(&self.platform.kinematics(theta));
         t.fixed_view_mut::<5, 5>(5, 3).fill_with_identity();
         t
     }
@@ -102,7 +120,8 @@ impl Robot {
     pub fn velocity(&self, q: &Vector10, w: &Vector8) -> Vector10 {
         let eta: Vector3 = w.fixed_rows::<3>(0).into_owned();
         let mut dq = Vector10::zeros();
-        dq.fixed_rows_mut::<5>(0).copy_from(&self.platform.velocity(q[2], &eta));
+        dq.fixed_rows_mut::<5>(0)
+            .copy_from(&self.platform.velocity(q[2], &eta));
         dq.fixed_rows_mut::<5>(5).copy_from(&w.fixed_rows::<5>(3));
         dq
     }
@@ -110,7 +129,9 @@ impl Robot {
     /// The terrain's resistance `F(q, q̇)` on all ten coordinates.
     pub fn resistance(&self, q: &Vector10, dq: &Vector10) -> Vector10 {
         let dq_m: Vector5 = dq.fixed_rows::<5>(0).into_owned();
-        let f_m = self.terrain.resistance(self.platform.params(), self.total_mass, q[2], &dq_m);
+        let f_m = self
+            .terrain
+            .resistance(self.platform.params(), self.total_mass, q[2], &dq_m);
         let mut f = Vector10::zeros();
         f.fixed_rows_mut::<5>(0).copy_from(&f_m);
         f
@@ -121,7 +142,12 @@ impl Robot {
         let arm = arm5r_model::dynamics(&self.arm, self.terrain.gravity, q, dq);
         let mut m = arm.m;
         self.add_platform_inertia(&mut m);
-        FullModel { m, c: arm.c, d: arm.d, f: self.resistance(q, dq) }
+        FullModel {
+            m,
+            c: arm.c,
+            d: arm.d,
+            f: self.resistance(q, dq),
+        }
     }
 
     /// `M = M_arm + blockdiag(M_p, 0)`.

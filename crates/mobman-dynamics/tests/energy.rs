@@ -7,7 +7,11 @@ type State = (Vector10, Vector8);
 
 fn rhs(robot: &Robot, (q, w): &State) -> State {
     let r = robot.reduced(q, w);
-    let accel = r.m_c.cholesky().unwrap().solve(&(-r.c_c * w - r.d_c - r.f_c));
+    let accel = r
+        .m_c
+        .cholesky()
+        .unwrap()
+        .solve(&(-r.c_c * w - r.d_c - r.f_c));
     (r.dq, accel)
 }
 
@@ -24,7 +28,11 @@ fn rk4_step(robot: &Robot, s: &State, h: f64) -> State {
 
 #[test]
 fn free_motion_without_friction_conserves_energy() {
-    let frictionless = Terrain { longitudinal_friction: 0.0, lateral_friction: 0.0, ..Default::default() };
+    let frictionless = Terrain {
+        longitudinal_friction: 0.0,
+        lateral_friction: 0.0,
+        ..Default::default()
+    };
     let platform = Platform::new(PlatformParams::default()).unwrap();
     let robot = Robot::new(platform, Default::default(), frictionless).unwrap();
     let q = Vector10::from_column_slice(&[0.5, -0.5, 0.3, 0.0, 0.0, 0.2, 0.6, -0.4, 0.3, 0.1]);
@@ -40,8 +48,14 @@ fn free_motion_without_friction_conserves_energy() {
     let kinetic_change = (0.5 * (s.1.transpose() * robot.reduced(&s.0, &s.1).m_c * s.1)[(0, 0)]
         - 0.5 * (w.transpose() * robot.reduced(&q, &w).m_c * w)[(0, 0)])
         .abs();
-    assert!(kinetic_change > 1.0, "the motion should exchange energy, got {kinetic_change}");
-    assert!(worst < 1e-8 * e0.abs().max(1.0), "energy drifted by {worst} from {e0}");
+    assert!(
+        kinetic_change > 1.0,
+        "the motion should exchange energy, got {kinetic_change}"
+    );
+    assert!(
+        worst < 1e-8 * e0.abs().max(1.0),
+        "energy drifted by {worst} from {e0}"
+    );
 }
 
 #[test]

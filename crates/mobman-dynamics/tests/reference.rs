@@ -17,7 +17,10 @@ fn assert_close(name: &str, state: usize, ours: &[f64], theirs: &[f64]) {
     assert_eq!(ours.len(), theirs.len(), "{name}: sizes differ");
     for (i, (a, b)) in ours.iter().zip(theirs).enumerate() {
         let tol = 1e-9 * (1.0 + b.abs());
-        assert!((a - b).abs() <= tol, "state {state}, {name}[{i}]: ours {a}, reference {b}");
+        assert!(
+            (a - b).abs() <= tol,
+            "state {state}, {name}[{i}]: ours {a}, reference {b}"
+        );
     }
 }
 
@@ -36,7 +39,8 @@ fn every_term_matches_pinocchio_at_the_reference_states() {
         let w = Vector8::from_column_slice(&numbers(&case["state"]["w"]));
         let r = robot.reduced(&q, &w);
         let full = robot.full(&q, &r.dq);
-        let check = |name: &str, ours: Vec<f64>| assert_close(name, k, &ours, &numbers(&case[name]));
+        let check =
+            |name: &str, ours: Vec<f64>| assert_close(name, k, &ours, &numbers(&case[name]));
         check("M", row_major(&full.m));
         check("C", row_major(&full.c));
         check("D", full.d.iter().copied().collect());

@@ -5,6 +5,11 @@ use crate::{Error, PlatformParams, Vector5};
 
 /// Terrain and gravity: what resists the platform's motion.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
 pub struct Terrain {
     /// Gravitational acceleration `g` [m/s²].
     pub gravity: f64,
@@ -50,7 +55,11 @@ impl Terrain {
     /// `Fᵀ q̇_m ≥ 0`.
     pub fn resistance(&self, p: &PlatformParams, mass: f64, theta: f64, dq_m: &Vector5) -> Vector5 {
         let (s, c) = theta.sin_cos();
-        let (v_x, v_y, omega) = (c * dq_m[0] + s * dq_m[1], -s * dq_m[0] + c * dq_m[1], dq_m[2]);
+        let (v_x, v_y, omega) = (
+            c * dq_m[0] + s * dq_m[1],
+            -s * dq_m[0] + c * dq_m[1],
+            dq_m[2],
+        );
         let (n_front, n_rear) = self.normal_loads(p, mass);
         let (mut f_x, mut f_y, mut m_r) = (0.0, 0.0, 0.0);
         for (i, (x_i, y_i)) in p.contact_points().into_iter().enumerate() {

@@ -4,6 +4,11 @@ use crate::{Error, Matrix5};
 
 /// Physical parameters of the platform. Defaults are Table 1 of the paper.
 #[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields, default)
+)]
 pub struct PlatformParams {
     /// Mass of the chassis `m_p` [kg].
     pub mass: f64,
@@ -43,7 +48,11 @@ pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), Error> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(Error::InvalidParameter { name, value, allowed: "a finite number > 0" })
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            allowed: "a finite number > 0",
+        })
     }
 }
 
@@ -52,7 +61,11 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), Error> 
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(Error::InvalidParameter { name, value, allowed: "a finite number ≥ 0" })
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            allowed: "a finite number ≥ 0",
+        })
     }
 }
 
@@ -96,7 +109,11 @@ impl PlatformParams {
     /// The four contact points `(x_i, y_i)` in the platform frame: front-left, front-right,
     /// rear-left, rear-right (spec §2, "Friction").
     pub fn contact_points(&self) -> [(f64, f64); 4] {
-        let (f, r, c) = (self.front_axle_distance, self.rear_axle_distance, self.half_width);
+        let (f, r, c) = (
+            self.front_axle_distance,
+            self.rear_axle_distance,
+            self.half_width,
+        );
         [(f, c), (f, -c), (-r, c), (-r, -c)]
     }
 }
@@ -116,10 +133,25 @@ mod tests {
 
     #[test]
     fn validation_names_the_parameter() {
-        let p = PlatformParams { half_width: -1.0, ..Default::default() };
+        let p = PlatformParams {
+            half_width: -1.0,
+            ..Default::default()
+        };
         let err = p.validate().unwrap_err();
-        assert!(matches!(err, Error::InvalidParameter { name: "half_width", .. }), "{err}");
-        let p = PlatformParams { mass: f64::NAN, ..Default::default() };
+        assert!(
+            matches!(
+                err,
+                Error::InvalidParameter {
+                    name: "half_width",
+                    ..
+                }
+            ),
+            "{err}"
+        );
+        let p = PlatformParams {
+            mass: f64::NAN,
+            ..Default::default()
+        };
         assert!(p.validate().is_err());
     }
 }

@@ -62,7 +62,9 @@ impl Platform {
         let b_e_star = self.b_e_star(theta);
         let det = b_e_star.determinant();
         let b_scale = b_e_star.column_iter().map(|c| c.norm()).product::<f64>();
-        let Some(b_inv) = b_e_star.try_inverse().filter(|_| det.abs() > CHECK_TOL * b_scale)
+        let Some(b_inv) = b_e_star
+            .try_inverse()
+            .filter(|_| det.abs() > CHECK_TOL * b_scale)
         else {
             return Err(Error::SingularBeStar { theta, det });
         };
@@ -139,7 +141,8 @@ impl Platform {
     /// The extended input matrix `B_e = [e4 e5 B3]` with the factitious column.
     pub fn extended_input_matrix(&self, theta: f64) -> Matrix5x3 {
         let mut b = Matrix5x3::zeros();
-        b.fixed_view_mut::<5, 2>(0, 0).copy_from(&self.input_matrix());
+        b.fixed_view_mut::<5, 2>(0, 0)
+            .copy_from(&self.input_matrix());
         b.set_column(2, &self.columns.b3(&self.params, theta));
         b
     }

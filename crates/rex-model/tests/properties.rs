@@ -8,18 +8,28 @@ use rex_model::{
 };
 
 fn params() -> impl Strategy<Value = PlatformParams> {
-    (10.0..100.0, 0.5..5.0, 1.0..10.0, 0.01..0.5, 0.05..0.3, 0.1..0.6, 0.1..0.6, 0.1..0.6).prop_map(
-        |(mass, wheel_mass, inertia_z, wheel_inertia_z, r, c, a_f, a_r)| PlatformParams {
-            mass,
-            wheel_mass,
-            inertia_z,
-            wheel_inertia_z,
-            wheel_radius: r,
-            half_width: c,
-            front_axle_distance: a_f,
-            rear_axle_distance: a_r,
-        },
+    (
+        10.0..100.0,
+        0.5..5.0,
+        1.0..10.0,
+        0.01..0.5,
+        0.05..0.3,
+        0.1..0.6,
+        0.1..0.6,
+        0.1..0.6,
     )
+        .prop_map(
+            |(mass, wheel_mass, inertia_z, wheel_inertia_z, r, c, a_f, a_r)| PlatformParams {
+                mass,
+                wheel_mass,
+                inertia_z,
+                wheel_inertia_z,
+                wheel_radius: r,
+                half_width: c,
+                front_axle_distance: a_f,
+                rear_axle_distance: a_r,
+            },
+        )
 }
 
 proptest! {
@@ -76,7 +86,10 @@ proptest! {
 
 #[test]
 fn normal_loads_carry_the_weight() {
-    let p = PlatformParams { front_axle_distance: 0.2, ..Default::default() };
+    let p = PlatformParams {
+        front_axle_distance: 0.2,
+        ..Default::default()
+    };
     let (n_f, n_r) = Terrain::default().normal_loads(&p, 60.0);
     assert!((2.0 * (n_f + n_r) - 60.0 * 9.81).abs() < 1e-9);
     // Moment balance about the centre of mass: 2 N_f a_f = 2 N_r a_r.
@@ -90,7 +103,8 @@ fn straight_motion_meets_rolling_resistance_only() {
     let theta: f64 = 0.7;
     let dq = Vector5::new(theta.cos(), theta.sin(), 0.0, 0.0, 0.0);
     let fr = terrain.resistance(&p, 60.0, theta, &dq);
-    let expected = terrain.longitudinal_friction * 60.0 * 9.81 * (1.0 / terrain.sign_smoothing).tanh();
+    let expected =
+        terrain.longitudinal_friction * 60.0 * 9.81 * (1.0 / terrain.sign_smoothing).tanh();
     assert!((fr.dot(&dq) - expected).abs() < 1e-9, "{fr}");
     assert!(fr[2].abs() < 1e-9);
 }
@@ -131,7 +145,14 @@ fn build(columns: Custom) -> Result<Platform, Error> {
 
 #[test]
 fn the_papers_columns_pass_as_a_custom_choice() {
-    assert!(build(Custom { g3: paper_g3, dg3: paper_dg3, b3: paper_b3 }).is_ok());
+    assert!(
+        build(Custom {
+            g3: paper_g3,
+            dg3: paper_dg3,
+            b3: paper_b3
+        })
+        .is_ok()
+    );
 }
 
 #[test]
@@ -147,7 +168,12 @@ fn a_lateral_column_with_spin_is_admissible() {
         let (s, c) = t.sin_cos();
         Vector5::new(-c, -s, 0.0, 0.0, 0.0)
     }
-    let platform = build(Custom { g3, dg3, b3: paper_b3 }).unwrap();
+    let platform = build(Custom {
+        g3,
+        dg3,
+        b3: paper_b3,
+    })
+    .unwrap();
     assert!((platform.constraint(0.4) * platform.kinematics(0.4)).norm() < 1e-12);
 }
 
@@ -161,7 +187,12 @@ fn a_column_that_slips_longitudinally_is_rejected() {
         let (s, c) = t.sin_cos();
         Vector5::new(-s - c, c - s, 0.0, 0.0, 0.0)
     }
-    let err = build(Custom { g3, dg3, b3: paper_b3 }).unwrap_err();
+    let err = build(Custom {
+        g3,
+        dg3,
+        b3: paper_b3,
+    })
+    .unwrap_err();
     assert!(matches!(err, Error::ConstraintViolated { .. }), "{err}");
     assert!(err.to_string().contains("A G3"));
 }
@@ -176,7 +207,12 @@ fn a_column_without_lateral_motion_is_rejected() {
         let (s, c) = t.sin_cos();
         Vector5::new(-s, c, 0.0, 0.0, 0.0)
     }
-    let err = build(Custom { g3, dg3, b3: paper_b3 }).unwrap_err();
+    let err = build(Custom {
+        g3,
+        dg3,
+        b3: paper_b3,
+    })
+    .unwrap_err();
     assert!(matches!(err, Error::RankDeficient { .. }), "{err}");
 }
 
@@ -186,7 +222,12 @@ fn a_factitious_force_orthogonal_to_g3_is_rejected() {
         let (s, c) = t.sin_cos();
         Vector5::new(c, s, 0.0, 0.0, 0.0)
     }
-    let err = build(Custom { g3: paper_g3, dg3: paper_dg3, b3 }).unwrap_err();
+    let err = build(Custom {
+        g3: paper_g3,
+        dg3: paper_dg3,
+        b3,
+    })
+    .unwrap_err();
     assert!(matches!(err, Error::SingularBeStar { .. }), "{err}");
 }
 
@@ -196,13 +237,21 @@ fn a_wrong_derivative_is_rejected() {
         let (s, c) = t.sin_cos();
         Vector5::new(c, s, 0.0, 0.0, 0.0)
     }
-    let err = build(Custom { g3: paper_g3, dg3, b3: paper_b3 }).unwrap_err();
+    let err = build(Custom {
+        g3: paper_g3,
+        dg3,
+        b3: paper_b3,
+    })
+    .unwrap_err();
     assert!(matches!(err, Error::WrongDerivative { .. }), "{err}");
 }
 
 #[test]
 fn bad_parameters_are_rejected_by_name() {
-    let p = PlatformParams { wheel_radius: 0.0, ..Default::default() };
+    let p = PlatformParams {
+        wheel_radius: 0.0,
+        ..Default::default()
+    };
     let err = Platform::new(p).unwrap_err();
     assert!(err.to_string().contains("wheel_radius"), "{err}");
 }

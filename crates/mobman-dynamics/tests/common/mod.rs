@@ -26,13 +26,21 @@ pub fn robot() -> impl Strategy<Value = Robot> {
                 front_axle_distance: d.front_axle_distance * p[6],
                 rear_axle_distance: d.rear_axle_distance * p[7],
             };
-            let arm = ArmParams { mount, link_lengths: l, link_masses: m, gripper_box: b };
+            let arm = ArmParams {
+                mount,
+                link_lengths: l,
+                link_masses: m,
+                gripper_box: b,
+            };
             Robot::new(Platform::new(platform).unwrap(), arm, Terrain::default()).unwrap()
         })
 }
 
 /// A random state `(q, w)`.
 pub fn state() -> impl Strategy<Value = (Vector10, Vector8)> {
-    (prop::array::uniform10(-3.0..3.0f64), prop::array::uniform8(-2.0..2.0f64))
+    (
+        prop::array::uniform10(-3.0..3.0f64),
+        prop::array::uniform8(-2.0..2.0f64),
+    )
         .prop_map(|(q, w)| (Vector10::from(q), Vector8::from(w)))
 }

@@ -1,0 +1,214 @@
+//! Crash-safe file output: every file the CLI writes goes through here.
+//!
+//! The new content is written to a temporary file in the target's directory, flushed to disk
+//! and renamed over the target. A rename within one directory is atomic, so a crash or an error
+//! leaves either the old file or the complete new one, never a truncated mix, and a failed write
+//! removes its temporary file.
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use anyhow::{Context, Result};
+
+/// Writes `path` atomically with the bytes that `write` produces.
+///
+/// `write` gets a buffered writer on the temporary file; if it fails, the target is untouched.
+pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
+    replace(path, |file, tmp| {
+        let mut out = BufWriter::new(file);
+        write(&mut out)?;
+        out.into_inner()
+            .map_err(io::IntoInnerError::into_error)
+            .and_then(|file| file.sync_all())
+            .with_context(|| format!("cannot flush {} to disk", tmp.display()))
+    })
+}
+
+/// Writes `bytes` to `path` atomically.
+pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic(path, |out| Ok(out.write_all(bytes)?))
+}
+
+/// Writes `path` atomically through a library that can only write to a path of its own.
+///
+/// `write` gets the temporary path, which ends in the target's extension (some libraries pick
+/// the format from it), and must create or overwrite the file there.
+pub fn write_atomic_via_path(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+    replace(path, |reserved, tmp| {
+        // The library opens the file itself; our handle only reserved the name.
+        drop(reserved);
+        write(tmp)?;
+        File::open(tmp)
+            .and_then(|file| file.sync_all())
+            .with_context(|| format!("cannot flush {} to disk", tmp.display()))
+    })
+}
+
+/// Creates a fresh temporary file next to `path`, lets `fill` write and sync it, then renames it
+/// over `path`. The temporary file is removed on every failure, including a panic in `fill`.
+fn replace(path: &Path, fill: impl FnOnce(File, &Path) -> Result<()>) -> Result<()> {
+    let (file, tmp) = create_temp(path)?;
+    let guard = RemoveOnDrop(&tmp);
+    fill(file, &tmp).with_context(|| format!("cannot write {}", path.display()))?;
+    fs::rename(&tmp, path)
+        .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))?;
+    std::mem::forget(guard);
+    sync_dir(path);
+    Ok(())
+}
+
+/// Opens a new, empty file `.<stem>.tmp-<pid>-<n>[.<ext>]` beside `path`.
+fn create_temp(path: &Path) -> Result<(File, PathBuf)> {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let stem = path
+        .file_stem()
+        .with_context(|| format!("{} does not name a file", path.display()))?
+        .to_string_lossy();
+    let ext = path
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    let dir = match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
+    loop {
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let tmp = dir.join(format!(".{stem}.tmp-{}-{n}{ext}", std::process::id()));
+        match OpenOptions::new().write(true).create_new(true).open(&tmp) {
+            Ok(file) => return Ok((file, tmp)),
+            // Left behind by a crashed process that had our pid: take the next number.
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
+            Err(e) => {
+                return Err(e).with_context(|| format!("cannot create {}", tmp.display()));
+            }
+        }
+    }
+}
+
+/// Makes the rename itself durable. Best effort: the new content is complete either way, and
+/// some platforms and file systems cannot sync a directory.
+fn sync_dir(path: &Path) {
+    #[cfg(unix)]
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        let _ = File::open(dir).and_then(|d| d.sync_all());
+    }
+    #[cfg(not(unix))]
+    let _ = path;
+}
+
+struct RemoveOnDrop<'a>(&'a Path);
+
+impl Drop for RemoveOnDrop<'_> {
+    fn drop(&mut self) {
+        let _ = fs::remove_file(self.0);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fresh, empty directory under the system temp directory, removed on drop.
+    struct TempDir(PathBuf);
+
+    impl TempDir {
+        fn new(name: &str) -> TempDir {
+            let dir =
+                std::env::temp_dir().join(format!("mobman-atomic-{name}-{}", std::process::id()));
+            let _ = fs::remove_dir_all(&dir);
+            fs::create_dir_all(&dir).unwrap();
+            TempDir(dir)
+        }
+
+        fn entries(&self) -> Vec<String> {
+            let mut names: Vec<String> = fs::read_dir(&self.0)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            names.sort();
+            names
+        }
+    }
+
+    impl Drop for TempDir {
+        fn drop(&mut self) {
+            let _ = fs::remove_dir_all(&self.0);
+        }
+    }
+
+    #[test]
+    fn writes_content_and_leaves_no_temp_file() {
+        let dir = TempDir::new("content");
+        let path = dir.0.join("out.json");
+        write_atomic(&path, |out| Ok(out.write_all(b"{\"a\": 1}")?)).unwrap();
+        assert_eq!(fs::read(&path).unwrap(), b"{\"a\": 1}");
+        assert_eq!(dir.entries(), ["out.json"]);
+    }
+
+    #[test]
+    fn replaces_an_existing_file() {
+        let dir = TempDir::new("replace");
+        let path = dir.0.join("out.txt");
+        write_bytes_atomic(&path, b"old, and longer than the new content").unwrap();
+        write_bytes_atomic(&path, b"new").unwrap();
+        assert_eq!(fs::read(&path).unwrap(), b"new");
+        assert_eq!(dir.entries(), ["out.txt"]);
+    }
+
+    #[test]
+    fn failing_writer_leaves_neither_target_nor_temp_file() {
+        let dir = TempDir::new("fail");
+        let path = dir.0.join("out.txt");
+        let err = write_atomic(&path, |out| {
+            out.write_all(b"partial")?;
+            anyhow::bail!("simulated failure")
+        })
+        .unwrap_err();
+        assert!(format!("{err:#}").contains("out.txt"), "{err:#}");
+        assert!(format!("{err:#}").contains("simulated failure"), "{err:#}");
+        assert!(dir.entries().is_empty(), "{:?}", dir.entries());
+    }
+
+    #[test]
+    fn failing_writer_keeps_the_old_file() {
+        let dir = TempDir::new("keep");
+        let path = dir.0.join("out.txt");
+        write_bytes_atomic(&path, b"old").unwrap();
+        let result = write_atomic(&path, |_| anyhow::bail!("simulated failure"));
+        assert!(result.is_err());
+        assert_eq!(fs::read(&path).unwrap(), b"old");
+        assert_eq!(dir.entries(), ["out.txt"]);
+    }
+
+    #[test]
+    fn via_path_keeps_the_extension_and_cleans_up() {
+        let dir = TempDir::new("via-path");
+        let path = dir.0.join("plot.png");
+        write_atomic_via_path(&path, |tmp| {
+            assert_eq!(tmp.extension().unwrap(), "png");
+            assert_eq!(tmp.parent(), path.parent());
+            Ok(fs::write(tmp, b"image")?)
+        })
+        .unwrap();
+        assert_eq!(fs::read(&path).unwrap(), b"image");
+        assert_eq!(dir.entries(), ["plot.png"]);
+
+        let result = write_atomic_via_path(&dir.0.join("other.png"), |tmp| {
+            fs::write(tmp, b"half")?;
+            anyhow::bail!("simulated failure")
+        });
+        assert!(result.is_err());
+        assert_eq!(dir.entries(), ["plot.png"]);
+    }
+
+    #[test]
+    fn missing_directory_is_reported_with_the_path() {
+        let dir = TempDir::new("missing");
+        let path = dir.0.join("no-such-dir").join("out.txt");
+        let err = write_bytes_atomic(&path, b"x").unwrap_err();
+        assert!(format!("{err:#}").contains("no-such-dir"), "{err:#}");
+    }
+}

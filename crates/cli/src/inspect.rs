@@ -1,0 +1,125 @@
+//! `mobman inspect`: every model term at given states, as JSON.
+
+use std::path::Path;
+
+use anyhow::{Context, bail};
+use mobman_dynamics::{Robot, Vector8, Vector10};
+use nalgebra::{Dim, Matrix, RawStorage};
+use serde::Deserialize;
+use serde_json::{Value, json};
+
+use crate::scenario::Scenario;
+
+/// One state as given in the file.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct State {
+    q: Vec<f64>,
+    w: Vec<f64>,
+}
+
+/// Loads the scenario (or the built-in default).
+pub fn load_scenario(path: Option<&Path>) -> anyhow::Result<Scenario> {
+    match path {
+        Some(path) => Scenario::load(path),
+        None => Scenario::parse(crate::scenario::PAPER_CIRCLE).context("built-in scenario"),
+    }
+}
+
+fn to_fixed<const N: usize>(
+    name: &str,
+    values: &[f64],
+) -> anyhow::Result<nalgebra::SVector<f64, N>> {
+    if values.len() != N {
+        bail!(
+            "`{name}` has {} numbers; it must have exactly {N}",
+            values.len()
+        );
+    }
+    if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        bail!("`{name}[{i}]` = {v} is not a finite number");
+    }
+    Ok(nalgebra::SVector::from_column_slice(values))
+}
+
+fn parse_states(text: &str) -> anyhow::Result<(Vec<(Vector10, Vector8)>, bool)> {
+    let value: Value = serde_json::from_str(text).context("not valid JSON")?;
+    let (items, many) = match value {
+        Value::Array(items) => (items, true),
+        one @ Value::Object(_) => (vec![one], false),
+        _ => bail!("expected an object {{\"q\": [...], \"w\": [...]}} or an array of them"),
+    };
+    let parse = |item: Value| -> anyhow::Result<(Vector10, Vector8)> {
+        let state: State = serde_json::from_value(item)?;
+        Ok((
+            to_fixed::<10>("q", &state.q)?,
+            to_fixed::<8>("w", &state.w)?,
+        ))
+    };
+    let states = items
+        .into_iter()
+        .enumerate()
+        .map(|(i, item)| {
+            if many {
+                parse(item).with_context(|| format!("state [{i}]"))
+            } else {
+                parse(item)
+            }
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    Ok((states, many))
+}
+
+fn rows<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(m: &Matrix<f64, R, C, S>) -> Value {
+    Value::from(
+        m.row_iter()
+            .map(|r| r.iter().copied().collect::<Vec<_>>())
+            .collect::<Vec<_>>(),
+    )
+}
+
+fn column<R: Dim, S: RawStorage<f64, R>>(v: &Matrix<f64, R, nalgebra::U1, S>) -> Value {
+    Value::from(v.iter().copied().collect::<Vec<_>>())
+}
+
+/// All terms at one state, keyed as `mobman inspect` documents them.
+pub fn terms(robot: &Robot, q: &Vector10, w: &Vector8) -> Value {
+    let reduced = robot.reduced(q, w);
+    let full = robot.full(q, &reduced.dq);
+    let theta = q[2];
+    let platform = robot.platform();
+    json!({
+        "q": column(q),
+        "w": column(w),
+        "M": rows(&full.m),
+        "C": rows(&full.c),
+        "D": column(&full.d),
+        "F": column(&full.f),
+        "G": rows(&platform.kinematics(theta)),
+        "G_dot": rows(&platform.kinematics_dot(theta, reduced.dq[2])),
+        "B_e_star": rows(&reduced.b_e_star),
+        "M_c": rows(&reduced.m_c),
+        "C_c": rows(&reduced.c_c),
+        "C_K": rows(&reduced.c_k),
+        "D_c": column(&reduced.d_c),
+        "F_c": column(&reduced.f_c),
+    })
+}
+
+/// Runs `mobman inspect`.
+pub fn run(scenario: Option<&Path>, state: &Path) -> anyhow::Result<()> {
+    let scenario = load_scenario(scenario)?;
+    let robot = scenario.robot()?;
+    let text = std::fs::read_to_string(state)
+        .with_context(|| format!("cannot read state file {}", state.display()))?;
+    let (states, many) =
+        parse_states(&text).with_context(|| format!("in state file {}", state.display()))?;
+    let mut out: Vec<Value> = states.iter().map(|(q, w)| terms(&robot, q, w)).collect();
+    let value = if many {
+        Value::from(out)
+    } else {
+        out.remove(0)
+    };
+    println!("{}", serde_json::to_string_pretty(&value)?);
+    Ok(())
+}

@@ -1,0 +1,85 @@
+//! The numbers of a run, named once for `summary.json`, `trajectory.csv` and sweep tables.
+
+use mobman_sim::{Metrics, Sample, Summary};
+use serde_json::{Map, Value, json};
+
+/// Columns of `trajectory.csv`, in order.
+pub fn trajectory_header() -> Vec<String> {
+    let mut h: Vec<String> = ["t", "x", "y", "theta", "phi1", "phi2"]
+        .map(String::from)
+        .into();
+    h.extend((1..=5).map(|i| format!("q{i}")));
+    h.extend(["eta1", "eta2", "eta3"].map(String::from));
+    h.extend((1..=5).map(|i| format!("dq{i}")));
+    h.extend(["eta3r", "x_d", "y_d", "theta_d", "x_e", "y_e", "theta_e"].map(String::from));
+    h.extend((1..=5).map(|i| format!("e_q{i}")));
+    h.extend(["u1", "u2", "u3"].map(String::from));
+    h.extend((1..=5).map(|i| format!("tau{i}")));
+    h
+}
+
+/// One row of `trajectory.csv`, matching [`trajectory_header`].
+pub fn trajectory_row(s: &Sample) -> Vec<f64> {
+    let mut row = vec![s.t];
+    row.extend(s.q.iter());
+    row.extend(s.w.iter());
+    row.extend([s.eta3r, s.desired.x, s.desired.y, s.desired.theta]);
+    row.extend(s.platform_errors);
+    row.extend(s.e_q.iter());
+    row.extend(s.u.iter());
+    row.extend(s.tau.iter());
+    row
+}
+
+/// The metrics as `(name, value)` pairs, in a fixed order.
+pub fn metric_fields(m: &Metrics) -> Vec<(String, f64)> {
+    let mut fields = Vec::new();
+    for (name, e) in [
+        ("position_error", &m.position),
+        ("heading_error", &m.heading),
+        ("joint_error", &m.joints),
+    ] {
+        fields.push((format!("{name}_rms"), e.rms));
+        fields.push((format!("{name}_max"), e.max));
+        fields.push((format!("{name}_final"), e.last));
+    }
+    for (i, v) in m.joint_max.iter().enumerate() {
+        fields.push((format!("e_q{}_max", i + 1), *v));
+    }
+    fields.push(("max_abs_side_torque".into(), m.max_side_torque));
+    fields.push(("max_abs_joint_torque".into(), m.max_joint_torque));
+    fields.push(("max_abs_u3".into(), m.max_factitious));
+    fields
+}
+
+/// Solver statistics of a run as JSON.
+pub fn solver_json(summary: &Summary) -> Value {
+    let s = &summary.stats;
+    json!({
+        "steps": s.steps,
+        "rejected_steps": s.rejected,
+        "rhs_evaluations": s.rhs_evals,
+        "jacobian_evaluations": s.jacobian_evals,
+        "lu_decompositions": s.lu_decompositions,
+        "restarts": summary.pieces - 1,
+        "wall_time_s": summary.wall_s,
+    })
+}
+
+/// The metrics as a JSON object.
+pub fn metrics_json(m: &Metrics) -> Value {
+    let map: Map<String, Value> = metric_fields(m)
+        .into_iter()
+        .map(|(k, v)| (k, json!(v)))
+        .collect();
+    Value::Object(map)
+}
+
+/// Formats a number for CSV: shortest text that reads back to the same `f64`.
+pub fn csv_number(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v}")
+    } else {
+        String::from("NaN")
+    }
+}

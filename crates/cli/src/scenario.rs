@@ -1,0 +1,463 @@
+//! Scenario files (spec §10): TOML with the spec's keys, every value checked, each error naming
+//! the key, the value and what is allowed.
+
+use std::fmt;
+use std::path::Path;
+
+use anyhow::Context;
+use arm5r_model::ArmParams;
+use mobman_sim::{Controllers, References, Simulation, Solver, State};
+use rex_model::{PlatformParams, Terrain};
+use serde::{Deserialize, Serialize};
+
+/// The built-in default: the paper's circle (spec §8).
+pub const PAPER_CIRCLE: &str = include_str!("../../../scenarios/paper-circle.toml");
+
+/// A whole scenario. Every table may be left out and then takes the paper circle's values.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    /// Name of the scenario, used for the default output directory.
+    pub name: String,
+    /// Simulated time [s].
+    pub duration: f64,
+    /// Platform parameters.
+    pub platform: PlatformParams,
+    /// Arm parameters.
+    pub arm: ArmParams,
+    /// Terrain and gravity.
+    pub terrain: Terrain,
+    /// Desired platform motion.
+    pub trajectory: Trajectory,
+    /// Desired joint motion.
+    pub arm_trajectory: ArmTrajectory,
+    /// Initial state.
+    pub initial: Initial,
+    /// Controller choice and gains.
+    pub controller: Controller,
+    /// Integration method and tolerances.
+    pub solver: SolverSection,
+    /// What is written.
+    pub output: Output,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            name: "paper-circle".into(),
+            duration: 60.0,
+            platform: PlatformParams::default(),
+            arm: ArmParams::default(),
+            terrain: Terrain::default(),
+            trajectory: Trajectory::default(),
+            arm_trajectory: ArmTrajectory::default(),
+            initial: Initial::default(),
+            controller: Controller::default(),
+            solver: SolverSection::default(),
+            output: Output::default(),
+        }
+    }
+}
+
+/// `[trajectory]`: `kind = "circle"` with `radius`, `rate`; `kind = "square"` with `side`,
+/// `speed`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Trajectory {
+    /// `circle` or `square`.
+    pub kind: String,
+    /// Circle radius R [m].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+    /// Circle angular rate Ω [rad/s].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rate: Option<f64>,
+    /// Square side L [m].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub side: Option<f64>,
+    /// Square speed V [m/s].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed: Option<f64>,
+}
+
+impl Default for Trajectory {
+    fn default() -> Self {
+        Self {
+            kind: "circle".into(),
+            radius: Some(10.0),
+            rate: Some(0.1),
+            side: None,
+            speed: None,
+        }
+    }
+}
+
+/// `[arm_trajectory]`: `q_rd,i(t) = offset_i + amplitude_i sin(frequency_i t)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ArmTrajectory {
+    /// Offsets [rad].
+    pub offset: [f64; 5],
+    /// Amplitudes [rad].
+    pub amplitude: [f64; 5],
+    /// Angular frequencies [rad/s].
+    pub frequency: [f64; 5],
+}
+
+impl Default for ArmTrajectory {
+    fn default() -> Self {
+        Self {
+            offset: [0.0, 0.5, 0.1, 0.1, 0.3],
+            amplitude: [3.0, 0.0, 0.0, 0.0, 0.0],
+            frequency: [0.5, 0.0, 0.0, 0.0, 0.0],
+        }
+    }
+}
+
+/// `[initial]`: the initial pose and joint angles; all velocities start at zero.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Initial {
+    /// `(x, y, θ)` [m, m, rad].
+    pub pose: [f64; 3],
+    /// Joint angles [rad].
+    pub arm: [f64; 5],
+}
+
+impl Default for Initial {
+    fn default() -> Self {
+        Self {
+            pose: [0.5, -0.5, 0.0],
+            arm: [0.0; 5],
+        }
+    }
+}
+
+/// `[controller]`: which controllers and their gains.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Controller {
+    /// Kinematic controller: `samson`.
+    pub kinematic: String,
+    /// Samson's gain on the longitudinal error.
+    pub k1: f64,
+    /// Samson's gain on the heading error.
+    pub k2: f64,
+    /// Dynamic controller: `factitious-force`.
+    pub dynamic: String,
+    /// Velocity-error gain `K_d = kd I_8`.
+    pub kd: f64,
+    /// Arm reference gain `Λ = lambda I_5`.
+    pub lambda: f64,
+}
+
+impl Default for Controller {
+    fn default() -> Self {
+        Self {
+            kinematic: "samson".into(),
+            k1: 1.0,
+            k2: 1.0,
+            dynamic: "factitious-force".into(),
+            kd: 300.0,
+            lambda: 1.0,
+        }
+    }
+}
+
+/// `[solver]`: `method = "bdf"` (adaptive, stiff-capable) with `rtol`, `atol`, `max_step`;
+/// `method = "rk4"` (fixed step, for comparison) with `step`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverSection {
+    /// `bdf` or `rk4`.
+    pub method: String,
+    /// Relative tolerance of `bdf`.
+    pub rtol: f64,
+    /// Absolute tolerance of `bdf`.
+    pub atol: f64,
+    /// Largest step of `bdf` [s].
+    pub max_step: f64,
+    /// Step of `rk4` [s].
+    pub step: f64,
+}
+
+impl Default for SolverSection {
+    fn default() -> Self {
+        Self {
+            method: "bdf".into(),
+            rtol: 1e-8,
+            atol: 1e-10,
+            max_step: 0.5,
+            step: 5e-5,
+        }
+    }
+}
+
+/// `[output]`: sampling of the written trajectory.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Output {
+    /// Samples are written at every multiple of this period [s].
+    pub sample_period: f64,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self {
+            sample_period: 0.01,
+        }
+    }
+}
+
+/// A value that is not allowed, with the key it was given for.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InvalidValue {
+    /// Dotted key, e.g. `platform.mass` or `arm.link_masses.2`.
+    pub key: String,
+    /// The value as written.
+    pub value: String,
+    /// What is allowed.
+    pub allowed: String,
+}
+
+impl fmt::Display for InvalidValue {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "`{}` = {} is not allowed: it must be {}",
+            self.key, self.value, self.allowed
+        )
+    }
+}
+
+impl std::error::Error for InvalidValue {}
+
+fn invalid(key: impl Into<String>, value: impl fmt::Display, allowed: &str) -> InvalidValue {
+    InvalidValue {
+        key: key.into(),
+        value: value.to_string(),
+        allowed: allowed.into(),
+    }
+}
+
+fn check(key: &str, value: f64, ok: bool, allowed: &str) -> Result<(), InvalidValue> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(invalid(key, value, allowed))
+    }
+}
+
+fn positive(key: &str, value: f64) -> Result<(), InvalidValue> {
+    check(key, value, value > 0.0, "a finite number > 0")
+}
+
+fn finite_all(key: &str, values: &[f64]) -> Result<(), InvalidValue> {
+    for (i, &v) in values.iter().enumerate() {
+        check(&format!("{key}.{i}"), v, true, "a finite number")?;
+    }
+    Ok(())
+}
+
+fn one_of(key: &str, value: &str, known: &[&str]) -> Result<(), InvalidValue> {
+    if known.contains(&value) {
+        Ok(())
+    } else {
+        Err(invalid(
+            key,
+            format!("\"{value}\""),
+            &format!("one of {}", known.join(", ")),
+        ))
+    }
+}
+
+/// Names of the trajectory kinds, kinematic and dynamic controllers a scenario may ask for.
+pub const TRAJECTORY_KINDS: [&str; 2] = ["circle", "square"];
+/// Known kinematic controllers.
+pub const KINEMATIC_CONTROLLERS: [&str; 1] = ["samson"];
+/// Known dynamic controllers.
+pub const DYNAMIC_CONTROLLERS: [&str; 1] = ["factitious-force"];
+/// Known integration methods.
+pub const SOLVERS: [&str; 2] = ["bdf", "rk4"];
+
+impl Trajectory {
+    fn validate(&self) -> Result<(), InvalidValue> {
+        one_of("trajectory.kind", &self.kind, &TRAJECTORY_KINDS)?;
+        let (needed, other): ([(&str, Option<f64>); 2], [(&str, Option<f64>); 2]) =
+            if self.kind == "circle" {
+                (
+                    [("radius", self.radius), ("rate", self.rate)],
+                    [("side", self.side), ("speed", self.speed)],
+                )
+            } else {
+                (
+                    [("side", self.side), ("speed", self.speed)],
+                    [("radius", self.radius), ("rate", self.rate)],
+                )
+            };
+        for (name, value) in other {
+            if let Some(v) = value {
+                let allowed = format!("absent for kind \"{}\"", self.kind);
+                return Err(invalid(format!("trajectory.{name}"), v, &allowed));
+            }
+        }
+        for (name, value) in needed {
+            if value.is_none() {
+                let allowed = format!("given for kind \"{}\"", self.kind);
+                return Err(invalid(format!("trajectory.{name}"), "(missing)", &allowed));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Scenario {
+    /// Reads and checks a scenario file; errors name the file.
+    pub fn load(path: &Path) -> anyhow::Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("cannot read scenario file {}", path.display()))?;
+        Self::parse(&text).with_context(|| format!("in scenario file {}", path.display()))
+    }
+
+    /// Parses and checks a scenario from TOML text.
+    pub fn parse(text: &str) -> anyhow::Result<Self> {
+        let scenario: Scenario = toml::from_str(text)?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Checks every value, naming the first bad key.
+    pub fn validate(&self) -> Result<(), InvalidValue> {
+        positive("duration", self.duration)?;
+        self.trajectory.validate()?;
+        finite_all("arm_trajectory.offset", &self.arm_trajectory.offset)?;
+        finite_all("arm_trajectory.amplitude", &self.arm_trajectory.amplitude)?;
+        finite_all("arm_trajectory.frequency", &self.arm_trajectory.frequency)?;
+        finite_all("initial.pose", &self.initial.pose)?;
+        finite_all("initial.arm", &self.initial.arm)?;
+        let c = &self.controller;
+        one_of("controller.kinematic", &c.kinematic, &KINEMATIC_CONTROLLERS)?;
+        one_of("controller.dynamic", &c.dynamic, &DYNAMIC_CONTROLLERS)?;
+        let solver = &self.solver;
+        one_of("solver.method", &solver.method, &SOLVERS)?;
+        let rtol_ok = solver.rtol >= 1e-13 && solver.rtol < 1.0;
+        check(
+            "solver.rtol",
+            solver.rtol,
+            rtol_ok,
+            "a number in [1e-13, 1)",
+        )?;
+        positive("solver.atol", solver.atol)?;
+        positive("solver.max_step", solver.max_step)?;
+        let step_ok = solver.step > 0.0 && solver.step <= self.duration;
+        check(
+            "solver.step",
+            solver.step,
+            step_ok,
+            "a number > 0 and at most the duration",
+        )?;
+        let sp = self.output.sample_period;
+        let sp_ok = sp > 0.0 && sp <= self.duration && self.duration / sp <= 1e7;
+        let allowed = "a number > 0, at most the duration, giving at most 1e7 samples";
+        check("output.sample_period", sp, sp_ok, allowed)?;
+        // The libraries check the ranges of what they build (platform, arm, terrain,
+        // trajectories, gains); their errors come back keyed.
+        self.simulation().map(|_| ())
+    }
+
+    /// The closed-loop simulation this scenario describes.
+    pub fn simulation(&self) -> Result<Simulation, InvalidValue> {
+        use mobman_controllers as ctl;
+        let plant = self.robot()?;
+        let keyed = |table: &'static str| {
+            move |e: ctl::Error| match e {
+                ctl::Error::InvalidParameter {
+                    name,
+                    value,
+                    allowed,
+                } => invalid(format!("{table}.{name}"), value, allowed),
+                other => invalid(table, "(this choice)", &other.to_string()),
+            }
+        };
+        let t = &self.trajectory;
+        let platform: Box<dyn ctl::PlatformTrajectory> = match t.kind.as_str() {
+            "circle" => Box::new(
+                ctl::Circle::new(t.radius.unwrap_or(f64::NAN), t.rate.unwrap_or(f64::NAN))
+                    .map_err(keyed("trajectory"))?,
+            ),
+            _ => Box::new(
+                ctl::Square::new(t.side.unwrap_or(f64::NAN), t.speed.unwrap_or(f64::NAN))
+                    .map_err(keyed("trajectory"))?,
+            ),
+        };
+        let a = &self.arm_trajectory;
+        let joints = Box::new(ctl::SineArm {
+            offset: a.offset.into(),
+            amplitude: a.amplitude.into(),
+            frequency: a.frequency.into(),
+        });
+        let c = &self.controller;
+        let controllers = Controllers {
+            kinematic: Box::new(
+                ctl::Samson::new(c.k1, c.k2, plant.platform().params().half_width)
+                    .map_err(keyed("controller"))?,
+            ),
+            arm: ctl::SlotineLi::new(c.lambda).map_err(keyed("controller"))?,
+            dynamic: Box::new(ctl::FactitiousForce::new(c.kd).map_err(keyed("controller"))?),
+        };
+        let mut initial = State::zeros();
+        initial
+            .fixed_rows_mut::<3>(0)
+            .copy_from_slice(&self.initial.pose);
+        initial
+            .fixed_rows_mut::<5>(5)
+            .copy_from_slice(&self.initial.arm);
+        let s = &self.solver;
+        let solver = match s.method.as_str() {
+            "rk4" => Solver::Rk4 { step: s.step },
+            _ => Solver::Bdf {
+                rtol: s.rtol,
+                atol: s.atol,
+                max_step: s.max_step,
+            },
+        };
+        Ok(Simulation {
+            plant,
+            model: None,
+            references: References { platform, joints },
+            controllers,
+            initial,
+            duration: self.duration,
+            solver,
+            sample_period: self.output.sample_period,
+        })
+    }
+
+    /// The robot this scenario describes, with library errors turned into keyed errors.
+    pub fn robot(&self) -> Result<mobman_dynamics::Robot, InvalidValue> {
+        use mobman_dynamics::Error as E;
+        let keyed = |table: &str, e: &rex_model::Error| match e {
+            rex_model::Error::InvalidParameter {
+                name,
+                value,
+                allowed,
+            } => invalid(format!("{table}.{name}"), value, allowed),
+            other => invalid(table, "(this choice)", &other.to_string()),
+        };
+        let platform =
+            rex_model::Platform::new(self.platform.clone()).map_err(|e| keyed("platform", &e))?;
+        mobman_dynamics::Robot::new(platform, self.arm.clone(), self.terrain.clone()).map_err(|e| {
+            match e {
+                E::Platform(e) => keyed("platform", &e),
+                E::Terrain(e) => keyed("terrain", &e),
+                E::InvalidArmParameter {
+                    name,
+                    index,
+                    value,
+                    allowed,
+                } => invalid(format!("arm.{name}.{index}"), value, allowed),
+                other => invalid("arm", "(this choice)", &other.to_string()),
+            }
+        })
+    }
+}

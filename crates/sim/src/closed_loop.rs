@@ -1,0 +1,199 @@
+//! The closed loop of spec §7: plant, kinematic, arm and dynamic controllers at one instant.
+
+use mobman_controllers::{
+    ControlInput, DynamicController, JointTrajectory, KinematicController, PlatformTrajectory,
+    SlotineLi, Unicycle,
+};
+use mobman_dynamics::{Robot, Vector8, Vector10};
+use nalgebra::SVector;
+use rex_model::{Vector3, Vector5};
+
+use crate::ode::OdeSystem;
+
+/// The closed-loop state `z = (q (10), w (8), η3r)`.
+pub type State = SVector<f64, 19>;
+
+/// A state magnitude beyond which a run is taken to have diverged.
+const BLOW_UP: f64 = 1e8;
+
+/// The controllers of a closed loop.
+pub struct Controllers {
+    /// Platform level.
+    pub kinematic: Box<dyn KinematicController>,
+    /// Arm reference.
+    pub arm: SlotineLi,
+    /// Dynamic level.
+    pub dynamic: Box<dyn DynamicController>,
+}
+
+/// Desired motions of the platform and the joints.
+pub struct References {
+    /// Desired platform motion.
+    pub platform: Box<dyn PlatformTrajectory>,
+    /// Desired joint motion.
+    pub joints: Box<dyn JointTrajectory>,
+}
+
+/// Every signal of the loop at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Time [s].
+    pub t: f64,
+    /// Generalized coordinates.
+    pub q: Vector10,
+    /// Reduced velocities `(η, q̇_r)`.
+    pub w: Vector8,
+    /// The controller's reference lateral velocity η3r.
+    pub eta3r: f64,
+    /// Desired platform motion.
+    pub desired: Unicycle,
+    /// Platform errors `(x_e, y_e, θ_e)` in the platform frame.
+    pub platform_errors: [f64; 3],
+    /// Joint errors `e_q = q_r − q_rd`.
+    pub e_q: Vector5,
+    /// `(u1, u2, u3)`: side torques and the factitious input.
+    pub u: Vector3,
+    /// Joint torques.
+    pub tau: Vector5,
+    /// Velocity error `e = w − w_r` the dynamic controller drives to zero.
+    pub e: Vector8,
+}
+
+/// Why the loop cannot be evaluated at a state.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum LoopError {
+    /// The plant's `M_c*` is not positive definite.
+    NotPositiveDefinite,
+    /// The controller failed.
+    Control(mobman_controllers::Error),
+    /// The state grew beyond any physical meaning.
+    BlowUp {
+        /// The largest absolute entry of the state.
+        magnitude: f64,
+    },
+}
+
+impl std::fmt::Display for LoopError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LoopError::NotPositiveDefinite => {
+                write!(f, "the plant's M_c* is not positive definite")
+            }
+            LoopError::Control(e) => write!(f, "controller: {e}"),
+            LoopError::BlowUp { magnitude } => {
+                write!(f, "the state grew to {magnitude:e}, beyond {BLOW_UP:e}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for LoopError {}
+
+/// The closed loop: the plant, the controller's model of it, references and controllers.
+pub struct ClosedLoop<'a> {
+    /// The simulated robot.
+    pub plant: &'a Robot,
+    /// The controller's model of the robot; `None` when it is the plant itself.
+    pub model: Option<&'a Robot>,
+    /// Desired motions.
+    pub references: &'a References,
+    /// Controllers.
+    pub controllers: &'a Controllers,
+}
+
+impl ClosedLoop<'_> {
+    /// Evaluates the loop at `(t, z)` on smooth piece `piece` of the references: every signal,
+    /// and the state's rate `ż`.
+    pub fn evaluate(&self, t: f64, z: &State, piece: usize) -> Result<(Sample, State), LoopError> {
+        let magnitude = z.amax();
+        if magnitude > BLOW_UP {
+            return Err(LoopError::BlowUp { magnitude });
+        }
+        let q: Vector10 = z.fixed_rows::<10>(0).into_owned();
+        let w: Vector8 = z.fixed_rows::<8>(10).into_owned();
+        let eta3r = z[18];
+        let plant = self.plant.reduced(&q, &w);
+        let own_model;
+        let model = match self.model {
+            Some(robot) => {
+                own_model = robot.reduced(&q, &w);
+                &own_model
+            }
+            None => &plant,
+        };
+
+        let desired = self.references.platform.desired(t, piece);
+        let pose = [q[0], q[1], q[2]];
+        let velocity = [plant.dq[0], plant.dq[1], plant.dq[2]];
+        let platform = self
+            .controllers
+            .kinematic
+            .reference(&desired, &pose, &velocity);
+        let q_r: Vector5 = q.fixed_rows::<5>(5).into_owned();
+        let dq_r: Vector5 = w.fixed_rows::<5>(3).into_owned();
+        let arm = self
+            .controllers
+            .arm
+            .reference(&self.references.joints.desired(t), &q_r, &dq_r);
+        let input = ControlInput {
+            model,
+            w: &w,
+            platform: &platform,
+            arm: &arm,
+            state: eta3r,
+        };
+        let out = self
+            .controllers
+            .dynamic
+            .control(&input)
+            .map_err(LoopError::Control)?;
+
+        // spec §7: the plant feels the real inputs only; the factitious u3 never acts.
+        let mut force = plant.real_input * out.u.fixed_rows::<2>(0);
+        force.fixed_rows_mut::<5>(3).copy_from(&out.tau);
+        force -= plant.c_c * w + plant.d_c + plant.f_c;
+        let dw = plant
+            .m_c
+            .cholesky()
+            .ok_or(LoopError::NotPositiveDefinite)?
+            .solve(&force);
+
+        let mut dz = State::zeros();
+        dz.fixed_rows_mut::<10>(0).copy_from(&plant.dq);
+        dz.fixed_rows_mut::<8>(10).copy_from(&dw);
+        dz[18] = out.state_dot;
+        let sample = Sample {
+            t,
+            q,
+            w,
+            eta3r,
+            desired,
+            platform_errors: platform.errors,
+            e_q: arm.e_q,
+            u: out.u,
+            tau: out.tau,
+            e: w - out.w_r,
+        };
+        Ok((sample, dz))
+    }
+}
+
+/// The loop on one smooth piece, as an ODE; remembers the last finite state it saw so that a
+/// failure can be reported with it.
+pub(crate) struct PieceSystem<'a, 'b> {
+    pub(crate) closed_loop: &'b ClosedLoop<'a>,
+    pub(crate) piece: usize,
+    pub(crate) last_finite: (f64, State),
+}
+
+impl OdeSystem<19> for PieceSystem<'_, '_> {
+    type Error = LoopError;
+
+    fn rhs(&mut self, t: f64, z: &State) -> Result<State, LoopError> {
+        if z.iter().all(|v| v.is_finite()) {
+            self.last_finite = (t, *z);
+        }
+        Ok(self.closed_loop.evaluate(t, z, self.piece)?.1)
+    }
+}

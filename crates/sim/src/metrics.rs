@@ -1,0 +1,62 @@
+//! How well a run tracked: errors and effort over its samples.
+
+use crate::Sample;
+
+/// Root-mean-square, maximum and final value of one error signal.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ErrorStats {
+    /// `sqrt(mean(e²))` over the samples.
+    pub rms: f64,
+    /// `max |e|`.
+    pub max: f64,
+    /// `|e|` at the last sample.
+    pub last: f64,
+    sum_sq: f64,
+    count: usize,
+}
+
+impl ErrorStats {
+    fn add(&mut self, e: f64) {
+        let e = e.abs();
+        self.sum_sq += e * e;
+        self.count += 1;
+        self.rms = (self.sum_sq / self.count as f64).sqrt();
+        self.max = self.max.max(e);
+        self.last = e;
+    }
+}
+
+/// Tracking and effort metrics of a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Metrics {
+    /// Platform position error `sqrt(x_e² + y_e²)` [m].
+    pub position: ErrorStats,
+    /// Heading error `θ_e` [rad].
+    pub heading: ErrorStats,
+    /// Norm of the joint errors `|e_q|` [rad].
+    pub joints: ErrorStats,
+    /// Largest `|e_q,i|` of each joint [rad].
+    pub joint_max: [f64; 5],
+    /// Largest side torque `max(|u1|, |u2|)` [N m].
+    pub max_side_torque: f64,
+    /// Largest joint torque `max |τ_i|` [N m].
+    pub max_joint_torque: f64,
+    /// Largest `|u3|`: the factitious input, zero up to round-off when the method works.
+    pub max_factitious: f64,
+}
+
+impl Metrics {
+    /// Takes one sample into account.
+    pub fn add(&mut self, s: &Sample) {
+        let [x_e, y_e, theta_e] = s.platform_errors;
+        self.position.add(x_e.hypot(y_e));
+        self.heading.add(theta_e);
+        self.joints.add(s.e_q.norm());
+        for (max, e) in self.joint_max.iter_mut().zip(s.e_q.iter()) {
+            *max = max.max(e.abs());
+        }
+        self.max_side_torque = self.max_side_torque.max(s.u[0].abs()).max(s.u[1].abs());
+        self.max_joint_torque = self.max_joint_torque.max(s.tau.amax());
+        self.max_factitious = self.max_factitious.max(s.u[2].abs());
+    }
+}

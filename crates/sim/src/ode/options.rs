@@ -1,0 +1,337 @@
+//! Tolerances, options of the adaptive integrators, work statistics, and the input checks
+//! shared by all integrators.
+
+use super::OdeError;
+use nalgebra::SVector;
+use std::ops::{Add, AddAssign};
+
+/// Smallest accepted relative tolerance: below `100 ε` the error estimate is dominated by
+/// rounding (SciPy clamps to the same value; here it is an error instead).
+pub const MIN_RTOL: f64 = 100.0 * f64::EPSILON;
+
+/// Mixed error tolerance: a component `y_i` is accurate enough when its local error estimate
+/// is below `atol + rtol·|y_i|` in the root-mean-square sense over all components.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerances {
+    /// Relative tolerance, in `[MIN_RTOL, 1)`.
+    pub rtol: f64,
+    /// Absolute tolerance (same units as the state, for all components), finite and `> 0`.
+    pub atol: f64,
+}
+
+impl Tolerances {
+    /// Tolerances `rtol`, `atol` (checked when an integrator starts).
+    #[must_use]
+    pub const fn new(rtol: f64, atol: f64) -> Self {
+        Self { rtol, atol }
+    }
+
+    /// Checks the ranges documented on the fields.
+    ///
+    /// # Errors
+    /// [`OdeError::InvalidOption`] naming the offending field.
+    pub fn validate<E>(&self) -> Result<(), OdeError<E>> {
+        if !(self.rtol >= MIN_RTOL && self.rtol < 1.0) {
+            return Err(invalid(
+                "rtol",
+                self.rtol,
+                "a relative tolerance in [2.2e-14, 1)",
+            ));
+        }
+        if !(self.atol > 0.0 && self.atol.is_finite()) {
+            return Err(invalid(
+                "atol",
+                self.atol,
+                "a finite absolute tolerance > 0",
+            ));
+        }
+        Ok(())
+    }
+
+    /// Error weights `atol + rtol·|y_i|` (SciPy's `scale`).
+    pub(crate) fn scale<const N: usize>(&self, y: &SVector<f64, N>) -> SVector<f64, N> {
+        y.map(|y_i| self.atol + self.rtol * y_i.abs())
+    }
+}
+
+impl Default for Tolerances {
+    /// `rtol = 1e-6`, `atol = 1e-9`.
+    fn default() -> Self {
+        Self::new(1e-6, 1e-9)
+    }
+}
+
+/// Options of the adaptive integrators [`bdf`](super::bdf) and [`dopri5`](super::dopri5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AdaptiveOptions {
+    /// Error tolerances.
+    pub tol: Tolerances,
+    /// First trial step; `None` selects it from the derivatives at `t0` (SciPy's
+    /// `select_initial_step`, one extra right-hand side call). Clipped to the interval and to
+    /// `max_step`.
+    pub first_step: Option<f64>,
+    /// Largest step, `> 0`; `f64::INFINITY` for no limit.
+    pub max_step: f64,
+    /// Absolute floor of the step size, `≥ 0`. The effective floor is the larger of this and
+    /// `10 ε |t|`; a step that must shrink below it fails with
+    /// [`OdeError::StepSizeTooSmall`].
+    pub min_step: f64,
+    /// Budget of step attempts (accepted plus rejected) for one call, `≥ 1`.
+    pub max_steps: usize,
+}
+
+/// The options of [`bdf`](super::bdf) (the same struct as for [`dopri5`](super::dopri5)).
+pub type BdfOptions = AdaptiveOptions;
+
+impl AdaptiveOptions {
+    /// Options with tolerances `tol`, automatic first step, no step limits, and a budget of
+    /// 100 000 step attempts.
+    #[must_use]
+    pub const fn new(tol: Tolerances) -> Self {
+        Self {
+            tol,
+            first_step: None,
+            max_step: f64::INFINITY,
+            min_step: 0.0,
+            max_steps: 100_000,
+        }
+    }
+
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// [`OdeError::InvalidOption`] naming the offending field.
+    pub fn validate<E>(&self) -> Result<(), OdeError<E>> {
+        self.tol.validate()?;
+        if let Some(h) = self.first_step {
+            if !(h > 0.0 && h.is_finite()) {
+                return Err(invalid("first_step", h, "a finite step > 0, or None"));
+            }
+        }
+        if !(self.max_step > 0.0) {
+            return Err(invalid(
+                "max_step",
+                self.max_step,
+                "a step > 0 (may be infinite)",
+            ));
+        }
+        if !(self.min_step >= 0.0 && self.min_step.is_finite()) {
+            return Err(invalid("min_step", self.min_step, "a finite step >= 0"));
+        }
+        if self.min_step > self.max_step {
+            return Err(invalid(
+                "min_step",
+                self.min_step,
+                "a floor not above max_step",
+            ));
+        }
+        if self.max_steps == 0 {
+            return Err(invalid("max_steps", 0.0, "at least one step"));
+        }
+        Ok(())
+    }
+
+    /// Step-size floor at time `t`.
+    pub(crate) fn min_step_at(&self, t: f64) -> f64 {
+        (10.0 * f64::EPSILON * t.abs())
+            .max(self.min_step)
+            .max(f64::MIN_POSITIVE)
+    }
+}
+
+impl Default for AdaptiveOptions {
+    fn default() -> Self {
+        Self::new(Tolerances::default())
+    }
+}
+
+/// Work done by one integrator call; sum segments with `+=`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected step attempts (error test or, for BDF, Newton failures).
+    pub rejected: usize,
+    /// Calls of [`OdeSystem::rhs`](super::OdeSystem::rhs) made by the integrator itself;
+    /// the `N` calls per Jacobian of the default finite-difference
+    /// [`OdeSystem::jacobian`](super::OdeSystem::jacobian) are not included.
+    pub rhs_evals: usize,
+    /// Calls of [`OdeSystem::jacobian`](super::OdeSystem::jacobian).
+    pub jacobian_evals: usize,
+    /// LU factorizations of the Newton matrix `I − c J`.
+    pub lu_decompositions: usize,
+}
+
+impl AddAssign for Stats {
+    fn add_assign(&mut self, other: Self) {
+        self.steps += other.steps;
+        self.rejected += other.rejected;
+        self.rhs_evals += other.rhs_evals;
+        self.jacobian_evals += other.jacobian_evals;
+        self.lu_decompositions += other.lu_decompositions;
+    }
+}
+
+impl Add for Stats {
+    type Output = Self;
+    fn add(mut self, other: Self) -> Self {
+        self += other;
+        self
+    }
+}
+
+pub(crate) fn invalid<E>(name: &'static str, value: f64, expected: &'static str) -> OdeError<E> {
+    OdeError::InvalidOption {
+        name,
+        value,
+        expected,
+    }
+}
+
+/// Checks the interval, the initial state and the sample times of an integrator call.
+pub(crate) fn validate_problem<E, const N: usize>(
+    t0: f64,
+    y0: &SVector<f64, N>,
+    t1: f64,
+    samples: &[f64],
+) -> Result<(), OdeError<E>> {
+    if !(t0.is_finite() && t1.is_finite() && t1 > t0) {
+        return Err(OdeError::InvalidInterval { t0, t1 });
+    }
+    let mut previous = t0;
+    for (index, &t) in samples.iter().enumerate() {
+        if !(t >= previous && t <= t1) {
+            return Err(OdeError::InvalidSample { index, t });
+        }
+        previous = t;
+    }
+    if !y0.iter().all(|y| y.is_finite()) {
+        return Err(OdeError::NonFinite { t: t0 });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    type Err = OdeError<()>;
+
+    #[test]
+    fn tolerances_are_range_checked() {
+        assert!(Tolerances::new(1e-8, 1e-12).validate::<()>().is_ok());
+        for (rtol, atol) in [
+            (0.0, 1.0),
+            (1.0, 1.0),
+            (f64::NAN, 1.0),
+            (1e-15, 1.0),
+            (1e-3, 0.0),
+        ]
+        .into_iter()
+        .chain([(1e-3, -1.0), (1e-3, f64::INFINITY), (1e-3, f64::NAN)])
+        {
+            let err: Err = Tolerances::new(rtol, atol).validate().unwrap_err();
+            assert!(
+                matches!(err, OdeError::InvalidOption { .. }),
+                "{rtol} {atol}"
+            );
+        }
+    }
+
+    #[test]
+    fn options_are_range_checked() {
+        let ok = AdaptiveOptions::default();
+        assert!(ok.validate::<()>().is_ok());
+        let bad = [
+            AdaptiveOptions {
+                first_step: Some(0.0),
+                ..ok
+            },
+            AdaptiveOptions {
+                first_step: Some(f64::INFINITY),
+                ..ok
+            },
+            AdaptiveOptions {
+                max_step: 0.0,
+                ..ok
+            },
+            AdaptiveOptions {
+                max_step: f64::NAN,
+                ..ok
+            },
+            AdaptiveOptions {
+                min_step: -1.0,
+                ..ok
+            },
+            AdaptiveOptions {
+                min_step: 2.0,
+                max_step: 1.0,
+                ..ok
+            },
+            AdaptiveOptions { max_steps: 0, ..ok },
+        ];
+        for opts in bad {
+            assert!(opts.validate::<()>().is_err(), "{opts:?}");
+        }
+    }
+
+    #[test]
+    fn problems_are_checked() {
+        let y = SVector::<f64, 1>::zeros();
+        assert!(validate_problem::<(), 1>(0.0, &y, 1.0, &[0.0, 0.5, 0.5, 1.0]).is_ok());
+        let e = |r: Result<(), Err>| r.unwrap_err();
+        assert_eq!(
+            e(validate_problem(1.0, &y, 1.0, &[])),
+            OdeError::InvalidInterval { t0: 1.0, t1: 1.0 }
+        );
+        assert!(matches!(
+            e(validate_problem(f64::NAN, &y, 1.0, &[])),
+            OdeError::InvalidInterval { .. }
+        ));
+        assert_eq!(
+            e(validate_problem(0.0, &y, 1.0, &[0.5, 0.4])),
+            OdeError::InvalidSample { index: 1, t: 0.4 }
+        );
+        assert!(matches!(
+            e(validate_problem(0.0, &y, 1.0, &[-0.1])),
+            OdeError::InvalidSample { index: 0, .. }
+        ));
+        assert!(matches!(
+            e(validate_problem(0.0, &y, 1.0, &[1.5])),
+            OdeError::InvalidSample { .. }
+        ));
+        assert!(matches!(
+            e(validate_problem(0.0, &y, 1.0, &[f64::NAN])),
+            OdeError::InvalidSample { .. }
+        ));
+        let nan = SVector::from([f64::NAN]);
+        assert_eq!(
+            e(validate_problem(0.0, &nan, 1.0, &[])),
+            OdeError::NonFinite { t: 0.0 }
+        );
+    }
+
+    #[test]
+    fn stats_add_up() {
+        let a = Stats {
+            steps: 1,
+            rejected: 2,
+            rhs_evals: 3,
+            jacobian_evals: 4,
+            lu_decompositions: 5,
+        };
+        let mut sum = a;
+        sum += a;
+        assert_eq!(
+            sum,
+            Stats {
+                steps: 2,
+                rejected: 4,
+                rhs_evals: 6,
+                jacobian_evals: 8,
+                lu_decompositions: 10
+            }
+        );
+        assert_eq!(a + Stats::default(), a);
+    }
+}

@@ -1,0 +1,275 @@
+//! A whole closed-loop run: solver choice, restarts at discontinuities, samples on a fixed
+//! grid, divergence reports (spec §7).
+
+use std::ops::ControlFlow;
+use std::time::Instant;
+
+use mobman_dynamics::Robot;
+
+use crate::closed_loop::{
+    ClosedLoop, Controllers, LoopError, PieceSystem, References, Sample, State,
+};
+use crate::metrics::Metrics;
+use crate::ode::{self, AdaptiveOptions, OdeError, Stats, Tolerances};
+
+/// How the closed loop is integrated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Solver {
+    /// Variable-order BDF with error control (stiff-capable; the default).
+    Bdf {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
+        /// Largest step [s].
+        max_step: f64,
+    },
+    /// Classic fixed-step Runge-Kutta 4, for comparison: needs `step` below the stiffness limit
+    /// (about 1e-4 s for the paper's gains).
+    Rk4 {
+        /// Step [s].
+        step: f64,
+    },
+}
+
+impl Default for Solver {
+    fn default() -> Self {
+        Solver::Bdf {
+            rtol: 1e-8,
+            atol: 1e-10,
+            max_step: 0.5,
+        }
+    }
+}
+
+/// Why a run stopped.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum SimError {
+    /// The setup is not valid (bad solver options, sample period, duration).
+    Invalid(String),
+    /// The run diverged or the solver gave up at time `t`.
+    Diverged {
+        /// When.
+        t: f64,
+        /// Why.
+        reason: String,
+        /// The last finite state the loop was evaluated at, `z = (q, w, η3r)`.
+        state: Vec<f64>,
+    },
+}
+
+impl std::fmt::Display for SimError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SimError::Invalid(why) => write!(f, "invalid simulation setup: {why}"),
+            SimError::Diverged { t, reason, state } => {
+                let q: Vec<String> = state.iter().take(10).map(|v| format!("{v:.4}")).collect();
+                write!(
+                    f,
+                    "diverged at t = {t:.6} s: {reason} (q = [{}])",
+                    q.join(", ")
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for SimError {}
+
+/// What a finished run reports besides its samples.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Summary {
+    /// Solver work, summed over the smooth pieces.
+    pub stats: Stats,
+    /// Number of smooth pieces (restarts + 1).
+    pub pieces: usize,
+    /// Wall time of the integration [s].
+    pub wall_s: f64,
+    /// Tracking metrics over the samples.
+    pub metrics: Metrics,
+}
+
+/// A closed-loop simulation: everything needed for one run. Immutable; `run` can be called
+/// from many threads.
+pub struct Simulation {
+    /// The simulated robot.
+    pub plant: Robot,
+    /// The controller's model of the robot; `None` when it is the plant itself.
+    pub model: Option<Robot>,
+    /// Desired motions.
+    pub references: References,
+    /// Controllers.
+    pub controllers: Controllers,
+    /// Initial state `z(0)`.
+    pub initial: State,
+    /// Simulated time [s].
+    pub duration: f64,
+    /// Integration method.
+    pub solver: Solver,
+    /// Samples are reported at every multiple of this period [s].
+    pub sample_period: f64,
+}
+
+impl Simulation {
+    /// The closed loop of this simulation.
+    pub fn closed_loop(&self) -> ClosedLoop<'_> {
+        ClosedLoop {
+            plant: &self.plant,
+            model: self.model.as_ref(),
+            references: &self.references,
+            controllers: &self.controllers,
+        }
+    }
+
+    fn check(&self) -> Result<(), SimError> {
+        let bad = |what: String| Err(SimError::Invalid(what));
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return bad(format!(
+                "duration = {} must be a finite number > 0",
+                self.duration
+            ));
+        }
+        let sp = self.sample_period;
+        if !(sp.is_finite() && sp > 0.0 && sp <= self.duration) {
+            return bad(format!(
+                "sample_period = {sp} must be > 0 and at most the duration"
+            ));
+        }
+        if self.duration / sp > 1e8 {
+            return bad(format!("sample_period = {sp} gives more than 1e8 samples"));
+        }
+        if let Err(e) = self.options().validate::<()>() {
+            return bad(e.to_string());
+        }
+        if let Solver::Rk4 { step } = self.solver {
+            if !(step.is_finite() && step > 0.0 && step <= self.duration) {
+                return bad(format!(
+                    "step = {step} must be > 0 and at most the duration"
+                ));
+            }
+        }
+        if let Some(i) = self.initial.iter().position(|v| !v.is_finite()) {
+            return bad(format!("initial state entry {i} is not finite"));
+        }
+        Ok(())
+    }
+
+    fn options(&self) -> AdaptiveOptions {
+        match self.solver {
+            Solver::Bdf {
+                rtol,
+                atol,
+                max_step,
+            } => AdaptiveOptions {
+                max_step,
+                ..AdaptiveOptions::new(Tolerances::new(rtol, atol))
+            },
+            Solver::Rk4 { .. } => AdaptiveOptions::default(),
+        }
+    }
+
+    /// Sample times `k · sample_period` up to the duration.
+    pub fn sample_times(&self) -> Vec<f64> {
+        let n = (self.duration / self.sample_period * (1.0 + 1e-12)).floor() as usize;
+        (0..=n).map(|k| k as f64 * self.sample_period).collect()
+    }
+
+    /// Runs the simulation, handing every sample to `sink` in time order. Integration restarts
+    /// at each discontinuity of the references; a sample at a discontinuity belongs to the new
+    /// piece.
+    pub fn run(&self, mut sink: impl FnMut(&Sample)) -> Result<Summary, SimError> {
+        self.check()?;
+        let start = Instant::now();
+        let closed_loop = self.closed_loop();
+        let mut bounds = vec![0.0];
+        bounds.extend(self.references.platform.discontinuities(self.duration));
+        bounds.push(self.duration);
+        // A sample within round-off of a discontinuity is taken exactly there, on the new piece.
+        let times: Vec<f64> = self
+            .sample_times()
+            .into_iter()
+            .map(|t| {
+                let near = bounds
+                    .iter()
+                    .find(|&&b| (t - b).abs() <= 1e-9 * b.abs().max(1.0));
+                near.copied().unwrap_or(t)
+            })
+            .collect();
+        let mut metrics = Metrics::default();
+        let mut stats = Stats::default();
+        let mut z = self.initial;
+        // A discontinuity at the very end opens a last piece of zero length: its only sample
+        // is the end state, seen with the new piece's references.
+        let pieces = bounds.len() - 1;
+        for piece in 0..pieces {
+            let (t0, t1) = (bounds[piece], bounds[piece + 1]);
+            let last = piece + 1 == pieces;
+            let samples: Vec<f64> = times
+                .iter()
+                .copied()
+                .filter(|&t| t >= t0 && (t < t1 || last && t <= t1))
+                .collect();
+            let mut sys = PieceSystem {
+                closed_loop: &closed_loop,
+                piece,
+                last_finite: (t0, z),
+            };
+            let mut failure = None;
+            let mut on_sample = |t: f64, y: &State| match closed_loop.evaluate(t, y, piece) {
+                Ok((sample, _)) => {
+                    metrics.add(&sample);
+                    sink(&sample);
+                    ControlFlow::Continue(())
+                }
+                Err(e) => {
+                    failure = Some((t, *y, e));
+                    ControlFlow::Break(())
+                }
+            };
+            let result = if t1 == t0 {
+                let _ = samples.iter().try_for_each(|&t| on_sample(t, &z));
+                Ok((z, Stats::default()))
+            } else {
+                match self.solver {
+                    Solver::Bdf { .. } => {
+                        ode::bdf(&mut sys, t0, z, t1, &samples, &self.options(), on_sample)
+                    }
+                    Solver::Rk4 { step } => {
+                        ode::rk4_fixed(&mut sys, t0, z, t1, step, &samples, on_sample)
+                    }
+                }
+            };
+            if let Some((t, y, e)) = failure {
+                return Err(diverged(t, &y, &e.to_string()));
+            }
+            let (z1, piece_stats) = result.map_err(|e| {
+                let (t, y) = sys.last_finite;
+                diverged(e.time().unwrap_or(t), &y, &describe(&e))
+            })?;
+            stats += piece_stats;
+            z = z1;
+        }
+        Ok(Summary {
+            stats,
+            pieces,
+            wall_s: start.elapsed().as_secs_f64(),
+            metrics,
+        })
+    }
+}
+
+fn describe(e: &OdeError<LoopError>) -> String {
+    match e {
+        OdeError::Rhs { source, .. } => source.to_string(),
+        other => other.to_string(),
+    }
+}
+
+fn diverged(t: f64, z: &State, reason: &str) -> SimError {
+    SimError::Diverged {
+        t,
+        reason: reason.to_string(),
+        state: z.iter().copied().collect(),
+    }
+}

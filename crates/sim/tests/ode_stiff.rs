@@ -1,0 +1,235 @@
+//! Stiff problems with exact solutions: the BDF solver must meet the tolerance in few steps
+//! where an explicit method is bound by stability.
+
+use mobman_sim::ode::{AdaptiveOptions, FnSystem, OdeSystem, Stats, Tolerances, bdf, dopri5};
+use nalgebra::{Matrix3, SVector, Vector3};
+use std::convert::Infallible;
+use std::ops::ControlFlow;
+
+fn grid(t1: f64, n: usize) -> Vec<f64> {
+    (0..=n).map(|i| t1 * i as f64 / n as f64).collect()
+}
+
+/// Largest error over `samples` and the end, in units of `rtol·|y|_max + atol`.
+fn bdf_error<const N: usize, S: OdeSystem<N, Error = Infallible>>(
+    sys: &mut S,
+    exact: impl Fn(f64) -> SVector<f64, N>,
+    t1: f64,
+    tol: Tolerances,
+) -> (f64, Stats) {
+    let unit = |y: &SVector<f64, N>| tol.rtol * y.amax() + tol.atol;
+    let mut worst = 0.0_f64;
+    let opts = AdaptiveOptions::new(tol);
+    let (y, stats) = bdf(sys, 0.0, exact(0.0), t1, &grid(t1, 500), &opts, |t, y| {
+        let e = exact(t);
+        worst = worst.max((y - e).amax() / unit(&e));
+        ControlFlow::Continue(())
+    })
+    .unwrap();
+    let e = exact(t1);
+    (worst.max((y - e).amax() / unit(&e)), stats)
+}
+
+/// Prothero–Robinson: `y' = −λ (y − cos t) − sin t`, exact `y = cos t`.
+fn prothero_robinson(
+    lambda: f64,
+) -> FnSystem<impl FnMut(f64, &SVector<f64, 1>) -> SVector<f64, 1>> {
+    FnSystem(move |t: f64, y: &SVector<f64, 1>| {
+        SVector::from([-lambda * (y[0] - t.cos()) - t.sin()])
+    })
+}
+
+#[test]
+fn prothero_robinson_meets_the_tolerance_in_few_steps() {
+    let exact = |t: f64| SVector::from([t.cos()]);
+    for rtol in [1e-4, 1e-6, 1e-8] {
+        let tol = Tolerances::new(rtol, rtol * 1e-2);
+        let (worst, stats) = bdf_error(&mut prothero_robinson(1e4), exact, 10.0, tol);
+        eprintln!("Prothero-Robinson rtol {rtol:e}: {worst:.2} tol units, {stats:?}");
+        assert!(worst < 2.0, "{worst}");
+        // An explicit method needs ~λ·10/3 ≈ 30 000 steps.
+        assert!(stats.steps < 2000, "{stats:?}");
+        // The Jacobian is constant: the first one serves the whole run.
+        assert_eq!(stats.jacobian_evals, 1, "{stats:?}");
+        assert!(stats.lu_decompositions < stats.steps / 2, "{stats:?}");
+    }
+}
+
+#[test]
+fn explicit_method_needs_stability_bound_steps_on_prothero_robinson() {
+    let opts = AdaptiveOptions::new(Tolerances::new(1e-6, 1e-8));
+    let ignore = |_t: f64, _y: &SVector<f64, 1>| ControlFlow::Continue(());
+    let y0 = SVector::from([1.0]);
+    let (_, implicit) = bdf(
+        &mut prothero_robinson(1e4),
+        0.0,
+        y0,
+        10.0,
+        &[],
+        &opts,
+        ignore,
+    )
+    .unwrap();
+    let (y, explicit) = dopri5(
+        &mut prothero_robinson(1e4),
+        0.0,
+        y0,
+        10.0,
+        &[],
+        &opts,
+        ignore,
+    )
+    .unwrap();
+    eprintln!("PR bdf {implicit:?}\nPR dopri5 {explicit:?}");
+    assert!((y[0] - 10f64.cos()).abs() < 1e-5);
+    assert!(
+        explicit.steps > 20 * implicit.steps,
+        "{implicit:?} vs {explicit:?}"
+    );
+}
+
+/// `y' = A y` with `A = V diag(λ) V⁻¹`, λ = (−1, −50, −10⁴); the Jacobian is supplied.
+struct StiffLinear {
+    a: Matrix3<f64>,
+    jacobian_calls: usize,
+}
+
+const EIGENVALUES: [f64; 3] = [-1.0, -50.0, -1e4];
+
+fn eigenbasis() -> Matrix3<f64> {
+    Matrix3::new(1.0, 1.0, 0.0, 0.0, 1.0, 1.0, 1.0, 0.0, 1.0)
+}
+
+impl StiffLinear {
+    fn new() -> Self {
+        let v = eigenbasis();
+        let a = v * Matrix3::from_diagonal(&Vector3::from(EIGENVALUES)) * v.try_inverse().unwrap();
+        Self {
+            a,
+            jacobian_calls: 0,
+        }
+    }
+}
+
+impl OdeSystem<3> for StiffLinear {
+    type Error = Infallible;
+    fn rhs(&mut self, _t: f64, y: &Vector3<f64>) -> Result<Vector3<f64>, Infallible> {
+        Ok(self.a * y)
+    }
+    fn jacobian(
+        &mut self,
+        _t: f64,
+        _y: &Vector3<f64>,
+        _f: &Vector3<f64>,
+    ) -> Result<Matrix3<f64>, Infallible> {
+        self.jacobian_calls += 1;
+        Ok(self.a)
+    }
+}
+
+/// `y(t) = V exp(Λ t) V⁻¹ y0`, y0 = (1, 2, −1): all three modes excited.
+fn stiff_linear_exact(t: f64) -> Vector3<f64> {
+    let v = eigenbasis();
+    let c = v.try_inverse().unwrap() * Vector3::new(1.0, 2.0, -1.0);
+    v * Vector3::from_fn(|i, _| c[i] * (EIGENVALUES[i] * t).exp())
+}
+
+#[test]
+fn stiff_linear_system_matches_the_eigen_decomposition() {
+    for rtol in [1e-5, 1e-8] {
+        let tol = Tolerances::new(rtol, rtol * 1e-3);
+        let mut sys = StiffLinear::new();
+        let (worst, stats) = bdf_error(&mut sys, stiff_linear_exact, 10.0, tol);
+        eprintln!("stiff linear (exact J) rtol {rtol:e}: {worst:.2} tol units, {stats:?}");
+        assert!(worst < 60.0, "{worst}");
+        assert!(stats.steps < 2000, "{stats:?}");
+        assert_eq!(sys.jacobian_calls, stats.jacobian_evals);
+        assert_eq!(stats.jacobian_evals, 1);
+
+        // The same with the default finite-difference Jacobian.
+        let a = StiffLinear::new().a;
+        let mut fd = FnSystem(move |_t: f64, y: &Vector3<f64>| a * y);
+        let (worst_fd, stats_fd) = bdf_error(&mut fd, stiff_linear_exact, 10.0, tol);
+        eprintln!("stiff linear (FD J) rtol {rtol:e}: {worst_fd:.2} tol units, {stats_fd:?}");
+        assert!(worst_fd < 60.0, "{worst_fd}");
+        assert!(
+            stats_fd.steps < 2000 && stats_fd.jacobian_evals <= 3,
+            "{stats_fd:?}"
+        );
+    }
+}
+
+/// Kaps' problem, nonlinear and stiff for small ε: exact `y = (e^{−2t}, e^{−t})`.
+fn kaps(eps: f64) -> FnSystem<impl FnMut(f64, &SVector<f64, 2>) -> SVector<f64, 2>> {
+    FnSystem(move |_t: f64, y: &SVector<f64, 2>| {
+        SVector::from([
+            -(2.0 + 1.0 / eps) * y[0] + y[1] * y[1] / eps,
+            y[0] - y[1] - y[1] * y[1],
+        ])
+    })
+}
+
+#[test]
+fn nonlinear_stiff_kaps_problem_meets_the_tolerance() {
+    let exact = |t: f64| SVector::from([(-2.0 * t).exp(), (-t).exp()]);
+    for rtol in [1e-6, 1e-9] {
+        let tol = Tolerances::new(rtol, rtol * 1e-3);
+        let (worst, stats) = bdf_error(&mut kaps(1e-6), exact, 5.0, tol);
+        eprintln!("Kaps rtol {rtol:e}: {worst:.2} tol units, {stats:?}");
+        assert!(worst < 60.0, "{worst}");
+        assert!(stats.steps < 2000, "{stats:?}");
+        assert!(stats.jacobian_evals * 10 < stats.steps, "{stats:?}");
+    }
+}
+
+#[test]
+fn van_der_pol_agrees_with_the_explicit_method() {
+    // μ = 5: stiff enough to exercise Jacobian refreshes, mild enough for dopri5.
+    let mu = 5.0;
+    let van_der_pol = || {
+        FnSystem(move |_t: f64, y: &SVector<f64, 2>| {
+            SVector::from([y[1], mu * (1.0 - y[0] * y[0]) * y[1] - y[0]])
+        })
+    };
+    let samples = grid(20.0, 200);
+    let y0 = SVector::from([2.0, 0.0]);
+    let mut reference = Vec::new();
+    let tight = AdaptiveOptions::new(Tolerances::new(1e-12, 1e-14));
+    dopri5(
+        &mut van_der_pol(),
+        0.0,
+        y0,
+        20.0,
+        &samples,
+        &tight,
+        |_t, y| {
+            reference.push(*y);
+            ControlFlow::Continue(())
+        },
+    )
+    .unwrap();
+    let mut worst = 0.0_f64;
+    let mut i = 0;
+    let opts = AdaptiveOptions::new(Tolerances::new(1e-10, 1e-12));
+    let (_, stats) = bdf(
+        &mut van_der_pol(),
+        0.0,
+        y0,
+        20.0,
+        &samples,
+        &opts,
+        |_t, y| {
+            worst = worst.max((y - reference[i]).amax());
+            i += 1;
+            ControlFlow::Continue(())
+        },
+    )
+    .unwrap();
+    eprintln!("van der Pol: bdf vs dopri5 {worst:e}, {stats:?}");
+    assert_eq!(i, samples.len());
+    assert!(worst < 1e-6, "{worst:e}");
+    assert!(
+        stats.jacobian_evals > 1 && stats.jacobian_evals * 5 < stats.steps,
+        "{stats:?}"
+    );
+}
