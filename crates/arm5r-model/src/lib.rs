@@ -46,7 +46,8 @@ pub type Matrix10 = nalgebra::SMatrix<f64, 10, 10>;
 /// Geometry and masses of the arm (spec §3), in SI units.
 ///
 /// Nothing is validated here; the caller checks that lengths, masses and box sides are
-/// positive and finite.
+/// positive and finite. With the `serde` feature the field names are the keys of a scenario
+/// file's `[arm]` table (spec §10); missing keys take the defaults.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",

@@ -1,4 +1,4 @@
-//! Crash-safe file output: every file the CLI writes goes through here.
+//! Crash-safe file output, for every file the CLI writes.
 //!
 //! The new content is written to a temporary file in the target's directory, flushed to disk
 //! and renamed over the target. A rename within one directory is atomic, so a crash or an error
@@ -40,7 +40,9 @@ pub fn write_atomic_via_path(path: &Path, write: impl FnOnce(&Path) -> Result<()
         // The library opens the file itself; our handle only reserved the name.
         drop(reserved);
         write(tmp)?;
-        File::open(tmp)
+        OpenOptions::new()
+            .write(true)
+            .open(tmp)
             .and_then(|file| file.sync_all())
             .with_context(|| format!("cannot flush {} to disk", tmp.display()))
     })
@@ -70,10 +72,7 @@ fn create_temp(path: &Path) -> Result<(File, PathBuf)> {
         .extension()
         .map(|e| format!(".{}", e.to_string_lossy()))
         .unwrap_or_default();
-    let dir = match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => dir,
-        _ => Path::new("."),
-    };
+    let dir = parent_dir(path);
     loop {
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let tmp = dir.join(format!(".{stem}.tmp-{}-{n}{ext}", std::process::id()));
@@ -88,13 +87,19 @@ fn create_temp(path: &Path) -> Result<(File, PathBuf)> {
     }
 }
 
+/// The directory holding `path`, `.` for a bare file name.
+fn parent_dir(path: &Path) -> &Path {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    }
+}
+
 /// Makes the rename itself durable. Best effort: the new content is complete either way, and
 /// some platforms and file systems cannot sync a directory.
 fn sync_dir(path: &Path) {
     #[cfg(unix)]
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        let _ = File::open(dir).and_then(|d| d.sync_all());
-    }
+    let _ = File::open(parent_dir(path)).and_then(|dir| dir.sync_all());
     #[cfg(not(unix))]
     let _ = path;
 }

@@ -186,24 +186,29 @@ const MAX_ABS: f64 = 1e300;
 
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
+/// A plotters backend whose errors can become `anyhow` errors.
+trait Backend: DrawingBackend<ErrorType: 'static> {}
+
+impl<DB: DrawingBackend<ErrorType: 'static>> Backend for DB {}
+
 /// A figure that can be drawn on any backend; [`save`] draws it twice, as SVG and as PNG.
 trait Figure {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>
-    where
-        DB::ErrorType: 'static;
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>;
 }
 
 fn save(dir: &Path, stem: &str, figure: &impl Figure) -> Result<()> {
     register_embedded_font()?;
 
+    let svg_path = dir.join(format!("{stem}.svg"));
     let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+    let render = |svg: &mut String| -> Result<()> {
+        let root = SVGBackend::with_string(svg, SIZE).into_drawing_area();
         root.fill(&WHITE)?;
         figure.draw(&root)?;
-        root.present()?;
-    }
-    atomic::write_bytes_atomic(&dir.join(format!("{stem}.svg")), svg.as_bytes())?;
+        Ok(root.present()?)
+    };
+    render(&mut svg).with_context(|| format!("cannot draw {}", svg_path.display()))?;
+    atomic::write_bytes_atomic(&svg_path, svg.as_bytes())?;
 
     // plotters encodes a PNG only into a file it opens itself, picking the format from the
     // extension; the temporary path keeps it.
@@ -240,13 +245,10 @@ fn check_series(series: &[Series]) -> Result<()> {
 }
 
 /// Draws `title` centred at the top of `root` and returns the area below it.
-fn titled<DB: DrawingBackend>(
+fn titled<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
-) -> Result<DrawingArea<DB, Shift>>
-where
-    DB::ErrorType: 'static,
-{
+) -> Result<DrawingArea<DB, Shift>> {
     // plotters draws ab_glyph text about a quarter of its size above its layout box: without
     // the extra margin, capitals touch the top edge of the PNG.
     let area = root.margin(8, 0, 0, 0);
@@ -258,10 +260,7 @@ where
 }
 
 impl Figure for LineChart<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>
-    where
-        DB::ErrorType: 'static,
-    {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let area = titled(root, self.title)?;
         let mut paths: Vec<_> = self.series.iter().map(|s| finite_runs(s.x, s.y)).collect();
         let x = padded_range(paths.iter().flatten().flatten().map(|p| p.0));
@@ -300,10 +299,7 @@ impl Figure for LineChart<'_> {
 }
 
 impl Figure for Panels<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>
-    where
-        DB::ErrorType: 'static,
-    {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let area = titled(root, self.title)?;
         let empty = [Panel {
             y_label: "",
@@ -367,10 +363,7 @@ impl Figure for Panels<'_> {
 }
 
 impl Figure for Scatter<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>
-    where
-        DB::ErrorType: 'static,
-    {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let area = titled(root, self.title)?;
         let usable_point = |p: &&(f64, f64)| usable(p.0) && usable(p.1);
         let mut ok: Vec<_> = self.points.iter().filter(usable_point).copied().collect();
@@ -409,10 +402,7 @@ impl Figure for Scatter<'_> {
 }
 
 impl Figure for Heatmap<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()>
-    where
-        DB::ErrorType: 'static,
-    {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let area = titled(root, self.title)?;
         let (x_edges, y_edges) = (cell_edges(self.xs), cell_edges(self.ys));
         let span = |e: &[f64]| e.first().zip(e.last()).map_or(0.0..1.0, |(a, b)| *a..*b);
@@ -454,14 +444,7 @@ impl Figure for Heatmap<'_> {
 
 /// A vertical colour bar over `c` with ticks and label on its right, aligned with the plot to
 /// its left, and a grey "failed" swatch under it if some cells failed.
-fn colorbar<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    c: &Axis,
-    any_failed: bool,
-) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
+fn colorbar<DB: Backend>(area: &DrawingArea<DB, Shift>, c: &Axis, any_failed: bool) -> Result<()> {
     let mut chart = ChartBuilder::on(area)
         .margin(MARGIN)
         .margin_left(0)
@@ -474,6 +457,8 @@ where
         .configure_mesh()
         .disable_mesh()
         .disable_x_axis()
+        // plotters scales tick marks with the plot, which leaves a thin bar almost none.
+        .set_tick_mark_size(LabelAreaPosition::Right, 5)
         .y_labels(Y_TICKS)
         .y_label_formatter(&|v| format.label(*v))
         .label_style((FONT, TICK_PX))
@@ -588,15 +573,12 @@ impl Axes<'_> {
     }
 }
 
-fn build_axes<'a, DB: DrawingBackend>(
+fn build_axes<'a, DB: Backend>(
     area: &'a DrawingArea<DB, Shift>,
     axes: &Axes,
     y_label_area: u32,
     y_ticks: usize,
-) -> Result<Chart<'a, DB>>
-where
-    DB::ErrorType: 'static,
-{
+) -> Result<Chart<'a, DB>> {
     let x_area = if axes.x_ticks { X_LABEL_AREA } else { 0 };
     let mut chart = ChartBuilder::on(area)
         .margin(MARGIN)
@@ -618,6 +600,7 @@ where
         .axis_desc_style((FONT, AXIS_PX))
         .bold_line_style(GRID)
         .max_light_lines(0)
+        .set_all_tick_mark_size(5)
         .axis_style(BLACK)
         .draw()?;
 
@@ -642,14 +625,11 @@ where
 
 /// Draws each series' runs (`paths[i]` for `series[i]`, plot units) as lines, and runs of one
 /// point as dots.
-fn draw_series<'a, DB: DrawingBackend + 'a>(
+fn draw_series<'a, DB: Backend + 'a>(
     chart: &mut Chart<'a, DB>,
     series: &[Series],
     paths: &[Vec<Vec<(f64, f64)>>],
-) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
+) -> Result<()> {
     for (i, (s, runs)) in series.iter().zip(paths).enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         let style = color.stroke_width(LINE_WIDTH);
@@ -677,15 +657,12 @@ where
 
 /// Frames the plot (MATLAB's "box on") and draws the legend with the `legend` entries where it
 /// hides the least of `paths` (plot units).
-fn finish<'a, DB: DrawingBackend + 'a>(
+fn finish<'a, DB: Backend + 'a>(
     chart: &mut Chart<'a, DB>,
     axes: &Axes,
     legend: &[&str],
     paths: &[Vec<(f64, f64)>],
-) -> Result<()>
-where
-    DB::ErrorType: 'static,
-{
+) -> Result<()> {
     let (x, y) = (&axes.x.range, &axes.y.range);
     chart.draw_series([Rectangle::new([(x.start, y.start), (x.end, y.end)], BLACK)])?;
     if legend.is_empty() {
@@ -820,14 +797,11 @@ impl TickFormat {
 
 /// Width of a y label area that fits the widest tick label of any of `axes`, the rotated axis
 /// label and the gaps plotters leaves.
-fn y_label_area<DB: DrawingBackend>(
+fn y_label_area<DB: Backend>(
     area: &DrawingArea<DB, Shift>,
     axes: &[&Axis],
     ticks: usize,
-) -> Result<u32>
-where
-    DB::ErrorType: 'static,
-{
+) -> Result<u32> {
     let style = TextStyle::from((FONT, TICK_PX));
     let mut widest = 0;
     for axis in axes {

@@ -115,9 +115,13 @@ mod tests {
     }
 
     #[test]
-    fn sinc_is_smooth_across_the_switch() {
-        let (a, da) = sinc(0.999e-4);
-        let (b, db) = sinc(1.001e-4);
-        assert!((a - b).abs() < 1e-9 && (da - db).abs() < 1e-9);
+    fn sinc_series_matches_the_closed_form_below_the_switch() {
+        // The closed form of sinc' cancels badly for small x (error ≈ ε/x), hence x ≥ 3e-5.
+        for x in [-0.99e-4, -3e-5, 5e-5, 0.99e-4] {
+            let (s, ds) = sinc(x);
+            let (sin, cos) = f64::sin_cos(x);
+            assert!((s - sin / x).abs() < 1e-15, "sinc({x})");
+            assert!((ds - (x * cos - sin) / (x * x)).abs() < 1e-10, "sinc'({x})");
+        }
     }
 }

@@ -233,3 +233,50 @@ fn van_der_pol_agrees_with_the_explicit_method() {
         "{stats:?}"
     );
 }
+
+/// Step and right-hand side counts of SciPy 1.17.1 on the same problems and options:
+/// `solve_ivp(f, (0, t1), y0, method="BDF", rtol=…, atol=…, jac=<exact>)`, read from
+/// `len(sol.t) − 1` and `sol.nfev`. The port takes the same step sequence; it may save a few
+/// steps where it refactorizes instead of refreshing the Jacobian (module docs of `bdf`).
+#[test]
+fn step_counts_match_scipy() {
+    let ignore = |_t: f64, _y: &SVector<f64, 1>| ControlFlow::Continue(());
+    let y0 = SVector::from([1.0]);
+    for (rtol, scipy_steps, scipy_rhs) in [(1e-4, 75, 196), (1e-6, 118, 282), (1e-8, 220, 462)] {
+        let opts = AdaptiveOptions::new(Tolerances::new(rtol, rtol * 1e-2));
+        let (_, stats) = bdf(
+            &mut prothero_robinson(1e4),
+            0.0,
+            y0,
+            10.0,
+            &[],
+            &opts,
+            ignore,
+        )
+        .unwrap();
+        assert!(
+            stats.steps.abs_diff(scipy_steps) * 10 <= scipy_steps,
+            "{rtol:e}: {stats:?}"
+        );
+        assert!(
+            stats.rhs_evals.abs_diff(scipy_rhs) * 10 <= scipy_rhs,
+            "{rtol:e}: {stats:?}"
+        );
+    }
+    // Harmonic oscillator x'' = −4x, x(0) = 1, on [0, 20] at rtol 1e-6, atol 1e-9.
+    let mut oscillator =
+        FnSystem(|_t: f64, y: &SVector<f64, 2>| SVector::from([y[1], -4.0 * y[0]]));
+    let opts = AdaptiveOptions::new(Tolerances::new(1e-6, 1e-9));
+    let (_, stats) = bdf(
+        &mut oscillator,
+        0.0,
+        SVector::from([1.0, 0.0]),
+        20.0,
+        &[],
+        &opts,
+        |_, _| ControlFlow::Continue(()),
+    )
+    .unwrap();
+    assert!(stats.steps.abs_diff(430) * 50 <= 430, "{stats:?}");
+    assert!(stats.rhs_evals.abs_diff(974) * 50 <= 974, "{stats:?}");
+}

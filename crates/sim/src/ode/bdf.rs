@@ -1,11 +1,23 @@
 //! Step-size and order control of the variable-order (1–5) BDF/NDF integrator [`bdf`]: a port
 //! of SciPy's `BDF` class (`scipy/integrate/_ivp/bdf.py`, `_step_impl`), forward direction
 //! only. The formulas themselves are in `ndf.rs`.
+//!
+//! With the same options the step sequence is SciPy's (a test checks the counts). Departures:
+//! * After a Newton failure with a factorization of `I − cJ` made for an older step size
+//!   (SciPy keeps it across error-test rejections), the matrix is refactorized with the
+//!   current Jacobian before the Jacobian itself is refreshed: an LU costs no right-hand side
+//!   calls, a finite-difference Jacobian `N` of them.
+//! * A Jacobian refresh reuses `f(t_new, y_predict)` from the first Newton iteration.
+//! * Dense output between steps uses the polynomial of the order the step was taken with,
+//!   not the order selected for the next step.
+//! * NaN or infinite values in a trial step count as a Newton failure (step halved, as in
+//!   SciPy); if the step size then collapses, the error is [`OdeError::NonFinite`] rather
+//!   than [`OdeError::StepSizeTooSmall`]. A step budget bounds the work of one call.
 
 use super::lu::Lu;
 use super::ndf::{
-    Coefficients, Differences, MAX_FACTOR, MAX_ORDER, MIN_FACTOR, NEWTON_MAXITER, Newton,
-    change_d, interpolate, solve_bdf_system,
+    Coefficients, Differences, MAX_FACTOR, MAX_ORDER, MIN_FACTOR, NEWTON_MAXITER, Newton, change_d,
+    interpolate, solve_bdf_system,
 };
 use super::options::validate_problem;
 use super::support::{Samples, all_finite, eval, rms_scaled, select_initial_step};
@@ -126,6 +138,7 @@ impl<'o, const N: usize> Bdf<'o, N> {
                 }
             }
             let h = t_new - t;
+            self.h_abs = h;
             // Paper eq. (2.3): predictor, and ψ of the corrector equation.
             let y_predict: SVector<f64, N> = self.d[..=order].iter().sum();
             let scale = self.opts.tol.scale(&y_predict);
@@ -201,7 +214,7 @@ impl<'o, const N: usize> Bdf<'o, N> {
                 0.9 * (2 * NEWTON_MAXITER + 1) as f64 / (2 * NEWTON_MAXITER + iterations) as f64;
             let scale = self.opts.tol.scale(&y_new);
             let error_norm = rms_scaled(&(d * self.coef.error_const[order]), &scale);
-            if !(error_norm <= 1.0) {
+            if error_norm.is_nan() || error_norm > 1.0 {
                 self.stats.rejected += 1;
                 last_failure_non_finite = !error_norm.is_finite();
                 let factor = safety * error_norm.powf(-1.0 / (order + 1) as f64);

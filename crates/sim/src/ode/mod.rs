@@ -48,10 +48,10 @@
 //! ```
 
 mod bdf;
-mod ndf;
 mod error;
 mod explicit;
 mod lu;
+mod ndf;
 mod options;
 mod support;
 mod system;

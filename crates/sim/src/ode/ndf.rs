@@ -58,8 +58,10 @@ fn compute_r(order: usize, factor: f64) -> Small {
     let mut r = [[0.0; MAX_ORDER + 1]; MAX_ORDER + 1];
     r[0][..=order].fill(1.0);
     for i in 1..=order {
-        for j in 1..=order {
-            r[i][j] = r[i - 1][j] * ((i - 1) as f64 - factor * j as f64) / i as f64;
+        let previous = r[i - 1];
+        let m = i as f64;
+        for (j, r_ij) in r[i].iter_mut().enumerate().take(order + 1).skip(1) {
+            *r_ij = previous[j] * (m - 1.0 - factor * j as f64) / m;
         }
     }
     r
@@ -231,7 +233,10 @@ mod tests {
         let p = |t: f64| 1.0 + 2.0 * t - t * t + 0.5 * t * t * t;
         let d = cubic_differences(h);
         for t in [1.0, 0.97, 0.9, 0.85, 0.7, 0.75] {
-            assert!((interpolate(&d, 3, 1.0, h, t)[0] - p(t)).abs() < 1e-13, "{t}");
+            assert!(
+                (interpolate(&d, 3, 1.0, h, t)[0] - p(t)).abs() < 1e-13,
+                "{t}"
+            );
         }
         // A lower order drops the highest differences: exact for the quadratic part only.
         assert_eq!(interpolate(&d, 2, 1.0, h, 1.0), d[0]);

@@ -31,14 +31,14 @@ impl Tolerances {
     /// # Errors
     /// [`OdeError::InvalidOption`] naming the offending field.
     pub fn validate<E>(&self) -> Result<(), OdeError<E>> {
-        if !(self.rtol >= MIN_RTOL && self.rtol < 1.0) {
+        if !(MIN_RTOL..1.0).contains(&self.rtol) {
             return Err(invalid(
                 "rtol",
                 self.rtol,
                 "a relative tolerance in [2.2e-14, 1)",
             ));
         }
-        if !(self.atol > 0.0 && self.atol.is_finite()) {
+        if !self.atol.is_finite() || self.atol <= 0.0 {
             return Err(invalid(
                 "atol",
                 self.atol,
@@ -103,19 +103,17 @@ impl AdaptiveOptions {
     /// [`OdeError::InvalidOption`] naming the offending field.
     pub fn validate<E>(&self) -> Result<(), OdeError<E>> {
         self.tol.validate()?;
-        if let Some(h) = self.first_step {
-            if !(h > 0.0 && h.is_finite()) {
-                return Err(invalid("first_step", h, "a finite step > 0, or None"));
-            }
+        if let Some(h) = self.first_step.filter(|h| !h.is_finite() || *h <= 0.0) {
+            return Err(invalid("first_step", h, "a finite step > 0, or None"));
         }
-        if !(self.max_step > 0.0) {
+        if self.max_step.is_nan() || self.max_step <= 0.0 {
             return Err(invalid(
                 "max_step",
                 self.max_step,
                 "a step > 0 (may be infinite)",
             ));
         }
-        if !(self.min_step >= 0.0 && self.min_step.is_finite()) {
+        if !self.min_step.is_finite() || self.min_step < 0.0 {
             return Err(invalid("min_step", self.min_step, "a finite step >= 0"));
         }
         if self.min_step > self.max_step {
