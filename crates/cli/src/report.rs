@@ -1,6 +1,8 @@
 //! The numbers of a run, named once for `summary.json`, `trajectory.csv` and sweep tables.
 
 use mobman_sim::{Metrics, Sample, Summary};
+use std::io::Write;
+
 use serde_json::{Map, Value, json};
 
 /// Columns of `trajectory.csv`, in order.
@@ -75,11 +77,48 @@ pub fn metrics_json(m: &Metrics) -> Value {
     Value::Object(map)
 }
 
-/// Formats a number for CSV: shortest text that reads back to the same `f64`.
-pub fn csv_number(v: f64) -> String {
-    if v.is_finite() {
-        format!("{v}")
-    } else {
-        String::from("NaN")
+/// Writes numbers as one CSV line: the shortest text that reads back to the same `f64` (NaN
+/// for non-finite values).
+pub fn write_csv_numbers(out: &mut dyn Write, values: &[f64]) -> std::io::Result<()> {
+    let mut buffer = zmij::Buffer::new();
+    for (i, &v) in values.iter().enumerate() {
+        if i > 0 {
+            out.write_all(b",")?;
+        }
+        let text = if v.is_finite() {
+            buffer.format_finite(v)
+        } else {
+            "NaN"
+        };
+        out.write_all(text.as_bytes())?;
+    }
+    out.write_all(b"\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_row_has_a_value_for_every_column() {
+        assert_eq!(
+            trajectory_row(&Sample::default()).len(),
+            trajectory_header().len()
+        );
+    }
+
+    #[test]
+    fn numbers_round_trip() {
+        let mut out = Vec::new();
+        let values = [0.1, -1e-300, 1.0 / 3.0, 60.0, f64::NAN];
+        write_csv_numbers(&mut out, &values).unwrap();
+        let text = String::from_utf8(out).unwrap();
+        let back: Vec<f64> = text
+            .trim_end()
+            .split(',')
+            .map(|v| v.parse().unwrap())
+            .collect();
+        assert_eq!(&back[..4], &values[..4]);
+        assert!(back[4].is_nan());
     }
 }

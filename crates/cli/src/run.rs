@@ -1,6 +1,6 @@
 //! `mobman run`: one closed-loop simulation, written as CSV, JSON and plots.
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -9,7 +9,9 @@ use mobman_sim::Sample;
 use serde_json::json;
 
 use crate::atomic::write_atomic;
-use crate::report::{csv_number, metrics_json, solver_json, trajectory_header, trajectory_row};
+use crate::report::{
+    metrics_json, solver_json, trajectory_header, trajectory_row, write_csv_numbers,
+};
 use crate::scenario::Scenario;
 use crate::{figures, inspect::load_scenario};
 
@@ -51,8 +53,7 @@ fn write_trajectory(path: &Path, samples: &[Sample]) -> anyhow::Result<()> {
     write_atomic(path, |out| {
         writeln!(out, "{}", trajectory_header().join(","))?;
         for s in samples {
-            let row: Vec<String> = trajectory_row(s).into_iter().map(csv_number).collect();
-            writeln!(out, "{}", row.join(","))?;
+            write_csv_numbers(out, &trajectory_row(s))?;
         }
         Ok(())
     })

@@ -185,9 +185,9 @@ impl Default for SolverSection {
     fn default() -> Self {
         Self {
             method: "bdf".into(),
-            rtol: 1e-8,
-            atol: 1e-10,
-            max_step: 0.5,
+            rtol: Solver::DEFAULT_RTOL,
+            atol: Solver::DEFAULT_ATOL,
+            max_step: Solver::DEFAULT_MAX_STEP,
             step: 5e-5,
         }
     }
@@ -283,28 +283,28 @@ pub const SOLVERS: [&str; 2] = ["bdf", "rk4"];
 impl Trajectory {
     fn validate(&self) -> Result<(), InvalidValue> {
         one_of("trajectory.kind", &self.kind, &TRAJECTORY_KINDS)?;
-        let (needed, other): ([(&str, Option<f64>); 2], [(&str, Option<f64>); 2]) =
-            if self.kind == "circle" {
-                (
-                    [("radius", self.radius), ("rate", self.rate)],
-                    [("side", self.side), ("speed", self.speed)],
-                )
-            } else {
-                (
-                    [("side", self.side), ("speed", self.speed)],
-                    [("radius", self.radius), ("rate", self.rate)],
-                )
-            };
-        for (name, value) in other {
-            if let Some(v) = value {
-                let allowed = format!("absent for kind \"{}\"", self.kind);
-                return Err(invalid(format!("trajectory.{name}"), v, &allowed));
-            }
-        }
-        for (name, value) in needed {
-            if value.is_none() {
-                let allowed = format!("given for kind \"{}\"", self.kind);
-                return Err(invalid(format!("trajectory.{name}"), "(missing)", &allowed));
+        let circle = self.kind == "circle";
+        let keys = [
+            ("radius", self.radius, circle),
+            ("rate", self.rate, circle),
+            ("side", self.side, !circle),
+            ("speed", self.speed, !circle),
+        ];
+        for (name, value, needed) in keys {
+            let key = format!("trajectory.{name}");
+            match (value, needed) {
+                (Some(v), false) => {
+                    return Err(invalid(
+                        key,
+                        v,
+                        &format!("absent for kind \"{}\"", self.kind),
+                    ));
+                }
+                (None, true) => {
+                    let allowed = format!("given for kind \"{}\"", self.kind);
+                    return Err(invalid(key, "(missing)", &allowed));
+                }
+                _ => {}
             }
         }
         Ok(())
@@ -459,5 +459,40 @@ impl Scenario {
                 other => invalid("arm", "(this choice)", &other.to_string()),
             }
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_built_in_default_is_the_paper_circle() {
+        assert_eq!(Scenario::parse(PAPER_CIRCLE).unwrap(), Scenario::default());
+    }
+
+    #[test]
+    fn the_paper_square_differs_only_in_name_and_trajectory() {
+        let text = include_str!("../../../scenarios/paper-square.toml");
+        let square = Scenario::parse(text).unwrap();
+        let expected = Scenario {
+            name: "paper-square".into(),
+            trajectory: Trajectory {
+                kind: "square".into(),
+                radius: None,
+                rate: None,
+                side: Some(10.0),
+                speed: Some(1.0),
+            },
+            ..Scenario::default()
+        };
+        assert_eq!(square, expected);
+    }
+
+    #[test]
+    fn missing_tables_take_the_defaults() {
+        let s = Scenario::parse("name = \"x\"\n[controller]\nkd = 100.0\n").unwrap();
+        assert_eq!(s.controller.kd, 100.0);
+        assert_eq!(s.platform, PlatformParams::default());
     }
 }

@@ -1,7 +1,8 @@
 //! The reduced model in auxiliary velocities (spec §5).
 
-use crate::{Matrix8, Matrix8x2, Robot, Vector8, Vector10};
-use rex_model::Matrix3;
+use rex_model::{Matrix3, Matrix5x3};
+
+use crate::{Matrix8, Matrix8x2, Matrix10, Robot, Vector8, Vector10};
 
 /// The reduced model at one state `(q, w)`:
 /// `M_c* ẇ + C_c* w + D_c* + F_c* = (Gᵀ B u_m, u_r)`.
@@ -28,37 +29,58 @@ pub struct Reduced {
     pub dq: Vector10,
 }
 
+/// `Tᵀ X T` for `T = blockdiag(G, I5)`, block by block:
+/// `[Gᵀ X_mm G, Gᵀ X_mr; X_rm G, X_rr]`.
+fn congruence(x: &Matrix10, g: &Matrix5x3) -> Matrix8 {
+    let gt = g.transpose();
+    let mut out = Matrix8::zeros();
+    let x_mm_g = x.fixed_view::<5, 5>(0, 0) * g;
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&(gt * x_mm_g));
+    out.fixed_view_mut::<3, 5>(0, 3)
+        .copy_from(&(gt * x.fixed_view::<5, 5>(0, 5)));
+    out.fixed_view_mut::<5, 3>(3, 0)
+        .copy_from(&(x.fixed_view::<5, 5>(5, 0) * g));
+    out.fixed_view_mut::<5, 5>(3, 3)
+        .copy_from(&x.fixed_view::<5, 5>(5, 5));
+    out
+}
+
 impl Robot {
     /// Everything of spec §5 at `(q, w)`, from the full model evaluated at `q̇ = (G η, q̇_r)`.
     pub fn reduced(&self, q: &Vector10, w: &Vector8) -> Reduced {
         let theta = q[2];
         let platform = self.platform();
-        let t = self.velocity_map(theta);
-        let dq = t * w;
-        let g_dot = platform.kinematics_dot(theta, dq[2]);
+        let heading = platform.heading_terms(theta);
+        let g = heading.g;
+        let mut dq = Vector10::zeros();
+        dq.fixed_rows_mut::<5>(0)
+            .copy_from(&(g * w.fixed_rows::<3>(0)));
+        dq.fixed_rows_mut::<5>(5).copy_from(&w.fixed_rows::<5>(3));
+        let g_dot = heading.dg_dtheta * dq[2];
         let full = self.full(q, &dq);
-        let m_t = full.m * t;
-        // Ṫ = blockdiag(Ġ, 0): only its first three columns are non-zero.
+
+        let m_c = congruence(&full.m, &g);
+        // Tᵀ M Ṫ with Ṫ = blockdiag(Ġ, 0): only its first three columns are non-zero.
         let m_g_dot = full.m.fixed_columns::<5>(0) * g_dot;
-        let tt = t.transpose();
-        let m_c = tt * m_t;
-        let mut c_c = tt * (full.c * t);
         let mut t_m_t_dot = Matrix8::zeros();
         t_m_t_dot
-            .fixed_columns_mut::<3>(0)
-            .copy_from(&(tt * m_g_dot));
-        c_c += t_m_t_dot;
-        let m_dot = full.c + full.c.transpose();
-        let m_c_dot = t_m_t_dot.transpose() + tt * (m_dot * t) + t_m_t_dot;
+            .fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(g.transpose() * m_g_dot.fixed_rows::<5>(0)));
+        t_m_t_dot
+            .fixed_view_mut::<5, 3>(3, 0)
+            .copy_from(&m_g_dot.fixed_rows::<5>(5));
+        let c_c = congruence(&full.c, &g) + t_m_t_dot;
+        let m_c_dot =
+            congruence(&(full.c + full.c.transpose()), &g) + t_m_t_dot + t_m_t_dot.transpose();
         let c_k = 0.5 * (m_c_dot - c_c - c_c.transpose());
 
+        let g_t = g.transpose();
         let mut d_c = Vector8::zeros();
-        let mut f_c = Vector8::zeros();
-        let g_t = platform.kinematics(theta).transpose();
         d_c.fixed_rows_mut::<3>(0)
             .copy_from(&(g_t * full.d.fixed_rows::<5>(0)));
         d_c.fixed_rows_mut::<5>(3)
             .copy_from(&full.d.fixed_rows::<5>(5));
+        let mut f_c = Vector8::zeros();
         f_c.fixed_rows_mut::<3>(0)
             .copy_from(&(g_t * full.f.fixed_rows::<5>(0)));
         let mut real_input = Matrix8x2::zeros();
@@ -73,7 +95,7 @@ impl Robot {
             c_k,
             d_c,
             f_c,
-            b_e_star: platform.b_e_star(theta),
+            b_e_star: g_t * heading.b_e,
             real_input,
             dq,
         }

@@ -17,6 +17,15 @@ pub trait FactitiousColumns: Debug + Send + Sync {
     fn g3_dtheta(&self, p: &PlatformParams, theta: f64) -> Vector5;
     /// The direction `B3` in which the factitious force acts.
     fn b3(&self, p: &PlatformParams, theta: f64) -> Vector5;
+
+    /// `(G3, ∂G3/∂θ, B3)` at once; override it when the three share work (a `sin_cos`, say).
+    fn all(&self, p: &PlatformParams, theta: f64) -> [Vector5; 3] {
+        [
+            self.g3(p, theta),
+            self.g3_dtheta(p, theta),
+            self.b3(p, theta),
+        ]
+    }
 }
 
 /// The paper's choice: `G3 = (-sinθ, cosθ, 0, 0, 0)`, so η3 is the lateral velocity of the
@@ -38,5 +47,30 @@ impl FactitiousColumns for PaperColumns {
     fn b3(&self, _: &PlatformParams, theta: f64) -> Vector5 {
         let (s, c) = theta.sin_cos();
         Vector5::new(s, -c, 0.0, 0.0, 0.0)
+    }
+
+    fn all(&self, _: &PlatformParams, theta: f64) -> [Vector5; 3] {
+        let (s, c) = theta.sin_cos();
+        [
+            Vector5::new(-s, c, 0.0, 0.0, 0.0),
+            Vector5::new(-c, -s, 0.0, 0.0, 0.0),
+            Vector5::new(s, -c, 0.0, 0.0, 0.0),
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_combined_evaluation_matches_the_single_ones() {
+        let p = PlatformParams::default();
+        for theta in [-3.0, -0.4, 0.0, 1.2, 2.9] {
+            let [g3, dg3, b3] = PaperColumns.all(&p, theta);
+            assert_eq!(g3, PaperColumns.g3(&p, theta));
+            assert_eq!(dg3, PaperColumns.g3_dtheta(&p, theta));
+            assert_eq!(b3, PaperColumns.b3(&p, theta));
+        }
     }
 }

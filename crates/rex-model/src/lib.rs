@@ -35,5 +35,5 @@ pub use columns::{FactitiousColumns, PaperColumns};
 pub use error::Error;
 pub use friction::Terrain;
 pub use params::PlatformParams;
-pub use platform::Platform;
+pub use platform::{HeadingTerms, Platform};
 pub use types::{Matrix2x5, Matrix3, Matrix5, Matrix5x2, Matrix5x3, Vector3, Vector5};

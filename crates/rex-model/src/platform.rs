@@ -15,6 +15,18 @@ const CHECK_HEADINGS: usize = 720;
 /// Relative tolerance of those checks.
 const CHECK_TOL: f64 = 1e-9;
 
+/// Everything that depends on the heading alone, computed together: `G`, `∂G/∂θ` (so that
+/// `Ġ = ∂G/∂θ · θ̇`) and `B_e`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeadingTerms {
+    /// `G(θ)`.
+    pub g: Matrix5x3,
+    /// `∂G/∂θ`.
+    pub dg_dtheta: Matrix5x3,
+    /// `B_e(θ) = [e4 e5 B3]`.
+    pub b_e: Matrix5x3,
+}
+
 /// An immutable, validated platform description with its choice of factitious columns.
 #[derive(Clone, Debug)]
 pub struct Platform {
@@ -104,25 +116,34 @@ impl Platform {
         Matrix2x5::new(co, s, -c, -r, 0.0, co, s, c, 0.0, -r)
     }
 
-    /// The kinematics `G(θ) = [G1 G2 G3]` with `q̇_m = G η`; left side first (erratum 1).
-    pub fn kinematics(&self, theta: f64) -> Matrix5x3 {
+    /// `G`, `∂G/∂θ` and `B_e` at heading θ, sharing their trigonometry.
+    pub fn heading_terms(&self, theta: f64) -> HeadingTerms {
         let (s, co) = theta.sin_cos();
         let (c, r) = (self.params.half_width, self.params.wheel_radius);
+        let [g3, dg3, b3] = self.columns.all(&self.params, theta);
         let mut g = Matrix5x3::zeros();
         g.set_column(0, &Vector5::new(co, s, -1.0 / c, 2.0 / r, 0.0));
         g.set_column(1, &Vector5::new(co, s, 1.0 / c, 0.0, 2.0 / r));
-        g.set_column(2, &self.columns.g3(&self.params, theta));
-        g
+        g.set_column(2, &g3);
+        let mut dg_dtheta = Matrix5x3::zeros();
+        dg_dtheta.set_column(0, &Vector5::new(-s, co, 0.0, 0.0, 0.0));
+        dg_dtheta.set_column(1, &Vector5::new(-s, co, 0.0, 0.0, 0.0));
+        dg_dtheta.set_column(2, &dg3);
+        let mut b_e = Matrix5x3::zeros();
+        b_e.fixed_view_mut::<5, 2>(0, 0)
+            .copy_from(&self.input_matrix());
+        b_e.set_column(2, &b3);
+        HeadingTerms { g, dg_dtheta, b_e }
+    }
+
+    /// The kinematics `G(θ) = [G1 G2 G3]` with `q̇_m = G η`; left side first (erratum 1).
+    pub fn kinematics(&self, theta: f64) -> Matrix5x3 {
+        self.heading_terms(theta).g
     }
 
     /// The exact time derivative `Ġ = ∂G/∂θ · θ̇`.
     pub fn kinematics_dot(&self, theta: f64, theta_dot: f64) -> Matrix5x3 {
-        let (s, co) = theta.sin_cos();
-        let mut g = Matrix5x3::zeros();
-        g.set_column(0, &Vector5::new(-s, co, 0.0, 0.0, 0.0));
-        g.set_column(1, &Vector5::new(-s, co, 0.0, 0.0, 0.0));
-        g.set_column(2, &self.columns.g3_dtheta(&self.params, theta));
-        g * theta_dot
+        self.heading_terms(theta).dg_dtheta * theta_dot
     }
 
     /// The platform velocity `q̇_m = G(θ) η`.

@@ -4,7 +4,7 @@ use mobman_controllers::{
     ControlInput, DynamicController, JointTrajectory, KinematicController, PlatformTrajectory,
     SlotineLi, Unicycle,
 };
-use mobman_dynamics::{Robot, Vector8, Vector10};
+use mobman_dynamics::{Reduced, Robot, Vector8, Vector10};
 use nalgebra::SVector;
 use rex_model::{Vector3, Vector5};
 
@@ -35,7 +35,7 @@ pub struct References {
 }
 
 /// Every signal of the loop at one instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Sample {
     /// Time [s].
     pub t: f64,
@@ -106,6 +106,36 @@ impl ClosedLoop<'_> {
     /// Evaluates the loop at `(t, z)` on smooth piece `piece` of the references: every signal,
     /// and the state's rate `ż`.
     pub fn evaluate(&self, t: f64, z: &State, piece: usize) -> Result<(Sample, State), LoopError> {
+        let (sample, plant, state_dot) = self.signals(t, z, piece)?;
+        // spec §7: the plant feels the real inputs only; the factitious u3 never acts.
+        let mut force = plant.real_input * sample.u.fixed_rows::<2>(0);
+        force.fixed_rows_mut::<5>(3).copy_from(&sample.tau);
+        force -= plant.c_c * sample.w + plant.d_c + plant.f_c;
+        let dw = plant
+            .m_c
+            .cholesky()
+            .ok_or(LoopError::NotPositiveDefinite)?
+            .solve(&force);
+
+        let mut dz = State::zeros();
+        dz.fixed_rows_mut::<10>(0).copy_from(&plant.dq);
+        dz.fixed_rows_mut::<8>(10).copy_from(&dw);
+        dz[18] = state_dot;
+        Ok((sample, dz))
+    }
+
+    /// Every signal of the loop at `(t, z)`, without the plant's acceleration.
+    pub fn sample(&self, t: f64, z: &State, piece: usize) -> Result<Sample, LoopError> {
+        Ok(self.signals(t, z, piece)?.0)
+    }
+
+    /// The signals, the plant's reduced model and the controller state's rate.
+    fn signals(
+        &self,
+        t: f64,
+        z: &State,
+        piece: usize,
+    ) -> Result<(Sample, Reduced, f64), LoopError> {
         let magnitude = z.amax();
         if magnitude > BLOW_UP {
             return Err(LoopError::BlowUp { magnitude });
@@ -149,20 +179,6 @@ impl ClosedLoop<'_> {
             .control(&input)
             .map_err(LoopError::Control)?;
 
-        // spec §7: the plant feels the real inputs only; the factitious u3 never acts.
-        let mut force = plant.real_input * out.u.fixed_rows::<2>(0);
-        force.fixed_rows_mut::<5>(3).copy_from(&out.tau);
-        force -= plant.c_c * w + plant.d_c + plant.f_c;
-        let dw = plant
-            .m_c
-            .cholesky()
-            .ok_or(LoopError::NotPositiveDefinite)?
-            .solve(&force);
-
-        let mut dz = State::zeros();
-        dz.fixed_rows_mut::<10>(0).copy_from(&plant.dq);
-        dz.fixed_rows_mut::<8>(10).copy_from(&dw);
-        dz[18] = out.state_dot;
         let sample = Sample {
             t,
             q,
@@ -175,7 +191,7 @@ impl ClosedLoop<'_> {
             tau: out.tau,
             e: w - out.w_r,
         };
-        Ok((sample, dz))
+        Ok((sample, plant, out.state_dot))
     }
 }
 

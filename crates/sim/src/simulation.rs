@@ -32,12 +32,23 @@ pub enum Solver {
     },
 }
 
+impl Solver {
+    /// Default relative tolerance of [`Solver::Bdf`]. On the paper's scenarios it gives
+    /// positions within ~3e-7 m and torques within ~3e-5 N·m of an independent LSODA solution
+    /// at rtol 1e-9.
+    pub const DEFAULT_RTOL: f64 = 1e-7;
+    /// Default absolute tolerance of [`Solver::Bdf`].
+    pub const DEFAULT_ATOL: f64 = 1e-9;
+    /// Default largest step of [`Solver::Bdf`] [s].
+    pub const DEFAULT_MAX_STEP: f64 = 0.5;
+}
+
 impl Default for Solver {
     fn default() -> Self {
         Solver::Bdf {
-            rtol: 1e-8,
-            atol: 1e-10,
-            max_step: 0.5,
+            rtol: Self::DEFAULT_RTOL,
+            atol: Self::DEFAULT_ATOL,
+            max_step: Self::DEFAULT_MAX_STEP,
         }
     }
 }
@@ -163,6 +174,9 @@ impl Simulation {
                 max_step,
             } => AdaptiveOptions {
                 max_step,
+                // A looser Newton tolerance than SciPy's keeps the Jacobian longer: on the paper
+                // circle 45 instead of 131 Jacobians, with the same agreement with the reference.
+                newton_tol: Some(0.03),
                 ..AdaptiveOptions::new(Tolerances::new(rtol, atol))
             },
             Solver::Rk4 { .. } => AdaptiveOptions::default(),
@@ -216,8 +230,8 @@ impl Simulation {
                 last_finite: (t0, z),
             };
             let mut failure = None;
-            let mut on_sample = |t: f64, y: &State| match closed_loop.evaluate(t, y, piece) {
-                Ok((sample, _)) => {
+            let mut on_sample = |t: f64, y: &State| match closed_loop.sample(t, y, piece) {
+                Ok(sample) => {
                     metrics.add(&sample);
                     sink(&sample);
                     ControlFlow::Continue(())

@@ -245,6 +245,10 @@ fn bad_input_is_rejected_before_any_evaluation() {
             max_steps: 0,
             ..good
         },
+        AdaptiveOptions {
+            newton_tol: Some(0.0),
+            ..good
+        },
     ];
     for opts in &bad_options {
         let err = bdf(&mut counting, 0.0, y0, 1.0, &[], opts, ignore).unwrap_err();
@@ -310,9 +314,17 @@ proptest! {
         t0 in prop_oneof![Just(0.0), -1e6..1e6f64, Just(f64::NEG_INFINITY)],
         length in prop_oneof![-1.0..100.0f64, Just(0.0), Just(1e-300)],
         lambda in -5.0..1e5f64,
+        newton_tol in prop_oneof![Just(None), (-0.5..1.5f64).prop_map(Some)],
         bdf_method in any::<bool>(),
     ) {
-        let opts = AdaptiveOptions { tol: Tolerances::new(rtol, atol), first_step, max_step, min_step, max_steps: 3000 };
+        let opts = AdaptiveOptions {
+            tol: Tolerances::new(rtol, atol),
+            first_step,
+            max_step,
+            min_step,
+            max_steps: 3000,
+            newton_tol,
+        };
         let mut sys = FnSystem(move |_t: f64, y: &V1| -lambda * y);
         let t1 = t0 + length;
         let y0 = SVector::from([1.0]);

@@ -16,10 +16,14 @@ fn bdf_error<const N: usize, S: OdeSystem<N, Error = Infallible>>(
     exact: impl Fn(f64) -> SVector<f64, N>,
     t1: f64,
     tol: Tolerances,
+    newton_tol: Option<f64>,
 ) -> (f64, Stats) {
     let unit = |y: &SVector<f64, N>| tol.rtol * y.amax() + tol.atol;
     let mut worst = 0.0_f64;
-    let opts = AdaptiveOptions::new(tol);
+    let opts = AdaptiveOptions {
+        newton_tol,
+        ..AdaptiveOptions::new(tol)
+    };
     let (y, stats) = bdf(sys, 0.0, exact(0.0), t1, &grid(t1, 500), &opts, |t, y| {
         let e = exact(t);
         worst = worst.max((y - e).amax() / unit(&e));
@@ -44,7 +48,7 @@ fn prothero_robinson_meets_the_tolerance_in_few_steps() {
     let exact = |t: f64| SVector::from([t.cos()]);
     for rtol in [1e-4, 1e-6, 1e-8] {
         let tol = Tolerances::new(rtol, rtol * 1e-2);
-        let (worst, stats) = bdf_error(&mut prothero_robinson(1e4), exact, 10.0, tol);
+        let (worst, stats) = bdf_error(&mut prothero_robinson(1e4), exact, 10.0, tol, None);
         eprintln!("Prothero-Robinson rtol {rtol:e}: {worst:.2} tol units, {stats:?}");
         assert!(worst < 2.0, "{worst}");
         // An explicit method needs ~λ·10/3 ≈ 30 000 steps.
@@ -139,7 +143,7 @@ fn stiff_linear_system_matches_the_eigen_decomposition() {
     for rtol in [1e-5, 1e-8] {
         let tol = Tolerances::new(rtol, rtol * 1e-3);
         let mut sys = StiffLinear::new();
-        let (worst, stats) = bdf_error(&mut sys, stiff_linear_exact, 10.0, tol);
+        let (worst, stats) = bdf_error(&mut sys, stiff_linear_exact, 10.0, tol, None);
         eprintln!("stiff linear (exact J) rtol {rtol:e}: {worst:.2} tol units, {stats:?}");
         assert!(worst < 60.0, "{worst}");
         assert!(stats.steps < 2000, "{stats:?}");
@@ -149,7 +153,7 @@ fn stiff_linear_system_matches_the_eigen_decomposition() {
         // The same with the default finite-difference Jacobian.
         let a = StiffLinear::new().a;
         let mut fd = FnSystem(move |_t: f64, y: &Vector3<f64>| a * y);
-        let (worst_fd, stats_fd) = bdf_error(&mut fd, stiff_linear_exact, 10.0, tol);
+        let (worst_fd, stats_fd) = bdf_error(&mut fd, stiff_linear_exact, 10.0, tol, None);
         eprintln!("stiff linear (FD J) rtol {rtol:e}: {worst_fd:.2} tol units, {stats_fd:?}");
         assert!(worst_fd < 60.0, "{worst_fd}");
         assert!(
@@ -174,12 +178,28 @@ fn nonlinear_stiff_kaps_problem_meets_the_tolerance() {
     let exact = |t: f64| SVector::from([(-2.0 * t).exp(), (-t).exp()]);
     for rtol in [1e-6, 1e-9] {
         let tol = Tolerances::new(rtol, rtol * 1e-3);
-        let (worst, stats) = bdf_error(&mut kaps(1e-6), exact, 5.0, tol);
+        let (worst, stats) = bdf_error(&mut kaps(1e-6), exact, 5.0, tol, None);
         eprintln!("Kaps rtol {rtol:e}: {worst:.2} tol units, {stats:?}");
         assert!(worst < 60.0, "{worst}");
         assert!(stats.steps < 2000, "{stats:?}");
         assert!(stats.jacobian_evals * 10 < stats.steps, "{stats:?}");
     }
+}
+
+#[test]
+fn a_looser_newton_tolerance_keeps_the_accuracy() {
+    let exact = |t: f64| SVector::from([(-2.0 * t).exp(), (-t).exp()]);
+    let tol = Tolerances::new(1e-9, 1e-12);
+    let (worst_default, default) = bdf_error(&mut kaps(1e-6), exact, 5.0, tol, None);
+    let (worst_loose, loose) = bdf_error(&mut kaps(1e-6), exact, 5.0, tol, Some(0.03));
+    eprintln!(
+        "Kaps newton_tol default: {worst_default:.2} {default:?}\n  0.03: {worst_loose:.2} {loose:?}"
+    );
+    assert!(worst_loose < 60.0, "{worst_loose}");
+    assert!(
+        loose.rhs_evals < default.rhs_evals,
+        "{loose:?} vs {default:?}"
+    );
 }
 
 #[test]

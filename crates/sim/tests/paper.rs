@@ -2,6 +2,13 @@
 
 mod common;
 
+/// The reference README expects ~1e-6 m agreement from a correct implementation at rtol ~1e-8.
+const REFERENCE_SOLVER: Solver = Solver::Bdf {
+    rtol: 1e-8,
+    atol: 1e-10,
+    max_step: 0.5,
+};
+
 use common::paper;
 use mobman_controllers::{Circle, Square};
 use mobman_sim::{Sample, Simulation, Solver};
@@ -75,7 +82,7 @@ fn compare(sim: &Simulation, csv: &str, pos_tol: f64, torque_tol: f64) -> Vec<Sa
 
 #[test]
 fn paper_circle_matches_the_reference() {
-    let sim = paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
+    let sim = paper(Box::new(Circle::new(10.0, 0.1).unwrap()), REFERENCE_SOLVER);
     let samples = compare(
         &sim,
         include_str!("data/paper-circle-reference.csv"),
@@ -88,7 +95,7 @@ fn paper_circle_matches_the_reference() {
 
 #[test]
 fn paper_square_matches_the_reference() {
-    let sim = paper(Box::new(Square::new(10.0, 1.0).unwrap()), Solver::default());
+    let sim = paper(Box::new(Square::new(10.0, 1.0).unwrap()), REFERENCE_SOLVER);
     compare(
         &sim,
         include_str!("data/paper-square-reference.csv"),

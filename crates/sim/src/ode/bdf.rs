@@ -75,7 +75,9 @@ impl<'o, const N: usize> Bdf<'o, N> {
         Ok(Self {
             opts,
             coef: Coefficients::new(),
-            newton_tol: (10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt())),
+            newton_tol: opts
+                .newton_tol
+                .unwrap_or((10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt()))),
             t: t0,
             t_bound,
             h_abs: h0,
@@ -139,7 +141,8 @@ impl<'o, const N: usize> Bdf<'o, N> {
             }
             let h = t_new - t;
             self.h_abs = h;
-            // Paper eq. (2.3): predictor, and ψ of the corrector equation.
+            // Predictor Σ_{j≤k} ∇^j y_n, and ψ = Σ_j γ_j ∇^j y_n / α_k of the corrector equation
+            // (d − c f(t_new, y_predict + d) + ψ = 0, see `solve_bdf_system`).
             let y_predict: SVector<f64, N> = self.d[..=order].iter().sum();
             let scale = self.opts.tol.scale(&y_predict);
             let psi: SVector<f64, N> = (1..=order)

@@ -9,7 +9,7 @@ use nalgebra::SVector;
 use std::ops::ControlFlow;
 
 /// Largest number of grid steps [`rk4_fixed`] accepts for one call.
-pub const RK4_MAX_STEPS: f64 = 1e10;
+pub const RK4_MAX_STEPS: u64 = 10_000_000_000;
 
 /// One classic RK4 step of size `h` from `(t, y)` (Hairer, Nørsett & Wanner, *Solving ODEs
 /// I*, Table II.1.2, "the" Runge–Kutta method).
@@ -55,7 +55,7 @@ pub fn rk4_fixed<const N: usize, S: OdeSystem<N>>(
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(invalid("dt", dt, "a finite step > 0"));
     }
-    if (t1 - t0) / dt > RK4_MAX_STEPS {
+    if (t1 - t0) / dt > RK4_MAX_STEPS as f64 {
         return Err(invalid(
             "dt",
             dt,

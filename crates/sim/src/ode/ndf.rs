@@ -1,12 +1,12 @@
 //! The numerical differentiation formulas of Shampine & Reichelt, "The MATLAB ODE Suite",
-//! SIAM J. Sci. Comput. 18(1), 1997, §2, in the form of SciPy's `bdf.py`: coefficients, the
+//! SIAM J. Sci. Comput. 18(1), 1997, in the form of SciPy's `bdf.py`: coefficients, the
 //! backward-difference history and its re-sampling, the simplified Newton iteration of one
 //! step, and dense output. The step control that uses them is in `bdf.rs`.
 //!
 //! The solution history is kept as the array `D` of backward differences of the
 //! interpolating polynomial on an equally spaced grid (`D[0] = y_n`, `D[j] = ∇^j y_n`).
-//! A step size change by a factor `ρ` re-samples that polynomial (`change_d`, paper eq. (2.4)
-//! with the matrices `R(ρ)` and `U = R(1)`); the step size otherwise stays fixed for `k + 1`
+//! A step size change by a factor `ρ` re-samples that polynomial (`change_d`, with the
+//! matrices `R(ρ)` and `U = R(1)` of the paper's quasi-constant step size scheme); the step size otherwise stays fixed for `k + 1`
 //! steps so that order and step can be re-selected from the differences.
 
 use super::lu::Lu;
@@ -20,7 +20,8 @@ pub(super) const MAX_ORDER: usize = 5;
 pub(super) const NEWTON_MAXITER: usize = 4;
 pub(super) const MIN_FACTOR: f64 = 0.2;
 pub(super) const MAX_FACTOR: f64 = 10.0;
-/// NDF coefficients κ_k (paper Table 1; κ_5 = 0, so order 5 is the plain BDF).
+/// NDF coefficients κ_k of Shampine & Reichelt (as in SciPy; κ_5 = 0, so order 5 is the plain
+/// BDF).
 const KAPPA: [f64; MAX_ORDER + 1] = [0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0];
 
 /// Backward differences `D[0..=k+2]` (`k + 2` holds the difference used to try order `k + 1`).
@@ -68,7 +69,7 @@ fn compute_r(order: usize, factor: f64) -> Small {
 }
 
 /// SciPy's `change_D`: rewrites `D[0..=order]` for the step size `factor · h`, i.e.
-/// `D ← (R U)ᵀ D` (paper eq. (2.4)).
+/// `D ← (R U)ᵀ D`.
 pub(super) fn change_d<const N: usize>(d: &mut Differences<N>, order: usize, factor: f64) {
     let r = compute_r(order, factor);
     let u = compute_r(order, 1.0);

@@ -78,14 +78,21 @@ pub struct AdaptiveOptions {
     pub min_step: f64,
     /// Budget of step attempts (accepted plus rejected) for one call, `≥ 1`.
     pub max_steps: usize,
+    /// Convergence tolerance of the simplified Newton iteration of [`bdf`](super::bdf), in
+    /// units of the error tolerance, in `(0, 1)`; ignored by [`dopri5`](super::dopri5).
+    /// `None` is SciPy's `max(10 ε / rtol, min(0.03, √rtol))`, i.e. `1e-4` at `rtol = 1e-8`.
+    /// A looser value such as `0.03` accepts a less converged corrector, which still adds
+    /// only a few percent of the tolerance to the local error, and so refreshes the Jacobian
+    /// less often on strongly nonlinear systems.
+    pub newton_tol: Option<f64>,
 }
 
 /// The options of [`bdf`](super::bdf) (the same struct as for [`dopri5`](super::dopri5)).
 pub type BdfOptions = AdaptiveOptions;
 
 impl AdaptiveOptions {
-    /// Options with tolerances `tol`, automatic first step, no step limits, and a budget of
-    /// 100 000 step attempts.
+    /// Options with tolerances `tol`, automatic first step, no step limits, a budget of
+    /// 100 000 step attempts, and SciPy's Newton tolerance.
     #[must_use]
     pub const fn new(tol: Tolerances) -> Self {
         Self {
@@ -94,6 +101,7 @@ impl AdaptiveOptions {
             max_step: f64::INFINITY,
             min_step: 0.0,
             max_steps: 100_000,
+            newton_tol: None,
         }
     }
 
@@ -121,6 +129,13 @@ impl AdaptiveOptions {
                 "min_step",
                 self.min_step,
                 "a floor not above max_step",
+            ));
+        }
+        if let Some(tol) = self.newton_tol.filter(|tol| !(*tol > 0.0 && *tol < 1.0)) {
+            return Err(invalid(
+                "newton_tol",
+                tol,
+                "a Newton tolerance in (0, 1), or None",
             ));
         }
         if self.max_steps == 0 {
@@ -267,6 +282,18 @@ mod tests {
                 ..ok
             },
             AdaptiveOptions { max_steps: 0, ..ok },
+            AdaptiveOptions {
+                newton_tol: Some(0.0),
+                ..ok
+            },
+            AdaptiveOptions {
+                newton_tol: Some(f64::NAN),
+                ..ok
+            },
+            AdaptiveOptions {
+                newton_tol: Some(1.0),
+                ..ok
+            },
         ];
         for opts in bad {
             assert!(opts.validate::<()>().is_err(), "{opts:?}");

@@ -1,0 +1,250 @@
+//! The `mobman` binary as a user meets it: commands, files, and errors for bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn mobman(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+fn scenarios() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios")
+}
+
+/// Writes the paper circle with `edit` applied to its text, returns the path.
+fn scenario_with(dir: &Path, edit: impl Fn(String) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(scenarios().join("paper-circle.toml")).unwrap();
+    let path = dir.join("edited.toml");
+    std::fs::write(&path, edit(text)).unwrap();
+    path
+}
+
+fn assert_clean_error(out: &Output, needles: &[&str]) {
+    assert!(!out.status.success(), "expected failure for {needles:?}");
+    let err = stderr(out);
+    assert!(!err.contains("panicked"), "panic: {err}");
+    for needle in needles {
+        assert!(err.contains(needle), "missing {needle:?} in: {err}");
+    }
+}
+
+#[test]
+fn bad_scenario_values_name_the_file_the_key_and_what_is_allowed() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases: [(&str, &str, &[&str]); 9] = [
+        (
+            "mass = 42.0",
+            "mass = -42.0",
+            &["edited.toml", "platform.mass", "-42", "> 0"],
+        ),
+        (
+            "lateral_friction = 0.5",
+            "lateral_friction = nan",
+            &["terrain.lateral_friction", "≥ 0"],
+        ),
+        (
+            "link_masses = [3.0, 2.0, 1.0, 1.0]",
+            "link_masses = [3.0, 2.0, 0.0, 1.0]",
+            &["arm.link_masses.2", "> 0"],
+        ),
+        (
+            "radius = 10.0",
+            "side = 10.0",
+            &["trajectory.radius", "(missing)", "circle"],
+        ),
+        (
+            "\nkind = \"circle\"",
+            "\nkind = \"ellipse\"",
+            &["trajectory.kind", "circle, square"],
+        ),
+        ("kd = 300.0", "kd = 0.0", &["controller.kd", "> 0"]),
+        ("rate = 0.1", "rate = 0.0", &["trajectory.rate", "≠ 0"]),
+        ("k1 = 1.0", "k1 = 1.0\nk3 = 2.0", &["edited.toml", "k3"]),
+        (
+            "offset = [0.0, 0.5, 0.1, 0.1, 0.3]",
+            "offset = [0.0, 0.5, 0.1]",
+            &["edited.toml", "offset"],
+        ),
+    ];
+    for (from, to, needles) in cases {
+        let path = scenario_with(dir.path(), |t| t.replacen(from, to, 1));
+        let out = mobman(
+            &["run", path.to_str().unwrap(), "--no-plots", "--quiet"],
+            dir.path(),
+        );
+        assert_clean_error(&out, needles);
+    }
+    let solver = |extra: &str| scenario_with(dir.path(), |t| format!("{t}\n{extra}\n"));
+    for (extra, needles) in [
+        ("[solver]\nrtol = 2.0", &["solver.rtol"][..]),
+        (
+            "[solver]\nmethod = \"euler\"",
+            &["solver.method", "bdf, rk4"],
+        ),
+        ("[output]\nsample_period = 0.0", &["output.sample_period"]),
+    ] {
+        let out = mobman(
+            &["run", solver(extra).to_str().unwrap(), "--quiet"],
+            dir.path(),
+        );
+        assert_clean_error(&out, needles);
+    }
+    let out = mobman(&["run", "no-such-file.toml"], dir.path());
+    assert_clean_error(&out, &["no-such-file.toml"]);
+}
+
+#[test]
+fn run_writes_the_trajectory_the_summary_and_the_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scenario_with(dir.path(), |t| {
+        t.replace("duration = 60.0", "duration = 2.0")
+    });
+    let out = mobman(
+        &["run", path.to_str().unwrap(), "--out", "res", "--quiet"],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let res = dir.path().join("res");
+    let csv = std::fs::read_to_string(res.join("trajectory.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for column in [
+        "t", "x", "phi2", "q5", "eta3", "dq1", "eta3r", "theta_d", "e_q5", "u3", "tau5",
+    ] {
+        assert!(header.contains(&column), "missing column {column}");
+    }
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 201);
+    assert!(rows.iter().all(|r| r.len() == header.len()));
+    assert_eq!(rows[200][0], 2.0);
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(res.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "ok");
+    assert!(summary["solver"]["steps"].as_u64().unwrap() > 10);
+    assert!(summary["metrics"]["max_abs_u3"].as_f64().unwrap() < 1e-9);
+    assert_eq!(summary["scenario"]["duration"], 2.0);
+    for stem in [
+        "path",
+        "joint_errors",
+        "platform_errors",
+        "torques",
+        "eta3",
+        "factitious_force",
+    ] {
+        for ext in ["png", "svg"] {
+            let file = res.join(format!("{stem}.{ext}"));
+            assert!(
+                std::fs::metadata(&file)
+                    .map(|m| m.len() > 1000)
+                    .unwrap_or(false),
+                "{file:?}"
+            );
+        }
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(&res)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
+}
+
+#[test]
+fn a_diverging_run_is_reported_not_written_as_complete() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scenario_with(dir.path(), |t| {
+        format!("{t}\n[solver]\nmethod = \"rk4\"\nstep = 0.002\n")
+    });
+    let out = mobman(
+        &["run", path.to_str().unwrap(), "--out", "res", "--quiet"],
+        dir.path(),
+    );
+    assert_clean_error(&out, &["diverged at t ="]);
+    let res = dir.path().join("res");
+    assert!(!res.join("trajectory.csv").exists());
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(res.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "diverged");
+}
+
+#[test]
+fn inspect_reproduces_the_pinocchio_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    let reference: Vec<Value> =
+        serde_json::from_str(include_str!("data/model-default-robot.json")).unwrap();
+    let states: Vec<Value> = reference.iter().map(|r| r["state"].clone()).collect();
+    let path = dir.path().join("states.json");
+    std::fs::write(&path, serde_json::to_string(&states).unwrap()).unwrap();
+    let out = mobman(&["inspect", "--state", path.to_str().unwrap()], dir.path());
+    assert!(out.status.success(), "{}", stderr(&out));
+    let ours: Vec<Value> = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(ours.len(), reference.len());
+    let flat = |v: &Value| -> Vec<f64> {
+        match v {
+            Value::Array(a) => a
+                .iter()
+                .flat_map(|x| match x {
+                    Value::Array(r) => r.iter().map(|y| y.as_f64().unwrap()).collect::<Vec<_>>(),
+                    y => vec![y.as_f64().unwrap()],
+                })
+                .collect(),
+            other => panic!("{other}"),
+        }
+    };
+    for (o, r) in ours.iter().zip(&reference) {
+        for key in ["M", "C", "D", "F", "G", "M_c", "C_c", "C_K", "D_c", "F_c"] {
+            for (a, b) in flat(&o[key]).iter().zip(flat(&r[key])) {
+                assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "{key}: {a} vs {b}");
+            }
+        }
+        for key in ["G_dot", "B_e_star"] {
+            assert!(o.get(key).is_some(), "missing {key}");
+        }
+    }
+    // One object in, one object out.
+    std::fs::write(&path, serde_json::to_string(&states[1]).unwrap()).unwrap();
+    let out = mobman(&["inspect", "--state", path.to_str().unwrap()], dir.path());
+    let one: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(one.is_object());
+}
+
+#[test]
+fn inspect_rejects_bad_states() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("state.json");
+    for (text, needles) in [
+        (
+            r#"{"q": [0,0,0,0,0,0,0,0,0], "w": [0,0,0,0,0,0,0,0]}"#,
+            &["state.json", "`q` has 9 numbers", "10"][..],
+        ),
+        (
+            r#"[{"q": [0,0,0,0,0,0,0,0,0,0], "w": [0,0,0,0,0,0,0,0]}, {"q": [0,0,0,0,0,0,0,0,0,0], "w": [0,0]}]"#,
+            &["state [1]", "`w`"],
+        ),
+        (
+            r#"{"q": [0,0,0,0,0,0,0,0,0,1e999], "w": [0,0,0,0,0,0,0,0]}"#,
+            &["state.json"],
+        ),
+        (
+            r#"{"q": [0,0,0,0,0,0,0,0,0,0], "v": [0,0,0,0,0,0,0,0]}"#,
+            &["state.json", "v"],
+        ),
+        ("not json", &["not valid JSON"]),
+    ] {
+        std::fs::write(&path, text).unwrap();
+        let out = mobman(&["inspect", "--state", path.to_str().unwrap()], dir.path());
+        assert_clean_error(&out, needles);
+    }
+}
