@@ -7,6 +7,7 @@ mod plot;
 mod report;
 mod run;
 mod scenario;
+mod sweep;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -37,6 +38,41 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Run every scenario of a sweep file, in parallel; resumable and shardable.
+    Sweep {
+        /// Sweep file (TOML): `base`, `[grid]`, `[random]`.
+        sweep: PathBuf,
+        /// Output directory [default: out/<sweep file stem>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads [default: all cores].
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Run only shard K of N: the runs i with i % N == K - 1.
+        #[arg(long, default_value = "1/1")]
+        shard: sweep::Shard,
+        /// Continue an interrupted sweep in the output directory.
+        #[arg(long)]
+        resume: bool,
+        /// Do not write PNG/SVG plots.
+        #[arg(long)]
+        no_plots: bool,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Join the output directories of a sharded sweep into one results.csv.
+    Merge {
+        /// The shard directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output directory.
+        #[arg(long, default_value = "out/merged")]
+        out: PathBuf,
+        /// Do not write PNG/SVG plots.
+        #[arg(long)]
+        no_plots: bool,
+    },
     /// Print every model term at given states as JSON, for cross-checking with other tools.
     Inspect {
         /// Scenario file (TOML); the built-in paper circle when absent.
@@ -62,6 +98,39 @@ fn run() -> anyhow::Result<ExitCode> {
                 quiet,
             };
             if !run::run(&opts)? {
+                return Ok(ExitCode::FAILURE);
+            }
+        }
+        Command::Sweep {
+            sweep,
+            out,
+            jobs,
+            shard,
+            resume,
+            no_plots,
+            quiet,
+        } => {
+            if jobs == Some(0) {
+                anyhow::bail!("--jobs must be at least 1");
+            }
+            let opts = sweep::Options {
+                out,
+                jobs,
+                shard,
+                resume,
+                no_plots,
+                quiet,
+            };
+            if !sweep::run(&sweep, &opts)? {
+                return Ok(ExitCode::FAILURE);
+            }
+        }
+        Command::Merge {
+            dirs,
+            out,
+            no_plots,
+        } => {
+            if !sweep::merge(&dirs, &out, no_plots)? {
                 return Ok(ExitCode::FAILURE);
             }
         }

@@ -1,6 +1,6 @@
 //! `mobman run`: one closed-loop simulation, written as CSV, JSON and plots.
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 

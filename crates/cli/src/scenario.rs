@@ -319,6 +319,13 @@ impl Scenario {
         Self::parse(&text).with_context(|| format!("in scenario file {}", path.display()))
     }
 
+    /// Checks a scenario given as a TOML table (a sweep's base with its overrides applied).
+    pub fn from_table(table: toml::Table) -> anyhow::Result<Self> {
+        let scenario: Scenario = toml::Value::Table(table).try_into()?;
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
     /// Parses and checks a scenario from TOML text.
     pub fn parse(text: &str) -> anyhow::Result<Self> {
         let scenario: Scenario = toml::from_str(text)?;

@@ -1,0 +1,175 @@
+//! Heat maps: coloured cells over a grid, the colour bar beside them and matplotlib's viridis.
+
+use anyhow::Result;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::FontTransform;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::Heatmap;
+use super::axis::{Axes, Axis, TickFormat, padded_range, usable};
+use super::draw::{
+    AXIS_PX, LEGEND_PX, MARGIN, TICK_PX, X_LABEL_AREA, Y_TICKS, build_axes, titled, y_label_area,
+};
+use super::legend::finish;
+use super::save::{Backend, FONT, Figure};
+
+/// Width of the colour bar with its ticks and label, and of the part holding ticks and label.
+const COLORBAR_W: u32 = 135;
+const COLORBAR_LABEL_AREA: u32 = 100;
+const FAILED_GREY: RGBColor = RGBColor(190, 190, 190);
+
+impl Figure for Heatmap<'_> {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let area = titled(root, self.title)?;
+        let (x_edges, y_edges) = (cell_edges(self.xs), cell_edges(self.ys));
+        let span = |e: &[f64]| e.first().zip(e.last()).map_or(0.0..1.0, |(a, b)| *a..*b);
+        let axes = Axes {
+            x: Axis::new(self.x_label, span(&x_edges)),
+            y: Axis::new(self.y_label, span(&y_edges)),
+            x_ticks: true,
+        };
+        let finite = || self.values.iter().flatten().copied().filter(|v| usable(*v));
+        // The colour scale ends at the extreme values, unless they are equal.
+        let c = match (finite().reduce(f64::min), finite().reduce(f64::max)) {
+            (Some(lo), Some(hi)) if lo < hi => lo..hi,
+            _ => padded_range(finite()),
+        };
+
+        let (main, bar) = area.split_horizontally(area.dim_in_pixel().0.saturating_sub(COLORBAR_W));
+        let y_area = y_label_area(&main, &[&axes.y], Y_TICKS)?;
+        let mut chart = build_axes(&main, &axes, y_area, Y_TICKS)?;
+        let cells = self
+            .values
+            .iter()
+            .enumerate()
+            .flat_map(|(iy, row)| row.iter().enumerate().map(move |(ix, &v)| (ix, iy, v)));
+        chart.draw_series(cells.map(|(ix, iy, v)| {
+            let color = if usable(v) {
+                viridis((v - c.start) / (c.end - c.start))
+            } else {
+                FAILED_GREY
+            };
+            let lower = axes.point((x_edges[ix], y_edges[iy]));
+            let upper = axes.point((x_edges[ix + 1], y_edges[iy + 1]));
+            Rectangle::new([lower, upper], color.filled())
+        }))?;
+        finish(&mut chart, &axes, &[], &[])?;
+        let any_failed = self.values.iter().flatten().any(|v| !usable(*v));
+        colorbar(&bar, &Axis::new(self.colorbar_label, c), any_failed)
+    }
+}
+
+/// A vertical colour bar over `c` with ticks and label on its right, aligned with the plot to
+/// its left, and a grey "failed" swatch under it if some cells failed.
+fn colorbar<DB: Backend>(area: &DrawingArea<DB, Shift>, c: &Axis, any_failed: bool) -> Result<()> {
+    let mut chart = ChartBuilder::on(area)
+        .margin(MARGIN)
+        .margin_left(0)
+        .margin_right(0)
+        .x_label_area_size(X_LABEL_AREA)
+        .right_y_label_area_size(COLORBAR_LABEL_AREA)
+        .build_cartesian_2d(0.0..1.0, c.range.clone())?;
+    let format = TickFormat::new(&c.range, Y_TICKS);
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        // plotters scales tick marks with the plot, which leaves a thin bar almost none.
+        .set_tick_mark_size(LabelAreaPosition::Right, 5)
+        .y_labels(Y_TICKS)
+        .y_label_formatter(&|v| format.label(*v))
+        .label_style((FONT, TICK_PX))
+        .draw()?;
+    const STEPS: usize = 128;
+    let (lo, step) = (c.range.start, (c.range.end - c.range.start) / STEPS as f64);
+    chart.draw_series((0..STEPS).map(|i| {
+        let color = viridis((i as f64 + 0.5) / STEPS as f64);
+        let (y0, y1) = (lo + i as f64 * step, lo + (i + 1) as f64 * step);
+        Rectangle::new([(0.0, y0), (1.0, y1)], color.filled())
+    }))?;
+    chart.draw_series([Rectangle::new(
+        [(0.0, c.range.start), (1.0, c.range.end)],
+        BLACK,
+    )])?;
+
+    // plotters would draw a right-hand axis label rotated the other way, and past the edge.
+    let (w, h) = area.dim_in_pixel();
+    let style = TextStyle::from((FONT, AXIS_PX))
+        .transform(FontTransform::Rotate270)
+        .pos(Pos::new(HPos::Center, VPos::Top));
+    let middle = (MARGIN + h.saturating_sub(2 * MARGIN + X_LABEL_AREA) / 2) as i32;
+    area.draw(&Text::new(
+        c.label,
+        (w as i32 - AXIS_PX as i32 - 6, middle),
+        style,
+    ))?;
+    if let Some(m) = c.multiplier() {
+        let style = TextStyle::from((FONT, TICK_PX)).pos(Pos::new(HPos::Left, VPos::Bottom));
+        area.draw(&Text::new(m, (0, MARGIN as i32 - 4), style))?;
+    }
+    if any_failed {
+        // Under the bar, in the band that holds the x tick labels of the heat map.
+        let y = h.saturating_sub(MARGIN + X_LABEL_AREA) as i32 + 30;
+        let swatch = [(0, y - 8), (16, y + 8)];
+        area.draw(&Rectangle::new(swatch, FAILED_GREY.filled()))?;
+        let style = TextStyle::from((FONT, LEGEND_PX)).pos(Pos::new(HPos::Left, VPos::Center));
+        area.draw(&Text::new("failed", (22, y), style))?;
+    }
+    Ok(())
+}
+
+/// Cell boundaries around increasing cell centres: the midpoints, and half a spacing beyond the
+/// first and last centre.
+fn cell_edges(centres: &[f64]) -> Vec<f64> {
+    match centres {
+        [] => Vec::new(),
+        [c] => {
+            let r = padded_range(std::iter::once(*c));
+            vec![r.start, r.end]
+        }
+        _ => {
+            let n = centres.len();
+            let mut edges = vec![centres[0] - (centres[1] - centres[0]) / 2.0];
+            edges.extend(centres.windows(2).map(|w| w[0] / 2.0 + w[1] / 2.0));
+            edges.push(centres[n - 1] + (centres[n - 1] - centres[n - 2]) / 2.0);
+            edges
+        }
+    }
+}
+
+/// matplotlib's viridis at `t` in `[0, 1]`, interpolated between nine samples.
+fn viridis(t: f64) -> RGBColor {
+    const STOPS: [(u8, u8, u8); 9] = [
+        (68, 1, 84),
+        (72, 40, 120),
+        (62, 73, 137),
+        (49, 104, 142),
+        (38, 130, 142),
+        (31, 158, 137),
+        (53, 183, 121),
+        (110, 206, 88),
+        (253, 231, 37),
+    ];
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) } * 8.0;
+    let i = (t.floor() as usize).min(7);
+    let f = t - i as f64;
+    let mix = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
+    let ((r0, g0, b0), (r1, g1, b1)) = (STOPS[i], STOPS[i + 1]);
+    RGBColor(mix(r0, r1), mix(g0, g1), mix(b0, b1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cells_are_bounded_halfway_between_centres() {
+        assert_eq!(cell_edges(&[1.0, 2.0, 4.0]), [0.5, 1.5, 3.0, 5.0]);
+        assert_eq!(cell_edges(&[2.0]), [1.8, 2.2]);
+        assert!(cell_edges(&[]).is_empty());
+        assert_eq!(viridis(0.0), RGBColor(68, 1, 84));
+        assert_eq!(viridis(1.0), RGBColor(253, 231, 37));
+        assert_eq!(viridis(f64::NAN), viridis(0.0));
+    }
+}

@@ -1,0 +1,305 @@
+//! Drawing line charts, stacked panels and scatter plots, and the titles, axes, grid and tick
+//! labels that every figure shares.
+
+use anyhow::Result;
+use plotters::coord::Shift;
+use plotters::coord::ranged1d::Ranged;
+use plotters::coord::types::RangedCoordf64;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::axis::{
+    Axes, Axis, TickFormat, equal_scale, exponent_of, finite_runs, padded_range, usable,
+};
+use super::legend::{finish, legend_labels};
+use super::save::{Backend, FONT, Figure};
+use super::{LineChart, Panel, Panels, Scatter, Series};
+
+const TITLE_PX: u32 = 26;
+pub(super) const AXIS_PX: u32 = 20;
+pub(super) const TICK_PX: u32 = 16;
+pub(super) const LEGEND_PX: u32 = 16;
+pub(super) const MARGIN: u32 = 12;
+/// Room for the last x tick label, which is centred on the right edge of the plot.
+const MARGIN_RIGHT: u32 = 30;
+pub(super) const X_LABEL_AREA: u32 = 60;
+const LINE_WIDTH: u32 = 2;
+/// At most this many x tick labels.
+const X_TICKS: usize = 10;
+/// At most this many y tick labels on a full-size plot, and on each of stacked panels.
+pub(super) const Y_TICKS: usize = 8;
+const PANEL_Y_TICKS: usize = 4;
+const GRID: RGBColor = RGBColor(220, 220, 220);
+/// matplotlib's tab10.
+const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+pub(super) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws `title` centred at the top of `root` and returns the area below it.
+pub(super) fn titled<DB: Backend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<DrawingArea<DB, Shift>> {
+    // plotters draws ab_glyph text about a quarter of its size above its layout box: without
+    // the extra margin, capitals touch the top edge of the PNG.
+    let area = root.margin(8, 0, 0, 0);
+    if title.is_empty() {
+        Ok(area)
+    } else {
+        Ok(area.titled(title, (FONT, TITLE_PX))?)
+    }
+}
+
+impl Figure for LineChart<'_> {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let area = titled(root, self.title)?;
+        let mut paths: Vec<_> = self.series.iter().map(|s| finite_runs(s.x, s.y)).collect();
+        let x = padded_range(paths.iter().flatten().flatten().map(|p| p.0));
+        let y = padded_range(paths.iter().flatten().flatten().map(|p| p.1));
+        let (x, y) = if self.equal_aspect {
+            // Tick labels of the unwidened y range estimate the width of the plot.
+            let y_area = y_label_area(&area, &[&Axis::new("", y.clone())], Y_TICKS)?;
+            let (w, h) = area.dim_in_pixel();
+            let plot_w = w.saturating_sub(MARGIN + MARGIN_RIGHT + y_area).max(1);
+            let plot_h = h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(1);
+            let (x, y) = equal_scale(x, y, (plot_w, plot_h));
+            let exponent = exponent_of(&x).max(exponent_of(&y));
+            (
+                Axis::with_exponent(self.x_label, x, exponent),
+                Axis::with_exponent(self.y_label, y, exponent),
+            )
+        } else {
+            (Axis::new(self.x_label, x), Axis::new(self.y_label, y))
+        };
+        let axes = Axes {
+            x,
+            y,
+            x_ticks: true,
+        };
+        axes.rescale(paths.iter_mut().flatten().flatten());
+        let y_area = y_label_area(&area, &[&axes.y], Y_TICKS)?;
+        let mut chart = build_axes(&area, &axes, y_area, Y_TICKS)?;
+        draw_series(&mut chart, &self.series, &paths)?;
+        finish(
+            &mut chart,
+            &axes,
+            &legend_labels(&self.series),
+            &paths.concat(),
+        )
+    }
+}
+
+impl Figure for Panels<'_> {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let area = titled(root, self.title)?;
+        let empty = [Panel {
+            y_label: "",
+            series: Vec::new(),
+        }];
+        let panels = if self.panels.is_empty() {
+            &empty[..]
+        } else {
+            &self.panels[..]
+        };
+        let mut paths: Vec<Vec<_>> = panels
+            .iter()
+            .map(|p| p.series.iter().map(|s| finite_runs(s.x, s.y)).collect())
+            .collect();
+        let x = Axis::new(
+            self.x_label,
+            padded_range(paths.iter().flatten().flatten().flatten().map(|p| p.0)),
+        );
+        let all_axes: Vec<Axes> = panels
+            .iter()
+            .zip(&paths)
+            .enumerate()
+            .map(|(k, (panel, runs))| {
+                let bottom = k + 1 == panels.len();
+                let y = padded_range(runs.iter().flatten().flatten().map(|p| p.1));
+                let x = Axis {
+                    label: if bottom { x.label } else { "" },
+                    ..x.clone()
+                };
+                Axes {
+                    x,
+                    y: Axis::new(panel.y_label, y),
+                    x_ticks: bottom,
+                }
+            })
+            .collect();
+        for (axes, runs) in all_axes.iter().zip(&mut paths) {
+            axes.rescale(runs.iter_mut().flatten().flatten());
+        }
+        // One width for all y label areas keeps the panels aligned.
+        let ys: Vec<&Axis> = all_axes.iter().map(|a| &a.y).collect();
+        let y_area = y_label_area(&area, &ys, PANEL_Y_TICKS)?;
+
+        // Equal plot heights: the bottom panel also holds the shared x axis labels.
+        let n = panels.len() as u32;
+        let panel_h = area.dim_in_pixel().1.saturating_sub(X_LABEL_AREA) / n;
+        let breaks: Vec<u32> = (1..n).map(|k| k * panel_h).collect();
+        let areas = area.split_by_breakpoints([] as [u32; 0], &breaks);
+        for (((panel, sub), axes), runs) in panels.iter().zip(&areas).zip(&all_axes).zip(&paths) {
+            let mut chart = build_axes(sub, axes, y_area, PANEL_Y_TICKS)?;
+            draw_series(&mut chart, &panel.series, runs)?;
+            finish(
+                &mut chart,
+                axes,
+                &legend_labels(&panel.series),
+                &runs.concat(),
+            )?;
+        }
+        Ok(())
+    }
+}
+
+impl Figure for Scatter<'_> {
+    fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
+        let area = titled(root, self.title)?;
+        let usable_point = |p: &&(f64, f64)| usable(p.0) && usable(p.1);
+        let mut ok: Vec<_> = self.points.iter().filter(usable_point).copied().collect();
+        let mut failed: Vec<_> = self.failed.iter().filter(usable_point).copied().collect();
+        let x = padded_range(ok.iter().chain(&failed).map(|p| p.0));
+        let y = padded_range(ok.iter().chain(&failed).map(|p| p.1));
+        let axes = Axes {
+            x: Axis::new(self.x_label, x),
+            y: Axis::new(self.y_label, y),
+            x_ticks: true,
+        };
+        axes.rescale(ok.iter_mut().chain(&mut failed));
+        let y_area = y_label_area(&area, &[&axes.y], Y_TICKS)?;
+        let mut chart = build_axes(&area, &axes, y_area, Y_TICKS)?;
+
+        // A legend only when there is something to tell apart.
+        let mut legend = Vec::new();
+        let blue = PALETTE[0].filled();
+        let dots = chart.draw_series(ok.iter().map(|&p| Circle::new(p, 4, blue)))?;
+        if !failed.is_empty() && !ok.is_empty() {
+            dots.label("succeeded")
+                .legend(move |c| Circle::new(c, 4, blue));
+            legend.push("succeeded");
+        }
+        let red = PALETTE[3].stroke_width(LINE_WIDTH);
+        let crosses = chart.draw_series(failed.iter().map(|&p| Cross::new(p, 6, red)))?;
+        if !failed.is_empty() {
+            crosses
+                .label("failed")
+                .legend(move |c| Cross::new(c, 6, red));
+            legend.push("failed");
+        }
+        let singles: Vec<_> = ok.iter().chain(&failed).map(|&p| vec![p]).collect();
+        finish(&mut chart, &axes, &legend, &singles)
+    }
+}
+
+pub(super) fn build_axes<'a, DB: Backend>(
+    area: &'a DrawingArea<DB, Shift>,
+    axes: &Axes,
+    y_label_area: u32,
+    y_ticks: usize,
+) -> Result<Chart<'a, DB>> {
+    let x_area = if axes.x_ticks { X_LABEL_AREA } else { 0 };
+    let mut chart = ChartBuilder::on(area)
+        .margin(MARGIN)
+        .margin_right(MARGIN_RIGHT)
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_label_area)
+        .build_cartesian_2d(axes.x.range.clone(), axes.y.range.clone())?;
+    let x_format = TickFormat::new(&axes.x.range, X_TICKS);
+    let y_format = TickFormat::new(&axes.y.range, y_ticks);
+    chart
+        .configure_mesh()
+        .x_labels(X_TICKS)
+        .y_labels(y_ticks)
+        .x_label_formatter(&|v| x_format.label(*v))
+        .y_label_formatter(&|v| y_format.label(*v))
+        .x_desc(axes.x.label)
+        .y_desc(axes.y.label)
+        .label_style((FONT, TICK_PX))
+        .axis_desc_style((FONT, AXIS_PX))
+        .bold_line_style(GRID)
+        .max_light_lines(0)
+        .set_all_tick_mark_size(5)
+        .axis_style(BLACK)
+        .draw()?;
+
+    let (x0, y0) = area.get_base_pixel();
+    let (xs, ys) = chart.plotting_area().get_pixel_range();
+    let (left, top, right, bottom) = (xs.start - x0, ys.start - y0, xs.end - x0, ys.end - y0);
+    let style = TextStyle::from((FONT, TICK_PX));
+    if let Some(m) = axes.y.multiplier() {
+        let style = style.pos(Pos::new(HPos::Left, VPos::Bottom));
+        area.draw(&Text::new(m, (left, top - 4), style))?;
+    }
+    if let Some(m) = axes.x.multiplier().filter(|_| axes.x_ticks) {
+        let style = style.pos(Pos::new(HPos::Right, VPos::Bottom));
+        area.draw(&Text::new(
+            m,
+            (right, bottom + X_LABEL_AREA as i32 - 4),
+            style,
+        ))?;
+    }
+    Ok(chart)
+}
+
+/// Draws each series' runs (`paths[i]` for `series[i]`, plot units) as lines, and runs of one
+/// point as dots.
+fn draw_series<'a, DB: Backend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    series: &[Series],
+    paths: &[Vec<Vec<(f64, f64)>>],
+) -> Result<()> {
+    for (i, (s, runs)) in series.iter().zip(paths).enumerate() {
+        let color = PALETTE[i % PALETTE.len()];
+        let style = color.stroke_width(LINE_WIDTH);
+        let lines = runs.iter().filter(|r| r.len() > 1);
+        if s.dashed {
+            let dashes = lines.map(|r| DashedPathElement::new(r.iter().copied(), 10, 6, style));
+            let anno = chart.draw_series(dashes)?;
+            if !s.label.is_empty() {
+                anno.label(s.label).legend(move |(x, y)| {
+                    DashedPathElement::new([(x, y), (x + 24, y)], 10, 6, style)
+                });
+            }
+        } else {
+            let anno = chart.draw_series(lines.map(|r| PathElement::new(r.clone(), style)))?;
+            if !s.label.is_empty() {
+                anno.label(s.label)
+                    .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], style));
+            }
+        }
+        let singles = runs.iter().filter(|r| r.len() == 1);
+        chart.draw_series(singles.map(|r| Circle::new(r[0], 3, color.filled())))?;
+    }
+    Ok(())
+}
+
+/// Width of a y label area that fits the widest tick label of any of `axes`, the rotated axis
+/// label and the gaps plotters leaves.
+pub(super) fn y_label_area<DB: Backend>(
+    area: &DrawingArea<DB, Shift>,
+    axes: &[&Axis],
+    ticks: usize,
+) -> Result<u32> {
+    let style = TextStyle::from((FONT, TICK_PX));
+    let mut widest = 0;
+    for axis in axes {
+        let format = TickFormat::new(&axis.range, ticks);
+        for v in RangedCoordf64::from(axis.range.clone()).key_points(ticks) {
+            widest = widest.max(area.estimate_text_size(&format.label(v), &style)?.0);
+        }
+    }
+    Ok(widest + AXIS_PX + 22)
+}

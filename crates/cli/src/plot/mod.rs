@@ -1,0 +1,410 @@
+//! Figures for people to look at: line charts, stacked panels, heat maps and scatter plots.
+//!
+//! Every function writes `<stem>.png` (1000 × 700 px) and a matching `<stem>.svg` into a
+//! directory, both atomically. The look follows MATLAB's defaults: a boxed white plot with a
+//! light grid, tick labels and axis labels outside, a legend in whichever corner hides the least
+//! data, and a fixed ten-colour palette (matplotlib's tab10). Non-finite values are skipped (a
+//! line breaks there); empty or constant data still gives a readable, if empty, figure.
+//!
+//! Text uses DejaVu Sans, embedded in the binary (`assets/`), so no system fonts are needed.
+
+mod axis;
+mod colormap;
+mod draw;
+mod legend;
+mod save;
+
+use std::path::Path;
+
+use anyhow::{Context, Result, ensure};
+
+use axis::usable;
+use save::save;
+
+/// One curve: `y[i]` over `x[i]`.
+pub struct Series<'a> {
+    /// Legend text; an empty label keeps the series out of the legend.
+    pub label: &'a str,
+    /// Abscissae, as many as `y`.
+    pub x: &'a [f64],
+    /// Ordinates.
+    pub y: &'a [f64],
+    /// Dashed, for desired or reference curves.
+    pub dashed: bool,
+}
+
+/// A single set of axes with any number of curves.
+pub struct LineChart<'a> {
+    /// Caption above the plot.
+    pub title: &'a str,
+    /// Horizontal axis label, with unit.
+    pub x_label: &'a str,
+    /// Vertical axis label, with unit.
+    pub y_label: &'a str,
+    /// The curves, coloured in order from the palette.
+    pub series: Vec<Series<'a>>,
+    /// Same scale on both axes, for paths in the plane.
+    pub equal_aspect: bool,
+}
+
+/// One panel of a [`Panels`] figure.
+pub struct Panel<'a> {
+    /// Vertical axis label of this panel.
+    pub y_label: &'a str,
+    /// The curves of this panel, coloured in order from the palette.
+    pub series: Vec<Series<'a>>,
+}
+
+/// Panels stacked top to bottom sharing one x axis, e.g. the five joint errors.
+pub struct Panels<'a> {
+    /// Caption above the top panel.
+    pub title: &'a str,
+    /// Label of the shared horizontal axis, shown under the bottom panel.
+    pub x_label: &'a str,
+    /// The panels, top first.
+    pub panels: Vec<Panel<'a>>,
+}
+
+/// A colour map of `values[iy][ix]` over the grid `xs × ys` (cell centres, increasing).
+pub struct Heatmap<'a> {
+    /// Caption above the plot.
+    pub title: &'a str,
+    /// Horizontal axis label.
+    pub x_label: &'a str,
+    /// Vertical axis label.
+    pub y_label: &'a str,
+    /// Cell centres along x, increasing.
+    pub xs: &'a [f64],
+    /// Cell centres along y, increasing.
+    pub ys: &'a [f64],
+    /// One row per `ys` entry, one value per `xs` entry; NaN marks a failed cell (drawn grey).
+    pub values: &'a [Vec<f64>],
+    /// Label of the colour bar.
+    pub colorbar_label: &'a str,
+}
+
+/// Points, with failed ones marked by red crosses.
+pub struct Scatter<'a> {
+    /// Caption above the plot.
+    pub title: &'a str,
+    /// Horizontal axis label.
+    pub x_label: &'a str,
+    /// Vertical axis label.
+    pub y_label: &'a str,
+    /// Successful points, drawn as dots.
+    pub points: &'a [(f64, f64)],
+    /// Failed points, drawn as crosses.
+    pub failed: &'a [(f64, f64)],
+}
+
+/// Writes `dir/<stem>.png` and `dir/<stem>.svg` with one set of axes.
+pub fn line_chart(dir: &Path, stem: &str, chart: &LineChart) -> Result<()> {
+    check_series(&chart.series)?;
+    save(dir, stem, chart)
+}
+
+/// Writes `dir/<stem>.png` and `dir/<stem>.svg` with panels stacked over a shared x axis.
+pub fn panels(dir: &Path, stem: &str, panels: &Panels) -> Result<()> {
+    for panel in &panels.panels {
+        check_series(&panel.series).with_context(|| format!("panel '{}'", panel.y_label))?;
+    }
+    save(dir, stem, panels)
+}
+
+/// Writes `dir/<stem>.png` and `dir/<stem>.svg` with a heat map and its colour bar.
+pub fn heatmap(dir: &Path, stem: &str, map: &Heatmap) -> Result<()> {
+    ensure!(
+        map.values.len() == map.ys.len(),
+        "heat map '{}': {} rows of values for {} y values",
+        map.title,
+        map.values.len(),
+        map.ys.len()
+    );
+    for (iy, row) in map.values.iter().enumerate() {
+        ensure!(
+            row.len() == map.xs.len(),
+            "heat map '{}': row {iy} has {} values for {} x values",
+            map.title,
+            row.len(),
+            map.xs.len()
+        );
+    }
+    for (name, grid) in [("x", map.xs), ("y", map.ys)] {
+        ensure!(
+            grid.iter().all(|v| usable(*v)) && grid.windows(2).all(|w| w[0] < w[1]),
+            "heat map '{}': the {name} grid must be finite and strictly increasing",
+            map.title
+        );
+    }
+    save(dir, stem, map)
+}
+
+/// Writes `dir/<stem>.png` and `dir/<stem>.svg` with a scatter plot.
+pub fn scatter(dir: &Path, stem: &str, scatter: &Scatter) -> Result<()> {
+    save(dir, stem, scatter)
+}
+
+fn check_series(series: &[Series]) -> Result<()> {
+    for s in series {
+        ensure!(
+            s.x.len() == s.y.len(),
+            "series '{}' has {} x values but {} y values",
+            s.label,
+            s.x.len(),
+            s.y.len()
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::fs;
+    use std::path::PathBuf;
+
+    /// A fresh, empty directory under the system temp directory, removed on drop.
+    struct TempDir(PathBuf);
+
+    impl TempDir {
+        fn new(name: &str) -> TempDir {
+            let dir =
+                std::env::temp_dir().join(format!("mobman-plot-{name}-{}", std::process::id()));
+            let _ = fs::remove_dir_all(&dir);
+            fs::create_dir_all(&dir).unwrap();
+            TempDir(dir)
+        }
+    }
+
+    impl Drop for TempDir {
+        fn drop(&mut self) {
+            let _ = fs::remove_dir_all(&self.0);
+        }
+    }
+
+    /// Both files exist and look like what they claim to be, and nothing else is left.
+    fn assert_written(dir: &TempDir, stem: &str) {
+        let png = fs::read(dir.0.join(format!("{stem}.png"))).unwrap();
+        assert!(
+            png.starts_with(b"\x89PNG\r\n\x1a\n"),
+            "{stem}.png is not a PNG"
+        );
+        // IHDR: width and height, big-endian, right after the signature and chunk header.
+        assert_eq!(
+            png[16..24],
+            [0, 0, 0x03, 0xe8, 0, 0, 0x02, 0xbc],
+            "{stem}.png is not 1000x700"
+        );
+        let svg = fs::read_to_string(dir.0.join(format!("{stem}.svg"))).unwrap();
+        assert!(
+            svg.contains("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{stem}.svg"
+        );
+        let mut names: Vec<_> = fs::read_dir(&dir.0)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .filter(|n| n.contains(stem))
+            .collect();
+        names.sort();
+        assert_eq!(names, [format!("{stem}.png"), format!("{stem}.svg")]);
+    }
+
+    fn series<'a>(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Series<'a> {
+        Series {
+            label,
+            x,
+            y,
+            dashed: false,
+        }
+    }
+
+    fn chart<'a>(series: Vec<Series<'a>>) -> LineChart<'a> {
+        LineChart {
+            title: "Title",
+            x_label: "t [s]",
+            y_label: "q [rad]",
+            series,
+            equal_aspect: false,
+        }
+    }
+
+    #[test]
+    fn line_chart_writes_png_and_svg_with_labels_and_legend() {
+        let dir = TempDir::new("line");
+        let t: Vec<f64> = (0..200).map(|i| f64::from(i) * 0.05).collect();
+        let q: Vec<f64> = t.iter().map(|t| t.sin()).collect();
+        let qd: Vec<f64> = t.iter().map(|t| t.cos()).collect();
+        let mut desired = series("q desired", &t, &qd);
+        desired.dashed = true;
+        line_chart(&dir.0, "q", &chart(vec![series("q", &t, &q), desired])).unwrap();
+        assert_written(&dir, "q");
+        let svg = fs::read_to_string(dir.0.join("q.svg")).unwrap();
+        for text in ["Title", "t [s]", "q [rad]", "q desired"] {
+            assert!(svg.contains(text), "{text} missing from the SVG");
+        }
+        // The first two palette colours, and many dashes for the dashed series.
+        assert!(svg.contains("#1F77B4") && svg.contains("#FF7F0E"));
+        assert!(svg.matches("#FF7F0E").count() > 20);
+    }
+
+    #[test]
+    fn degenerate_series_give_files_without_panicking() {
+        let dir = TempDir::new("degenerate");
+        let nan = [f64::NAN, f64::NAN];
+        let inf = [f64::INFINITY, f64::NEG_INFINITY, 1.0, f64::NAN, 2.0];
+        let huge = [-1e300, 1e300];
+        let beyond = [-f64::MAX, f64::MAX];
+        let tiny = [1e-20, 1.000_000_001e-20, 1.1e-20];
+        let constant = [3.0, 3.0, 3.0];
+        let zeros = [0.0, 0.0];
+        let cases: [(&str, &[f64], &[f64]); 9] = [
+            ("empty", &[], &[]),
+            ("single", &[1.0], &[2.0]),
+            ("nan", &nan, &nan),
+            ("inf", &[0.0, 1.0, 2.0, 3.0, 4.0], &inf),
+            ("huge", &huge, &huge),
+            ("beyond", &beyond, &beyond),
+            ("tiny", &tiny, &tiny),
+            ("constant", &[0.0, 1.0, 2.0], &constant),
+            ("zeros", &zeros, &zeros),
+        ];
+        for (stem, x, y) in cases {
+            line_chart(&dir.0, stem, &chart(vec![series(stem, x, y)])).unwrap();
+            assert_written(&dir, stem);
+            let mut path = chart(vec![series(stem, x, y)]);
+            path.equal_aspect = true;
+            let stem = format!("{stem}-path");
+            line_chart(&dir.0, &stem, &path).unwrap();
+            assert_written(&dir, &stem);
+        }
+        line_chart(&dir.0, "none", &chart(Vec::new())).unwrap();
+        assert_written(&dir, "none");
+    }
+
+    #[test]
+    fn mismatched_series_lengths_are_an_error() {
+        let dir = TempDir::new("mismatch");
+        let err = line_chart(
+            &dir.0,
+            "bad",
+            &chart(vec![series("q", &[1.0, 2.0], &[1.0])]),
+        );
+        assert!(format!("{:#}", err.unwrap_err()).contains("2 x values but 1 y values"));
+        assert_eq!(fs::read_dir(&dir.0).unwrap().count(), 0);
+    }
+
+    #[test]
+    fn panels_write_files_also_when_degenerate() {
+        let dir = TempDir::new("panels");
+        let t: Vec<f64> = (0..100).map(f64::from).collect();
+        let e: Vec<Vec<f64>> = (0..5)
+            .map(|j| {
+                t.iter()
+                    .map(|t| (t * 0.1).sin() * 1e-3f64.powi(j))
+                    .collect()
+            })
+            .collect();
+        let panel = |j: usize| Panel {
+            y_label: "e [rad]",
+            series: vec![series("e", &t, &e[j])],
+        };
+        let five = Panels {
+            title: "Errors",
+            x_label: "t [s]",
+            panels: (0..5).map(panel).collect(),
+        };
+        panels(&dir.0, "five", &five).unwrap();
+        assert_written(&dir, "five");
+
+        let odd = vec![
+            Panel {
+                y_label: "empty",
+                series: Vec::new(),
+            },
+            Panel {
+                y_label: "point",
+                series: vec![series("", &[1.0], &[f64::NAN])],
+            },
+        ];
+        panels(
+            &dir.0,
+            "odd",
+            &Panels {
+                title: "",
+                x_label: "",
+                panels: odd,
+            },
+        )
+        .unwrap();
+        assert_written(&dir, "odd");
+        panels(
+            &dir.0,
+            "none",
+            &Panels {
+                title: "None",
+                x_label: "t",
+                panels: Vec::new(),
+            },
+        )
+        .unwrap();
+        assert_written(&dir, "none");
+    }
+
+    #[test]
+    fn heatmap_writes_files_and_checks_its_grid() {
+        let dir = TempDir::new("heatmap");
+        let xs = [1.0, 2.0, 4.0];
+        let ys = [0.1, 0.2];
+        let values = vec![vec![1.0, f64::NAN, 3.0], vec![4.0, 5.0, 6.0]];
+        let map = |xs, ys, values| Heatmap {
+            title: "Sweep",
+            x_label: "k_p",
+            y_label: "k_d",
+            xs,
+            ys,
+            values,
+            colorbar_label: "error [m]",
+        };
+        heatmap(&dir.0, "map", &map(&xs, &ys, &values)).unwrap();
+        assert_written(&dir, "map");
+        assert!(
+            fs::read_to_string(dir.0.join("map.svg"))
+                .unwrap()
+                .contains("failed")
+        );
+
+        let all_failed = vec![vec![f64::NAN; 3]; 2];
+        heatmap(&dir.0, "failed", &map(&xs, &ys, &all_failed)).unwrap();
+        assert_written(&dir, "failed");
+        let one = [vec![1e-9]];
+        heatmap(&dir.0, "cell", &map(&[5.0], &[0.0], &one)).unwrap();
+        assert_written(&dir, "cell");
+        heatmap(&dir.0, "empty", &map(&[], &[], &[])).unwrap();
+        assert_written(&dir, "empty");
+
+        assert!(heatmap(&dir.0, "short", &map(&xs, &ys, &values[..1])).is_err());
+        assert!(heatmap(&dir.0, "unsorted", &map(&[2.0, 1.0, 3.0], &ys, &values)).is_err());
+    }
+
+    #[test]
+    fn scatter_writes_files_for_any_mix_of_points() {
+        let dir = TempDir::new("scatter");
+        let ok = [(1.0, 2.0), (2.0, 3.0), (f64::NAN, 1.0)];
+        let failed = [(1.5, 2.5)];
+        let plot = |points, failed| Scatter {
+            title: "Sweep",
+            x_label: "m",
+            y_label: "t",
+            points,
+            failed,
+        };
+        scatter(&dir.0, "both", &plot(&ok, &failed)).unwrap();
+        assert_written(&dir, "both");
+        let svg = fs::read_to_string(dir.0.join("both.svg")).unwrap();
+        assert!(svg.contains("succeeded") && svg.contains("failed"));
+        scatter(&dir.0, "failed", &plot(&[], &failed)).unwrap();
+        assert_written(&dir, "failed");
+        scatter(&dir.0, "none", &plot(&[], &[])).unwrap();
+        assert_written(&dir, "none");
+    }
+}

@@ -1,0 +1,10 @@
+//! Parameter sweeps: `mobman sweep` and `mobman merge` (see `docs/cli.md`).
+
+mod merge;
+mod plots;
+mod runner;
+mod spec;
+mod table;
+
+pub use merge::run as merge;
+pub use runner::{Options, Shard, run};

@@ -1,0 +1,302 @@
+//! `mobman sweep`: every run of a sweep file, in parallel, persisted as it goes, resumable and
+//! shardable.
+
+use std::fs::OpenOptions;
+use std::io::{IsTerminal, Write};
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, bail};
+use mobman_sim::{Metrics, SimError};
+use rayon::prelude::*;
+
+use super::spec::Sweep;
+use super::table::{self, Manifest};
+use crate::report::metric_fields;
+
+/// `K/N`: run only the runs `i` with `i % N == K − 1`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shard {
+    /// This shard, from 1.
+    pub k: usize,
+    /// Number of shards.
+    pub n: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        let parsed = s
+            .split_once('/')
+            .and_then(|(k, n)| Some((k.parse().ok()?, n.parse().ok()?)));
+        match parsed {
+            Some((k, n)) if 1 <= k && k <= n => Ok(Shard { k, n }),
+            _ => Err(format!(
+                "`{s}` is not a shard: it must be K/N with 1 ≤ K ≤ N, e.g. 2/8"
+            )),
+        }
+    }
+}
+
+/// Options of `mobman sweep`.
+pub struct Options {
+    /// Output directory; `out/<sweep file stem>` when `None`.
+    pub out: Option<PathBuf>,
+    /// Worker threads; all cores when `None`.
+    pub jobs: Option<usize>,
+    /// The share of the runs to do.
+    pub shard: Shard,
+    /// Continue an interrupted sweep in `out`.
+    pub resume: bool,
+    /// Skip the plots.
+    pub no_plots: bool,
+    /// Print nothing but errors.
+    pub quiet: bool,
+}
+
+/// Runs per batch: a batch's rows are appended in run order and fsynced together.
+const BATCH: usize = 64;
+
+fn metric_names() -> Vec<String> {
+    metric_fields(&Metrics::default())
+        .into_iter()
+        .map(|(k, _)| k)
+        .collect()
+}
+
+/// One run, as its `results.csv` row and status. A panic inside the run marks it failed.
+fn run_one(sweep: &Sweep, index: usize) -> (Vec<String>, String) {
+    let start = Instant::now();
+    let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<Metrics, (String, String)> {
+        let scenario = sweep
+            .scenario(index)
+            .map_err(|e| ("failed".into(), format!("{e:#}")))?;
+        let sim = scenario
+            .simulation()
+            .map_err(|e| ("failed".into(), e.to_string()))?;
+        match sim.run(|_| {}) {
+            Ok(summary) => Ok(summary.metrics),
+            Err(e @ SimError::Diverged { .. }) => Err(("diverged".into(), e.to_string())),
+            Err(e) => Err(("failed".into(), e.to_string())),
+        }
+    }))
+    .unwrap_or_else(|_| Err(("failed".into(), "internal error: the run panicked".into())));
+    let mut row = vec![index.to_string()];
+    row.extend(sweep.values(index).iter().map(table::value_field));
+    let status = match outcome {
+        Ok(metrics) => {
+            row.extend(["ok".to_string(), String::new()]);
+            row.extend(
+                metric_fields(&metrics)
+                    .into_iter()
+                    .map(|(_, v)| table::number_field(v)),
+            );
+            "ok".to_string()
+        }
+        Err((status, message)) => {
+            row.extend([status.clone(), table::field(&message)]);
+            row.extend(metric_names().iter().map(|_| String::new()));
+            status
+        }
+    };
+    row.push(table::number_field(start.elapsed().as_secs_f64()));
+    (row, status)
+}
+
+/// Progress on a terminal: runs done, rate and remaining time, while `work` runs.
+fn with_progress<T>(
+    enabled: bool,
+    total: usize,
+    done: &AtomicUsize,
+    work: impl FnOnce() -> T,
+) -> T {
+    if !enabled {
+        return work();
+    }
+    let finished = AtomicBool::new(false);
+    let start = Instant::now();
+    std::thread::scope(|scope| {
+        scope.spawn(|| {
+            while !finished.load(Ordering::Relaxed) {
+                std::thread::sleep(Duration::from_millis(200));
+                let n = done.load(Ordering::Relaxed);
+                let rate = n as f64 / start.elapsed().as_secs_f64().max(1e-9);
+                let eta = (total - n.min(total)) as f64 / rate.max(1e-9);
+                eprint!("\r  runs {n}/{total}  {rate:.1}/s  ETA {eta:.0} s   ");
+            }
+            eprint!("\r{:60}\r", "");
+        });
+        let result = work();
+        finished.store(true, Ordering::Relaxed);
+        result
+    })
+}
+
+/// Runs `mobman sweep`; returns whether every run succeeded.
+pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
+    let sweep = Sweep::load(path)?;
+    let total = sweep.len();
+    let mine: Vec<usize> = (0..total)
+        .filter(|i| i % opts.shard.n == opts.shard.k - 1)
+        .collect();
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(jobs) = opts.jobs {
+        pool = pool.num_threads(jobs);
+    }
+    let pool = pool.build().context("cannot start the worker threads")?;
+    // Every run is built and checked before the first one starts.
+    pool.install(|| {
+        (0..total).into_par_iter().try_for_each(|i| {
+            sweep
+                .scenario(i)?
+                .simulation()
+                .map(|_| ())
+                .map_err(anyhow::Error::from)
+        })
+    })
+    .with_context(|| format!("in sweep file {}", path.display()))?;
+
+    let stem = path
+        .file_stem()
+        .map_or("sweep".into(), |s| s.to_string_lossy().into_owned());
+    let dir = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("out").join(stem));
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let (results, partial) = (dir.join("results.csv"), dir.join("results.partial.csv"));
+    let header = table::header(&sweep.keys(), &metric_names()).join(",");
+    let keys = sweep.keys();
+    let (grid_keys, random_keys) = keys.split_at(sweep.grid_dims());
+    let mut manifest = Manifest {
+        fingerprint: sweep.fingerprint.clone(),
+        sweep: path.display().to_string(),
+        runs: total,
+        shard: [opts.shard.k, opts.shard.n],
+        grid_keys: grid_keys.to_vec(),
+        random_keys: random_keys.to_vec(),
+        complete: false,
+        ok: 0,
+        diverged: 0,
+        failed: 0,
+    };
+
+    let mut done: Vec<(usize, String)> = Vec::new();
+    let mut valid_bytes = 0;
+    if opts.resume {
+        let old = Manifest::read(&dir)?;
+        if old.fingerprint != manifest.fingerprint || old.shard != manifest.shard {
+            bail!(
+                "{} holds a different sweep or shard; resume it with the same sweep file and --shard",
+                dir.display()
+            );
+        }
+        if old.complete {
+            report(&old, opts.quiet);
+            return Ok(old.ok == old.runs_in_shard());
+        }
+        if let Ok(text) = std::fs::read_to_string(&partial) {
+            (valid_bytes, done) = table::finished_rows(&text, &header, &mine)?;
+        }
+    } else if results.exists() || partial.exists() {
+        bail!(
+            "{} already holds sweep results: pass --resume to continue them, or choose another --out",
+            dir.display()
+        );
+    }
+    for (_, status) in &done {
+        manifest.count(status);
+    }
+    manifest.write(&dir)?;
+
+    let mut file = OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&partial)
+        .with_context(|| format!("cannot open {}", partial.display()))?;
+    // Drop a row a crash cut short, then continue after the finished ones.
+    file.set_len(valid_bytes as u64)?;
+    if valid_bytes == 0 {
+        writeln!(file, "{header}")?;
+    }
+    let remaining = &mine[done.len()..];
+    let counter = AtomicUsize::new(done.len());
+    let progress = !opts.quiet && std::io::stderr().is_terminal();
+    let start = Instant::now();
+    with_progress(progress, mine.len(), &counter, || -> anyhow::Result<()> {
+        for batch in remaining.chunks(BATCH) {
+            let rows: Vec<(Vec<String>, String)> = pool.install(|| {
+                batch
+                    .par_iter()
+                    .map(|&i| {
+                        let row = run_one(&sweep, i);
+                        counter.fetch_add(1, Ordering::Relaxed);
+                        row
+                    })
+                    .collect()
+            });
+            let mut text = Vec::new();
+            for (row, status) in &rows {
+                table::write_line(&mut text, row)?;
+                manifest.count(status);
+            }
+            file.write_all(&text)?;
+            file.sync_data()
+                .with_context(|| format!("cannot flush {}", partial.display()))?;
+        }
+        Ok(())
+    })?;
+    drop(file);
+    std::fs::rename(&partial, &results).with_context(|| {
+        format!(
+            "cannot rename {} to {}",
+            partial.display(),
+            results.display()
+        )
+    })?;
+    manifest.complete = true;
+    manifest.write(&dir)?;
+    if !opts.no_plots {
+        super::plots::write_all(&dir, &manifest)?;
+    }
+    if !opts.quiet {
+        let n = remaining.len();
+        println!(
+            "{n} runs in {:.1} s ({:.1} runs/s), results in {}",
+            start.elapsed().as_secs_f64(),
+            n as f64 / start.elapsed().as_secs_f64().max(1e-9),
+            results.display()
+        );
+    }
+    report(&manifest, opts.quiet);
+    Ok(manifest.ok == manifest.runs_in_shard())
+}
+
+/// The final line: how many runs of the shard succeeded and failed.
+fn report(m: &Manifest, quiet: bool) {
+    let line = format!(
+        "{} runs: {} ok, {} diverged, {} failed",
+        m.runs_in_shard(),
+        m.ok,
+        m.diverged,
+        m.failed
+    );
+    if m.ok == m.runs_in_shard() {
+        if !quiet {
+            println!("{line}");
+        }
+    } else {
+        eprintln!("{line}");
+    }
+}
+
+impl Manifest {
+    /// Runs that belong to this shard.
+    pub fn runs_in_shard(&self) -> usize {
+        let [k, n] = self.shard;
+        (self.runs + n - k) / n
+    }
+}

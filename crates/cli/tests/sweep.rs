@@ -1,0 +1,219 @@
+//! `mobman sweep` and `mobman merge`: determinism, resume, shards, failures.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn mobman(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+/// A short base scenario and a sweep over it, written into `dir`.
+fn setup(dir: &Path, sweep: &str) -> PathBuf {
+    let scenarios = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let base = std::fs::read_to_string(scenarios.join("paper-circle.toml")).unwrap();
+    std::fs::write(
+        dir.join("base.toml"),
+        base.replace("duration = 60.0", "duration = 4.0"),
+    )
+    .unwrap();
+    let path = dir.join("sweep.toml");
+    std::fs::write(&path, format!("base = \"base.toml\"\n{sweep}")).unwrap();
+    path
+}
+
+const GRID: &str = "[grid]\n\"controller.kd\" = [100.0, 300.0]\n\"controller.k1\" = [0.5, 1.0, 2.0]\n\n[random]\ncount = 2\nseed = 7\n\"terrain.lateral_friction\" = { min = 0.3, max = 0.7 }\n";
+
+/// `results.csv` without its `wall_s` column (the only one that may differ between runs).
+fn results_without_wall(dir: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(dir.join("results.csv")).unwrap();
+    text.lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
+        .collect()
+}
+
+fn sweep(dir: &Path, out: &str, extra: &[&str]) -> Output {
+    let mut args = vec!["sweep", "sweep.toml", "--out", out, "--quiet"];
+    args.extend(extra);
+    mobman(&args, dir)
+}
+
+#[test]
+fn results_do_not_depend_on_the_number_of_threads() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(dir.path(), GRID);
+    assert!(sweep(dir.path(), "one", &["--jobs", "1"]).status.success());
+    assert!(
+        sweep(dir.path(), "two", &["--jobs", "2", "--no-plots"])
+            .status
+            .success()
+    );
+    let (a, b) = (
+        results_without_wall(&dir.path().join("one")),
+        results_without_wall(&dir.path().join("two")),
+    );
+    assert_eq!(a.len(), 13);
+    assert_eq!(a, b);
+    assert!(a[0].starts_with(
+        "run,controller.k1,controller.kd,terrain.lateral_friction,status,message,position_error_rms"
+    ));
+    assert!(
+        dir.path()
+            .join("one/sweep_scatter_terrain_lateral_friction.png")
+            .exists()
+    );
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_without_redoing_finished_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(dir.path(), GRID);
+    assert!(sweep(dir.path(), "full", &["--no-plots"]).status.success());
+    let full = dir.path().join("full");
+    // Simulate a crash: five finished rows, then half a row, and an incomplete manifest.
+    let text = std::fs::read_to_string(full.join("results.csv")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let cut = dir.path().join("cut");
+    std::fs::create_dir(&cut).unwrap();
+    let partial = format!("{}\n{}", lines[..6].join("\n"), &lines[6][..20]);
+    std::fs::write(cut.join("results.partial.csv"), partial).unwrap();
+    let manifest = std::fs::read_to_string(full.join("sweep.json")).unwrap();
+    let manifest = manifest.replace("\"complete\": true", "\"complete\": false");
+    std::fs::write(cut.join("sweep.json"), manifest).unwrap();
+    // Without --resume the directory is protected.
+    let refused = sweep(dir.path(), "cut", &[]);
+    assert!(!refused.status.success());
+    assert!(String::from_utf8_lossy(&refused.stderr).contains("--resume"));
+    let out = sweep(dir.path(), "cut", &["--resume", "--no-plots"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(results_without_wall(&cut), results_without_wall(&full));
+    // The five finished rows were kept as they were, wall time included.
+    let resumed = std::fs::read_to_string(cut.join("results.csv")).unwrap();
+    assert_eq!(resumed.lines().take(6).collect::<Vec<_>>(), lines[..6]);
+    assert!(!cut.join("results.partial.csv").exists());
+}
+
+#[test]
+fn shards_merge_into_the_unsharded_result() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(dir.path(), GRID);
+    assert!(sweep(dir.path(), "all", &["--no-plots"]).status.success());
+    for k in ["1/3", "2/3", "3/3"] {
+        let out = format!("shard{}", &k[..1]);
+        assert!(
+            sweep(dir.path(), &out, &["--shard", k, "--no-plots"])
+                .status
+                .success()
+        );
+    }
+    let missing = mobman(
+        &["merge", "shard1", "shard3", "--out", "merged", "--no-plots"],
+        dir.path(),
+    );
+    assert!(!missing.status.success());
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("2/3"));
+    let twice = mobman(
+        &[
+            "merge",
+            "shard1",
+            "shard1",
+            "shard3",
+            "--out",
+            "merged",
+            "--no-plots",
+        ],
+        dir.path(),
+    );
+    assert!(!twice.status.success());
+    let merged = mobman(
+        &["merge", "shard1", "shard2", "shard3", "--out", "merged"],
+        dir.path(),
+    );
+    assert!(
+        merged.status.success(),
+        "{}",
+        String::from_utf8_lossy(&merged.stderr)
+    );
+    assert_eq!(
+        results_without_wall(&dir.path().join("merged")),
+        results_without_wall(&dir.path().join("all"))
+    );
+    // A shard of another sweep is refused.
+    setup(
+        dir.path(),
+        "[grid]\n\"controller.kd\" = [100.0, 200.0, 300.0]\n",
+    );
+    assert!(
+        sweep(dir.path(), "other", &["--shard", "2/3", "--no-plots"])
+            .status
+            .success()
+    );
+    let mixed = mobman(
+        &["merge", "shard1", "other", "shard3", "--out", "mixed"],
+        dir.path(),
+    );
+    assert!(!mixed.status.success());
+    assert!(String::from_utf8_lossy(&mixed.stderr).contains("not a shard of the same sweep"));
+}
+
+#[test]
+fn a_diverging_run_is_recorded_and_the_others_go_on() {
+    let dir = tempfile::tempdir().unwrap();
+    let grid = "[grid]\n\"solver.method\" = [\"bdf\", \"rk4\"]\n\"solver.step\" = [0.002]\n";
+    setup(dir.path(), grid);
+    let out = sweep(dir.path(), "res", &["--no-plots"]);
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("2 runs: 1 ok, 1 diverged, 0 failed"),
+        "{stderr}"
+    );
+    let rows = results_without_wall(&dir.path().join("res"));
+    assert!(rows[1].contains(",ok,"), "{}", rows[1]);
+    assert!(
+        rows[2].contains(",diverged,") && rows[2].contains("diverged at t ="),
+        "{}",
+        rows[2]
+    );
+}
+
+#[test]
+fn bad_sweeps_are_refused_before_any_run() {
+    let dir = tempfile::tempdir().unwrap();
+    for (sweep_text, needle) in [
+        ("[grid]\n\"controller.kx\" = [1.0]\n", "kx"),
+        (
+            "[grid]\n\"arm.link_masses.7\" = [1.0]\n",
+            "arm.link_masses.7",
+        ),
+        (
+            "[grid]\n\"controller.kd\" = [100.0, -1.0]\n",
+            "run 1 (controller.kd = -1.0)",
+        ),
+        ("[grid]\n\"controller.kd\" = []\n", "non-empty array"),
+        (
+            "[random]\ncount = 3\n\"terrain.gravity\" = { min = 2.0, max = 1.0 }\n",
+            "terrain.gravity",
+        ),
+        ("[random]\ncount = 0\n", "count"),
+        ("[gird]\n", "gird"),
+    ] {
+        setup(dir.path(), sweep_text);
+        let out = sweep(dir.path(), "res", &[]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && stderr.contains(needle),
+            "{needle}: {stderr}"
+        );
+        assert!(stderr.contains("sweep.toml"), "{stderr}");
+        assert!(!stderr.contains("panicked"));
+        assert!(!dir.path().join("res/results.partial.csv").exists());
+    }
+}
