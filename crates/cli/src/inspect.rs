@@ -1,5 +1,6 @@
 //! `mobman inspect`: every model term at given states, as JSON.
 
+use std::io::Write;
 use std::path::Path;
 
 use anyhow::{Context, bail};
@@ -120,6 +121,7 @@ pub fn run(scenario: Option<&Path>, state: &Path) -> anyhow::Result<()> {
     } else {
         out.remove(0)
     };
-    println!("{}", serde_json::to_string_pretty(&value)?);
+    let mut out = std::io::stdout().lock();
+    writeln!(out, "{}", serde_json::to_string_pretty(&value)?).context("cannot write to stdout")?;
     Ok(())
 }

@@ -1,5 +1,13 @@
 //! `mobman`: simulate and inspect a skid-steering mobile manipulator from scenario files.
 
+/// Prints a line on stdout; a closed stdout (`mobman run | head`) is not an error.
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 mod atomic;
 mod figures;
 mod inspect;

@@ -40,6 +40,7 @@ pub fn metric_fields(m: &Metrics) -> Vec<(String, f64)> {
         ("position_error", &m.position),
         ("heading_error", &m.heading),
         ("joint_error", &m.joints),
+        ("lateral_velocity", &m.lateral_velocity),
     ] {
         fields.push((format!("{name}_rms"), e.rms));
         fields.push((format!("{name}_max"), e.max));

@@ -116,7 +116,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     if !opts.quiet {
         let m = &summary.metrics;
         let s = &summary.stats;
-        println!(
+        say!(
             "{}: {:.1} s simulated in {:.1} ms ({} steps, {} right-hand sides)",
             scenario.name,
             sim.duration,
@@ -124,23 +124,29 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
             s.steps,
             s.rhs_evals
         );
-        println!(
+        say!(
             "  platform position error: rms {:.4} m, max {:.4} m, final {:.4} m",
-            m.position.rms, m.position.max, m.position.last
+            m.position.rms,
+            m.position.max,
+            m.position.last
         );
-        println!(
+        say!(
             "  heading error:           rms {:.4} rad, final {:.4} rad",
-            m.heading.rms, m.heading.last
+            m.heading.rms,
+            m.heading.last
         );
-        println!(
+        say!(
             "  joint error |e_q|:       rms {:.4} rad, final {:.2e} rad",
-            m.joints.rms, m.joints.last
+            m.joints.rms,
+            m.joints.last
         );
-        println!(
+        say!(
             "  max |u1|,|u2| {:.2} N·m, max |tau| {:.2} N·m, max |u3| {:.1e} (factitious, must be 0)",
-            m.max_side_torque, m.max_joint_torque, m.max_factitious
+            m.max_side_torque,
+            m.max_joint_torque,
+            m.max_factitious
         );
-        println!("  results in {}", dir.display());
+        say!("  results in {}", dir.display());
     }
     Ok(true)
 }

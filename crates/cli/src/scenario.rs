@@ -6,7 +6,8 @@ use std::path::Path;
 
 use anyhow::Context;
 use arm5r_model::ArmParams;
-use mobman_sim::{Controllers, References, Simulation, Solver, State};
+use mobman_dynamics::Robot;
+use mobman_sim::{Controllers, Noise, References, Sensing, Simulation, Solver, State};
 use rex_model::{PlatformParams, Terrain};
 use serde::{Deserialize, Serialize};
 
@@ -35,6 +36,11 @@ pub struct Scenario {
     pub initial: Initial,
     /// Controller choice and gains.
     pub controller: Controller,
+    /// What the controller believes about the robot, where it differs from the plant.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub controller_model: Option<ModelOverrides>,
+    /// Noisy measurements and a sampled-data controller.
+    pub sensing: SensingSection,
     /// Integration method and tolerances.
     pub solver: SolverSection,
     /// What is written.
@@ -53,6 +59,8 @@ impl Default for Scenario {
             arm_trajectory: ArmTrajectory::default(),
             initial: Initial::default(),
             controller: Controller::default(),
+            controller_model: None,
+            sensing: SensingSection::default(),
             solver: SolverSection::default(),
             output: Output::default(),
         }
@@ -60,7 +68,7 @@ impl Default for Scenario {
 }
 
 /// `[trajectory]`: `kind = "circle"` with `radius`, `rate`; `kind = "square"` with `side`,
-/// `speed`.
+/// `speed`; `kind = "line"` (along +x from the origin) with `speed`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Trajectory {
@@ -149,6 +157,9 @@ pub struct Controller {
     pub kd: f64,
     /// Arm reference gain `Λ = lambda I_5`.
     pub lambda: f64,
+    /// `artificial-constraint` only: the assumed longitudinal offset of the instantaneous
+    /// centre of rotation, and of the tracked point [m].
+    pub x0: f64,
 }
 
 impl Default for Controller {
@@ -160,6 +171,7 @@ impl Default for Controller {
             dynamic: "factitious-force".into(),
             kd: 300.0,
             lambda: 1.0,
+            x0: 0.2,
         }
     }
 }
@@ -190,6 +202,64 @@ impl Default for SolverSection {
             max_step: Solver::DEFAULT_MAX_STEP,
             step: 5e-5,
         }
+    }
+}
+
+/// `[sensing]`: Gaussian noise on what the controller measures (standard deviations per group)
+/// and the controller's rate. Without `rate` the controller is continuous and exact.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensingSection {
+    /// Controller rate [Hz]; absent: continuous control.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rate: Option<f64>,
+    /// Noise on x, y [m].
+    pub position: f64,
+    /// Noise on θ [rad].
+    pub heading: f64,
+    /// Noise on the joint angles [rad].
+    pub joints: f64,
+    /// Noise on the reduced velocities `(η, q̇_r)` [m/s, rad/s].
+    pub velocities: f64,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+impl SensingSection {
+    fn sensing(&self) -> Result<Option<Sensing>, InvalidValue> {
+        let noise = Noise {
+            position: self.position,
+            heading: self.heading,
+            joints: self.joints,
+            velocities: self.velocities,
+        };
+        for (name, v) in [
+            ("position", noise.position),
+            ("heading", noise.heading),
+            ("joints", noise.joints),
+            ("velocities", noise.velocities),
+        ] {
+            check(
+                &format!("sensing.{name}"),
+                v,
+                v >= 0.0,
+                "a finite number ≥ 0",
+            )?;
+        }
+        let Some(rate) = self.rate else {
+            if noise != Noise::default() {
+                let allowed =
+                    "0 unless `sensing.rate` is given: noise is drawn at the controller's ticks";
+                return Err(invalid("sensing", "(noise without a rate)", allowed));
+            }
+            return Ok(None);
+        };
+        check("sensing.rate", rate, rate > 0.0, "a finite number > 0 [Hz]")?;
+        Ok(Some(Sensing {
+            rate,
+            noise,
+            seed: self.seed,
+        }))
     }
 }
 
@@ -271,23 +341,104 @@ fn one_of(key: &str, value: &str, known: &[&str]) -> Result<(), InvalidValue> {
     }
 }
 
+/// `section` with the keys of `overrides` replaced; errors name `controller_model.<table>.<key>`.
+fn overridden<T>(
+    section: &T,
+    overrides: Option<&toml::Table>,
+    table: &str,
+) -> Result<T, InvalidValue>
+where
+    T: Clone + Serialize + serde::de::DeserializeOwned,
+{
+    let Some(overrides) = overrides else {
+        return Ok(section.clone());
+    };
+    let Ok(toml::Value::Table(mut base)) = toml::Value::try_from(section) else {
+        return Err(invalid(table, "?", "a table"));
+    };
+    for (key, value) in overrides {
+        let full = format!("controller_model.{table}.{key}");
+        if !base.contains_key(key) {
+            return Err(invalid(full, value, &format!("a key of [{table}]")));
+        }
+        base.insert(key.clone(), value.clone());
+    }
+    toml::Value::Table(base).try_into().map_err(|e| {
+        invalid(
+            format!("controller_model.{table}"),
+            "(overrides)",
+            &e.to_string(),
+        )
+    })
+}
+
+/// A robot from its three descriptions; errors are keyed under `prefix` (`""` for the plant).
+fn build_robot(
+    platform: &PlatformParams,
+    arm: &ArmParams,
+    terrain: &Terrain,
+    prefix: &str,
+) -> Result<Robot, InvalidValue> {
+    use mobman_dynamics::Error as E;
+    let keyed = |table: &str, e: &rex_model::Error| match e {
+        rex_model::Error::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => invalid(format!("{prefix}{table}.{name}"), value, allowed),
+        other => invalid(
+            format!("{prefix}{table}"),
+            "(this choice)",
+            &other.to_string(),
+        ),
+    };
+    let platform = rex_model::Platform::new(platform.clone()).map_err(|e| keyed("platform", &e))?;
+    Robot::new(platform, arm.clone(), terrain.clone()).map_err(|e| match e {
+        E::Platform(e) => keyed("platform", &e),
+        E::Terrain(e) => keyed("terrain", &e),
+        E::InvalidArmParameter {
+            name,
+            index,
+            value,
+            allowed,
+        } => invalid(format!("{prefix}arm.{name}.{index}"), value, allowed),
+        other => invalid(format!("{prefix}arm"), "(this choice)", &other.to_string()),
+    })
+}
+
+/// `[controller_model]`: parts of the robot's description the controller believes differently
+/// from the plant, e.g. `[controller_model.terrain] lateral_friction = 0.3`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelOverrides {
+    /// Keys of `[platform]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub platform: Option<toml::Table>,
+    /// Keys of `[arm]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arm: Option<toml::Table>,
+    /// Keys of `[terrain]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terrain: Option<toml::Table>,
+}
+
 /// Names of the trajectory kinds, kinematic and dynamic controllers a scenario may ask for.
-pub const TRAJECTORY_KINDS: [&str; 2] = ["circle", "square"];
+pub const TRAJECTORY_KINDS: [&str; 3] = ["circle", "square", "line"];
 /// Known kinematic controllers.
 pub const KINEMATIC_CONTROLLERS: [&str; 1] = ["samson"];
 /// Known dynamic controllers.
-pub const DYNAMIC_CONTROLLERS: [&str; 1] = ["factitious-force"];
+pub const DYNAMIC_CONTROLLERS: [&str; 2] = ["factitious-force", "artificial-constraint"];
 /// Known integration methods.
 pub const SOLVERS: [&str; 2] = ["bdf", "rk4"];
 
 impl Trajectory {
     fn validate(&self) -> Result<(), InvalidValue> {
         one_of("trajectory.kind", &self.kind, &TRAJECTORY_KINDS)?;
-        let circle = self.kind == "circle";
+        let (circle, square) = (self.kind == "circle", self.kind == "square");
         let keys = [
             ("radius", self.radius, circle),
             ("rate", self.rate, circle),
-            ("side", self.side, !circle),
+            ("side", self.side, square),
             ("speed", self.speed, !circle),
         ];
         for (name, value, needed) in keys {
@@ -392,10 +543,13 @@ impl Scenario {
                 ctl::Circle::new(t.radius.unwrap_or(f64::NAN), t.rate.unwrap_or(f64::NAN))
                     .map_err(keyed("trajectory"))?,
             ),
-            _ => Box::new(
+            "square" => Box::new(
                 ctl::Square::new(t.side.unwrap_or(f64::NAN), t.speed.unwrap_or(f64::NAN))
                     .map_err(keyed("trajectory"))?,
             ),
+            _ => {
+                Box::new(ctl::Line::new(t.speed.unwrap_or(f64::NAN)).map_err(keyed("trajectory"))?)
+            }
         };
         let a = &self.arm_trajectory;
         let joints = Box::new(ctl::SineArm {
@@ -404,13 +558,27 @@ impl Scenario {
             frequency: a.frequency.into(),
         });
         let c = &self.controller;
-        let controllers = Controllers {
-            kinematic: Box::new(
-                ctl::Samson::new(c.k1, c.k2, plant.platform().params().half_width)
-                    .map_err(keyed("controller"))?,
+        let model = self.controller_robot()?;
+        let believed = model.as_ref().unwrap_or(&plant);
+        let samson = ctl::Samson::new(c.k1, c.k2, believed.platform().params().half_width)
+            .map_err(keyed("controller"))?;
+        let (kinematic, dynamic): (
+            Box<dyn ctl::KinematicController>,
+            Box<dyn ctl::DynamicController>,
+        ) = match c.dynamic.as_str() {
+            "artificial-constraint" => (
+                Box::new(ctl::PointAhead::new(samson, c.x0).map_err(keyed("controller"))?),
+                Box::new(ctl::ArtificialConstraint::new(c.kd, c.x0).map_err(keyed("controller"))?),
             ),
+            _ => (
+                Box::new(samson),
+                Box::new(ctl::FactitiousForce::new(c.kd).map_err(keyed("controller"))?),
+            ),
+        };
+        let controllers = Controllers {
+            kinematic,
             arm: ctl::SlotineLi::new(c.lambda).map_err(keyed("controller"))?,
-            dynamic: Box::new(ctl::FactitiousForce::new(c.kd).map_err(keyed("controller"))?),
+            dynamic,
         };
         let mut initial = State::zeros();
         initial
@@ -430,42 +598,32 @@ impl Scenario {
         };
         Ok(Simulation {
             plant,
-            model: None,
+            model,
             references: References { platform, joints },
             controllers,
             initial,
             duration: self.duration,
             solver,
             sample_period: self.output.sample_period,
+            sensing: self.sensing.sensing()?,
         })
     }
 
     /// The robot this scenario describes, with library errors turned into keyed errors.
-    pub fn robot(&self) -> Result<mobman_dynamics::Robot, InvalidValue> {
-        use mobman_dynamics::Error as E;
-        let keyed = |table: &str, e: &rex_model::Error| match e {
-            rex_model::Error::InvalidParameter {
-                name,
-                value,
-                allowed,
-            } => invalid(format!("{table}.{name}"), value, allowed),
-            other => invalid(table, "(this choice)", &other.to_string()),
+    pub fn robot(&self) -> Result<Robot, InvalidValue> {
+        build_robot(&self.platform, &self.arm, &self.terrain, "")
+    }
+
+    /// The controller's model of the robot: the plant's description with the overrides of
+    /// `[controller_model]`; `None` without that table (the controller then uses the plant).
+    pub fn controller_robot(&self) -> Result<Option<Robot>, InvalidValue> {
+        let Some(o) = &self.controller_model else {
+            return Ok(None);
         };
-        let platform =
-            rex_model::Platform::new(self.platform.clone()).map_err(|e| keyed("platform", &e))?;
-        mobman_dynamics::Robot::new(platform, self.arm.clone(), self.terrain.clone()).map_err(|e| {
-            match e {
-                E::Platform(e) => keyed("platform", &e),
-                E::Terrain(e) => keyed("terrain", &e),
-                E::InvalidArmParameter {
-                    name,
-                    index,
-                    value,
-                    allowed,
-                } => invalid(format!("arm.{name}.{index}"), value, allowed),
-                other => invalid("arm", "(this choice)", &other.to_string()),
-            }
-        })
+        let platform = overridden(&self.platform, o.platform.as_ref(), "platform")?;
+        let arm = overridden(&self.arm, o.arm.as_ref(), "arm")?;
+        let terrain = overridden(&self.terrain, o.terrain.as_ref(), "terrain")?;
+        build_robot(&platform, &arm, &terrain, "controller_model.").map(Some)
     }
 }
 

@@ -248,3 +248,101 @@ fn inspect_rejects_bad_states() {
         assert_clean_error(&out, needles);
     }
 }
+
+#[test]
+fn a_controller_model_equal_to_the_plant_gives_the_nominal_run_bit_for_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let short = |t: String| t.replace("duration = 60.0", "duration = 3.0");
+    let nominal = scenario_with(dir.path(), short);
+    let out = mobman(
+        &[
+            "run",
+            nominal.to_str().unwrap(),
+            "--out",
+            "a",
+            "--no-plots",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success());
+    let same = scenario_with(dir.path(), |t| {
+        format!(
+            "{}\n[controller_model.terrain]\nlateral_friction = 0.5\n",
+            short(t)
+        )
+    });
+    let out = mobman(
+        &[
+            "run",
+            same.to_str().unwrap(),
+            "--out",
+            "b",
+            "--no-plots",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let read = |d: &str| std::fs::read(dir.path().join(d).join("trajectory.csv")).unwrap();
+    assert_eq!(read("a"), read("b"));
+    let other = scenario_with(dir.path(), |t| {
+        format!(
+            "{}\n[controller_model.terrain]\nlateral_friction = 0.3\n",
+            short(t)
+        )
+    });
+    let out = mobman(
+        &[
+            "run",
+            other.to_str().unwrap(),
+            "--out",
+            "c",
+            "--no-plots",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success());
+    assert_ne!(read("a"), read("c"));
+}
+
+#[test]
+fn bad_controller_model_and_sensing_values_are_named() {
+    let dir = tempfile::tempdir().unwrap();
+    for (extra, needles) in [
+        (
+            "[controller_model.terrain]\nlateral_frction = 0.3",
+            &["controller_model.terrain.lateral_frction"][..],
+        ),
+        (
+            "[controller_model.platform]\nmass = -1.0",
+            &["controller_model.platform.mass", "> 0"],
+        ),
+        ("[controller_model.robot]\nmass = 1.0", &["robot"]),
+        ("[sensing]\nposition = 0.01", &["sensing", "rate"]),
+        ("[sensing]\nrate = 0.0", &["sensing.rate", "> 0"]),
+        (
+            "[sensing]\nrate = 100.0\njoints = -1.0",
+            &["sensing.joints", "≥ 0"],
+        ),
+        (
+            "[controller]\ndynamic = \"pid\"",
+            &["controller.dynamic", "artificial-constraint"],
+        ),
+    ] {
+        let path = scenario_with(dir.path(), |t| {
+            // A second [controller] table is a TOML error; edit the existing one instead.
+            if extra.starts_with("[controller]") {
+                t.replace("dynamic = \"factitious-force\"", "dynamic = \"pid\"")
+            } else {
+                format!("{t}\n{extra}\n")
+            }
+        });
+        let out = mobman(
+            &["run", path.to_str().unwrap(), "--quiet", "--no-plots"],
+            dir.path(),
+        );
+        assert_clean_error(&out, needles);
+    }
+}

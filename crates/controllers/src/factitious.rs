@@ -1,6 +1,6 @@
 //! The dynamic level: the factitious-force controller (spec §6.3).
 
-use mobman_dynamics::{Reduced, Vector8};
+use mobman_dynamics::{Reduced, Robot, Vector8, Vector10};
 use rex_model::{Vector3, Vector5};
 
 use crate::{ArmReference, Error, KinematicReference, positive};
@@ -8,7 +8,11 @@ use crate::{ArmReference, Error, KinematicReference, positive};
 /// Everything a dynamic controller sees at one instant.
 #[derive(Clone, Copy, Debug)]
 pub struct ControlInput<'a> {
-    /// The reduced model at the measured state (the controller's own model of the robot).
+    /// The controller's own model of the robot.
+    pub robot: &'a Robot,
+    /// Measured generalized coordinates.
+    pub q: &'a Vector10,
+    /// The reduced model of `robot` at the measured state.
     pub model: &'a Reduced,
     /// Measured reduced velocities `w = (η, q̇_r)`.
     pub w: &'a Vector8,

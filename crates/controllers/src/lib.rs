@@ -7,6 +7,8 @@
 //! - [`DynamicController`]: the reduced model, the state and the references give side torques,
 //!   joint torques and the rate of the controller's own state. [`FactitiousForce`] implements it
 //!   (spec §6.3), holding the factitious input `u3` at zero for any admissible `(G3, B3)`.
+//! - [`ArtificialConstraint`] with [`PointAhead`]: the classic rival, designed on an artificial
+//!   constraint on lateral slip (after Caracciolo, De Luca and Iannitti, 1999).
 //! - Desired motions with exact derivatives: [`Circle`], [`Square`] for the platform
 //!   ([`PlatformTrajectory`]), [`SineArm`] for the joints ([`JointTrajectory`]).
 //!
@@ -24,17 +26,19 @@
 #![deny(missing_docs)]
 
 mod arm;
+mod artificial;
 mod error;
 mod factitious;
 mod samson;
 mod trajectory;
 
 pub use arm::{ArmReference, SlotineLi};
+pub use artificial::{ArtificialConstraint, PointAhead};
 pub use error::Error;
 pub use factitious::{ControlInput, ControlOutput, DynamicController, FactitiousForce};
 pub use samson::{KinematicController, KinematicReference, Samson, wrap_angle};
 pub use trajectory::{
-    Circle, JointReference, JointTrajectory, PlatformTrajectory, SineArm, Square, Unicycle,
+    Circle, JointReference, JointTrajectory, Line, PlatformTrajectory, SineArm, Square, Unicycle,
 };
 
 /// Checks that a parameter is finite and > 0.

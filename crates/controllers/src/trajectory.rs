@@ -78,6 +78,31 @@ impl PlatformTrajectory for Circle {
     }
 }
 
+/// A straight line from the origin along +x at speed `V`: `x_d = V t`, `y_d = 0`, `θ_d = 0`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Line {
+    speed: f64,
+}
+
+impl Line {
+    /// A line driven at `speed` > 0.
+    pub fn new(speed: f64) -> Result<Self, Error> {
+        Ok(Self {
+            speed: positive("speed", speed)?,
+        })
+    }
+}
+
+impl PlatformTrajectory for Line {
+    fn desired(&self, t: f64, _piece: usize) -> Unicycle {
+        Unicycle {
+            x: self.speed * t,
+            v: self.speed,
+            ..Default::default()
+        }
+    }
+}
+
 /// The paper's square: side `L` at speed `V` from the origin heading +x, turning left by π/2
 /// every `L/V` seconds, repeating.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -198,10 +223,11 @@ mod tests {
 
     #[test]
     fn desired_motions_are_consistent_unicycles() {
-        let trajectories: [(&dyn PlatformTrajectory, f64); 3] = [
+        let trajectories: [(&dyn PlatformTrajectory, f64); 4] = [
             (&Circle::new(10.0, 0.1).unwrap(), 3.7),
             (&Circle::new(2.0, -0.5).unwrap(), 1.3),
             (&Square::new(10.0, 1.0).unwrap(), 23.0),
+            (&Line::new(0.7).unwrap(), 4.0),
         ];
         for (traj, t) in trajectories {
             let piece = traj.discontinuities(t).len();

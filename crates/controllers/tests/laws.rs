@@ -78,7 +78,7 @@ proptest! {
         let dq_r: Vector5 = w.fixed_rows::<5>(3).into_owned();
         let arm = SlotineLi::new(1.0).unwrap().reference(&joints, &q_r, &dq_r);
         let ctl = FactitiousForce::new(kd).unwrap();
-        let out = ctl.control(&ControlInput { model: &model, w: &w, platform: &platform, arm: &arm, state: eta3r }).unwrap();
+        let out = ctl.control(&ControlInput { robot: &robot, q: &q, model: &model, w: &w, platform: &platform, arm: &arm, state: eta3r }).unwrap();
         prop_assert!(out.u[2].abs() < 1e-9 * (1.0 + out.u.norm()), "u3 = {}", out.u[2]);
 
         // The plant only feels the real inputs.

@@ -18,7 +18,7 @@ fn paper_circle(c: &mut Criterion) {
     group.bench_function("paper_circle_rhs (one closed-loop evaluation)", |b| {
         b.iter(|| {
             closed_loop
-                .evaluate(1.0, std::hint::black_box(&sim.initial), 0)
+                .evaluate(1.0, std::hint::black_box(&sim.initial), 0, None)
                 .unwrap()
         })
     });

@@ -1,8 +1,8 @@
 //! The closed loop of spec §7: plant, kinematic, arm and dynamic controllers at one instant.
 
 use mobman_controllers::{
-    ControlInput, DynamicController, JointTrajectory, KinematicController, PlatformTrajectory,
-    SlotineLi, Unicycle,
+    ControlInput, ControlOutput, DynamicController, JointTrajectory, KinematicController,
+    PlatformTrajectory, SlotineLi, Unicycle,
 };
 use mobman_dynamics::{Reduced, Robot, Vector8, Vector10};
 use nalgebra::SVector;
@@ -104,9 +104,16 @@ pub struct ClosedLoop<'a> {
 
 impl ClosedLoop<'_> {
     /// Evaluates the loop at `(t, z)` on smooth piece `piece` of the references: every signal,
-    /// and the state's rate `ż`.
-    pub fn evaluate(&self, t: f64, z: &State, piece: usize) -> Result<(Sample, State), LoopError> {
-        let (sample, plant, state_dot) = self.signals(t, z, piece)?;
+    /// and the state's rate `ż`. With `held`, the controller is not evaluated: its last command
+    /// is applied (sampled-data control with zero-order hold).
+    pub fn evaluate(
+        &self,
+        t: f64,
+        z: &State,
+        piece: usize,
+        held: Option<&ControlOutput>,
+    ) -> Result<(Sample, State), LoopError> {
+        let (sample, plant, out) = self.signals(t, z, piece, held)?;
         // spec §7: the plant feels the real inputs only; the factitious u3 never acts.
         let mut force = plant.real_input * sample.u.fixed_rows::<2>(0);
         force.fixed_rows_mut::<5>(3).copy_from(&sample.tau);
@@ -120,22 +127,34 @@ impl ClosedLoop<'_> {
         let mut dz = State::zeros();
         dz.fixed_rows_mut::<10>(0).copy_from(&plant.dq);
         dz.fixed_rows_mut::<8>(10).copy_from(&dw);
-        dz[18] = state_dot;
+        dz[18] = out.state_dot;
         Ok((sample, dz))
     }
 
     /// Every signal of the loop at `(t, z)`, without the plant's acceleration.
-    pub fn sample(&self, t: f64, z: &State, piece: usize) -> Result<Sample, LoopError> {
-        Ok(self.signals(t, z, piece)?.0)
+    pub fn sample(
+        &self,
+        t: f64,
+        z: &State,
+        piece: usize,
+        held: Option<&ControlOutput>,
+    ) -> Result<Sample, LoopError> {
+        Ok(self.signals(t, z, piece, held)?.0)
     }
 
-    /// The signals, the plant's reduced model and the controller state's rate.
+    /// The controller's command at a (measured) state.
+    pub fn command(&self, t: f64, z: &State, piece: usize) -> Result<ControlOutput, LoopError> {
+        Ok(self.signals(t, z, piece, None)?.2)
+    }
+
+    /// The signals, the plant's reduced model and the controller's output (or `held`).
     fn signals(
         &self,
         t: f64,
         z: &State,
         piece: usize,
-    ) -> Result<(Sample, Reduced, f64), LoopError> {
+        held: Option<&ControlOutput>,
+    ) -> Result<(Sample, Reduced, ControlOutput), LoopError> {
         let magnitude = z.amax();
         if magnitude > BLOW_UP {
             return Err(LoopError::BlowUp { magnitude });
@@ -144,18 +163,19 @@ impl ClosedLoop<'_> {
         let w: Vector8 = z.fixed_rows::<8>(10).into_owned();
         let eta3r = z[18];
         let plant = self.plant.reduced(&q, &w);
+        // The controller sees the state through its own model of the robot.
         let own_model;
-        let model = match self.model {
+        let (robot, model) = match self.model {
             Some(robot) => {
                 own_model = robot.reduced(&q, &w);
-                &own_model
+                (robot, &own_model)
             }
-            None => &plant,
+            None => (self.plant, &plant),
         };
 
         let desired = self.references.platform.desired(t, piece);
         let pose = [q[0], q[1], q[2]];
-        let velocity = [plant.dq[0], plant.dq[1], plant.dq[2]];
+        let velocity = [model.dq[0], model.dq[1], model.dq[2]];
         let platform = self
             .controllers
             .kinematic
@@ -166,18 +186,24 @@ impl ClosedLoop<'_> {
             .controllers
             .arm
             .reference(&self.references.joints.desired(t), &q_r, &dq_r);
-        let input = ControlInput {
-            model,
-            w: &w,
-            platform: &platform,
-            arm: &arm,
-            state: eta3r,
+        let out = match held {
+            Some(out) => *out,
+            None => {
+                let input = ControlInput {
+                    robot,
+                    q: &q,
+                    model,
+                    w: &w,
+                    platform: &platform,
+                    arm: &arm,
+                    state: eta3r,
+                };
+                self.controllers
+                    .dynamic
+                    .control(&input)
+                    .map_err(LoopError::Control)?
+            }
         };
-        let out = self
-            .controllers
-            .dynamic
-            .control(&input)
-            .map_err(LoopError::Control)?;
 
         let sample = Sample {
             t,
@@ -191,7 +217,7 @@ impl ClosedLoop<'_> {
             tau: out.tau,
             e: w - out.w_r,
         };
-        Ok((sample, plant, out.state_dot))
+        Ok((sample, plant, out))
     }
 }
 
@@ -200,6 +226,7 @@ impl ClosedLoop<'_> {
 pub(crate) struct PieceSystem<'a, 'b> {
     pub(crate) closed_loop: &'b ClosedLoop<'a>,
     pub(crate) piece: usize,
+    pub(crate) held: Option<ControlOutput>,
     pub(crate) last_finite: (f64, State),
 }
 
@@ -210,6 +237,9 @@ impl OdeSystem<19> for PieceSystem<'_, '_> {
         if z.iter().all(|v| v.is_finite()) {
             self.last_finite = (t, *z);
         }
-        Ok(self.closed_loop.evaluate(t, z, self.piece)?.1)
+        Ok(self
+            .closed_loop
+            .evaluate(t, z, self.piece, self.held.as_ref())?
+            .1)
     }
 }

@@ -39,6 +39,7 @@
 //!     duration: 2.0,
 //!     solver: Solver::default(),
 //!     sample_period: 0.1,
+//!     sensing: None,
 //! };
 //! let mut last = None;
 //! let summary = sim.run(|s| last = Some(*s)).unwrap();
@@ -52,8 +53,10 @@
 mod closed_loop;
 mod metrics;
 pub mod ode;
+mod sensing;
 mod simulation;
 
 pub use closed_loop::{ClosedLoop, Controllers, LoopError, References, Sample, State};
 pub use metrics::{ErrorStats, Metrics};
+pub use sensing::{Noise, Sensing, standard_normal};
 pub use simulation::{SimError, Simulation, Solver, Summary};

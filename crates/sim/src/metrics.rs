@@ -35,6 +35,8 @@ pub struct Metrics {
     pub heading: ErrorStats,
     /// Norm of the joint errors `|e_q|` [rad].
     pub joints: ErrorStats,
+    /// Lateral slip velocity η3 [m/s].
+    pub lateral_velocity: ErrorStats,
     /// Largest `|e_q,i|` of each joint [rad].
     pub joint_max: [f64; 5],
     /// Largest side torque `max(|u1|, |u2|)` [N m].
@@ -52,6 +54,7 @@ impl Metrics {
         self.position.add(x_e.hypot(y_e));
         self.heading.add(theta_e);
         self.joints.add(s.e_q.norm());
+        self.lateral_velocity.add(s.w[2]);
         for (max, e) in self.joint_max.iter_mut().zip(s.e_q.iter()) {
             *max = max.max(e.abs());
         }

@@ -11,6 +11,7 @@ use crate::closed_loop::{
 };
 use crate::metrics::Metrics;
 use crate::ode::{self, AdaptiveOptions, OdeError, Stats, Tolerances};
+use crate::sensing::Sensing;
 
 /// How the closed loop is integrated.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -120,6 +121,9 @@ pub struct Simulation {
     pub solver: Solver,
     /// Samples are reported at every multiple of this period [s].
     pub sample_period: f64,
+    /// Sampled-data control on noisy measurements; `None` for the continuous controller on the
+    /// exact state.
+    pub sensing: Option<Sensing>,
 }
 
 impl Simulation {
@@ -160,6 +164,15 @@ impl Simulation {
                 ));
             }
         }
+        if let Some(sensing) = &self.sensing {
+            sensing.check().map_err(SimError::Invalid)?;
+            if self.duration * sensing.rate > 1e8 {
+                return bad(format!(
+                    "controller rate = {} Hz gives more than 1e8 ticks",
+                    sensing.rate
+                ));
+            }
+        }
         if let Some(i) = self.initial.iter().position(|v| !v.is_finite()) {
             return bad(format!("initial state entry {i} is not finite"));
         }
@@ -196,29 +209,39 @@ impl Simulation {
         self.check()?;
         let start = Instant::now();
         let closed_loop = self.closed_loop();
-        let mut bounds = vec![0.0];
-        bounds.extend(self.references.platform.discontinuities(self.duration));
-        bounds.push(self.duration);
-        // A sample within round-off of a discontinuity is taken exactly there, on the new piece.
+        let bounds = self.boundaries();
+        let near = |t: f64| {
+            bounds
+                .iter()
+                .find(|b| (t - b.t).abs() <= 1e-9 * b.t.abs().max(1.0))
+        };
+        // A sample within round-off of a boundary is taken exactly there, on the new piece.
         let times: Vec<f64> = self
             .sample_times()
             .into_iter()
-            .map(|t| {
-                let near = bounds
-                    .iter()
-                    .find(|&&b| (t - b).abs() <= 1e-9 * b.abs().max(1.0));
-                near.copied().unwrap_or(t)
-            })
+            .map(|t| near(t).map_or(t, |b| b.t))
             .collect();
         let mut metrics = Metrics::default();
         let mut stats = Stats::default();
         let mut z = self.initial;
-        // A discontinuity at the very end opens a last piece of zero length: its only sample
+        let (mut piece, mut held) = (0, None);
+        // A discontinuity at the very end opens a last segment of zero length: its only sample
         // is the end state, seen with the new piece's references.
-        let pieces = bounds.len() - 1;
-        for piece in 0..pieces {
-            let (t0, t1) = (bounds[piece], bounds[piece + 1]);
-            let last = piece + 1 == pieces;
+        let ends_on_jump = bounds.last().is_some_and(|b| b.jump);
+        let segments = bounds.len() - 1 + usize::from(ends_on_jump);
+        for segment in 0..segments {
+            let b = &bounds[segment];
+            let (t0, t1) = (b.t, bounds.get(segment + 1).map_or(b.t, |n| n.t));
+            piece += usize::from(b.jump);
+            if let (Some(sensing), Some(k)) = (&self.sensing, b.tick) {
+                let measured = sensing.measure(&z, k);
+                held = Some(
+                    closed_loop
+                        .command(t0, &measured, piece)
+                        .map_err(|e| diverged(t0, &z, &e.to_string()))?,
+                );
+            }
+            let last = segment + 1 == segments;
             let samples: Vec<f64> = times
                 .iter()
                 .copied()
@@ -227,20 +250,22 @@ impl Simulation {
             let mut sys = PieceSystem {
                 closed_loop: &closed_loop,
                 piece,
+                held,
                 last_finite: (t0, z),
             };
             let mut failure = None;
-            let mut on_sample = |t: f64, y: &State| match closed_loop.sample(t, y, piece) {
-                Ok(sample) => {
-                    metrics.add(&sample);
-                    sink(&sample);
-                    ControlFlow::Continue(())
-                }
-                Err(e) => {
-                    failure = Some((t, *y, e));
-                    ControlFlow::Break(())
-                }
-            };
+            let mut on_sample =
+                |t: f64, y: &State| match closed_loop.sample(t, y, piece, held.as_ref()) {
+                    Ok(sample) => {
+                        metrics.add(&sample);
+                        sink(&sample);
+                        ControlFlow::Continue(())
+                    }
+                    Err(e) => {
+                        failure = Some((t, *y, e));
+                        ControlFlow::Break(())
+                    }
+                };
             let result = if t1 == t0 {
                 let _ = samples.iter().try_for_each(|&t| on_sample(t, &z));
                 Ok((z, Stats::default()))
@@ -257,20 +282,93 @@ impl Simulation {
             if let Some((t, y, e)) = failure {
                 return Err(diverged(t, &y, &e.to_string()));
             }
-            let (z1, piece_stats) = result.map_err(|e| {
+            let (z1, segment_stats) = result.map_err(|e| {
                 let (t, y) = sys.last_finite;
                 diverged(e.time().unwrap_or(t), &y, &describe(&e))
             })?;
-            stats += piece_stats;
+            stats += segment_stats;
             z = z1;
         }
         Ok(Summary {
             stats,
-            pieces,
+            pieces: segments,
             wall_s: start.elapsed().as_secs_f64(),
             metrics,
         })
     }
+
+    /// Where integration restarts: 0, the references' discontinuities, the controller's ticks
+    /// (with sensing) and the end, sorted, a tick within round-off of a jump merged with it.
+    fn boundaries(&self) -> Vec<Boundary> {
+        let mut bounds = vec![Boundary {
+            t: 0.0,
+            jump: false,
+            tick: self.sensing.map(|_| 0),
+        }];
+        let mut jumps = self
+            .references
+            .platform
+            .discontinuities(self.duration)
+            .into_iter()
+            .peekable();
+        let period = self.sensing.map_or(f64::INFINITY, |s| 1.0 / s.rate);
+        let mut k = 1u64;
+        loop {
+            let tick = k as f64 * period;
+            let tick = (tick < self.duration).then_some(tick);
+            let jump = jumps.peek().copied();
+            let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
+            let next = match (tick, jump) {
+                (Some(t), Some(j)) if same(t, j) => {
+                    jumps.next();
+                    Boundary {
+                        t: j,
+                        jump: true,
+                        tick: Some(k),
+                    }
+                }
+                (Some(t), Some(j)) if t < j => Boundary {
+                    t,
+                    jump: false,
+                    tick: Some(k),
+                },
+                (_, Some(j)) => {
+                    jumps.next();
+                    Boundary {
+                        t: j,
+                        jump: true,
+                        tick: None,
+                    }
+                }
+                (Some(t), None) => Boundary {
+                    t,
+                    jump: false,
+                    tick: Some(k),
+                },
+                (None, None) => break,
+            };
+            k += u64::from(next.tick.is_some());
+            bounds.push(next);
+        }
+        if bounds.last().is_none_or(|b| b.t < self.duration) {
+            bounds.push(Boundary {
+                t: self.duration,
+                jump: false,
+                tick: None,
+            });
+        }
+        bounds
+    }
+}
+
+/// A time where integration restarts.
+#[derive(Clone, Copy, Debug)]
+struct Boundary {
+    t: f64,
+    /// The references jump here (a new smooth piece starts).
+    jump: bool,
+    /// The controller samples here (tick index).
+    tick: Option<u64>,
 }
 
 fn describe(e: &OdeError<LoopError>) -> String {

@@ -109,7 +109,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, no_plots: bool) -> anyhow::Result<bool>
     if !no_plots {
         super::plots::write_all(out, &merged)?;
     }
-    println!(
+    say!(
         "merged {n} shards, {} runs: {} ok, {} diverged, {} failed, into {}",
         merged.runs,
         merged.ok,

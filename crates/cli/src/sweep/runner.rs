@@ -264,7 +264,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     }
     if !opts.quiet {
         let n = remaining.len();
-        println!(
+        say!(
             "{n} runs in {:.1} s ({:.1} runs/s), results in {}",
             start.elapsed().as_secs_f64(),
             n as f64 / start.elapsed().as_secs_f64().max(1e-9),
@@ -286,7 +286,7 @@ fn report(m: &Manifest, quiet: bool) {
     );
     if m.ok == m.runs_in_shard() {
         if !quiet {
-            println!("{line}");
+            say!("{line}");
         }
     } else {
         eprintln!("{line}");

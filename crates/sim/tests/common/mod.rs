@@ -32,5 +32,6 @@ pub fn paper(platform: Box<dyn PlatformTrajectory>, solver: Solver) -> Simulatio
         duration: 60.0,
         solver,
         sample_period: 0.01,
+        sensing: None,
     }
 }
