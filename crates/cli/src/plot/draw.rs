@@ -274,7 +274,17 @@ fn draw_series<'a, DB: Backend + 'a>(
                 });
             }
         } else {
-            let anno = chart.draw_series(lines.map(|r| PathElement::new(r.clone(), style)))?;
+            // plotters miters thick bitmap lines; at a near-reversal (a one-sample spike) the
+            // miter point flies off across the image, so such paths are cut at the spike.
+            let (x, y) = (chart.x_range(), chart.y_range());
+            let (w, h) = chart.plotting_area().dim_in_pixel();
+            let px = (
+                (x.end - x.start) / f64::from(w.max(1)),
+                (y.end - y.start) / f64::from(h.max(1)),
+            );
+            let pieces: Vec<Vec<(f64, f64)>> =
+                lines.flat_map(|r| split_at_reversals(r, px)).collect();
+            let anno = chart.draw_series(pieces.into_iter().map(|r| PathElement::new(r, style)))?;
             if !s.label.is_empty() {
                 anno.label(s.label)
                     .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], style));
@@ -284,6 +294,31 @@ fn draw_series<'a, DB: Backend + 'a>(
         chart.draw_series(singles.map(|r| Circle::new(r[0], 3, color.filled())))?;
     }
     Ok(())
+}
+
+/// `run` cut into paths that share their end points wherever the path turns back by more than
+/// about 150° on screen (`px` = data units per pixel along x and y).
+fn split_at_reversals(run: &[(f64, f64)], px: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
+    let screen = |a: (f64, f64), b: (f64, f64)| ((b.0 - a.0) / px.0, (b.1 - a.1) / px.1);
+    let mut pieces = vec![vec![run[0]]];
+    let mut last_dir: Option<(f64, f64)> = None;
+    for pair in run.windows(2) {
+        let d = screen(pair[0], pair[1]);
+        let len = d.0.hypot(d.1);
+        if len < 1e-9 {
+            continue;
+        }
+        let dir = (d.0 / len, d.1 / len);
+        if let Some(prev) = last_dir {
+            if prev.0 * dir.0 + prev.1 * dir.1 < -0.87 {
+                pieces.push(vec![pair[0]]);
+            }
+        }
+        pieces.last_mut().expect("never empty").push(pair[1]);
+        last_dir = Some(dir);
+    }
+    pieces.retain(|p| p.len() > 1);
+    pieces
 }
 
 /// Width of a y label area that fits the widest tick label of any of `axes`, the rotated axis
@@ -302,4 +337,22 @@ pub(super) fn y_label_area<DB: Backend>(
         }
     }
     Ok(widest + AXIS_PX + 22)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::split_at_reversals;
+
+    #[test]
+    fn a_spike_is_cut_and_a_smooth_path_is_not() {
+        let spike = [(0.0, 0.0), (1.0, 0.0), (1.1, 100.0), (1.2, 0.0), (2.0, 0.0)];
+        let pieces = split_at_reversals(&spike, (0.01, 0.1));
+        assert_eq!(pieces.len(), 2);
+        assert_eq!(pieces[0].last(), Some(&(1.1, 100.0)));
+        assert_eq!(pieces[1][0], (1.1, 100.0));
+        let smooth: Vec<(f64, f64)> = (0..100)
+            .map(|i| (i as f64 * 0.1, (i as f64 * 0.1).sin()))
+            .collect();
+        assert_eq!(split_at_reversals(&smooth, (0.01, 0.01)).len(), 1);
+    }
 }
