@@ -56,13 +56,12 @@ pub fn wrap_angle(theta: f64) -> f64 {
     }
 }
 
-/// `sin x / x` and its derivative, with series near zero.
-fn sinc(x: f64) -> (f64, f64) {
+/// `sin x / x` and its derivative from `x` and `(sin x, cos x)`, with series near zero.
+fn sinc(x: f64, (s, c): (f64, f64)) -> (f64, f64) {
     if x.abs() < 1e-4 {
         let x2 = x * x;
         (1.0 - x2 / 6.0, -x / 3.0 + x * x2 / 30.0)
     } else {
-        let (s, c) = x.sin_cos();
         (s / x, (x * c - s) / (x * x))
     }
 }
@@ -84,7 +83,7 @@ impl KinematicController for Samson {
         let dtheta_e = d.omega - dtheta;
 
         let (sin_e, cos_e) = theta_e.sin_cos();
-        let (sc, dsc) = sinc(theta_e);
+        let (sc, dsc) = sinc(theta_e, (sin_e, cos_e));
         let v_r = self.k1 * x_e + d.v * cos_e;
         let omega_r = d.omega + self.k2 * theta_e + d.v * y_e * sc;
         let dv_r = self.k1 * dx_e + d.v_dot * cos_e - d.v * sin_e * dtheta_e;
@@ -118,7 +117,7 @@ mod tests {
     fn sinc_series_matches_the_closed_form_below_the_switch() {
         // The closed form of sinc' cancels badly for small x (error ≈ ε/x), hence x ≥ 3e-5.
         for x in [-0.99e-4, -3e-5, 5e-5, 0.99e-4] {
-            let (s, ds) = sinc(x);
+            let (s, ds) = sinc(x, x.sin_cos());
             let (sin, cos) = f64::sin_cos(x);
             assert!((s - sin / x).abs() < 1e-15, "sinc({x})");
             assert!((ds - (x * cos - sin) / (x * x)).abs() < 1e-10, "sinc'({x})");

@@ -187,6 +187,9 @@ impl JointTrajectory for SineArm {
         };
         for i in 0..5 {
             let (a, w) = (self.amplitude[i], self.frequency[i]);
+            if a == 0.0 {
+                continue;
+            }
             let (s, c) = (w * t).sin_cos();
             r.q[i] += a * s;
             r.dq[i] = a * w * c;
