@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include <pinocchio/multibody.hpp>
@@ -25,7 +27,18 @@ static pin::Inertia inertia(double m, const Vec3 &com, const Vec3 &diag) {
 }
 
 int main(int argc, char **argv) {
-  const bool wheels = !(argc > 1 && std::string(argv[1]) == "--no-wheels");
+  // Options: --no-wheels (nv = 8), --number N (calls per repeat), --repeat R, --only-all (time
+  // only the three calls together, e.g. for an instruction count under callgrind).
+  bool wheels = true, only_all = false;
+  int number = 200000, repeat = 15;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--no-wheels") wheels = false;
+    else if (a == "--only-all") only_all = true;
+    else if (a == "--number" && i + 1 < argc) number = std::atoi(argv[++i]);
+    else if (a == "--repeat" && i + 1 < argc) repeat = std::atoi(argv[++i]);
+    else { std::fprintf(stderr, "unknown argument %s\n", a.c_str()); return 2; }
+  }
   // model-spec §2, §3 defaults.
   const double m_p = 42.0, m_k = 2.38, i_z = 5.0, i_zz = 0.15, r = 0.127, c = 0.387,
                a_f = 0.365, a_r = 0.365;
@@ -86,7 +99,6 @@ int main(int argc, char **argv) {
   for (int i = 0; i < model.nv; ++i) std::printf("%.6f ", data.g[i]);
   std::printf("\n");
 
-  const int number = 200000, repeat = 15;
   auto time_it = [&](const char *name, auto &&fn) {
     std::vector<double> runs;
     for (int rep = 0; rep < repeat; ++rep) {
@@ -105,6 +117,10 @@ int main(int argc, char **argv) {
     pin::computeGeneralizedGravity(model, data, q);
     sink += data.M(0, 0) + data.C(1, 2) + data.g[i5];
   });
+  if (only_all) {
+    std::printf("(sink %g)\n", sink);
+    return 0;
+  }
   time_it("crba", [&] { pin::crba(model, data, q); sink += data.M(0, 0); });
   time_it("computeCoriolisMatrix", [&] { pin::computeCoriolisMatrix(model, data, q, dq); sink += data.C(1, 2); });
   time_it("computeGeneralizedGravity", [&] { pin::computeGeneralizedGravity(model, data, q); sink += data.g[i5]; });

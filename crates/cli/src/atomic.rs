@@ -116,57 +116,38 @@ impl Drop for RemoveOnDrop<'_> {
 mod tests {
     use super::*;
 
-    /// A fresh, empty directory under the system temp directory, removed on drop.
-    struct TempDir(PathBuf);
-
-    impl TempDir {
-        fn new(name: &str) -> TempDir {
-            let dir =
-                std::env::temp_dir().join(format!("mobman-atomic-{name}-{}", std::process::id()));
-            let _ = fs::remove_dir_all(&dir);
-            fs::create_dir_all(&dir).unwrap();
-            TempDir(dir)
-        }
-
-        fn entries(&self) -> Vec<String> {
-            let mut names: Vec<String> = fs::read_dir(&self.0)
-                .unwrap()
-                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-                .collect();
-            names.sort();
-            names
-        }
-    }
-
-    impl Drop for TempDir {
-        fn drop(&mut self) {
-            let _ = fs::remove_dir_all(&self.0);
-        }
+    fn entries(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
     }
 
     #[test]
     fn writes_content_and_leaves_no_temp_file() {
-        let dir = TempDir::new("content");
-        let path = dir.0.join("out.json");
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.json");
         write_atomic(&path, |out| Ok(out.write_all(b"{\"a\": 1}")?)).unwrap();
         assert_eq!(fs::read(&path).unwrap(), b"{\"a\": 1}");
-        assert_eq!(dir.entries(), ["out.json"]);
+        assert_eq!(entries(dir.path()), ["out.json"]);
     }
 
     #[test]
     fn replaces_an_existing_file() {
-        let dir = TempDir::new("replace");
-        let path = dir.0.join("out.txt");
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.txt");
         write_bytes_atomic(&path, b"old, and longer than the new content").unwrap();
         write_bytes_atomic(&path, b"new").unwrap();
         assert_eq!(fs::read(&path).unwrap(), b"new");
-        assert_eq!(dir.entries(), ["out.txt"]);
+        assert_eq!(entries(dir.path()), ["out.txt"]);
     }
 
     #[test]
     fn failing_writer_leaves_neither_target_nor_temp_file() {
-        let dir = TempDir::new("fail");
-        let path = dir.0.join("out.txt");
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.txt");
         let err = write_atomic(&path, |out| {
             out.write_all(b"partial")?;
             anyhow::bail!("simulated failure")
@@ -174,24 +155,24 @@ mod tests {
         .unwrap_err();
         assert!(format!("{err:#}").contains("out.txt"), "{err:#}");
         assert!(format!("{err:#}").contains("simulated failure"), "{err:#}");
-        assert!(dir.entries().is_empty(), "{:?}", dir.entries());
+        assert!(entries(dir.path()).is_empty(), "{:?}", entries(dir.path()));
     }
 
     #[test]
     fn failing_writer_keeps_the_old_file() {
-        let dir = TempDir::new("keep");
-        let path = dir.0.join("out.txt");
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.txt");
         write_bytes_atomic(&path, b"old").unwrap();
         let result = write_atomic(&path, |_| anyhow::bail!("simulated failure"));
         assert!(result.is_err());
         assert_eq!(fs::read(&path).unwrap(), b"old");
-        assert_eq!(dir.entries(), ["out.txt"]);
+        assert_eq!(entries(dir.path()), ["out.txt"]);
     }
 
     #[test]
     fn via_path_keeps_the_extension_and_cleans_up() {
-        let dir = TempDir::new("via-path");
-        let path = dir.0.join("plot.png");
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("plot.png");
         write_atomic_via_path(&path, |tmp| {
             assert_eq!(tmp.extension().unwrap(), "png");
             assert_eq!(tmp.parent(), path.parent());
@@ -199,20 +180,20 @@ mod tests {
         })
         .unwrap();
         assert_eq!(fs::read(&path).unwrap(), b"image");
-        assert_eq!(dir.entries(), ["plot.png"]);
+        assert_eq!(entries(dir.path()), ["plot.png"]);
 
-        let result = write_atomic_via_path(&dir.0.join("other.png"), |tmp| {
+        let result = write_atomic_via_path(&dir.path().join("other.png"), |tmp| {
             fs::write(tmp, b"half")?;
             anyhow::bail!("simulated failure")
         });
         assert!(result.is_err());
-        assert_eq!(dir.entries(), ["plot.png"]);
+        assert_eq!(entries(dir.path()), ["plot.png"]);
     }
 
     #[test]
     fn missing_directory_is_reported_with_the_path() {
-        let dir = TempDir::new("missing");
-        let path = dir.0.join("no-such-dir").join("out.txt");
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("no-such-dir").join("out.txt");
         let err = write_bytes_atomic(&path, b"x").unwrap_err();
         assert!(format!("{err:#}").contains("no-such-dir"), "{err:#}");
     }

@@ -91,24 +91,20 @@ enum Command {
     },
 }
 
-fn run() -> anyhow::Result<ExitCode> {
+/// Runs the command; `Ok(false)` when it finished but some run did not succeed.
+fn run() -> anyhow::Result<bool> {
     match Cli::parse().command {
         Command::Run {
             scenario,
             out,
             no_plots,
             quiet,
-        } => {
-            let opts = run::RunOptions {
-                scenario: scenario.as_deref(),
-                out,
-                no_plots,
-                quiet,
-            };
-            if !run::run(&opts)? {
-                return Ok(ExitCode::FAILURE);
-            }
-        }
+        } => run::run(&run::RunOptions {
+            scenario: scenario.as_deref(),
+            out,
+            no_plots,
+            quiet,
+        }),
         Command::Sweep {
             sweep,
             out,
@@ -121,35 +117,33 @@ fn run() -> anyhow::Result<ExitCode> {
             if jobs == Some(0) {
                 anyhow::bail!("--jobs must be at least 1");
             }
-            let opts = sweep::Options {
-                out,
-                jobs,
-                shard,
-                resume,
-                no_plots,
-                quiet,
-            };
-            if !sweep::run(&sweep, &opts)? {
-                return Ok(ExitCode::FAILURE);
-            }
+            sweep::run(
+                &sweep,
+                &sweep::Options {
+                    out,
+                    jobs,
+                    shard,
+                    resume,
+                    no_plots,
+                    quiet,
+                },
+            )
         }
         Command::Merge {
             dirs,
             out,
             no_plots,
-        } => {
-            if !sweep::merge(&dirs, &out, no_plots)? {
-                return Ok(ExitCode::FAILURE);
-            }
+        } => sweep::merge(&dirs, &out, no_plots),
+        Command::Inspect { scenario, state } => {
+            inspect::run(scenario.as_deref(), &state).map(|()| true)
         }
-        Command::Inspect { scenario, state } => inspect::run(scenario.as_deref(), &state)?,
     }
-    Ok(ExitCode::SUCCESS)
 }
 
 fn main() -> ExitCode {
     match run() {
-        Ok(code) => code,
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::FAILURE,
         Err(err) => {
             eprintln!("error: {err:#}");
             ExitCode::FAILURE

@@ -22,7 +22,7 @@ use rex_model::{Matrix5x3, Vector3, Vector5};
 
 use crate::{
     ControlInput, ControlOutput, DynamicController, Error, KinematicController, KinematicReference,
-    Samson, Unicycle, positive,
+    Samson, Unicycle, finite, positive,
 };
 
 type Vector7 = SVector<f64, 7>;
@@ -39,13 +39,7 @@ pub struct PointAhead {
 impl PointAhead {
     /// Tracks with `inner` the point at longitudinal offset `x0` (finite, may be 0).
     pub fn new(inner: Samson, x0: f64) -> Result<Self, Error> {
-        if !x0.is_finite() {
-            return Err(Error::InvalidParameter {
-                name: "x0",
-                value: x0,
-                allowed: "a finite number",
-            });
-        }
+        finite("x0", x0)?;
         Ok(Self { inner, x0 })
     }
 }
@@ -77,13 +71,7 @@ impl ArtificialConstraint {
     /// Gain `kd > 0` (`K_d = kd I_7`) and the assumed centre-of-rotation offset `x0` (finite).
     pub fn new(kd: f64, x0: f64) -> Result<Self, Error> {
         positive("kd", kd)?;
-        if !x0.is_finite() {
-            return Err(Error::InvalidParameter {
-                name: "x0",
-                value: x0,
-                allowed: "a finite number",
-            });
-        }
+        finite("x0", x0)?;
         Ok(Self { kd, x0 })
     }
 

@@ -41,6 +41,19 @@ pub use trajectory::{
     Circle, JointReference, JointTrajectory, Line, PlatformTrajectory, SineArm, Square, Unicycle,
 };
 
+/// Checks that a parameter is finite.
+fn finite(name: &'static str, value: f64) -> Result<f64, Error> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            allowed: "a finite number",
+        })
+    }
+}
+
 /// Checks that a parameter is finite and > 0.
 fn positive(name: &'static str, value: f64) -> Result<f64, Error> {
     if value.is_finite() && value > 0.0 {

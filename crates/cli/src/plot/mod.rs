@@ -161,30 +161,10 @@ fn check_series(series: &[Series]) -> Result<()> {
 mod tests {
     use super::*;
     use std::fs;
-    use std::path::PathBuf;
-
-    /// A fresh, empty directory under the system temp directory, removed on drop.
-    struct TempDir(PathBuf);
-
-    impl TempDir {
-        fn new(name: &str) -> TempDir {
-            let dir =
-                std::env::temp_dir().join(format!("mobman-plot-{name}-{}", std::process::id()));
-            let _ = fs::remove_dir_all(&dir);
-            fs::create_dir_all(&dir).unwrap();
-            TempDir(dir)
-        }
-    }
-
-    impl Drop for TempDir {
-        fn drop(&mut self) {
-            let _ = fs::remove_dir_all(&self.0);
-        }
-    }
 
     /// Both files exist and look like what they claim to be, and nothing else is left.
-    fn assert_written(dir: &TempDir, stem: &str) {
-        let png = fs::read(dir.0.join(format!("{stem}.png"))).unwrap();
+    fn assert_written(dir: &Path, stem: &str) {
+        let png = fs::read(dir.join(format!("{stem}.png"))).unwrap();
         assert!(
             png.starts_with(b"\x89PNG\r\n\x1a\n"),
             "{stem}.png is not a PNG"
@@ -195,12 +175,12 @@ mod tests {
             [0, 0, 0x03, 0xe8, 0, 0, 0x02, 0xbc],
             "{stem}.png is not 1000x700"
         );
-        let svg = fs::read_to_string(dir.0.join(format!("{stem}.svg"))).unwrap();
+        let svg = fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
         assert!(
             svg.contains("<svg") && svg.trim_end().ends_with("</svg>"),
             "{stem}.svg"
         );
-        let mut names: Vec<_> = fs::read_dir(&dir.0)
+        let mut names: Vec<_> = fs::read_dir(dir)
             .unwrap()
             .map(|e| e.unwrap().file_name().into_string().unwrap())
             .filter(|n| n.contains(stem))
@@ -230,15 +210,15 @@ mod tests {
 
     #[test]
     fn line_chart_writes_png_and_svg_with_labels_and_legend() {
-        let dir = TempDir::new("line");
+        let dir = tempfile::tempdir().unwrap();
         let t: Vec<f64> = (0..200).map(|i| f64::from(i) * 0.05).collect();
         let q: Vec<f64> = t.iter().map(|t| t.sin()).collect();
         let qd: Vec<f64> = t.iter().map(|t| t.cos()).collect();
         let mut desired = series("q desired", &t, &qd);
         desired.dashed = true;
-        line_chart(&dir.0, "q", &chart(vec![series("q", &t, &q), desired])).unwrap();
-        assert_written(&dir, "q");
-        let svg = fs::read_to_string(dir.0.join("q.svg")).unwrap();
+        line_chart(dir.path(), "q", &chart(vec![series("q", &t, &q), desired])).unwrap();
+        assert_written(dir.path(), "q");
+        let svg = fs::read_to_string(dir.path().join("q.svg")).unwrap();
         for text in ["Title", "t [s]", "q [rad]", "q desired"] {
             assert!(svg.contains(text), "{text} missing from the SVG");
         }
@@ -249,7 +229,7 @@ mod tests {
 
     #[test]
     fn degenerate_series_give_files_without_panicking() {
-        let dir = TempDir::new("degenerate");
+        let dir = tempfile::tempdir().unwrap();
         let nan = [f64::NAN, f64::NAN];
         let inf = [f64::INFINITY, f64::NEG_INFINITY, 1.0, f64::NAN, 2.0];
         let huge = [-1e300, 1e300];
@@ -269,33 +249,33 @@ mod tests {
             ("zeros", &zeros, &zeros),
         ];
         for (stem, x, y) in cases {
-            line_chart(&dir.0, stem, &chart(vec![series(stem, x, y)])).unwrap();
-            assert_written(&dir, stem);
+            line_chart(dir.path(), stem, &chart(vec![series(stem, x, y)])).unwrap();
+            assert_written(dir.path(), stem);
             let mut path = chart(vec![series(stem, x, y)]);
             path.equal_aspect = true;
             let stem = format!("{stem}-path");
-            line_chart(&dir.0, &stem, &path).unwrap();
-            assert_written(&dir, &stem);
+            line_chart(dir.path(), &stem, &path).unwrap();
+            assert_written(dir.path(), &stem);
         }
-        line_chart(&dir.0, "none", &chart(Vec::new())).unwrap();
-        assert_written(&dir, "none");
+        line_chart(dir.path(), "none", &chart(Vec::new())).unwrap();
+        assert_written(dir.path(), "none");
     }
 
     #[test]
     fn mismatched_series_lengths_are_an_error() {
-        let dir = TempDir::new("mismatch");
+        let dir = tempfile::tempdir().unwrap();
         let err = line_chart(
-            &dir.0,
+            dir.path(),
             "bad",
             &chart(vec![series("q", &[1.0, 2.0], &[1.0])]),
         );
         assert!(format!("{:#}", err.unwrap_err()).contains("2 x values but 1 y values"));
-        assert_eq!(fs::read_dir(&dir.0).unwrap().count(), 0);
+        assert_eq!(fs::read_dir(dir).unwrap().count(), 0);
     }
 
     #[test]
     fn panels_write_files_also_when_degenerate() {
-        let dir = TempDir::new("panels");
+        let dir = tempfile::tempdir().unwrap();
         let t: Vec<f64> = (0..100).map(f64::from).collect();
         let e: Vec<Vec<f64>> = (0..5)
             .map(|j| {
@@ -313,8 +293,8 @@ mod tests {
             x_label: "t [s]",
             panels: (0..5).map(panel).collect(),
         };
-        panels(&dir.0, "five", &five).unwrap();
-        assert_written(&dir, "five");
+        panels(dir.path(), "five", &five).unwrap();
+        assert_written(dir.path(), "five");
 
         let odd = vec![
             Panel {
@@ -327,7 +307,7 @@ mod tests {
             },
         ];
         panels(
-            &dir.0,
+            dir.path(),
             "odd",
             &Panels {
                 title: "",
@@ -336,9 +316,9 @@ mod tests {
             },
         )
         .unwrap();
-        assert_written(&dir, "odd");
+        assert_written(dir.path(), "odd");
         panels(
-            &dir.0,
+            dir.path(),
             "none",
             &Panels {
                 title: "None",
@@ -347,12 +327,12 @@ mod tests {
             },
         )
         .unwrap();
-        assert_written(&dir, "none");
+        assert_written(dir.path(), "none");
     }
 
     #[test]
     fn heatmap_writes_files_and_checks_its_grid() {
-        let dir = TempDir::new("heatmap");
+        let dir = tempfile::tempdir().unwrap();
         let xs = [1.0, 2.0, 4.0];
         let ys = [0.1, 0.2];
         let values = vec![vec![1.0, f64::NAN, 3.0], vec![4.0, 5.0, 6.0]];
@@ -365,30 +345,30 @@ mod tests {
             values,
             colorbar_label: "error [m]",
         };
-        heatmap(&dir.0, "map", &map(&xs, &ys, &values)).unwrap();
-        assert_written(&dir, "map");
+        heatmap(dir.path(), "map", &map(&xs, &ys, &values)).unwrap();
+        assert_written(dir.path(), "map");
         assert!(
-            fs::read_to_string(dir.0.join("map.svg"))
+            fs::read_to_string(dir.path().join("map.svg"))
                 .unwrap()
                 .contains("failed")
         );
 
         let all_failed = vec![vec![f64::NAN; 3]; 2];
-        heatmap(&dir.0, "failed", &map(&xs, &ys, &all_failed)).unwrap();
-        assert_written(&dir, "failed");
+        heatmap(dir.path(), "failed", &map(&xs, &ys, &all_failed)).unwrap();
+        assert_written(dir.path(), "failed");
         let one = [vec![1e-9]];
-        heatmap(&dir.0, "cell", &map(&[5.0], &[0.0], &one)).unwrap();
-        assert_written(&dir, "cell");
-        heatmap(&dir.0, "empty", &map(&[], &[], &[])).unwrap();
-        assert_written(&dir, "empty");
+        heatmap(dir.path(), "cell", &map(&[5.0], &[0.0], &one)).unwrap();
+        assert_written(dir.path(), "cell");
+        heatmap(dir.path(), "empty", &map(&[], &[], &[])).unwrap();
+        assert_written(dir.path(), "empty");
 
-        assert!(heatmap(&dir.0, "short", &map(&xs, &ys, &values[..1])).is_err());
-        assert!(heatmap(&dir.0, "unsorted", &map(&[2.0, 1.0, 3.0], &ys, &values)).is_err());
+        assert!(heatmap(dir.path(), "short", &map(&xs, &ys, &values[..1])).is_err());
+        assert!(heatmap(dir.path(), "unsorted", &map(&[2.0, 1.0, 3.0], &ys, &values)).is_err());
     }
 
     #[test]
     fn scatter_writes_files_for_any_mix_of_points() {
-        let dir = TempDir::new("scatter");
+        let dir = tempfile::tempdir().unwrap();
         let ok = [(1.0, 2.0), (2.0, 3.0), (f64::NAN, 1.0)];
         let failed = [(1.5, 2.5)];
         let plot = |points, failed| Scatter {
@@ -398,13 +378,13 @@ mod tests {
             points,
             failed,
         };
-        scatter(&dir.0, "both", &plot(&ok, &failed)).unwrap();
-        assert_written(&dir, "both");
-        let svg = fs::read_to_string(dir.0.join("both.svg")).unwrap();
+        scatter(dir.path(), "both", &plot(&ok, &failed)).unwrap();
+        assert_written(dir.path(), "both");
+        let svg = fs::read_to_string(dir.path().join("both.svg")).unwrap();
         assert!(svg.contains("succeeded") && svg.contains("failed"));
-        scatter(&dir.0, "failed", &plot(&[], &failed)).unwrap();
-        assert_written(&dir, "failed");
-        scatter(&dir.0, "none", &plot(&[], &[])).unwrap();
-        assert_written(&dir, "none");
+        scatter(dir.path(), "failed", &plot(&[], &failed)).unwrap();
+        assert_written(dir.path(), "failed");
+        scatter(dir.path(), "none", &plot(&[], &[])).unwrap();
+        assert_written(dir.path(), "none");
     }
 }

@@ -19,8 +19,7 @@ use super::ndf::{
     Coefficients, Differences, MAX_FACTOR, MAX_ORDER, MIN_FACTOR, NEWTON_MAXITER, Newton, change_d,
     interpolate, solve_bdf_system,
 };
-use super::options::validate_problem;
-use super::support::{Samples, all_finite, eval, rms_scaled, select_initial_step};
+use super::support::{all_finite, begin, eval, rms_scaled, select_initial_step};
 use super::{AdaptiveOptions, OdeError, OdeSystem, Stats};
 use nalgebra::{SMatrix, SVector};
 use std::ops::ControlFlow;
@@ -332,16 +331,11 @@ pub fn bdf<const N: usize, S: OdeSystem<N>>(
     mut on_sample: impl FnMut(f64, &SVector<f64, N>) -> ControlFlow<()>,
 ) -> Result<(SVector<f64, N>, Stats), OdeError<S::Error>> {
     opts.validate()?;
-    validate_problem(t0, &y0, t1, samples)?;
-    let mut samples = Samples::new(samples);
+    let mut samples = match begin(t0, &y0, t1, samples, &mut on_sample)? {
+        Ok(samples) => samples,
+        Err(y) => return Ok((y, Stats::default())),
+    };
     let mut stats = Stats::default();
-    if let Some(y) = samples.report(t0, &y0, |_| y0, &mut on_sample) {
-        return Ok((y, stats));
-    }
-    if N == 0 {
-        let y = samples.report(t1, &y0, |_| y0, &mut on_sample);
-        return Ok((y.unwrap_or(y0), stats));
-    }
     let f0 = eval(sys, t0, &y0, &mut stats)?;
     if !all_finite(&f0) {
         return Err(OdeError::NonFinite { t: t0 });

@@ -3,7 +3,7 @@
 //! cross-checks only; on a stiff system their steps are bounded by stability, not accuracy.
 
 use super::options::{invalid, validate_problem};
-use super::support::{Samples, all_finite, eval, rms_scaled, select_initial_step};
+use super::support::{all_finite, begin, eval, rms_scaled, select_initial_step};
 use super::{AdaptiveOptions, OdeError, OdeSystem, Stats};
 use nalgebra::SVector;
 use std::ops::ControlFlow;
@@ -51,6 +51,7 @@ pub fn rk4_fixed<const N: usize, S: OdeSystem<N>>(
     samples: &[f64],
     mut on_sample: impl FnMut(f64, &SVector<f64, N>) -> ControlFlow<()>,
 ) -> Result<(SVector<f64, N>, Stats), OdeError<S::Error>> {
+    // The problem first, so that a bad interval is reported as such whatever `dt` is.
     validate_problem(t0, &y0, t1, samples)?;
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(invalid("dt", dt, "a finite step > 0"));
@@ -62,12 +63,12 @@ pub fn rk4_fixed<const N: usize, S: OdeSystem<N>>(
             "a step giving at most 1e10 steps over [t0, t1]",
         ));
     }
-    let mut samples = Samples::new(samples);
+    let mut samples = match begin(t0, &y0, t1, samples, &mut on_sample)? {
+        Ok(samples) => samples,
+        Err(y) => return Ok((y, Stats::default())),
+    };
     let mut stats = Stats::default();
     let (mut t, mut y) = (t0, y0);
-    if let Some(y) = samples.report(t, &y, |_| y0, &mut on_sample) {
-        return Ok((y, stats));
-    }
     let mut grid_index = 0_u64;
     while t < t1 {
         // Grid points are computed, not accumulated, so rounding does not drift.
@@ -240,16 +241,11 @@ pub fn dopri5<const N: usize, S: OdeSystem<N>>(
     mut on_sample: impl FnMut(f64, &SVector<f64, N>) -> ControlFlow<()>,
 ) -> Result<(SVector<f64, N>, Stats), OdeError<S::Error>> {
     opts.validate()?;
-    validate_problem(t0, &y0, t1, samples)?;
-    let mut samples = Samples::new(samples);
+    let mut samples = match begin(t0, &y0, t1, samples, &mut on_sample)? {
+        Ok(samples) => samples,
+        Err(y) => return Ok((y, Stats::default())),
+    };
     let mut stats = Stats::default();
-    if let Some(y) = samples.report(t0, &y0, |_| y0, &mut on_sample) {
-        return Ok((y, stats));
-    }
-    if N == 0 {
-        let y = samples.report(t1, &y0, |_| y0, &mut on_sample);
-        return Ok((y.unwrap_or(y0), stats));
-    }
     let mut f = eval(sys, t0, &y0, &mut stats)?;
     if !all_finite(&f) {
         return Err(OdeError::NonFinite { t: t0 });

@@ -1,6 +1,7 @@
 //! Pieces shared by the integrators: the weighted RMS norm, the automatic first step, and the
 //! cursor that hands sample times to the caller.
 
+use super::options::validate_problem;
 use super::{OdeError, OdeSystem, Stats, Tolerances};
 use nalgebra::SVector;
 use std::ops::ControlFlow;
@@ -69,6 +70,29 @@ pub(crate) fn select_initial_step<const N: usize, S: OdeSystem<N>>(
         (0.01 / d1.max(d2)).powf(1.0 / f64::from(order + 1))
     };
     Ok((100.0 * h0).min(h1).min(interval).min(max_step))
+}
+
+/// What every integrator does first: check the interval, the initial state and the samples,
+/// and report the samples at `t0`. Gives the cursor over the remaining samples, or `Err(y)`, the
+/// final answer, when nothing is left to integrate (`on_sample` stopped at `t0`, or the system
+/// has no state).
+pub(crate) fn begin<'a, E, const N: usize>(
+    t0: f64,
+    y0: &SVector<f64, N>,
+    t1: f64,
+    samples: &'a [f64],
+    on_sample: &mut impl FnMut(f64, &SVector<f64, N>) -> ControlFlow<()>,
+) -> Result<Result<Samples<'a>, SVector<f64, N>>, OdeError<E>> {
+    validate_problem(t0, y0, t1, samples)?;
+    let mut samples = Samples::new(samples);
+    if let Some(y) = samples.report(t0, y0, |_| *y0, on_sample) {
+        return Ok(Err(y));
+    }
+    if N == 0 {
+        let y = samples.report(t1, y0, |_| *y0, on_sample);
+        return Ok(Err(y.unwrap_or(*y0)));
+    }
+    Ok(Ok(samples))
 }
 
 /// Cursor over the sorted sample times of one integrator call.
