@@ -12,9 +12,60 @@ use crate::plot::{self, Heatmap, LineChart, Scatter, Series};
 const METRIC: &str = "position_error_rms";
 const METRIC_LABEL: &str = "RMS position error [m]";
 
-/// Per run: the swept keys' values (NaN where not a number) and the metric (NaN if the run
-/// did not finish).
-fn read(dir: &Path, keys: &[String]) -> anyhow::Result<Vec<(Vec<f64>, f64)>> {
+/// One swept key as a plot axis: its label and its value in each run. Numbers spanning more
+/// than a decade (all positive) are shown as log10; strings as the index of their first
+/// appearance, named in the label.
+struct KeyAxis {
+    label: String,
+    values: Vec<f64>,
+}
+
+fn key_axis(key: &str, texts: &[String]) -> KeyAxis {
+    let numbers: Option<Vec<f64>> = texts.iter().map(|t| t.parse::<f64>().ok()).collect();
+    match numbers {
+        Some(v) => {
+            let (lo, hi) = v.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &x| {
+                (lo.min(x), hi.max(x))
+            });
+            if lo > 0.0 && hi / lo >= 10.0 {
+                KeyAxis {
+                    label: format!("log10({key})"),
+                    values: v.iter().map(|x| x.log10()).collect(),
+                }
+            } else {
+                KeyAxis {
+                    label: key.to_string(),
+                    values: v,
+                }
+            }
+        }
+        None => {
+            let mut names: Vec<&String> = Vec::new();
+            let values = texts
+                .iter()
+                .map(|t| {
+                    let i = names.iter().position(|n| *n == t).unwrap_or_else(|| {
+                        names.push(t);
+                        names.len() - 1
+                    });
+                    i as f64
+                })
+                .collect();
+            let legend: Vec<String> = names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| format!("{i} = {n}"))
+                .collect();
+            KeyAxis {
+                label: format!("{key} ({})", legend.join(", ")),
+                values,
+            }
+        }
+    }
+}
+
+/// The swept keys as axes, and the metric of each run (NaN if the run did not finish).
+fn read(dir: &Path, keys: &[String]) -> anyhow::Result<(Vec<KeyAxis>, Vec<f64>)> {
     let path = dir.join("results.csv");
     let file =
         std::fs::File::open(&path).with_context(|| format!("cannot open {}", path.display()))?;
@@ -31,19 +82,25 @@ fn read(dir: &Path, keys: &[String]) -> anyhow::Result<Vec<(Vec<f64>, f64)>> {
         .map(|k| column(k))
         .collect::<anyhow::Result<_>>()?;
     let (status, metric) = (column("status")?, column(METRIC)?);
-    let number = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
-    lines
-        .map(|line| {
-            let f = table::split(&line?).context("bad row")?;
-            let values = key_columns.iter().map(|&c| number(&f[c])).collect();
-            let m = if f[status] == "ok" {
-                number(&f[metric])
-            } else {
-                f64::NAN
-            };
-            Ok((values, m))
-        })
-        .collect()
+    let mut texts: Vec<Vec<String>> = vec![Vec::new(); keys.len()];
+    let mut metrics = Vec::new();
+    for line in lines {
+        let f = table::split(&line?).context("bad row")?;
+        for (t, &c) in texts.iter_mut().zip(&key_columns) {
+            t.push(f[c].clone());
+        }
+        metrics.push(if f[status] == "ok" {
+            f[metric].parse().unwrap_or(f64::NAN)
+        } else {
+            f64::NAN
+        });
+    }
+    let axes = keys
+        .iter()
+        .zip(&texts)
+        .map(|(k, t)| key_axis(k, t))
+        .collect();
+    Ok((axes, metrics))
 }
 
 /// Sorted distinct finite values.
@@ -58,38 +115,36 @@ fn levels(values: impl Iterator<Item = f64>) -> Vec<f64> {
 /// grid (mean over the random draws of each cell), and a scatter against every key otherwise.
 pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
     let keys = m.keys();
-    let runs = read(dir, &keys)?;
+    let (axes, metric) = read(dir, &keys)?;
     let grid = m.grid_keys.len();
     if grid == 1 && m.random_keys.is_empty() {
-        let (x, y): (Vec<f64>, Vec<f64>) = runs.iter().map(|(v, e)| (v[0], *e)).unzip();
         let title = format!("{METRIC_LABEL} against {}", keys[0]);
-        plot::line_chart(
-            dir,
-            "sweep",
-            &LineChart {
-                title: &title,
-                x_label: &keys[0],
-                y_label: METRIC_LABEL,
-                series: vec![Series {
-                    label: "",
-                    x: &x,
-                    y: &y,
-                    dashed: false,
-                }],
-                equal_aspect: false,
-            },
-        )?;
+        let series = vec![Series {
+            label: "",
+            x: &axes[0].values,
+            y: &metric,
+            dashed: false,
+        }];
+        let chart = LineChart {
+            title: &title,
+            x_label: &axes[0].label,
+            y_label: METRIC_LABEL,
+            series,
+            equal_aspect: false,
+        };
+        plot::line_chart(dir, "sweep", &chart)?;
     }
     if grid == 2 {
+        let (x, y) = (&axes[1], &axes[0]);
         let (xs, ys) = (
-            levels(runs.iter().map(|r| r.0[1])),
-            levels(runs.iter().map(|r| r.0[0])),
+            levels(x.values.iter().copied()),
+            levels(y.values.iter().copied()),
         );
         let mut sum = vec![vec![(0.0, 0usize, false); xs.len()]; ys.len()];
-        for (v, e) in &runs {
+        for ((vx, vy), e) in x.values.iter().zip(&y.values).zip(&metric) {
             let (Some(ix), Some(iy)) = (
-                xs.iter().position(|x| *x == v[1]),
-                ys.iter().position(|y| *y == v[0]),
+                xs.iter().position(|v| v == vx),
+                ys.iter().position(|v| v == vy),
             ) else {
                 continue;
             };
@@ -116,46 +171,34 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
                     .collect()
             })
             .collect();
-        let title = format!("{METRIC_LABEL} over {} × {}", keys[1], keys[0]);
-        plot::heatmap(
-            dir,
-            "sweep_heatmap",
-            &Heatmap {
-                title: &title,
-                x_label: &keys[1],
-                y_label: &keys[0],
-                xs: &xs,
-                ys: &ys,
-                values: &values,
-                colorbar_label: METRIC_LABEL,
-            },
-        )?;
+        let title = format!("RMS position error over {} × {}", keys[1], keys[0]);
+        let map = Heatmap {
+            title: &title,
+            x_label: &x.label,
+            y_label: &y.label,
+            xs: &xs,
+            ys: &ys,
+            values: &values,
+            colorbar_label: METRIC_LABEL,
+        };
+        plot::heatmap(dir, "sweep_heatmap", &map)?;
     }
     if grid > 2 || !m.random_keys.is_empty() {
-        for (i, key) in keys.iter().enumerate() {
-            let points: Vec<(f64, f64)> = runs
-                .iter()
-                .filter(|r| r.1.is_finite())
-                .map(|r| (r.0[i], r.1))
-                .collect();
-            let failed: Vec<(f64, f64)> = runs
-                .iter()
-                .filter(|r| !r.1.is_finite())
-                .map(|r| (r.0[i], 0.0))
-                .collect();
+        for (key, axis) in keys.iter().zip(&axes) {
+            let pairs = axis.values.iter().copied().zip(metric.iter().copied());
+            let (points, failed): (Vec<(f64, f64)>, Vec<(f64, f64)>) =
+                pairs.partition(|p| p.1.is_finite());
+            let failed: Vec<(f64, f64)> = failed.into_iter().map(|(x, _)| (x, 0.0)).collect();
             let title = format!("{METRIC_LABEL} against {key} (failed runs as crosses at 0)");
             let stem = format!("sweep_scatter_{}", key.replace('.', "_"));
-            plot::scatter(
-                dir,
-                &stem,
-                &Scatter {
-                    title: &title,
-                    x_label: key,
-                    y_label: METRIC_LABEL,
-                    points: &points,
-                    failed: &failed,
-                },
-            )?;
+            let scatter = Scatter {
+                title: &title,
+                x_label: &axis.label,
+                y_label: METRIC_LABEL,
+                points: &points,
+                failed: &failed,
+            };
+            plot::scatter(dir, &stem, &scatter)?;
         }
     }
     Ok(())
