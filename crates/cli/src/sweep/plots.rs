@@ -186,8 +186,7 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
     if grid > 2 || !m.random_keys.is_empty() {
         for (key, axis) in keys.iter().zip(&axes) {
             let pairs = axis.values.iter().copied().zip(metric.iter().copied());
-            let (points, failed): (Vec<(f64, f64)>, Vec<(f64, f64)>) =
-                pairs.partition(|p| p.1.is_finite());
+            let (points, failed): (Vec<_>, Vec<_>) = pairs.partition(|p| p.1.is_finite());
             let failed: Vec<(f64, f64)> = failed.into_iter().map(|(x, _)| (x, 0.0)).collect();
             let title = format!("{METRIC_LABEL} against {key} (failed runs as crosses at 0)");
             let stem = format!("sweep_scatter_{}", key.replace('.', "_"));
