@@ -12,18 +12,85 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::{Context, Result};
 
+/// A file being written atomically: the content goes to a temporary file beside the target;
+/// [`AtomicFile::commit`] flushes it to disk and renames it over the target, and dropping it
+/// uncommitted (an error, a diverged run, a panic) removes it and leaves the target untouched.
+pub struct AtomicFile {
+    out: BufWriter<File>,
+    tmp: RemoveOnDrop,
+    path: PathBuf,
+    writeback: Option<std::thread::JoinHandle<()>>,
+}
+
+impl AtomicFile {
+    /// Starts writing `path`.
+    pub fn create(path: &Path) -> Result<Self> {
+        let (file, tmp) = create_temp(path)?;
+        Ok(Self {
+            out: BufWriter::with_capacity(1 << 16, file),
+            tmp: RemoveOnDrop(tmp),
+            path: path.to_path_buf(),
+            writeback: None,
+        })
+    }
+
+    /// Starts flushing what has been written so far to disk, on a thread that waits for the
+    /// disk while the caller goes on writing, so that [`AtomicFile::commit`] has little left to
+    /// sync. Does nothing while the previous flush is still running. Its errors are not lost:
+    /// the final sync in `commit` reports them.
+    pub fn flush_in_background(&mut self) -> io::Result<()> {
+        if self.writeback.as_ref().is_some_and(|w| !w.is_finished()) {
+            return Ok(());
+        }
+        self.out.flush()?;
+        let file = self.out.get_ref().try_clone()?;
+        self.writeback = Some(std::thread::spawn(move || {
+            let _ = file.sync_data();
+        }));
+        Ok(())
+    }
+
+    /// Flushes the content to disk and renames it over the target.
+    pub fn commit(self) -> Result<()> {
+        let Self {
+            out,
+            tmp,
+            path,
+            writeback,
+        } = self;
+        if let Some(w) = writeback {
+            let _ = w.join();
+        }
+        out.into_inner()
+            .map_err(io::IntoInnerError::into_error)
+            .and_then(|file| file.sync_all())
+            .with_context(|| format!("cannot flush {} to disk", tmp.0.display()))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        rename_over(tmp, &path)
+    }
+}
+
+impl Write for AtomicFile {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.out.write(buf)
+    }
+
+    fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
+        self.out.write_all(buf)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.out.flush()
+    }
+}
+
 /// Writes `path` atomically with the bytes that `write` produces.
 ///
 /// `write` gets a buffered writer on the temporary file; if it fails, the target is untouched.
 pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> Result<()>) -> Result<()> {
-    replace(path, |file, tmp| {
-        let mut out = BufWriter::new(file);
-        write(&mut out)?;
-        out.into_inner()
-            .map_err(io::IntoInnerError::into_error)
-            .and_then(|file| file.sync_all())
-            .with_context(|| format!("cannot flush {} to disk", tmp.display()))
-    })
+    let mut file = AtomicFile::create(path)?;
+    write(&mut file).with_context(|| format!("cannot write {}", path.display()))?;
+    file.commit()
 }
 
 /// Writes `bytes` to `path` atomically.
@@ -36,27 +103,28 @@ pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 /// `write` gets the temporary path, which ends in the target's extension (some libraries pick
 /// the format from it), and must create or overwrite the file there.
 pub fn write_atomic_via_path(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    replace(path, |reserved, tmp| {
-        // The library opens the file itself; our handle only reserved the name.
-        drop(reserved);
-        write(tmp)?;
-        OpenOptions::new()
-            .write(true)
-            .open(tmp)
-            .and_then(|file| file.sync_all())
-            .with_context(|| format!("cannot flush {} to disk", tmp.display()))
-    })
+    // The library opens the file itself; our handle only reserved the name.
+    let (reserved, tmp) = create_temp(path)?;
+    drop(reserved);
+    let tmp = RemoveOnDrop(tmp);
+    write(&tmp.0)
+        .and_then(|()| {
+            OpenOptions::new()
+                .write(true)
+                .open(&tmp.0)
+                .and_then(|file| file.sync_all())
+                .with_context(|| format!("cannot flush {} to disk", tmp.0.display()))
+        })
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    rename_over(tmp, path)
 }
 
-/// Creates a fresh temporary file next to `path`, lets `fill` write and sync it, then renames it
-/// over `path`. The temporary file is removed on every failure, including a panic in `fill`.
-fn replace(path: &Path, fill: impl FnOnce(File, &Path) -> Result<()>) -> Result<()> {
-    let (file, tmp) = create_temp(path)?;
-    let guard = RemoveOnDrop(&tmp);
-    fill(file, &tmp).with_context(|| format!("cannot write {}", path.display()))?;
-    fs::rename(&tmp, path)
-        .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))?;
-    std::mem::forget(guard);
+/// Renames the complete temporary file over `path` and makes the rename durable; the temporary
+/// file is removed if the rename fails.
+fn rename_over(tmp: RemoveOnDrop, path: &Path) -> Result<()> {
+    fs::rename(&tmp.0, path)
+        .with_context(|| format!("cannot rename {} to {}", tmp.0.display(), path.display()))?;
+    tmp.keep();
     sync_dir(path);
     Ok(())
 }
@@ -104,11 +172,21 @@ fn sync_dir(path: &Path) {
     let _ = path;
 }
 
-struct RemoveOnDrop<'a>(&'a Path);
+/// A temporary file, removed when dropped unless kept.
+struct RemoveOnDrop(PathBuf);
 
-impl Drop for RemoveOnDrop<'_> {
+impl RemoveOnDrop {
+    /// Keeps the file (it has been renamed to its final name).
+    fn keep(mut self) {
+        self.0 = PathBuf::new();
+    }
+}
+
+impl Drop for RemoveOnDrop {
     fn drop(&mut self) {
-        let _ = fs::remove_file(self.0);
+        if !self.0.as_os_str().is_empty() {
+            let _ = fs::remove_file(&self.0);
+        }
     }
 }
 
@@ -167,6 +245,34 @@ mod tests {
         assert!(result.is_err());
         assert_eq!(fs::read(&path).unwrap(), b"old");
         assert_eq!(entries(dir.path()), ["out.txt"]);
+    }
+
+    #[test]
+    fn a_streamed_file_appears_only_when_committed() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("rows.csv");
+        write_bytes_atomic(&path, b"old").unwrap();
+
+        let mut file = AtomicFile::create(&path).unwrap();
+        file.write_all(b"a,b\n").unwrap();
+        file.flush_in_background().unwrap();
+        drop(file);
+        assert_eq!(fs::read(&path).unwrap(), b"old");
+        assert_eq!(entries(dir.path()), ["rows.csv"]);
+
+        let mut file = AtomicFile::create(&path).unwrap();
+        for i in 0..1000 {
+            writeln!(file, "{i},{}", i * i).unwrap();
+            if i % 100 == 0 {
+                file.flush_in_background().unwrap();
+            }
+        }
+        assert_eq!(fs::read(&path).unwrap(), b"old");
+        file.commit().unwrap();
+        let text = fs::read_to_string(&path).unwrap();
+        assert_eq!(text.lines().count(), 1000);
+        assert_eq!(text.lines().last(), Some("999,998001"));
+        assert_eq!(entries(dir.path()), ["rows.csv"]);
     }
 
     #[test]

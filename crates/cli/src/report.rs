@@ -1,7 +1,6 @@
 //! The numbers of a run, named once for `summary.json`, `trajectory.csv` and sweep tables.
 
 use mobman_sim::{Metrics, Sample, Summary};
-use std::io::Write;
 
 use serde_json::{Map, Value, json};
 
@@ -78,22 +77,23 @@ pub fn metrics_json(m: &Metrics) -> Value {
     Value::Object(map)
 }
 
-/// Writes numbers as one CSV line: the shortest text that reads back to the same `f64` (NaN
-/// for non-finite values).
-pub fn write_csv_numbers(out: &mut dyn Write, values: &[f64]) -> std::io::Result<()> {
+/// Appends numbers as one CSV line to `line`: the shortest text that reads back to the same
+/// `f64` (NaN for non-finite values). Building the line in memory and writing it once keeps the
+/// 280,000 numbers of a paper run from costing two writer calls each.
+pub fn push_csv_numbers(line: &mut Vec<u8>, values: &[f64]) {
     let mut buffer = zmij::Buffer::new();
     for (i, &v) in values.iter().enumerate() {
         if i > 0 {
-            out.write_all(b",")?;
+            line.push(b',');
         }
         let text = if v.is_finite() {
             buffer.format_finite(v)
         } else {
             "NaN"
         };
-        out.write_all(text.as_bytes())?;
+        line.extend_from_slice(text.as_bytes());
     }
-    out.write_all(b"\n")
+    line.push(b'\n');
 }
 
 #[cfg(test)]
@@ -112,7 +112,7 @@ mod tests {
     fn numbers_round_trip() {
         let mut out = Vec::new();
         let values = [0.1, -1e-300, 1.0 / 3.0, 60.0, f64::NAN];
-        write_csv_numbers(&mut out, &values).unwrap();
+        push_csv_numbers(&mut out, &values);
         let text = String::from_utf8(out).unwrap();
         let back: Vec<f64> = text
             .trim_end()

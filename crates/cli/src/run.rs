@@ -1,16 +1,17 @@
 //! `mobman run`: one closed-loop simulation, written as CSV, JSON and plots.
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
+use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use mobman_sim::Sample;
 use serde_json::json;
 
-use crate::atomic::write_atomic;
+use crate::atomic::{AtomicFile, write_atomic};
 use crate::report::{
-    metrics_json, solver_json, trajectory_header, trajectory_row, write_csv_numbers,
+    metrics_json, push_csv_numbers, solver_json, trajectory_header, trajectory_row,
 };
 use crate::scenario::Scenario;
 use crate::{figures, inspect::load_scenario};
@@ -49,14 +50,39 @@ impl Progress {
     }
 }
 
-fn write_trajectory(path: &Path, samples: &[Sample]) -> anyhow::Result<()> {
-    write_atomic(path, |out| {
-        writeln!(out, "{}", trajectory_header().join(","))?;
-        for s in samples {
-            write_csv_numbers(out, &trajectory_row(s))?;
+/// Samples handed to the trajectory writer at a time.
+const BATCH: usize = 64;
+
+/// Rows between two background flushes of trajectory.csv (about 1 MB).
+const WRITEBACK_ROWS: usize = 1400;
+
+/// Writes the header and the rows of the samples that arrive in `batches` to a temporary
+/// `path`, ready to be committed; gives the samples back for the plots.
+fn write_trajectory(
+    path: &Path,
+    batches: mpsc::Receiver<Vec<Sample>>,
+    capacity: usize,
+) -> (anyhow::Result<AtomicFile>, Vec<Sample>) {
+    let mut samples = Vec::with_capacity(capacity);
+    let write = || -> anyhow::Result<AtomicFile> {
+        let mut file = AtomicFile::create(path)?;
+        writeln!(file, "{}", trajectory_header().join(","))?;
+        let mut line = Vec::with_capacity(1024);
+        for batch in batches {
+            for s in &batch {
+                line.clear();
+                push_csv_numbers(&mut line, &trajectory_row(s));
+                file.write_all(&line)?;
+            }
+            samples.extend(batch);
+            if samples.len() % WRITEBACK_ROWS < BATCH {
+                file.flush_in_background()?;
+            }
         }
-        Ok(())
-    })
+        Ok(file)
+    };
+    let file = write().with_context(|| format!("cannot write {}", path.display()));
+    (file, samples)
 }
 
 fn write_json(path: &Path, value: &serde_json::Value) -> anyhow::Result<()> {
@@ -81,10 +107,28 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         duration: sim.duration,
         last: Instant::now(),
     };
-    let mut samples = Vec::with_capacity(sim.sample_times().len());
-    let result = sim.run(|s| {
-        progress.tick(s.t);
-        samples.push(*s);
+    // trajectory.csv is written on a thread of its own while the simulation runs, and renamed
+    // into place only if the run finishes.
+    let trajectory_path = dir.join("trajectory.csv");
+    let capacity = sim.sample_times().len();
+    let (result, (trajectory, samples)) = std::thread::scope(|scope| {
+        let (sender, batches) = mpsc::sync_channel::<Vec<Sample>>(16);
+        let writer = scope.spawn(|| write_trajectory(&trajectory_path, batches, capacity));
+        let mut batch = Vec::with_capacity(BATCH);
+        let result = sim.run_overlapped(|s| {
+            progress.tick(s.t);
+            batch.push(*s);
+            if batch.len() == BATCH {
+                // A failed writer has hung up; its error is reported below.
+                let _ = sender.send(std::mem::replace(&mut batch, Vec::with_capacity(BATCH)));
+            }
+        });
+        let _ = sender.send(batch);
+        drop(sender);
+        match writer.join() {
+            Ok(written) => (result, written),
+            Err(panic) => std::panic::resume_unwind(panic),
+        }
     });
     progress.finish();
     let scenario_json = serde_json::to_value(&scenario)?;
@@ -93,6 +137,13 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         Err(err) => {
             let report = json!({"status": "diverged", "message": err.to_string(), "scenario": scenario_json});
             write_json(&dir.join("summary.json"), &report)?;
+            // A trajectory of an earlier run must not pass for this one's.
+            match std::fs::remove_file(&trajectory_path) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    eprintln!("warning: cannot remove {}: {e}", trajectory_path.display());
+                }
+                _ => {}
+            }
             eprintln!("error: scenario {}: {err}", scenario.name);
             eprintln!(
                 "  (summary written to {})",
@@ -102,7 +153,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         }
     };
 
-    write_trajectory(&dir.join("trajectory.csv"), &samples)?;
+    trajectory?.commit()?;
     let report = json!({
         "status": "ok",
         "scenario": scenario_json,

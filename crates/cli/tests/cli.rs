@@ -167,13 +167,20 @@ fn a_diverging_run_is_reported_not_written_as_complete() {
     let path = scenario_with(dir.path(), |t| {
         format!("{t}\n[solver]\nmethod = \"rk4\"\nstep = 0.002\n")
     });
+    let res = dir.path().join("res");
+    std::fs::create_dir(&res).unwrap();
+    std::fs::write(res.join("trajectory.csv"), "t\n0.0\n").unwrap();
     let out = mobman(
         &["run", path.to_str().unwrap(), "--out", "res", "--quiet"],
         dir.path(),
     );
     assert_clean_error(&out, &["diverged at t ="]);
-    let res = dir.path().join("res");
-    assert!(!res.join("trajectory.csv").exists());
+    // Neither the stale trajectory of an earlier run nor a partial one of this run is left.
+    let names: Vec<_> = std::fs::read_dir(&res)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, ["summary.json"]);
     let summary: Value =
         serde_json::from_str(&std::fs::read_to_string(res.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "diverged");

@@ -2,7 +2,11 @@
 //! grid, divergence reports (spec §7).
 
 use std::ops::ControlFlow;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc;
 use std::time::Instant;
+
+use mobman_controllers::ControlOutput;
 
 use mobman_dynamics::Robot;
 
@@ -206,8 +210,87 @@ impl Simulation {
     /// at each discontinuity of the references; a sample at a discontinuity belongs to the new
     /// piece.
     pub fn run(&self, mut sink: impl FnMut(&Sample)) -> Result<Summary, SimError> {
-        self.check()?;
         let start = Instant::now();
+        let closed_loop = self.closed_loop();
+        let mut metrics = Metrics::default();
+        let mut failure = None;
+        let integrated = self.integrate(|point| match point.evaluate(&closed_loop) {
+            Ok(sample) => {
+                metrics.add(&sample);
+                sink(&sample);
+                ControlFlow::Continue(())
+            }
+            Err(e) => {
+                failure = Some(e);
+                ControlFlow::Break(())
+            }
+        });
+        finish(integrated, failure, metrics, start)
+    }
+
+    /// [`Simulation::run`] with the samples evaluated, and `sink` called, on a second thread
+    /// while the integration goes on: the same samples in the same order and the same summary
+    /// (but for the wall time), in about half the time on two cores when evaluating and storing
+    /// samples costs as much as integrating (the paper's runs at 100 Hz). For one run on an idle
+    /// machine; a sweep that keeps every core busy gains nothing from it.
+    pub fn run_overlapped(&self, mut sink: impl FnMut(&Sample) + Send) -> Result<Summary, SimError>
+    where
+        Self: Sync,
+    {
+        /// Points handed over at a time: few channel operations, little latency.
+        const BATCH: usize = 64;
+        let start = Instant::now();
+        let stop = AtomicBool::new(false);
+        let (sender, receiver) = mpsc::sync_channel::<Vec<SamplePoint>>(8);
+        let stop = &stop;
+        std::thread::scope(|scope| {
+            let worker = scope.spawn(move || {
+                let closed_loop = self.closed_loop();
+                let mut metrics = Metrics::default();
+                for point in receiver.iter().flatten() {
+                    match point.evaluate(&closed_loop) {
+                        Ok(sample) => {
+                            metrics.add(&sample);
+                            sink(&sample);
+                        }
+                        Err(e) => {
+                            stop.store(true, Ordering::Relaxed);
+                            return (metrics, Some(e));
+                        }
+                    }
+                }
+                (metrics, None)
+            });
+            let mut batch = Vec::with_capacity(BATCH);
+            let integrated = self.integrate(|point| {
+                batch.push(point);
+                if batch.len() == BATCH {
+                    let full = std::mem::replace(&mut batch, Vec::with_capacity(BATCH));
+                    // A closed channel means the worker stopped at a failed sample.
+                    if stop.load(Ordering::Relaxed) || sender.send(full).is_err() {
+                        return ControlFlow::Break(());
+                    }
+                }
+                ControlFlow::Continue(())
+            });
+            let _ = sender.send(batch);
+            drop(sender);
+            let (metrics, failure) = match worker.join() {
+                Ok(result) => result,
+                Err(panic) => std::panic::resume_unwind(panic),
+            };
+            // The integration may have gone on past a failed sample; the failure comes first.
+            finish(integrated, failure, metrics, start)
+        })
+    }
+
+    /// Integrates the loop, handing the state at every sample time to `on_point` in time order
+    /// until it breaks. Gives the solver's work and the number of smooth pieces.
+    fn integrate(
+        &self,
+        mut on_point: impl FnMut(SamplePoint) -> ControlFlow<()>,
+    ) -> Result<(Stats, usize), SimError> {
+        self.check()?;
         let closed_loop = self.closed_loop();
         let bounds = self.boundaries();
         let near = |t: f64| {
@@ -221,7 +304,6 @@ impl Simulation {
             .into_iter()
             .map(|t| near(t).map_or(t, |b| b.t))
             .collect();
-        let mut metrics = Metrics::default();
         let mut stats = Stats::default();
         let mut z = self.initial;
         let (mut piece, mut held) = (0, None);
@@ -253,19 +335,17 @@ impl Simulation {
                 held,
                 last_finite: (t0, z),
             };
-            let mut failure = None;
-            let mut on_sample =
-                |t: f64, y: &State| match closed_loop.sample(t, y, piece, held.as_ref()) {
-                    Ok(sample) => {
-                        metrics.add(&sample);
-                        sink(&sample);
-                        ControlFlow::Continue(())
-                    }
-                    Err(e) => {
-                        failure = Some((t, *y, e));
-                        ControlFlow::Break(())
-                    }
-                };
+            let mut stopped = false;
+            let mut on_sample = |t: f64, y: &State| {
+                let flow = on_point(SamplePoint {
+                    t,
+                    z: *y,
+                    piece,
+                    held,
+                });
+                stopped |= flow.is_break();
+                flow
+            };
             let result = if t1 == t0 {
                 let _ = samples.iter().try_for_each(|&t| on_sample(t, &z));
                 Ok((z, Stats::default()))
@@ -279,22 +359,17 @@ impl Simulation {
                     }
                 }
             };
-            if let Some((t, y, e)) = failure {
-                return Err(diverged(t, &y, &e.to_string()));
-            }
             let (z1, segment_stats) = result.map_err(|e| {
                 let (t, y) = sys.last_finite;
                 diverged(e.time().unwrap_or(t), &y, &describe(&e))
             })?;
             stats += segment_stats;
+            if stopped {
+                break;
+            }
             z = z1;
         }
-        Ok(Summary {
-            stats,
-            pieces: segments,
-            wall_s: start.elapsed().as_secs_f64(),
-            metrics,
-        })
+        Ok((stats, segments))
     }
 
     /// Where integration restarts: 0, the references' discontinuities, the controller's ticks
@@ -369,6 +444,43 @@ struct Boundary {
     jump: bool,
     /// The controller samples here (tick index).
     tick: Option<u64>,
+}
+
+/// The state at a sample time, with what is needed to evaluate the loop there.
+struct SamplePoint {
+    t: f64,
+    z: State,
+    piece: usize,
+    held: Option<ControlOutput>,
+}
+
+impl SamplePoint {
+    /// Every signal at this point; a failure says when, why and in which state.
+    fn evaluate(&self, closed_loop: &ClosedLoop<'_>) -> Result<Sample, SimError> {
+        closed_loop
+            .sample(self.t, &self.z, self.piece, self.held.as_ref())
+            .map_err(|e| diverged(self.t, &self.z, &e.to_string()))
+    }
+}
+
+/// The summary of a run from its integration, the first failed sample (which comes before any
+/// later integration failure) and the metrics of the samples.
+fn finish(
+    integrated: Result<(Stats, usize), SimError>,
+    failure: Option<SimError>,
+    metrics: Metrics,
+    start: Instant,
+) -> Result<Summary, SimError> {
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    let (stats, pieces) = integrated?;
+    Ok(Summary {
+        stats,
+        pieces,
+        wall_s: start.elapsed().as_secs_f64(),
+        metrics,
+    })
 }
 
 fn describe(e: &OdeError<LoopError>) -> String {

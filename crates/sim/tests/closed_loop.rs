@@ -130,6 +130,51 @@ fn identical_input_gives_identical_output() {
     assert!(a.iter().zip(&b).all(|(x, y)| x == y));
 }
 
+/// `run_overlapped` evaluates the samples on a second thread; nothing else may change.
+fn overlapped_matches_serial(sim: &mobman_sim::Simulation) {
+    let mut serial = Vec::new();
+    let a = sim.run(|s| serial.push(*s));
+    let mut overlapped = Vec::new();
+    let b = sim.run_overlapped(|s| overlapped.push(*s));
+    assert_eq!(serial, overlapped);
+    match (a, b) {
+        (Ok(a), Ok(b)) => {
+            assert_eq!(a.stats, b.stats);
+            assert_eq!(a.pieces, b.pieces);
+            assert_eq!(a.metrics, b.metrics);
+        }
+        (a, b) => assert_eq!(a.map(|_| ()), b.map(|_| ())),
+    }
+}
+
+#[test]
+fn overlapped_runs_give_the_same_samples_summary_and_errors() {
+    let mut square = paper(Box::new(Square::new(10.0, 1.0).unwrap()), Solver::default());
+    square.duration = 12.0;
+    overlapped_matches_serial(&square);
+
+    let mut sampled = paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
+    sampled.duration = 0.5;
+    sampled.sensing = Some(mobman_sim::Sensing {
+        rate: 20_000.0,
+        noise: mobman_sim::Noise {
+            velocities: 1e-3,
+            ..Default::default()
+        },
+        seed: 3,
+    });
+    overlapped_matches_serial(&sampled);
+
+    let mut diverging = paper(
+        Box::new(Circle::new(10.0, 0.1).unwrap()),
+        Solver::Rk4 { step: 2e-3 },
+    );
+    diverging.duration = 5.0;
+    diverging.sample_period = 1e-3;
+    assert!(diverging.run(|_| {}).is_err());
+    overlapped_matches_serial(&diverging);
+}
+
 #[test]
 fn bad_setups_are_errors() {
     let mut sim = paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
