@@ -11,12 +11,14 @@ fn paper_circle(c: &mut Criterion) {
     let sim = common::paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
     let mut group = c.benchmark_group("sim");
     group.sample_size(20);
-    group.bench_function("paper_circle (60 s, BDF rtol 1e-7, samples at 100 Hz)", |b| {
-        b.iter(|| sim.run(|s| assert!(s.t.is_finite())).unwrap())
-    });
-    group.bench_function("paper_circle_overlapped (samples on a second thread)", |b| {
-        b.iter(|| sim.run_overlapped(|s| assert!(s.t.is_finite())).unwrap())
-    });
+    group.bench_function(
+        "paper_circle (60 s, BDF rtol 1e-7, samples at 100 Hz)",
+        |b| b.iter(|| sim.run(|s| assert!(s.t.is_finite())).unwrap()),
+    );
+    group.bench_function(
+        "paper_circle_overlapped (samples on a second thread)",
+        |b| b.iter(|| sim.run_overlapped(|s| assert!(s.t.is_finite())).unwrap()),
+    );
     let closed_loop = sim.closed_loop();
     group.bench_function("paper_circle_rhs (one closed-loop evaluation)", |b| {
         b.iter(|| {
