@@ -288,6 +288,50 @@ mod tests {
         }
     }
 
+    /// Every scenario and sweep file shipped in `scenarios/` loads, and every run of every
+    /// sweep (the first and last of the big ones) builds a valid simulation.
+    #[test]
+    fn every_shipped_scenario_and_sweep_is_valid() {
+        fn files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+            for entry in std::fs::read_dir(dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    files(&path, out);
+                } else if path.extension().is_some_and(|e| e == "toml") {
+                    out.push(path);
+                }
+            }
+        }
+        let mut paths = Vec::new();
+        files(
+            &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios"),
+            &mut paths,
+        );
+        let mut sweeps = 0;
+        for path in &paths {
+            let text = std::fs::read_to_string(path).unwrap();
+            let table: Table = toml::from_str(&text).unwrap();
+            if !table.contains_key("base") {
+                Scenario::load(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+                continue;
+            }
+            sweeps += 1;
+            let sweep = Sweep::load(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+            let runs: Vec<usize> = if sweep.len() <= 1000 {
+                (0..sweep.len()).collect()
+            } else {
+                vec![0, sweep.len() - 1]
+            };
+            for i in runs {
+                let scenario = sweep.scenario(i).unwrap();
+                scenario
+                    .simulation()
+                    .unwrap_or_else(|e| panic!("{} run {i}: {e}", path.display()));
+            }
+        }
+        assert!(paths.len() >= 10 && sweeps >= 5, "{paths:?}");
+    }
+
     #[test]
     fn dotted_keys_reach_tables_and_array_entries() {
         let mut t = base();
