@@ -19,7 +19,7 @@ pub struct AtomicFile {
     out: BufWriter<File>,
     tmp: RemoveOnDrop,
     path: PathBuf,
-    writeback: Option<std::thread::JoinHandle<()>>,
+    writeback: Option<std::thread::JoinHandle<io::Result<()>>>,
 }
 
 impl AtomicFile {
@@ -36,17 +36,20 @@ impl AtomicFile {
 
     /// Starts flushing what has been written so far to disk, on a thread that waits for the
     /// disk while the caller goes on writing, so that [`AtomicFile::commit`] has little left to
-    /// sync. Does nothing while the previous flush is still running. Its errors are not lost:
-    /// the final sync in `commit` reports them.
+    /// sync. Does nothing while the previous flush is still running. A failed flush is
+    /// reported here or by `commit` (the handle is shared, so the final sync would not see it).
     pub fn flush_in_background(&mut self) -> io::Result<()> {
-        if self.writeback.as_ref().is_some_and(|w| !w.is_finished()) {
-            return Ok(());
+        match self.writeback.take() {
+            Some(w) if !w.is_finished() => {
+                self.writeback = Some(w);
+                return Ok(());
+            }
+            Some(w) => join_flush(w)?,
+            None => {}
         }
         self.out.flush()?;
         let file = self.out.get_ref().try_clone()?;
-        self.writeback = Some(std::thread::spawn(move || {
-            let _ = file.sync_data();
-        }));
+        self.writeback = Some(std::thread::spawn(move || file.sync_data()));
         Ok(())
     }
 
@@ -58,11 +61,9 @@ impl AtomicFile {
             path,
             writeback,
         } = self;
-        if let Some(w) = writeback {
-            let _ = w.join();
-        }
-        out.into_inner()
-            .map_err(io::IntoInnerError::into_error)
+        writeback
+            .map_or(Ok(()), join_flush)
+            .and_then(|()| out.into_inner().map_err(io::IntoInnerError::into_error))
             .and_then(|file| file.sync_all())
             .with_context(|| format!("cannot flush {} to disk", tmp.0.display()))
             .with_context(|| format!("cannot write {}", path.display()))?;
@@ -82,6 +83,12 @@ impl Write for AtomicFile {
     fn flush(&mut self) -> io::Result<()> {
         self.out.flush()
     }
+}
+
+/// The result of a background flush.
+fn join_flush(w: std::thread::JoinHandle<io::Result<()>>) -> io::Result<()> {
+    w.join()
+        .unwrap_or_else(|_| Err(io::Error::other("the flush to disk panicked")))
 }
 
 /// Writes `path` atomically with the bytes that `write` produces.

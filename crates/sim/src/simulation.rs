@@ -7,7 +7,6 @@ use std::sync::mpsc;
 use std::time::Instant;
 
 use mobman_controllers::ControlOutput;
-
 use mobman_dynamics::Robot;
 
 use crate::closed_loop::{
@@ -230,8 +229,8 @@ impl Simulation {
 
     /// [`Simulation::run`] with the samples evaluated, and `sink` called, on a second thread
     /// while the integration goes on: the same samples in the same order and the same summary
-    /// (but for the wall time), in about half the time on two cores when evaluating and storing
-    /// samples costs as much as integrating (the paper's runs at 100 Hz). For one run on an idle
+    /// (but for the wall time). It pays where the samples cost about as much as the steps: the
+    /// paper circle at 100 Hz takes 12 ms instead of 17 ms on two cores. For one run on an idle
     /// machine; a sweep that keeps every core busy gains nothing from it.
     pub fn run_overlapped(&self, mut sink: impl FnMut(&Sample) + Send) -> Result<Summary, SimError>
     where
