@@ -55,6 +55,12 @@ impl AtomicFile {
 
     /// Flushes the content to disk and renames it over the target.
     pub fn commit(self) -> Result<()> {
+        self.prepare()?.rename()?.finish();
+        Ok(())
+    }
+
+    /// Flushes the content to disk under the temporary name: complete, not yet in place.
+    pub fn prepare(self) -> Result<Prepared> {
         let Self {
             out,
             tmp,
@@ -67,7 +73,53 @@ impl AtomicFile {
             .and_then(|file| file.sync_all())
             .with_context(|| format!("cannot flush {} to disk", tmp.0.display()))
             .with_context(|| format!("cannot write {}", path.display()))?;
-        rename_over(tmp, &path)
+        Ok(Prepared { tmp, path })
+    }
+}
+
+/// A complete file on disk under its temporary name; dropping it removes it.
+pub struct Prepared {
+    tmp: RemoveOnDrop,
+    path: PathBuf,
+}
+
+impl Prepared {
+    /// Renames the file over its target. Freeing the replaced file's blocks can take a
+    /// millisecond for a large file; it happens on a background thread that holds the last
+    /// handle to it, so that the caller can go on writing. [`Renamed::finish`] waits for it.
+    pub fn rename(self) -> Result<Renamed> {
+        // Open before the rename: then the rename only drops a name, and closing this handle
+        // frees the old content.
+        let replaced = File::open(&self.path).ok();
+        fs::rename(&self.tmp.0, &self.path).with_context(|| {
+            format!(
+                "cannot rename {} to {}",
+                self.tmp.0.display(),
+                self.path.display()
+            )
+        })?;
+        self.tmp.keep();
+        Ok(Renamed {
+            release: replaced.map(|file| std::thread::spawn(move || drop(file))),
+            path: self.path,
+        })
+    }
+}
+
+/// A file renamed into place whose rename is not yet durable.
+pub struct Renamed {
+    path: PathBuf,
+    release: Option<std::thread::JoinHandle<()>>,
+}
+
+impl Renamed {
+    /// Makes the rename durable and waits until the replaced file is freed.
+    pub fn finish(self) {
+        sync_dir(&self.path);
+        if let Some(release) = self.release {
+            // Closing a file cannot fail in a way that concerns the new content.
+            let _ = release.join();
+        }
     }
 }
 
@@ -123,16 +175,12 @@ pub fn write_atomic_via_path(path: &Path, write: impl FnOnce(&Path) -> Result<()
                 .with_context(|| format!("cannot flush {} to disk", tmp.0.display()))
         })
         .with_context(|| format!("cannot write {}", path.display()))?;
-    rename_over(tmp, path)
-}
-
-/// Renames the complete temporary file over `path` and makes the rename durable; the temporary
-/// file is removed if the rename fails.
-fn rename_over(tmp: RemoveOnDrop, path: &Path) -> Result<()> {
-    fs::rename(&tmp.0, path)
-        .with_context(|| format!("cannot rename {} to {}", tmp.0.display(), path.display()))?;
-    tmp.keep();
-    sync_dir(path);
+    Prepared {
+        tmp,
+        path: path.to_path_buf(),
+    }
+    .rename()?
+    .finish();
     Ok(())
 }
 
@@ -280,6 +328,32 @@ mod tests {
         assert_eq!(text.lines().count(), 1000);
         assert_eq!(text.lines().last(), Some("999,998001"));
         assert_eq!(entries(dir.path()), ["rows.csv"]);
+    }
+
+    #[test]
+    fn a_renamed_file_is_in_place_before_its_rename_is_finished() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("rows.csv");
+        write_bytes_atomic(&path, &vec![b'x'; 1 << 20]).unwrap();
+        let mut file = AtomicFile::create(&path).unwrap();
+        file.write_all(b"new").unwrap();
+        let renamed = file.prepare().unwrap().rename().unwrap();
+        assert_eq!(fs::read(&path).unwrap(), b"new");
+        assert_eq!(entries(dir.path()), ["rows.csv"]);
+        renamed.finish();
+        assert_eq!(fs::read(&path).unwrap(), b"new");
+    }
+
+    #[test]
+    fn a_prepared_file_dropped_unrenamed_leaves_the_target() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.txt");
+        write_bytes_atomic(&path, b"old").unwrap();
+        let mut file = AtomicFile::create(&path).unwrap();
+        file.write_all(b"new").unwrap();
+        drop(file.prepare().unwrap());
+        assert_eq!(fs::read(&path).unwrap(), b"old");
+        assert_eq!(entries(dir.path()), ["out.txt"]);
     }
 
     #[test]

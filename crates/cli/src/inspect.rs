@@ -86,6 +86,7 @@ fn column<R: Dim, S: RawStorage<f64, R>>(v: &Matrix<f64, R, nalgebra::U1, S>) ->
 /// All terms at one state, keyed as `mobman inspect` documents them.
 pub fn terms(robot: &Robot, q: &Vector10, w: &Vector8) -> Value {
     let reduced = robot.reduced(q, w);
+    let rate = robot.reduced_rate(q, w);
     let full = robot.full(q, &reduced.dq);
     let theta = q[2];
     let platform = robot.platform();
@@ -101,7 +102,7 @@ pub fn terms(robot: &Robot, q: &Vector10, w: &Vector8) -> Value {
         "B_e_star": rows(&reduced.b_e_star),
         "M_c": rows(&reduced.m_c),
         "C_c": rows(&reduced.c_c),
-        "C_K": rows(&reduced.c_k),
+        "C_K": rows(&rate.c_k),
         "D_c": column(&reduced.d_c),
         "F_c": column(&reduced.f_c),
     })

@@ -19,16 +19,30 @@ pub fn trajectory_header() -> Vec<String> {
     h
 }
 
-/// One row of `trajectory.csv`, matching [`trajectory_header`].
-pub fn trajectory_row(s: &Sample) -> Vec<f64> {
-    let mut row = vec![s.t];
-    row.extend(s.q.iter());
-    row.extend(s.w.iter());
-    row.extend([s.eta3r, s.desired.x, s.desired.y, s.desired.theta]);
-    row.extend(s.platform_errors);
-    row.extend(s.e_q.iter());
-    row.extend(s.u.iter());
-    row.extend(s.tau.iter());
+/// Number of columns of `trajectory.csv`.
+pub const TRAJECTORY_COLUMNS: usize = 39;
+
+/// One row of `trajectory.csv`, matching [`trajectory_header`]; on the stack, as it is built
+/// 6,000 times a run.
+pub fn trajectory_row(s: &Sample) -> [f64; TRAJECTORY_COLUMNS] {
+    let desired = [s.eta3r, s.desired.x, s.desired.y, s.desired.theta];
+    let parts: [&[f64]; 8] = [
+        &[s.t],
+        s.q.as_slice(),
+        s.w.as_slice(),
+        &desired,
+        &s.platform_errors,
+        s.e_q.as_slice(),
+        s.u.as_slice(),
+        s.tau.as_slice(),
+    ];
+    let mut row = [0.0; TRAJECTORY_COLUMNS];
+    let mut k = 0;
+    for part in parts {
+        row[k..k + part.len()].copy_from_slice(part);
+        k += part.len();
+    }
+    assert_eq!(k, TRAJECTORY_COLUMNS, "every column filled");
     row
 }
 
@@ -102,10 +116,12 @@ mod tests {
 
     #[test]
     fn a_row_has_a_value_for_every_column() {
-        assert_eq!(
-            trajectory_row(&Sample::default()).len(),
-            trajectory_header().len()
-        );
+        assert_eq!(trajectory_header().len(), TRAJECTORY_COLUMNS);
+        let s = Sample {
+            t: 1.0,
+            ..Sample::default()
+        };
+        assert_eq!(trajectory_row(&s)[0], 1.0);
     }
 
     #[test]

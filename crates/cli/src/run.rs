@@ -2,7 +2,6 @@
 
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
-use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
@@ -50,39 +49,40 @@ impl Progress {
     }
 }
 
-/// Samples handed to the trajectory writer at a time.
-const BATCH: usize = 64;
-
 /// Rows between two background flushes of trajectory.csv (about 1 MB).
 const WRITEBACK_ROWS: usize = 1400;
 
-/// Writes the header and the rows of the samples that arrive in `batches` to a temporary
-/// `path`, ready to be committed; gives the samples back for the plots.
-fn write_trajectory(
-    path: &Path,
-    batches: mpsc::Receiver<Vec<Sample>>,
-    capacity: usize,
-) -> (anyhow::Result<AtomicFile>, Vec<Sample>) {
-    let mut samples = Vec::with_capacity(capacity);
-    let write = || -> anyhow::Result<AtomicFile> {
+/// `trajectory.csv` being written, a row per sample as the samples arrive; the samples are kept
+/// for the plots.
+struct TrajectoryWriter {
+    file: AtomicFile,
+    line: Vec<u8>,
+    samples: Vec<Sample>,
+}
+
+impl TrajectoryWriter {
+    /// Starts a temporary `path` with the header, ready for `capacity` samples.
+    fn create(path: &Path, capacity: usize) -> anyhow::Result<Self> {
         let mut file = AtomicFile::create(path)?;
-        writeln!(file, "{}", trajectory_header().join(","))?;
-        let mut line = Vec::with_capacity(1024);
-        for batch in batches {
-            for s in &batch {
-                line.clear();
-                push_csv_numbers(&mut line, &trajectory_row(s));
-                file.write_all(&line)?;
-            }
-            samples.extend(batch);
-            if samples.len() % WRITEBACK_ROWS < BATCH {
-                file.flush_in_background()?;
-            }
+        writeln!(file, "{}", trajectory_header().join(","))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        Ok(Self {
+            file,
+            line: Vec::with_capacity(1024),
+            samples: Vec::with_capacity(capacity),
+        })
+    }
+
+    fn push(&mut self, s: &Sample) -> std::io::Result<()> {
+        self.line.clear();
+        push_csv_numbers(&mut self.line, &trajectory_row(s));
+        self.file.write_all(&self.line)?;
+        self.samples.push(*s);
+        if self.samples.len() % WRITEBACK_ROWS == 0 {
+            self.file.flush_in_background()?;
         }
-        Ok(file)
-    };
-    let file = write().with_context(|| format!("cannot write {}", path.display()));
-    (file, samples)
+        Ok(())
+    }
 }
 
 fn write_json(path: &Path, value: &serde_json::Value) -> anyhow::Result<()> {
@@ -107,27 +107,15 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         duration: sim.duration,
         last: Instant::now(),
     };
-    // trajectory.csv is written on a thread of its own while the simulation runs, and renamed
-    // into place only if the run finishes.
+    // trajectory.csv is written, on the thread that evaluates the samples, while the
+    // integration goes on; it is renamed into place only if the run finishes.
     let trajectory_path = dir.join("trajectory.csv");
-    let capacity = sim.sample_times().len();
-    let (result, (trajectory, samples)) = std::thread::scope(|scope| {
-        let (sender, batches) = mpsc::sync_channel::<Vec<Sample>>(16);
-        let writer = scope.spawn(|| write_trajectory(&trajectory_path, batches, capacity));
-        let mut batch = Vec::with_capacity(BATCH);
-        let result = sim.run_overlapped(|s| {
-            progress.tick(s.t);
-            batch.push(*s);
-            if batch.len() == BATCH {
-                // A failed writer has hung up; its error is reported below.
-                let _ = sender.send(std::mem::replace(&mut batch, Vec::with_capacity(BATCH)));
-            }
-        });
-        let _ = sender.send(batch);
-        drop(sender);
-        match writer.join() {
-            Ok(written) => (result, written),
-            Err(panic) => std::panic::resume_unwind(panic),
+    let mut writer = TrajectoryWriter::create(&trajectory_path, sim.sample_times().len())?;
+    let mut write_error = None;
+    let result = sim.run_overlapped(|s| {
+        progress.tick(s.t);
+        if write_error.is_none() {
+            write_error = writer.push(s).err();
         }
     });
     progress.finish();
@@ -153,7 +141,13 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         }
     };
 
-    trajectory?.commit()?;
+    if let Some(e) = write_error {
+        return Err(e).with_context(|| format!("cannot write {}", trajectory_path.display()));
+    }
+    let TrajectoryWriter { file, samples, .. } = writer;
+    // The summary is written while the trajectory it replaces is freed; syncing the directory
+    // for it makes both renames durable.
+    let trajectory = file.prepare()?.rename()?;
     let report = json!({
         "status": "ok",
         "scenario": scenario_json,
@@ -161,6 +155,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         "metrics": metrics_json(&summary.metrics),
     });
     write_json(&dir.join("summary.json"), &report)?;
+    trajectory.finish();
     if !opts.no_plots {
         figures::write_all(&dir, &samples)?;
     }

@@ -45,7 +45,8 @@ pub trait DynamicController: Send + Sync {
 
 /// `τ = M_c* ẇ_r + C_c* w_r + D_c* + F_c* − (C_K + K_d) e`, `u = (B_c*)⁻¹ τ`, with `η̇3r`
 /// chosen so that the factitious input `u3` vanishes. The closed loop is then
-/// `M_c* ė + (C_c* + C_K + K_d) e = 0`.
+/// `M_c* ė + (C_c* + C_K + K_d) e = 0`. `C_K` vanishes identically for the model's `C_c*`
+/// ([`mobman_dynamics::ReducedRate`]), so the law leaves it out.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FactitiousForce {
     kd: f64,
@@ -75,7 +76,7 @@ impl DynamicController for FactitiousForce {
         dw_r[0] = kin.eta_r_dot[0];
         dw_r[1] = kin.eta_r_dot[1];
         dw_r.fixed_rows_mut::<5>(3).copy_from(&arm.ddq_ref);
-        let mut tau = r.m_c * dw_r + r.c_c * w_r + r.d_c + r.f_c - (r.c_k * e + self.kd * e);
+        let mut tau = r.m_c * dw_r + r.c_c * w_r + r.d_c + r.f_c - self.kd * e;
 
         let b_inv = r.b_e_star.try_inverse().ok_or(Error::SingularInput)?;
         // β = row 3 of (B_c*)⁻¹ = (row 3 of B_e*⁻¹, 0): u3 = β·τ = 0 fixes η̇3r.

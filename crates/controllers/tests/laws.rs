@@ -91,7 +91,9 @@ proptest! {
         dw_r[2] = out.state_dot;
         dw_r.fixed_rows_mut::<5>(3).copy_from(&arm.ddq_ref);
         let e = w - out.w_r;
-        let residual = model.m_c * (dw - dw_r) + (model.c_c + model.c_k) * e + kd * e;
+        // The spec's error equation, with the C_K the law drops because it vanishes.
+        let c_k = robot.reduced_rate(&q, &w).c_k;
+        let residual = model.m_c * (dw - dw_r) + (model.c_c + c_k) * e + kd * e;
         prop_assert!(residual.norm() < 1e-8 * (1.0 + force.norm()), "residual {residual}");
     }
 }

@@ -138,6 +138,7 @@ impl Robot {
     }
 
     /// M, C, D and F of the ten-coordinate model at `(q, q̇)`.
+    #[inline]
     pub fn full(&self, q: &Vector10, dq: &Vector10) -> FullModel {
         let arm = arm5r_model::dynamics(&self.arm, self.terrain.gravity, q, dq);
         let mut m = arm.m;

@@ -33,14 +33,18 @@ proptest! {
     #[test]
     fn exact_m_c_dot_matches_a_finite_difference_and_property_25(robot in common::robot(), (q, w) in common::state()) {
         let r = robot.reduced(&q, &w);
+        let rate = robot.reduced_rate(&q, &w);
         let h = 1e-5;
         let m_c_at = |h: f64| robot.reduced(&(q + r.dq * h), &w).m_c;
         let fd = (m_c_at(h) - m_c_at(-h)) / (2.0 * h);
-        let scale = 1.0 + r.m_c_dot.norm();
-        prop_assert!((fd - r.m_c_dot).norm() < 1e-6 * scale, "{fd} vs {}", r.m_c_dot);
-        let c = r.c_c + r.c_k;
-        prop_assert!((r.m_c_dot - c - c.transpose()).norm() < 1e-10 * scale);
-        prop_assert!((r.c_k - r.c_k.transpose()).norm() < 1e-10 * scale);
+        let scale = 1.0 + rate.m_c_dot.norm();
+        prop_assert!((fd - rate.m_c_dot).norm() < 1e-6 * scale, "{fd} vs {}", rate.m_c_dot);
+        let c = r.c_c + rate.c_k;
+        prop_assert!((rate.m_c_dot - c - c.transpose()).norm() < 1e-10 * scale);
+        prop_assert!((rate.c_k - rate.c_k.transpose()).norm() < 1e-10 * scale);
+        // C_K vanishes: the controller may drop it (docs/model.md). Checked against the
+        // difference quotient, so that it is not a consequence of how Ṁ_c* is formed.
+        prop_assert!((fd - r.c_c - r.c_c.transpose()).norm() < 1e-6 * scale);
     }
 
     #[test]

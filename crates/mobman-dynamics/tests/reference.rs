@@ -48,7 +48,7 @@ fn every_term_matches_pinocchio_at_the_reference_states() {
         check("G", row_major(&robot.platform().kinematics(q[2])));
         check("M_c", row_major(&r.m_c));
         check("C_c", row_major(&r.c_c));
-        check("C_K", row_major(&r.c_k));
+        check("C_K", row_major(&robot.reduced_rate(&q, &w).c_k));
         check("D_c", r.d_c.iter().copied().collect());
         check("F_c", r.f_c.iter().copied().collect());
     }

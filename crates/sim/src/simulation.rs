@@ -240,7 +240,7 @@ impl Simulation {
         const BATCH: usize = 64;
         let start = Instant::now();
         let stop = AtomicBool::new(false);
-        let (sender, receiver) = mpsc::sync_channel::<Vec<SamplePoint>>(8);
+        let (sender, receiver) = mpsc::sync_channel::<Vec<SamplePoint>>(1024);
         let stop = &stop;
         std::thread::scope(|scope| {
             let worker = scope.spawn(move || {
