@@ -53,23 +53,27 @@ impl Progress {
 const WRITEBACK_ROWS: usize = 1400;
 
 /// `trajectory.csv` being written, a row per sample as the samples arrive; the samples are kept
-/// for the plots.
+/// for the plots if there are to be plots.
 struct TrajectoryWriter {
     file: AtomicFile,
     line: Vec<u8>,
-    samples: Vec<Sample>,
+    rows: usize,
+    /// `None` without plots: 6,000 samples take 2.7 MB.
+    samples: Option<Vec<Sample>>,
 }
 
 impl TrajectoryWriter {
-    /// Starts a temporary `path` with the header, ready for `capacity` samples.
-    fn create(path: &Path, capacity: usize) -> anyhow::Result<Self> {
+    /// Starts a temporary `path` with the header; keeps the samples if `keep` is the number
+    /// expected.
+    fn create(path: &Path, keep: Option<usize>) -> anyhow::Result<Self> {
         let mut file = AtomicFile::create(path)?;
         writeln!(file, "{}", trajectory_header().join(","))
             .with_context(|| format!("cannot write {}", path.display()))?;
         Ok(Self {
             file,
             line: Vec::with_capacity(1024),
-            samples: Vec::with_capacity(capacity),
+            rows: 0,
+            samples: keep.map(Vec::with_capacity),
         })
     }
 
@@ -77,8 +81,11 @@ impl TrajectoryWriter {
         self.line.clear();
         push_csv_numbers(&mut self.line, &trajectory_row(s));
         self.file.write_all(&self.line)?;
-        self.samples.push(*s);
-        if self.samples.len() % WRITEBACK_ROWS == 0 {
+        if let Some(samples) = &mut self.samples {
+            samples.push(*s);
+        }
+        self.rows += 1;
+        if self.rows % WRITEBACK_ROWS == 0 {
             self.file.flush_in_background()?;
         }
         Ok(())
@@ -110,7 +117,8 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     // trajectory.csv is written, on the thread that evaluates the samples, while the
     // integration goes on; it is renamed into place only if the run finishes.
     let trajectory_path = dir.join("trajectory.csv");
-    let mut writer = TrajectoryWriter::create(&trajectory_path, sim.sample_times().len())?;
+    let keep = (!opts.no_plots).then(|| sim.sample_times().len());
+    let mut writer = TrajectoryWriter::create(&trajectory_path, keep)?;
     let mut write_error = None;
     let result = sim.run_overlapped(|s| {
         progress.tick(s.t);
@@ -156,7 +164,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     });
     write_json(&dir.join("summary.json"), &report)?;
     trajectory.finish();
-    if !opts.no_plots {
+    if let Some(samples) = samples {
         figures::write_all(&dir, &samples)?;
     }
     if !opts.quiet {
