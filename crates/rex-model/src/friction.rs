@@ -61,15 +61,19 @@ impl Terrain {
             dq_m[2],
         );
         let (n_front, n_rear) = self.normal_loads(p, mass);
-        let (mut f_x, mut f_y, mut m_r) = (0.0, 0.0, 0.0);
-        for (i, (x_i, y_i)) in p.contact_points().into_iter().enumerate() {
-            let n_i = if i < 2 { n_front } else { n_rear };
-            let f_xi = self.longitudinal_friction * n_i * self.smooth_sign(v_x - omega * y_i);
-            let f_yi = self.lateral_friction * n_i * self.smooth_sign(v_y + omega * x_i);
-            f_x += f_xi;
-            f_y += f_yi;
-            m_r += x_i * f_yi - y_i * f_xi;
-        }
+        let (a_f, a_r, half) = (p.front_axle_distance, p.rear_axle_distance, p.half_width);
+        // The wheel at (x_i, y_i) slips by v_x − ω y_i along the platform and v_y + ω x_i across
+        // it: both wheels of a side slip alike along, both of an axle alike across, so four
+        // smooth signs serve the four wheels.
+        let side = |y: f64| {
+            self.longitudinal_friction * (n_front + n_rear) * self.smooth_sign(v_x - omega * y)
+        };
+        let axle =
+            |x: f64, n: f64| 2.0 * self.lateral_friction * n * self.smooth_sign(v_y + omega * x);
+        let (f_left, f_right) = (side(half), side(-half));
+        let (f_front, f_rear) = (axle(a_f, n_front), axle(-a_r, n_rear));
+        let (f_x, f_y) = (f_left + f_right, f_front + f_rear);
+        let m_r = a_f * f_front - a_r * f_rear - half * (f_left - f_right);
         Vector5::new(c * f_x - s * f_y, s * f_x + c * f_y, m_r, 0.0, 0.0)
     }
 

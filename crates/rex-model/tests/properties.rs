@@ -84,6 +84,41 @@ proptest! {
     }
 }
 
+proptest! {
+    /// Against the sum over the four wheels of the forces at their contact points, mapped to
+    /// (x, y, θ) by the contact points' velocity Jacobians.
+    #[test]
+    fn resistance_is_the_sum_over_the_wheels(
+        theta in -4.0f64..4.0,
+        v in proptest::array::uniform3(-1.0f64..1.0),
+        a_f in 0.05f64..0.5,
+        a_r in 0.05f64..0.5,
+        half_width in 0.1f64..0.5,
+    ) {
+        let p = PlatformParams { front_axle_distance: a_f, rear_axle_distance: a_r, half_width, ..Default::default() };
+        let terrain = Terrain::default();
+        let dq = Vector5::new(v[0], v[1], v[2], 0.0, 0.0);
+        let (n_f, n_r) = terrain.normal_loads(&p, 70.0);
+        let (s, c) = theta.sin_cos();
+        let mut expected = Vector5::zeros();
+        for (x_i, y_i) in p.contact_points() {
+            let n_i = if x_i > 0.0 { n_f } else { n_r };
+            // World velocity of the contact point, then in the platform frame.
+            let (px, py) = (c * x_i - s * y_i, s * x_i + c * y_i);
+            let (wx, wy) = (dq[0] - v[2] * py, dq[1] + v[2] * px);
+            let (along, across) = (c * wx + s * wy, -s * wx + c * wy);
+            let sign = |u: f64| (u / terrain.sign_smoothing).tanh();
+            let f_along = terrain.longitudinal_friction * n_i * sign(along);
+            let f_across = terrain.lateral_friction * n_i * sign(across);
+            let (fx, fy) = (c * f_along - s * f_across, s * f_along + c * f_across);
+            // Generalized force: Jᵀ f with ∂(p_world)/∂θ = (−py, px).
+            expected += Vector5::new(fx, fy, -py * fx + px * fy, 0.0, 0.0);
+        }
+        let fr = terrain.resistance(&p, 70.0, theta, &dq);
+        prop_assert!((fr - expected).norm() < 1e-9 * (1.0 + expected.norm()), "{fr} vs {expected}");
+    }
+}
+
 #[test]
 fn normal_loads_carry_the_weight() {
     let p = PlatformParams {
