@@ -67,10 +67,12 @@ impl AtomicFile {
             path,
             writeback,
         } = self;
-        writeback
-            .map_or(Ok(()), join_flush)
-            .and_then(|()| out.into_inner().map_err(io::IntoInnerError::into_error))
+        // The final sync also covers what a background flush may still be syncing: the two
+        // waits for the disk overlap instead of following each other.
+        out.into_inner()
+            .map_err(io::IntoInnerError::into_error)
             .and_then(|file| file.sync_all())
+            .and_then(|()| writeback.map_or(Ok(()), join_flush))
             .with_context(|| format!("cannot flush {} to disk", tmp.0.display()))
             .with_context(|| format!("cannot write {}", path.display()))?;
         Ok(Prepared { tmp, path })
