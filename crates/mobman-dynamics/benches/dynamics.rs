@@ -15,8 +15,12 @@ fn model(c: &mut Criterion) {
     c.bench_function("full_model_arm_only (generated M, C, D)", |b| {
         b.iter(|| arm5r_model::dynamics(robot.arm(), 9.81, black_box(&q), black_box(&dq)))
     });
-    c.bench_function("reduced_model (everything of spec §5)", |b| {
-        b.iter(|| robot.reduced(black_box(&q), black_box(&w)))
+    c.bench_function(
+        "reduced_model (M_c*, C_c*, D_c*, F_c*, B_e*, with the full model)",
+        |b| b.iter(|| robot.reduced(black_box(&q), black_box(&w))),
+    );
+    c.bench_function("reduced_rate (exact Ṁ_c* and C_K)", |b| {
+        b.iter(|| robot.reduced_rate(black_box(&q), black_box(&w)))
     });
 }
 
