@@ -86,13 +86,18 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    /// Renames the file over its target. Freeing the replaced file's blocks can take a
-    /// millisecond for a large file; it happens on a background thread that holds the last
-    /// handle to it, so that the caller can go on writing. [`Renamed::finish`] waits for it.
+    /// Renames the file over its target. Freeing the replaced file's blocks takes a
+    /// millisecond or two for a few megabytes; for a file that large it happens on a background
+    /// thread that holds the last handle to it, so that the caller can go on writing.
+    /// [`Renamed::finish`] waits for it.
     pub fn rename(self) -> Result<Renamed> {
+        /// Replaced files smaller than this are freed in the rename itself.
+        const LARGE: u64 = 1 << 20;
         // Open before the rename: then the rename only drops a name, and closing this handle
         // frees the old content.
-        let replaced = File::open(&self.path).ok();
+        let replaced = File::open(&self.path)
+            .ok()
+            .filter(|file| file.metadata().is_ok_and(|m| m.len() >= LARGE));
         fs::rename(&self.tmp.0, &self.path).with_context(|| {
             format!(
                 "cannot rename {} to {}",
