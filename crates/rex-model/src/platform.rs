@@ -51,27 +51,33 @@ impl Platform {
     ) -> Result<Self, Error> {
         params.validate()?;
         let platform = Self { params, columns };
+        let m_p = platform.mass_matrix();
         for i in 0..CHECK_HEADINGS {
-            platform.check_columns_at(-PI + 2.0 * PI * i as f64 / CHECK_HEADINGS as f64)?;
+            platform.check_columns_at(-PI + 2.0 * PI * i as f64 / CHECK_HEADINGS as f64, &m_p)?;
         }
         Ok(platform)
     }
 
-    fn check_columns_at(&self, theta: f64) -> Result<(), Error> {
-        let p = &self.params;
-        let g3 = self.columns.g3(p, theta);
+    fn check_columns_at(&self, theta: f64, m_p: &Matrix5) -> Result<(), Error> {
+        let HeadingTerms { g, dg_dtheta, b_e } = self.heading_terms(theta);
+        let g3 = g.column(2);
         let scale = 1.0 + g3.norm();
         let residual = (self.constraint(theta) * g3).norm();
         if !(residual <= CHECK_TOL * scale) {
             return Err(Error::ConstraintViolated { theta, residual });
         }
-        let g = self.kinematics(theta);
-        let gram = g.transpose() * g;
-        let sigma_min = gram.symmetric_eigenvalues().min().max(0.0).sqrt();
-        if !(sigma_min > CHECK_TOL * gram.norm().sqrt()) {
-            return Err(Error::RankDeficient { theta, sigma_min });
+        let g_t = g.transpose();
+        let gram = g_t * g;
+        // σ_min² = λ_min(GᵀG) ≥ det / λ_max² ≥ det / ‖GᵀG‖², so a determinant well above
+        // round-off proves the rank without the eigenvalues, which are computed otherwise.
+        let norm = gram.norm();
+        if !(gram.determinant() > 1e-12 * norm.powi(3)) {
+            let sigma_min = gram.symmetric_eigenvalues().min().max(0.0).sqrt();
+            if !(sigma_min > CHECK_TOL * norm.sqrt()) {
+                return Err(Error::RankDeficient { theta, sigma_min });
+            }
         }
-        let b_e_star = self.b_e_star(theta);
+        let b_e_star = g_t * b_e;
         let det = b_e_star.determinant();
         let b_scale = b_e_star.column_iter().map(|c| c.norm()).product::<f64>();
         let Some(b_inv) = b_e_star
@@ -80,14 +86,14 @@ impl Platform {
         else {
             return Err(Error::SingularBeStar { theta, det });
         };
-        let m_c = g.transpose() * self.mass_matrix() * g;
+        let m_c = g_t * m_p * g;
         let value = b_inv.row(2).dot(&m_c.column(2).transpose());
         if !(value.abs() > CHECK_TOL * b_inv.row(2).norm() * m_c.column(2).norm()) {
             return Err(Error::NotSolvable { theta, value });
         }
-        let h = 1e-6;
+        let (p, h) = (&self.params, 1e-6);
         let central = (self.columns.g3(p, theta + h) - self.columns.g3(p, theta - h)) / (2.0 * h);
-        let difference = (central - self.columns.g3_dtheta(p, theta)).norm();
+        let difference = (central - dg_dtheta.column(2)).norm();
         if !(difference <= 1e-5 * scale) {
             return Err(Error::WrongDerivative { theta, difference });
         }
