@@ -37,6 +37,7 @@ pub struct ReducedRate {
 
 /// `Tᵀ X T` for `T = blockdiag(G, I5)`, block by block:
 /// `[Gᵀ X_mm G, Gᵀ X_mr; X_rm G, X_rr]`.
+#[inline(always)]
 fn congruence(x: &crate::Matrix10, g: &Matrix5x3) -> Matrix8 {
     let gt = g.transpose();
     let mut out = Matrix8::zeros();

@@ -147,7 +147,9 @@ impl ClosedLoop<'_> {
         Ok(self.signals(t, z, piece, None)?.2)
     }
 
-    /// The signals, the plant's reduced model and the controller's output (or `held`).
+    /// The signals, the plant's reduced model and the controller's output (or `held`). Inlined
+    /// into its three callers, so that what a caller does not use is not copied out.
+    #[inline(always)]
     fn signals(
         &self,
         t: f64,

@@ -151,23 +151,19 @@ impl<'o, const N: usize> Bdf<'o, N> {
             let c = h / alpha[order];
 
             let converged = loop {
-                let lu = match self.lu {
-                    Some((lu, _)) => Some(lu),
-                    None => {
-                        self.stats.lu_decompositions += 1;
-                        let lu = Lu::new(SMatrix::identity() - self.jac * c);
-                        self.lu = lu.map(|lu| (lu, c));
-                        lu
-                    }
-                };
-                let result = match lu {
-                    Some(lu) => solve_bdf_system(
+                if self.lu.is_none() {
+                    self.stats.lu_decompositions += 1;
+                    self.lu = Lu::new(SMatrix::identity() - self.jac * c).map(|lu| (lu, c));
+                }
+                // Borrowed, not copied: the factorization is N² numbers.
+                let result = match &self.lu {
+                    Some((lu, _)) => solve_bdf_system(
                         sys,
                         t_new,
                         &y_predict,
                         c,
                         &psi,
-                        &lu,
+                        lu,
                         &scale,
                         self.newton_tol,
                         &mut self.stats,
