@@ -106,6 +106,7 @@ impl ClosedLoop<'_> {
     /// Evaluates the loop at `(t, z)` on smooth piece `piece` of the references: every signal,
     /// and the state's rate `ż`. With `held`, the controller is not evaluated: its last command
     /// is applied (sampled-data control with zero-order hold).
+    #[inline]
     pub fn evaluate(
         &self,
         t: f64,
