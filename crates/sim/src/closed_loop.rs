@@ -9,6 +9,7 @@ use nalgebra::SVector;
 use rex_model::{Vector3, Vector5};
 
 use crate::ode::OdeSystem;
+use crate::spd::solve_spd;
 
 /// The closed-loop state `z = (q (10), w (8), η3r)`.
 pub type State = SVector<f64, 19>;
@@ -119,11 +120,7 @@ impl ClosedLoop<'_> {
         let mut force = plant.real_input * sample.u.fixed_rows::<2>(0);
         force.fixed_rows_mut::<5>(3).copy_from(&sample.tau);
         force -= plant.c_c * sample.w + plant.d_c + plant.f_c;
-        let dw = plant
-            .m_c
-            .cholesky()
-            .ok_or(LoopError::NotPositiveDefinite)?
-            .solve(&force);
+        let dw = solve_spd(&plant.m_c, &force).ok_or(LoopError::NotPositiveDefinite)?;
 
         let mut dz = State::zeros();
         dz.fixed_rows_mut::<10>(0).copy_from(&plant.dq);

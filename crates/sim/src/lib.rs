@@ -55,6 +55,7 @@ mod metrics;
 pub mod ode;
 mod sensing;
 mod simulation;
+mod spd;
 
 pub use closed_loop::{ClosedLoop, Controllers, LoopError, References, Sample, State};
 pub use metrics::{ErrorStats, Metrics};
