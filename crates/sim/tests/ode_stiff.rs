@@ -197,7 +197,7 @@ fn a_looser_newton_tolerance_keeps_the_accuracy() {
     );
     assert!(worst_loose < 60.0, "{worst_loose}");
     assert!(
-        loose.rhs_evals < default.rhs_evals,
+        loose.jacobian_evals < default.jacobian_evals,
         "{loose:?} vs {default:?}"
     );
 }
@@ -257,7 +257,9 @@ fn van_der_pol_agrees_with_the_explicit_method() {
 /// Step and right-hand side counts of SciPy 1.17.1 on the same problems and options:
 /// `solve_ivp(f, (0, t1), y0, method="BDF", rtol=…, atol=…, jac=<exact>)`, read from
 /// `len(sol.t) − 1` and `sol.nfev`. The port takes the same step sequence; it may save a few
-/// steps where it refactorizes instead of refreshing the Jacobian (module docs of `bdf`).
+/// steps where it refactorizes instead of refreshing the Jacobian, and it calls the right-hand
+/// side less often, since a remembered contraction rate lets one Newton iteration suffice
+/// (module docs of `bdf`).
 #[test]
 fn step_counts_match_scipy() {
     let ignore = |_t: f64, _y: &SVector<f64, 1>| ControlFlow::Continue(());
@@ -279,7 +281,7 @@ fn step_counts_match_scipy() {
             "{rtol:e}: {stats:?}"
         );
         assert!(
-            stats.rhs_evals.abs_diff(scipy_rhs) * 10 <= scipy_rhs,
+            stats.rhs_evals <= scipy_rhs && stats.rhs_evals * 2 > scipy_rhs,
             "{rtol:e}: {stats:?}"
         );
     }
@@ -298,5 +300,8 @@ fn step_counts_match_scipy() {
     )
     .unwrap();
     assert!(stats.steps.abs_diff(430) * 50 <= 430, "{stats:?}");
-    assert!(stats.rhs_evals.abs_diff(974) * 50 <= 974, "{stats:?}");
+    assert!(
+        stats.rhs_evals <= 974 && stats.rhs_evals * 2 > 974,
+        "{stats:?}"
+    );
 }

@@ -2,7 +2,12 @@
 //! of SciPy's `BDF` class (`scipy/integrate/_ivp/bdf.py`, `_step_impl`), forward direction
 //! only. The formulas themselves are in `ndf.rs`.
 //!
-//! With the same options the step sequence is SciPy's (a test checks the counts). Departures:
+//! With the same options the step sequence is close to SciPy's (a test checks the counts).
+//! Departures:
+//! * SciPy's Newton iteration measures its contraction rate afresh in every step, so it needs at
+//!   least two right-hand side calls per step. Here the rate measured in an earlier step with the
+//!   same factorization of `I − cJ` lets the first iteration pass the convergence test, as in
+//!   CVODE and RADAU5. The rate is forgotten when the factorization or the Jacobian changes.
 //! * After a Newton failure with a factorization of `I − cJ` made for an older step size
 //!   (SciPy keeps it across error-test rejections), the matrix is refactorized with the
 //!   current Jacobian before the Jacobian itself is refreshed: an LU costs no right-hand side
@@ -16,8 +21,8 @@
 
 use super::lu::Lu;
 use super::ndf::{
-    Coefficients, Differences, MAX_FACTOR, MAX_ORDER, MIN_FACTOR, NEWTON_MAXITER, Newton, change_d,
-    interpolate, solve_bdf_system,
+    Coefficients, Differences, MAX_FACTOR, MAX_ORDER, MIN_FACTOR, NEWTON_MAXITER, Newton, Rate,
+    change_d, interpolate, solve_bdf_system,
 };
 use super::support::{all_finite, begin, eval, rms_scaled, select_initial_step};
 use super::{AdaptiveOptions, OdeError, OdeSystem, Stats};
@@ -47,6 +52,9 @@ struct Bdf<'o, const N: usize> {
     /// Factorization of `I − c J` and its `c`.
     lu: Option<(Lu<N>, f64)>,
     accepted: Option<Accepted<N>>,
+    /// The `c` of the factorization the Newton iteration last measured its contraction rate
+    /// with, and that rate; forgotten when the Jacobian is refreshed.
+    newton_rate: Option<(f64, Rate)>,
     stats: Stats,
 }
 
@@ -86,6 +94,7 @@ impl<'o, const N: usize> Bdf<'o, N> {
             jac,
             lu: None,
             accepted: None,
+            newton_rate: None,
             stats,
         })
     }
@@ -157,7 +166,7 @@ impl<'o, const N: usize> Bdf<'o, N> {
                 }
                 // Borrowed, not copied: the factorization is N² numbers.
                 let result = match &self.lu {
-                    Some((lu, _)) => solve_bdf_system(
+                    Some((lu, lu_c)) => solve_bdf_system(
                         sys,
                         t_new,
                         &y_predict,
@@ -166,6 +175,9 @@ impl<'o, const N: usize> Bdf<'o, N> {
                         lu,
                         &scale,
                         self.newton_tol,
+                        self.newton_rate
+                            .filter(|&(rate_c, _)| rate_c == c && *lu_c == c)
+                            .map(|(_, rate)| rate),
                         &mut self.stats,
                     )?,
                     None => Newton::Failed {
@@ -174,7 +186,15 @@ impl<'o, const N: usize> Bdf<'o, N> {
                     },
                 };
                 match result {
-                    Newton::Converged { iterations, y, d } => break Some((iterations, y, d)),
+                    Newton::Converged {
+                        iterations,
+                        rate,
+                        y,
+                        d,
+                    } => {
+                        self.newton_rate = rate.map(|rate| (c, rate));
+                        break Some((iterations, y, d));
+                    }
                     Newton::Failed {
                         non_finite,
                         f_predict,
@@ -196,6 +216,7 @@ impl<'o, const N: usize> Bdf<'o, N> {
                         self.jac = sys
                             .jacobian(t_new, &y_predict, &f_predict)
                             .map_err(|source| OdeError::Rhs { t: t_new, source })?;
+                        self.newton_rate = None;
                         self.lu = None;
                         current_jac = true;
                     }
@@ -208,6 +229,8 @@ impl<'o, const N: usize> Bdf<'o, N> {
                 continue;
             };
 
+            // SciPy's safety factor, for which a step takes at least two iterations.
+            let iterations = iterations.max(2);
             let safety =
                 0.9 * (2 * NEWTON_MAXITER + 1) as f64 / (2 * NEWTON_MAXITER + iterations) as f64;
             let scale = self.opts.tol.scale(&y_new);

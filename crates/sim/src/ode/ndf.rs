@@ -83,10 +83,20 @@ pub(super) fn change_d<const N: usize>(d: &mut Differences<N>, order: usize, fac
     d[..=order].copy_from_slice(&new[..=order]);
 }
 
+/// A contraction rate of the Newton iteration: the last ratio of successive corrections, and
+/// the norm of the first correction of the iteration that measured it.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Rate {
+    pub(super) rate: f64,
+    pub(super) first_correction: f64,
+}
+
 /// Result of SciPy's `solve_bdf_system`.
 pub(super) enum Newton<const N: usize> {
     Converged {
         iterations: usize,
+        /// The contraction rate this iteration measured, or `rate_hint` if it measured none.
+        rate: Option<Rate>,
         y: SVector<f64, N>,
         d: SVector<f64, N>,
     },
@@ -100,6 +110,12 @@ pub(super) enum Newton<const N: usize> {
 
 /// Simplified Newton iteration for `d = y − y_predict` solving
 /// `d − c f(t_new, y_predict + d) + ψ = 0` with the fixed factorization `lu` of `I − c J`.
+///
+/// The iteration has converged when `ρ/(1 − ρ) ‖Δ‖ < tol` for its contraction rate `ρ`, the ratio
+/// of successive corrections. `rate_hint`, a rate measured with the same `lu` in an earlier step,
+/// stands for `ρ` in the first iteration, which has no rate of its own yet. It is scaled up by
+/// the ratio of the first corrections when this one is larger: where the Jacobian varies along
+/// the iteration, the rate grows with the distance the iteration has to go.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn solve_bdf_system<const N: usize, S: OdeSystem<N>>(
     sys: &mut S,
@@ -110,11 +126,13 @@ pub(super) fn solve_bdf_system<const N: usize, S: OdeSystem<N>>(
     lu: &Lu<N>,
     scale: &SVector<f64, N>,
     tol: f64,
+    rate_hint: Option<Rate>,
     stats: &mut Stats,
 ) -> Result<Newton<N>, OdeError<S::Error>> {
     let mut d = SVector::<f64, N>::zeros();
     let mut y = *y_predict;
     let mut dy_norm_old: Option<f64> = None;
+    let mut first_correction = 0.0;
     let mut f_predict = None;
     for k in 0..NEWTON_MAXITER {
         let f = eval(sys, t_new, &y, stats)?;
@@ -148,9 +166,22 @@ pub(super) fn solve_bdf_system<const N: usize, S: OdeSystem<N>>(
         }
         y += dy;
         d += dy;
-        if dy_norm == 0.0 || rate.is_some_and(|rate| rate / (1.0 - rate) * dy_norm < tol) {
+        let test_rate = if k == 0 {
+            first_correction = dy_norm;
+            rate_hint.map(|hint| hint.rate * (dy_norm / hint.first_correction).max(1.0))
+        } else {
+            rate
+        };
+        if dy_norm == 0.0
+            || test_rate.is_some_and(|rate| rate < 1.0 && rate / (1.0 - rate) * dy_norm < tol)
+        {
+            let measured = rate.map(|rate| Rate {
+                rate,
+                first_correction,
+            });
             return Ok(Newton::Converged {
                 iterations: k + 1,
+                rate: measured.or(rate_hint),
                 y,
                 d,
             });
