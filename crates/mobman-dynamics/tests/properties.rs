@@ -2,8 +2,53 @@
 
 mod common;
 
-use mobman_dynamics::Matrix10;
+use std::sync::Arc;
+
+use mobman_dynamics::{Matrix10, Matrix10x8, Robot};
 use proptest::prelude::*;
+use rex_model::{FactitiousColumns, PaperColumns, Platform, PlatformParams, Vector5};
+
+/// An admissible third column other than the paper's, with wheel and θ entries that vary with
+/// the heading: `G3 = G3_paper + a(θ) G1`, `a = 0.3 sin θ`.
+#[derive(Debug)]
+struct Drifting;
+
+impl FactitiousColumns for Drifting {
+    fn g3(&self, p: &PlatformParams, theta: f64) -> Vector5 {
+        let (s, c) = theta.sin_cos();
+        let a = 0.3 * s;
+        let (half, r) = (p.half_width, p.wheel_radius);
+        Vector5::new(-s + a * c, c + a * s, -a / half, 2.0 * a / r, 0.0)
+    }
+    fn g3_dtheta(&self, p: &PlatformParams, theta: f64) -> Vector5 {
+        let (s, c) = theta.sin_cos();
+        let (a, da) = (0.3 * s, 0.3 * c);
+        let (half, r) = (p.half_width, p.wheel_radius);
+        Vector5::new(
+            -c + da * c - a * s,
+            -s + da * s + a * c,
+            -da / half,
+            2.0 * da / r,
+            0.0,
+        )
+    }
+    fn b3(&self, p: &PlatformParams, theta: f64) -> Vector5 {
+        PaperColumns.b3(p, theta)
+    }
+}
+
+/// A random robot, with the paper's columns or with [`Drifting`].
+fn any_robot() -> impl Strategy<Value = Robot> {
+    (common::robot(), any::<bool>()).prop_map(|(robot, drifting)| {
+        if !drifting {
+            return robot;
+        }
+        let platform =
+            Platform::with_columns(robot.platform().params().clone(), Arc::new(Drifting))
+                .expect("an admissible choice");
+        Robot::new(platform, robot.arm().clone(), robot.terrain().clone()).unwrap()
+    })
+}
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
@@ -31,7 +76,7 @@ proptest! {
     }
 
     #[test]
-    fn exact_m_c_dot_matches_a_finite_difference_and_property_25(robot in common::robot(), (q, w) in common::state()) {
+    fn exact_m_c_dot_matches_a_finite_difference_and_property_25(robot in any_robot(), (q, w) in common::state()) {
         let r = robot.reduced(&q, &w);
         let rate = robot.reduced_rate(&q, &w);
         let h = 1e-5;
@@ -45,6 +90,55 @@ proptest! {
         // C_K vanishes: the controller may drop it (docs/model.md). Checked against the
         // difference quotient, so that it is not a consequence of how Ṁ_c* is formed.
         prop_assert!((fd - r.c_c - r.c_c.transpose()).norm() < 1e-6 * scale);
+    }
+
+    /// What `Robot::reduced` skips is zero: the φ rows and columns of M but for the wheels'
+    /// own block, and the x, y, φ columns and the φ rows of C.
+    #[test]
+    fn the_full_model_has_the_structure_the_reduced_one_uses(robot in common::robot(), (q, w) in common::state()) {
+        let full = robot.full(&q, &robot.velocity(&q, &w));
+        for wheel in [3, 4] {
+            for k in (0..10).filter(|k| ![3, 4].contains(k)) {
+                prop_assert_eq!(full.m[(wheel, k)], 0.0);
+            }
+            for k in 0..10 {
+                prop_assert_eq!(full.c[(wheel, k)], 0.0);
+            }
+        }
+        for column in [0, 1, 3, 4] {
+            for k in 0..10 {
+                prop_assert_eq!(full.c[(k, column)], 0.0, "C[({}, {})]", k, column);
+            }
+        }
+    }
+
+    /// The reduced terms against dense products with `T = blockdiag(G, I5)` and `Ṫ`.
+    #[test]
+    fn the_reduced_model_matches_dense_products(robot in any_robot(), (q, w) in common::state()) {
+        let r = robot.reduced(&q, &w);
+        let full = robot.full(&q, &r.dq);
+        let t = robot.velocity_map(q[2]);
+        let mut t_dot = Matrix10x8::zeros();
+        t_dot.fixed_view_mut::<5, 3>(0, 0)
+            .copy_from(&robot.platform().kinematics_dot(q[2], r.dq[2]));
+        let close = |ours: &[f64], dense: &[f64]| {
+            let scale = 1.0 + dense.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            ours.iter().zip(dense).all(|(a, b)| (a - b).abs() <= 1e-12 * scale)
+        };
+        let m_c = t.transpose() * full.m * t;
+        prop_assert!(close(r.m_c.as_slice(), m_c.as_slice()), "{} vs {m_c}", r.m_c);
+        let c_c = t.transpose() * (full.c * t + full.m * t_dot);
+        prop_assert!(close(r.c_c.as_slice(), c_c.as_slice()), "{} vs {c_c}", r.c_c);
+        let d_c = t.transpose() * full.d;
+        prop_assert!(close(r.d_c.as_slice(), d_c.as_slice()));
+        let mut f_c = t.transpose() * full.f;
+        f_c.fixed_rows_mut::<5>(3).fill(0.0);
+        prop_assert!(close(r.f_c.as_slice(), f_c.as_slice()));
+        let g = robot.platform().kinematics(q[2]);
+        let real_input = g.transpose() * robot.platform().input_matrix();
+        prop_assert!(close(r.real_input.fixed_rows::<3>(0).clone_owned().as_slice(), real_input.as_slice()));
+        prop_assert!(r.real_input.fixed_rows::<5>(3).iter().all(|x| *x == 0.0));
+        prop_assert_eq!(r.b_e_star, robot.platform().b_e_star(q[2]));
     }
 
     #[test]

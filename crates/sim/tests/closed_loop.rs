@@ -93,14 +93,16 @@ fn fixed_step_rk4_agrees_with_bdf() {
     rk4.duration = 2.0;
     let (a, b) = (run(&bdf), run(&rk4));
     assert_eq!(a.len(), b.len());
+    // Ten times BDF's rtol of 1e-7, relative to each coordinate: the wheel angles reach 14 rad.
     for (x, y) in a.iter().zip(&b) {
         assert_eq!(x.t, y.t);
-        assert!(
-            (x.q - y.q).amax() < 1e-6,
-            "t = {}: {}",
-            x.t,
-            (x.q - y.q).amax()
-        );
+        for (i, (ours, theirs)) in x.q.iter().zip(y.q.iter()).enumerate() {
+            assert!(
+                (ours - theirs).abs() < 1e-6 * (1.0 + theirs.abs()),
+                "t = {}: q[{i}] {ours} (BDF) vs {theirs} (RK4)",
+                x.t
+            );
+        }
     }
 }
 
