@@ -95,19 +95,27 @@ pub fn metrics_json(m: &Metrics) -> Value {
 /// `f64` (NaN for non-finite values). Building the line in memory and writing it once keeps the
 /// 280,000 numbers of a paper run from costing two writer calls each.
 pub fn push_csv_numbers(line: &mut Vec<u8>, values: &[f64]) {
+    // The longest shortest text of an f64, "-2.2250738585072014e-308", and a separator.
+    const MAX_FIELD: usize = 25;
     let mut buffer = zmij::Buffer::new();
-    for (i, &v) in values.iter().enumerate() {
-        if i > 0 {
-            line.push(b',');
-        }
+    let start = line.len();
+    line.resize(start + values.len() * MAX_FIELD + 1, 0);
+    let out = &mut line[start..];
+    let mut end = 0;
+    for &v in values {
         let text = if v.is_finite() {
             buffer.format_finite(v)
         } else {
             "NaN"
         };
-        line.extend_from_slice(text.as_bytes());
+        out[end..end + text.len()].copy_from_slice(text.as_bytes());
+        out[end + text.len()] = b',';
+        end += text.len() + 1;
     }
-    line.push(b'\n');
+    // The last separator becomes the end of the line; an empty line is a bare newline.
+    let end = if values.is_empty() { 0 } else { end - 1 };
+    out[end] = b'\n';
+    line.truncate(start + end + 1);
 }
 
 #[cfg(test)]
@@ -126,16 +134,38 @@ mod tests {
 
     #[test]
     fn numbers_round_trip() {
-        let mut out = Vec::new();
-        let values = [0.1, -1e-300, 1.0 / 3.0, 60.0, f64::NAN];
+        let mut out = b"header\n".to_vec();
+        let longest = -2.2250738585072014e-308;
+        let values = [
+            0.1,
+            -1e-300,
+            1.0 / 3.0,
+            60.0,
+            f64::NAN,
+            longest,
+            f64::MAX,
+            -0.0,
+        ];
         push_csv_numbers(&mut out, &values);
         let text = String::from_utf8(out).unwrap();
-        let back: Vec<f64> = text
+        let row = text.strip_prefix("header\n").unwrap();
+        assert!(row.ends_with('\n') && !row[..row.len() - 1].contains('\n'));
+        let back: Vec<f64> = row
             .trim_end()
             .split(',')
             .map(|v| v.parse().unwrap())
             .collect();
-        assert_eq!(&back[..4], &values[..4]);
-        assert!(back[4].is_nan());
+        assert_eq!(back.len(), values.len());
+        for (b, v) in back.iter().zip(&values) {
+            assert!(
+                b.to_bits() == v.to_bits() || (b.is_nan() && v.is_nan()),
+                "{b} vs {v}"
+            );
+        }
+        assert!(row.contains("-2.2250738585072014e-308"));
+
+        let mut empty = Vec::new();
+        push_csv_numbers(&mut empty, &[]);
+        assert_eq!(empty, b"\n");
     }
 }
