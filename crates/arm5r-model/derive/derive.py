@@ -302,8 +302,10 @@ def rate_index(symbol):
     return list(map(str, RATES)).index(str(symbol))
 
 
-def bindings(used, trig, with_rates):
-    """`let` lines for the parameters, trigonometric values and rates an expression set uses."""
+def bindings(used, trig, with_rates, given=()):
+    """`let` lines for the parameters, trigonometric values and rates an expression set uses.
+
+    The sine and cosine of the angles in `given` are the function's arguments."""
     names = {str(s) for s in used}
     lines = []
     for field, symbols in PARAM_FIELDS.items():
@@ -316,7 +318,9 @@ def bindings(used, trig, with_rates):
         if not (has_sin or has_cos):
             continue
         split = next(((a, arg - a) for a in bound if arg - a in bound), None)
-        if split is not None:
+        if arg in given:
+            pass
+        elif split is not None:
             # An angle that is the sum of two bound ones: the addition theorem is exact and
             # cheaper than another sin_cos.
             (s_a, c_a), (s_b, c_b) = bound[split[0]], bound[split[1]]
@@ -360,11 +364,12 @@ def trig_pairs(symbol_to_atom):
     return sorted(pairs, key=key)
 
 
-def emit_function(signature, outputs, finish):
+def emit_function(signature, outputs, finish, given=()):
     """A Rust function computing `outputs` [(target, expr)] with shared subexpressions.
 
     `finish` holds the lines after the assignments (mirroring, the return value); a single
-    output with target None is returned directly."""
+    output with target None is returned directly. The sine and cosine of the angles in `given`
+    are arguments of the function (named as `bindings` would name them)."""
     exprs, symbol_to_atom = to_polynomials([e for _, e in outputs])
     replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("t"), order="canonical")
     used = set()
@@ -373,7 +378,7 @@ def emit_function(signature, outputs, finish):
     for e in reduced:
         used |= e.free_symbols
     lines = [signature + " {"]
-    lines += bindings(used, trig_pairs(symbol_to_atom), with_rates="dq:" in signature)
+    lines += bindings(used, trig_pairs(symbol_to_atom), with_rates="dq:" in signature, given=given)
     lines += [f"let {s} = {rust_expr(e)};" for s, e in replacements]
     for (target, _), e in zip(outputs, reduced):
         # A `None` target is the function's value, written as its tail expression.
@@ -430,11 +435,14 @@ def generate():
         m_mirror + ["m"],
     )
     mass_fn[1:1] = ["let mut m = Matrix10::zeros();"]
+    # The heading's sine and cosine come from the caller, who needs them for the platform too.
+    theta = COORDS[2]
     dyn_fn, dyn_ops = emit_function(
-        "pub(crate) fn dynamics(p: &ArmParams, gravity: f64, q: &Vector10, dq: &Vector10)"
-        " -> ArmTerms",
+        "pub(crate) fn dynamics(p: &ArmParams, gravity: f64, q: &Vector10, dq: &Vector10,"
+        f" ({trig_name(sp.sin, theta)}, {trig_name(sp.cos, theta)}): (f64, f64)) -> ArmTerms",
         m_out + c_out + d_out,
         m_mirror + ["ArmTerms { m, c, d }"],
+        given=(theta,),
     )
     dyn_fn[1:1] = [
         "let mut m = Matrix10::zeros();",
@@ -448,7 +456,8 @@ def generate():
     )
     docs = {
         "mass": "/// M_arm(q), spec §4: the upper triangle, then mirrored.",
-        "dyn": "/// M_arm(q), C(q, q̇) (Christoffel, spec §4) and D(q) = ∂V/∂q in one pass.",
+        "dyn": "/// M_arm(q), C(q, q̇) (Christoffel, spec §4) and D(q) = ∂V/∂q in one pass, given\n"
+        "/// (sin θ, cos θ) of the heading q[2].",
         "pot": "/// The arm's potential energy V(q) (gravity along -z, spec §1).",
     }
     text = "\n".join(

@@ -171,8 +171,15 @@ pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector10) -> Matrix10 {
     m
 }
 
-/// M_arm(q), C(q, q̇) (Christoffel, spec §4) and D(q) = ∂V/∂q in one pass.
-pub(crate) fn dynamics(p: &ArmParams, gravity: f64, q: &Vector10, dq: &Vector10) -> ArmTerms {
+/// M_arm(q), C(q, q̇) (Christoffel, spec §4) and D(q) = ∂V/∂q in one pass, given
+/// (sin θ, cos θ) of the heading q[2].
+pub(crate) fn dynamics(
+    p: &ArmParams,
+    gravity: f64,
+    q: &Vector10,
+    dq: &Vector10,
+    (s_theta, c_theta): (f64, f64),
+) -> ArmTerms {
     let mut m = Matrix10::zeros();
     let mut c = Matrix10::zeros();
     let mut d = Vector10::zeros();
@@ -180,7 +187,6 @@ pub(crate) fn dynamics(p: &ArmParams, gravity: f64, q: &Vector10, dq: &Vector10)
     let [_, l2, l3, _] = p.link_lengths;
     let [m1, m2, m3, m4] = p.link_masses;
     let [bx, by, bz] = p.gripper_box;
-    let (s_theta, c_theta) = q[2].sin_cos();
     let (s_q1, c_q1) = q[5].sin_cos();
     let (s_q2, c_q2) = q[6].sin_cos();
     let (s_q5, c_q5) = q[9].sin_cos();

@@ -4,10 +4,10 @@
 //! the arm's share of the equations of motion `M(q) q̈ + C(q, q̇) q̇ + D(q) = …` in all ten
 //! generalized coordinates `q = (x, y, θ, φ1, φ2, q1, …, q5)` of the model specification (§1):
 //! the mass matrix [`mass_matrix`], the Christoffel-form Coriolis matrix and the gravity vector
-//! together in [`dynamics`], and the [`potential_energy`]. The arm itself, described by
-//! [`ArmParams`], is the one of spec §3: a vertical rod turned by joint 1 about the platform's z
-//! axis, two rods and a massless wrist pitching about their local −y axes, and a box-shaped
-//! gripper rolling about the last link.
+//! together in [`dynamics`] (or [`dynamics_with_heading`]), and the [`potential_energy`]. The
+//! arm itself, described by [`ArmParams`], is the one of spec §3: a vertical rod turned by joint
+//! 1 about the platform's z axis, two rods and a massless wrist pitching about their local −y
+//! axes, and a box-shaped gripper rolling about the last link.
 //!
 //! The expressions are derived with SymPy by `derive/derive.py` and emitted as straight-line,
 //! allocation-free code; the tests compare them with independent numeric routes (Jacobians,
@@ -107,7 +107,24 @@ pub fn mass_matrix(p: &ArmParams, q: &Vector10) -> Matrix10 {
 ///
 /// `gravity` is the magnitude of the gravitational acceleration, which points along −z.
 pub fn dynamics(p: &ArmParams, gravity: f64, q: &Vector10, dq: &Vector10) -> ArmTerms {
-    generated::dynamics(p, gravity, q, dq)
+    generated::dynamics(p, gravity, q, dq, q[2].sin_cos())
+}
+
+/// [`dynamics`] for a caller that has the sine and cosine of the base heading already (a
+/// platform model needs them too): `sin_cos_theta` must be `q[2].sin_cos()`.
+pub fn dynamics_with_heading(
+    p: &ArmParams,
+    gravity: f64,
+    q: &Vector10,
+    dq: &Vector10,
+    sin_cos_theta: (f64, f64),
+) -> ArmTerms {
+    debug_assert_eq!(
+        sin_cos_theta,
+        q[2].sin_cos(),
+        "the trigonometry of another heading"
+    );
+    generated::dynamics(p, gravity, q, dq, sin_cos_theta)
 }
 
 /// The arm's potential energy `V(q)`, zero at the height of the platform frame's origin.
@@ -135,6 +152,18 @@ mod tests {
             assert!(terms.c.row(phi).iter().all(|&v| v == 0.0));
             assert!(terms.c.column(phi).iter().all(|&v| v == 0.0));
             assert_eq!(terms.d[phi], 0.0);
+        }
+    }
+
+    #[test]
+    fn the_heading_given_or_not_gives_the_same_terms() {
+        let p = ArmParams::default();
+        for theta in [-7.0, 0.0, 0.4, 2.5, 40.0] {
+            let mut q = Vector10::from_fn(|i, _| 0.3 * i as f64 - 1.0);
+            q[2] = theta;
+            let dq = Vector10::from_fn(|i, _| 0.7 - 0.2 * i as f64);
+            let given = dynamics_with_heading(&p, 9.81, &q, &dq, theta.sin_cos());
+            assert_eq!(given, dynamics(&p, 9.81, &q, &dq));
         }
     }
 }

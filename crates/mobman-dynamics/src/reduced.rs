@@ -58,7 +58,7 @@ impl Robot {
             .copy_from(&(g * w.fixed_rows::<3>(0)));
         dq.fixed_rows_mut::<5>(5).copy_from(&w.fixed_rows::<5>(3));
         let g_dot = heading.dg_dtheta * dq[THETA];
-        let FullModel { m, c, d, f } = self.full(q, &dq);
+        let FullModel { m, c, d, f } = self.full_with_heading(q, &dq, heading.sin_cos);
 
         // Rows of G and Ġ for the pose (x, y, θ) and the wheels.
         let g_t = g.transpose();

@@ -128,30 +128,52 @@ impl Robot {
 
     /// The terrain's resistance `F(q, q̇)` on all ten coordinates.
     pub fn resistance(&self, q: &Vector10, dq: &Vector10) -> Vector10 {
+        self.resistance_with_heading(dq, q[2].sin_cos())
+    }
+
+    fn resistance_with_heading(&self, dq: &Vector10, sin_cos_theta: (f64, f64)) -> Vector10 {
         let dq_m: Vector5 = dq.fixed_rows::<5>(0).into_owned();
-        let f_m = self
-            .terrain
-            .resistance(self.platform.params(), self.total_mass, q[2], &dq_m);
+        let f_m = self.terrain.resistance_with_heading(
+            self.platform.params(),
+            self.total_mass,
+            sin_cos_theta,
+            &dq_m,
+        );
         let mut f = Vector10::zeros();
         f.fixed_rows_mut::<5>(0).copy_from(&f_m);
         f
     }
 
     /// M, C, D and F of the ten-coordinate model at `(q, q̇)`.
-    #[inline]
     pub fn full(&self, q: &Vector10, dq: &Vector10) -> FullModel {
-        let arm = arm5r_model::dynamics(&self.arm, self.terrain.gravity, q, dq);
+        self.full_with_heading(q, dq, q[2].sin_cos())
+    }
+
+    /// [`Self::full`] with `sin_cos_theta = q[2].sin_cos()` computed by the caller.
+    #[inline]
+    pub(crate) fn full_with_heading(
+        &self,
+        q: &Vector10,
+        dq: &Vector10,
+        sin_cos_theta: (f64, f64),
+    ) -> FullModel {
+        let arm = arm5r_model::dynamics_with_heading(
+            &self.arm,
+            self.terrain.gravity,
+            q,
+            dq,
+            sin_cos_theta,
+        );
         let mut m = arm.m;
         self.add_platform_inertia(&mut m);
         FullModel {
             m,
             c: arm.c,
             d: arm.d,
-            f: self.resistance(q, dq),
+            f: self.resistance_with_heading(dq, sin_cos_theta),
         }
     }
 
-    /// `M = M_arm + blockdiag(M_p, 0)`.
     fn add_platform_inertia(&self, m: &mut Matrix10) {
         let mut m_mm = m.fixed_view_mut::<5, 5>(0, 0);
         m_mm += self.platform.mass_matrix();

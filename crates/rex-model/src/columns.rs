@@ -18,8 +18,10 @@ pub trait FactitiousColumns: Debug + Send + Sync {
     /// The direction `B3` in which the factitious force acts.
     fn b3(&self, p: &PlatformParams, theta: f64) -> Vector5;
 
-    /// `(G3, ∂G3/∂θ, B3)` at once; override it when the three share work (a `sin_cos`, say).
-    fn all(&self, p: &PlatformParams, theta: f64) -> [Vector5; 3] {
+    /// `(G3, ∂G3/∂θ, B3)` at once; override it when the three share work. `sin_cos` is
+    /// `theta.sin_cos()`, which the platform computes anyway.
+    fn all(&self, p: &PlatformParams, theta: f64, sin_cos: (f64, f64)) -> [Vector5; 3] {
+        let _ = sin_cos;
         [
             self.g3(p, theta),
             self.g3_dtheta(p, theta),
@@ -49,8 +51,7 @@ impl FactitiousColumns for PaperColumns {
         Vector5::new(s, -c, 0.0, 0.0, 0.0)
     }
 
-    fn all(&self, _: &PlatformParams, theta: f64) -> [Vector5; 3] {
-        let (s, c) = theta.sin_cos();
+    fn all(&self, _: &PlatformParams, _: f64, (s, c): (f64, f64)) -> [Vector5; 3] {
         [
             Vector5::new(-s, c, 0.0, 0.0, 0.0),
             Vector5::new(-c, -s, 0.0, 0.0, 0.0),
@@ -67,7 +68,7 @@ mod tests {
     fn the_combined_evaluation_matches_the_single_ones() {
         let p = PlatformParams::default();
         for theta in [-3.0, -0.4, 0.0, 1.2, 2.9] {
-            let [g3, dg3, b3] = PaperColumns.all(&p, theta);
+            let [g3, dg3, b3] = PaperColumns.all(&p, theta, theta.sin_cos());
             assert_eq!(g3, PaperColumns.g3(&p, theta));
             assert_eq!(dg3, PaperColumns.g3_dtheta(&p, theta));
             assert_eq!(b3, PaperColumns.b3(&p, theta));

@@ -54,7 +54,17 @@ impl Terrain {
     /// entries are zero. It stands on the left-hand side of the dynamics and dissipates:
     /// `Fᵀ q̇_m ≥ 0`.
     pub fn resistance(&self, p: &PlatformParams, mass: f64, theta: f64, dq_m: &Vector5) -> Vector5 {
-        let (s, c) = theta.sin_cos();
+        self.resistance_with_heading(p, mass, theta.sin_cos(), dq_m)
+    }
+
+    /// [`Self::resistance`] for a caller that has `(sin θ, cos θ)` already.
+    pub fn resistance_with_heading(
+        &self,
+        p: &PlatformParams,
+        mass: f64,
+        (s, c): (f64, f64),
+        dq_m: &Vector5,
+    ) -> Vector5 {
         let (v_x, v_y, omega) = (
             c * dq_m[0] + s * dq_m[1],
             -s * dq_m[0] + c * dq_m[1],

@@ -25,6 +25,8 @@ pub struct HeadingTerms {
     pub dg_dtheta: Matrix5x3,
     /// `B_e(θ) = [e4 e5 B3]`.
     pub b_e: Matrix5x3,
+    /// `(sin θ, cos θ)`, for whoever needs them next.
+    pub sin_cos: (f64, f64),
 }
 
 /// An immutable, validated platform description with its choice of factitious columns.
@@ -59,7 +61,9 @@ impl Platform {
     }
 
     fn check_columns_at(&self, theta: f64, m_p: &Matrix5) -> Result<(), Error> {
-        let HeadingTerms { g, dg_dtheta, b_e } = self.heading_terms(theta);
+        let HeadingTerms {
+            g, dg_dtheta, b_e, ..
+        } = self.heading_terms(theta);
         let g3 = g.column(2);
         let scale = 1.0 + g3.norm();
         let residual = (self.constraint(theta) * g3).norm();
@@ -124,9 +128,10 @@ impl Platform {
 
     /// `G`, `∂G/∂θ` and `B_e` at heading θ, sharing their trigonometry.
     pub fn heading_terms(&self, theta: f64) -> HeadingTerms {
-        let (s, co) = theta.sin_cos();
+        let sin_cos = theta.sin_cos();
+        let (s, co) = sin_cos;
         let (c, r) = (self.params.half_width, self.params.wheel_radius);
-        let [g3, dg3, b3] = self.columns.all(&self.params, theta);
+        let [g3, dg3, b3] = self.columns.all(&self.params, theta, sin_cos);
         let mut g = Matrix5x3::zeros();
         g.set_column(0, &Vector5::new(co, s, -1.0 / c, 2.0 / r, 0.0));
         g.set_column(1, &Vector5::new(co, s, 1.0 / c, 0.0, 2.0 / r));
@@ -139,7 +144,12 @@ impl Platform {
         b_e.fixed_view_mut::<5, 2>(0, 0)
             .copy_from(&self.input_matrix());
         b_e.set_column(2, &b3);
-        HeadingTerms { g, dg_dtheta, b_e }
+        HeadingTerms {
+            g,
+            dg_dtheta,
+            b_e,
+            sin_cos,
+        }
     }
 
     /// The kinematics `G(θ) = [G1 G2 G3]` with `q̇_m = G η`; left side first (erratum 1).
