@@ -18,24 +18,19 @@ pub(crate) struct Lu<const N: usize> {
 
 impl<const N: usize> Lu<N> {
     /// Factorizes `a`; `None` if it is exactly singular or contains NaN or infinities.
+    ///
+    /// The loops run down columns, which are contiguous in nalgebra's column-major storage.
     pub(crate) fn new(mut a: SMatrix<f64, N, N>) -> Option<Self> {
-        if !a.iter().all(|x| x.is_finite()) {
+        if !a.as_slice().iter().all(|x| x.is_finite()) {
             return None;
         }
-        let mut perm = [0; N];
-        for (i, p) in perm.iter_mut().enumerate() {
-            *p = i;
-        }
+        let mut perm: [usize; N] = std::array::from_fn(|i| i);
         for k in 0..N {
-            let (offset, pivot_abs) = a
-                .view_range(k.., k)
-                .iter()
-                .map(|x| x.abs())
-                .enumerate()
-                .fold(
-                    (0, -1.0),
-                    |best, (i, x)| if x > best.1 { (i, x) } else { best },
-                );
+            let column_k = &a.as_slice()[k * N..(k + 1) * N];
+            let (offset, pivot_abs) = column_k[k..].iter().map(|x| x.abs()).enumerate().fold(
+                (0, -1.0),
+                |best, (i, x)| if x > best.1 { (i, x) } else { best },
+            );
             if pivot_abs == 0.0 {
                 return None;
             }
@@ -44,15 +39,18 @@ impl<const N: usize> Lu<N> {
                 a.swap_rows(k, p);
                 perm.swap(k, p);
             }
-            let pivot = a[(k, k)];
-            for i in k + 1..N {
-                a[(i, k)] /= pivot;
+            let (left, right) = a.as_mut_slice().split_at_mut((k + 1) * N);
+            let column_k = &mut left[k * N..];
+            let pivot = column_k[k];
+            for l_ik in &mut column_k[k + 1..] {
+                *l_ik /= pivot;
             }
-            for j in k + 1..N {
-                let a_kj = a[(k, j)];
+            let multipliers = &column_k[k + 1..];
+            for column_j in right.chunks_exact_mut(N) {
+                let a_kj = column_j[k];
                 if a_kj != 0.0 {
-                    for i in k + 1..N {
-                        a[(i, j)] -= a[(i, k)] * a_kj;
+                    for (a_ij, l_ik) in column_j[k + 1..].iter_mut().zip(multipliers) {
+                        *a_ij -= l_ik * a_kj;
                     }
                 }
             }
@@ -62,21 +60,25 @@ impl<const N: usize> Lu<N> {
 
     /// Solves `A x = b`.
     pub(crate) fn solve(&self, b: &SVector<f64, N>) -> SVector<f64, N> {
-        let mut x = SVector::<f64, N>::from_fn(|i, _| b[self.perm[i]]);
-        for j in 0..N {
+        if N == 0 {
+            return *b;
+        }
+        let mut x: [f64; N] = std::array::from_fn(|i| b[self.perm[i]]);
+        let columns = self.lu.as_slice().chunks_exact(N);
+        for (j, column) in columns.clone().enumerate() {
             let x_j = x[j];
-            for i in j + 1..N {
-                x[i] -= self.lu[(i, j)] * x_j;
+            for (x_i, l_ij) in x[j + 1..].iter_mut().zip(&column[j + 1..]) {
+                *x_i -= l_ij * x_j;
             }
         }
-        for j in (0..N).rev() {
-            x[j] /= self.lu[(j, j)];
+        for (j, column) in columns.enumerate().rev() {
+            x[j] /= column[j];
             let x_j = x[j];
-            for i in 0..j {
-                x[i] -= self.lu[(i, j)] * x_j;
+            for (x_i, u_ij) in x[..j].iter_mut().zip(&column[..j]) {
+                *x_i -= u_ij * x_j;
             }
         }
-        x
+        SVector::from(x)
     }
 }
 
