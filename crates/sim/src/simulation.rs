@@ -2,7 +2,7 @@
 //! grid, divergence reports (spec §7).
 
 use std::ops::ControlFlow;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Instant;
 
@@ -229,8 +229,9 @@ impl Simulation {
 
     /// [`Simulation::run`] with the samples evaluated, and `sink` called, on a second thread
     /// while the integration goes on: the same samples in the same order and the same summary
-    /// (but for the wall time). It pays where the samples cost about as much as the steps: the
-    /// paper circle at 100 Hz takes 12 ms instead of 17 ms on two cores. For one run on an idle
+    /// (but for the wall time). When the second thread falls behind, the integrating one
+    /// evaluates samples too, and leaves only `sink` to the other. It pays where the samples cost
+    /// about as much as the steps, as on the paper circle at 100 Hz. For one run on an idle
     /// machine; a sweep that keeps every core busy gains nothing from it.
     pub fn run_overlapped(&self, mut sink: impl FnMut(&Sample) + Send) -> Result<Summary, SimError>
     where
@@ -238,37 +239,55 @@ impl Simulation {
     {
         /// Points handed over at a time: few channel operations, little latency.
         const BATCH: usize = 64;
+        /// Batches handed over and not yet done beyond which the second thread is behind.
+        const BEHIND: usize = 2;
         let start = Instant::now();
         let stop = AtomicBool::new(false);
-        let (sender, receiver) = mpsc::sync_channel::<Vec<SamplePoint>>(1024);
-        let stop = &stop;
+        let pending = AtomicUsize::new(0);
+        let (sender, receiver) = mpsc::sync_channel::<Vec<Handed>>(1024);
+        let (stop, pending) = (&stop, &pending);
         std::thread::scope(|scope| {
             let worker = scope.spawn(move || {
                 let closed_loop = self.closed_loop();
                 let mut metrics = Metrics::default();
-                for point in receiver.iter().flatten() {
-                    match point.evaluate(&closed_loop) {
-                        Ok(sample) => {
-                            metrics.add(&sample);
-                            sink(&sample);
-                        }
-                        Err(e) => {
-                            stop.store(true, Ordering::Relaxed);
-                            return (metrics, Some(e));
+                for batch in receiver.iter() {
+                    for handed in batch {
+                        let evaluated = match handed {
+                            Handed::Point(point) => point.evaluate(&closed_loop),
+                            Handed::Sample(evaluated) => evaluated,
+                        };
+                        match evaluated {
+                            Ok(sample) => {
+                                metrics.add(&sample);
+                                sink(&sample);
+                            }
+                            Err(e) => {
+                                stop.store(true, Ordering::Relaxed);
+                                return (metrics, Some(e));
+                            }
                         }
                     }
+                    pending.fetch_sub(1, Ordering::Relaxed);
                 }
                 (metrics, None)
             });
+            let closed_loop = self.closed_loop();
             let mut batch = Vec::with_capacity(BATCH);
+            let mut evaluate_here = false;
             let integrated = self.integrate(|point| {
-                batch.push(point);
+                batch.push(if evaluate_here {
+                    Handed::Sample(point.evaluate(&closed_loop))
+                } else {
+                    Handed::Point(point)
+                });
                 if batch.len() == BATCH {
                     let full = std::mem::replace(&mut batch, Vec::with_capacity(BATCH));
+                    pending.fetch_add(1, Ordering::Relaxed);
                     // A closed channel means the worker stopped at a failed sample.
                     if stop.load(Ordering::Relaxed) || sender.send(full).is_err() {
                         return ControlFlow::Break(());
                     }
+                    evaluate_here = pending.load(Ordering::Relaxed) >= BEHIND;
                 }
                 ControlFlow::Continue(())
             });
@@ -451,6 +470,13 @@ struct SamplePoint {
     z: State,
     piece: usize,
     held: Option<ControlOutput>,
+}
+
+/// What the integrating thread hands to the one that calls the sink: a point to evaluate, or
+/// one it evaluated itself.
+enum Handed {
+    Point(SamplePoint),
+    Sample(Result<Sample, SimError>),
 }
 
 impl SamplePoint {

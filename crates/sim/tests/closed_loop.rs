@@ -132,20 +132,28 @@ fn identical_input_gives_identical_output() {
     assert!(a.iter().zip(&b).all(|(x, y)| x == y));
 }
 
-/// `run_overlapped` evaluates the samples on a second thread; nothing else may change.
+/// `run_overlapped` evaluates the samples on a second thread, and on the integrating one too
+/// when the second falls behind (as it does behind a slow sink); nothing else may change.
 fn overlapped_matches_serial(sim: &mobman_sim::Simulation) {
     let mut serial = Vec::new();
     let a = sim.run(|s| serial.push(*s));
-    let mut overlapped = Vec::new();
-    let b = sim.run_overlapped(|s| overlapped.push(*s));
-    assert_eq!(serial, overlapped);
-    match (a, b) {
-        (Ok(a), Ok(b)) => {
-            assert_eq!(a.stats, b.stats);
-            assert_eq!(a.pieces, b.pieces);
-            assert_eq!(a.metrics, b.metrics);
+    for slow_sink in [false, true] {
+        let mut overlapped = Vec::new();
+        let b = sim.run_overlapped(|s| {
+            if slow_sink {
+                std::thread::sleep(std::time::Duration::from_micros(50));
+            }
+            overlapped.push(*s)
+        });
+        assert_eq!(serial, overlapped);
+        match (&a, b) {
+            (Ok(a), Ok(b)) => {
+                assert_eq!(a.stats, b.stats);
+                assert_eq!(a.pieces, b.pieces);
+                assert_eq!(a.metrics, b.metrics);
+            }
+            (a, b) => assert_eq!(a.as_ref().map(|_| ()), b.as_ref().map(|_| ())),
         }
-        (a, b) => assert_eq!(a.map(|_| ()), b.map(|_| ())),
     }
 }
 
