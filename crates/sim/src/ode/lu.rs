@@ -8,10 +8,19 @@
 
 use nalgebra::{SMatrix, SVector};
 
-/// `P A = L U` with unit lower-triangular `L` and upper-triangular `U` packed in one matrix.
+/// `P A = L U` with unit lower-triangular `L` and upper-triangular `U`.
+///
+/// The strict triangles are kept in two full matrices, zero elsewhere: the substitutions then
+/// run over whole columns of a length known at compile time, which the compiler unrolls and
+/// vectorizes, and the zeros change nothing.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Lu<const N: usize> {
-    lu: SMatrix<f64, N, N>,
+    /// The strict lower triangle of `L`.
+    lower: SMatrix<f64, N, N>,
+    /// The strict upper triangle of `U`.
+    upper: SMatrix<f64, N, N>,
+    /// The diagonal of `U`.
+    diagonal: [f64; N],
     /// `perm[i]` is the row of `A` that ended up in row `i`.
     perm: [usize; N],
 }
@@ -55,7 +64,12 @@ impl<const N: usize> Lu<N> {
                 }
             }
         }
-        Some(Self { lu: a, perm })
+        Some(Self {
+            lower: SMatrix::from_fn(|i, j| if i > j { a[(i, j)] } else { 0.0 }),
+            upper: SMatrix::from_fn(|i, j| if i < j { a[(i, j)] } else { 0.0 }),
+            diagonal: std::array::from_fn(|i| a[(i, i)]),
+            perm,
+        })
     }
 
     /// Solves `A x = b`.
@@ -64,17 +78,17 @@ impl<const N: usize> Lu<N> {
             return *b;
         }
         let mut x: [f64; N] = std::array::from_fn(|i| b[self.perm[i]]);
-        let columns = self.lu.as_slice().chunks_exact(N);
-        for (j, column) in columns.clone().enumerate() {
+        // Column j of the strict triangles is zero in row j, so x_j is final when it is read.
+        for (j, column) in self.lower.as_slice().chunks_exact(N).enumerate() {
             let x_j = x[j];
-            for (x_i, l_ij) in x[j + 1..].iter_mut().zip(&column[j + 1..]) {
+            for (x_i, l_ij) in x.iter_mut().zip(column) {
                 *x_i -= l_ij * x_j;
             }
         }
-        for (j, column) in columns.enumerate().rev() {
-            x[j] /= column[j];
+        for (j, column) in self.upper.as_slice().chunks_exact(N).enumerate().rev() {
+            x[j] /= self.diagonal[j];
             let x_j = x[j];
-            for (x_i, u_ij) in x[..j].iter_mut().zip(&column[..j]) {
+            for (x_i, u_ij) in x.iter_mut().zip(column) {
                 *x_i -= u_ij * x_j;
             }
         }
@@ -121,6 +135,7 @@ mod tests {
         let singular = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
         assert!(Lu::new(singular).is_none());
         assert!(Lu::new(Matrix3::from_element(f64::NAN)).is_none());
-        assert!(Lu::new(SMatrix::<f64, 0, 0>::zeros()).is_some());
+        let empty = Lu::new(SMatrix::<f64, 0, 0>::zeros()).expect("regular");
+        assert_eq!(empty.solve(&SVector::<f64, 0>::zeros()).len(), 0);
     }
 }
