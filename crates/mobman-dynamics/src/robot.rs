@@ -1,6 +1,6 @@
 //! The robot description and its full ten-coordinate model (spec §4).
 
-use arm5r_model::ArmParams;
+use arm5r_model::{ArmParams, ArmTerms};
 use rex_model::{Platform, PlatformParams, Terrain, Vector3, Vector5};
 
 use crate::{Error, Matrix10, Matrix10x8, Vector8, Vector10};
@@ -146,32 +146,29 @@ impl Robot {
 
     /// M, C, D and F of the ten-coordinate model at `(q, q̇)`.
     pub fn full(&self, q: &Vector10, dq: &Vector10) -> FullModel {
-        self.full_with_heading(q, dq, q[2].sin_cos())
+        let (ArmTerms { m, c, d }, f) = self.full_terms(q, dq, q[2].sin_cos());
+        FullModel { m, c, d, f }
     }
 
-    /// [`Self::full`] with `sin_cos_theta = q[2].sin_cos()` computed by the caller.
-    #[inline]
-    pub(crate) fn full_with_heading(
+    /// The full model as the arm's terms with the platform's inertia added, and F; given
+    /// `sin_cos_theta = q[2].sin_cos()`. The reduced model reads them in place, without the
+    /// copy into a [`FullModel`].
+    #[inline(always)]
+    pub(crate) fn full_terms(
         &self,
         q: &Vector10,
         dq: &Vector10,
         sin_cos_theta: (f64, f64),
-    ) -> FullModel {
-        let arm = arm5r_model::dynamics_with_heading(
+    ) -> (ArmTerms, Vector10) {
+        let mut arm = arm5r_model::dynamics_with_heading(
             &self.arm,
             self.terrain.gravity,
             q,
             dq,
             sin_cos_theta,
         );
-        let mut m = arm.m;
-        self.add_platform_inertia(&mut m);
-        FullModel {
-            m,
-            c: arm.c,
-            d: arm.d,
-            f: self.resistance_with_heading(dq, sin_cos_theta),
-        }
+        self.add_platform_inertia(&mut arm.m);
+        (arm, self.resistance_with_heading(dq, sin_cos_theta))
     }
 
     fn add_platform_inertia(&self, m: &mut Matrix10) {
