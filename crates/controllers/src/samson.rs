@@ -82,7 +82,8 @@ impl KinematicController for Samson {
         let dy_e = -dtheta * x_e - s * dex + c * dey;
         let dtheta_e = d.omega - dtheta;
 
-        let (sin_e, cos_e) = theta_e.sin_cos();
+        // sin and cos of θ_e = θ_d − θ (up to whole turns) from those of θ_d and θ.
+        let (sin_e, cos_e) = (sd * c - cd * s, cd * c + sd * s);
         let (sc, dsc) = sinc(theta_e, (sin_e, cos_e));
         let v_r = self.k1 * x_e + d.v * cos_e;
         let omega_r = d.omega + self.k2 * theta_e + d.v * y_e * sc;
