@@ -123,6 +123,12 @@ impl Renamed {
     /// Makes the rename durable and waits until the replaced file is freed.
     pub fn finish(self) {
         sync_dir(&self.path);
+        self.finish_synced();
+    }
+
+    /// Waits until the replaced file is freed, when the rename is durable already: another file
+    /// was committed in the same directory since (its commit syncs the directory).
+    pub fn finish_synced(self) {
         if let Some(release) = self.release {
             // Closing a file cannot fail in a way that concerns the new content.
             let _ = release.join();

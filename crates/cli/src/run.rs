@@ -163,7 +163,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         "metrics": metrics_json(&summary.metrics),
     });
     write_json(&dir.join("summary.json"), &report)?;
-    trajectory.finish();
+    trajectory.finish_synced();
     if let Some(samples) = samples {
         figures::write_all(&dir, &samples)?;
     }
