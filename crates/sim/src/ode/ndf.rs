@@ -229,6 +229,61 @@ mod tests {
         d
     }
 
+    /// One Newton solve of `d − c f(y_p + d) + ψ = 0` for `f(y) = −10 y − 0.1 y²`, with the
+    /// Jacobian at the prediction.
+    fn newton(rate_hint: Option<Rate>) -> Newton<1> {
+        let mut sys = crate::ode::FnSystem(|_t: f64, y: &SVector<f64, 1>| {
+            SVector::from([-10.0 * y[0] - 0.1 * y[0] * y[0]])
+        });
+        let (c, y_predict, psi) = (0.01, SVector::from([1.0]), SVector::from([-0.05]));
+        let jacobian = nalgebra::SMatrix::<f64, 1, 1>::new(-10.0 - 0.2 * y_predict[0]);
+        let lu = Lu::new(nalgebra::SMatrix::identity() - jacobian * c).unwrap();
+        let scale = SVector::from([1e-3]);
+        let mut stats = Stats::default();
+        solve_bdf_system(
+            &mut sys, 0.0, &y_predict, c, &psi, &lu, &scale, 0.03, rate_hint, &mut stats,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_remembered_rate_lets_one_iteration_suffice() {
+        let Newton::Converged {
+            iterations,
+            rate: Some(measured),
+            y,
+            ..
+        } = newton(None)
+        else {
+            panic!("no convergence without a hint");
+        };
+        // Without a rate the first iteration cannot pass the test.
+        assert!(iterations >= 2);
+        assert!(measured.rate < 0.01, "{measured:?}");
+        let Newton::Converged {
+            iterations: 1,
+            rate: Some(kept),
+            y: y_hinted,
+            ..
+        } = newton(Some(measured))
+        else {
+            panic!("the hint did not let the first iteration pass");
+        };
+        assert_eq!(kept.rate, measured.rate);
+        // Within the Newton tolerance of the scale (1e-3) of each other.
+        assert!((y_hinted - y).amax() < 0.03 * 1e-3, "{y_hinted} vs {y}");
+        // A rate measured on a much smaller first correction is scaled up by their ratio,
+        // and then no longer enough.
+        let small = Rate {
+            first_correction: measured.first_correction * 1e-3,
+            ..measured
+        };
+        match newton(Some(small)) {
+            Newton::Converged { iterations, .. } => assert!(iterations >= 2),
+            Newton::Failed { .. } => panic!("failed"),
+        }
+    }
+
     #[test]
     fn coefficients_match_the_paper() {
         let c = Coefficients::new();
