@@ -1,82 +1,109 @@
-//! The dynamic level: the factitious-force controller (spec §6.3).
+//! The dynamic level behind a trait, and the factitious-force controller (spec §6.3).
 
-use mobman_dynamics::{Reduced, Robot, Vector8, Vector10};
-use rex_model::{Vector3, Vector5};
+use mobman_dynamics::{Reduced, Robot};
+use nalgebra::SVector;
+use rex_model::Vector3;
 
 use crate::{ArmReference, Error, KinematicReference, positive};
 
-/// Everything a dynamic controller sees at one instant.
+/// The largest state a dynamic controller may declare ([`DynamicController::state_names`]).
+pub const MAX_CONTROLLER_STATE: usize = 8;
+
+/// Everything a dynamic controller sees at one instant, for an arm of `N` joints and
+/// `W = N + 3` reduced velocities.
 #[derive(Clone, Copy, Debug)]
-pub struct ControlInput<'a> {
+pub struct ControlInput<'a, const N: usize, const W: usize> {
     /// The controller's own model of the robot.
-    pub robot: &'a Robot,
-    /// Measured generalized coordinates.
-    pub q: &'a Vector10,
+    pub robot: &'a Robot<N, W>,
+    /// Measured body coordinates `(x, y, θ, q1..qN)`.
+    pub q: &'a SVector<f64, W>,
     /// The reduced model of `robot` at the measured state.
-    pub model: &'a Reduced,
+    pub model: &'a Reduced<W>,
     /// Measured reduced velocities `w = (η, q̇_r)`.
-    pub w: &'a Vector8,
+    pub w: &'a SVector<f64, W>,
     /// The kinematic controller's reference for the platform.
     pub platform: &'a KinematicReference,
     /// The arm's reference.
-    pub arm: &'a ArmReference,
-    /// The controller's own integrated state (η3r for the factitious force).
-    pub state: f64,
+    pub arm: &'a ArmReference<N>,
+    /// The controller's own integrated state, as many entries as it declares.
+    pub state: &'a [f64],
 }
 
 /// What a dynamic controller commands.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct ControlOutput {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControlOutput<const N: usize, const W: usize> {
     /// `(u1, u2, u3)`: left and right side torques and the factitious input, which must be 0.
     pub u: Vector3,
     /// Joint torques `u_r`.
-    pub tau: Vector5,
-    /// Rate of the controller's state.
-    pub state_dot: f64,
+    pub tau: SVector<f64, N>,
     /// The reference velocity `w_r` the controller tracks.
-    pub w_r: Vector8,
+    pub w_r: SVector<f64, W>,
+    /// Rate of the controller's state; entries past its declared size are unused.
+    pub state_dot: [f64; MAX_CONTROLLER_STATE],
 }
 
-/// A dynamic controller: reduced model, state and references → torques.
-pub trait DynamicController: Send + Sync {
+/// A dynamic controller: reduced model, its own state and the references → torques.
+///
+/// Only [`control`](Self::control) is required. A controller with a state of its own (an
+/// integrated reference, parameter estimates) names its entries in
+/// [`state_names`](Self::state_names), which also fixes their number, starts them in
+/// [`initial_state`](Self::initial_state) and returns their rate in
+/// [`ControlOutput::state_dot`]; the simulator integrates them with the plant.
+pub trait DynamicController<const N: usize, const W: usize>: Send + Sync {
     /// The command at one instant.
-    fn control(&self, input: &ControlInput<'_>) -> Result<ControlOutput, Error>;
+    fn control(&self, input: &ControlInput<'_, N, W>) -> Result<ControlOutput<N, W>, Error>;
+
+    /// The names of the controller's state entries (at most [`MAX_CONTROLLER_STATE`]); they
+    /// are also the names of their output columns. Default: no state.
+    fn state_names(&self) -> &[&'static str] {
+        &[]
+    }
+
+    /// The state at the start of a run. Default: zeros.
+    fn initial_state(&self, state: &mut [f64]) {
+        state.fill(0.0);
+    }
 }
 
 /// `τ = M_c* ẇ_r + C_c* w_r + D_c* + F_c* − (C_K + K_d) e`, `u = (B_c*)⁻¹ τ`, with `η̇3r`
 /// chosen so that the factitious input `u3` vanishes. The closed loop is then
 /// `M_c* ė + (C_c* + C_K + K_d) e = 0`. `C_K` vanishes identically for the model's `C_c*`
-/// ([`mobman_dynamics::ReducedRate`]), so the law leaves it out.
+/// ([`mobman_dynamics::ReducedRate`]), so the law leaves it out. Its state is η3r.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FactitiousForce {
     kd: f64,
 }
 
 impl FactitiousForce {
-    /// `K_d = kd I_8` with `kd > 0`.
+    /// `K_d = kd I` with `kd > 0`.
     pub fn new(kd: f64) -> Result<Self, Error> {
         Ok(Self {
             kd: positive("kd", kd)?,
         })
     }
-}
 
-impl DynamicController for FactitiousForce {
-    fn control(&self, input: &ControlInput<'_>) -> Result<ControlOutput, Error> {
+    /// The law with the terrain's resistance `f_c` in place of the model's `F_c*` (an adaptive
+    /// controller hands its estimate): torques, `u` and `η̇3r`, given `η3r`.
+    pub fn law<const N: usize, const W: usize>(
+        &self,
+        input: &ControlInput<'_, N, W>,
+        eta3r: f64,
+        f_c: &SVector<f64, W>,
+    ) -> Result<(ControlOutput<N, W>, f64), Error> {
         let r = input.model;
         let (kin, arm) = (input.platform, input.arm);
-        let mut w_r = Vector8::zeros();
+        let mut w_r = SVector::<f64, W>::zeros();
         w_r[0] = kin.eta_r[0];
         w_r[1] = kin.eta_r[1];
-        w_r[2] = input.state;
-        w_r.fixed_rows_mut::<5>(3).copy_from(&arm.dq_ref);
+        w_r[2] = eta3r;
+        w_r.fixed_rows_mut::<N>(3).copy_from(&arm.dq_ref);
         let e = input.w - w_r;
         // ẇ_r with η̇3r = 0; η̇3r enters through column 3 of M_c*.
-        let mut dw_r = Vector8::zeros();
+        let mut dw_r = SVector::<f64, W>::zeros();
         dw_r[0] = kin.eta_r_dot[0];
         dw_r[1] = kin.eta_r_dot[1];
-        dw_r.fixed_rows_mut::<5>(3).copy_from(&arm.ddq_ref);
-        let mut tau = r.m_c * dw_r + r.c_c * w_r + r.d_c + r.f_c - self.kd * e;
+        dw_r.fixed_rows_mut::<N>(3).copy_from(&arm.ddq_ref);
+        let mut tau = r.m_c * dw_r + r.c_c * w_r + r.d_c + f_c - self.kd * e;
 
         let b_inv = r.b_e_star.try_inverse().ok_or(Error::SingularInput)?;
         // β = row 3 of (B_c*)⁻¹ = (row 3 of B_e*⁻¹, 0): u3 = β·τ = 0 fixes η̇3r.
@@ -90,11 +117,24 @@ impl DynamicController for FactitiousForce {
         let eta3r_dot = -(beta * tau.fixed_rows::<3>(0))[(0, 0)] / a;
         tau += r.m_c.column(2) * eta3r_dot;
 
-        Ok(ControlOutput {
+        let out = ControlOutput {
             u: b_inv * tau.fixed_rows::<3>(0),
-            tau: tau.fixed_rows::<5>(3).into_owned(),
-            state_dot: eta3r_dot,
+            tau: tau.fixed_rows::<N>(3).into_owned(),
             w_r,
-        })
+            state_dot: [0.0; MAX_CONTROLLER_STATE],
+        };
+        Ok((out, eta3r_dot))
+    }
+}
+
+impl<const N: usize, const W: usize> DynamicController<N, W> for FactitiousForce {
+    fn control(&self, input: &ControlInput<'_, N, W>) -> Result<ControlOutput<N, W>, Error> {
+        let (mut out, eta3r_dot) = self.law(input, input.state[0], &input.model.f_c)?;
+        out.state_dot[0] = eta3r_dot;
+        Ok(out)
+    }
+
+    fn state_names(&self) -> &[&'static str] {
+        &["eta3r"]
     }
 }

@@ -3,10 +3,15 @@
 //! - [`KinematicController`]: desired unicycle motion and the measured platform motion give the
 //!   reference auxiliary velocities `η1r, η2r` and their exact time derivatives. [`Samson`]
 //!   implements it (spec §6.1).
-//! - [`SlotineLi`]: the Slotine-Li reference `q̇_ref, q̈_ref` of the joints (spec §6.2).
-//! - [`DynamicController`]: the reduced model, the state and the references give side torques,
-//!   joint torques and the rate of the controller's own state. [`FactitiousForce`] implements it
-//!   (spec §6.3), holding the factitious input `u3` at zero for any admissible `(G3, B3)`.
+//! - [`ArmReferenceLaw`]: the joints' reference `q̇_ref, q̈_ref`; [`SlotineLi`] implements it
+//!   (spec §6.2).
+//! - [`DynamicController`]: the reduced model, the controller's own state and the references
+//!   give side torques, joint torques and the rate of that state, whose size the controller
+//!   declares. [`FactitiousForce`] implements it (spec §6.3), holding the factitious input `u3`
+//!   at zero for any admissible `(G3, B3)`; its state is η3r.
+//!
+//! Arm-level types are generic over the number of joints `N` and of reduced velocities
+//! `W = N + 3`.
 //! - [`ArtificialConstraint`] with [`PointAhead`]: the classic rival, designed on an artificial
 //!   constraint on lateral slip (after Caracciolo, De Luca and Iannitti, 1999).
 //! - Desired motions with exact derivatives: [`Circle`], [`Square`] for the platform
@@ -32,10 +37,12 @@ mod factitious;
 mod samson;
 mod trajectory;
 
-pub use arm::{ArmReference, SlotineLi};
+pub use arm::{ArmReference, ArmReferenceLaw, SlotineLi};
 pub use artificial::{ArtificialConstraint, PointAhead};
 pub use error::Error;
-pub use factitious::{ControlInput, ControlOutput, DynamicController, FactitiousForce};
+pub use factitious::{
+    ControlInput, ControlOutput, DynamicController, FactitiousForce, MAX_CONTROLLER_STATE,
+};
 pub use samson::{KinematicController, KinematicReference, Samson, wrap_angle};
 pub use trajectory::{
     Circle, JointReference, JointTrajectory, Line, PlatformTrajectory, SineArm, Square, Unicycle,

@@ -2,7 +2,7 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use rex_model::Vector5;
+use nalgebra::SVector;
 
 use crate::{Error, positive};
 
@@ -151,41 +151,51 @@ impl PlatformTrajectory for Square {
     }
 }
 
-/// Desired joint motion with its first two derivatives.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct JointReference {
+/// Desired motion of `N` joints with its first two derivatives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointReference<const N: usize> {
     /// `q_rd`.
-    pub q: Vector5,
+    pub q: SVector<f64, N>,
     /// `q̇_rd`.
-    pub dq: Vector5,
+    pub dq: SVector<f64, N>,
     /// `q̈_rd`.
-    pub ddq: Vector5,
+    pub ddq: SVector<f64, N>,
 }
 
-/// A desired joint motion.
-pub trait JointTrajectory: Send + Sync {
+impl<const N: usize> Default for JointReference<N> {
+    fn default() -> Self {
+        Self {
+            q: SVector::zeros(),
+            dq: SVector::zeros(),
+            ddq: SVector::zeros(),
+        }
+    }
+}
+
+/// A desired motion of `N` joints.
+pub trait JointTrajectory<const N: usize>: Send + Sync {
     /// The desired joint angles, rates and accelerations at time `t`.
-    fn desired(&self, t: f64) -> JointReference;
+    fn desired(&self, t: f64) -> JointReference<N>;
 }
 
 /// `q_rd,i(t) = offset_i + amplitude_i sin(frequency_i t)` (spec §10, `[arm_trajectory]`).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SineArm {
-    /// Offsets [rad].
-    pub offset: Vector5,
-    /// Amplitudes [rad].
-    pub amplitude: Vector5,
-    /// Angular frequencies [rad/s].
-    pub frequency: Vector5,
+pub struct SineArm<const N: usize> {
+    /// Offsets \[rad\].
+    pub offset: SVector<f64, N>,
+    /// Amplitudes \[rad\].
+    pub amplitude: SVector<f64, N>,
+    /// Angular frequencies \[rad/s\].
+    pub frequency: SVector<f64, N>,
 }
 
-impl JointTrajectory for SineArm {
-    fn desired(&self, t: f64) -> JointReference {
+impl<const N: usize> JointTrajectory<N> for SineArm<N> {
+    fn desired(&self, t: f64) -> JointReference<N> {
         let mut r = JointReference {
             q: self.offset,
             ..Default::default()
         };
-        for i in 0..5 {
+        for i in 0..N {
             let (a, w) = (self.amplitude[i], self.frequency[i]);
             if a == 0.0 {
                 continue;
@@ -251,9 +261,9 @@ mod tests {
     #[test]
     fn sine_arm_derivatives_are_exact() {
         let arm = SineArm {
-            offset: Vector5::new(0.0, 0.5, 0.1, 0.1, 0.3),
-            amplitude: Vector5::new(3.0, 0.2, 0.0, 0.0, 0.1),
-            frequency: Vector5::new(0.5, 1.0, 0.0, 0.0, 2.0),
+            offset: SVector::<f64, 5>::new(0.0, 0.5, 0.1, 0.1, 0.3),
+            amplitude: SVector::<f64, 5>::new(3.0, 0.2, 0.0, 0.0, 0.1),
+            frequency: SVector::<f64, 5>::new(0.5, 1.0, 0.0, 0.0, 2.0),
         };
         let (t, h) = (1.7, 1e-5);
         let r = arm.desired(t);

@@ -1,19 +1,27 @@
 //! Cost of the model terms at one state of the paper's robot.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use mobman_dynamics::{Robot, Vector8, Vector10};
+use mobman_dynamics::{Arm, Robot5R};
+use nalgebra::SVector;
+use rex_model::Heading;
 use std::hint::black_box;
 
 fn model(c: &mut Criterion) {
-    let robot = Robot::default();
-    let q = Vector10::from_column_slice(&[0.5, -0.5, 0.3, 0.0, 0.0, 0.2, 0.6, -0.4, 0.3, 0.1]);
-    let w = Vector8::from_column_slice(&[0.3, 0.7, 0.2, 0.5, -0.4, 0.6, 0.3, 1.0]);
-    let dq = robot.velocity(&q, &w);
+    let robot = Robot5R::default();
+    let q = SVector::<f64, 8>::from_column_slice(&[0.5, -0.5, 0.3, 0.2, 0.6, -0.4, 0.3, 0.1]);
+    let w = SVector::<f64, 8>::from_column_slice(&[0.3, 0.7, 0.2, 0.5, -0.4, 0.6, 0.3, 1.0]);
+    let generalized = [0.5, -0.5, 0.3, 0.0, 0.0, 0.2, 0.6, -0.4, 0.3, 0.1];
+    let dq = robot.velocity(q[2], &w);
+    let body_dq = Robot5R::body(dq.as_slice());
     c.bench_function("full_model (M, C, D, F at one state)", |b| {
-        b.iter(|| robot.full(black_box(&q), black_box(&dq)))
+        b.iter(|| robot.full(black_box(&generalized), black_box(dq.as_slice())))
     });
     c.bench_function("full_model_arm_only (generated M, C, D)", |b| {
-        b.iter(|| arm5r_model::dynamics(robot.arm(), 9.81, black_box(&q), black_box(&dq)))
+        b.iter(|| {
+            robot
+                .arm()
+                .dynamics(9.81, Heading::new(q[2]), black_box(&q), black_box(&body_dq))
+        })
     });
     c.bench_function(
         "reduced_model (M_c*, C_c*, D_c*, F_c*, B_e*, with the full model)",

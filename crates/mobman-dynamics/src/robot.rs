@@ -1,90 +1,72 @@
-//! The robot description and its full ten-coordinate model (spec §4).
+//! The robot description and its full model in generalized coordinates (spec §4).
 
-use arm5r_model::{ArmParams, ArmTerms};
-use rex_model::{Platform, PlatformParams, Terrain, Vector3, Vector5};
+use std::sync::Arc;
 
-use crate::{Error, Matrix10, Matrix10x8, Vector8, Vector10};
+use nalgebra::{DMatrix, DVector, SVector, Vector3};
+use rex_model::{CoulombTerrain, Heading, Platform, PlatformParams, Terrain};
 
-/// The platform, the arm it carries and the terrain it drives on. Immutable and `Sync`.
+use crate::{Arm, Arm5R};
+
+/// The platform, the arm it carries and the terrain it drives on. Immutable, `Sync` and cheap
+/// to clone (the arm and the terrain are shared), so simulations running in parallel share one.
+///
+/// `N` is the number of arm joints and `W = N + 3` the number of body coordinates
+/// `(x, y, θ, q1..qN)` and of reduced velocities `w = (η1, η2, η3, q̇1..q̇N)`. The generalized
+/// coordinates of spec §1 are `(x, y, θ, φ1, φ2, q1..qN)`; the wheel angles φ are cyclic (no
+/// term depends on them), so the model's functions take the body coordinates and the wheels
+/// appear only in the full model and the velocities.
 #[derive(Clone, Debug)]
-pub struct Robot {
+pub struct Robot<const N: usize, const W: usize> {
     platform: Platform,
-    arm: ArmParams,
-    terrain: Terrain,
+    arm: Arc<dyn Arm<N, W>>,
+    terrain: Arc<dyn Terrain>,
     total_mass: f64,
 }
 
-/// The full model at one state: `M q̈ + C q̇ + D + F = B_e u ⊕ u_r + Aᵀλ`.
+/// The full model at one state in the generalized coordinates of spec §1,
+/// `M q̈ + C q̇ + D + F = B_e u ⊕ u_r + Aᵀλ`; sized at run time (5 + N), for inspection and
+/// checks, not for the loop.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FullModel {
     /// Inertia `M(q)`: the arm on the moving base plus `blockdiag(M_p, 0)`.
-    pub m: Matrix10,
+    pub m: DMatrix<f64>,
     /// Coriolis matrix `C(q, q̇)` from the Christoffel symbols, so `Ṁ = C + Cᵀ`.
-    pub c: Matrix10,
+    pub c: DMatrix<f64>,
     /// Gravity `D(q)`.
-    pub d: Vector10,
+    pub d: DVector<f64>,
     /// Terrain resistance `F(q, q̇)`.
-    pub f: Vector10,
+    pub f: DVector<f64>,
 }
 
-impl Default for Robot {
-    /// The paper's robot: Table 1 platform, the spec's arm and terrain.
+impl Default for Robot<5, 8> {
+    /// The paper's robot: Table 1 platform, the spec's 5R arm and terrain.
     fn default() -> Self {
+        let platform =
+            Platform::new(PlatformParams::default()).expect("the default platform is valid");
         Self::new(
-            Platform::new(PlatformParams::default()).expect("the default platform is valid"),
-            ArmParams::default(),
-            Terrain::default(),
+            platform,
+            Arc::new(Arm5R::default()),
+            Arc::new(CoulombTerrain::default()),
         )
-        .expect("the default robot is valid")
     }
 }
 
-fn check_arm(arm: &ArmParams) -> Result<(), Error> {
-    let positive = [
-        ("link_lengths", &arm.link_lengths[..]),
-        ("link_masses", &arm.link_masses[..]),
-        ("gripper_box", &arm.gripper_box[..]),
-    ];
-    for (name, values) in positive {
-        if let Some((index, &value)) = values
-            .iter()
-            .enumerate()
-            .find(|(_, v)| !(v.is_finite() && **v > 0.0))
-        {
-            let allowed = "a finite number > 0";
-            return Err(Error::InvalidArmParameter {
-                name,
-                index,
-                value,
-                allowed,
-            });
-        }
-    }
-    if let Some((index, &value)) = arm.mount.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        let allowed = "a finite number";
-        return Err(Error::InvalidArmParameter {
-            name: "mount",
-            index,
-            value,
-            allowed,
-        });
-    }
-    Ok(())
-}
-
-impl Robot {
-    /// Joins a platform, an arm and a terrain, checking the arm's and the terrain's parameters
-    /// (the platform checked its own).
-    pub fn new(platform: Platform, arm: ArmParams, terrain: Terrain) -> Result<Self, Error> {
-        check_arm(&arm)?;
-        terrain.validate().map_err(Error::Terrain)?;
-        let total_mass = platform.params().m_t() + arm.total_mass();
-        Ok(Self {
+impl<const N: usize, const W: usize> Robot<N, W> {
+    /// Joins a platform, an arm and a terrain, each checked by its own constructor.
+    pub fn new(platform: Platform, arm: Arc<dyn Arm<N, W>>, terrain: Arc<dyn Terrain>) -> Self {
+        const { assert!(W == N + 3, "W must be N + 3") };
+        let total_mass = platform.params().m_t() + arm.mass();
+        Self {
             platform,
             arm,
             terrain,
             total_mass,
-        })
+        }
+    }
+
+    /// The same arm and terrain on another platform.
+    pub fn with_platform(&self, platform: Platform) -> Self {
+        Self::new(platform, self.arm.clone(), self.terrain.clone())
     }
 
     /// The platform model.
@@ -92,96 +74,116 @@ impl Robot {
         &self.platform
     }
 
-    /// The arm's parameters.
-    pub fn arm(&self) -> &ArmParams {
-        &self.arm
+    /// The arm.
+    pub fn arm(&self) -> &dyn Arm<N, W> {
+        self.arm.as_ref()
     }
 
     /// The terrain.
-    pub fn terrain(&self) -> &Terrain {
-        &self.terrain
+    pub fn terrain(&self) -> &dyn Terrain {
+        self.terrain.as_ref()
     }
 
-    /// Total mass resting on the wheels, `m_t + Σ m_i`.
+    /// Total mass resting on the wheels, `m_t` plus the arm's.
     pub fn total_mass(&self) -> f64 {
         self.total_mass
     }
 
-    /// `T(θ) = blockdiag(G(θ), I5)`, so that `q̇ = T w`.
-    pub fn velocity_map(&self, theta: f64) -> Matrix10x8 {
-        let mut t = Matrix10x8::zeros();
-        t.fixed_view_mut::<5, 3>(0, 0)
+    /// The number of generalized coordinates, `5 + N`.
+    pub const COORDINATES: usize = N + 5;
+
+    /// The body coordinates `(x, y, θ, q1..qN)` of generalized coordinates
+    /// `q = (x, y, θ, φ1, φ2, q1..qN)` (a slice of `5 + N` entries or more).
+    pub fn body(q: &[f64]) -> SVector<f64, W> {
+        SVector::from_fn(|i, _| if i < 3 { q[i] } else { q[i + 2] })
+    }
+
+    /// The generalized velocity `(ẋ, ẏ, θ̇, φ̇1, φ̇2, q̇1..q̇N)` of reduced velocities `w` at
+    /// heading θ, `q̇ = T(θ) w` with `T = blockdiag(G(θ), I_N)`.
+    pub fn velocity(&self, theta: f64, w: &SVector<f64, W>) -> DVector<f64> {
+        self.velocity_map(theta) * w
+    }
+
+    /// `T(θ) = blockdiag(G(θ), I_N)`, `(5 + N) × (3 + N)`, so that `q̇ = T w`.
+    pub fn velocity_map(&self, theta: f64) -> DMatrix<f64> {
+        let mut t = DMatrix::zeros(N + 5, W);
+        t.view_mut((0, 0), (5, 3))
             .copy_from(&self.platform.kinematics(theta));
-        t.fixed_view_mut::<5, 5>(5, 3).fill_with_identity();
+        t.view_mut((5, 3), (N, N)).fill_with_identity();
         t
     }
 
-    /// The generalized velocity `q̇ = (G η, q̇_r)` of reduced velocities `w`.
-    pub fn velocity(&self, q: &Vector10, w: &Vector8) -> Vector10 {
-        let eta: Vector3 = w.fixed_rows::<3>(0).into_owned();
-        let mut dq = Vector10::zeros();
-        dq.fixed_rows_mut::<5>(0)
-            .copy_from(&self.platform.velocity(q[2], &eta));
-        dq.fixed_rows_mut::<5>(5).copy_from(&w.fixed_rows::<5>(3));
-        dq
-    }
-
-    /// The terrain's resistance `F(q, q̇)` on all ten coordinates.
-    pub fn resistance(&self, q: &Vector10, dq: &Vector10) -> Vector10 {
-        self.resistance_with_heading(dq, q[2].sin_cos())
-    }
-
-    fn resistance_with_heading(&self, dq: &Vector10, sin_cos_theta: (f64, f64)) -> Vector10 {
-        let dq_m: Vector5 = dq.fixed_rows::<5>(0).into_owned();
-        let f_m = self.terrain.resistance_with_heading(
+    /// The terrain's resistance on the pose `(x, y, θ)` at body coordinates `q` and body
+    /// velocities `dq` (its wheel entries are zero).
+    pub(crate) fn resistance(
+        &self,
+        q: &SVector<f64, W>,
+        heading: Heading,
+        dq: &SVector<f64, W>,
+    ) -> Vector3<f64> {
+        self.terrain.resistance(
             self.platform.params(),
             self.total_mass,
-            sin_cos_theta,
-            &dq_m,
-        );
-        let mut f = Vector10::zeros();
-        f.fixed_rows_mut::<5>(0).copy_from(&f_m);
-        f
+            [q[0], q[1]],
+            heading,
+            &dq.fixed_rows::<3>(0).into_owned(),
+        )
     }
 
-    /// M, C, D and F of the ten-coordinate model at `(q, q̇)`.
-    pub fn full(&self, q: &Vector10, dq: &Vector10) -> FullModel {
-        let (ArmTerms { m, c, d }, f) = self.full_terms(q, dq, q[2].sin_cos());
-        FullModel { m, c, d, f }
+    /// M, C, D and F in the generalized coordinates `(x, y, θ, φ1, φ2, q1..qN)` at `(q, q̇)`,
+    /// slices of `5 + N` entries.
+    pub fn full(&self, q: &[f64], dq: &[f64]) -> FullModel {
+        let (body_q, body_dq) = (Self::body(q), Self::body(dq));
+        let heading = Heading::new(q[2]);
+        let arm = self
+            .arm
+            .dynamics(self.terrain.gravity(), heading, &body_q, &body_dq);
+        let f_pose = self.resistance(&body_q, heading, &body_dq);
+        // Body index → generalized index: the wheels sit at 3 and 4.
+        let at = |i: usize| if i < 3 { i } else { i + 2 };
+        let n = N + 5;
+        let mut full = FullModel {
+            m: DMatrix::zeros(n, n),
+            c: DMatrix::zeros(n, n),
+            d: DVector::zeros(n),
+            f: DVector::zeros(n),
+        };
+        for i in 0..W {
+            for j in 0..W {
+                full.m[(at(i), at(j))] = arm.m[(i, j)];
+                full.c[(at(i), at(j))] = arm.c[(i, j)];
+            }
+            full.d[at(i)] = arm.d[i];
+        }
+        let m_p = self.platform.mass_matrix();
+        for i in 0..5 {
+            full.m[(i, i)] += m_p[(i, i)];
+        }
+        full.f.rows_mut(0, 3).copy_from(&f_pose);
+        full
     }
 
-    /// The full model as the arm's terms with the platform's inertia added, and F; given
-    /// `sin_cos_theta = q[2].sin_cos()`. The reduced model reads them in place, without the
-    /// copy into a [`FullModel`].
-    #[inline(always)]
-    pub(crate) fn full_terms(
-        &self,
-        q: &Vector10,
-        dq: &Vector10,
-        sin_cos_theta: (f64, f64),
-    ) -> (ArmTerms, Vector10) {
-        let mut arm = arm5r_model::dynamics_with_heading(
-            &self.arm,
-            self.terrain.gravity,
-            q,
-            dq,
-            sin_cos_theta,
-        );
-        self.add_platform_inertia(&mut arm.m);
-        (arm, self.resistance_with_heading(dq, sin_cos_theta))
+    /// Total mechanical energy `½ q̇ᵀ M q̇ + V(q)` at body coordinates `q` and reduced
+    /// velocities `w`.
+    pub fn energy(&self, q: &SVector<f64, W>, w: &SVector<f64, W>) -> f64 {
+        let mut generalized = vec![0.0; N + 5];
+        generalized[..3].copy_from_slice(&q.as_slice()[..3]);
+        generalized[5..].copy_from_slice(&q.as_slice()[3..]);
+        let dq = self.velocity(q[2], w);
+        let m = self.full(&generalized, dq.as_slice()).m;
+        let kinetic = 0.5 * dq.dot(&(&m * &dq));
+        kinetic + self.arm.potential_energy(self.terrain.gravity(), q)
     }
 
-    fn add_platform_inertia(&self, m: &mut Matrix10) {
-        let mut m_mm = m.fixed_view_mut::<5, 5>(0, 0);
-        m_mm += self.platform.mass_matrix();
-    }
-
-    /// Total mechanical energy `½ q̇ᵀ M q̇ + V(q)` at reduced velocities `w`.
-    pub fn energy(&self, q: &Vector10, w: &Vector8) -> f64 {
-        let dq = self.velocity(q, w);
-        let mut m = arm5r_model::mass_matrix(&self.arm, q);
-        self.add_platform_inertia(&mut m);
-        let kinetic = 0.5 * (dq.transpose() * m * dq)[(0, 0)];
-        kinetic + arm5r_model::potential_energy(&self.arm, self.terrain.gravity, q)
+    /// The tool point in the world frame at body coordinates `q` (the platform frame's origin
+    /// at z = 0).
+    pub fn tool_point(&self, q: &SVector<f64, W>) -> Vector3<f64> {
+        let p = self.arm.tool_point(&q.fixed_rows::<N>(3).into_owned());
+        let heading = Heading::new(q[2]);
+        Vector3::new(
+            q[0] + heading.cos * p.x - heading.sin * p.y,
+            q[1] + heading.sin * p.x + heading.cos * p.y,
+            p.z,
+        )
     }
 }

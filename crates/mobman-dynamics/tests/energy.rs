@@ -1,11 +1,16 @@
 //! Without friction and input the reduced model conserves the total energy.
 
-use mobman_dynamics::{Robot, Vector8, Vector10};
-use rex_model::{Platform, PlatformParams, Terrain};
+mod common;
 
-type State = (Vector10, Vector8);
+use std::sync::Arc;
 
-fn rhs(robot: &Robot, (q, w): &State) -> State {
+use common::Vector8;
+use mobman_dynamics::{Arm5R, Robot5R};
+use rex_model::{CoulombTerrain, Platform, PlatformParams};
+
+type State = (Vector8, Vector8);
+
+fn rhs(robot: &Robot5R, (q, w): &State) -> State {
     let r = robot.reduced(q, w);
     let accel = r
         .m_c
@@ -15,7 +20,7 @@ fn rhs(robot: &Robot, (q, w): &State) -> State {
     (r.dq, accel)
 }
 
-fn rk4_step(robot: &Robot, s: &State, h: f64) -> State {
+fn rk4_step(robot: &Robot5R, s: &State, h: f64) -> State {
     let add = |s: &State, k: &State, a: f64| (s.0 + k.0 * a, s.1 + k.1 * a);
     let k1 = rhs(robot, s);
     let k2 = rhs(robot, &add(s, &k1, h / 2.0));
@@ -28,14 +33,18 @@ fn rk4_step(robot: &Robot, s: &State, h: f64) -> State {
 
 #[test]
 fn free_motion_without_friction_conserves_energy() {
-    let frictionless = Terrain {
+    let frictionless = CoulombTerrain {
         longitudinal_friction: 0.0,
         lateral_friction: 0.0,
         ..Default::default()
     };
     let platform = Platform::new(PlatformParams::default()).unwrap();
-    let robot = Robot::new(platform, Default::default(), frictionless).unwrap();
-    let q = Vector10::from_column_slice(&[0.5, -0.5, 0.3, 0.0, 0.0, 0.2, 0.6, -0.4, 0.3, 0.1]);
+    let robot = Robot5R::new(
+        platform,
+        Arc::new(Arm5R::default()),
+        Arc::new(frictionless),
+    );
+    let q = Vector8::from_column_slice(&[0.5, -0.5, 0.3, 0.2, 0.6, -0.4, 0.3, 0.1]);
     let w = Vector8::from_column_slice(&[0.3, 0.7, 0.2, 0.5, -0.4, 0.6, 0.3, 1.0]);
     let mut s = (q, w);
     let e0 = robot.energy(&s.0, &s.1);
@@ -60,8 +69,8 @@ fn free_motion_without_friction_conserves_energy() {
 
 #[test]
 fn friction_takes_energy_out() {
-    let robot = Robot::default();
-    let q = Vector10::from_column_slice(&[0.0, 0.0, 0.3, 0.0, 0.0, 0.2, 0.6, -0.4, 0.3, 0.1]);
+    let robot = Robot5R::default();
+    let q = Vector8::from_column_slice(&[0.0, 0.0, 0.3, 0.2, 0.6, -0.4, 0.3, 0.1]);
     let w = Vector8::from_column_slice(&[0.3, 0.7, 0.2, 0.0, 0.0, 0.0, 0.0, 0.0]);
     let mut s = (q, w);
     let e0 = robot.energy(&s.0, &s.1);

@@ -2,7 +2,7 @@
 
 use std::fmt::Debug;
 
-use crate::{PlatformParams, Vector5};
+use crate::{Heading, PlatformParams, Vector5};
 
 /// A choice of the third kinematic column `G3(θ)` and of the factitious input direction
 /// `B3(θ)`. Both may depend on the heading θ only, as `A` does.
@@ -18,10 +18,10 @@ pub trait FactitiousColumns: Debug + Send + Sync {
     /// The direction `B3` in which the factitious force acts.
     fn b3(&self, p: &PlatformParams, theta: f64) -> Vector5;
 
-    /// `(G3, ∂G3/∂θ, B3)` at once; override it when the three share work. `sin_cos` is
-    /// `theta.sin_cos()`, which the platform computes anyway.
-    fn all(&self, p: &PlatformParams, theta: f64, sin_cos: (f64, f64)) -> [Vector5; 3] {
-        let _ = sin_cos;
+    /// `(G3, ∂G3/∂θ, B3)` at once; override it when the three share work, such as the
+    /// trigonometry of the heading, which the platform has computed already.
+    fn all(&self, p: &PlatformParams, heading: Heading) -> [Vector5; 3] {
+        let theta = heading.theta;
         [
             self.g3(p, theta),
             self.g3_dtheta(p, theta),
@@ -51,7 +51,8 @@ impl FactitiousColumns for PaperColumns {
         Vector5::new(s, -c, 0.0, 0.0, 0.0)
     }
 
-    fn all(&self, _: &PlatformParams, _: f64, (s, c): (f64, f64)) -> [Vector5; 3] {
+    fn all(&self, _: &PlatformParams, heading: Heading) -> [Vector5; 3] {
+        let (s, c) = (heading.sin, heading.cos);
         [
             Vector5::new(-s, c, 0.0, 0.0, 0.0),
             Vector5::new(-c, -s, 0.0, 0.0, 0.0),
@@ -68,7 +69,7 @@ mod tests {
     fn the_combined_evaluation_matches_the_single_ones() {
         let p = PlatformParams::default();
         for theta in [-3.0, -0.4, 0.0, 1.2, 2.9] {
-            let [g3, dg3, b3] = PaperColumns.all(&p, theta, theta.sin_cos());
+            let [g3, dg3, b3] = PaperColumns.all(&p, Heading::new(theta));
             assert_eq!(g3, PaperColumns.g3(&p, theta));
             assert_eq!(dg3, PaperColumns.g3_dtheta(&p, theta));
             assert_eq!(b3, PaperColumns.b3(&p, theta));

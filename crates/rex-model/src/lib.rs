@@ -4,7 +4,9 @@
 //! The crate stands alone: it knows the platform's parameters and derived inertias
 //! ([`PlatformParams`]), the velocity constraint `A`, the kinematics `q̇_m = G η` with a pluggable
 //! third ("factitious") column, the input matrices `B` and `B_e`, the square input matrix
-//! `B_e* = Gᵀ B_e`, and the terrain's resistance `F` ([`Terrain`]).
+//! `B_e* = Gᵀ B_e`, and the terrain's resistance `F` behind the [`Terrain`] trait, with the spec's smooth Coulomb
+//! model [`CoulombTerrain`], whose resistance is linear in its two coefficients
+//! ([`LinearInParameters`]).
 //!
 //! A [`Platform`] is an immutable description, cheap to share between threads; every function
 //! of it takes the state explicitly and returns fixed-size nalgebra values on the stack.
@@ -27,13 +29,15 @@
 mod columns;
 mod error;
 mod friction;
+mod heading;
 mod params;
 mod platform;
 mod types;
 
 pub use columns::{FactitiousColumns, PaperColumns};
 pub use error::Error;
-pub use friction::Terrain;
+pub use friction::{CoulombTerrain, LinearInParameters, Terrain};
+pub use heading::Heading;
 pub use params::PlatformParams;
 pub use platform::{HeadingTerms, Platform};
 pub use types::{Matrix2x5, Matrix3, Matrix5, Matrix5x2, Matrix5x3, Vector3, Vector5};

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use nalgebra::SMatrix;
 
 use crate::{
-    Error, FactitiousColumns, Matrix2x5, Matrix3, Matrix5, Matrix5x2, Matrix5x3, PaperColumns,
+    Error, FactitiousColumns, Heading, Matrix2x5, Matrix3, Matrix5, Matrix5x2, Matrix5x3, PaperColumns,
     PlatformParams, Vector3, Vector5,
 };
 
@@ -25,8 +25,8 @@ pub struct HeadingTerms {
     pub dg_dtheta: Matrix5x3,
     /// `B_e(θ) = [e4 e5 B3]`.
     pub b_e: Matrix5x3,
-    /// `(sin θ, cos θ)`, for whoever needs them next.
-    pub sin_cos: (f64, f64),
+    /// The heading with its trigonometry, for whoever needs it next.
+    pub heading: Heading,
 }
 
 /// An immutable, validated platform description with its choice of factitious columns.
@@ -128,10 +128,10 @@ impl Platform {
 
     /// `G`, `∂G/∂θ` and `B_e` at heading θ, sharing their trigonometry.
     pub fn heading_terms(&self, theta: f64) -> HeadingTerms {
-        let sin_cos = theta.sin_cos();
-        let (s, co) = sin_cos;
+        let heading = Heading::new(theta);
+        let (s, co) = (heading.sin, heading.cos);
         let (c, r) = (self.params.half_width, self.params.wheel_radius);
-        let [g3, dg3, b3] = self.columns.all(&self.params, theta, sin_cos);
+        let [g3, dg3, b3] = self.columns.all(&self.params, heading);
         let mut g = Matrix5x3::zeros();
         g.set_column(0, &Vector5::new(co, s, -1.0 / c, 2.0 / r, 0.0));
         g.set_column(1, &Vector5::new(co, s, 1.0 / c, 0.0, 2.0 / r));
@@ -148,7 +148,7 @@ impl Platform {
             g,
             dg_dtheta,
             b_e,
-            sin_cos,
+            heading,
         }
     }
 

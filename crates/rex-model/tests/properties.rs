@@ -4,7 +4,7 @@ use std::sync::Arc;
 
 use proptest::prelude::*;
 use rex_model::{
-    Error, FactitiousColumns, PaperColumns, Platform, PlatformParams, Terrain, Vector3, Vector5,
+    Error, FactitiousColumns, PaperColumns, Platform, PlatformParams, Terrain, CoulombTerrain, Heading, Vector3, Vector5,
 };
 
 fn params() -> impl Strategy<Value = PlatformParams> {
@@ -77,9 +77,9 @@ proptest! {
         scale in prop::sample::select(vec![1e-4, 1e-2, 1.0]),
         mu in 0.0..1.0f64, f in 0.0..1.0f64, eps in 1e-4..0.1f64,
     ) {
-        let terrain = Terrain { gravity: 9.81, longitudinal_friction: mu, lateral_friction: f, sign_smoothing: eps };
-        let dq = Vector5::new(v[0] * scale, v[1] * scale, v[2] * scale, 0.0, 0.0);
-        let fr = terrain.resistance(&p, 70.0, theta, &dq);
+        let terrain = CoulombTerrain { gravity: 9.81, longitudinal_friction: mu, lateral_friction: f, sign_smoothing: eps };
+        let dq = Vector3::new(v[0] * scale, v[1] * scale, v[2] * scale);
+        let fr = terrain.resistance(&p, 70.0, [0.0, 0.0], Heading::new(theta), &dq);
         prop_assert!(fr.dot(&dq) >= 0.0, "Fᵀq̇ = {}", fr.dot(&dq));
     }
 }
@@ -96,11 +96,11 @@ proptest! {
         half_width in 0.1f64..0.5,
     ) {
         let p = PlatformParams { front_axle_distance: a_f, rear_axle_distance: a_r, half_width, ..Default::default() };
-        let terrain = Terrain::default();
-        let dq = Vector5::new(v[0], v[1], v[2], 0.0, 0.0);
+        let terrain = CoulombTerrain::default();
+        let dq = Vector3::new(v[0], v[1], v[2]);
         let (n_f, n_r) = terrain.normal_loads(&p, 70.0);
         let (s, c) = theta.sin_cos();
-        let mut expected = Vector5::zeros();
+        let mut expected = Vector3::zeros();
         for (x_i, y_i) in p.contact_points() {
             let n_i = if x_i > 0.0 { n_f } else { n_r };
             // World velocity of the contact point, then in the platform frame.
@@ -112,9 +112,9 @@ proptest! {
             let f_across = terrain.lateral_friction * n_i * sign(across);
             let (fx, fy) = (c * f_along - s * f_across, s * f_along + c * f_across);
             // Generalized force: Jᵀ f with ∂(p_world)/∂θ = (−py, px).
-            expected += Vector5::new(fx, fy, -py * fx + px * fy, 0.0, 0.0);
+            expected += Vector3::new(fx, fy, -py * fx + px * fy);
         }
-        let fr = terrain.resistance(&p, 70.0, theta, &dq);
+        let fr = terrain.resistance(&p, 70.0, [0.0, 0.0], Heading::new(theta), &dq);
         prop_assert!((fr - expected).norm() < 1e-9 * (1.0 + expected.norm()), "{fr} vs {expected}");
     }
 }
@@ -125,7 +125,7 @@ fn normal_loads_carry_the_weight() {
         front_axle_distance: 0.2,
         ..Default::default()
     };
-    let (n_f, n_r) = Terrain::default().normal_loads(&p, 60.0);
+    let (n_f, n_r) = CoulombTerrain::default().normal_loads(&p, 60.0);
     assert!((2.0 * (n_f + n_r) - 60.0 * 9.81).abs() < 1e-9);
     // Moment balance about the centre of mass: 2 N_f a_f = 2 N_r a_r.
     assert!((n_f * 0.2 - n_r * p.rear_axle_distance).abs() < 1e-9);
@@ -134,10 +134,10 @@ fn normal_loads_carry_the_weight() {
 #[test]
 fn straight_motion_meets_rolling_resistance_only() {
     let p = PlatformParams::default();
-    let terrain = Terrain::default();
+    let terrain = CoulombTerrain::default();
     let theta: f64 = 0.7;
-    let dq = Vector5::new(theta.cos(), theta.sin(), 0.0, 0.0, 0.0);
-    let fr = terrain.resistance(&p, 60.0, theta, &dq);
+    let dq = Vector3::new(theta.cos(), theta.sin(), 0.0);
+    let fr = terrain.resistance(&p, 60.0, [0.0, 0.0], Heading::new(theta), &dq);
     let expected =
         terrain.longitudinal_friction * 60.0 * 9.81 * (1.0 / terrain.sign_smoothing).tanh();
     assert!((fr.dot(&dq) - expected).abs() < 1e-9, "{fr}");

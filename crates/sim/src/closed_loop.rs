@@ -1,63 +1,102 @@
 //! The closed loop of spec §7: plant, kinematic, arm and dynamic controllers at one instant.
 
 use mobman_controllers::{
-    ControlInput, ControlOutput, DynamicController, JointTrajectory, KinematicController,
-    PlatformTrajectory, SlotineLi, Unicycle,
+    ArmReferenceLaw, ControlInput, ControlOutput, DynamicController, JointTrajectory,
+    KinematicController, MAX_CONTROLLER_STATE, PlatformTrajectory, Unicycle,
 };
-use mobman_dynamics::{Reduced, Robot, Vector8, Vector10};
+use mobman_dynamics::{Reduced, Robot};
 use nalgebra::SVector;
-use rex_model::{Vector3, Vector5};
-
-use crate::ode::OdeSystem;
-use crate::spd::solve_spd;
-
-/// The closed-loop state `z = (q (10), w (8), η3r)`.
-pub type State = SVector<f64, 19>;
+use rex_model::Vector3;
 
 /// A state magnitude beyond which a run is taken to have diverged.
 const BLOW_UP: f64 = 1e8;
 
-/// The controllers of a closed loop.
-pub struct Controllers {
+/// The controllers of a closed loop for an arm of `N` joints, `W = N + 3`.
+pub struct Controllers<const N: usize, const W: usize> {
     /// Platform level.
     pub kinematic: Box<dyn KinematicController>,
     /// Arm reference.
-    pub arm: SlotineLi,
+    pub arm: Box<dyn ArmReferenceLaw<N>>,
     /// Dynamic level.
-    pub dynamic: Box<dyn DynamicController>,
+    pub dynamic: Box<dyn DynamicController<N, W>>,
 }
 
 /// Desired motions of the platform and the joints.
-pub struct References {
+pub struct References<const N: usize> {
     /// Desired platform motion.
     pub platform: Box<dyn PlatformTrajectory>,
     /// Desired joint motion.
-    pub joints: Box<dyn JointTrajectory>,
+    pub joints: Box<dyn JointTrajectory<N>>,
+}
+
+/// Where the parts of the closed-loop state `z = (q, w, c)` sit: the generalized coordinates
+/// `q = (x, y, θ, φ1, φ2, q1..qN)`, the reduced velocities `w = (η1, η2, η3, q̇1..q̇N)` and the
+/// dynamic controller's own state `c`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Layout {
+    /// Number of arm joints `N`.
+    pub joints: usize,
+    /// Number of controller state entries.
+    pub controller: usize,
+}
+
+impl Layout {
+    /// Where `q` starts.
+    pub const Q: usize = 0;
+
+    /// Where `w` starts: after the `5 + N` coordinates.
+    pub fn w(&self) -> usize {
+        self.joints + 5
+    }
+
+    /// Where the controller's state starts: after the `3 + N` velocities.
+    pub fn controller_start(&self) -> usize {
+        2 * self.joints + 8
+    }
+
+    /// The size of `z`.
+    pub fn len(&self) -> usize {
+        self.controller_start() + self.controller
+    }
+
+    /// Never empty: `z` holds at least the platform's eight entries.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
 }
 
 /// Every signal of the loop at one instant.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Sample {
-    /// Time [s].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample<const N: usize, const W: usize> {
+    /// Time \[s\].
     pub t: f64,
-    /// Generalized coordinates.
-    pub q: Vector10,
+    /// Body coordinates `(x, y, θ, q1..qN)`.
+    pub q: SVector<f64, W>,
+    /// Wheel angles `(φ1, φ2)`.
+    pub wheels: [f64; 2],
     /// Reduced velocities `(η, q̇_r)`.
-    pub w: Vector8,
-    /// The controller's reference lateral velocity η3r.
-    pub eta3r: f64,
+    pub w: SVector<f64, W>,
+    /// The dynamic controller's state; entries past its declared size are zero.
+    pub controller_state: [f64; MAX_CONTROLLER_STATE],
     /// Desired platform motion.
     pub desired: Unicycle,
     /// Platform errors `(x_e, y_e, θ_e)` in the platform frame.
     pub platform_errors: [f64; 3],
     /// Joint errors `e_q = q_r − q_rd`.
-    pub e_q: Vector5,
+    pub e_q: SVector<f64, N>,
     /// `(u1, u2, u3)`: side torques and the factitious input.
     pub u: Vector3,
     /// Joint torques.
-    pub tau: Vector5,
-    /// Velocity error `e = w − w_r` the dynamic controller drives to zero.
-    pub e: Vector8,
+    pub tau: SVector<f64, N>,
+    /// The reference velocity `w_r` the dynamic controller tracks.
+    pub w_r: SVector<f64, W>,
+}
+
+impl<const N: usize, const W: usize> Sample<N, W> {
+    /// The velocity error `e = w − w_r` the dynamic controller drives to zero.
+    pub fn e(&self) -> SVector<f64, W> {
+        self.w - self.w_r
+    }
 }
 
 /// Why the loop cannot be evaluated at a state.
@@ -89,79 +128,107 @@ impl std::fmt::Display for LoopError {
     }
 }
 
-impl std::error::Error for LoopError {}
-
-/// The closed loop: the plant, the controller's model of it, references and controllers.
-pub struct ClosedLoop<'a> {
-    /// The simulated robot.
-    pub plant: &'a Robot,
-    /// The controller's model of the robot; `None` when it is the plant itself.
-    pub model: Option<&'a Robot>,
-    /// Desired motions.
-    pub references: &'a References,
-    /// Controllers.
-    pub controllers: &'a Controllers,
+impl std::error::Error for LoopError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            LoopError::Control(e) => Some(e),
+            _ => None,
+        }
+    }
 }
 
-impl ClosedLoop<'_> {
+/// The closed loop: the plant, the controller's model of it, references and controllers.
+pub struct ClosedLoop<'a, const N: usize, const W: usize> {
+    /// The simulated robot.
+    pub plant: &'a Robot<N, W>,
+    /// The controller's model of the robot; `None` when it is the plant itself.
+    pub model: Option<&'a Robot<N, W>>,
+    /// Desired motions.
+    pub references: &'a References<N>,
+    /// Controllers.
+    pub controllers: &'a Controllers<N, W>,
+}
+
+impl<const N: usize, const W: usize> ClosedLoop<'_, N, W> {
+    /// Where the parts of the state sit.
+    pub fn layout(&self) -> Layout {
+        Layout {
+            joints: N,
+            controller: self.controllers.dynamic.state_names().len(),
+        }
+    }
+
     /// Evaluates the loop at `(t, z)` on smooth piece `piece` of the references: every signal,
-    /// and the state's rate `ż`. With `held`, the controller is not evaluated: its last command
-    /// is applied (sampled-data control with zero-order hold).
+    /// and the state's rate into `dz`. With `held`, the controller is not evaluated: its last
+    /// command is applied (sampled-data control with zero-order hold).
     #[inline]
     pub fn evaluate(
         &self,
         t: f64,
-        z: &State,
+        z: &[f64],
         piece: usize,
-        held: Option<&ControlOutput>,
-    ) -> Result<(Sample, State), LoopError> {
+        held: Option<&ControlOutput<N, W>>,
+        dz: &mut [f64],
+    ) -> Result<Sample<N, W>, LoopError> {
         let (sample, plant, out) = self.signals(t, z, piece, held)?;
         // spec §7: the plant feels the real inputs only; the factitious u3 never acts.
         let mut force = plant.real_input * sample.u.fixed_rows::<2>(0);
-        force.fixed_rows_mut::<5>(3).copy_from(&sample.tau);
+        force.fixed_rows_mut::<N>(3).copy_from(&sample.tau);
         force -= plant.c_c * sample.w + plant.d_c + plant.f_c;
-        let dw = solve_spd(&plant.m_c, &force).ok_or(LoopError::NotPositiveDefinite)?;
+        let dw = plant
+            .m_c
+            .cholesky()
+            .ok_or(LoopError::NotPositiveDefinite)?
+            .solve(&force);
 
-        let mut dz = State::zeros();
-        dz.fixed_rows_mut::<10>(0).copy_from(&plant.dq);
-        dz.fixed_rows_mut::<8>(10).copy_from(&dw);
-        dz[18] = out.state_dot;
-        Ok((sample, dz))
+        let layout = self.layout();
+        let (dq, rest) = dz.split_at_mut(layout.w());
+        dq[..3].copy_from_slice(&plant.dq.as_slice()[..3]);
+        dq[3..5].copy_from_slice(plant.dphi.as_slice());
+        dq[5..].copy_from_slice(&plant.dq.as_slice()[3..]);
+        rest[..W].copy_from_slice(dw.as_slice());
+        rest[W..].copy_from_slice(&out.state_dot[..layout.controller]);
+        Ok(sample)
     }
 
     /// Every signal of the loop at `(t, z)`, without the plant's acceleration.
     pub fn sample(
         &self,
         t: f64,
-        z: &State,
+        z: &[f64],
         piece: usize,
-        held: Option<&ControlOutput>,
-    ) -> Result<Sample, LoopError> {
+        held: Option<&ControlOutput<N, W>>,
+    ) -> Result<Sample<N, W>, LoopError> {
         Ok(self.signals(t, z, piece, held)?.0)
     }
 
     /// The controller's command at a (measured) state.
-    pub fn command(&self, t: f64, z: &State, piece: usize) -> Result<ControlOutput, LoopError> {
+    pub fn command(
+        &self,
+        t: f64,
+        z: &[f64],
+        piece: usize,
+    ) -> Result<ControlOutput<N, W>, LoopError> {
         Ok(self.signals(t, z, piece, None)?.2)
     }
 
-    /// The signals, the plant's reduced model and the controller's output (or `held`). Inlined
-    /// into its three callers, so that what a caller does not use is not copied out.
+    /// The signals, the plant's reduced model and the controller's output (or `held`).
     #[inline(always)]
     fn signals(
         &self,
         t: f64,
-        z: &State,
+        z: &[f64],
         piece: usize,
-        held: Option<&ControlOutput>,
-    ) -> Result<(Sample, Reduced, ControlOutput), LoopError> {
-        let magnitude = z.amax();
-        if magnitude > BLOW_UP {
+        held: Option<&ControlOutput<N, W>>,
+    ) -> Result<(Sample<N, W>, Reduced<W>, ControlOutput<N, W>), LoopError> {
+        let magnitude = z.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        if !(magnitude <= BLOW_UP) {
             return Err(LoopError::BlowUp { magnitude });
         }
-        let q: Vector10 = z.fixed_rows::<10>(0).into_owned();
-        let w: Vector8 = z.fixed_rows::<8>(10).into_owned();
-        let eta3r = z[18];
+        let layout = self.layout();
+        let q = Robot::<N, W>::body(z);
+        let w = SVector::<f64, W>::from_column_slice(&z[layout.w()..layout.controller_start()]);
+        let state = &z[layout.controller_start()..];
         let plant = self.plant.reduced(&q, &w);
         // The controller sees the state through its own model of the robot.
         let own_model;
@@ -180,12 +247,12 @@ impl ClosedLoop<'_> {
             .controllers
             .kinematic
             .reference(&desired, &pose, &velocity);
-        let q_r: Vector5 = q.fixed_rows::<5>(5).into_owned();
-        let dq_r: Vector5 = w.fixed_rows::<5>(3).into_owned();
-        let arm = self
-            .controllers
-            .arm
-            .reference(&self.references.joints.desired(t), &q_r, &dq_r);
+        let q_r = q.fixed_rows::<N>(3).into_owned();
+        let dq_r = w.fixed_rows::<N>(3).into_owned();
+        let arm =
+            self.controllers
+                .arm
+                .reference(&self.references.joints.desired(t), &q_r, &dq_r);
         let out = match held {
             Some(out) => *out,
             None => {
@@ -196,7 +263,7 @@ impl ClosedLoop<'_> {
                     w: &w,
                     platform: &platform,
                     arm: &arm,
-                    state: eta3r,
+                    state,
                 };
                 self.controllers
                     .dynamic
@@ -205,41 +272,21 @@ impl ClosedLoop<'_> {
             }
         };
 
+        let mut controller_state = [0.0; MAX_CONTROLLER_STATE];
+        controller_state[..state.len()].copy_from_slice(state);
         let sample = Sample {
             t,
             q,
+            wheels: [z[3], z[4]],
             w,
-            eta3r,
+            controller_state,
             desired,
             platform_errors: platform.errors,
             e_q: arm.e_q,
             u: out.u,
             tau: out.tau,
-            e: w - out.w_r,
+            w_r: out.w_r,
         };
         Ok((sample, plant, out))
-    }
-}
-
-/// The loop on one smooth piece, as an ODE; remembers the last finite state it saw so that a
-/// failure can be reported with it.
-pub(crate) struct PieceSystem<'a, 'b> {
-    pub(crate) closed_loop: &'b ClosedLoop<'a>,
-    pub(crate) piece: usize,
-    pub(crate) held: Option<ControlOutput>,
-    pub(crate) last_finite: (f64, State),
-}
-
-impl OdeSystem<19> for PieceSystem<'_, '_> {
-    type Error = LoopError;
-
-    fn rhs(&mut self, t: f64, z: &State) -> Result<State, LoopError> {
-        if z.iter().all(|v| v.is_finite()) {
-            self.last_finite = (t, *z);
-        }
-        Ok(self
-            .closed_loop
-            .evaluate(t, z, self.piece, self.held.as_ref())?
-            .1)
     }
 }

@@ -27,7 +27,7 @@ impl ErrorStats {
 }
 
 /// Tracking and effort metrics of a run.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Metrics {
     /// Platform position error `sqrt(x_e² + y_e²)` [m].
     pub position: ErrorStats,
@@ -38,7 +38,7 @@ pub struct Metrics {
     /// Lateral slip velocity η3 [m/s].
     pub lateral_velocity: ErrorStats,
     /// Largest `|e_q,i|` of each joint [rad].
-    pub joint_max: [f64; 5],
+    pub joint_max: Vec<f64>,
     /// Largest side torque `max(|u1|, |u2|)` [N m].
     pub max_side_torque: f64,
     /// Largest joint torque `max |τ_i|` [N m].
@@ -49,12 +49,13 @@ pub struct Metrics {
 
 impl Metrics {
     /// Takes one sample into account.
-    pub fn add(&mut self, s: &Sample) {
+    pub fn add<const N: usize, const W: usize>(&mut self, s: &Sample<N, W>) {
         let [x_e, y_e, theta_e] = s.platform_errors;
         self.position.add(x_e.hypot(y_e));
         self.heading.add(theta_e);
         self.joints.add(s.e_q.norm());
         self.lateral_velocity.add(s.w[2]);
+        self.joint_max.resize(N, 0.0);
         for (max, e) in self.joint_max.iter_mut().zip(s.e_q.iter()) {
             *max = max.max(e.abs());
         }

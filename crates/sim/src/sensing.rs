@@ -4,7 +4,7 @@
 use rand::rngs::ChaCha8Rng;
 use rand::{Rng, RngExt, SeedableRng};
 
-use crate::State;
+use crate::Layout;
 
 /// Standard deviations of the noise on each measured group (0 = exact).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -61,20 +61,21 @@ impl Sensing {
         Ok(())
     }
 
-    /// What the controller measures at tick `k` when the state is `z`. The controller's own
-    /// state (η3r) and the wheel angles are not measured and carry no noise; a group with zero
-    /// deviation is passed through exactly.
-    pub fn measure(&self, z: &State, k: u64) -> State {
+    /// What the controller measures at tick `k` when the state is `z` (laid out as `layout`
+    /// says). The controller's own state and the wheel angles are not measured and carry no
+    /// noise; a group with zero deviation is passed through exactly.
+    pub fn measure(&self, z: &[f64], layout: Layout, k: u64, measured: &mut Vec<f64>) {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         rng.set_stream(k);
         let n = &self.noise;
         let groups: [(std::ops::Range<usize>, f64); 4] = [
             (0..2, n.position),
             (2..3, n.heading),
-            (5..10, n.joints),
-            (10..18, n.velocities),
+            (5..layout.w(), n.joints),
+            (layout.w()..layout.controller_start(), n.velocities),
         ];
-        let mut measured = *z;
+        measured.clear();
+        measured.extend_from_slice(z);
         for (range, std) in groups {
             if std > 0.0 {
                 for i in range {
@@ -82,6 +83,5 @@ impl Sensing {
                 }
             }
         }
-        measured
     }
 }

@@ -1,12 +1,18 @@
 //! Random robots and states for the property tests.
 
+use std::sync::Arc;
+
 use arm5r_model::ArmParams;
-use mobman_dynamics::{Robot, Vector8, Vector10};
+use mobman_dynamics::{Arm5R, Robot5R};
+use nalgebra::SVector;
 use proptest::prelude::*;
-use rex_model::{Platform, PlatformParams, Terrain};
+use rex_model::{CoulombTerrain, Platform, PlatformParams};
+
+/// Body coordinates or reduced velocities of the 5R robot.
+pub type Vector8 = SVector<f64, 8>;
 
 /// A robot with random positive parameters around the paper's.
-pub fn robot() -> impl Strategy<Value = Robot> {
+pub fn robot() -> impl Strategy<Value = Robot5R> {
     (
         prop::array::uniform8(0.5..2.0f64),
         prop::array::uniform4(0.2..1.5f64),
@@ -32,15 +38,28 @@ pub fn robot() -> impl Strategy<Value = Robot> {
                 link_masses: m,
                 gripper_box: b,
             };
-            Robot::new(Platform::new(platform).unwrap(), arm, Terrain::default()).unwrap()
+            Robot5R::new(
+                Platform::new(platform).unwrap(),
+                Arc::new(Arm5R::new(arm).unwrap()),
+                Arc::new(CoulombTerrain::default()),
+            )
         })
 }
 
-/// A random state `(q, w)`.
-pub fn state() -> impl Strategy<Value = (Vector10, Vector8)> {
+/// A random state: body coordinates `(x, y, θ, q1..q5)`, wheel angles and reduced velocities.
+pub fn state() -> impl Strategy<Value = (Vector8, [f64; 2], Vector8)> {
     (
-        prop::array::uniform10(-3.0..3.0f64),
+        prop::array::uniform8(-3.0..3.0f64),
+        prop::array::uniform2(-3.0..3.0f64),
         prop::array::uniform8(-2.0..2.0f64),
     )
-        .prop_map(|(q, w)| (Vector10::from(q), Vector8::from(w)))
+        .prop_map(|(q, wheels, w)| (Vector8::from(q), wheels, Vector8::from(w)))
+}
+
+/// The generalized coordinates `(x, y, θ, φ1, φ2, q1..q5)` of body coordinates and wheels.
+pub fn generalized(q: &Vector8, wheels: [f64; 2]) -> Vec<f64> {
+    let mut g = q.as_slice()[..3].to_vec();
+    g.extend_from_slice(&wheels);
+    g.extend_from_slice(&q.as_slice()[3..]);
+    g
 }

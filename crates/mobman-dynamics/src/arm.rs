@@ -1,0 +1,153 @@
+//! The arm behind a trait, and the paper's 5R as one implementation.
+
+use std::fmt::Debug;
+
+use arm5r_model::ArmParams;
+use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
+use rex_model::Heading;
+
+use crate::Error;
+
+/// M, C, D of an arm on the moving base, over the body coordinates `(x, y, θ, q1..qn)`
+/// (`W = n + 3` of them).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmTerms<const W: usize> {
+    /// The mass matrix: symmetric, positive semidefinite (the base's x, y, θ carry the arm's
+    /// whole mass and inertia about the platform's z axis).
+    pub m: SMatrix<f64, W, W>,
+    /// The Coriolis matrix from the Christoffel symbols of the first kind, so `Ṁ − 2C` is
+    /// skew-symmetric (spec §4).
+    pub c: SMatrix<f64, W, W>,
+    /// The gravity vector `D = ∂V/∂q`.
+    pub d: SVector<f64, W>,
+}
+
+/// A serial arm of `N` joints on the moving base, `W = N + 3`: what the assembled model needs of
+/// it. The wheel angles are the platform's business; the arm sees only the body coordinates
+/// `q = (x, y, θ, q1..qN)`.
+///
+/// Implementations must be pure functions of their arguments (the integrator evaluates them at
+/// trial states out of time order) and must not allocate in [`Arm::dynamics`], which runs at
+/// every right-hand side.
+pub trait Arm<const N: usize, const W: usize>: Debug + Send + Sync {
+    /// M, C, D at body coordinates `q` and velocities `dq`, for gravity `gravity` along −z;
+    /// `heading` is θ = `q[2]` with its trigonometry.
+    fn dynamics(
+        &self,
+        gravity: f64,
+        heading: Heading,
+        q: &SVector<f64, W>,
+        dq: &SVector<f64, W>,
+    ) -> ArmTerms<W>;
+
+    /// The potential energy `V(q)`, zero at the height of the platform frame's origin.
+    fn potential_energy(&self, gravity: f64, q: &SVector<f64, W>) -> f64;
+
+    /// The arm's total mass (it loads the wheels, spec §2).
+    fn mass(&self) -> f64;
+
+    /// The frames of the arm's bodies in the platform frame at joint angles `joints`, from the
+    /// base outwards; for drawing the arm.
+    fn link_frames(&self, joints: &SVector<f64, N>) -> Vec<Isometry3<f64>>;
+
+    /// The tool point in the platform frame. Default: the origin of the last body's frame.
+    fn tool_point(&self, joints: &SVector<f64, N>) -> Vector3<f64> {
+        self.link_frames(joints)
+            .last()
+            .map_or_else(Vector3::zeros, |frame| frame.translation.vector)
+    }
+}
+
+/// The paper's 5R arm (spec §3), its dynamics generated symbolically by `arm5r-model`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Arm5R {
+    params: ArmParams,
+}
+
+impl Default for Arm5R {
+    /// The arm of the paper.
+    fn default() -> Self {
+        Self {
+            params: ArmParams::default(),
+        }
+    }
+}
+
+impl Arm5R {
+    /// The arm of `params`, checked: lengths, masses and box sides finite and > 0, the mount
+    /// finite.
+    pub fn new(params: ArmParams) -> Result<Self, Error> {
+        let positive = [
+            ("link_lengths", &params.link_lengths[..]),
+            ("link_masses", &params.link_masses[..]),
+            ("gripper_box", &params.gripper_box[..]),
+        ];
+        for (name, values) in positive {
+            if let Some((index, &value)) = values
+                .iter()
+                .enumerate()
+                .find(|(_, v)| !(v.is_finite() && **v > 0.0))
+            {
+                let allowed = "a finite number > 0";
+                return Err(Error::InvalidArmParameter {
+                    name,
+                    index,
+                    value,
+                    allowed,
+                });
+            }
+        }
+        if let Some((index, &value)) = params.mount.iter().enumerate().find(|(_, v)| !v.is_finite())
+        {
+            let allowed = "a finite number";
+            return Err(Error::InvalidArmParameter {
+                name: "mount",
+                index,
+                value,
+                allowed,
+            });
+        }
+        Ok(Self { params })
+    }
+
+    /// The arm's parameters.
+    pub fn params(&self) -> &ArmParams {
+        &self.params
+    }
+}
+
+impl Arm<5, 8> for Arm5R {
+    #[inline]
+    fn dynamics(
+        &self,
+        gravity: f64,
+        heading: Heading,
+        q: &SVector<f64, 8>,
+        dq: &SVector<f64, 8>,
+    ) -> ArmTerms<8> {
+        let arm5r_model::ArmTerms { m, c, d } = arm5r_model::dynamics_with_heading(
+            &self.params,
+            gravity,
+            q,
+            dq,
+            (heading.sin, heading.cos),
+        );
+        ArmTerms { m, c, d }
+    }
+
+    fn potential_energy(&self, gravity: f64, q: &SVector<f64, 8>) -> f64 {
+        arm5r_model::potential_energy(&self.params, gravity, q)
+    }
+
+    fn mass(&self) -> f64 {
+        self.params.total_mass()
+    }
+
+    fn link_frames(&self, joints: &SVector<f64, 5>) -> Vec<Isometry3<f64>> {
+        arm5r_model::link_frames(&self.params, &joints.clone_owned().into()).to_vec()
+    }
+
+    fn tool_point(&self, joints: &SVector<f64, 5>) -> Vector3<f64> {
+        arm5r_model::tool_point(&self.params, &joints.clone_owned().into())
+    }
+}
