@@ -5,11 +5,14 @@ use std::sync::Arc;
 
 use mobman_controllers::{
     Circle, ControlInput, DynamicController, FactitiousForce, JointReference, KinematicController,
-    PlatformTrajectory, Samson, SlotineLi, Unicycle,
+    ArmReferenceLaw, PlatformTrajectory, Samson, SlotineLi, Unicycle,
 };
-use mobman_dynamics::{Robot, Vector8, Vector10};
+use mobman_dynamics::{Arm5R, Robot5R};
+use nalgebra::{DMatrix, SVector};
 use proptest::prelude::*;
-use rex_model::{FactitiousColumns, PaperColumns, Platform, PlatformParams, Vector5};
+use rex_model::{CoulombTerrain, FactitiousColumns, PaperColumns, Platform, PlatformParams, Vector5};
+
+type Vector8 = SVector<f64, 8>;
 
 /// An admissible choice other than the paper's: lateral slip combined with a spin.
 #[derive(Debug)]
@@ -31,9 +34,9 @@ impl FactitiousColumns for SpinningLateral {
     }
 }
 
-fn robot(columns: Arc<dyn FactitiousColumns>) -> Robot {
+fn robot(columns: Arc<dyn FactitiousColumns>) -> Robot5R {
     let platform = Platform::with_columns(PlatformParams::default(), columns).unwrap();
-    Robot::new(platform, Default::default(), Default::default()).unwrap()
+    Robot5R::new(platform, Arc::new(Arm5R::default()), Arc::new(CoulombTerrain::default()))
 }
 
 fn array<const N: usize>(range: std::ops::Range<f64>) -> impl Strategy<Value = [f64; N]> {
@@ -63,22 +66,22 @@ proptest! {
 
     #[test]
     fn the_closed_loop_obeys_the_error_equation(
-        q in array::<10>(-2.0..2.0), w in array::<8>(-1.0..1.0), eta3r in -0.5..0.5f64,
+        q in array::<8>(-2.0..2.0), w in array::<8>(-1.0..1.0), eta3r in -0.5..0.5f64,
         paper in any::<bool>(), kd in 1.0..500.0f64,
     ) {
         let columns: Arc<dyn FactitiousColumns> = if paper { Arc::new(PaperColumns) } else { Arc::new(SpinningLateral) };
         let robot = robot(columns);
-        let (q, w) = (Vector10::from(q), Vector8::from(w));
+        let (q, w) = (Vector8::from(q), Vector8::from(w));
         let model = robot.reduced(&q, &w);
         let samson = Samson::new(1.0, 1.0, 0.387).unwrap();
         let desired = Unicycle { x: 1.0, y: 0.5, theta: 0.3, v: 0.8, omega: 0.1, v_dot: 0.05, omega_dot: -0.02 };
         let platform = samson.reference(&desired, &[q[0], q[1], q[2]], &[model.dq[0], model.dq[1], model.dq[2]]);
         let joints = JointReference { q: Vector5::repeat(0.2), dq: Vector5::repeat(0.1), ddq: Vector5::repeat(-0.1) };
-        let q_r: Vector5 = q.fixed_rows::<5>(5).into_owned();
+        let q_r: Vector5 = q.fixed_rows::<5>(3).into_owned();
         let dq_r: Vector5 = w.fixed_rows::<5>(3).into_owned();
         let arm = SlotineLi::new(1.0).unwrap().reference(&joints, &q_r, &dq_r);
         let ctl = FactitiousForce::new(kd).unwrap();
-        let out = ctl.control(&ControlInput { robot: &robot, q: &q, model: &model, w: &w, platform: &platform, arm: &arm, state: eta3r }).unwrap();
+        let out = ctl.control(&ControlInput { robot: &robot, q: &q, model: &model, w: &w, platform: &platform, arm: &arm, state: &[eta3r] }).unwrap();
         prop_assert!(out.u[2].abs() < 1e-9 * (1.0 + out.u.norm()), "u3 = {}", out.u[2]);
 
         // The plant only feels the real inputs.
@@ -88,12 +91,15 @@ proptest! {
         let mut dw_r = Vector8::zeros();
         dw_r[0] = platform.eta_r_dot[0];
         dw_r[1] = platform.eta_r_dot[1];
-        dw_r[2] = out.state_dot;
+        dw_r[2] = out.state_dot[0];
         dw_r.fixed_rows_mut::<5>(3).copy_from(&arm.ddq_ref);
         let e = w - out.w_r;
         // The spec's error equation, with the C_K the law drops because it vanishes.
+        let dense = |m: &nalgebra::SMatrix<f64, 8, 8>| DMatrix::from_column_slice(8, 8, m.as_slice());
         let c_k = robot.reduced_rate(&q, &w).c_k;
-        let residual = model.m_c * (dw - dw_r) + (model.c_c + c_k) * e + kd * e;
+        let e_dyn = DMatrix::from_column_slice(8, 1, e.as_slice());
+        let residual = dense(&model.m_c) * DMatrix::from_column_slice(8, 1, (dw - dw_r).as_slice())
+            + (dense(&model.c_c) + c_k) * &e_dyn + kd * &e_dyn;
         prop_assert!(residual.norm() < 1e-8 * (1.0 + force.norm()), "residual {residual}");
     }
 }

@@ -1,13 +1,12 @@
 //! Without friction and input the reduced model conserves the total energy.
 
-mod common;
-
 use std::sync::Arc;
 
-use common::Vector8;
 use mobman_dynamics::{Arm5R, Robot5R};
+use nalgebra::SVector;
 use rex_model::{CoulombTerrain, Platform, PlatformParams};
 
+type Vector8 = SVector<f64, 8>;
 type State = (Vector8, Vector8);
 
 fn rhs(robot: &Robot5R, (q, w): &State) -> State {
