@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Symbolic derivation of the 5R arm's dynamics on a moving planar base.
 
-Builds the arm of spec §3 as a kinematic chain with SymPy, derives, in all ten generalized
-coordinates q = (x, y, θ, φ1, φ2, q1..q5) of spec §1,
+Builds the arm of spec §3 as a kinematic chain with SymPy, derives, in the eight coordinates
+q = (x, y, θ, q1..q5) of the arm on its moving base (spec §1 without the platform's wheel
+angles, which the arm does not see),
 
 - the arm's mass matrix M_arm(q) = Σ_b (m_b Jv_bᵀ Jv_b + Jω_bᵀ R_b I_b R_bᵀ Jω_b),
 - its potential energy V(q) and the gravity vector D = ∂V/∂q,
@@ -37,10 +38,12 @@ WORKSPACE_DIR = CRATE_DIR.parent.parent
 DEFAULT_OUT = CRATE_DIR / "src" / "generated.rs"
 REGENERATE = "python3 crates/arm5r-model/derive/derive.py --out crates/arm5r-model/src/generated.rs"
 
-# Generalized coordinates and their rates (spec §1). The Rust code reads coordinate i as q[i].
-COORDS = sp.symbols("x y theta phi1 phi2 q1 q2 q3 q4 q5", real=True)
-RATES = sp.symbols("dx dy dtheta dphi1 dphi2 dq1 dq2 dq3 dq4 dq5", real=True)
-X, Y, THETA, PHI1, PHI2, Q1, Q2, Q3, Q4, Q5 = COORDS
+# The arm's coordinates on the moving base and their rates: the base pose (x, y, θ) and the
+# joints (spec §1). The Rust code reads coordinate i as q[i].
+COORDS = sp.symbols("x y theta q1 q2 q3 q4 q5", real=True)
+RATES = sp.symbols("dx dy dtheta dq1 dq2 dq3 dq4 dq5", real=True)
+X, Y, THETA, Q1, Q2, Q3, Q4, Q5 = COORDS
+FIRST_JOINT = COORDS.index(Q1)
 N = len(COORDS)
 
 # Physical parameters, grouped like the fields of `ArmParams` they are read from.
@@ -151,7 +154,7 @@ def velocity_jacobian(body):
     jac[:, 0] = rot_z(THETA).T * E_X
     jac[:, 1] = rot_z(THETA).T * E_Y
     jac[:, 2] = E_Z.cross(body.com)
-    for k in range(5, N):
+    for k in range(FIRST_JOINT, N):
         jac[:, k] = body.com.diff(COORDS[k])
     return jac
 
@@ -188,7 +191,7 @@ def mass_matrix_and_potential():
 def coriolis_matrix(mass):
     """C from the Christoffel symbols (spec §4): ½ (Ṁ + A - Aᵀ), A_ij = Σ_k ∂M_ik/∂q_j q̇_k.
 
-    Only the coordinates M depends on (θ, q1..q5; never x, y, φ) are differentiated."""
+    Only the coordinates M depends on (θ, q1..q5; never x, y) are differentiated."""
     depends = [k for k in range(N) if any(e.has(COORDS[k]) for e in mass)]
     partial = {
         k: mass.applyfunc(lambda e, k=k: reduce_pythagoras(e.diff(COORDS[k]))) for k in depends
@@ -413,10 +416,10 @@ HEADER = f"""\
 
 //! The arm's M, C and D (spec §3, §4) as straight-line code with shared subexpressions.
 //!
-//! Coordinates q = (x, y, θ, φ1, φ2, q1..q5); `s_a`/`c_a` are the sine and cosine of the sum of
+//! Coordinates q = (x, y, θ, q1..q5); `s_a`/`c_a` are the sine and cosine of the sum of
 //! the coordinates named in `a` (`s_q2_q3` = sin(q2 + q3)), `t<n>` are common subexpressions.
 
-use crate::{{ArmParams, ArmTerms, Matrix10, Vector10}};
+use crate::{{ArmParams, ArmTerms, Matrix8, Vector8}};
 """
 
 
@@ -430,27 +433,27 @@ def generate():
     d_out = vector_outputs("d", gravity_vector)
 
     mass_fn, mass_ops = emit_function(
-        "pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector10) -> Matrix10",
+        "pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector8) -> Matrix8",
         m_out,
         m_mirror + ["m"],
     )
-    mass_fn[1:1] = ["let mut m = Matrix10::zeros();"]
+    mass_fn[1:1] = ["let mut m = Matrix8::zeros();"]
     # The heading's sine and cosine come from the caller, who needs them for the platform too.
     theta = COORDS[2]
     dyn_fn, dyn_ops = emit_function(
-        "pub(crate) fn dynamics(p: &ArmParams, gravity: f64, q: &Vector10, dq: &Vector10,"
+        "pub(crate) fn dynamics(p: &ArmParams, gravity: f64, q: &Vector8, dq: &Vector8,"
         f" ({trig_name(sp.sin, theta)}, {trig_name(sp.cos, theta)}): (f64, f64)) -> ArmTerms",
         m_out + c_out + d_out,
         m_mirror + ["ArmTerms { m, c, d }"],
         given=(theta,),
     )
     dyn_fn[1:1] = [
-        "let mut m = Matrix10::zeros();",
-        "let mut c = Matrix10::zeros();",
-        "let mut d = Vector10::zeros();",
+        "let mut m = Matrix8::zeros();",
+        "let mut c = Matrix8::zeros();",
+        "let mut d = Vector8::zeros();",
     ]
     pot_fn, pot_ops = emit_function(
-        "pub(crate) fn potential_energy(p: &ArmParams, gravity: f64, q: &Vector10) -> f64",
+        "pub(crate) fn potential_energy(p: &ArmParams, gravity: f64, q: &Vector8) -> f64",
         [(None, potential)],
         [],
     )

@@ -6,26 +6,26 @@
 
 //! The arm's M, C and D (spec §3, §4) as straight-line code with shared subexpressions.
 //!
-//! Coordinates q = (x, y, θ, φ1, φ2, q1..q5); `s_a`/`c_a` are the sine and cosine of the sum of
+//! Coordinates q = (x, y, θ, q1..q5); `s_a`/`c_a` are the sine and cosine of the sum of
 //! the coordinates named in `a` (`s_q2_q3` = sin(q2 + q3)), `t<n>` are common subexpressions.
 
-use crate::{ArmParams, ArmTerms, Matrix10, Vector10};
+use crate::{ArmParams, ArmTerms, Matrix8, Vector8};
 
 /// M_arm(q), spec §4: the upper triangle, then mirrored.
-pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector10) -> Matrix10 {
-    let mut m = Matrix10::zeros();
+pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector8) -> Matrix8 {
+    let mut m = Matrix8::zeros();
     let [p0x, p0y, _] = p.mount;
     let [_, l2, l3, _] = p.link_lengths;
     let [m1, m2, m3, m4] = p.link_masses;
     let [bx, by, bz] = p.gripper_box;
     let (s_theta, c_theta) = q[2].sin_cos();
-    let (s_q1, c_q1) = q[5].sin_cos();
-    let (s_q2, c_q2) = q[6].sin_cos();
-    let (s_q5, c_q5) = q[9].sin_cos();
+    let (s_q1, c_q1) = q[3].sin_cos();
+    let (s_q2, c_q2) = q[4].sin_cos();
+    let (s_q5, c_q5) = q[7].sin_cos();
     let s_theta_q1 = s_theta * c_q1 + c_theta * s_q1;
     let c_theta_q1 = c_theta * c_q1 - s_theta * s_q1;
-    let (s_q2_q3, c_q2_q3) = (q[6] + q[7]).sin_cos();
-    let (s_q2_q3_q4, c_q2_q3_q4) = (q[6] + q[7] + q[8]).sin_cos();
+    let (s_q2_q3, c_q2_q3) = (q[4] + q[5]).sin_cos();
+    let (s_q2_q3_q4, c_q2_q3_q4) = (q[4] + q[5] + q[6]).sin_cos();
     let t0 = m1 + m2 + m3 + m4;
     let t1 = c_theta * t0;
     let t2 = s_theta * t0;
@@ -107,16 +107,16 @@ pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector10) -> Matrix10 {
     let t73 = t28 * t63 + 0.5 * t37 + t68 + 0.5 * t69;
     m[(0, 0)] = t0;
     m[(0, 2)] = -p0x * t2 - p0y * t1 - t12;
-    m[(0, 5)] = -t12;
-    m[(0, 6)] = -t13 * t15 - t19;
-    m[(0, 7)] = -t19;
-    m[(0, 8)] = -t17;
+    m[(0, 3)] = -t12;
+    m[(0, 4)] = -t13 * t15 - t19;
+    m[(0, 5)] = -t19;
+    m[(0, 6)] = -t17;
     m[(1, 1)] = t0;
     m[(1, 2)] = p0x * t1 - p0y * t2 + t20;
-    m[(1, 5)] = t20;
-    m[(1, 6)] = -t15 * t3 - t22;
-    m[(1, 7)] = -t22;
-    m[(1, 8)] = -t21;
+    m[(1, 3)] = t20;
+    m[(1, 4)] = -t15 * t3 - t22;
+    m[(1, 5)] = -t22;
+    m[(1, 6)] = -t21;
     m[(2, 2)] = m1 * t25
         + m2 * t25
         + m3 * t25
@@ -128,46 +128,46 @@ pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector10) -> Matrix10 {
         + t35
         + t36
         + t50;
-    m[(2, 5)] = 0.5 * t30 + 0.5 * t31 + 0.5 * t32 + 0.5 * t34 + 0.5 * t35 + 0.5 * t36 + t52;
-    m[(2, 6)] = t53 * t54 - t53 * t55 + t60;
-    m[(2, 7)] = t60;
-    m[(2, 8)] = t59;
-    m[(2, 9)] = t61;
-    m[(5, 5)] = t52;
-    m[(5, 6)] = t58;
-    m[(5, 7)] = t58;
-    m[(5, 8)] = t58;
-    m[(5, 9)] = t61;
-    m[(6, 6)] =
+    m[(2, 3)] = 0.5 * t30 + 0.5 * t31 + 0.5 * t32 + 0.5 * t34 + 0.5 * t35 + 0.5 * t36 + t52;
+    m[(2, 4)] = t53 * t54 - t53 * t55 + t60;
+    m[(2, 5)] = t60;
+    m[(2, 6)] = t59;
+    m[(2, 7)] = t61;
+    m[(3, 3)] = t52;
+    m[(3, 4)] = t58;
+    m[(3, 5)] = t58;
+    m[(3, 6)] = t58;
+    m[(3, 7)] = t61;
+    m[(4, 4)] =
         m2 * t40 + t28 * (12.0 * t39 + t64) + t49 + t62 * (3.0 * t39 + t41) + t65 + t66 + t70;
-    m[(6, 7)] = 0.5 * t47 + 0.5 * t65 + t71 + t72;
-    m[(6, 8)] = t72 + t73;
-    m[(7, 7)] = t71;
-    m[(7, 8)] = t73;
-    m[(8, 8)] = 0.08333333333333333 * m4 * t63 - t67;
-    m[(9, 9)] = t51;
+    m[(4, 5)] = 0.5 * t47 + 0.5 * t65 + t71 + t72;
+    m[(4, 6)] = t72 + t73;
+    m[(5, 5)] = t71;
+    m[(5, 6)] = t73;
+    m[(6, 6)] = 0.08333333333333333 * m4 * t63 - t67;
+    m[(7, 7)] = t51;
     m[(2, 0)] = m[(0, 2)];
+    m[(3, 0)] = m[(0, 3)];
+    m[(4, 0)] = m[(0, 4)];
     m[(5, 0)] = m[(0, 5)];
     m[(6, 0)] = m[(0, 6)];
-    m[(7, 0)] = m[(0, 7)];
-    m[(8, 0)] = m[(0, 8)];
     m[(2, 1)] = m[(1, 2)];
+    m[(3, 1)] = m[(1, 3)];
+    m[(4, 1)] = m[(1, 4)];
     m[(5, 1)] = m[(1, 5)];
     m[(6, 1)] = m[(1, 6)];
-    m[(7, 1)] = m[(1, 7)];
-    m[(8, 1)] = m[(1, 8)];
+    m[(3, 2)] = m[(2, 3)];
+    m[(4, 2)] = m[(2, 4)];
     m[(5, 2)] = m[(2, 5)];
     m[(6, 2)] = m[(2, 6)];
     m[(7, 2)] = m[(2, 7)];
-    m[(8, 2)] = m[(2, 8)];
-    m[(9, 2)] = m[(2, 9)];
+    m[(4, 3)] = m[(3, 4)];
+    m[(5, 3)] = m[(3, 5)];
+    m[(6, 3)] = m[(3, 6)];
+    m[(7, 3)] = m[(3, 7)];
+    m[(5, 4)] = m[(4, 5)];
+    m[(6, 4)] = m[(4, 6)];
     m[(6, 5)] = m[(5, 6)];
-    m[(7, 5)] = m[(5, 7)];
-    m[(8, 5)] = m[(5, 8)];
-    m[(9, 5)] = m[(5, 9)];
-    m[(7, 6)] = m[(6, 7)];
-    m[(8, 6)] = m[(6, 8)];
-    m[(8, 7)] = m[(7, 8)];
     m
 }
 
@@ -176,30 +176,30 @@ pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector10) -> Matrix10 {
 pub(crate) fn dynamics(
     p: &ArmParams,
     gravity: f64,
-    q: &Vector10,
-    dq: &Vector10,
+    q: &Vector8,
+    dq: &Vector8,
     (s_theta, c_theta): (f64, f64),
 ) -> ArmTerms {
-    let mut m = Matrix10::zeros();
-    let mut c = Matrix10::zeros();
-    let mut d = Vector10::zeros();
+    let mut m = Matrix8::zeros();
+    let mut c = Matrix8::zeros();
+    let mut d = Vector8::zeros();
     let [p0x, p0y, _] = p.mount;
     let [_, l2, l3, _] = p.link_lengths;
     let [m1, m2, m3, m4] = p.link_masses;
     let [bx, by, bz] = p.gripper_box;
-    let (s_q1, c_q1) = q[5].sin_cos();
-    let (s_q2, c_q2) = q[6].sin_cos();
-    let (s_q5, c_q5) = q[9].sin_cos();
+    let (s_q1, c_q1) = q[3].sin_cos();
+    let (s_q2, c_q2) = q[4].sin_cos();
+    let (s_q5, c_q5) = q[7].sin_cos();
     let s_theta_q1 = s_theta * c_q1 + c_theta * s_q1;
     let c_theta_q1 = c_theta * c_q1 - s_theta * s_q1;
-    let (s_q2_q3, c_q2_q3) = (q[6] + q[7]).sin_cos();
-    let (s_q2_q3_q4, c_q2_q3_q4) = (q[6] + q[7] + q[8]).sin_cos();
+    let (s_q2_q3, c_q2_q3) = (q[4] + q[5]).sin_cos();
+    let (s_q2_q3_q4, c_q2_q3_q4) = (q[4] + q[5] + q[6]).sin_cos();
     let dtheta = dq[2];
-    let dq1 = dq[5];
-    let dq2 = dq[6];
-    let dq3 = dq[7];
-    let dq4 = dq[8];
-    let dq5 = dq[9];
+    let dq1 = dq[3];
+    let dq2 = dq[4];
+    let dq3 = dq[5];
+    let dq4 = dq[6];
+    let dq5 = dq[7];
     let t0 = m1 + m2 + m3 + m4;
     let t1 = c_theta * t0;
     let t2 = p0y * t1;
@@ -501,16 +501,16 @@ pub(crate) fn dynamics(
     let t206 = t12 * t204 + t205;
     m[(0, 0)] = t0;
     m[(0, 2)] = -t18 - t2 - t4;
-    m[(0, 5)] = -t18;
-    m[(0, 6)] = -t22 - t27;
-    m[(0, 7)] = -t27;
-    m[(0, 8)] = -t24;
+    m[(0, 3)] = -t18;
+    m[(0, 4)] = -t22 - t27;
+    m[(0, 5)] = -t27;
+    m[(0, 6)] = -t24;
     m[(1, 1)] = t0;
     m[(1, 2)] = -p0y * t3 + t28 + t32;
-    m[(1, 5)] = t32;
-    m[(1, 6)] = -t21 * t5 - t34;
-    m[(1, 7)] = -t34;
-    m[(1, 8)] = -t33;
+    m[(1, 3)] = t32;
+    m[(1, 4)] = -t21 * t5 - t34;
+    m[(1, 5)] = -t34;
+    m[(1, 6)] = -t33;
     m[(2, 2)] = m1 * t37
         + m2 * t37
         + m3 * t37
@@ -522,114 +522,114 @@ pub(crate) fn dynamics(
         + t48
         + t49
         + t69;
-    m[(2, 5)] = 0.5 * t43 + 0.5 * t44 + 0.5 * t45 + 0.5 * t47 + 0.5 * t48 + 0.5 * t49 + t71;
-    m[(2, 6)] = t72 * t73 - t72 * t74 + t81;
-    m[(2, 7)] = t81;
-    m[(2, 8)] = t80;
-    m[(2, 9)] = t82;
-    m[(5, 5)] = t71;
-    m[(5, 6)] = t79;
-    m[(5, 7)] = t79;
-    m[(5, 8)] = t79;
-    m[(5, 9)] = t82;
-    m[(6, 6)] =
+    m[(2, 3)] = 0.5 * t43 + 0.5 * t44 + 0.5 * t45 + 0.5 * t47 + 0.5 * t48 + 0.5 * t49 + t71;
+    m[(2, 4)] = t72 * t73 - t72 * t74 + t81;
+    m[(2, 5)] = t81;
+    m[(2, 6)] = t80;
+    m[(2, 7)] = t82;
+    m[(3, 3)] = t71;
+    m[(3, 4)] = t79;
+    m[(3, 5)] = t79;
+    m[(3, 6)] = t79;
+    m[(3, 7)] = t82;
+    m[(4, 4)] =
         m2 * t54 + t41 * (12.0 * t53 + t85) + t68 + t83 * (3.0 * t53 + t56) + t86 + t87 + t92;
-    m[(6, 7)] = 0.5 * t66 + 0.5 * t86 + t93 + t94;
-    m[(6, 8)] = t94 + t95;
-    m[(7, 7)] = t93;
-    m[(7, 8)] = t95;
-    m[(8, 8)] = 0.08333333333333333 * m4 * t84 - t88;
-    m[(9, 9)] = t70;
+    m[(4, 5)] = 0.5 * t66 + 0.5 * t86 + t93 + t94;
+    m[(4, 6)] = t94 + t95;
+    m[(5, 5)] = t93;
+    m[(5, 6)] = t95;
+    m[(6, 6)] = 0.08333333333333333 * m4 * t84 - t88;
+    m[(7, 7)] = t70;
     c[(0, 2)] = dtheta * p0y * s_theta * t0 - dtheta * t28 - t96;
-    c[(0, 5)] = -t96;
-    c[(0, 6)] = 0.5 * dq1 * l2 * s_q2 * s_theta_q1 * t14 - dq2 * t31
+    c[(0, 3)] = -t96;
+    c[(0, 4)] = 0.5 * dq1 * l2 * s_q2 * s_theta_q1 * t14 - dq2 * t31
         + 0.5 * dtheta * l2 * s_q2 * s_theta_q1 * t14
         - t98;
-    c[(0, 7)] = -t98;
-    c[(0, 8)] = -t97;
+    c[(0, 5)] = -t98;
+    c[(0, 6)] = -t97;
     c[(1, 2)] = -dtheta * t2 - dtheta * t4 - t99;
-    c[(1, 5)] = -t99;
-    c[(1, 6)] = -dq1 * t22 - dq2 * t17 - dtheta * t22 - t101;
-    c[(1, 7)] = -t101;
-    c[(1, 8)] = -t100;
+    c[(1, 3)] = -t99;
+    c[(1, 4)] = -dq1 * t22 - dq2 * t17 - dtheta * t22 - t101;
+    c[(1, 5)] = -t101;
+    c[(1, 6)] = -t100;
     c[(2, 2)] = -t144;
-    c[(2, 5)] = -t144 - t146 - t147 - t148 + t150 + t151 + t152;
-    c[(2, 6)] = 0.5 * c_q1 * c_q2 * dq2 * l2 * p0y * t14
+    c[(2, 3)] = -t144 - t146 - t147 - t148 + t150 + t151 + t152;
+    c[(2, 4)] = 0.5 * c_q1 * c_q2 * dq2 * l2 * p0y * t14
         - dq1 * t108
         - dq1 * t153
         - t154 * t16
         - t171
         - t172
         - t182;
-    c[(2, 7)] = -t167 - t182;
-    c[(2, 8)] = -t165 - t181;
-    c[(2, 9)] = t187;
-    c[(5, 2)] = -t143 + t146 + t147 + t148 - t150 - t151 - t152;
-    c[(5, 5)] = -t143;
-    c[(5, 6)] = -t171;
-    c[(5, 7)] = -t167;
-    c[(5, 8)] = -t165;
-    c[(5, 9)] = t187;
-    c[(6, 2)] = t170 + t172 + t191;
-    c[(6, 5)] = t170 + t192;
-    c[(6, 6)] = t196;
-    c[(6, 7)] = -t116 + t119 + t196 + t197;
-    c[(6, 8)] = t195 + t197 + t198;
-    c[(6, 9)] = t199;
-    c[(7, 2)] = t191;
-    c[(7, 5)] = t192;
-    c[(7, 6)] = t116 - t119 + t194 + t200;
-    c[(7, 7)] = t194;
-    c[(7, 8)] = t198;
-    c[(7, 9)] = t199;
-    c[(8, 2)] = t190;
-    c[(8, 5)] = t189;
-    c[(8, 6)] = t200 + t201;
-    c[(8, 7)] = t201;
-    c[(8, 8)] = t193;
-    c[(8, 9)] = t199;
-    c[(9, 2)] = t202;
-    c[(9, 5)] = t202;
-    c[(9, 6)] = t203;
-    c[(9, 7)] = t203;
-    c[(9, 8)] = t203;
-    d[6] = t16 * t204 + t206;
-    d[7] = t206;
-    d[8] = t205;
+    c[(2, 5)] = -t167 - t182;
+    c[(2, 6)] = -t165 - t181;
+    c[(2, 7)] = t187;
+    c[(3, 2)] = -t143 + t146 + t147 + t148 - t150 - t151 - t152;
+    c[(3, 3)] = -t143;
+    c[(3, 4)] = -t171;
+    c[(3, 5)] = -t167;
+    c[(3, 6)] = -t165;
+    c[(3, 7)] = t187;
+    c[(4, 2)] = t170 + t172 + t191;
+    c[(4, 3)] = t170 + t192;
+    c[(4, 4)] = t196;
+    c[(4, 5)] = -t116 + t119 + t196 + t197;
+    c[(4, 6)] = t195 + t197 + t198;
+    c[(4, 7)] = t199;
+    c[(5, 2)] = t191;
+    c[(5, 3)] = t192;
+    c[(5, 4)] = t116 - t119 + t194 + t200;
+    c[(5, 5)] = t194;
+    c[(5, 6)] = t198;
+    c[(5, 7)] = t199;
+    c[(6, 2)] = t190;
+    c[(6, 3)] = t189;
+    c[(6, 4)] = t200 + t201;
+    c[(6, 5)] = t201;
+    c[(6, 6)] = t193;
+    c[(6, 7)] = t199;
+    c[(7, 2)] = t202;
+    c[(7, 3)] = t202;
+    c[(7, 4)] = t203;
+    c[(7, 5)] = t203;
+    c[(7, 6)] = t203;
+    d[4] = t16 * t204 + t206;
+    d[5] = t206;
+    d[6] = t205;
     m[(2, 0)] = m[(0, 2)];
+    m[(3, 0)] = m[(0, 3)];
+    m[(4, 0)] = m[(0, 4)];
     m[(5, 0)] = m[(0, 5)];
     m[(6, 0)] = m[(0, 6)];
-    m[(7, 0)] = m[(0, 7)];
-    m[(8, 0)] = m[(0, 8)];
     m[(2, 1)] = m[(1, 2)];
+    m[(3, 1)] = m[(1, 3)];
+    m[(4, 1)] = m[(1, 4)];
     m[(5, 1)] = m[(1, 5)];
     m[(6, 1)] = m[(1, 6)];
-    m[(7, 1)] = m[(1, 7)];
-    m[(8, 1)] = m[(1, 8)];
+    m[(3, 2)] = m[(2, 3)];
+    m[(4, 2)] = m[(2, 4)];
     m[(5, 2)] = m[(2, 5)];
     m[(6, 2)] = m[(2, 6)];
     m[(7, 2)] = m[(2, 7)];
-    m[(8, 2)] = m[(2, 8)];
-    m[(9, 2)] = m[(2, 9)];
+    m[(4, 3)] = m[(3, 4)];
+    m[(5, 3)] = m[(3, 5)];
+    m[(6, 3)] = m[(3, 6)];
+    m[(7, 3)] = m[(3, 7)];
+    m[(5, 4)] = m[(4, 5)];
+    m[(6, 4)] = m[(4, 6)];
     m[(6, 5)] = m[(5, 6)];
-    m[(7, 5)] = m[(5, 7)];
-    m[(8, 5)] = m[(5, 8)];
-    m[(9, 5)] = m[(5, 9)];
-    m[(7, 6)] = m[(6, 7)];
-    m[(8, 6)] = m[(6, 8)];
-    m[(8, 7)] = m[(7, 8)];
     ArmTerms { m, c, d }
 }
 
 /// The arm's potential energy V(q) (gravity along -z, spec §1).
-pub(crate) fn potential_energy(p: &ArmParams, gravity: f64, q: &Vector10) -> f64 {
+pub(crate) fn potential_energy(p: &ArmParams, gravity: f64, q: &Vector8) -> f64 {
     let [_, _, p0z] = p.mount;
     let [l1, l2, l3, _] = p.link_lengths;
     let [m1, m2, m3, m4] = p.link_masses;
     let [bx, _, _] = p.gripper_box;
-    let s_q2 = q[6].sin();
-    let s_q2_q3 = (q[6] + q[7]).sin();
-    let s_q2_q3_q4 = (q[6] + q[7] + q[8]).sin();
+    let s_q2 = q[4].sin();
+    let s_q2_q3 = (q[4] + q[5]).sin();
+    let s_q2_q3_q4 = (q[4] + q[5] + q[6]).sin();
     let t0 = gravity * (l1 + p0z);
     let t1 = 0.5 * gravity;
     let t2 = 2.0 * m4;

@@ -1,47 +1,54 @@
-//! Dynamics of a 5R arm on a moving planar base, derived symbolically.
+//! Dynamics and kinematics of a 5R arm on a moving planar base, derived symbolically.
 //!
 //! This crate can be used on its own: it knows nothing of the platform under the arm. It gives
-//! the arm's share of the equations of motion `M(q) q̈ + C(q, q̇) q̇ + D(q) = …` in all ten
-//! generalized coordinates `q = (x, y, θ, φ1, φ2, q1, …, q5)` of the model specification (§1):
-//! the mass matrix [`mass_matrix`], the Christoffel-form Coriolis matrix and the gravity vector
-//! together in [`dynamics`] (or [`dynamics_with_heading`]), and the [`potential_energy`]. The
-//! arm itself, described by [`ArmParams`], is the one of spec §3: a vertical rod turned by joint
-//! 1 about the platform's z axis, two rods and a massless wrist pitching about their local −y
-//! axes, and a box-shaped gripper rolling about the last link.
+//! the arm's share of the equations of motion `M(q) q̈ + C(q, q̇) q̇ + D(q) = …` in the arm's
+//! own eight coordinates `q = (x, y, θ, q1, …, q5)`: the pose of the base it stands on (spec
+//! §1) and its five joints. The mass matrix is [`mass_matrix`]; the Christoffel-form Coriolis
+//! matrix and the gravity vector come with it from [`dynamics`] (or [`dynamics_with_heading`]),
+//! and [`potential_energy`] gives `V`. The arm itself, described by [`ArmParams`], is the one of
+//! spec §3: a vertical rod turned by joint 1 about the platform's z axis, two rods and a
+//! massless wrist pitching about their local −y axes, and a box-shaped gripper rolling about
+//! the last link. [`link_frames`] and [`tool_point`] place it in the platform frame.
 //!
-//! The expressions are derived with SymPy by `derive/derive.py` and emitted as straight-line,
+//! The dynamics are derived with SymPy by `derive/derive.py` and emitted as straight-line,
 //! allocation-free code; the tests compare them with independent numeric routes (Jacobians,
 //! dual-number derivatives, recursive Newton-Euler) and with Pinocchio.
 //!
-//! The base coordinates x, y, θ couple to the arm; the wheel angles φ1, φ2 do not, so their rows
-//! and columns are zero. The platform's own inertia is added by whoever assembles the full
-//! model (`M = M_arm + blockdiag(M_p, 0)`, spec §4).
+//! Whatever else the base has (a skid-steering platform's wheel angles, say) the arm does not
+//! see; whoever assembles the full model places these eight rows and columns among its own
+//! coordinates and adds the platform's inertia (`M = M_arm ⊕ M_p`, spec §4).
 //!
 //! ```
-//! use arm5r_model::{ArmParams, Vector10, dynamics, mass_matrix};
+//! use arm5r_model::{ArmParams, Vector8, dynamics, mass_matrix, tool_point};
 //!
 //! let arm = ArmParams::default();
 //! // Arm stretched out along the platform's x axis, platform turning at 1 rad/s.
-//! let q = Vector10::zeros();
-//! let dq = Vector10::from_column_slice(&[0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+//! let q = Vector8::zeros();
+//! let dq = Vector8::from_column_slice(&[0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
 //!
 //! let terms = dynamics(&arm, 9.81, &q, &dq);
 //! assert_eq!(terms.m, mass_matrix(&arm, &q));
 //! // The arm's whole mass moves with the base in x.
 //! assert!((terms.m[(0, 0)] - arm.total_mass()).abs() < 1e-12);
 //! // Gravity pulls the outstretched arm down: joint 2 must hold m·g times the lever arm.
-//! assert!(terms.d[6] > 0.0);
+//! assert!(terms.d[4] > 0.0);
 //! // Turning the base flings the arm outwards: a centripetal force along -x is needed.
 //! assert!((terms.c * dq)[0] < 0.0);
+//! // The gripper's far end: l2 + l3 + b_x ahead of joint 1, at the height l1.
+//! let tip = tool_point(&arm, &[0.0; 5]);
+//! assert!((tip - nalgebra::Vector3::new(2.0, 0.0, 1.0)).norm() < 1e-15);
 //! ```
 #![deny(missing_docs)]
 
 mod generated;
+mod kinematics;
 
-/// A vector over the ten generalized coordinates `(x, y, θ, φ1, φ2, q1, …, q5)`.
-pub type Vector10 = nalgebra::SVector<f64, 10>;
-/// A matrix over the ten generalized coordinates, rows and columns ordered as in [`Vector10`].
-pub type Matrix10 = nalgebra::SMatrix<f64, 10, 10>;
+pub use kinematics::{link_frames, tool_point};
+
+/// A vector over the arm's coordinates on the moving base, `(x, y, θ, q1, …, q5)`.
+pub type Vector8 = nalgebra::SVector<f64, 8>;
+/// A matrix over the arm's coordinates, rows and columns ordered as in [`Vector8`].
+pub type Matrix8 = nalgebra::SMatrix<f64, 8, 8>;
 
 /// Geometry and masses of the arm (spec §3), in SI units.
 ///
@@ -56,7 +63,7 @@ pub type Matrix10 = nalgebra::SMatrix<f64, 10, 10>;
 )]
 pub struct ArmParams {
     /// Position of joint 1 in the platform frame (x forward, y left, z up). Its height has no
-    /// effect on the dynamics; the planar offset does.
+    /// effect on the dynamics (it has on [`link_frames`]); the planar offset does.
     pub mount: [f64; 3],
     /// Link lengths `l1..l4`: the vertical rod, the two horizontal rods, and the gripper link.
     /// `l4` does not enter the dynamics: the gripper is modelled by [`Self::gripper_box`].
@@ -89,24 +96,24 @@ impl ArmParams {
 /// M, C, D of the arm on the moving base at one state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ArmTerms {
-    /// The mass matrix `M_arm(q)`: symmetric, positive semidefinite, zero in the φ rows.
-    pub m: Matrix10,
+    /// The mass matrix `M_arm(q)`: symmetric, positive semidefinite.
+    pub m: Matrix8,
     /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of the first kind, so that
     /// `Ṁ − 2C` is skew-symmetric (spec §4).
-    pub c: Matrix10,
+    pub c: Matrix8,
     /// The gravity vector `D(q) = ∂V/∂q`; only the q_r entries can be non-zero.
-    pub d: Vector10,
+    pub d: Vector8,
 }
 
 /// The arm's mass matrix `M_arm(q)` (spec §4). It depends on θ and q1..q5 only.
-pub fn mass_matrix(p: &ArmParams, q: &Vector10) -> Matrix10 {
+pub fn mass_matrix(p: &ArmParams, q: &Vector8) -> Matrix8 {
     generated::mass_matrix(p, q)
 }
 
 /// `M_arm(q)`, `C(q, q̇)` and `D(q)` in one pass that shares their subexpressions.
 ///
 /// `gravity` is the magnitude of the gravitational acceleration, which points along −z.
-pub fn dynamics(p: &ArmParams, gravity: f64, q: &Vector10, dq: &Vector10) -> ArmTerms {
+pub fn dynamics(p: &ArmParams, gravity: f64, q: &Vector8, dq: &Vector8) -> ArmTerms {
     generated::dynamics(p, gravity, q, dq, q[2].sin_cos())
 }
 
@@ -115,8 +122,8 @@ pub fn dynamics(p: &ArmParams, gravity: f64, q: &Vector10, dq: &Vector10) -> Arm
 pub fn dynamics_with_heading(
     p: &ArmParams,
     gravity: f64,
-    q: &Vector10,
-    dq: &Vector10,
+    q: &Vector8,
+    dq: &Vector8,
     sin_cos_theta: (f64, f64),
 ) -> ArmTerms {
     debug_assert_eq!(
@@ -128,7 +135,7 @@ pub fn dynamics_with_heading(
 }
 
 /// The arm's potential energy `V(q)`, zero at the height of the platform frame's origin.
-pub fn potential_energy(p: &ArmParams, gravity: f64, q: &Vector10) -> f64 {
+pub fn potential_energy(p: &ArmParams, gravity: f64, q: &Vector8) -> f64 {
     generated::potential_energy(p, gravity, q)
 }
 
@@ -142,26 +149,12 @@ mod tests {
     }
 
     #[test]
-    fn wheel_rows_and_columns_are_zero() {
-        let q = Vector10::from_fn(|i, _| 0.3 * i as f64 - 1.0);
-        let dq = Vector10::from_fn(|i, _| 0.7 - 0.2 * i as f64);
-        let terms = dynamics(&ArmParams::default(), 9.81, &q, &dq);
-        for phi in [3, 4] {
-            assert!(terms.m.row(phi).iter().all(|&v| v == 0.0));
-            assert!(terms.m.column(phi).iter().all(|&v| v == 0.0));
-            assert!(terms.c.row(phi).iter().all(|&v| v == 0.0));
-            assert!(terms.c.column(phi).iter().all(|&v| v == 0.0));
-            assert_eq!(terms.d[phi], 0.0);
-        }
-    }
-
-    #[test]
     fn the_heading_given_or_not_gives_the_same_terms() {
         let p = ArmParams::default();
         for theta in [-7.0, 0.0, 0.4, 2.5, 40.0] {
-            let mut q = Vector10::from_fn(|i, _| 0.3 * i as f64 - 1.0);
+            let mut q = Vector8::from_fn(|i, _| 0.3 * i as f64 - 1.0);
             q[2] = theta;
-            let dq = Vector10::from_fn(|i, _| 0.7 - 0.2 * i as f64);
+            let dq = Vector8::from_fn(|i, _| 0.7 - 0.2 * i as f64);
             let given = dynamics_with_heading(&p, 9.81, &q, &dq, theta.sin_cos());
             assert_eq!(given, dynamics(&p, 9.81, &q, &dq));
         }

@@ -3,22 +3,18 @@
 
 mod common;
 
-use arm5r_model::{Matrix10, dynamics};
+use arm5r_model::{Matrix8, dynamics};
 use common::{
-    arm_params, coordinates, dual, gravity, jacobian, rates, relative_error, rnea, vector,
+    N, arm_params, coordinates, dual, gravity, jacobian, rates, relative_error, rnea, vector,
 };
 use proptest::prelude::*;
 
 const TOL: f64 = 1e-9;
 
 /// ∂M/∂q_k of the Jacobian-based numeric M, exact through dual numbers.
-fn mass_matrix_partial(
-    p: &arm5r_model::ArmParams,
-    q: &[f64; 10],
-    direction: &[f64; 10],
-) -> Matrix10 {
+fn mass_matrix_partial(p: &arm5r_model::ArmParams, q: &[f64; N], direction: &[f64; N]) -> Matrix8 {
     let m = jacobian::mass_matrix(p, &dual::seeded(q, direction));
-    Matrix10::from_fn(|i, j| m[i][j].eps)
+    Matrix8::from_fn(|i, j| m[i][j].eps)
 }
 
 proptest! {
@@ -29,11 +25,11 @@ proptest! {
         q in coordinates(),
         dq in rates(),
     ) {
-        let partial: Vec<Matrix10> =
-            (0..10).map(|k| mass_matrix_partial(&p, &q, &dual::unit(k))).collect();
+        let partial: Vec<Matrix8> =
+            (0..N).map(|k| mass_matrix_partial(&p, &q, &dual::unit(k))).collect();
         // C_ij = Σ_k ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) q̇_k
-        let expected = Matrix10::from_fn(|i, j| {
-            (0..10)
+        let expected = Matrix8::from_fn(|i, j| {
+            (0..N)
                 .map(|k| 0.5 * (partial[k][(i, j)] + partial[j][(i, k)] - partial[i][(j, k)]) * dq[k])
                 .sum()
         });
@@ -50,7 +46,7 @@ proptest! {
         dq in rates(),
     ) {
         let terms = dynamics(&p, g, &vector(&q), &vector(&dq));
-        let expected = vector(&rnea::inverse_dynamics(&p, g, &q, &dq, &[0.0; 10]));
+        let expected = vector(&rnea::inverse_dynamics(&p, g, &q, &dq, &[0.0; N]));
         let err = relative_error(&(terms.c * vector(&dq) + terms.d), &expected);
         prop_assert!(err < TOL, "relative error {err:e}");
     }

@@ -2,7 +2,7 @@
 
 mod common;
 
-use arm5r_model::{ArmParams, Vector10, dynamics, potential_energy};
+use arm5r_model::{ArmParams, Vector8, dynamics, potential_energy};
 use common::{arm_params, coordinates, dual, gravity, jacobian, rates, relative_error, vector};
 use proptest::prelude::*;
 
@@ -27,7 +27,7 @@ proptest! {
         q in coordinates(),
         dq in rates(),
     ) {
-        let gradient = Vector10::from_fn(|k, _| {
+        let gradient = Vector8::from_fn(|k, _| {
             jacobian::potential_energy(&p, g, &dual::seeded(&q, &dual::unit(k))).eps
         });
         let d = dynamics(&p, g, &vector(&q), &vector(&dq)).d;
@@ -40,6 +40,6 @@ proptest! {
 fn upright_default_arm_has_the_textbook_potential() {
     // Link 1 stands up (centre at l1/2); everything else lies at height l1.
     let p = ArmParams::default();
-    let v = potential_energy(&p, 9.81, &Vector10::zeros());
+    let v = potential_energy(&p, 9.81, &Vector8::zeros());
     assert!((v - 9.81 * (3.0 * 0.5 + 4.0 * 1.0)).abs() < 1e-12, "{v}");
 }

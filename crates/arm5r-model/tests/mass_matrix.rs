@@ -2,9 +2,9 @@
 
 mod common;
 
-use arm5r_model::{Matrix10, Vector10, dynamics, mass_matrix};
+use arm5r_model::{Matrix8, Vector8, dynamics, mass_matrix};
+use common::{N, rnea, vector};
 use common::{arm_params, coordinates, dual, gravity, jacobian, matrix, rates, relative_error};
-use common::{rnea, vector};
 use proptest::prelude::*;
 
 const TOL: f64 = 1e-9;
@@ -20,9 +20,9 @@ proptest! {
     #[test]
     fn columns_match_newton_euler(p in arm_params(), q in coordinates()) {
         // With q̇ = 0 and no gravity, inverse dynamics of q̈ = e_j is column j of M.
-        let mut expected = Matrix10::zeros();
-        for j in 0..10 {
-            let tau = rnea::inverse_dynamics(&p, 0.0, &q, &[0.0; 10], &dual::unit(j));
+        let mut expected = Matrix8::zeros();
+        for j in 0..N {
+            let tau = rnea::inverse_dynamics(&p, 0.0, &q, &[0.0; N], &dual::unit(j));
             expected.set_column(j, &vector(&tau));
         }
         let err = relative_error(&mass_matrix(&p, &vector(&q)), &expected);
@@ -38,13 +38,13 @@ proptest! {
     }
 
     #[test]
-    fn ignores_position_and_wheel_angles(
+    fn ignores_position(
         p in arm_params(),
         q in coordinates(),
-        shift in prop::array::uniform4(-10.0..10.0f64),
+        shift in prop::array::uniform2(-10.0..10.0f64),
     ) {
         let mut moved = q;
-        for (k, s) in [0, 1, 3, 4].into_iter().zip(shift) {
+        for (k, s) in [0, 1].into_iter().zip(shift) {
             moved[k] += s;
         }
         prop_assert_eq!(mass_matrix(&p, &vector(&q)), mass_matrix(&p, &vector(&moved)));
@@ -57,7 +57,7 @@ proptest! {
         let mut p = p;
         p.mount = [0.0, 0.0, p.mount[2]];
         let m = mass_matrix(&p, &vector(&q));
-        let direction = Vector10::from_fn(|i, _| match i { 2 => 1.0, 5 => -1.0, _ => 0.0 });
+        let direction = Vector8::from_fn(|i, _| match i { 2 => 1.0, 3 => -1.0, _ => 0.0 });
         let residual = (m * direction).amax();
         prop_assert!(residual < TOL * m.amax(), "residual {residual:e}");
     }

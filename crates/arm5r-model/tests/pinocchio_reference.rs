@@ -1,8 +1,19 @@
 //! Agreement with Pinocchio (crba, computeCoriolisMatrix, computeGeneralizedGravity) for the
-//! default robot at five states; the reference holds the full model M + blockdiag(M_p, 0).
+//! default robot at five states. The reference holds the full model M + blockdiag(M_p, 0) in
+//! the ten coordinates `(x, y, θ, φ1, φ2, q1..q5)`; the arm's eight are the ten without the
+//! wheel angles, which must not couple to the arm at all.
 
-use arm5r_model::{ArmParams, Matrix10, Vector10, dynamics};
+use arm5r_model::{ArmParams, Matrix8, Vector8, dynamics};
+use nalgebra::{SMatrix, SVector};
 use serde_json::Value;
+
+type Vector10 = SVector<f64, 10>;
+type Matrix10 = SMatrix<f64, 10, 10>;
+
+/// Where the arm's coordinates `(x, y, θ, q1..q5)` sit among the full ten.
+const ARM: [usize; 8] = [0, 1, 2, 5, 6, 7, 8, 9];
+/// The wheel angles φ1, φ2 among the full ten.
+const WHEELS: [usize; 2] = [3, 4];
 
 const REFERENCE: &str = include_str!("data/model-default-robot.json");
 
@@ -76,19 +87,35 @@ fn default_robot_matches_pinocchio() {
         let q = Vector10::from_vec(numbers(&state["state"]["q"]));
         let w = numbers(&state["state"]["w"]);
         let dq = rates(q[2], &w);
-        let terms = dynamics(&arm, 9.81, &q, &dq);
+        let arm_vector = |v: &Vector10| Vector8::from_fn(|i, _| v[ARM[i]]);
+        let terms = dynamics(&arm, 9.81, &arm_vector(&q), &arm_vector(&dq));
 
         let m_ref = matrix(&state["M"]) - platform_mass_matrix();
         let c_ref = matrix(&state["C"]);
         let d_ref = Vector10::from_vec(numbers(&state["D"]));
+        let arm_block = |m: &Matrix10| Matrix8::from_fn(|i, j| m[(ARM[i], ARM[j])]);
         let (em, ec, ed) = (
-            (terms.m - m_ref).amax(),
-            (terms.c - c_ref).amax(),
-            (terms.d - d_ref).amax(),
+            (terms.m - arm_block(&m_ref)).amax(),
+            (terms.c - arm_block(&c_ref)).amax(),
+            (terms.d - arm_vector(&d_ref)).amax(),
         );
         assert!(
             em < TOL && ec < TOL && ed < TOL,
             "state {n}: |ΔM| {em:e}, |ΔC| {ec:e}, |ΔD| {ed:e}"
         );
+        // Beyond the platform's own inertia, nothing in the reference touches the wheels.
+        for k in WHEELS {
+            let wheel = [
+                m_ref.row(k).amax(),
+                m_ref.column(k).amax(),
+                c_ref.row(k).amax(),
+                c_ref.column(k).amax(),
+                d_ref[k].abs(),
+            ];
+            assert!(
+                wheel.iter().all(|&v| v < TOL),
+                "state {n}: wheel {k} couples to the arm: {wheel:?}"
+            );
+        }
     }
 }

@@ -1,9 +1,8 @@
 //! The reduced model in auxiliary velocities (spec §5).
 
-use arm5r_model::ArmTerms;
 use rex_model::Matrix3;
 
-use crate::{Matrix8, Matrix8x2, Matrix10x8, Robot, Vector8, Vector10};
+use crate::{FullModel, Matrix8, Matrix8x2, Matrix10x8, Robot, Vector8, Vector10};
 
 /// The reduced model at one state `(q, w)`:
 /// `M_c* ẇ + C_c* w + D_c* + F_c* = (Gᵀ B u_m, u_r)`, with everything the controller needs.
@@ -59,7 +58,7 @@ impl Robot {
             .copy_from(&(g * w.fixed_rows::<3>(0)));
         dq.fixed_rows_mut::<5>(5).copy_from(&w.fixed_rows::<5>(3));
         let g_dot = heading.dg_dtheta * dq[THETA];
-        let (ArmTerms { m, c, d }, f) = self.full_terms(q, &dq, heading.sin_cos);
+        let FullModel { m, c, d, f } = self.full_terms(q, &dq, heading.sin_cos);
 
         // Rows of G and Ġ for the pose (x, y, θ) and the wheels.
         let g_t = g.transpose();

@@ -3,7 +3,34 @@
 use arm5r_model::{ArmParams, ArmTerms};
 use rex_model::{Platform, PlatformParams, Terrain, Vector3, Vector5};
 
-use crate::{Error, Matrix10, Matrix10x8, Vector8, Vector10};
+use crate::{Error, Matrix8, Matrix10, Matrix10x8, Vector8, Vector10};
+
+/// Where the arm's coordinates `(x, y, θ, q1..q5)` sit among the full `(x, y, θ, φ1, φ2,
+/// q1..q5)`; the wheel angles do not enter the arm's terms.
+const ARM_COORDS: [usize; 8] = [0, 1, 2, 5, 6, 7, 8, 9];
+
+fn arm_coords(v: &Vector10) -> Vector8 {
+    Vector8::from_fn(|i, _| v[ARM_COORDS[i]])
+}
+
+/// The arm's 8×8 matrix placed among the full ten coordinates, zero in the wheel rows.
+fn full_matrix(m: &Matrix8) -> Matrix10 {
+    let mut full = Matrix10::zeros();
+    for (i, &fi) in ARM_COORDS.iter().enumerate() {
+        for (j, &fj) in ARM_COORDS.iter().enumerate() {
+            full[(fi, fj)] = m[(i, j)];
+        }
+    }
+    full
+}
+
+fn full_vector(v: &Vector8) -> Vector10 {
+    let mut full = Vector10::zeros();
+    for (i, &fi) in ARM_COORDS.iter().enumerate() {
+        full[fi] = v[i];
+    }
+    full
+}
 
 /// The platform, the arm it carries and the terrain it drives on. Immutable and `Sync`.
 #[derive(Clone, Debug)]
@@ -146,29 +173,33 @@ impl Robot {
 
     /// M, C, D and F of the ten-coordinate model at `(q, q̇)`.
     pub fn full(&self, q: &Vector10, dq: &Vector10) -> FullModel {
-        let (ArmTerms { m, c, d }, f) = self.full_terms(q, dq, q[2].sin_cos());
-        FullModel { m, c, d, f }
+        self.full_terms(q, dq, q[2].sin_cos())
     }
 
-    /// The full model as the arm's terms with the platform's inertia added, and F; given
-    /// `sin_cos_theta = q[2].sin_cos()`. The reduced model reads them in place, without the
-    /// copy into a [`FullModel`].
+    /// The full model: the arm's terms placed among the ten coordinates with the platform's
+    /// inertia added, and F; given `sin_cos_theta = q[2].sin_cos()`.
     #[inline(always)]
     pub(crate) fn full_terms(
         &self,
         q: &Vector10,
         dq: &Vector10,
         sin_cos_theta: (f64, f64),
-    ) -> (ArmTerms, Vector10) {
-        let mut arm = arm5r_model::dynamics_with_heading(
+    ) -> FullModel {
+        let ArmTerms { m, c, d } = arm5r_model::dynamics_with_heading(
             &self.arm,
             self.terrain.gravity,
-            q,
-            dq,
+            &arm_coords(q),
+            &arm_coords(dq),
             sin_cos_theta,
         );
-        self.add_platform_inertia(&mut arm.m);
-        (arm, self.resistance_with_heading(dq, sin_cos_theta))
+        let mut m = full_matrix(&m);
+        self.add_platform_inertia(&mut m);
+        FullModel {
+            m,
+            c: full_matrix(&c),
+            d: full_vector(&d),
+            f: self.resistance_with_heading(dq, sin_cos_theta),
+        }
     }
 
     fn add_platform_inertia(&self, m: &mut Matrix10) {
@@ -179,9 +210,9 @@ impl Robot {
     /// Total mechanical energy `½ q̇ᵀ M q̇ + V(q)` at reduced velocities `w`.
     pub fn energy(&self, q: &Vector10, w: &Vector8) -> f64 {
         let dq = self.velocity(q, w);
-        let mut m = arm5r_model::mass_matrix(&self.arm, q);
+        let mut m = full_matrix(&arm5r_model::mass_matrix(&self.arm, &arm_coords(q)));
         self.add_platform_inertia(&mut m);
         let kinetic = 0.5 * (dq.transpose() * m * dq)[(0, 0)];
-        kinetic + arm5r_model::potential_energy(&self.arm, self.terrain.gravity, q)
+        kinetic + arm5r_model::potential_energy(&self.arm, self.terrain.gravity, &arm_coords(q))
     }
 }

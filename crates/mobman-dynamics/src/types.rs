@@ -2,7 +2,10 @@
 
 use nalgebra::{SMatrix, SVector};
 
-pub use arm5r_model::{Matrix10, Vector10};
+/// The full model's generalized coordinates `q = (x, y, θ, φ1, φ2, q1..q5)` (spec §1).
+pub type Vector10 = SVector<f64, 10>;
+/// Matrices over the full coordinates, such as `M` and `C`.
+pub type Matrix10 = SMatrix<f64, 10, 10>;
 
 /// Reduced velocities `w = (η1, η2, η3, q̇1..q̇5)` and reduced forces.
 pub type Vector8 = SVector<f64, 8>;

@@ -2,7 +2,8 @@
 //!
 //! Written from the specification, independently of `derive/derive.py`: the base is a chain of
 //! two prismatic joints (x, y) and a revolute joint (θ), and every rotation is built from its
-//! axis with Rodrigues' formula rather than from elementary rotation matrices.
+//! axis with Rodrigues' formula rather than from elementary rotation matrices. Coordinates are
+//! the arm's eight, `(x, y, θ, q1..q5)`.
 
 use super::dual::Scalar;
 use arm5r_model::ArmParams;
@@ -71,30 +72,30 @@ pub fn chain(p: &ArmParams) -> Vec<Link> {
             p.mount,
             Revolute,
             ez,
-            5,
+            3,
             body(m1, [0.0, 0.0, l1 / 2.0], [rod(m1, l1), rod(m1, l1), 0.0]),
         ),
         link(
             [0.0, 0.0, l1],
             Revolute,
             minus_ey,
-            6,
+            4,
             body(m2, [l2 / 2.0, 0.0, 0.0], [0.0, rod(m2, l2), rod(m2, l2)]),
         ),
         link(
             [l2, 0.0, 0.0],
             Revolute,
             minus_ey,
-            7,
+            5,
             body(m3, [l3 / 2.0, 0.0, 0.0], [0.0, rod(m3, l3), rod(m3, l3)]),
         ),
         // The wrist pitch carries no mass; the roll joint sits at the same point.
-        link([l3, 0.0, 0.0], Revolute, minus_ey, 8, None),
+        link([l3, 0.0, 0.0], Revolute, minus_ey, 6, None),
         link(
             zero,
             Revolute,
             ex,
-            9,
+            7,
             body(
                 m4,
                 [bx / 2.0, 0.0, 0.0],

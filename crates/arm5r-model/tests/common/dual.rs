@@ -2,6 +2,8 @@
 
 use std::ops::{Add, Mul, Neg, Sub};
 
+use super::N;
+
 /// The operations the numeric models need from a scalar: f64 or [`Dual`].
 pub trait Scalar:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
@@ -77,11 +79,11 @@ impl Scalar for Dual {
 }
 
 /// `q + ε·direction`, to differentiate along `direction`.
-pub fn seeded(q: &[f64; 10], direction: &[f64; 10]) -> [Dual; 10] {
+pub fn seeded(q: &[f64; N], direction: &[f64; N]) -> [Dual; N] {
     std::array::from_fn(|i| Dual::new(q[i], direction[i]))
 }
 
 /// The unit vector e_k.
-pub fn unit(k: usize) -> [f64; 10] {
+pub fn unit(k: usize) -> [f64; N] {
     std::array::from_fn(|i| if i == k { 1.0 } else { 0.0 })
 }

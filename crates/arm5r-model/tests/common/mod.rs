@@ -7,8 +7,11 @@ pub mod dual;
 pub mod jacobian;
 pub mod rnea;
 
-use arm5r_model::{ArmParams, Matrix10, Vector10};
+use arm5r_model::{ArmParams, Matrix8, Vector8};
 use proptest::prelude::*;
+
+/// The arm's coordinates `(x, y, θ, q1..q5)`.
+pub const N: usize = 8;
 
 /// Random positive geometry and masses, and a mount anywhere near the platform's centre.
 pub fn arm_params() -> impl Strategy<Value = ArmParams> {
@@ -29,24 +32,24 @@ pub fn arm_params() -> impl Strategy<Value = ArmParams> {
 }
 
 /// Any configuration: base anywhere, every angle over more than a full turn.
-pub fn coordinates() -> impl Strategy<Value = [f64; 10]> {
-    prop::array::uniform10(-4.0..4.0f64)
+pub fn coordinates() -> impl Strategy<Value = [f64; N]> {
+    prop::array::uniform8(-4.0..4.0f64)
 }
 
-pub fn rates() -> impl Strategy<Value = [f64; 10]> {
-    prop::array::uniform10(-3.0..3.0f64)
+pub fn rates() -> impl Strategy<Value = [f64; N]> {
+    prop::array::uniform8(-3.0..3.0f64)
 }
 
 pub fn gravity() -> impl Strategy<Value = f64> {
     1.0..20.0f64
 }
 
-pub fn vector(v: &[f64; 10]) -> Vector10 {
-    Vector10::from_column_slice(v)
+pub fn vector(v: &[f64; N]) -> Vector8 {
+    Vector8::from_column_slice(v)
 }
 
-pub fn matrix(m: &[[f64; 10]; 10]) -> Matrix10 {
-    Matrix10::from_fn(|i, j| m[i][j])
+pub fn matrix(m: &[[f64; N]; N]) -> Matrix8 {
+    Matrix8::from_fn(|i, j| m[i][j])
 }
 
 /// max |a - b| relative to the size of `b` (absolute below 1).

@@ -1,6 +1,7 @@
 //! Recursive Newton-Euler inverse dynamics of the arm in the world frame: an independent
 //! route to M q̈ + C q̇ + D that never forms M or differentiates anything.
 
+use super::N;
 use super::chain::{
     Kind, V3, add, chain, cross, dot, identity, mat_mul, mat_vec, rotation, scale, sub,
 };
@@ -10,10 +11,10 @@ use arm5r_model::ArmParams;
 pub fn inverse_dynamics(
     p: &ArmParams,
     gravity: f64,
-    q: &[f64; 10],
-    dq: &[f64; 10],
-    ddq: &[f64; 10],
-) -> [f64; 10] {
+    q: &[f64; N],
+    dq: &[f64; N],
+    ddq: &[f64; N],
+) -> [f64; N] {
     let links = chain(p);
     // Forward pass: frame origin o, its acceleration a, angular velocity w and acceleration
     // alpha. The base accelerates upwards at g, which is gravity acting on every body.
@@ -62,7 +63,7 @@ pub fn inverse_dynamics(
         frames.push((z, o, f, n));
     }
     // Backward pass: what each joint transmits to everything beyond it.
-    let mut tau = [0.0; 10];
+    let mut tau = [0.0; N];
     let (mut force, mut moment, mut child_origin) = ([0.0; 3], [0.0; 3], [0.0; 3]);
     for (link, &(z, o, f, n)) in links.iter().zip(&frames).rev() {
         moment = add(add(moment, cross(sub(child_origin, o), force)), n);
