@@ -4,13 +4,15 @@
 use std::sync::Arc;
 
 use mobman_controllers::{
-    Circle, ControlInput, DynamicController, FactitiousForce, JointReference, KinematicController,
-    ArmReferenceLaw, PlatformTrajectory, Samson, SlotineLi, Unicycle,
+    ArmReferenceLaw, Circle, ControlInput, DynamicController, FactitiousForce, JointReference,
+    KinematicController, PlatformTrajectory, Samson, SlotineLi, Unicycle,
 };
 use mobman_dynamics::{Arm5R, Robot5R};
 use nalgebra::{DMatrix, SVector};
 use proptest::prelude::*;
-use rex_model::{CoulombTerrain, FactitiousColumns, PaperColumns, Platform, PlatformParams, Vector5};
+use rex_model::{
+    CoulombTerrain, FactitiousColumns, PaperColumns, Platform, PlatformParams, Vector5,
+};
 
 type Vector8 = SVector<f64, 8>;
 
@@ -36,7 +38,11 @@ impl FactitiousColumns for SpinningLateral {
 
 fn robot(columns: Arc<dyn FactitiousColumns>) -> Robot5R {
     let platform = Platform::with_columns(PlatformParams::default(), columns).unwrap();
-    Robot5R::new(platform, Arc::new(Arm5R::default()), Arc::new(CoulombTerrain::default()))
+    Robot5R::new(
+        platform,
+        Arc::new(Arm5R::default()),
+        Arc::new(CoulombTerrain::default()),
+    )
 }
 
 fn array<const N: usize>(range: std::ops::Range<f64>) -> impl Strategy<Value = [f64; N]> {

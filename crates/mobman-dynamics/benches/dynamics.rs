@@ -16,19 +16,12 @@ fn model(c: &mut Criterion) {
     c.bench_function("full_model (M, C, D, F at one state)", |b| {
         b.iter(|| robot.full(black_box(&generalized), black_box(dq.as_slice())))
     });
-    // The arm's coordinates (x, y, θ, q1..q5): the full ones without the wheel angles.
-    let arm_coords = |v: &Vector10| Vector8::from_fn(|i, _| v[[0, 1, 2, 5, 6, 7, 8, 9][i]]);
-    let (arm_q, arm_dq) = (arm_coords(&q), arm_coords(&dq));
     c.bench_function("full_model_arm_only (generated M, C, D)", |b| {
-<<<<<<< HEAD
         b.iter(|| {
             robot
                 .arm()
                 .dynamics(9.81, Heading::new(q[2]), black_box(&q), black_box(&body_dq))
         })
-=======
-        b.iter(|| arm5r_model::dynamics(robot.arm(), 9.81, black_box(&arm_q), black_box(&arm_dq)))
->>>>>>> main
     });
     c.bench_function(
         "reduced_model (M_c*, C_c*, D_c*, F_c*, B_e*, with the full model)",

@@ -97,7 +97,11 @@ impl Arm5R {
                 });
             }
         }
-        if let Some((index, &value)) = params.mount.iter().enumerate().find(|(_, v)| !v.is_finite())
+        if let Some((index, &value)) = params
+            .mount
+            .iter()
+            .enumerate()
+            .find(|(_, v)| !v.is_finite())
         {
             let allowed = "a finite number";
             return Err(Error::InvalidArmParameter {

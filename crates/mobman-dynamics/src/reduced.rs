@@ -75,9 +75,8 @@ impl<const N: usize, const W: usize> Robot<N, W> {
         // M_c* = Tᵀ M T.
         let mut m_c = *m;
         let g_t_m_pj = g_p_t * m.fixed_view::<3, N>(0, 3);
-        m_c.fixed_view_mut::<3, 3>(0, 0).copy_from(
-            &(g_p_t * (m.fixed_view::<3, 3>(0, 0) * g_p) + g_w_t * (m_w * g_w)),
-        );
+        m_c.fixed_view_mut::<3, 3>(0, 0)
+            .copy_from(&(g_p_t * (m.fixed_view::<3, 3>(0, 0) * g_p) + g_w_t * (m_w * g_w)));
         m_c.fixed_view_mut::<3, N>(0, 3).copy_from(&g_t_m_pj);
         m_c.fixed_view_mut::<N, 3>(3, 0)
             .copy_from(&g_t_m_pj.transpose());
@@ -85,15 +84,13 @@ impl<const N: usize, const W: usize> Robot<N, W> {
         // C_c* = Tᵀ (C T + M Ṫ), with Ṫ = blockdiag(Ġ, 0).
         let mut c_c = *c;
         c_c.fixed_view_mut::<3, 3>(0, 0).copy_from(
-            &(g_p_t
-                * (c.fixed_view::<3, 3>(0, 0) * g_p + m.fixed_view::<3, 3>(0, 0) * g_dot_p)
+            &(g_p_t * (c.fixed_view::<3, 3>(0, 0) * g_p + m.fixed_view::<3, 3>(0, 0) * g_dot_p)
                 + g_w_t * (m_w * g_dot_w)),
         );
         c_c.fixed_view_mut::<3, N>(0, 3)
             .copy_from(&(g_p_t * c.fixed_view::<3, N>(0, 3)));
-        c_c.fixed_view_mut::<N, 3>(3, 0).copy_from(
-            &(c.fixed_view::<N, 3>(3, 0) * g_p + m.fixed_view::<N, 3>(3, 0) * g_dot_p),
-        );
+        c_c.fixed_view_mut::<N, 3>(3, 0)
+            .copy_from(&(c.fixed_view::<N, 3>(3, 0) * g_p + m.fixed_view::<N, 3>(3, 0) * g_dot_p));
 
         let mut d_c = arm.d;
         d_c.fixed_rows_mut::<3>(0)

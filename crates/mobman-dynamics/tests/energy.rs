@@ -38,11 +38,7 @@ fn free_motion_without_friction_conserves_energy() {
         ..Default::default()
     };
     let platform = Platform::new(PlatformParams::default()).unwrap();
-    let robot = Robot5R::new(
-        platform,
-        Arc::new(Arm5R::default()),
-        Arc::new(frictionless),
-    );
+    let robot = Robot5R::new(platform, Arc::new(Arm5R::default()), Arc::new(frictionless));
     let q = Vector8::from_column_slice(&[0.5, -0.5, 0.3, 0.2, 0.6, -0.4, 0.3, 0.1]);
     let w = Vector8::from_column_slice(&[0.3, 0.7, 0.2, 0.5, -0.4, 0.6, 0.3, 1.0]);
     let mut s = (q, w);

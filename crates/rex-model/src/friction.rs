@@ -181,7 +181,11 @@ mod tests {
             lateral_friction: 0.81,
             ..CoulombTerrain::default()
         };
-        for (theta, v) in [(0.3, [0.4, -0.2, 0.7]), (-2.0, [1e-3, 0.5, -0.1]), (5.0, [0.0; 3])] {
+        for (theta, v) in [
+            (0.3, [0.4, -0.2, 0.7]),
+            (-2.0, [1e-3, 0.5, -0.1]),
+            (5.0, [0.0; 3]),
+        ] {
             let heading = Heading::new(theta);
             let v = Vector3::from(v);
             let f = terrain.resistance(&p, 70.0, [1.0, 2.0], heading, &v);

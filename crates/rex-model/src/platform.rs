@@ -6,8 +6,8 @@ use std::sync::Arc;
 use nalgebra::SMatrix;
 
 use crate::{
-    Error, FactitiousColumns, Heading, Matrix2x5, Matrix3, Matrix5, Matrix5x2, Matrix5x3, PaperColumns,
-    PlatformParams, Vector3, Vector5,
+    Error, FactitiousColumns, Heading, Matrix2x5, Matrix3, Matrix5, Matrix5x2, Matrix5x3,
+    PaperColumns, PlatformParams, Vector3, Vector5,
 };
 
 /// Number of headings in `[-π, π)` at which a choice of columns is checked.

@@ -4,7 +4,8 @@ use std::sync::Arc;
 
 use proptest::prelude::*;
 use rex_model::{
-    Error, FactitiousColumns, PaperColumns, Platform, PlatformParams, Terrain, CoulombTerrain, Heading, Vector3, Vector5,
+    CoulombTerrain, Error, FactitiousColumns, Heading, PaperColumns, Platform, PlatformParams,
+    Terrain, Vector3, Vector5,
 };
 
 fn params() -> impl Strategy<Value = PlatformParams> {

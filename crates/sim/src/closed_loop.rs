@@ -249,10 +249,10 @@ impl<const N: usize, const W: usize> ClosedLoop<'_, N, W> {
             .reference(&desired, &pose, &velocity);
         let q_r = q.fixed_rows::<N>(3).into_owned();
         let dq_r = w.fixed_rows::<N>(3).into_owned();
-        let arm =
-            self.controllers
-                .arm
-                .reference(&self.references.joints.desired(t), &q_r, &dq_r);
+        let arm = self
+            .controllers
+            .arm
+            .reference(&self.references.joints.desired(t), &q_r, &dq_r);
         let out = match held {
             Some(out) => *out,
             None => {
