@@ -1,0 +1,161 @@
+//! From checked tables to the library objects: robot, references, controllers, solver and the
+//! simulation. The libraries check the ranges of what they build; their errors come back keyed
+//! by the scenario's dotted keys.
+
+use arm5r_model::ArmParams;
+use mobman_controllers as ctl;
+use mobman_dynamics::Robot;
+use mobman_sim::{Controllers, Noise, References, Sensing, Simulation, Solver, State};
+use rex_model::{PlatformParams, Terrain};
+
+use crate::sections::overridden;
+use crate::{Arm, Dynamic, Error, Kinematic, Scenario, SolverSection, Trajectory};
+
+/// The closed-loop simulation of a scenario whose other values [`crate::check`] has checked.
+pub(crate) fn simulation(s: &Scenario) -> Result<Simulation, Error> {
+    let plant = robot(&s.platform, &s.arm, &s.terrain, "")?;
+    let model = controller_robot(s)?;
+    let believed = model.as_ref().unwrap_or(&plant);
+    let platform: Box<dyn ctl::PlatformTrajectory> = match s.trajectory {
+        Trajectory::Circle { radius, rate } => {
+            Box::new(ctl::Circle::new(radius, rate).map_err(keyed("trajectory"))?)
+        }
+        Trajectory::Square { side, speed } => {
+            Box::new(ctl::Square::new(side, speed).map_err(keyed("trajectory"))?)
+        }
+        Trajectory::Line { speed } => Box::new(ctl::Line::new(speed).map_err(keyed("trajectory"))?),
+    };
+    let a = &s.arm_trajectory;
+    let joints = Box::new(ctl::SineArm {
+        offset: a.offset.into(),
+        amplitude: a.amplitude.into(),
+        frequency: a.frequency.into(),
+    });
+    let c = &s.controller;
+    let Kinematic::Samson { k1, k2 } = c.kinematic;
+    let samson = ctl::Samson::new(k1, k2, believed.platform().params().half_width)
+        .map_err(keyed("controller"))?;
+    let (kinematic, dynamic): (
+        Box<dyn ctl::KinematicController>,
+        Box<dyn ctl::DynamicController>,
+    ) = match c.dynamic {
+        Dynamic::FactitiousForce { kd } => (
+            Box::new(samson),
+            Box::new(ctl::FactitiousForce::new(kd).map_err(keyed("controller"))?),
+        ),
+        Dynamic::ArtificialConstraint { kd, x0 } => (
+            Box::new(ctl::PointAhead::new(samson, x0).map_err(keyed("controller"))?),
+            Box::new(ctl::ArtificialConstraint::new(kd, x0).map_err(keyed("controller"))?),
+        ),
+    };
+    let controllers = Controllers {
+        kinematic,
+        arm: ctl::SlotineLi::new(c.lambda).map_err(keyed("controller"))?,
+        dynamic,
+    };
+    let mut initial = State::zeros();
+    initial
+        .fixed_rows_mut::<3>(0)
+        .copy_from_slice(&s.initial.pose);
+    initial
+        .fixed_rows_mut::<5>(5)
+        .copy_from_slice(&s.initial.arm);
+    let solver = match s.solver {
+        SolverSection::Rk4 { step } => Solver::Rk4 { step },
+        SolverSection::Bdf {
+            rtol,
+            atol,
+            max_step,
+        } => Solver::Bdf {
+            rtol,
+            atol,
+            max_step,
+        },
+    };
+    let n = &s.sensing;
+    let sensing = n.rate.map(|rate| Sensing {
+        rate,
+        noise: Noise {
+            position: n.position,
+            heading: n.heading,
+            joints: n.joints,
+            velocities: n.velocities,
+        },
+        seed: n.seed,
+    });
+    Ok(Simulation {
+        plant,
+        model,
+        references: References { platform, joints },
+        controllers,
+        initial,
+        duration: s.duration,
+        solver,
+        sample_period: s.output.sample_period,
+        sensing,
+    })
+}
+
+/// A controller library's error, keyed under `table`.
+fn keyed(table: &'static str) -> impl Fn(ctl::Error) -> Error {
+    move |e| match e {
+        ctl::Error::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => Error::invalid(format!("{table}.{name}"), value, allowed),
+        other => Error::invalid(table, "(this choice)", &other.to_string()),
+    }
+}
+
+/// A robot from its three descriptions; errors are keyed under `prefix` (`""` for the plant).
+pub(crate) fn robot(
+    platform: &PlatformParams,
+    arm: &Arm,
+    terrain: &Terrain,
+    prefix: &str,
+) -> Result<Robot, Error> {
+    use mobman_dynamics::Error as E;
+    let keyed = |table: &str, e: &rex_model::Error| match e {
+        rex_model::Error::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => Error::invalid(format!("{prefix}{table}.{name}"), value, allowed),
+        other => Error::invalid(
+            format!("{prefix}{table}"),
+            "(this choice)",
+            &other.to_string(),
+        ),
+    };
+    let platform = rex_model::Platform::new(platform.clone()).map_err(|e| keyed("platform", &e))?;
+    let arm = ArmParams {
+        mount: arm.mount,
+        link_lengths: arm.link_lengths,
+        link_masses: arm.link_masses,
+        gripper_box: arm.gripper_box,
+    };
+    Robot::new(platform, arm, terrain.clone()).map_err(|e| match e {
+        E::Platform(e) => keyed("platform", &e),
+        E::Terrain(e) => keyed("terrain", &e),
+        E::InvalidArmParameter {
+            name,
+            index,
+            value,
+            allowed,
+        } => Error::invalid(format!("{prefix}arm.{name}.{index}"), value, allowed),
+        other => Error::invalid(format!("{prefix}arm"), "(this choice)", &other.to_string()),
+    })
+}
+
+/// The controller's model of the robot: the plant's description with the overrides of
+/// `[controller_model]`; `None` without that table (the controller then uses the plant).
+pub(crate) fn controller_robot(s: &Scenario) -> Result<Option<Robot>, Error> {
+    let Some(o) = &s.controller_model else {
+        return Ok(None);
+    };
+    let platform = overridden(&s.platform, o.platform.as_ref(), "platform")?;
+    let arm = overridden(&s.arm, o.arm.as_ref(), "arm")?;
+    let terrain = overridden(&s.terrain, o.terrain.as_ref(), "terrain")?;
+    robot(&platform, &arm, &terrain, "controller_model.").map(Some)
+}

@@ -1,0 +1,123 @@
+//! Errors of scenario files: each names the file (when there is one), the dotted key, the value
+//! and what is allowed, in the words of the scenario file.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// What can be wrong with a scenario.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum Error {
+    /// The file cannot be read.
+    Read {
+        /// The scenario file.
+        file: PathBuf,
+        /// Why not.
+        source: std::io::Error,
+    },
+    /// The text is not TOML (toml's message, with line, column and the line itself).
+    Syntax {
+        /// The scenario file, if the text came from one.
+        file: Option<PathBuf>,
+        /// What the TOML parser says.
+        message: String,
+    },
+    /// The TOML is not a scenario: an unknown key or kind, a missing key, a wrong type or an
+    /// array of the wrong length.
+    Schema {
+        /// The scenario file, if the text came from one.
+        file: Option<PathBuf>,
+        /// Dotted key, e.g. `trajectory.kind` or `arm.link_masses`.
+        key: String,
+        /// The value as written, if there is one.
+        value: Option<String>,
+        /// What is wrong and what is allowed (the list of allowed names or keys comes from the
+        /// schema's types).
+        message: String,
+    },
+    /// A value outside its range.
+    Invalid {
+        /// The scenario file, if the text came from one.
+        file: Option<PathBuf>,
+        /// Dotted key; array entries by their index from 0, e.g. `arm.link_masses.2`.
+        key: String,
+        /// The value.
+        value: String,
+        /// What is allowed.
+        allowed: String,
+    },
+}
+
+impl Error {
+    /// The same error, naming `file` (errors of [`crate::Scenario::simulation`] do not know it).
+    pub fn in_file(mut self, path: &Path) -> Self {
+        match &mut self {
+            Error::Read { .. } => {}
+            Error::Syntax { file, .. }
+            | Error::Schema { file, .. }
+            | Error::Invalid { file, .. } => {
+                *file = Some(path.to_path_buf());
+            }
+        }
+        self
+    }
+
+    /// The dotted key the error is about, if any.
+    pub fn key(&self) -> Option<&str> {
+        match self {
+            Error::Schema { key, .. } | Error::Invalid { key, .. } => Some(key),
+            Error::Read { .. } | Error::Syntax { .. } => None,
+        }
+    }
+
+    pub(crate) fn invalid(key: impl Into<String>, value: impl fmt::Display, allowed: &str) -> Self {
+        Error::Invalid {
+            file: None,
+            key: key.into(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let file = match self {
+            Error::Read { file, source } => {
+                return write!(f, "cannot read scenario file {}: {source}", file.display());
+            }
+            Error::Syntax { file, .. }
+            | Error::Schema { file, .. }
+            | Error::Invalid { file, .. } => file,
+        };
+        if let Some(file) = file {
+            write!(f, "in scenario file {}: ", file.display())?;
+        }
+        match self {
+            Error::Read { .. } => Ok(()),
+            Error::Syntax { message, .. } => write!(f, "{message}"),
+            Error::Schema {
+                key,
+                value: Some(value),
+                message,
+                ..
+            } => write!(f, "`{key}` = {value} is not allowed: {message}"),
+            Error::Schema { key, message, .. } => write!(f, "`{key}`: {message}"),
+            Error::Invalid {
+                key,
+                value,
+                allowed,
+                ..
+            } => write!(f, "`{key}` = {value} is not allowed: it must be {allowed}"),
+        }
+    }
+}
+
+impl std::error::Error for Error {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Error::Read { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}

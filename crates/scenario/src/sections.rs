@@ -1,0 +1,404 @@
+//! The tables of a scenario file as serde types (spec §10). The kinds are tagged enums, so the
+//! names and keys a table allows are written once, here, and serde's errors list them.
+
+use mobman_sim::Solver;
+use serde::de::Error as _;
+use serde::{Deserialize, Deserializer, Serialize};
+
+/// `[arm]`: the 5R arm (the keys of [`arm5r_model::ArmParams`]; arrays of exactly these lengths).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Arm {
+    /// Position of joint 1 in the platform frame [m].
+    #[serde(deserialize_with = "exact")]
+    pub mount: [f64; 3],
+    /// Lengths of links 1-4 [m].
+    #[serde(deserialize_with = "exact")]
+    pub link_lengths: [f64; 4],
+    /// Masses of links 1-4 [kg].
+    #[serde(deserialize_with = "exact")]
+    pub link_masses: [f64; 4],
+    /// Sides of the gripper box [m].
+    #[serde(deserialize_with = "exact")]
+    pub gripper_box: [f64; 3],
+}
+
+impl Default for Arm {
+    fn default() -> Self {
+        let p = arm5r_model::ArmParams::default();
+        Self {
+            mount: p.mount,
+            link_lengths: p.link_lengths,
+            link_masses: p.link_masses,
+            gripper_box: p.gripper_box,
+        }
+    }
+}
+
+/// `[trajectory]`: the desired platform motion, by `kind`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", deny_unknown_fields)]
+pub enum Trajectory {
+    /// `kind = "circle"`: radius R [m] > 0, angular rate Ω [rad/s] ≠ 0.
+    #[serde(rename = "circle")]
+    Circle {
+        /// R [m].
+        radius: f64,
+        /// Ω [rad/s]; negative drives the circle backwards.
+        rate: f64,
+    },
+    /// `kind = "square"`: side L [m] and speed V [m/s].
+    #[serde(rename = "square")]
+    Square {
+        /// L [m].
+        side: f64,
+        /// V [m/s].
+        speed: f64,
+    },
+    /// `kind = "line"`: along +x from the origin at `speed` [m/s].
+    #[serde(rename = "line")]
+    Line {
+        /// V [m/s].
+        speed: f64,
+    },
+}
+
+impl Default for Trajectory {
+    fn default() -> Self {
+        Trajectory::Circle {
+            radius: 10.0,
+            rate: 0.1,
+        }
+    }
+}
+
+/// `[arm_trajectory]`: `q_rd,i(t) = offset_i + amplitude_i sin(frequency_i t)`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ArmTrajectory {
+    /// Offsets [rad].
+    #[serde(deserialize_with = "exact")]
+    pub offset: [f64; 5],
+    /// Amplitudes [rad].
+    #[serde(deserialize_with = "exact")]
+    pub amplitude: [f64; 5],
+    /// Angular frequencies [rad/s].
+    #[serde(deserialize_with = "exact")]
+    pub frequency: [f64; 5],
+}
+
+impl Default for ArmTrajectory {
+    fn default() -> Self {
+        Self {
+            offset: [0.0, 0.5, 0.1, 0.1, 0.3],
+            amplitude: [3.0, 0.0, 0.0, 0.0, 0.0],
+            frequency: [0.5, 0.0, 0.0, 0.0, 0.0],
+        }
+    }
+}
+
+/// `[initial]`: the initial pose and joint angles; all velocities start at zero.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Initial {
+    /// `(x, y, θ)` [m, m, rad].
+    #[serde(deserialize_with = "exact")]
+    pub pose: [f64; 3],
+    /// Joint angles [rad].
+    #[serde(deserialize_with = "exact")]
+    pub arm: [f64; 5],
+}
+
+impl Default for Initial {
+    fn default() -> Self {
+        Self {
+            pose: [0.5, -0.5, 0.0],
+            arm: [0.0; 5],
+        }
+    }
+}
+
+/// `[controller]`: one table holding the kinematic controller's keys (tag `kinematic`), the
+/// dynamic controller's (tag `dynamic`) and the arm reference's `lambda`.
+///
+/// serde's `deny_unknown_fields` does not combine with two flattened parts, so each part is read
+/// from the whole table ignoring the other's keys, and a key that no part wrote back is unknown.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Controller {
+    /// The platform-level controller.
+    #[serde(flatten)]
+    pub kinematic: Kinematic,
+    /// The dynamic-level controller.
+    #[serde(flatten)]
+    pub dynamic: Dynamic,
+    /// Arm reference gain `Λ = lambda I_5`, > 0.
+    pub lambda: f64,
+}
+
+/// `[controller] kinematic`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kinematic")]
+pub enum Kinematic {
+    /// Samson's unicycle controller (spec §6.1).
+    #[serde(rename = "samson")]
+    Samson {
+        /// Gain on the longitudinal error, > 0.
+        #[serde(default = "one")]
+        k1: f64,
+        /// Gain on the heading error, > 0.
+        #[serde(default = "one")]
+        k2: f64,
+    },
+}
+
+/// `[controller] dynamic`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "dynamic")]
+pub enum Dynamic {
+    /// The paper's controller with the factitious force (spec §6.3).
+    #[serde(rename = "factitious-force")]
+    FactitiousForce {
+        /// Velocity-error gain `K_d = kd I_8`, > 0.
+        #[serde(default = "kd")]
+        kd: f64,
+    },
+    /// The rival with an artificial constraint (docs/rival-controller.md).
+    #[serde(rename = "artificial-constraint")]
+    ArtificialConstraint {
+        /// Velocity-error gain, > 0.
+        #[serde(default = "kd")]
+        kd: f64,
+        /// The assumed longitudinal offset of the instantaneous centre of rotation, and of the
+        /// tracked point [m].
+        #[serde(default = "x0")]
+        x0: f64,
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn kd() -> f64 {
+    300.0
+}
+
+fn x0() -> f64 {
+    0.2
+}
+
+impl Default for Controller {
+    fn default() -> Self {
+        Self {
+            kinematic: Kinematic::Samson { k1: 1.0, k2: 1.0 },
+            dynamic: Dynamic::FactitiousForce { kd: kd() },
+            lambda: one(),
+        }
+    }
+}
+
+/// The part of `[controller]` that belongs to neither controller.
+#[derive(Deserialize)]
+struct ArmReference {
+    #[serde(default = "one")]
+    lambda: f64,
+}
+
+impl<'de> Deserialize<'de> for Controller {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let table = toml::Table::deserialize(d)?;
+        let whole = toml::Value::Table(table.clone());
+        // toml's message without its "in `key`" context: the caller names the key.
+        let part = |e: toml::de::Error| D::Error::custom(e.message());
+        let controller = Controller {
+            kinematic: Kinematic::deserialize(whole.clone()).map_err(part)?,
+            dynamic: Dynamic::deserialize(whole.clone()).map_err(part)?,
+            lambda: ArmReference::deserialize(whole).map_err(part)?.lambda,
+        };
+        let known = toml::Table::try_from(&controller).map_err(D::Error::custom)?;
+        if let Some(key) = table.keys().find(|k| !known.contains_key(*k)) {
+            let expected: Vec<String> = known.keys().map(|k| format!("`{k}`")).collect();
+            // serde's own wording, so that the message reads like the other tables'.
+            return Err(D::Error::custom(format!(
+                "unknown field `{key}`, expected one of {}",
+                expected.join(", ")
+            )));
+        }
+        Ok(controller)
+    }
+}
+
+/// `[solver]`: the integration method, by `method`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "method", deny_unknown_fields)]
+pub enum SolverSection {
+    /// `method = "bdf"`: adaptive, stiff-capable.
+    #[serde(rename = "bdf")]
+    Bdf {
+        /// Relative tolerance, in [1e-13, 1).
+        #[serde(default = "rtol")]
+        rtol: f64,
+        /// Absolute tolerance, > 0.
+        #[serde(default = "atol")]
+        atol: f64,
+        /// Largest step [s], > 0.
+        #[serde(default = "max_step")]
+        max_step: f64,
+    },
+    /// `method = "rk4"`: fixed step, for comparison.
+    #[serde(rename = "rk4")]
+    Rk4 {
+        /// Step [s], > 0 and at most the duration.
+        #[serde(default = "step")]
+        step: f64,
+    },
+}
+
+fn rtol() -> f64 {
+    Solver::DEFAULT_RTOL
+}
+
+fn atol() -> f64 {
+    Solver::DEFAULT_ATOL
+}
+
+fn max_step() -> f64 {
+    Solver::DEFAULT_MAX_STEP
+}
+
+fn step() -> f64 {
+    5e-5
+}
+
+impl Default for SolverSection {
+    fn default() -> Self {
+        SolverSection::Bdf {
+            rtol: rtol(),
+            atol: atol(),
+            max_step: max_step(),
+        }
+    }
+}
+
+/// `[sensing]`: Gaussian noise on what the controller measures (standard deviations per group)
+/// and the controller's rate. Without `rate` the controller is continuous and exact.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SensingSection {
+    /// Controller rate [Hz]; absent: continuous control.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rate: Option<f64>,
+    /// Noise on x, y [m].
+    pub position: f64,
+    /// Noise on θ [rad].
+    pub heading: f64,
+    /// Noise on the joint angles [rad].
+    pub joints: f64,
+    /// Noise on the reduced velocities `(η, q̇_r)` [m/s, rad/s].
+    pub velocities: f64,
+    /// Seed of the noise.
+    pub seed: u64,
+}
+
+/// `[output]`: sampling of the written trajectory.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Output {
+    /// Samples are written at every multiple of this period [s].
+    pub sample_period: f64,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Self {
+            sample_period: 0.01,
+        }
+    }
+}
+
+/// `[controller_model]`: parts of the robot's description the controller believes differently
+/// from the plant, e.g. `[controller_model.terrain] lateral_friction = 0.3`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelOverrides {
+    /// Keys of `[platform]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub platform: Option<toml::Table>,
+    /// Keys of `[arm]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arm: Option<toml::Table>,
+    /// Keys of `[terrain]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub terrain: Option<toml::Table>,
+}
+
+/// An array of exactly `N` numbers: serde's arrays take the first `N` entries of a longer one and
+/// drop the rest without a word.
+fn exact<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
+    struct Exact<const N: usize>;
+
+    impl<'de, const N: usize> serde::de::Visitor<'de> for Exact<N> {
+        type Value = [f64; N];
+
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "an array of {N} numbers")
+        }
+
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<[f64; N], A::Error> {
+            let mut out = [0.0; N];
+            let mut len = 0;
+            while let Some(x) = seq.next_element::<f64>()? {
+                if let Some(slot) = out.get_mut(len) {
+                    *slot = x;
+                }
+                len += 1;
+            }
+            if len == N {
+                Ok(out)
+            } else {
+                Err(A::Error::invalid_length(len, &self))
+            }
+        }
+    }
+
+    d.deserialize_seq(Exact::<N>)
+}
+
+/// `section` with the keys of `overrides` replaced; an error names the key as
+/// `controller_model.<table>.<key>`.
+pub(crate) fn overridden<T>(
+    section: &T,
+    overrides: Option<&toml::Table>,
+    table: &str,
+) -> Result<T, crate::Error>
+where
+    T: Clone + Serialize + serde::de::DeserializeOwned,
+{
+    let Some(overrides) = overrides else {
+        return Ok(section.clone());
+    };
+    let prefix = format!("controller_model.{table}");
+    let schema = |key: String, value: Option<String>, message: String| crate::Error::Schema {
+        file: None,
+        key,
+        value,
+        message,
+    };
+    let mut base =
+        toml::Table::try_from(section).map_err(|e| schema(prefix.clone(), None, e.to_string()))?;
+    for (key, value) in overrides {
+        if !base.contains_key(key) {
+            let message = format!("unknown key, expected a key of [{table}]");
+            return Err(schema(format!("{prefix}.{key}"), None, message));
+        }
+        // One key at a time, so that an error names it.
+        let mut one = base.clone();
+        one.insert(key.clone(), value.clone());
+        T::deserialize(toml::Value::Table(one)).map_err(|e| {
+            let message = e.message().to_string();
+            schema(format!("{prefix}.{key}"), Some(value.to_string()), message)
+        })?;
+        base.insert(key.clone(), value.clone());
+    }
+    T::deserialize(toml::Value::Table(base)).map_err(|e| schema(prefix, None, e.to_string()))
+}
