@@ -9,7 +9,7 @@ use nalgebra::{Dim, Matrix, RawStorage};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
-use crate::scenario::Scenario;
+use mobman_scenario::{Scenario, ScenarioError};
 
 /// One state as given in the file.
 #[derive(Deserialize)]
@@ -21,9 +21,17 @@ struct State {
 
 /// Loads the scenario (or the built-in default).
 pub fn load_scenario(path: Option<&Path>) -> anyhow::Result<Scenario> {
-    match path {
-        Some(path) => Scenario::load(path),
-        None => Scenario::parse(crate::scenario::PAPER_CIRCLE).context("built-in scenario"),
+    Ok(match path {
+        Some(path) => Scenario::load(path)?,
+        None => Scenario::default(),
+    })
+}
+
+/// An error of the scenario's values, naming the file it came from (if any).
+pub fn in_file(path: Option<&Path>) -> impl Fn(ScenarioError) -> ScenarioError {
+    move |e| match path {
+        Some(path) => e.in_file(path),
+        None => e,
     }
 }
 
@@ -109,9 +117,8 @@ pub fn terms(robot: &Robot, q: &Vector10, w: &Vector8) -> Value {
 }
 
 /// Runs `mobman inspect`.
-pub fn run(scenario: Option<&Path>, state: &Path) -> anyhow::Result<()> {
-    let scenario = load_scenario(scenario)?;
-    let robot = scenario.robot()?;
+pub fn run(path: Option<&Path>, state: &Path) -> anyhow::Result<()> {
+    let robot = load_scenario(path)?.robot().map_err(in_file(path))?;
     let text = std::fs::read_to_string(state)
         .with_context(|| format!("cannot read state file {}", state.display()))?;
     let (states, many) =

@@ -14,7 +14,6 @@ mod inspect;
 mod plot;
 mod report;
 mod run;
-mod scenario;
 mod sweep;
 
 use std::path::PathBuf;

@@ -9,11 +9,12 @@ use mobman_sim::Sample;
 use serde_json::json;
 
 use crate::atomic::{AtomicFile, write_atomic};
+use crate::figures;
+use crate::inspect::{in_file, load_scenario};
 use crate::report::{
     metrics_json, push_csv_numbers, solver_json, trajectory_header, trajectory_row,
 };
-use crate::scenario::Scenario;
-use crate::{figures, inspect::load_scenario};
+use mobman_scenario::Scenario;
 
 /// Options of `mobman run`.
 pub struct RunOptions<'a> {
@@ -101,7 +102,7 @@ fn write_json(path: &Path, value: &serde_json::Value) -> anyhow::Result<()> {
 /// Runs `mobman run`; returns whether the simulation finished.
 pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     let scenario: Scenario = load_scenario(opts.scenario)?;
-    let sim = scenario.simulation().context("scenario")?;
+    let sim = scenario.simulation().map_err(in_file(opts.scenario))?;
     let dir = opts
         .out
         .clone()

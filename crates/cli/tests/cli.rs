@@ -41,7 +41,7 @@ fn assert_clean_error(out: &Output, needles: &[&str]) {
 #[test]
 fn bad_scenario_values_name_the_file_the_key_and_what_is_allowed() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [(&str, &str, &[&str]); 9] = [
+    let cases: [(&str, &str, &[&str]); 14] = [
         (
             "mass = 42.0",
             "mass = -42.0",
@@ -57,23 +57,83 @@ fn bad_scenario_values_name_the_file_the_key_and_what_is_allowed() {
             "link_masses = [3.0, 2.0, 0.0, 1.0]",
             &["arm.link_masses.2", "> 0"],
         ),
+        // A key of another kind.
         (
             "radius = 10.0",
             "side = 10.0",
-            &["trajectory.radius", "(missing)", "circle"],
+            &[
+                "edited.toml",
+                "`trajectory.side`: unknown key for kind = \"circle\", expected `radius` or `rate`",
+            ],
         ),
+        // A missing key of a kind.
+        (
+            "radius = 10.0\n",
+            "",
+            &[
+                "edited.toml",
+                "`trajectory.radius` = (missing) is not allowed: it must be given for kind = \"circle\"",
+            ],
+        ),
+        // An unknown kind.
         (
             "\nkind = \"circle\"",
             "\nkind = \"ellipse\"",
-            &["trajectory.kind", "circle, square"],
+            &[
+                "edited.toml",
+                "`trajectory.kind` = \"ellipse\" is not allowed: it must be one of `circle`, `square`, `line`",
+            ],
+        ),
+        // An unknown key inside a kind.
+        (
+            "rate = 0.1",
+            "rate = 0.1\nrate_ = 0.2",
+            &["`trajectory.rate_`: unknown key for kind = \"circle\", expected `radius` or `rate`"],
+        ),
+        // Arrays too long and too short.
+        (
+            "link_masses = [3.0, 2.0, 1.0, 1.0]",
+            "link_masses = [3, 2, 1, 1, 5]",
+            &[
+                "edited.toml",
+                "`arm.link_masses` = [3, 2, 1, 1, 5] is not allowed: invalid length 5, expected an array of 4 numbers",
+            ],
+        ),
+        (
+            "pose = [0.5, -0.5, 0.0]",
+            "pose = [0.5, -0.5, 0.0, 0.0]",
+            &[
+                "`initial.pose`",
+                "invalid length 4, expected an array of 3 numbers",
+            ],
+        ),
+        (
+            "offset = [0.0, 0.5, 0.1, 0.1, 0.3]",
+            "offset = [0.0, 0.5, 0.1, 0.1, 0.3, 0.0, 0.0]",
+            &[
+                "`arm_trajectory.offset`",
+                "invalid length 7, expected an array of 5 numbers",
+            ],
         ),
         ("kd = 300.0", "kd = 0.0", &["controller.kd", "> 0"]),
         ("rate = 0.1", "rate = 0.0", &["trajectory.rate", "≠ 0"]),
-        ("k1 = 1.0", "k1 = 1.0\nk3 = 2.0", &["edited.toml", "k3"]),
+        (
+            "k1 = 1.0",
+            "k1 = 1.0\nk3 = 2.0",
+            &[
+                "edited.toml",
+                "`controller.k3`: unknown key",
+                "`k1`, `k2`, `kd`",
+            ],
+        ),
         (
             "offset = [0.0, 0.5, 0.1, 0.1, 0.3]",
             "offset = [0.0, 0.5, 0.1]",
-            &["edited.toml", "offset"],
+            &[
+                "edited.toml",
+                "`arm_trajectory.offset`",
+                "invalid length 3, expected an array of 5 numbers",
+            ],
         ),
     ];
     for (from, to, needles) in cases {
@@ -89,9 +149,13 @@ fn bad_scenario_values_name_the_file_the_key_and_what_is_allowed() {
         ("[solver]\nrtol = 2.0", &["solver.rtol"][..]),
         (
             "[solver]\nmethod = \"euler\"",
-            &["solver.method", "bdf, rk4"],
+            &["`solver.method` = \"euler\" is not allowed: it must be `bdf` or `rk4`"],
         ),
         ("[output]\nsample_period = 0.0", &["output.sample_period"]),
+        (
+            "[solver]\nmethod = \"rk4\"\nrtol = 1e-8",
+            &["`solver.rtol`: unknown key for method = \"rk4\", expected `step`"],
+        ),
     ] {
         let out = mobman(
             &["run", solver(extra).to_str().unwrap(), "--quiet"],
@@ -335,7 +399,9 @@ fn bad_controller_model_and_sensing_values_are_named() {
         ),
         (
             "[controller]\ndynamic = \"pid\"",
-            &["controller.dynamic", "artificial-constraint"],
+            &[
+                "`controller.dynamic` = \"pid\" is not allowed: it must be `factitious-force` or `artificial-constraint`",
+            ],
         ),
     ] {
         let path = scenario_with(dir.path(), |t| {

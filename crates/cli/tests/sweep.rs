@@ -166,7 +166,8 @@ fn shards_merge_into_the_unsharded_result() {
 #[test]
 fn a_diverging_run_is_recorded_and_the_others_go_on() {
     let dir = tempfile::tempdir().unwrap();
-    let grid = "[grid]\n\"solver.method\" = [\"bdf\", \"rk4\"]\n\"solver.step\" = [0.002]\n";
+    // RK4 is stable with the paper's gains below a step of about 1e-4 only.
+    let grid = "[grid]\n\"solver.method\" = [\"rk4\"]\n\"solver.step\" = [5e-5, 0.002]\n";
     setup(dir.path(), grid);
     let out = sweep(dir.path(), "res", &["--no-plots"]);
     assert!(!out.status.success());

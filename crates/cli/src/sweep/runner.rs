@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
-use mobman_sim::{Metrics, SimError};
+use mobman_sim::{Metrics, SimError, Simulation};
 use rayon::prelude::*;
 
 use super::spec::Sweep;
@@ -67,21 +67,14 @@ fn metric_names() -> Vec<String> {
         .collect()
 }
 
-/// One run, as its `results.csv` row and status. A panic inside the run marks it failed.
-fn run_one(sweep: &Sweep, index: usize) -> (Vec<String>, String) {
+/// One run of a built simulation, as its `results.csv` row and status. A panic inside the run
+/// marks it failed.
+fn run_one(sweep: &Sweep, index: usize, sim: &Simulation) -> (Vec<String>, String) {
     let start = Instant::now();
-    let outcome = catch_unwind(AssertUnwindSafe(|| -> Result<Metrics, (String, String)> {
-        let scenario = sweep
-            .scenario(index)
-            .map_err(|e| ("failed".into(), format!("{e:#}")))?;
-        let sim = scenario
-            .simulation()
-            .map_err(|e| ("failed".into(), e.to_string()))?;
-        match sim.run(|_| {}) {
-            Ok(summary) => Ok(summary.metrics),
-            Err(e @ SimError::Diverged { .. }) => Err(("diverged".into(), e.to_string())),
-            Err(e) => Err(("failed".into(), e.to_string())),
-        }
+    let outcome = catch_unwind(AssertUnwindSafe(|| match sim.run(|_| {}) {
+        Ok(summary) => Ok(summary.metrics),
+        Err(e @ SimError::Diverged { .. }) => Err(("diverged".to_string(), e.to_string())),
+        Err(e) => Err(("failed".to_string(), e.to_string())),
     }))
     .unwrap_or_else(|_| Err(("failed".into(), "internal error: the run panicked".into())));
     let mut row = vec![index.to_string()];
@@ -147,18 +140,6 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         pool = pool.num_threads(jobs);
     }
     let pool = pool.build().context("cannot start the worker threads")?;
-    // Every run is built and checked before the first one starts.
-    pool.install(|| {
-        (0..total).into_par_iter().try_for_each(|i| {
-            sweep
-                .scenario(i)?
-                .simulation()
-                .map(|_| ())
-                .map_err(anyhow::Error::from)
-        })
-    })
-    .with_context(|| format!("in sweep file {}", path.display()))?;
-
     let stem = path
         .file_stem()
         .map_or("sweep".into(), |s| s.to_string_lossy().into_owned());
@@ -166,7 +147,6 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(stem));
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let (results, partial) = (dir.join("results.csv"), dir.join("results.partial.csv"));
     let header = table::header(&sweep.keys(), &metric_names()).join(",");
     let keys = sweep.keys();
@@ -207,6 +187,25 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
             dir.display()
         );
     }
+    let remaining = &mine[done.len()..];
+    // Every run is built and checked before the first one starts. The runs still to do keep
+    // their simulation, so that each is built once; the others (done, or another shard's) are
+    // only checked.
+    let built = pool
+        .install(|| -> anyhow::Result<Vec<Simulation>> {
+            let built = remaining
+                .par_iter()
+                .map(|&i| sweep.simulation(i))
+                .collect::<anyhow::Result<Vec<_>>>()?;
+            (0..total)
+                .into_par_iter()
+                .filter(|i| remaining.binary_search(i).is_err())
+                .try_for_each(|i| sweep.simulation(i).map(drop))?;
+            Ok(built)
+        })
+        .with_context(|| format!("in sweep file {}", path.display()))?;
+
+    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     for (_, status) in &done {
         manifest.count(status);
     }
@@ -222,17 +221,20 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     if valid_bytes == 0 {
         writeln!(file, "{header}")?;
     }
-    let remaining = &mine[done.len()..];
+    let mut built = built.into_iter();
     let counter = AtomicUsize::new(done.len());
     let progress = !opts.quiet && std::io::stderr().is_terminal();
     let start = Instant::now();
     with_progress(progress, mine.len(), &counter, || -> anyhow::Result<()> {
         for batch in remaining.chunks(BATCH) {
+            // A batch's simulations are dropped with it.
+            let sims: Vec<Simulation> = built.by_ref().take(batch.len()).collect();
             let rows: Vec<(Vec<String>, String)> = pool.install(|| {
                 batch
                     .par_iter()
-                    .map(|&i| {
-                        let row = run_one(&sweep, i);
+                    .zip(&sims)
+                    .map(|(&i, sim)| {
+                        let row = run_one(&sweep, i, sim);
                         counter.fetch_add(1, Ordering::Relaxed);
                         row
                     })

@@ -1,14 +1,16 @@
 //! Sweep files: a base scenario, a Cartesian grid and random draws over dotted keys of the
 //! scenario schema, expanded into numbered runs.
 
-use std::path::Path;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
+use mobman_scenario::Scenario;
+use mobman_sim::{Simulation, standard_normal};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
+use serde::Deserialize;
 use toml::{Table, Value};
-
-use crate::scenario::Scenario;
 
 /// A distribution of a random key.
 #[derive(Clone, Debug, PartialEq)]
@@ -19,11 +21,46 @@ pub enum Draw {
     Normal { mean: f64, std: f64 },
 }
 
+/// A sweep file's own tables; the swept keys are checked against the base scenario.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    /// The base scenario file, relative to the sweep file.
+    base: PathBuf,
+    /// Dotted key → non-empty array of values.
+    #[serde(default)]
+    grid: BTreeMap<String, Value>,
+    random: Option<Random>,
+}
+
+/// `[random]`: `count` draws per grid point from the streams of `seed`, and the distributions.
+#[derive(Deserialize)]
+struct Random {
+    count: i64,
+    #[serde(default)]
+    seed: i64,
+    /// Dotted key → `{ min, max }` or `{ mean, std }`.
+    #[serde(flatten)]
+    draws: BTreeMap<String, Value>,
+}
+
+/// The keys a distribution may have; which pair it gives says which distribution it is.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DrawKeys {
+    min: Option<f64>,
+    max: Option<f64>,
+    mean: Option<f64>,
+    std: Option<f64>,
+}
+
 /// A loaded and checked sweep file.
 #[derive(Debug)]
 pub struct Sweep {
-    /// The base scenario with every default filled in.
-    base: Table,
+    /// The base scenario file's table, as written: each run starts from it.
+    written: Table,
+    /// The base scenario with every default filled in, as a table: it says which keys exist.
+    base: Value,
     /// Grid keys (alphabetical) and their values; the last key varies fastest.
     grid: Vec<(String, Vec<Value>)>,
     /// Draws per grid point (1 without `[random]`).
@@ -43,38 +80,21 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-fn number(v: &Value) -> Option<f64> {
-    match v {
-        Value::Float(f) => Some(*f),
-        Value::Integer(i) => Some(*i as f64),
-        _ => None,
-    }
-}
-
 fn parse_draw(key: &str, v: &Value) -> anyhow::Result<Draw> {
-    let Some(t) = v.as_table() else {
-        bail!("[random] `{key}` must be {{ min = .., max = .. }} or {{ mean = .., std = .. }}");
-    };
-    let field = |name: &str| t.get(name).and_then(number);
-    let mut names: Vec<&str> = t.keys().map(String::as_str).collect();
-    names.sort_unstable();
-    match (
-        names.as_slice(),
-        field("min"),
-        field("max"),
-        field("mean"),
-        field("std"),
-    ) {
-        (["max", "min"], Some(min), Some(max), _, _)
-            if min.is_finite() && max.is_finite() && min < max =>
-        {
-            Ok(Draw::Uniform { min, max })
-        }
-        (["mean", "std"], _, _, Some(mean), Some(std))
-            if mean.is_finite() && std.is_finite() && std >= 0.0 =>
-        {
-            Ok(Draw::Normal { mean, std })
-        }
+    let keys = DrawKeys::deserialize(v.clone()).ok();
+    match keys {
+        Some(DrawKeys {
+            min: Some(min),
+            max: Some(max),
+            mean: None,
+            std: None,
+        }) if min.is_finite() && max.is_finite() && min < max => Ok(Draw::Uniform { min, max }),
+        Some(DrawKeys {
+            min: None,
+            max: None,
+            mean: Some(mean),
+            std: Some(std),
+        }) if mean.is_finite() && std.is_finite() && std >= 0.0 => Ok(Draw::Normal { mean, std }),
         _ => bail!(
             "[random] `{key}` = {v} is not allowed: it must be {{ min = a, max = b }} with finite \
              a < b, or {{ mean = m, std = s }} with finite m and s ≥ 0"
@@ -82,45 +102,58 @@ fn parse_draw(key: &str, v: &Value) -> anyhow::Result<Draw> {
     }
 }
 
-/// Sets the dotted `key` (`table.key`, `.N` indexes an array from 0) in `root`, the fully
-/// resolved base scenario. Its tables and arrays must exist; a new leaf in an existing table is
-/// allowed (optional keys such as a trajectory's parameters) and checked by the scenario schema
-/// when the run is built.
-pub fn set_key(root: &mut Table, key: &str, value: Value) -> anyhow::Result<()> {
-    let parts: Vec<&str> = key.split('.').collect();
-    let (last, path) = parts.split_last().context("empty key")?;
-    let mut here: &mut Value = root
-        .get_mut(parts[0])
-        .filter(|_| !path.is_empty())
-        .map_or_else(|| Err(anyhow::anyhow!("unknown key `{key}`")), Ok)?;
-    for part in &path[1..] {
-        here = match here {
-            Value::Table(t) => t.get_mut(*part),
-            Value::Array(a) => part.parse::<usize>().ok().and_then(|i| a.get_mut(i)),
-            _ => None,
+/// Sets the dotted `key` (`table.key`, `.N` indexes an array from 0) in `written`, a scenario
+/// file's table, to `value`. The key must exist in `base`, the same scenario with its defaults
+/// filled in, except that a new leaf in an existing table is allowed (a key of another kind,
+/// say) and left to the scenario schema. What `written` lacks on the way is added: an empty
+/// table (its defaults are the schema's, so that a swept kind, `solver.method` = "rk4" say,
+/// does not inherit the keys of the base's kind) or the base's array.
+pub fn set_key(written: &mut Table, base: &Value, key: &str, value: Value) -> anyhow::Result<()> {
+    fn set(
+        here: &mut Value,
+        base: Option<&Value>,
+        parts: &[&str],
+        key: &str,
+        value: Value,
+    ) -> anyhow::Result<()> {
+        let Some((part, rest)) = parts.split_first() else {
+            if here.is_table() {
+                bail!("`{key}` is a table, not a key");
+            }
+            *here = value;
+            return Ok(());
+        };
+        match here {
+            Value::Table(t) => {
+                let below = base.and_then(|b| b.get(*part));
+                if !t.contains_key(*part) {
+                    let fresh = match below {
+                        Some(Value::Table(_)) => Value::Table(Table::new()),
+                        Some(other) => other.clone(),
+                        None if rest.is_empty() => Value::Boolean(false),
+                        None => bail!("unknown key `{key}` (no `{part}` there)"),
+                    };
+                    t.insert(part.to_string(), fresh);
+                }
+                set(&mut t[*part], below, rest, key, value)
+            }
+            Value::Array(a) => {
+                let len = a.len();
+                let Some(i) = part.parse::<usize>().ok().filter(|&i| i < len) else {
+                    bail!("`{key}`: index {part} is out of range (the array has {len} entries)");
+                };
+                set(&mut a[i], base.and_then(|b| b.get(i)), rest, key, value)
+            }
+            _ => bail!("unknown key `{key}` (no `{part}` there)"),
         }
-        .with_context(|| format!("unknown key `{key}` (no `{part}` there)"))?;
     }
-    let slot = match here {
-        // A new leaf is checked by the scenario schema when the run is built.
-        Value::Table(t) => t.entry(last.to_string()).or_insert(Value::Boolean(false)),
-        Value::Array(a) => {
-            let len = a.len();
-            last.parse::<usize>()
-                .ok()
-                .and_then(|i| a.get_mut(i))
-                .with_context(|| {
-                    format!("`{key}`: index {last} is out of range (the array has {len} entries)")
-                })?
-        }
-        _ => bail!("unknown key `{key}`"),
-    };
-    // Integers are fine where the schema holds a float.
-    *slot = match (&*slot, value) {
-        (Value::Float(_), Value::Integer(i)) => Value::Float(i as f64),
-        (_, v) => v,
-    };
-    Ok(())
+    let parts: Vec<&str> = key.split('.').collect();
+    let mut root = Value::Table(std::mem::take(written));
+    let result = set(&mut root, Some(base), &parts, key, value);
+    if let Value::Table(t) = root {
+        *written = t;
+    }
+    result
 }
 
 impl Sweep {
@@ -132,58 +165,44 @@ impl Sweep {
     }
 
     fn parse(path: &Path, text: &str) -> anyhow::Result<Self> {
-        let mut file: Table = toml::from_str(text)?;
-        if let Some(unknown) = file
-            .keys()
-            .find(|k| !["base", "grid", "random"].contains(&k.as_str()))
-        {
-            bail!("unknown key `{unknown}`: a sweep file has `base`, [grid] and [random]");
-        }
-        let base_name = file
-            .get("base")
-            .and_then(Value::as_str)
-            .context("`base` (the scenario file) is missing")?;
-        let base_path = path.parent().unwrap_or(Path::new(".")).join(base_name);
-        let scenario = Scenario::load(&base_path).context("base scenario")?;
-        let base = match Value::try_from(&scenario)? {
-            Value::Table(t) => t,
-            _ => bail!("base scenario is not a table"),
-        };
+        let file: File = toml::from_str(text)?;
+        let base_path = path.parent().unwrap_or(Path::new(".")).join(&file.base);
+        let base_text = std::fs::read_to_string(&base_path)
+            .with_context(|| format!("cannot read base scenario {}", base_path.display()))?;
+        let scenario = Scenario::parse(&base_text)
+            .map_err(|e| e.in_file(&base_path))
+            .context("base scenario")?;
+        let written: Table = base_text.parse()?;
+        let base = Value::try_from(&scenario)?;
 
         let mut grid = Vec::new();
-        if let Some(g) = file.remove("grid") {
-            let Value::Table(g) = g else {
-                bail!("[grid] must be a table")
-            };
-            for (key, values) in g {
-                match values {
-                    Value::Array(values) if !values.is_empty() => grid.push((key, values)),
-                    other => bail!(
-                        "[grid] `{key}` = {other} is not allowed: it must be a non-empty array"
-                    ),
+        for (key, values) in file.grid {
+            match values {
+                Value::Array(values) if !values.is_empty() => grid.push((key, values)),
+                other => {
+                    bail!("[grid] `{key}` = {other} is not allowed: it must be a non-empty array")
                 }
             }
         }
         let (mut count, mut seed, mut random) = (1, 0, Vec::new());
-        if let Some(r) = file.remove("random") {
-            let Value::Table(mut r) = r else {
-                bail!("[random] must be a table")
-            };
-            count = match r.remove("count") {
-                Some(Value::Integer(n)) if n >= 1 => n as usize,
-                other => {
-                    bail!("[random] `count` = {other:?} is not allowed: it must be an integer ≥ 1")
-                }
-            };
-            seed = match r.remove("seed") {
-                None => 0,
-                Some(Value::Integer(n)) if n >= 0 => n as u64,
-                Some(other) => {
-                    bail!("[random] `seed` = {other} is not allowed: it must be an integer ≥ 0")
-                }
-            };
-            for (key, v) in r {
-                random.push((key.clone(), parse_draw(&key, &v)?));
+        if let Some(r) = file.random {
+            count = usize::try_from(r.count)
+                .ok()
+                .filter(|&n| n >= 1)
+                .with_context(|| {
+                    format!(
+                        "[random] `count` = {} is not allowed: it must be an integer ≥ 1",
+                        r.count
+                    )
+                })?;
+            seed = u64::try_from(r.seed).with_context(|| {
+                format!(
+                    "[random] `seed` = {} is not allowed: it must be an integer ≥ 0",
+                    r.seed
+                )
+            })?;
+            for (key, v) in &r.draws {
+                random.push((key.clone(), parse_draw(key, v)?));
             }
         }
         if let Some((key, _)) = random
@@ -193,11 +212,13 @@ impl Sweep {
             bail!("`{key}` is both in [grid] and in [random]");
         }
         let canonical = format!(
-            "{}\n{file:?}\n{grid:?}\n{count} {seed} {random:?}",
-            toml::to_string(&base)?
+            "{}\n{:?}\n{grid:?}\n{count} {seed} {random:?}",
+            toml::to_string(&base)?,
+            file.base
         );
         let fingerprint = format!("{:016x}", fnv1a(canonical.as_bytes()));
         let sweep = Sweep {
+            written,
             base,
             grid,
             count,
@@ -206,9 +227,9 @@ impl Sweep {
             fingerprint,
         };
         // The keys' paths are checked once here; values when every run is built.
-        let mut probe = sweep.base.clone();
+        let mut probe = sweep.written.clone();
         for key in sweep.keys() {
-            set_key(&mut probe, &key, Value::Float(0.0))?;
+            set_key(&mut probe, &sweep.base, &key, Value::Float(0.0))?;
         }
         Ok(sweep)
     }
@@ -246,29 +267,31 @@ impl Sweep {
         for (_, draw) in &self.random {
             let x = match *draw {
                 Draw::Uniform { min, max } => min + (max - min) * rng.random::<f64>(),
-                Draw::Normal { mean, std } => {
-                    // Box-Muller; 1 − u lies in (0, 1], so the logarithm is finite.
-                    let (u1, u2) = (1.0 - rng.random::<f64>(), rng.random::<f64>());
-                    mean + std * (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-                }
+                Draw::Normal { mean, std } => mean + std * standard_normal(&mut rng),
             };
             values.push(Value::Float(x));
         }
         values
     }
 
-    /// The checked scenario of run `index`; errors name the run and its swept values.
+    /// The scenario of run `index`, its schema checked (its values are checked as its
+    /// simulation is built).
     pub fn scenario(&self, index: usize) -> anyhow::Result<Scenario> {
-        let values = self.values(index);
-        let mut table = self.base.clone();
-        for (key, value) in self.keys().iter().zip(&values) {
-            set_key(&mut table, key, value.clone())?;
+        let mut table = self.written.clone();
+        for (key, value) in self.keys().iter().zip(self.values(index)) {
+            set_key(&mut table, &self.base, key, value)?;
         }
-        Scenario::from_table(table).with_context(|| {
+        Ok(Scenario::from_toml(&table)?)
+    }
+
+    /// The checked simulation of run `index`; errors name the run and its swept values.
+    pub fn simulation(&self, index: usize) -> anyhow::Result<Simulation> {
+        let simulation = self.scenario(index).and_then(|s| Ok(s.simulation()?));
+        simulation.with_context(|| {
             let assignments: Vec<String> = self
                 .keys()
                 .iter()
-                .zip(&values)
+                .zip(self.values(index))
                 .map(|(k, v)| format!("{k} = {v}"))
                 .collect();
             format!("run {index} ({})", assignments.join(", "))
@@ -279,13 +302,11 @@ impl Sweep {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use mobman_scenario::{Dynamic, SolverSection};
     use proptest::prelude::*;
 
-    fn base() -> Table {
-        match Value::try_from(Scenario::default()).unwrap() {
-            Value::Table(t) => t,
-            _ => unreachable!(),
-        }
+    fn base() -> Value {
+        Value::try_from(Scenario::default()).unwrap()
     }
 
     /// Every scenario and sweep file shipped in `scenarios/` loads, and every run of every
@@ -323,10 +344,9 @@ mod tests {
                 vec![0, sweep.len() - 1]
             };
             for i in runs {
-                let scenario = sweep.scenario(i).unwrap();
-                scenario
-                    .simulation()
-                    .unwrap_or_else(|e| panic!("{} run {i}: {e}", path.display()));
+                sweep
+                    .simulation(i)
+                    .unwrap_or_else(|e| panic!("{} run {i}: {e:#}", path.display()));
             }
         }
         assert!(paths.len() >= 10 && sweeps >= 5, "{paths:?}");
@@ -334,13 +354,16 @@ mod tests {
 
     #[test]
     fn dotted_keys_reach_tables_and_array_entries() {
-        let mut t = base();
-        set_key(&mut t, "controller.kd", Value::Integer(100)).unwrap();
-        set_key(&mut t, "arm.link_masses.3", Value::Float(1.5)).unwrap();
-        let s = Scenario::from_table(t).unwrap();
-        assert_eq!(s.controller.kd, 100.0);
+        // A file that leaves everything out: the tables and arrays come from the base.
+        let mut t = Table::new();
+        set_key(&mut t, &base(), "controller.kd", Value::Integer(100)).unwrap();
+        set_key(&mut t, &base(), "arm.link_masses.3", Value::Float(1.5)).unwrap();
+        set_key(&mut t, &base(), "duration", Value::Float(2.0)).unwrap();
+        let s = Scenario::from_toml(&t).unwrap();
+        assert_eq!(s.controller.dynamic, Dynamic::FactitiousForce { kd: 100.0 });
         assert_eq!(s.arm.link_masses, [3.0, 2.0, 1.0, 1.5]);
-        let mut t = base();
+        assert_eq!(s.duration, 2.0);
+        let mut t = Table::new();
         for bad in [
             "controller",
             "nothing.kd",
@@ -348,15 +371,43 @@ mod tests {
             "arm.link_masses.x.y",
             "duration.x",
         ] {
-            assert!(set_key(&mut t, bad, Value::Float(1.0)).is_err(), "{bad}");
+            assert!(
+                set_key(&mut t, &base(), bad, Value::Float(1.0)).is_err(),
+                "{bad}"
+            );
         }
         // An unknown leaf in a known table is caught by the schema.
-        set_key(&mut t, "controller.kx", Value::Float(1.0)).unwrap();
+        set_key(&mut t, &base(), "controller.kx", Value::Float(1.0)).unwrap();
+        let e = Scenario::from_toml(&t).unwrap_err().to_string();
+        assert!(e.contains("`controller.kx`: unknown key"), "{e}");
+    }
+
+    /// A swept kind starts from the keys written in the base file, not from the defaults of
+    /// the base's kind: `solver.method = "rk4"` must not inherit BDF's `rtol`.
+    #[test]
+    fn a_swept_kind_takes_its_own_defaults() {
+        let mut t = Table::new();
+        set_key(&mut t, &base(), "solver.method", Value::from("rk4")).unwrap();
+        set_key(
+            &mut t,
+            &base(),
+            "controller.dynamic",
+            Value::from("artificial-constraint"),
+        )
+        .unwrap();
+        let s = Scenario::from_toml(&t).unwrap();
+        assert_eq!(s.solver, SolverSection::Rk4 { step: 5e-5 });
+        assert_eq!(
+            s.controller.dynamic,
+            Dynamic::ArtificialConstraint { kd: 300.0, x0: 0.2 }
+        );
+        // A key written for the base's kind stays, and is an error for the other kind.
+        let mut t: Table = "[solver]\nmethod = \"bdf\"\nrtol = 1e-8\n".parse().unwrap();
+        set_key(&mut t, &base(), "solver.method", Value::from("rk4")).unwrap();
+        let e = Scenario::from_toml(&t).unwrap_err().to_string();
         assert!(
-            Scenario::from_table(t)
-                .unwrap_err()
-                .to_string()
-                .contains("kx")
+            e.contains("`solver.rtol`: unknown key for method = \"rk4\""),
+            "{e}"
         );
     }
 
@@ -382,6 +433,7 @@ mod tests {
             Draw::Uniform { min: 0.2, max: 0.8 },
         )];
         Sweep {
+            written: Table::new(),
             base: base(),
             grid,
             count,
