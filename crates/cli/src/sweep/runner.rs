@@ -67,14 +67,27 @@ fn metric_names() -> Vec<String> {
         .collect()
 }
 
-/// One run of a built simulation, as its `results.csv` row and status. A panic inside the run
-/// marks it failed.
-fn run_one(sweep: &Sweep, index: usize, sim: &Simulation) -> (Vec<String>, String) {
+/// Simulations the check before the first run keeps for the runs (about 1.2 kB each): up to
+/// this many runs to do, each is built once; a larger shard builds each again when it runs
+/// rather than hold them all.
+const KEEP: usize = 100_000;
+
+/// One run, with its simulation if it was kept, as its `results.csv` row and status. A panic
+/// inside the run marks it failed.
+fn run_one(sweep: &Sweep, index: usize, kept: Option<Simulation>) -> (Vec<String>, String) {
     let start = Instant::now();
-    let outcome = catch_unwind(AssertUnwindSafe(|| match sim.run(|_| {}) {
-        Ok(summary) => Ok(summary.metrics),
-        Err(e @ SimError::Diverged { .. }) => Err(("diverged".to_string(), e.to_string())),
-        Err(e) => Err(("failed".to_string(), e.to_string())),
+    let outcome = catch_unwind(AssertUnwindSafe(|| {
+        let sim = match kept {
+            Some(sim) => sim,
+            None => sweep
+                .simulation(index)
+                .map_err(|e| ("failed".to_string(), format!("{e:#}")))?,
+        };
+        match sim.run(|_| {}) {
+            Ok(summary) => Ok(summary.metrics),
+            Err(e @ SimError::Diverged { .. }) => Err(("diverged".to_string(), e.to_string())),
+            Err(e) => Err(("failed".to_string(), e.to_string())),
+        }
     }))
     .unwrap_or_else(|_| Err(("failed".into(), "internal error: the run panicked".into())));
     let mut row = vec![index.to_string()];
@@ -189,13 +202,14 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     }
     let remaining = &mine[done.len()..];
     // Every run is built and checked before the first one starts. The runs still to do keep
-    // their simulation, so that each is built once; the others (done, or another shard's) are
-    // only checked.
+    // their simulation (up to KEEP of them), so that each is built once; the others (done, or
+    // another shard's) are only checked.
+    let keep = remaining.len() <= KEEP;
     let built = pool
-        .install(|| -> anyhow::Result<Vec<Simulation>> {
+        .install(|| -> anyhow::Result<Vec<Option<Simulation>>> {
             let built = remaining
                 .par_iter()
-                .map(|&i| sweep.simulation(i))
+                .map(|&i| sweep.simulation(i).map(|sim| keep.then_some(sim)))
                 .collect::<anyhow::Result<Vec<_>>>()?;
             (0..total)
                 .into_par_iter()
@@ -228,11 +242,11 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     with_progress(progress, mine.len(), &counter, || -> anyhow::Result<()> {
         for batch in remaining.chunks(BATCH) {
             // A batch's simulations are dropped with it.
-            let sims: Vec<Simulation> = built.by_ref().take(batch.len()).collect();
+            let sims: Vec<Option<Simulation>> = built.by_ref().take(batch.len()).collect();
             let rows: Vec<(Vec<String>, String)> = pool.install(|| {
                 batch
                     .par_iter()
-                    .zip(&sims)
+                    .zip(sims)
                     .map(|(&i, sim)| {
                         let row = run_one(&sweep, i, sim);
                         counter.fetch_add(1, Ordering::Relaxed);
