@@ -12,6 +12,7 @@ mod atomic;
 mod figures;
 mod inspect;
 mod plot;
+mod progress;
 mod report;
 mod run;
 mod scenario;

@@ -1,14 +1,14 @@
 //! `mobman run`: one closed-loop simulation, written as CSV, JSON and plots.
 
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use mobman_sim::Sample;
 use serde_json::json;
 
 use crate::atomic::{AtomicFile, write_atomic};
+use crate::progress::Progress;
 use crate::report::{
     metrics_json, push_csv_numbers, solver_json, trajectory_header, trajectory_row,
 };
@@ -27,37 +27,11 @@ pub struct RunOptions<'a> {
     pub quiet: bool,
 }
 
-/// Progress on a terminal: simulated time against the duration, at most ten times a second.
-struct Progress {
-    enabled: bool,
-    duration: f64,
-    last: Instant,
-}
-
-impl Progress {
-    fn tick(&mut self, t: f64) {
-        if self.enabled && self.last.elapsed() > Duration::from_millis(100) {
-            self.last = Instant::now();
-            eprint!("\r  simulating: t = {t:7.2} s of {:.2} s", self.duration);
-        }
-    }
-
-    fn finish(&self) {
-        if self.enabled {
-            eprint!("\r{:60}\r", "");
-        }
-    }
-}
-
-/// Rows between two background flushes of trajectory.csv (about 1 MB).
-const WRITEBACK_ROWS: usize = 1400;
-
 /// `trajectory.csv` being written, a row per sample as the samples arrive; the samples are kept
 /// for the plots if there are to be plots.
 struct TrajectoryWriter {
     file: AtomicFile,
     line: Vec<u8>,
-    rows: usize,
     /// `None` without plots: 6,000 samples take 2.7 MB.
     samples: Option<Vec<Sample>>,
 }
@@ -72,7 +46,6 @@ impl TrajectoryWriter {
         Ok(Self {
             file,
             line: Vec::with_capacity(1024),
-            rows: 0,
             samples: keep.map(Vec::with_capacity),
         })
     }
@@ -83,10 +56,6 @@ impl TrajectoryWriter {
         self.file.write_all(&self.line)?;
         if let Some(samples) = &mut self.samples {
             samples.push(*s);
-        }
-        self.rows += 1;
-        if self.rows % WRITEBACK_ROWS == 0 {
-            self.file.flush_in_background()?;
         }
         Ok(())
     }
@@ -109,11 +78,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     std::fs::create_dir_all(&dir)
         .with_context(|| format!("cannot create output directory {}", dir.display()))?;
 
-    let mut progress = Progress {
-        enabled: !opts.quiet && std::io::stderr().is_terminal(),
-        duration: sim.duration,
-        last: Instant::now(),
-    };
+    let mut progress = Progress::new(opts.quiet);
     // trajectory.csv is written, on the thread that evaluates the samples, while the
     // integration goes on; it is renamed into place only if the run finishes.
     let trajectory_path = dir.join("trajectory.csv");
@@ -121,7 +86,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     let mut writer = TrajectoryWriter::create(&trajectory_path, keep)?;
     let mut write_error = None;
     let result = sim.run_overlapped(|s| {
-        progress.tick(s.t);
+        progress.show(|| format!("simulating: t = {:7.2} s of {:.2} s", s.t, sim.duration));
         if write_error.is_none() {
             write_error = writer.push(s).err();
         }
@@ -153,9 +118,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         return Err(e).with_context(|| format!("cannot write {}", trajectory_path.display()));
     }
     let TrajectoryWriter { file, samples, .. } = writer;
-    // The summary is written while the trajectory it replaces is freed; syncing the directory
-    // for it makes both renames durable.
-    let trajectory = file.prepare()?.rename()?;
+    file.commit()?;
     let report = json!({
         "status": "ok",
         "scenario": scenario_json,
@@ -163,7 +126,6 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         "metrics": metrics_json(&summary.metrics),
     });
     write_json(&dir.join("summary.json"), &report)?;
-    trajectory.finish_synced();
     if let Some(samples) = samples {
         figures::write_all(&dir, &samples)?;
     }

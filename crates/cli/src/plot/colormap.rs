@@ -1,4 +1,5 @@
-//! Heat maps: coloured cells over a grid, the colour bar beside them and matplotlib's viridis.
+//! Heat maps: coloured cells over a grid in matplotlib's viridis (plotters' `ViridisRGB`), and
+//! the colour bar beside them.
 
 use anyhow::Result;
 use plotters::coord::Shift;
@@ -46,7 +47,7 @@ impl Figure for Heatmap<'_> {
             .flat_map(|(iy, row)| row.iter().enumerate().map(move |(ix, &v)| (ix, iy, v)));
         chart.draw_series(cells.map(|(ix, iy, v)| {
             let color = if usable(v) {
-                viridis((v - c.start) / (c.end - c.start))
+                ViridisRGB.get_color_normalized(v, c.start, c.end)
             } else {
                 FAILED_GREY
             };
@@ -84,7 +85,7 @@ fn colorbar<DB: Backend>(area: &DrawingArea<DB, Shift>, c: &Axis, any_failed: bo
     const STEPS: usize = 128;
     let (lo, step) = (c.range.start, (c.range.end - c.range.start) / STEPS as f64);
     chart.draw_series((0..STEPS).map(|i| {
-        let color = viridis((i as f64 + 0.5) / STEPS as f64);
+        let color = ViridisRGB.get_color((i as f64 + 0.5) / STEPS as f64);
         let (y0, y1) = (lo + i as f64 * step, lo + (i + 1) as f64 * step);
         Rectangle::new([(0.0, y0), (1.0, y1)], color.filled())
     }))?;
@@ -138,27 +139,6 @@ fn cell_edges(centres: &[f64]) -> Vec<f64> {
     }
 }
 
-/// matplotlib's viridis at `t` in `[0, 1]`, interpolated between nine samples.
-fn viridis(t: f64) -> RGBColor {
-    const STOPS: [(u8, u8, u8); 9] = [
-        (68, 1, 84),
-        (72, 40, 120),
-        (62, 73, 137),
-        (49, 104, 142),
-        (38, 130, 142),
-        (31, 158, 137),
-        (53, 183, 121),
-        (110, 206, 88),
-        (253, 231, 37),
-    ];
-    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) } * 8.0;
-    let i = (t.floor() as usize).min(7);
-    let f = t - i as f64;
-    let mix = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
-    let ((r0, g0, b0), (r1, g1, b1)) = (STOPS[i], STOPS[i + 1]);
-    RGBColor(mix(r0, r1), mix(g0, g1), mix(b0, b1))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -168,8 +148,32 @@ mod tests {
         assert_eq!(cell_edges(&[1.0, 2.0, 4.0]), [0.5, 1.5, 3.0, 5.0]);
         assert_eq!(cell_edges(&[2.0]), [1.8, 2.2]);
         assert!(cell_edges(&[]).is_empty());
-        assert_eq!(viridis(0.0), RGBColor(68, 1, 84));
-        assert_eq!(viridis(1.0), RGBColor(253, 231, 37));
-        assert_eq!(viridis(f64::NAN), viridis(0.0));
+    }
+
+    #[test]
+    fn plotters_viridis_is_matplotlibs() {
+        // matplotlib's viridis at 0, 0.1, ..., 1 (#440154 ... #fde725); plotters interpolates
+        // between eight of its colours, within 13 of every channel here (the hand-written map
+        // it replaced was 50 off at 0.9).
+        let reference = [
+            0x440154, 0x482475, 0x414487, 0x355f8d, 0x2a788e, 0x21918c, 0x22a884, 0x44bf70,
+            0x7ad151, 0xbddf26, 0xfde725,
+        ];
+        for (i, hex) in reference.into_iter().enumerate() {
+            let RGBColor(r, g, b) = ViridisRGB.get_color(i as f64 / 10.0);
+            let channels = [(r, hex >> 16), (g, (hex >> 8) & 0xff), (b, hex & 0xff)];
+            for (got, want) in channels {
+                assert!(
+                    got.abs_diff(want as u8) <= 13,
+                    "at {i}/10: {r}, {g}, {b} vs {hex:06x}"
+                );
+            }
+        }
+        // Beyond the ends, the ends.
+        assert_eq!(
+            ViridisRGB.get_color(-0.5_f64),
+            ViridisRGB.get_color(0.0_f64)
+        );
+        assert_eq!(ViridisRGB.get_color(1.5_f64), ViridisRGB.get_color(1.0_f64));
     }
 }

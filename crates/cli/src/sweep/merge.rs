@@ -1,7 +1,7 @@
 //! `mobman merge`: the shards of one sweep joined into one `results.csv`.
 
 use std::fs::File;
-use std::io::{BufRead, BufReader, Lines};
+use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
@@ -9,10 +9,10 @@ use anyhow::{Context, bail};
 use super::table::{self, Manifest};
 use crate::atomic::write_atomic;
 
-fn lines(dir: &Path) -> anyhow::Result<Lines<BufReader<File>>> {
+fn rows(dir: &Path) -> anyhow::Result<csv::StringRecordsIntoIter<BufReader<File>>> {
     let path = dir.join("results.csv");
     let file = File::open(&path).with_context(|| format!("cannot open {}", path.display()))?;
-    Ok(BufReader::new(file).lines())
+    Ok(table::reader(BufReader::new(file)).into_records())
 }
 
 /// Joins the shard directories `dirs` into `out`; checks that they are all shards of one
@@ -60,7 +60,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, no_plots: bool) -> anyhow::Result<bool>
     let order: Vec<usize> = by_shard.into_iter().flatten().collect();
     let mut readers: Vec<_> = order
         .iter()
-        .map(|&i| lines(&dirs[i]))
+        .map(|&i| rows(&dirs[i]))
         .collect::<anyhow::Result<_>>()?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
 
@@ -80,29 +80,26 @@ pub fn run(dirs: &[PathBuf], out: &Path, no_plots: bool) -> anyhow::Result<bool>
             }
         }
         let header = header.unwrap_or_default();
-        let status_column = header
-            .split(',')
-            .position(|c| c == "status")
-            .context("no status column")?;
-        writeln!(w, "{header}")?;
+        let status_column = table::column(&header, "status")?;
+        let mut w = table::writer(w);
+        w.write_record(&header)?;
         // Shard K holds the runs i ≡ K − 1 (mod N), in order: the merged order is round robin.
         for run in 0..first.runs {
             let k = run % n;
-            let line = readers[k]
+            let shard = dirs[order[k]].display();
+            let row = readers[k]
                 .next()
-                .with_context(|| format!("{} ends before run {run}", dirs[order[k]].display()))??;
-            let fields = table::split(&line).context("unreadable row")?;
-            if fields[0].parse::<usize>().ok() != Some(run) {
-                bail!(
-                    "{}: expected run {run}, found `{}`",
-                    dirs[order[k]].display(),
-                    fields[0]
-                );
+                .with_context(|| format!("{shard} ends before run {run}"))??;
+            if row.len() != header.len() {
+                bail!("{shard}: run {run} has {} columns", row.len());
             }
-            merged.count(&fields[status_column]);
-            writeln!(w, "{line}")?;
+            if row[0].parse::<usize>().ok() != Some(run) {
+                bail!("{shard}: expected run {run}, found `{}`", &row[0]);
+            }
+            merged.count(&row[status_column]);
+            w.write_record(&row)?;
         }
-        Ok(())
+        Ok(w.flush()?)
     })?;
     merged.complete = true;
     merged.write(out)?;
@@ -118,4 +115,67 @@ pub fn run(dirs: &[PathBuf], out: &Path, no_plots: bool) -> anyhow::Result<bool>
         out.display()
     );
     Ok(merged.ok == merged.runs)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A complete shard `k` of `n` of a sweep of `runs` runs whose messages are `messages[run]`.
+    fn shard(dir: &Path, k: usize, n: usize, messages: &[&str]) {
+        std::fs::create_dir_all(dir).unwrap();
+        let header = table::header(&["controller.kd".into()], &["m".into()]);
+        let mut w = table::writer(Vec::new());
+        w.write_record(&header).unwrap();
+        for (run, message) in messages.iter().enumerate().skip(k - 1).step_by(n) {
+            let run = run.to_string();
+            w.write_record([run.as_str(), "100", "diverged", message, "", "0.5"])
+                .unwrap();
+        }
+        std::fs::write(dir.join("results.csv"), w.into_inner().unwrap()).unwrap();
+        let manifest = Manifest {
+            fingerprint: "f".into(),
+            sweep: "s.toml".into(),
+            runs: messages.len(),
+            shard: [k, n],
+            grid_keys: vec!["controller.kd".into()],
+            random_keys: Vec::new(),
+            complete: true,
+            ok: 0,
+            diverged: 0,
+            failed: 0,
+        };
+        manifest.write(dir).unwrap();
+    }
+
+    #[test]
+    fn messages_with_line_breaks_commas_and_quotes_merge_unchanged() {
+        let dir = tempfile::tempdir().unwrap();
+        let messages = [
+            "diverged at t = 1 s, q = [1, 2]",
+            "two\nlines",
+            "a \"quoted\" word",
+            "",
+            "\r\n,\"",
+        ];
+        shard(&dir.path().join("all"), 1, 1, &messages);
+        let shards: Vec<PathBuf> = (1..=2).map(|k| dir.path().join(format!("s{k}"))).collect();
+        for (k, d) in shards.iter().enumerate() {
+            shard(d, k + 1, 2, &messages);
+        }
+        let out = dir.path().join("merged");
+        assert!(!run(&shards, &out, true).unwrap(), "no run is ok");
+        let merged = std::fs::read(out.join("results.csv")).unwrap();
+        assert_eq!(
+            merged,
+            std::fs::read(dir.path().join("all/results.csv")).unwrap()
+        );
+        let rows: Vec<csv::StringRecord> = table::reader(merged.as_slice())
+            .into_records()
+            .map(Result::unwrap)
+            .collect();
+        let back: Vec<&str> = rows[1..].iter().map(|r| &r[3]).collect();
+        assert_eq!(back, messages);
+        assert_eq!(Manifest::read(&out).unwrap().diverged, messages.len());
+    }
 }

@@ -1,9 +1,8 @@
 //! Figures of a sweep: the RMS position error against the swept keys.
 
-use std::io::{BufRead, BufReader};
 use std::path::Path;
 
-use anyhow::Context;
+use anyhow::{Context, bail};
 
 use super::table::{self, Manifest};
 use crate::plot::{self, Heatmap, LineChart, Scatter, Series};
@@ -69,27 +68,27 @@ fn read(dir: &Path, keys: &[String]) -> anyhow::Result<(Vec<KeyAxis>, Vec<f64>)>
     let path = dir.join("results.csv");
     let file =
         std::fs::File::open(&path).with_context(|| format!("cannot open {}", path.display()))?;
-    let mut lines = BufReader::new(file).lines();
-    let header = table::split(&lines.next().context("empty results")??).context("bad header")?;
-    let column = |name: &str| {
-        header
-            .iter()
-            .position(|h| h == name)
-            .with_context(|| format!("no column {name}"))
-    };
+    let mut rows = table::reader(std::io::BufReader::new(file)).into_records();
+    let header = rows.next().context("empty results")??;
     let key_columns: Vec<usize> = keys
         .iter()
-        .map(|k| column(k))
+        .map(|k| table::column(&header, k))
         .collect::<anyhow::Result<_>>()?;
-    let (status, metric) = (column("status")?, column(METRIC)?);
+    let (status, metric) = (
+        table::column(&header, "status")?,
+        table::column(&header, METRIC)?,
+    );
     let mut texts: Vec<Vec<String>> = vec![Vec::new(); keys.len()];
     let mut metrics = Vec::new();
-    for line in lines {
-        let f = table::split(&line?).context("bad row")?;
-        for (t, &c) in texts.iter_mut().zip(&key_columns) {
-            t.push(f[c].clone());
+    for row in rows {
+        let f = row?;
+        if f.len() != header.len() {
+            bail!("{}: a row of {} columns", path.display(), f.len());
         }
-        metrics.push(if f[status] == "ok" {
+        for (t, &c) in texts.iter_mut().zip(&key_columns) {
+            t.push(f[c].to_string());
+        }
+        metrics.push(if &f[status] == "ok" {
             f[metric].parse().unwrap_or(f64::NAN)
         } else {
             f64::NAN

@@ -2,11 +2,11 @@
 //! shardable.
 
 use std::fs::OpenOptions;
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use anyhow::{Context, bail};
 use mobman_sim::{Metrics, SimError};
@@ -14,6 +14,7 @@ use rayon::prelude::*;
 
 use super::spec::Sweep;
 use super::table::{self, Manifest};
+use crate::progress::{PERIOD, Progress};
 use crate::report::metric_fields;
 
 /// `K/N`: run only the runs `i` with `i % N == K − 1`.
@@ -97,7 +98,7 @@ fn run_one(sweep: &Sweep, index: usize) -> (Vec<String>, String) {
             "ok".to_string()
         }
         Err((status, message)) => {
-            row.extend([status.clone(), table::field(&message)]);
+            row.extend([status.clone(), message]);
             row.extend(metric_names().iter().map(|_| String::new()));
             status
         }
@@ -106,14 +107,14 @@ fn run_one(sweep: &Sweep, index: usize) -> (Vec<String>, String) {
     (row, status)
 }
 
-/// Progress on a terminal: runs done, rate and remaining time, while `work` runs.
+/// Progress (runs done, rate and remaining time) while `work` runs.
 fn with_progress<T>(
-    enabled: bool,
+    mut progress: Progress,
     total: usize,
     done: &AtomicUsize,
     work: impl FnOnce() -> T,
 ) -> T {
-    if !enabled {
+    if !progress.enabled() {
         return work();
     }
     let finished = AtomicBool::new(false);
@@ -121,13 +122,15 @@ fn with_progress<T>(
     std::thread::scope(|scope| {
         scope.spawn(|| {
             while !finished.load(Ordering::Relaxed) {
-                std::thread::sleep(Duration::from_millis(200));
-                let n = done.load(Ordering::Relaxed);
-                let rate = n as f64 / start.elapsed().as_secs_f64().max(1e-9);
-                let eta = (total - n.min(total)) as f64 / rate.max(1e-9);
-                eprint!("\r  runs {n}/{total}  {rate:.1}/s  ETA {eta:.0} s   ");
+                std::thread::sleep(PERIOD);
+                progress.show(|| {
+                    let n = done.load(Ordering::Relaxed);
+                    let rate = n as f64 / start.elapsed().as_secs_f64().max(1e-9);
+                    let eta = (total - n.min(total)) as f64 / rate.max(1e-9);
+                    format!("runs {n}/{total}  {rate:.1}/s  ETA {eta:.0} s")
+                });
             }
-            eprint!("\r{:60}\r", "");
+            progress.finish();
         });
         let result = work();
         finished.store(true, Ordering::Relaxed);
@@ -168,7 +171,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         .unwrap_or_else(|| Path::new("out").join(stem));
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let (results, partial) = (dir.join("results.csv"), dir.join("results.partial.csv"));
-    let header = table::header(&sweep.keys(), &metric_names()).join(",");
+    let header = table::header(&sweep.keys(), &metric_names());
     let keys = sweep.keys();
     let (grid_keys, random_keys) = keys.split_at(sweep.grid_dims());
     let mut manifest = Manifest {
@@ -198,8 +201,10 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
             report(&old, opts.quiet);
             return Ok(old.ok == old.runs_in_shard());
         }
-        if let Ok(text) = std::fs::read_to_string(&partial) {
-            (valid_bytes, done) = table::finished_rows(&text, &header, &mine)?;
+        match std::fs::read(&partial) {
+            Ok(bytes) => (valid_bytes, done) = table::finished_rows(&bytes, &header, &mine)?,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(e).with_context(|| format!("cannot read {}", partial.display())),
         }
     } else if results.exists() || partial.exists() {
         bail!(
@@ -220,35 +225,41 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     // Drop a row a crash cut short, then continue after the finished ones.
     file.set_len(valid_bytes as u64)?;
     if valid_bytes == 0 {
-        writeln!(file, "{header}")?;
+        let mut w = table::writer(&mut file);
+        w.write_record(&header)?;
+        w.flush()?;
     }
     let remaining = &mine[done.len()..];
     let counter = AtomicUsize::new(done.len());
-    let progress = !opts.quiet && std::io::stderr().is_terminal();
     let start = Instant::now();
-    with_progress(progress, mine.len(), &counter, || -> anyhow::Result<()> {
-        for batch in remaining.chunks(BATCH) {
-            let rows: Vec<(Vec<String>, String)> = pool.install(|| {
-                batch
-                    .par_iter()
-                    .map(|&i| {
-                        let row = run_one(&sweep, i);
-                        counter.fetch_add(1, Ordering::Relaxed);
-                        row
-                    })
-                    .collect()
-            });
-            let mut text = Vec::new();
-            for (row, status) in &rows {
-                table::write_line(&mut text, row)?;
-                manifest.count(status);
+    with_progress(
+        Progress::new(opts.quiet),
+        mine.len(),
+        &counter,
+        || -> anyhow::Result<()> {
+            for batch in remaining.chunks(BATCH) {
+                let rows: Vec<(Vec<String>, String)> = pool.install(|| {
+                    batch
+                        .par_iter()
+                        .map(|&i| {
+                            let row = run_one(&sweep, i);
+                            counter.fetch_add(1, Ordering::Relaxed);
+                            row
+                        })
+                        .collect()
+                });
+                let mut text = table::writer(Vec::new());
+                for (row, status) in &rows {
+                    text.write_record(row)?;
+                    manifest.count(status);
+                }
+                file.write_all(&text.into_inner()?)?;
+                file.sync_data()
+                    .with_context(|| format!("cannot flush {}", partial.display()))?;
             }
-            file.write_all(&text)?;
-            file.sync_data()
-                .with_context(|| format!("cannot flush {}", partial.display()))?;
-        }
-        Ok(())
-    })?;
+            Ok(())
+        },
+    )?;
     drop(file);
     std::fs::rename(&partial, &results).with_context(|| {
         format!(

@@ -1,7 +1,7 @@
 //! The files of a sweep directory: `sweep.json` (what the sweep is, whether it is complete) and
 //! the rows of `results.csv` (one per run, ordered by run index).
 
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::Path;
 
 use anyhow::{Context, bail};
@@ -84,18 +84,6 @@ pub fn header(keys: &[String], metrics: &[String]) -> Vec<String> {
     h
 }
 
-/// A CSV field: quoted when it holds a comma, a quote or a line break.
-pub fn field(text: &str) -> String {
-    if text.contains([',', '"', '\n', '\r']) {
-        format!(
-            "\"{}\"",
-            text.replace('"', "\"\"").replace(['\n', '\r'], " ")
-        )
-    } else {
-        text.to_string()
-    }
-}
-
 /// A number as a CSV field: the shortest text that reads back to the same `f64`.
 pub fn number_field(v: f64) -> String {
     zmij::Buffer::new().format(v).to_string()
@@ -105,42 +93,32 @@ pub fn number_field(v: f64) -> String {
 pub fn value_field(v: &Value) -> String {
     match v {
         Value::Float(f) => number_field(*f),
-        Value::String(s) => field(s),
-        other => field(&other.to_string()),
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
     }
 }
 
-/// Splits one CSV line (without its line break) into fields, undoing [`field`]'s quoting.
-pub fn split(line: &str) -> Option<Vec<String>> {
-    let mut fields = Vec::new();
-    let mut chars = line.chars().peekable();
-    loop {
-        let mut f = String::new();
-        if chars.peek() == Some(&'"') {
-            chars.next();
-            loop {
-                match chars.next()? {
-                    '"' if chars.peek() == Some(&'"') => {
-                        chars.next();
-                        f.push('"');
-                    }
-                    '"' => break,
-                    c => f.push(c),
-                }
-            }
-        }
-        while let Some(&c) = chars.peek() {
-            if c == ',' {
-                break;
-            }
-            f.push(c);
-            chars.next();
-        }
-        fields.push(f);
-        if chars.next().is_none() {
-            return Some(fields);
-        }
-    }
+/// A CSV writer of `results.csv` rows: RFC 4180 quoting where a field needs it (a comma, a
+/// quote, a line break), `\n` after each row, so that [`reader`] gives back every field exactly.
+pub fn writer<W: Write>(out: W) -> csv::Writer<W> {
+    csv::WriterBuilder::new().from_writer(out)
+}
+
+/// A CSV reader of `results.csv`, header included among the records; rows of any length (the
+/// callers check it).
+pub fn reader<R: Read>(input: R) -> csv::Reader<R> {
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(input)
+}
+
+/// The index of column `name` in `header`.
+pub fn column(header: &csv::StringRecord, name: &str) -> anyhow::Result<usize> {
+    header
+        .iter()
+        .position(|h| h == name)
+        .with_context(|| format!("no column {name}"))
 }
 
 /// The finished rows at the start of a partial results file: `(bytes that hold complete,
@@ -148,75 +126,135 @@ pub fn split(line: &str) -> Option<Vec<String>> {
 /// has every column, an index among `expected` in order, and a known status: a row cut short
 /// by a crash is never taken for a finished one.
 pub fn finished_rows(
-    text: &str,
-    header: &str,
+    bytes: &[u8],
+    header: &[String],
     expected: &[usize],
 ) -> anyhow::Result<(usize, Vec<(usize, String)>)> {
-    let Some(first) = text.find('\n') else {
-        return Ok((0, Vec::new()));
+    let mut rows = reader(bytes);
+    let mut record = csv::StringRecord::new();
+    // A record counts once the line break after it has been read.
+    let complete = |rows: &csv::Reader<&[u8]>| {
+        let end = rows.position().byte() as usize;
+        (end > 0 && bytes[end - 1] == b'\n').then_some(end)
     };
-    if &text[..first] != header {
+    if !rows.read_record(&mut record).unwrap_or(false) || complete(&rows).is_none() {
+        return Ok((0, Vec::new()));
+    }
+    if record.iter().ne(header.iter().map(String::as_str)) {
         bail!("the partial results were written by a different sweep (their header differs)");
     }
-    let columns = header.split(',').count();
     let status_column = header
-        .split(',')
+        .iter()
         .position(|c| c == "status")
         .context("no status column")?;
-    let mut valid = first + 1;
-    let mut rows = Vec::new();
-    let mut expected = expected.iter();
-    for line in text[first + 1..].split_inclusive('\n') {
-        let Some(body) = line.strip_suffix('\n') else {
+    let mut valid = complete(&rows).unwrap_or(0);
+    let mut done = Vec::new();
+    for &next in expected {
+        // Invalid UTF-8 (a character cut in two) is a row cut short too.
+        if !rows.read_record(&mut record).unwrap_or(false) || record.len() != header.len() {
             break;
-        };
-        let Some(fields) = split(body).filter(|f| f.len() == columns) else {
-            break;
-        };
-        let Some(&next) = expected.next() else { break };
-        let status = &fields[status_column];
-        if fields[0].parse::<usize>().ok() != Some(next)
-            || !["ok", "diverged", "failed"].contains(&status.as_str())
+        }
+        let Some(end) = complete(&rows) else { break };
+        let status = &record[status_column];
+        if record[0].parse::<usize>().ok() != Some(next)
+            || !["ok", "diverged", "failed"].contains(&status)
         {
             break;
         }
-        rows.push((next, status.clone()));
-        valid += line.len();
+        done.push((next, status.to_string()));
+        valid = end;
     }
-    Ok((valid, rows))
-}
-
-/// Writes one line of fields.
-pub fn write_line(out: &mut dyn Write, fields: &[String]) -> std::io::Result<()> {
-    out.write_all(fields.join(",").as_bytes())?;
-    out.write_all(b"\n")
+    Ok((valid, done))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    fn header() -> Vec<String> {
+        ["run", "k", "status", "message", "m", "wall_s"]
+            .map(String::from)
+            .into()
+    }
+
+    fn rows(rows: &[[&str; 6]]) -> Vec<u8> {
+        let mut w = writer(Vec::new());
+        w.write_record(header()).unwrap();
+        for row in rows {
+            w.write_record(row).unwrap();
+        }
+        w.into_inner().unwrap()
+    }
+
     #[test]
-    fn fields_round_trip_through_quoting() {
-        let texts = ["plain", "a, b", "say \"hi\"", "", "x\ny"];
-        let line: Vec<String> = texts.iter().map(|t| field(t)).collect();
-        let back = split(&line.join(",")).unwrap();
-        assert_eq!(back, ["plain", "a, b", "say \"hi\"", "", "x y"]);
+    fn messages_round_trip_exactly() {
+        let messages = [
+            "plain",
+            "diverged at t = 3.2 s, |x| > 1e3",
+            "say \"hi\"",
+            "",
+            "two\nlines\r\nand a \"quoted, comma\"",
+            "θ = 0.5 rad",
+        ];
+        let written: Vec<[&str; 6]> = messages
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                [
+                    ["0", "1", "2", "3", "4", "5"][i],
+                    "x",
+                    "diverged",
+                    m,
+                    "",
+                    "0.1",
+                ]
+            })
+            .collect();
+        let bytes = rows(&written);
+        let mut back = reader(bytes.as_slice());
+        let records: Vec<csv::StringRecord> = back.records().map(Result::unwrap).collect();
+        assert_eq!(records[0].iter().collect::<Vec<_>>(), header());
+        for (record, row) in records[1..].iter().zip(&written) {
+            assert_eq!(record.iter().collect::<Vec<_>>(), row);
+        }
+        assert_eq!(records.len(), messages.len() + 1);
+        // And as finished rows of a partial file.
+        let (valid, done) = finished_rows(&bytes, &header(), &[0, 1, 2, 3, 4, 5]).unwrap();
+        assert_eq!(valid, bytes.len());
+        assert_eq!(done.len(), messages.len());
     }
 
     #[test]
     fn a_row_cut_short_is_not_finished() {
-        let header = "run,k,status,message,m,wall_s";
-        let text = format!("{header}\n0,1,ok,,0.5,0.1\n2,3,diverged,\"at t, 3\",,0.2\n4,5,ok,,0.");
-        let (valid, rows) = finished_rows(&text, header, &[0, 2, 4]).unwrap();
-        assert_eq!(
-            rows,
-            vec![(0, "ok".to_string()), (2, "diverged".to_string())]
-        );
-        assert_eq!(&text[valid..], "4,5,ok,,0.");
+        let full = rows(&[
+            ["0", "1", "ok", "", "0.5", "0.1"],
+            ["2", "3", "diverged", "at t, 3\nand \"then\"", "", "0.2"],
+            ["4", "5", "ok", "", "0.25", "0.3"],
+        ]);
+        let second_end = full.len() - "4,5,ok,,0.25,0.3\n".len();
+        // Cut anywhere inside the third row, or inside the second one's quoted message.
+        for cut in (second_end..full.len()).chain([second_end - 5]) {
+            let (valid, done) = finished_rows(&full[..cut], &header(), &[0, 2, 4]).unwrap();
+            let expected = if cut >= second_end { 2 } else { 1 };
+            assert_eq!(done.len(), expected, "cut at {cut}");
+            assert_eq!(done[0], (0, "ok".to_string()));
+            if expected == 2 {
+                assert_eq!(done[1], (2, "diverged".to_string()));
+                assert_eq!(valid, second_end);
+            }
+        }
+        let (valid, done) = finished_rows(&full, &header(), &[0, 2, 4]).unwrap();
+        assert_eq!((valid, done.len()), (full.len(), 3));
         // A complete-looking row with a wrong index stops the scan too.
-        let text = format!("{header}\n0,1,ok,,0.5,0.1\n3,3,ok,,0.5,0.1\n");
-        assert_eq!(finished_rows(&text, header, &[0, 2]).unwrap().1.len(), 1);
-        assert!(finished_rows("other\n", header, &[0]).is_err());
+        let wrong = rows(&[
+            ["0", "1", "ok", "", "0.5", "0.1"],
+            ["3", "3", "ok", "", "0.5", "0.1"],
+        ]);
+        assert_eq!(
+            finished_rows(&wrong, &header(), &[0, 2]).unwrap().1.len(),
+            1
+        );
+        assert!(finished_rows(b"other\n", &header(), &[0]).is_err());
+        assert_eq!(finished_rows(b"run,k,sta", &header(), &[0]).unwrap().0, 0);
     }
 }
