@@ -1,15 +1,10 @@
 //! `mobman sweep` and `mobman merge`: determinism, resume, shards, failures.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn mobman(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mobman"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::mobman;
 
 /// A short base scenario and a sweep over it, written into `dir`.
 fn setup(dir: &Path, sweep: &str) -> PathBuf {
