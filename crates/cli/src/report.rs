@@ -92,30 +92,22 @@ pub fn metrics_json(m: &Metrics) -> Value {
 }
 
 /// Appends numbers as one CSV line to `line`: the shortest text that reads back to the same
-/// `f64` (NaN for non-finite values). Building the line in memory and writing it once keeps the
-/// 280,000 numbers of a paper run from costing two writer calls each.
+/// `f64` (NaN for non-finite values). The line is built in memory and written once, not two
+/// writer calls per number.
 pub fn push_csv_numbers(line: &mut Vec<u8>, values: &[f64]) {
-    // The longest shortest text of an f64, "-2.2250738585072014e-308", and a separator.
-    const MAX_FIELD: usize = 25;
     let mut buffer = zmij::Buffer::new();
-    let start = line.len();
-    line.resize(start + values.len() * MAX_FIELD + 1, 0);
-    let out = &mut line[start..];
-    let mut end = 0;
-    for &v in values {
+    for (i, &v) in values.iter().enumerate() {
+        if i > 0 {
+            line.push(b',');
+        }
         let text = if v.is_finite() {
             buffer.format_finite(v)
         } else {
             "NaN"
         };
-        out[end..end + text.len()].copy_from_slice(text.as_bytes());
-        out[end + text.len()] = b',';
-        end += text.len() + 1;
+        line.extend_from_slice(text.as_bytes());
     }
-    // The last separator becomes the end of the line; an empty line is a bare newline.
-    let end = if values.is_empty() { 0 } else { end - 1 };
-    out[end] = b'\n';
-    line.truncate(start + end + 1);
+    line.push(b'\n');
 }
 
 #[cfg(test)]
