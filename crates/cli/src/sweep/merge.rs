@@ -1,19 +1,11 @@
 //! `mobman merge`: the shards of one sweep joined into one `results.csv`.
 
-use std::fs::File;
-use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 
 use super::table::{self, Manifest};
 use crate::atomic::write_atomic;
-
-fn rows(dir: &Path) -> anyhow::Result<csv::StringRecordsIntoIter<BufReader<File>>> {
-    let path = dir.join("results.csv");
-    let file = File::open(&path).with_context(|| format!("cannot open {}", path.display()))?;
-    Ok(table::reader(BufReader::new(file)).into_records())
-}
 
 /// Joins the shard directories `dirs` into `out`; checks that they are all shards of one
 /// sweep, complete, and that none is missing or given twice. Streams: memory does not grow
@@ -60,7 +52,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, no_plots: bool) -> anyhow::Result<bool>
     let order: Vec<usize> = by_shard.into_iter().flatten().collect();
     let mut readers: Vec<_> = order
         .iter()
-        .map(|&i| rows(&dirs[i]))
+        .map(|&i| table::results(&dirs[i]))
         .collect::<anyhow::Result<_>>()?;
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
 

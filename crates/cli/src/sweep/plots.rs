@@ -65,10 +65,7 @@ fn key_axis(key: &str, texts: &[String]) -> KeyAxis {
 
 /// The swept keys as axes, and the metric of each run (NaN if the run did not finish).
 fn read(dir: &Path, keys: &[String]) -> anyhow::Result<(Vec<KeyAxis>, Vec<f64>)> {
-    let path = dir.join("results.csv");
-    let file =
-        std::fs::File::open(&path).with_context(|| format!("cannot open {}", path.display()))?;
-    let mut rows = table::reader(std::io::BufReader::new(file)).into_records();
+    let mut rows = table::results(dir)?;
     let header = rows.next().context("empty results")??;
     let key_columns: Vec<usize> = keys
         .iter()
@@ -83,7 +80,11 @@ fn read(dir: &Path, keys: &[String]) -> anyhow::Result<(Vec<KeyAxis>, Vec<f64>)>
     for row in rows {
         let f = row?;
         if f.len() != header.len() {
-            bail!("{}: a row of {} columns", path.display(), f.len());
+            bail!(
+                "{}: a row of {} columns",
+                dir.join("results.csv").display(),
+                f.len()
+            );
         }
         for (t, &c) in texts.iter_mut().zip(&key_columns) {
             t.push(f[c].to_string());

@@ -1,7 +1,8 @@
 //! The files of a sweep directory: `sweep.json` (what the sweep is, whether it is complete) and
 //! the rows of `results.csv` (one per run, ordered by run index).
 
-use std::io::{Read, Write};
+use std::fs::File;
+use std::io::{BufReader, Read, Write};
 use std::path::Path;
 
 use anyhow::{Context, bail};
@@ -111,6 +112,13 @@ pub fn reader<R: Read>(input: R) -> csv::Reader<R> {
         .has_headers(false)
         .flexible(true)
         .from_reader(input)
+}
+
+/// The rows of `dir/results.csv`, the header first, read as they are needed.
+pub fn results(dir: &Path) -> anyhow::Result<csv::StringRecordsIntoIter<BufReader<File>>> {
+    let path = dir.join("results.csv");
+    let file = File::open(&path).with_context(|| format!("cannot open {}", path.display()))?;
+    Ok(reader(BufReader::new(file)).into_records())
 }
 
 /// The index of column `name` in `header`.
