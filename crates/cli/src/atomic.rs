@@ -4,7 +4,8 @@
 //! disk and renamed over the target, and then the directory is synced. A rename within one
 //! directory is atomic, so a crash or an error leaves either the old file or the complete new
 //! one, never a truncated mix; a temporary file dropped uncommitted removes itself; and a
-//! committed file survives a crash.
+//! committed file survives a crash. The one trick kept (it measurably pays): a replaced large
+//! file is freed on a thread.
 
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
@@ -108,9 +109,18 @@ fn persist(tmp: NamedTempFile, path: &Path) -> Result<()> {
         .sync_all()
         .with_context(|| format!("cannot flush {} to disk", tmp.path().display()))
         .with_context(|| format!("cannot write {}", path.display()))?;
+    // Renaming over a large file frees its blocks inside the rename (3-5 ms for a 4.5 MB
+    // trajectory on this VM's disk); with a handle opened before, the rename only drops a name,
+    // and a thread that closes the handle frees the blocks while the caller goes on.
+    let replaced = File::open(path)
+        .ok()
+        .filter(|old| old.metadata().is_ok_and(|m| m.len() >= 1 << 20));
     tmp.persist(path)
         .map_err(|e| e.error)
         .with_context(|| format!("cannot rename a temporary file to {}", path.display()))?;
+    if let Some(old) = replaced {
+        std::thread::spawn(move || drop(old));
+    }
     // Best effort: the new content is complete either way, and some platforms and file systems
     // cannot sync a directory.
     #[cfg(unix)]
@@ -158,6 +168,16 @@ mod tests {
         write_bytes_atomic(&path, b"new").unwrap();
         assert_eq!(fs::read(&path).unwrap(), b"new");
         assert_eq!(entries(dir.path()), ["out.txt"]);
+    }
+
+    #[test]
+    fn replaces_a_large_file_freed_on_a_thread() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("rows.csv");
+        write_bytes_atomic(&path, &vec![b'x'; 3 << 20]).unwrap();
+        write_bytes_atomic(&path, &vec![b'y'; 2 << 20]).unwrap();
+        assert_eq!(fs::read(&path).unwrap(), vec![b'y'; 2 << 20]);
+        assert_eq!(entries(dir.path()), ["rows.csv"]);
     }
 
     #[test]
