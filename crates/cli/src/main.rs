@@ -15,7 +15,6 @@ mod plot;
 mod progress;
 mod report;
 mod run;
-mod scenario;
 mod sweep;
 
 use std::path::PathBuf;
