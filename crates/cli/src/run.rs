@@ -114,13 +114,13 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         duration: sim.duration,
         last: Instant::now(),
     };
-    // trajectory.csv is written, on the thread that evaluates the samples, while the
-    // integration goes on; it is renamed into place only if the run finishes.
+    // trajectory.csv is written as the samples arrive, while the integration goes on; it is
+    // renamed into place only if the run finishes.
     let trajectory_path = dir.join("trajectory.csv");
     let keep = (!opts.no_plots).then(|| sim.sample_times().len());
     let mut writer = TrajectoryWriter::create(&trajectory_path, keep)?;
     let mut write_error = None;
-    let result = sim.run_overlapped(|s| {
+    let result = sim.run(|s| {
         progress.tick(s.t);
         if write_error.is_none() {
             write_error = writer.push(s).err();

@@ -15,10 +15,6 @@ fn paper_circle(c: &mut Criterion) {
         "paper_circle (60 s, BDF rtol 1e-7, samples at 100 Hz)",
         |b| b.iter(|| sim.run(|s| assert!(s.t.is_finite())).unwrap()),
     );
-    group.bench_function(
-        "paper_circle_overlapped (samples on a second thread)",
-        |b| b.iter(|| sim.run_overlapped(|s| assert!(s.t.is_finite())).unwrap()),
-    );
     let closed_loop = sim.closed_loop();
     group.bench_function("paper_circle_rhs (one closed-loop evaluation)", |b| {
         b.iter(|| {

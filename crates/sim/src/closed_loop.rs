@@ -8,7 +8,7 @@ use mobman_dynamics::{Reduced, Robot, Vector8, Vector10};
 use nalgebra::SVector;
 use rex_model::{Vector3, Vector5};
 
-use crate::ode::OdeSystem;
+use mobman_ode::OdeSystem;
 use crate::spd::solve_spd;
 
 /// The closed-loop state `z = (q (10), w (8), η3r)`.
@@ -222,7 +222,8 @@ impl ClosedLoop<'_> {
 }
 
 /// The loop on one smooth piece, as an ODE; remembers the last finite state it saw so that a
-/// failure can be reported with it.
+/// failure can be reported with it. The driver moves it to the next piece (`piece`) and the next
+/// held command (`held`) between steps.
 pub(crate) struct PieceSystem<'a, 'b> {
     pub(crate) closed_loop: &'b ClosedLoop<'a>,
     pub(crate) piece: usize,
@@ -230,16 +231,21 @@ pub(crate) struct PieceSystem<'a, 'b> {
     pub(crate) last_finite: (f64, State),
 }
 
-impl OdeSystem<19> for PieceSystem<'_, '_> {
+impl OdeSystem for PieceSystem<'_, '_> {
     type Error = LoopError;
 
-    fn rhs(&mut self, t: f64, z: &State) -> Result<State, LoopError> {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), LoopError> {
+        // Temporary: the loop still works on the fixed-size `State`, the integrator on slices,
+        // so the state is copied in and its rate out (19 numbers each way).
+        let z = State::from_column_slice(y);
         if z.iter().all(|v| v.is_finite()) {
-            self.last_finite = (t, *z);
+            self.last_finite = (t, z);
         }
-        Ok(self
+        let dz = self
             .closed_loop
-            .evaluate(t, z, self.piece, self.held.as_ref())?
-            .1)
+            .evaluate(t, &z, self.piece, self.held.as_ref())?
+            .1;
+        dy.copy_from_slice(dz.as_slice());
+        Ok(())
     }
 }

@@ -3,13 +3,15 @@
 //! A [`Simulation`] holds the plant (a [`mobman_dynamics::Robot`]), optionally a different
 //! model of it for the controller, the desired motions ([`References`]), the [`Controllers`],
 //! the initial state and the [`Solver`]. [`Simulation::run`] integrates the 19-state closed
-//! loop `z = (q, w, η3r)`, restarting at every discontinuity the references declare, and hands
-//! a [`Sample`] of every signal to a sink at each multiple of the sample period; it returns a
-//! [`Summary`] with the solver's work and the tracking [`Metrics`]. A run that diverges stops
-//! with [`SimError::Diverged`], saying when, why and in which state.
+//! loop `z = (q, w, η3r)` with one stepper of `mobman-ode` for the whole run, stopping at
+//! every discontinuity the references declare (and every controller tick) and restarting the
+//! method where `f` jumps, and hands a [`Sample`] of every signal to a sink at each multiple of
+//! the sample period, from the stepper's dense output; it returns a [`Summary`] with the
+//! solver's work and the tracking [`Metrics`]. A run that diverges stops with
+//! [`SimError::Diverged`], saying when, why and in which state.
 //!
-//! The integrators live in [`ode`]: a variable-order BDF for the stiff loop (the default) and
-//! a fixed-step RK4 for comparison.
+//! The integrators are those of the `mobman-ode` crate: a variable-order BDF for the stiff loop
+//! (the default) and a fixed-step RK4 for comparison.
 //!
 //! ```
 //! use mobman_controllers::{Circle, FactitiousForce, Samson, SineArm, SlotineLi};
@@ -52,7 +54,6 @@
 
 mod closed_loop;
 mod metrics;
-pub mod ode;
 mod sensing;
 mod simulation;
 mod spd;

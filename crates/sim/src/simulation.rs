@@ -2,18 +2,16 @@
 //! grid, divergence reports (spec §7).
 
 use std::ops::ControlFlow;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::sync::mpsc;
 use std::time::Instant;
 
 use mobman_controllers::ControlOutput;
 use mobman_dynamics::Robot;
+use mobman_ode::{Bdf, BdfOptions, OdeError, Rk4, Stats, Stepper, Tolerances};
 
 use crate::closed_loop::{
     ClosedLoop, Controllers, LoopError, PieceSystem, References, Sample, State,
 };
 use crate::metrics::Metrics;
-use crate::ode::{self, AdaptiveOptions, OdeError, Stats, Tolerances};
 use crate::sensing::Sensing;
 
 /// How the closed loop is integrated.
@@ -95,9 +93,9 @@ impl std::error::Error for SimError {}
 /// What a finished run reports besides its samples.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
-    /// Solver work, summed over the smooth pieces.
+    /// Solver work over the whole run.
     pub stats: Stats,
-    /// Number of smooth pieces (restarts + 1).
+    /// Number of pieces the solver integrated as smooth (its restarts + 1).
     pub pieces: usize,
     /// Wall time of the integration [s].
     pub wall_s: f64,
@@ -182,20 +180,20 @@ impl Simulation {
         Ok(())
     }
 
-    fn options(&self) -> AdaptiveOptions {
+    fn options(&self) -> BdfOptions {
         match self.solver {
             Solver::Bdf {
                 rtol,
                 atol,
                 max_step,
-            } => AdaptiveOptions {
+            } => BdfOptions {
                 max_step,
                 // A looser Newton tolerance than SciPy's keeps the Jacobian longer: on the paper
                 // circle 45 instead of 131 Jacobians, with the same agreement with the reference.
                 newton_tol: Some(0.03),
-                ..AdaptiveOptions::new(Tolerances::new(rtol, atol))
+                ..BdfOptions::new(Tolerances::new(rtol, atol))
             },
-            Solver::Rk4 { .. } => AdaptiveOptions::default(),
+            Solver::Rk4 { .. } => BdfOptions::default(),
         }
     }
 
@@ -227,86 +225,12 @@ impl Simulation {
         finish(integrated, failure, metrics, start)
     }
 
-    /// [`Simulation::run`] with the samples evaluated, and `sink` called, on a second thread
-    /// while the integration goes on: the same samples in the same order and the same summary
-    /// (but for the wall time). When the second thread falls behind, the integrating one
-    /// evaluates samples too, and leaves only `sink` to the other. It pays where the samples cost
-    /// about as much as the steps, as on the paper circle at 100 Hz. For one run on an idle
-    /// machine; a sweep that keeps every core busy gains nothing from it.
-    pub fn run_overlapped(&self, mut sink: impl FnMut(&Sample) + Send) -> Result<Summary, SimError>
-    where
-        Self: Sync,
-    {
-        /// Points handed over at a time: few channel operations, little latency.
-        const BATCH: usize = 64;
-        /// Batches handed over and not yet done beyond which the second thread is behind.
-        const BEHIND: usize = 2;
-        let start = Instant::now();
-        let stop = AtomicBool::new(false);
-        let pending = AtomicUsize::new(0);
-        let (sender, receiver) = mpsc::sync_channel::<Vec<Handed>>(1024);
-        let (stop, pending) = (&stop, &pending);
-        std::thread::scope(|scope| {
-            let worker = scope.spawn(move || {
-                let closed_loop = self.closed_loop();
-                let mut metrics = Metrics::default();
-                for batch in receiver.iter() {
-                    for handed in batch {
-                        let evaluated = match handed {
-                            Handed::Point(point) => point.evaluate(&closed_loop),
-                            Handed::Sample(evaluated) => evaluated,
-                        };
-                        match evaluated {
-                            Ok(sample) => {
-                                metrics.add(&sample);
-                                sink(&sample);
-                            }
-                            Err(e) => {
-                                stop.store(true, Ordering::Relaxed);
-                                return (metrics, Some(e));
-                            }
-                        }
-                    }
-                    pending.fetch_sub(1, Ordering::Relaxed);
-                }
-                (metrics, None)
-            });
-            let closed_loop = self.closed_loop();
-            let mut batch = Vec::with_capacity(BATCH);
-            let mut evaluate_here = false;
-            let integrated = self.integrate(|point| {
-                batch.push(if evaluate_here {
-                    Handed::Sample(point.evaluate(&closed_loop))
-                } else {
-                    Handed::Point(point)
-                });
-                if batch.len() == BATCH {
-                    let full = std::mem::replace(&mut batch, Vec::with_capacity(BATCH));
-                    pending.fetch_add(1, Ordering::Relaxed);
-                    // A closed channel means the worker stopped at a failed sample.
-                    if stop.load(Ordering::Relaxed) || sender.send(full).is_err() {
-                        return ControlFlow::Break(());
-                    }
-                    evaluate_here = pending.load(Ordering::Relaxed) >= BEHIND;
-                }
-                ControlFlow::Continue(())
-            });
-            let _ = sender.send(batch);
-            drop(sender);
-            let (metrics, failure) = match worker.join() {
-                Ok(result) => result,
-                Err(panic) => std::panic::resume_unwind(panic),
-            };
-            // The integration may have gone on past a failed sample; the failure comes first.
-            finish(integrated, failure, metrics, start)
-        })
-    }
-
-    /// Integrates the loop, handing the state at every sample time to `on_point` in time order
-    /// until it breaks. Gives the solver's work and the number of smooth pieces.
+    /// Integrates the loop with one solver for the whole run, handing the state at every sample
+    /// time to `on_point` in time order until it breaks. Gives the solver's work and the number
+    /// of pieces it integrated as smooth.
     fn integrate(
         &self,
-        mut on_point: impl FnMut(SamplePoint) -> ControlFlow<()>,
+        on_point: impl FnMut(SamplePoint) -> ControlFlow<()>,
     ) -> Result<(Stats, usize), SimError> {
         self.check()?;
         let closed_loop = self.closed_loop();
@@ -322,72 +246,126 @@ impl Simulation {
             .into_iter()
             .map(|t| near(t).map_or(t, |b| b.t))
             .collect();
-        let mut stats = Stats::default();
-        let mut z = self.initial;
-        let (mut piece, mut held) = (0, None);
-        // A discontinuity at the very end opens a last segment of zero length: its only sample
-        // is the end state, seen with the new piece's references.
-        let ends_on_jump = bounds.last().is_some_and(|b| b.jump);
-        let segments = bounds.len() - 1 + usize::from(ends_on_jump);
-        for segment in 0..segments {
-            let b = &bounds[segment];
-            let (t0, t1) = (b.t, bounds.get(segment + 1).map_or(b.t, |n| n.t));
-            piece += usize::from(b.jump);
-            if let (Some(sensing), Some(k)) = (&self.sensing, b.tick) {
-                let measured = sensing.measure(&z, k);
-                held = Some(
-                    closed_loop
-                        .command(t0, &measured, piece)
-                        .map_err(|e| diverged(t0, &z, &e.to_string()))?,
-                );
+        let mut sys = PieceSystem {
+            closed_loop: &closed_loop,
+            piece: 0,
+            held: None,
+            last_finite: (0.0, self.initial),
+        };
+        // The command of the tick at t = 0 is part of f from the start.
+        self.tick(&mut sys, &bounds[0], &self.initial)?;
+        let y0 = self.initial.as_slice();
+        match self.solver {
+            Solver::Bdf { .. } => {
+                let solver = Bdf::new(&mut sys, 0.0, y0, &self.options())
+                    .map_err(|e| solver_failure(&e, &sys))?;
+                // The held command changes at every tick, but the state stays continuous:
+                // see `RESTART_BDF_AT_TICKS`.
+                let policy = Policy {
+                    restart_at_ticks: RESTART_BDF_AT_TICKS,
+                    stop_at_samples: false,
+                };
+                self.drive(solver, &mut sys, &bounds, &times, policy, on_point)
             }
-            let last = segment + 1 == segments;
-            let samples: Vec<f64> = times
-                .iter()
-                .copied()
-                .filter(|&t| t >= t0 && (t < t1 || last && t <= t1))
-                .collect();
-            let mut sys = PieceSystem {
-                closed_loop: &closed_loop,
-                piece,
-                held,
-                last_finite: (t0, z),
-            };
-            let mut stopped = false;
-            let mut on_sample = |t: f64, y: &State| {
-                let flow = on_point(SamplePoint {
+            Solver::Rk4 { step } => {
+                let solver = Rk4::new(0.0, y0, step).map_err(|e| solver_failure(&e, &sys))?;
+                // A restart costs RK4 nothing and starts its grid at the tick; samples end
+                // steps, so that their values come from the integration itself.
+                let policy = Policy {
+                    restart_at_ticks: true,
+                    stop_at_samples: true,
+                };
+                self.drive(solver, &mut sys, &bounds, &times, policy, on_point)
+            }
+        }
+    }
+
+    /// The stepping loop: from boundary to boundary (stop times), the samples after each step
+    /// (dense output, linear in their number), the command at each tick, a restart at each
+    /// jump of the references (and at ticks, if `policy` says so).
+    fn drive<M: Stepper>(
+        &self,
+        mut solver: M,
+        sys: &mut PieceSystem<'_, '_>,
+        bounds: &[Boundary],
+        times: &[f64],
+        policy: Policy,
+        mut on_point: impl FnMut(SamplePoint) -> ControlFlow<()>,
+    ) -> Result<(Stats, usize), SimError> {
+        let mut next_sample = 0;
+        let mut restarts = 0;
+        let mut y = State::zeros();
+        for (i, b) in bounds.iter().enumerate() {
+            let z = State::from_column_slice(solver.state());
+            if i > 0 {
+                sys.piece += usize::from(b.jump);
+                let ticked = self.tick(sys, b, &z)?;
+                // No restart at the end: nothing is integrated after it.
+                let last = i + 1 == bounds.len();
+                if (b.jump || ticked && policy.restart_at_ticks) && !last {
+                    solver
+                        .restart(sys, b.t, z.as_slice())
+                        .map_err(|e| solver_failure(&e, sys))?;
+                    restarts += 1;
+                }
+            }
+            // The samples at a boundary belong to the new piece.
+            while let Some(&t) = times.get(next_sample).filter(|&&t| t <= b.t) {
+                next_sample += 1;
+                let point = SamplePoint {
                     t,
-                    z: *y,
-                    piece,
-                    held,
-                });
-                stopped |= flow.is_break();
-                flow
+                    z,
+                    piece: sys.piece,
+                    held: sys.held,
+                };
+                if on_point(point).is_break() {
+                    return Ok((solver.stats(), restarts + 1));
+                }
+            }
+            let Some(next) = bounds.get(i + 1) else {
+                break;
             };
-            let result = if t1 == t0 {
-                let _ = samples.iter().try_for_each(|&t| on_sample(t, &z));
-                Ok((z, Stats::default()))
-            } else {
-                match self.solver {
-                    Solver::Bdf { .. } => {
-                        ode::bdf(&mut sys, t0, z, t1, &samples, &self.options(), on_sample)
-                    }
-                    Solver::Rk4 { step } => {
-                        ode::rk4_fixed(&mut sys, t0, z, t1, step, &samples, on_sample)
+            solver.set_stop_time(next.t);
+            while solver.t() < next.t {
+                if policy.stop_at_samples {
+                    let sample = times.get(next_sample).copied();
+                    solver.set_stop_time(sample.map_or(next.t, |t| t.min(next.t)));
+                }
+                let t = solver.step(sys).map_err(|e| solver_failure(&e, sys))?;
+                while let Some(&t_sample) = times
+                    .get(next_sample)
+                    .filter(|&&t_sample| t_sample <= t && t_sample < next.t)
+                {
+                    next_sample += 1;
+                    solver.interpolate(t_sample, y.as_mut_slice());
+                    let point = SamplePoint {
+                        t: t_sample,
+                        z: y,
+                        piece: sys.piece,
+                        held: sys.held,
+                    };
+                    if on_point(point).is_break() {
+                        return Ok((solver.stats(), restarts + 1));
                     }
                 }
-            };
-            let (z1, segment_stats) = result.map_err(|e| {
-                let (t, y) = sys.last_finite;
-                diverged(e.time().unwrap_or(t), &y, &describe(&e))
-            })?;
-            stats += segment_stats;
-            if stopped {
-                break;
             }
-            z = z1;
         }
-        Ok((stats, segments))
+        Ok((solver.stats(), restarts + 1))
+    }
+
+    /// At a controller tick, the command on the measured state `z` becomes the held one;
+    /// whether `b` is a tick.
+    fn tick(&self, sys: &mut PieceSystem<'_, '_>, b: &Boundary, z: &State) -> Result<bool, SimError> {
+        let (Some(sensing), Some(k)) = (&self.sensing, b.tick) else {
+            return Ok(false);
+        };
+        let measured = sensing.measure(z, k);
+        let command = sys
+            .closed_loop
+            .command(b.t, &measured, sys.piece)
+            .map_err(|e| diverged(b.t, z, &e.to_string()))?;
+        sys.held = Some(command);
+        Ok(true)
     }
 
     /// Where integration restarts: 0, the references' discontinuities, the controller's ticks
@@ -472,11 +450,18 @@ struct SamplePoint {
     held: Option<ControlOutput>,
 }
 
-/// What the integrating thread hands to the one that calls the sink: a point to evaluate, or
-/// one it evaluated itself.
-enum Handed {
-    Point(SamplePoint),
-    Sample(Result<Sample, SimError>),
+/// Whether the BDF restarts at a controller tick, where the held command, so `f`, jumps while
+/// the state stays continuous. Measured on the paper circle with a controller rate and on
+/// `studies/circle-sampled` (docs/performance.md): see there for the numbers.
+const RESTART_BDF_AT_TICKS: bool = true;
+
+/// How a method meets the driver's stops.
+#[derive(Clone, Copy, Debug)]
+struct Policy {
+    /// Restart at every controller tick, not only at jumps of the references.
+    restart_at_ticks: bool,
+    /// End a step at every sample time too.
+    stop_at_samples: bool,
 }
 
 impl SamplePoint {
@@ -506,6 +491,12 @@ fn finish(
         wall_s: start.elapsed().as_secs_f64(),
         metrics,
     })
+}
+
+/// A solver failure as a divergence, with the last finite state the loop was evaluated at.
+fn solver_failure(e: &OdeError<LoopError>, sys: &PieceSystem<'_, '_>) -> SimError {
+    let (t, z) = sys.last_finite;
+    diverged(e.time().unwrap_or(t), &z, &describe(e))
 }
 
 fn describe(e: &OdeError<LoopError>) -> String {

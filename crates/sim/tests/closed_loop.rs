@@ -132,37 +132,10 @@ fn identical_input_gives_identical_output() {
     assert!(a.iter().zip(&b).all(|(x, y)| x == y));
 }
 
-/// `run_overlapped` evaluates the samples on a second thread, and on the integrating one too
-/// when the second falls behind (as it does behind a slow sink); nothing else may change.
-fn overlapped_matches_serial(sim: &mobman_sim::Simulation) {
-    let mut serial = Vec::new();
-    let a = sim.run(|s| serial.push(*s));
-    for slow_sink in [false, true] {
-        let mut overlapped = Vec::new();
-        let b = sim.run_overlapped(|s| {
-            if slow_sink {
-                std::thread::sleep(std::time::Duration::from_micros(50));
-            }
-            overlapped.push(*s)
-        });
-        assert_eq!(serial, overlapped);
-        match (&a, b) {
-            (Ok(a), Ok(b)) => {
-                assert_eq!(a.stats, b.stats);
-                assert_eq!(a.pieces, b.pieces);
-                assert_eq!(a.metrics, b.metrics);
-            }
-            (a, b) => assert_eq!(a.as_ref().map(|_| ()), b.as_ref().map(|_| ())),
-        }
-    }
-}
-
+/// Every sample time gets one sample, in order, also where the controller ticks at 20 kHz
+/// and the solver stops 10,000 times; a diverging run is an error.
 #[test]
-fn overlapped_runs_give_the_same_samples_summary_and_errors() {
-    let mut square = paper(Box::new(Square::new(10.0, 1.0).unwrap()), Solver::default());
-    square.duration = 12.0;
-    overlapped_matches_serial(&square);
-
+fn samples_come_once_each_in_order_through_ticks_and_divergence() {
     let mut sampled = paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
     sampled.duration = 0.5;
     sampled.sensing = Some(mobman_sim::Sensing {
@@ -173,7 +146,12 @@ fn overlapped_runs_give_the_same_samples_summary_and_errors() {
         },
         seed: 3,
     });
-    overlapped_matches_serial(&sampled);
+    for solver in [Solver::default(), Solver::Rk4 { step: 2e-5 }] {
+        sampled.solver = solver;
+        let mut times = Vec::new();
+        sampled.run(|s| times.push(s.t)).unwrap();
+        assert_eq!(times, sampled.sample_times(), "{solver:?}");
+    }
 
     let mut diverging = paper(
         Box::new(Circle::new(10.0, 0.1).unwrap()),
@@ -181,8 +159,10 @@ fn overlapped_runs_give_the_same_samples_summary_and_errors() {
     );
     diverging.duration = 5.0;
     diverging.sample_period = 1e-3;
-    assert!(diverging.run(|_| {}).is_err());
-    overlapped_matches_serial(&diverging);
+    assert!(matches!(
+        diverging.run(|_| {}),
+        Err(SimError::Diverged { .. })
+    ));
 }
 
 #[test]

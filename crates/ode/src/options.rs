@@ -1,8 +1,7 @@
-//! Tolerances, options of the adaptive integrators, work statistics, and the input checks
-//! shared by all integrators.
+//! Tolerances, the options of the BDF integrator, work statistics, and the input checks shared
+//! by all integrators.
 
-use super::OdeError;
-use nalgebra::SVector;
+use crate::OdeError;
 use std::ops::{Add, AddAssign};
 
 /// Smallest accepted relative tolerance: below `100 ε` the error estimate is dominated by
@@ -48,9 +47,11 @@ impl Tolerances {
         Ok(())
     }
 
-    /// Error weights `atol + rtol·|y_i|` (SciPy's `scale`).
-    pub(crate) fn scale<const N: usize>(&self, y: &SVector<f64, N>) -> SVector<f64, N> {
-        y.map(|y_i| self.atol + self.rtol * y_i.abs())
+    /// Error weights `atol + rtol·|y_i|` (SciPy's `scale`) into `scale`.
+    pub(crate) fn scale(&self, y: &[f64], scale: &mut [f64]) {
+        for (s, y_i) in scale.iter_mut().zip(y) {
+            *s = self.atol + self.rtol * y_i.abs();
+        }
     }
 }
 
@@ -61,14 +62,14 @@ impl Default for Tolerances {
     }
 }
 
-/// Options of the adaptive integrators [`bdf`](super::bdf) and [`dopri5`](super::dopri5).
+/// Options of the BDF integrator [`Bdf`](crate::Bdf) (and [`bdf`](crate::bdf)).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AdaptiveOptions {
+pub struct BdfOptions {
     /// Error tolerances.
     pub tol: Tolerances,
     /// First trial step; `None` selects it from the derivatives at `t0` (SciPy's
     /// `select_initial_step`, one extra right-hand side call). Clipped to the interval and to
-    /// `max_step`.
+    /// the distance to the stop time and to `max_step`. Used after every (re)start.
     pub first_step: Option<f64>,
     /// Largest step, `> 0`; `f64::INFINITY` for no limit.
     pub max_step: f64,
@@ -76,10 +77,12 @@ pub struct AdaptiveOptions {
     /// `10 ε |t|`; a step that must shrink below it fails with
     /// [`OdeError::StepSizeTooSmall`].
     pub min_step: f64,
-    /// Budget of step attempts (accepted plus rejected) for one call, `≥ 1`.
+    /// Budget of step attempts (accepted plus rejected) between two calls of
+    /// [`Bdf::new`](crate::Bdf::new), [`Bdf::restart`](crate::Bdf::restart) or
+    /// [`Bdf::set_stop_time`](crate::Bdf::set_stop_time), `≥ 1`.
     pub max_steps: usize,
-    /// Convergence tolerance of the simplified Newton iteration of [`bdf`](super::bdf), in
-    /// units of the error tolerance, in `(0, 1)`; ignored by [`dopri5`](super::dopri5).
+    /// Convergence tolerance of the simplified Newton iteration, in units of the error
+    /// tolerance, in `(0, 1)`.
     /// `None` is SciPy's `max(10 ε / rtol, min(0.03, √rtol))`, i.e. `1e-4` at `rtol = 1e-8`.
     /// A looser value such as `0.03` accepts a less converged corrector, which still adds
     /// only a few percent of the tolerance to the local error, and so refreshes the Jacobian
@@ -87,10 +90,7 @@ pub struct AdaptiveOptions {
     pub newton_tol: Option<f64>,
 }
 
-/// The options of [`bdf`](super::bdf) (the same struct as for [`dopri5`](super::dopri5)).
-pub type BdfOptions = AdaptiveOptions;
-
-impl AdaptiveOptions {
+impl BdfOptions {
     /// Options with tolerances `tol`, automatic first step, no step limits, a budget of
     /// 100 000 step attempts, and SciPy's Newton tolerance.
     #[must_use]
@@ -152,24 +152,24 @@ impl AdaptiveOptions {
     }
 }
 
-impl Default for AdaptiveOptions {
+impl Default for BdfOptions {
     fn default() -> Self {
         Self::new(Tolerances::default())
     }
 }
 
-/// Work done by one integrator call; sum segments with `+=`.
+/// Work done by an integrator since it was made; add the work of several with `+=`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Stats {
     /// Accepted steps.
     pub steps: usize,
     /// Rejected step attempts (error test or, for BDF, Newton failures).
     pub rejected: usize,
-    /// Calls of [`OdeSystem::rhs`](super::OdeSystem::rhs) made by the integrator itself;
-    /// the `N` calls per Jacobian of the default finite-difference
-    /// [`OdeSystem::jacobian`](super::OdeSystem::jacobian) are not included.
+    /// Calls of [`OdeSystem::rhs`](crate::OdeSystem::rhs) made by the integrator itself;
+    /// the `n` calls per Jacobian of the default finite-difference
+    /// [`OdeSystem::jacobian`](crate::OdeSystem::jacobian) are not included.
     pub rhs_evals: usize,
-    /// Calls of [`OdeSystem::jacobian`](super::OdeSystem::jacobian).
+    /// Calls of [`OdeSystem::jacobian`](crate::OdeSystem::jacobian).
     pub jacobian_evals: usize,
     /// LU factorizations of the Newton matrix `I − c J`.
     pub lu_decompositions: usize,
@@ -202,9 +202,9 @@ pub(crate) fn invalid<E>(name: &'static str, value: f64, expected: &'static str)
 }
 
 /// Checks the interval, the initial state and the sample times of an integrator call.
-pub(crate) fn validate_problem<E, const N: usize>(
+pub(crate) fn validate_problem<E>(
     t0: f64,
-    y0: &SVector<f64, N>,
+    y0: &[f64],
     t1: f64,
     samples: &[f64],
 ) -> Result<(), OdeError<E>> {
@@ -253,44 +253,44 @@ mod tests {
 
     #[test]
     fn options_are_range_checked() {
-        let ok = AdaptiveOptions::default();
+        let ok = BdfOptions::default();
         assert!(ok.validate::<()>().is_ok());
         let bad = [
-            AdaptiveOptions {
+            BdfOptions {
                 first_step: Some(0.0),
                 ..ok
             },
-            AdaptiveOptions {
+            BdfOptions {
                 first_step: Some(f64::INFINITY),
                 ..ok
             },
-            AdaptiveOptions {
+            BdfOptions {
                 max_step: 0.0,
                 ..ok
             },
-            AdaptiveOptions {
+            BdfOptions {
                 max_step: f64::NAN,
                 ..ok
             },
-            AdaptiveOptions {
+            BdfOptions {
                 min_step: -1.0,
                 ..ok
             },
-            AdaptiveOptions {
+            BdfOptions {
                 min_step: 2.0,
                 max_step: 1.0,
                 ..ok
             },
-            AdaptiveOptions { max_steps: 0, ..ok },
-            AdaptiveOptions {
+            BdfOptions { max_steps: 0, ..ok },
+            BdfOptions {
                 newton_tol: Some(0.0),
                 ..ok
             },
-            AdaptiveOptions {
+            BdfOptions {
                 newton_tol: Some(f64::NAN),
                 ..ok
             },
-            AdaptiveOptions {
+            BdfOptions {
                 newton_tol: Some(1.0),
                 ..ok
             },
@@ -302,8 +302,8 @@ mod tests {
 
     #[test]
     fn problems_are_checked() {
-        let y = SVector::<f64, 1>::zeros();
-        assert!(validate_problem::<(), 1>(0.0, &y, 1.0, &[0.0, 0.5, 0.5, 1.0]).is_ok());
+        let y = [0.0];
+        assert!(validate_problem::<()>(0.0, &y, 1.0, &[0.0, 0.5, 0.5, 1.0]).is_ok());
         let e = |r: Result<(), Err>| r.unwrap_err();
         assert_eq!(
             e(validate_problem(1.0, &y, 1.0, &[])),
@@ -329,7 +329,7 @@ mod tests {
             e(validate_problem(0.0, &y, 1.0, &[f64::NAN])),
             OdeError::InvalidSample { .. }
         ));
-        let nan = SVector::from([f64::NAN]);
+        let nan = [f64::NAN];
         assert_eq!(
             e(validate_problem(0.0, &nan, 1.0, &[])),
             OdeError::NonFinite { t: 0.0 }

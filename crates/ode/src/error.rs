@@ -1,11 +1,11 @@
-//! The error type [`OdeError`] shared by all integrators of this module.
+//! The error type [`OdeError`] shared by all integrators of this crate.
 
 use std::error::Error;
 use std::fmt;
 
 /// Why an integration stopped before reaching its end time, or never started.
 ///
-/// `E` is the [`OdeSystem::Error`](super::OdeSystem::Error) of the system being integrated.
+/// `E` is the [`OdeSystem::Error`](crate::OdeSystem::Error) of the system being integrated.
 /// Every variant raised during the integration carries the time `t` at which it happened
 /// ([`OdeError::time`]).
 #[derive(Debug, Clone, PartialEq)]
@@ -31,14 +31,15 @@ pub enum OdeError<E> {
         /// The rejected step size.
         h: f64,
     },
-    /// The step budget [`AdaptiveOptions::max_steps`](super::AdaptiveOptions::max_steps) ran out.
+    /// The step budget [`BdfOptions::max_steps`](crate::BdfOptions::max_steps) ran out.
     TooManySteps {
         /// Time of the last accepted step.
         t: f64,
         /// Step attempts made (accepted and rejected).
         steps: usize,
     },
-    /// The interval `[t0, t1]` is empty or not finite.
+    /// The interval `[t0, t1]` is empty or not finite; for a stepper, `t0` is its time and `t1`
+    /// its stop time, which the step would go past, or a start time that is not finite.
     InvalidInterval {
         /// Start time given.
         t0: f64,

@@ -1,0 +1,569 @@
+//! The variable-order (1–5) BDF/NDF stepper [`Bdf`]: step-size and order control of SciPy's
+//! `BDF` class (`scipy/integrate/_ivp/bdf.py`, `_step_impl`), forward direction only. The
+//! formulas themselves are in `ndf.rs`.
+//!
+//! With the same options the step sequence is close to SciPy's (a test checks the counts).
+//! Departures:
+//! * SciPy's Newton iteration measures its contraction rate afresh in every step, so it needs at
+//!   least two right-hand side calls per step. Here the rate measured in an earlier step with the
+//!   same factorization of `I − cJ` lets the first iteration pass the convergence test, as in
+//!   CVODE and RADAU5. The rate is forgotten when the factorization or the Jacobian changes.
+//! * After a Newton failure with a factorization of `I − cJ` made for an older step size
+//!   (SciPy keeps it across error-test rejections), the matrix is refactorized with the
+//!   current Jacobian before the Jacobian itself is refreshed: an LU costs no right-hand side
+//!   calls, a finite-difference Jacobian `n` of them.
+//! * A Jacobian refresh reuses `f(t_new, y_predict)` from the first Newton iteration.
+//! * Dense output between steps uses the polynomial of the order the step was taken with,
+//!   not the order selected for the next step: order and step selection run at the start of
+//!   the next step.
+//! * NaN or infinite values in a trial step count as a Newton failure (step halved, as in
+//!   SciPy); if the step size then collapses, the error is [`OdeError::NonFinite`] rather
+//!   than [`OdeError::StepSizeTooSmall`]. A step budget bounds the work between stop times.
+
+use crate::lu::Lu;
+use crate::ndf::{
+    Coefficients, DIFFERENCES, MAX_FACTOR, MAX_ORDER, MIN_FACTOR, NEWTON_MAXITER, Newton,
+    NewtonBuffers, NewtonProblem, Rate, change_d, interpolate, solve_bdf_system,
+};
+use crate::support::{
+    InitialStepScratch, all_finite, eval, rms_scaled_by, select_initial_step,
+};
+use crate::{BdfOptions, OdeError, OdeSystem, Stats, Stepper};
+use nalgebra::DMatrix;
+
+/// What order and step selection needs from the last accepted step; its error weights are in
+/// `Bdf::accepted_scale`.
+#[derive(Clone, Copy)]
+struct Accepted {
+    error_norm: f64,
+    safety: f64,
+}
+
+/// The variable-order NDF/BDF method (crate docs) as a stepper: one accepted step per
+/// [`step`](Bdf::step), dense output on the last step, restarts at discontinuities of `f`.
+///
+/// It owns the history of backward differences, the Jacobian, the factorization of `I − cJ` and
+/// every scratch vector, all allocated in [`new`](Bdf::new) for the state size `n`; stepping,
+/// interpolating and restarting allocate nothing.
+///
+/// Jacobians are computed at each (re)start and then only when the simplified Newton iteration
+/// converges too slowly, and `I − cJ` is refactorized only when the step size or order
+/// changes (at most once per `k + 1` steps while steps are accepted).
+pub struct Bdf {
+    opts: BdfOptions,
+    coef: Coefficients,
+    newton_tol: f64,
+    n: usize,
+    t: f64,
+    t_stop: f64,
+    h_abs: f64,
+    order: usize,
+    n_equal_steps: usize,
+    /// Backward differences, `DIFFERENCES` rows of `n`.
+    d: Vec<f64>,
+    jac: DMatrix<f64>,
+    lu: Lu,
+    /// The `c` of the factorization in `lu`, if it is current.
+    lu_c: Option<f64>,
+    accepted: Option<Accepted>,
+    accepted_scale: Vec<f64>,
+    /// The `c` of the factorization the Newton iteration last measured its contraction rate
+    /// with, and that rate; forgotten when the Jacobian is refreshed.
+    newton_rate: Option<(f64, Rate)>,
+    /// Set by a (re)start: the first step size is still to be chosen, from `f0`, against the
+    /// stop time in force at the first step.
+    first_step_pending: bool,
+    f0: Vec<f64>,
+    /// Step attempts before the current budget started.
+    attempts_base: usize,
+    stats: Stats,
+    // Scratch, each `n` long except `change`.
+    y_predict: Vec<f64>,
+    psi: Vec<f64>,
+    scale: Vec<f64>,
+    newton: NewtonBuffers,
+    initial: InitialStepScratch,
+    /// `MAX_ORDER + 1` rows, for re-sampling the differences.
+    change: Vec<f64>,
+}
+
+impl Bdf {
+    /// A solver at `(t0, y0)` for the state size `y0.len()`: validates the options, evaluates
+    /// `f(t0, y0)` and the Jacobian there. The first step size is chosen at the first
+    /// [`step`](Bdf::step) (given, or SciPy's automatic choice, clipped to the stop time then
+    /// in force and to `max_step`); no stop time is set.
+    ///
+    /// # Errors
+    /// [`OdeError::InvalidOption`]; [`OdeError::InvalidInterval`] for a `t0` that is not
+    /// finite; [`OdeError::NonFinite`] if `y0` or `f(t0, y0)` is not finite;
+    /// [`OdeError::Rhs`].
+    pub fn new<S: OdeSystem>(
+        sys: &mut S,
+        t0: f64,
+        y0: &[f64],
+        options: &BdfOptions,
+    ) -> Result<Self, OdeError<S::Error>> {
+        options.validate()?;
+        let n = y0.len();
+        let rtol = options.tol.rtol;
+        let mut solver = Self {
+            opts: *options,
+            coef: Coefficients::new(),
+            newton_tol: options
+                .newton_tol
+                .unwrap_or((10.0 * f64::EPSILON / rtol).max(0.03f64.min(rtol.sqrt()))),
+            n,
+            t: t0,
+            t_stop: f64::INFINITY,
+            h_abs: 0.0,
+            order: 1,
+            n_equal_steps: 0,
+            d: vec![0.0; DIFFERENCES * n],
+            jac: DMatrix::zeros(n, n),
+            lu: Lu::new(n),
+            lu_c: None,
+            accepted: None,
+            accepted_scale: vec![0.0; n],
+            newton_rate: None,
+            first_step_pending: true,
+            f0: vec![0.0; n],
+            attempts_base: 0,
+            stats: Stats::default(),
+            y_predict: vec![0.0; n],
+            psi: vec![0.0; n],
+            scale: vec![0.0; n],
+            newton: NewtonBuffers::new(n),
+            initial: InitialStepScratch::new(n),
+            change: vec![0.0; (MAX_ORDER + 1) * n],
+        };
+        solver.start(sys, t0, y0)?;
+        Ok(solver)
+    }
+
+    /// Order-1 start at `(t0, y0)`: `f0`, the Jacobian there, and a fresh history.
+    fn start<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        y0: &[f64],
+    ) -> Result<(), OdeError<S::Error>> {
+        assert_eq!(y0.len(), self.n, "the state size is fixed when the solver is made");
+        if !t0.is_finite() {
+            return Err(OdeError::InvalidInterval {
+                t0,
+                t1: self.t_stop,
+            });
+        }
+        if !all_finite(y0) {
+            return Err(OdeError::NonFinite { t: t0 });
+        }
+        self.t = t0;
+        self.d.fill(0.0);
+        self.d[..self.n].copy_from_slice(y0);
+        eval(sys, t0, y0, &mut self.f0, &mut self.stats)?;
+        if !all_finite(&self.f0) {
+            return Err(OdeError::NonFinite { t: t0 });
+        }
+        self.stats.jacobian_evals += 1;
+        self.y_predict.copy_from_slice(y0);
+        sys.jacobian(t0, &mut self.y_predict, &self.f0, &mut self.jac)
+            .map_err(|source| OdeError::Rhs { t: t0, source })?;
+        self.order = 1;
+        self.n_equal_steps = 0;
+        self.lu_c = None;
+        self.accepted = None;
+        self.newton_rate = None;
+        self.first_step_pending = true;
+        self.attempts_base = self.stats.steps + self.stats.rejected;
+        Ok(())
+    }
+
+    /// Starts the method afresh at `(t, y)`, as [`new`](Bdf::new) does, keeping the buffers,
+    /// the stop time and the statistics: for a jump of `f` (a new smooth piece), where the
+    /// history of differences no longer describes the solution. Costs a right-hand side, a
+    /// Jacobian and, at the next step, the automatic first step's extra call.
+    ///
+    /// # Errors
+    /// As for [`new`](Bdf::new), but for the options.
+    ///
+    /// # Panics
+    /// If `y.len()` is not the state size.
+    pub fn restart<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), OdeError<S::Error>> {
+        self.start(sys, t, y)
+    }
+
+    /// Steps end exactly at `t_stop`, none goes past it; also starts a new step budget
+    /// ([`BdfOptions::max_steps`]). A step asked for at or after the stop time is an error.
+    pub fn set_stop_time(&mut self, t_stop: f64) {
+        self.t_stop = t_stop;
+        self.attempts_base = self.stats.steps + self.stats.rejected;
+    }
+
+    /// The time of the last accepted step (or of the start).
+    #[must_use]
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// The state at [`t`](Bdf::t).
+    #[must_use]
+    pub fn state(&self) -> &[f64] {
+        &self.d[..self.n]
+    }
+
+    /// Work done since the solver was made, over all restarts.
+    #[must_use]
+    pub fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// The state at `t` in the last step `[t − h, t_now]` into `out` (`n` long): Newton's
+    /// backward-difference form of the step's interpolating polynomial (SciPy's
+    /// `BdfDenseOutput`), accurate to about the tolerance; exactly the state at `t_now`.
+    /// Outside the last step it extrapolates.
+    pub fn interpolate(&self, t: f64, out: &mut [f64]) {
+        if t == self.t || self.first_step_pending {
+            out.copy_from_slice(self.state());
+        } else {
+            interpolate(&self.d, self.order, self.t, self.h_abs, t, out);
+        }
+    }
+
+    /// Re-samples the history for the step size `factor · h` at the current order.
+    fn rescale(&mut self, factor: f64) {
+        change_d(&mut self.d, self.n, self.order, factor, &mut self.change);
+        self.h_abs *= factor;
+        self.n_equal_steps = 0;
+    }
+
+    /// The first step size after a (re)start, and the history `D[1] = h f0` that goes with it.
+    fn first_step<S: OdeSystem>(&mut self, sys: &mut S) -> Result<(), OdeError<S::Error>> {
+        let (t0, n) = (self.t, self.n);
+        let interval = self.t_stop - t0;
+        let h0 = match self.opts.first_step {
+            Some(h) => h.min(interval).min(self.opts.max_step),
+            None => select_initial_step(
+                sys,
+                t0,
+                &self.d[..n],
+                &self.f0,
+                interval,
+                self.opts.max_step,
+                1,
+                &self.opts.tol,
+                &mut self.initial,
+                &mut self.stats,
+            )?,
+        };
+        for (d1, f0) in self.d[n..2 * n].iter_mut().zip(&self.f0) {
+            *d1 = f0 * h0;
+        }
+        self.h_abs = h0;
+        self.first_step_pending = false;
+        Ok(())
+    }
+
+    /// One accepted step (SciPy's `_step_impl`), after the order and step selection that the
+    /// previous accepted step left pending; returns the new time.
+    ///
+    /// # Errors
+    /// [`OdeError::InvalidInterval`] at or after the stop time; [`OdeError::Rhs`] with the
+    /// time of the failing call; [`OdeError::NonFinite`] if every trial step is NaN or
+    /// infinite; [`OdeError::StepSizeTooSmall`] / [`OdeError::TooManySteps`] when the step
+    /// control gives up (typically a blow-up or an undeclared discontinuity).
+    pub fn step<S: OdeSystem>(&mut self, sys: &mut S) -> Result<f64, OdeError<S::Error>> {
+        let t = self.t;
+        if !(t < self.t_stop) {
+            return Err(OdeError::InvalidInterval {
+                t0: t,
+                t1: self.t_stop,
+            });
+        }
+        if self.first_step_pending {
+            self.first_step(sys)?;
+        }
+        self.adapt();
+        let n = self.n;
+        let min_step = self.opts.min_step_at(t);
+        if self.h_abs > self.opts.max_step {
+            self.rescale(self.opts.max_step / self.h_abs);
+        } else if self.h_abs < min_step {
+            self.rescale(min_step / self.h_abs);
+        }
+        let order = self.order;
+        let (gamma, alpha) = (self.coef.gamma, self.coef.alpha);
+        let mut current_jac = false;
+        let mut last_failure_non_finite = false;
+        loop {
+            if self.h_abs < min_step {
+                return Err(if last_failure_non_finite {
+                    OdeError::NonFinite { t }
+                } else {
+                    OdeError::StepSizeTooSmall { t, h: self.h_abs }
+                });
+            }
+            let attempts = self.stats.steps + self.stats.rejected - self.attempts_base;
+            if attempts >= self.opts.max_steps {
+                return Err(OdeError::TooManySteps { t, steps: attempts });
+            }
+            let mut t_new = t + self.h_abs;
+            if t_new >= self.t_stop {
+                t_new = self.t_stop;
+                let factor = (t_new - t) / self.h_abs;
+                if factor != 1.0 {
+                    self.rescale(factor);
+                    self.lu_c = None;
+                }
+            }
+            let h = t_new - t;
+            self.h_abs = h;
+            // Predictor Σ_{j≤k} ∇^j y_n, and ψ = Σ_j γ_j ∇^j y_n / α_k of the corrector equation
+            // (d − c f(t_new, y_predict + d) + ψ = 0, see `solve_bdf_system`). The sums start
+            // from zero and run in the order of the former fixed-size code, so that the
+            // arithmetic, hence the steps, are the same.
+            for i in 0..n {
+                let mut y = 0.0;
+                for j in 0..=order {
+                    y += self.d[j * n + i];
+                }
+                self.y_predict[i] = y;
+                let mut psi = 0.0;
+                for j in 1..=order {
+                    psi += self.d[j * n + i] * gamma[j];
+                }
+                self.psi[i] = psi / alpha[order];
+            }
+            self.opts.tol.scale(&self.y_predict, &mut self.scale);
+            let c = h / alpha[order];
+
+            let converged = loop {
+                if self.lu_c.is_none() {
+                    self.stats.lu_decompositions += 1;
+                    self.lu_c = self
+                        .lu
+                        .factor_shifted(self.jac.as_slice(), c)
+                        .then_some(c);
+                }
+                let result = match self.lu_c {
+                    Some(lu_c) => {
+                        let problem = NewtonProblem {
+                            t_new,
+                            y_predict: &self.y_predict,
+                            c,
+                            psi: &self.psi,
+                            lu: &self.lu,
+                            scale: &self.scale,
+                            tol: self.newton_tol,
+                            rate_hint: self
+                                .newton_rate
+                                .filter(|&(rate_c, _)| rate_c == c && lu_c == c)
+                                .map(|(_, rate)| rate),
+                        };
+                        solve_bdf_system(sys, &problem, &mut self.newton, &mut self.stats)?
+                    }
+                    None => Newton::Failed {
+                        non_finite: false,
+                        predicted: false,
+                    },
+                };
+                match result {
+                    Newton::Converged { iterations, rate } => {
+                        self.newton_rate = rate.map(|rate| (c, rate));
+                        break Some(iterations);
+                    }
+                    Newton::Failed {
+                        non_finite,
+                        predicted,
+                    } => {
+                        last_failure_non_finite = non_finite;
+                        // Departure from SciPy, which refreshes the Jacobian first: if the
+                        // factorization is for an older step size (kept after an error-test
+                        // rejection), refactorize with the current Jacobian, which costs no
+                        // right-hand side calls.
+                        if self.lu_c.is_some_and(|lu_c| lu_c != c) {
+                            self.lu_c = None;
+                            continue;
+                        }
+                        // Refresh a stale Jacobian once per step, at the predicted point.
+                        if !predicted || current_jac {
+                            break None;
+                        }
+                        self.stats.jacobian_evals += 1;
+                        sys.jacobian(
+                            t_new,
+                            &mut self.y_predict,
+                            &self.newton.f_predict,
+                            &mut self.jac,
+                        )
+                        .map_err(|source| OdeError::Rhs { t: t_new, source })?;
+                        self.newton_rate = None;
+                        self.lu_c = None;
+                        current_jac = true;
+                    }
+                }
+            };
+            let Some(iterations) = converged else {
+                self.stats.rejected += 1;
+                self.rescale(0.5);
+                self.lu_c = None;
+                continue;
+            };
+
+            // SciPy's safety factor, for which a step takes at least two iterations.
+            let iterations = iterations.max(2);
+            let safety =
+                0.9 * (2 * NEWTON_MAXITER + 1) as f64 / (2 * NEWTON_MAXITER + iterations) as f64;
+            self.opts
+                .tol
+                .scale(&self.newton.y, &mut self.accepted_scale);
+            let error_norm = rms_scaled_by(
+                &self.newton.d,
+                self.coef.error_const[order],
+                &self.accepted_scale,
+            );
+            if error_norm.is_nan() || error_norm > 1.0 {
+                self.stats.rejected += 1;
+                last_failure_non_finite = !error_norm.is_finite();
+                let factor = safety * error_norm.powf(-1.0 / (order + 1) as f64);
+                // The LU is kept although c changes: it only steers the Newton iteration.
+                self.rescale(if factor.is_nan() {
+                    MIN_FACTOR
+                } else {
+                    factor.max(MIN_FACTOR)
+                });
+                continue;
+            }
+
+            // Accepted. D^{j+1} y_n = D^j y_n − D^j y_{n−1}, with d = D^{k+1} y_n.
+            self.stats.steps += 1;
+            self.n_equal_steps += 1;
+            self.t = t_new;
+            let d = &mut self.d;
+            for (i, &corr) in self.newton.d.iter().enumerate() {
+                d[(order + 2) * n + i] = corr - d[(order + 1) * n + i];
+                d[(order + 1) * n + i] = corr;
+            }
+            for j in (0..=order).rev() {
+                let (low, high) = d.split_at_mut((j + 1) * n);
+                for (d_j, next) in low[j * n..].iter_mut().zip(&high[..n]) {
+                    *d_j += next;
+                }
+            }
+            self.accepted = Some(Accepted {
+                error_norm,
+                safety,
+            });
+            return Ok(t_new);
+        }
+    }
+
+    /// Order and step size selection after `k + 1` equal steps (end of SciPy's `_step_impl`),
+    /// pending from the last accepted step.
+    fn adapt(&mut self) {
+        let Some(Accepted {
+            error_norm,
+            safety,
+        }) = self.accepted.take()
+        else {
+            return;
+        };
+        let (order, n) = (self.order, self.n);
+        if self.n_equal_steps < order + 1 {
+            return;
+        }
+        let error_const = &self.coef.error_const;
+        let scale = &self.accepted_scale;
+        let error_m_norm = if order > 1 {
+            rms_scaled_by(
+                &self.d[order * n..(order + 1) * n],
+                error_const[order - 1],
+                scale,
+            )
+        } else {
+            f64::INFINITY
+        };
+        let error_p_norm = if order < MAX_ORDER {
+            rms_scaled_by(
+                &self.d[(order + 2) * n..(order + 3) * n],
+                error_const[order + 1],
+                scale,
+            )
+        } else {
+            f64::INFINITY
+        };
+        // Step factor each of the orders k − 1, k, k + 1 would allow; the first maximum wins.
+        let mut best = (1, f64::NEG_INFINITY);
+        for (i, norm) in [error_m_norm, error_norm, error_p_norm]
+            .into_iter()
+            .enumerate()
+        {
+            let factor = norm.powf(-1.0 / (order + i) as f64);
+            if factor > best.1 {
+                best = (i, factor);
+            }
+        }
+        self.order = order + best.0 - 1;
+        self.rescale(MAX_FACTOR.min(safety * best.1.max(1.0)));
+        self.lu_c = None;
+    }
+}
+
+impl Stepper for Bdf {
+    fn t(&self) -> f64 {
+        Bdf::t(self)
+    }
+    fn state(&self) -> &[f64] {
+        Bdf::state(self)
+    }
+    fn stats(&self) -> Stats {
+        Bdf::stats(self)
+    }
+    fn set_stop_time(&mut self, t_stop: f64) {
+        Bdf::set_stop_time(self, t_stop);
+    }
+    fn step<S: OdeSystem>(&mut self, sys: &mut S) -> Result<f64, OdeError<S::Error>> {
+        Bdf::step(self, sys)
+    }
+    fn interpolate(&self, t: f64, out: &mut [f64]) {
+        Bdf::interpolate(self, t, out);
+    }
+    fn restart<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), OdeError<S::Error>> {
+        Bdf::restart(self, sys, t, y)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{FnSystem, Tolerances};
+
+    #[test]
+    fn order_rises_on_a_smooth_problem() {
+        let mut sys = FnSystem(|t: f64, _y: &[f64], dy: &mut [f64]| dy[0] = t.cos());
+        let opts = BdfOptions {
+            first_step: Some(1e-4),
+            ..BdfOptions::new(Tolerances::new(1e-10, 1e-12))
+        };
+        let mut solver = Bdf::new(&mut sys, 0.0, &[0.0], &opts).unwrap();
+        solver.set_stop_time(10.0);
+        let mut max_order = 1;
+        while solver.t() < 10.0 {
+            solver.step(&mut sys).unwrap();
+            max_order = max_order.max(solver.order);
+        }
+        assert!(max_order >= 4, "{max_order}");
+        assert!((solver.state()[0] - 10f64.sin()).abs() < 1e-8);
+        // No Jacobian refresh needed for a state-independent right-hand side.
+        assert_eq!(solver.stats().jacobian_evals, 1);
+    }
+}

@@ -1,0 +1,146 @@
+//! Pieces shared by the integrators: the weighted RMS norm, the counted right-hand side call,
+//! and the automatic first step.
+
+use crate::{OdeError, OdeSystem, Stats, Tolerances};
+
+/// Root-mean-square norm of `x ./ scale` (SciPy's `norm(x / scale)`); 0 for an empty state.
+pub(crate) fn rms_scaled(x: &[f64], scale: &[f64]) -> f64 {
+    rms_scaled_by(x, 1.0, scale)
+}
+
+/// [`rms_scaled`] of `factor · x`, without forming it.
+pub(crate) fn rms_scaled_by(x: &[f64], factor: f64, scale: &[f64]) -> f64 {
+    let sum: f64 = x
+        .iter()
+        .zip(scale)
+        .map(|(x, s)| {
+            let x = x * factor;
+            (x / s) * (x / s)
+        })
+        .sum();
+    (sum / x.len().max(1) as f64).sqrt()
+}
+
+/// Whether every component is finite.
+pub(crate) fn all_finite(x: &[f64]) -> bool {
+    x.iter().all(|x| x.is_finite())
+}
+
+/// Calls `sys.rhs`, counting the call and attaching `t` to an error.
+pub(crate) fn eval<S: OdeSystem>(
+    sys: &mut S,
+    t: f64,
+    y: &[f64],
+    dy: &mut [f64],
+    stats: &mut Stats,
+) -> Result<(), OdeError<S::Error>> {
+    stats.rhs_evals += 1;
+    sys.rhs(t, y, dy)
+        .map_err(|source| OdeError::Rhs { t, source })
+}
+
+/// Scratch of [`select_initial_step`]: three state-sized vectors.
+pub(crate) struct InitialStepScratch {
+    pub(crate) scale: Vec<f64>,
+    pub(crate) y1: Vec<f64>,
+    pub(crate) f1: Vec<f64>,
+}
+
+impl InitialStepScratch {
+    pub(crate) fn new(n: usize) -> Self {
+        Self {
+            scale: vec![0.0; n],
+            y1: vec![0.0; n],
+            f1: vec![0.0; n],
+        }
+    }
+}
+
+/// Automatic first step of a method whose local error is `O(h^(order+1))` over at most
+/// `interval`: SciPy's `select_initial_step` (Hairer, Nørsett & Wanner, *Solving ODEs I*,
+/// §II.4), one extra right-hand side call.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn select_initial_step<S: OdeSystem>(
+    sys: &mut S,
+    t0: f64,
+    y0: &[f64],
+    f0: &[f64],
+    interval: f64,
+    max_step: f64,
+    order: u32,
+    tol: &Tolerances,
+    scratch: &mut InitialStepScratch,
+    stats: &mut Stats,
+) -> Result<f64, OdeError<S::Error>> {
+    let InitialStepScratch { scale, y1, f1 } = scratch;
+    tol.scale(y0, scale);
+    let d0 = rms_scaled(y0, scale);
+    let d1 = rms_scaled(f0, scale);
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    };
+    let h0 = h0.min(interval);
+    for ((y1, y0), f0) in y1.iter_mut().zip(y0).zip(f0) {
+        *y1 = y0 + f0 * h0;
+    }
+    eval(sys, t0 + h0, y1, f1, stats)?;
+    if !all_finite(f1) {
+        // The explicit Euler probe left the region where the model is defined; trust h0.
+        return Ok(h0.min(max_step));
+    }
+    for (f1, f0) in f1.iter_mut().zip(f0) {
+        *f1 -= f0;
+    }
+    let d2 = rms_scaled(f1, scale) / h0;
+    let h1 = if d1 <= 1e-15 && d2 <= 1e-15 {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        (0.01 / d1.max(d2)).powf(1.0 / f64::from(order + 1))
+    };
+    Ok((100.0 * h0).min(h1).min(interval).min(max_step))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::FnSystem;
+
+    #[test]
+    fn rms_norm_weights_components() {
+        let (x, s) = ([3.0, 4.0], [1.0, 2.0]);
+        assert!((rms_scaled(&x, &s) - (13.0f64 / 2.0).sqrt()).abs() < 1e-15);
+        assert_eq!(rms_scaled_by(&x, 2.0, &s), rms_scaled(&[6.0, 8.0], &s));
+        assert_eq!(rms_scaled(&[], &[]), 0.0);
+    }
+
+    #[test]
+    fn initial_step_scales_with_the_time_constant() {
+        let tol = Tolerances::new(1e-6, 1e-9);
+        let mut scratch = InitialStepScratch::new(1);
+        let mut steps = Vec::new();
+        for lambda in [1.0, 1e3] {
+            let mut sys = FnSystem(move |_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = -lambda * y[0]);
+            let (y0, f0) = ([1.0], [-lambda]);
+            let mut stats = Stats::default();
+            let h = select_initial_step(
+                &mut sys, 0.0, &y0, &f0, 10.0, 1.0, 1, &tol, &mut scratch, &mut stats,
+            );
+            let h = h.unwrap();
+            assert!(h > 0.0 && h <= 1.0);
+            assert_eq!(stats.rhs_evals, 1);
+            steps.push(h);
+        }
+        // d1 and d2 scale with λ and λ², so h ∝ 1/λ.
+        let ratio = steps[0] / steps[1];
+        assert!((ratio / 1e3 - 1.0).abs() < 1e-6, "{steps:?}");
+        // Clipped by max_step and the interval.
+        let mut sys = FnSystem(|_t: f64, _y: &[f64], dy: &mut [f64]| dy[0] = 0.0);
+        let mut stats = Stats::default();
+        let h = select_initial_step(
+            &mut sys, 0.0, &[0.0], &[0.0], 1e-9, 1.0, 1, &tol, &mut scratch, &mut stats,
+        );
+        assert_eq!(h.unwrap(), 1e-9);
+    }
+}
