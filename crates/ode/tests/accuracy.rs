@@ -1,9 +1,10 @@
 //! Accuracy of the adaptive integrators on non-stiff problems with exact solutions, and the
 //! contract of sample times (dense output).
 
-use mobman_sim::ode::{
-    AdaptiveOptions, FnSystem, OdeError, OdeSystem, Stats, Tolerances, bdf, dopri5,
-};
+mod common;
+
+use common::{Fixed, bdf};
+use mobman_ode::{BdfOptions, OdeError, OdeSystem, Stats, Tolerances};
 use nalgebra::SVector;
 use proptest::prelude::*;
 use std::convert::Infallible;
@@ -16,41 +17,29 @@ type Integrator<const N: usize, S> =
         SVector<f64, N>,
         f64,
         &[f64],
-        &AdaptiveOptions,
+        &BdfOptions,
         &mut dyn FnMut(f64, &SVector<f64, N>) -> ControlFlow<()>,
-    ) -> Result<(SVector<f64, N>, Stats), OdeError<<S as OdeSystem<N>>::Error>>;
+    ) -> Result<(SVector<f64, N>, Stats), OdeError<<S as OdeSystem>::Error>>;
 
-fn with_bdf<const N: usize, S: OdeSystem<N>>(
+fn with_bdf<const N: usize, S: OdeSystem>(
     sys: &mut S,
     t0: f64,
     y0: SVector<f64, N>,
     t1: f64,
     samples: &[f64],
-    opts: &AdaptiveOptions,
+    opts: &BdfOptions,
     on_sample: &mut dyn FnMut(f64, &SVector<f64, N>) -> ControlFlow<()>,
 ) -> Result<(SVector<f64, N>, Stats), OdeError<S::Error>> {
     bdf(sys, t0, y0, t1, samples, opts, on_sample)
 }
 
-fn with_dopri5<const N: usize, S: OdeSystem<N>>(
-    sys: &mut S,
-    t0: f64,
-    y0: SVector<f64, N>,
-    t1: f64,
-    samples: &[f64],
-    opts: &AdaptiveOptions,
-    on_sample: &mut dyn FnMut(f64, &SVector<f64, N>) -> ControlFlow<()>,
-) -> Result<(SVector<f64, N>, Stats), OdeError<S::Error>> {
-    dopri5(sys, t0, y0, t1, samples, opts, on_sample)
-}
-
-fn decay(lambda: f64) -> FnSystem<impl FnMut(f64, &SVector<f64, 1>) -> SVector<f64, 1>> {
-    FnSystem(move |_t: f64, y: &SVector<f64, 1>| -lambda * y)
+fn decay(lambda: f64) -> Fixed<1, impl FnMut(f64, &SVector<f64, 1>) -> SVector<f64, 1>> {
+    Fixed(move |_t: f64, y: &SVector<f64, 1>| -lambda * y)
 }
 
 /// Harmonic oscillator `x'' = −ω² x` as a rotation of `(x, v/ω)`.
-fn oscillator(omega: f64) -> FnSystem<impl FnMut(f64, &SVector<f64, 2>) -> SVector<f64, 2>> {
-    FnSystem(move |_t: f64, y: &SVector<f64, 2>| SVector::from([y[1], -omega * omega * y[0]]))
+fn oscillator(omega: f64) -> Fixed<2, impl FnMut(f64, &SVector<f64, 2>) -> SVector<f64, 2>> {
+    Fixed(move |_t: f64, y: &SVector<f64, 2>| SVector::from([y[1], -omega * omega * y[0]]))
 }
 
 fn oscillator_exact(omega: f64, t: f64) -> SVector<f64, 2> {
@@ -65,7 +54,7 @@ fn grid(t0: f64, t1: f64, n: usize) -> Vec<f64> {
 
 /// Largest error over the samples and the end, in units of `rtol·max|y| + atol`, with the
 /// final stats.
-fn worst_error<const N: usize, S: OdeSystem<N, Error = Infallible>>(
+fn worst_error<const N: usize, S: OdeSystem<Error = Infallible>>(
     integrate: Integrator<N, S>,
     sys: &mut S,
     exact: impl Fn(f64) -> SVector<f64, N>,
@@ -73,7 +62,7 @@ fn worst_error<const N: usize, S: OdeSystem<N, Error = Infallible>>(
     tol: Tolerances,
 ) -> (f64, Stats) {
     let samples = grid(0.0, t1, 400);
-    let opts = AdaptiveOptions::new(tol);
+    let opts = BdfOptions::new(tol);
     let mut worst = 0.0_f64;
     let mut record = |t: f64, y: &SVector<f64, N>| {
         let y_exact = exact(t);
@@ -94,9 +83,6 @@ fn exponential_decay_matches_the_exact_solution() {
         let (worst, stats) = worst_error(with_bdf, &mut decay(1.0), exact, 10.0, tol);
         eprintln!("bdf decay {tol:?}: {worst:.2} tol units, {stats:?}");
         assert!(worst < 60.0, "bdf: {worst}");
-        let (worst, stats) = worst_error(with_dopri5, &mut decay(1.0), exact, 10.0, tol);
-        eprintln!("dopri5 decay {tol:?}: {worst:.2} tol units, {stats:?}");
-        assert!(worst < 60.0, "dopri5: {worst}");
     }
 }
 
@@ -109,9 +95,6 @@ fn harmonic_oscillator_matches_the_rotation() {
         eprintln!("bdf oscillator {tol:?}: {worst:.2} tol units, {stats:?}");
         assert!(worst < 400.0, "bdf: {worst}");
         assert!(stats.steps < 3000, "{stats:?}");
-        let (worst, stats) = worst_error(with_dopri5, &mut oscillator(omega), exact, 20.0, tol);
-        eprintln!("dopri5 oscillator {tol:?}: {worst:.2} tol units, {stats:?}");
-        assert!(worst < 400.0, "dopri5: {worst}");
     }
 }
 
@@ -119,7 +102,7 @@ fn harmonic_oscillator_matches_the_rotation() {
 fn tightening_rtol_by_100_reduces_the_error() {
     let omega = 1.0;
     let exact = |t: f64| oscillator_exact(omega, t);
-    for integrate in [with_bdf, with_dopri5] {
+    for integrate in [with_bdf] {
         let mut error = [0.0; 2];
         for (e, rtol) in error.iter_mut().zip([1e-5, 1e-7]) {
             let tol = Tolerances::new(rtol, 1e-14);
@@ -149,13 +132,13 @@ fn samples_land_exactly_on_the_requested_times() {
     ];
     let tol = Tolerances::new(1e-9, 1e-12);
     let y0 = oscillator_exact(omega, 0.0);
-    for integrate in [with_bdf, with_dopri5] {
+    for integrate in [with_bdf] {
         let mut seen = Vec::new();
         let mut record = |t: f64, y: &SVector<f64, 2>| {
             seen.push((t, *y));
             ControlFlow::Continue(())
         };
-        let opts = AdaptiveOptions::new(tol);
+        let opts = BdfOptions::new(tol);
         let (y, _) = integrate(
             &mut oscillator(omega),
             0.0,
@@ -181,7 +164,7 @@ fn samples_land_exactly_on_the_requested_times() {
 #[test]
 fn break_stops_at_the_sample() {
     let samples = [0.5, 1.0, 1.5, 2.0];
-    for integrate in [with_bdf, with_dopri5] {
+    for integrate in [with_bdf] {
         let mut calls = 0;
         let mut stop_at_one = |t: f64, _y: &SVector<f64, 1>| {
             calls += 1;
@@ -191,7 +174,7 @@ fn break_stops_at_the_sample() {
                 ControlFlow::Continue(())
             }
         };
-        let opts = AdaptiveOptions::new(Tolerances::new(1e-8, 1e-12));
+        let opts = BdfOptions::new(Tolerances::new(1e-8, 1e-12));
         let (y, stats) = integrate(
             &mut decay(1.0),
             0.0,
@@ -210,7 +193,7 @@ fn break_stops_at_the_sample() {
 
 #[test]
 fn restarting_at_an_interior_time_sums_the_stats() {
-    let opts = AdaptiveOptions::new(Tolerances::new(1e-8, 1e-12));
+    let opts = BdfOptions::new(Tolerances::new(1e-8, 1e-12));
     let mut sys = oscillator(1.0);
     let y0 = oscillator_exact(1.0, 0.0);
     let ignore = |_t: f64, _y: &SVector<f64, 2>| ControlFlow::Continue(());
@@ -232,14 +215,13 @@ proptest! {
     fn decay_error_is_proportional_to_the_tolerance(
         log_lambda in -1.0..2.0f64,
         log_rtol in -10.0..-4.0f64,
-        bdf_method in any::<bool>(),
     ) {
         let lambda = 10f64.powf(log_lambda);
         let rtol = 10f64.powf(log_rtol);
         let tol = Tolerances::new(rtol, rtol * 1e-3);
-        let integrate = if bdf_method { with_bdf } else { with_dopri5 };
+        let integrate = with_bdf;
         let samples = grid(0.0, 3.0, 50);
-        let opts = AdaptiveOptions::new(tol);
+        let opts = BdfOptions::new(tol);
         let mut worst = 0.0_f64;
         let mut record = |t: f64, y: &SVector<f64, 1>| {
             worst = worst.max((y[0] - (-lambda * t).exp()).abs());
@@ -253,17 +235,16 @@ proptest! {
     #[test]
     fn any_sorted_samples_are_reported_exactly(
         mut samples in prop::collection::vec(0.0..7.0f64, 0..40),
-        bdf_method in any::<bool>(),
     ) {
         samples.sort_by(f64::total_cmp);
-        let integrate = if bdf_method { with_bdf } else { with_dopri5 };
+        let integrate = with_bdf;
         let mut seen = Vec::new();
         let mut record = |t: f64, y: &SVector<f64, 2>| {
             seen.push(t);
             assert!((y - oscillator_exact(1.0, t)).amax() < 1e-4);
             ControlFlow::Continue(())
         };
-        let opts = AdaptiveOptions::new(Tolerances::new(1e-7, 1e-10));
+        let opts = BdfOptions::new(Tolerances::new(1e-7, 1e-10));
         integrate(&mut oscillator(1.0), 0.0, oscillator_exact(1.0, 0.0), 7.0, &samples, &opts, &mut record)
             .unwrap();
         prop_assert_eq!(seen, samples);

@@ -1,10 +1,11 @@
 //! Failures are values: blow-ups, model errors, non-finite derivatives and bad input end in
 //! an `OdeError` that says when, never in a panic.
 
-use mobman_sim::ode::{
-    AdaptiveOptions, FnSystem, OdeError, OdeSystem, Tolerances, bdf, dopri5, rk4_fixed,
-};
-use nalgebra::{SMatrix, SVector};
+mod common;
+
+use common::{Fixed, bdf, rk4_fixed};
+use mobman_ode::{BdfOptions, OdeError, OdeSystem, Tolerances};
+use nalgebra::{DMatrix, SVector};
 use proptest::prelude::*;
 use std::error::Error;
 use std::fmt;
@@ -16,13 +17,13 @@ fn ignore(_t: f64, _y: &V1) -> ControlFlow<()> {
     ControlFlow::Continue(())
 }
 
-fn opts() -> AdaptiveOptions {
-    AdaptiveOptions::new(Tolerances::new(1e-8, 1e-10))
+fn opts() -> BdfOptions {
+    BdfOptions::new(Tolerances::new(1e-8, 1e-10))
 }
 
 /// `y' = y²`, `y(0) = 1`: `y = 1/(1 − t)` blows up at `t = 1`.
-fn blow_up() -> FnSystem<impl FnMut(f64, &V1) -> V1> {
-    FnSystem(|_t: f64, y: &V1| y.component_mul(y))
+fn blow_up() -> Fixed<1, impl FnMut(f64, &V1) -> V1> {
+    Fixed(|_t: f64, y: &V1| y.component_mul(y))
 }
 
 #[test]
@@ -32,10 +33,6 @@ fn finite_time_blow_up_is_reported_with_its_time() {
         (
             "bdf",
             bdf(&mut blow_up(), 0.0, y0, 2.0, &[], &opts(), ignore),
-        ),
-        (
-            "dopri5",
-            dopri5(&mut blow_up(), 0.0, y0, 2.0, &[], &opts(), ignore),
         ),
     ] {
         match result {
@@ -75,25 +72,28 @@ struct Failing {
     jacobian_fails: bool,
 }
 
-impl OdeSystem<1> for Failing {
+impl OdeSystem for Failing {
     type Error = NotPositiveDefinite;
-    fn rhs(&mut self, t: f64, y: &V1) -> Result<V1, NotPositiveDefinite> {
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), NotPositiveDefinite> {
         if t > self.t_fail {
             Err(NotPositiveDefinite { t })
         } else {
-            Ok(-y)
+            dy[0] = -y[0];
+            Ok(())
         }
     }
     fn jacobian(
         &mut self,
         t: f64,
-        _y: &V1,
-        _f: &V1,
-    ) -> Result<SMatrix<f64, 1, 1>, NotPositiveDefinite> {
+        _y: &mut [f64],
+        _f: &[f64],
+        jac: &mut DMatrix<f64>,
+    ) -> Result<(), NotPositiveDefinite> {
         if self.jacobian_fails {
             Err(NotPositiveDefinite { t })
         } else {
-            Ok(SMatrix::from([[-1.0]]))
+            jac[(0, 0)] = -1.0;
+            Ok(())
         }
     }
 }
@@ -108,10 +108,6 @@ fn model_errors_are_propagated_with_the_time() {
     };
     for (name, result) in [
         ("bdf", bdf(&mut sys(), 0.0, y0, 2.0, &[], &opts(), ignore)),
-        (
-            "dopri5",
-            dopri5(&mut sys(), 0.0, y0, 2.0, &[], &opts(), ignore),
-        ),
         (
             "rk4",
             rk4_fixed(&mut sys(), 0.0, y0, 2.0, 0.01, &[], ignore),
@@ -151,14 +147,10 @@ fn model_errors_are_propagated_with_the_time() {
 #[test]
 fn nan_derivatives_are_reported_as_non_finite() {
     // sqrt(1 − t) is NaN after t = 1; the state stays finite, only f goes bad.
-    let sqrt = || FnSystem(|t: f64, _y: &V1| SVector::from([(1.0 - t).sqrt()]));
+    let sqrt = || Fixed(|t: f64, _y: &V1| SVector::from([(1.0 - t).sqrt()]));
     let y0 = SVector::from([0.0]);
     for (name, result) in [
         ("bdf", bdf(&mut sqrt(), 0.0, y0, 2.0, &[], &opts(), ignore)),
-        (
-            "dopri5",
-            dopri5(&mut sqrt(), 0.0, y0, 2.0, &[], &opts(), ignore),
-        ),
         (
             "rk4",
             rk4_fixed(&mut sqrt(), 0.0, y0, 2.0, 0.01, &[], ignore),
@@ -169,14 +161,10 @@ fn nan_derivatives_are_reported_as_non_finite() {
             other => panic!("{name}: expected NonFinite, got {other:?}"),
         }
     }
-    let nan_at_start = || FnSystem(|_t: f64, _y: &V1| SVector::from([f64::NAN]));
+    let nan_at_start = || Fixed(|_t: f64, _y: &V1| SVector::from([f64::NAN]));
     let y0 = SVector::from([1.0]);
     assert_eq!(
         bdf(&mut nan_at_start(), 0.0, y0, 1.0, &[], &opts(), ignore),
-        Err(OdeError::NonFinite { t: 0.0 })
-    );
-    assert_eq!(
-        dopri5(&mut nan_at_start(), 0.0, y0, 1.0, &[], &opts(), ignore),
         Err(OdeError::NonFinite { t: 0.0 })
     );
     assert_eq!(
@@ -187,65 +175,61 @@ fn nan_derivatives_are_reported_as_non_finite() {
 
 #[test]
 fn the_step_budget_is_enforced() {
-    let opts = AdaptiveOptions {
+    let opts = BdfOptions {
         max_steps: 5,
         ..opts()
     };
-    let mut decay = FnSystem(|_t: f64, y: &V1| -y);
+    let mut decay = Fixed(|_t: f64, y: &V1| -y);
     let y0 = SVector::from([1.0]);
     match bdf(&mut decay, 0.0, y0, 10.0, &[], &opts, ignore) {
         Err(OdeError::TooManySteps { t, steps }) => assert!(steps == 5 && t > 0.0 && t < 10.0),
         other => panic!("{other:?}"),
     }
-    assert!(matches!(
-        dopri5(&mut decay, 0.0, y0, 10.0, &[], &opts, ignore),
-        Err(OdeError::TooManySteps { .. })
-    ));
 }
 
 #[test]
 fn bad_input_is_rejected_before_any_evaluation() {
     let mut calls = 0;
-    let mut counting = FnSystem(|_t: f64, y: &V1| {
+    let mut counting = Fixed(|_t: f64, y: &V1| {
         calls += 1;
         -y
     });
     let y0 = SVector::from([1.0]);
     let good = opts();
     let bad_options = [
-        AdaptiveOptions {
+        BdfOptions {
             tol: Tolerances::new(0.0, 1e-9),
             ..good
         },
-        AdaptiveOptions {
+        BdfOptions {
             tol: Tolerances::new(1.0, 1e-9),
             ..good
         },
-        AdaptiveOptions {
+        BdfOptions {
             tol: Tolerances::new(f64::NAN, 1e-9),
             ..good
         },
-        AdaptiveOptions {
+        BdfOptions {
             tol: Tolerances::new(1e-6, 0.0),
             ..good
         },
-        AdaptiveOptions {
+        BdfOptions {
             tol: Tolerances::new(1e-6, -1.0),
             ..good
         },
-        AdaptiveOptions {
+        BdfOptions {
             first_step: Some(-1.0),
             ..good
         },
-        AdaptiveOptions {
+        BdfOptions {
             max_step: 0.0,
             ..good
         },
-        AdaptiveOptions {
+        BdfOptions {
             max_steps: 0,
             ..good
         },
-        AdaptiveOptions {
+        BdfOptions {
             newton_tol: Some(0.0),
             ..good
         },
@@ -253,10 +237,6 @@ fn bad_input_is_rejected_before_any_evaluation() {
     for opts in &bad_options {
         let err = bdf(&mut counting, 0.0, y0, 1.0, &[], opts, ignore).unwrap_err();
         assert!(matches!(err, OdeError::InvalidOption { .. }), "{err}");
-        assert!(matches!(
-            dopri5(&mut counting, 0.0, y0, 1.0, &[], opts, ignore),
-            Err(OdeError::InvalidOption { .. })
-        ));
     }
     let bad_problems: [(f64, f64, &[f64]); 6] = [
         (0.0, 0.0, &[]),
@@ -315,9 +295,8 @@ proptest! {
         length in prop_oneof![-1.0..100.0f64, Just(0.0), Just(1e-300)],
         lambda in -5.0..1e5f64,
         newton_tol in prop_oneof![Just(None), (-0.5..1.5f64).prop_map(Some)],
-        bdf_method in any::<bool>(),
     ) {
-        let opts = AdaptiveOptions {
+        let opts = BdfOptions {
             tol: Tolerances::new(rtol, atol),
             first_step,
             max_step,
@@ -325,7 +304,7 @@ proptest! {
             max_steps: 3000,
             newton_tol,
         };
-        let mut sys = FnSystem(move |_t: f64, y: &V1| -lambda * y);
+        let mut sys = Fixed(move |_t: f64, y: &V1| -lambda * y);
         let t1 = t0 + length;
         let y0 = SVector::from([1.0]);
         let mut last = None;
@@ -335,11 +314,7 @@ proptest! {
         };
         let samples = [t1];
         let samples: &[f64] = if t1.is_finite() && t1 > t0 { &samples } else { &[] };
-        let result = if bdf_method {
-            bdf(&mut sys, t0, y0, t1, samples, &opts, record)
-        } else {
-            dopri5(&mut sys, t0, y0, t1, samples, &opts, record)
-        };
+        let result = bdf(&mut sys, t0, y0, t1, samples, &opts, record);
         if let Ok((y, _)) = result {
             prop_assert!(y[0].is_finite());
             prop_assert_eq!(last, Some(t1));

@@ -1,13 +1,16 @@
 //! The fixed-step classic Runge–Kutta integrator: order of convergence, exact sample times,
 //! and its stability limit on a stiff problem.
 
-use mobman_sim::ode::{FnSystem, OdeError, rk4_fixed};
+mod common;
+
+use common::{Fixed, rk4_fixed};
+use mobman_ode::OdeError;
 use nalgebra::SVector;
 use proptest::prelude::*;
 use std::ops::ControlFlow;
 
-fn oscillator() -> FnSystem<impl FnMut(f64, &SVector<f64, 2>) -> SVector<f64, 2>> {
-    FnSystem(|_t: f64, y: &SVector<f64, 2>| SVector::from([y[1], -y[0]]))
+fn oscillator() -> Fixed<2, impl FnMut(f64, &SVector<f64, 2>) -> SVector<f64, 2>> {
+    Fixed(|_t: f64, y: &SVector<f64, 2>| SVector::from([y[1], -y[0]]))
 }
 
 fn exact(t: f64) -> SVector<f64, 2> {
@@ -111,7 +114,7 @@ fn samples_at_the_ends_get_the_exact_states() {
 fn stability_limit_on_a_stiff_problem() {
     let lambda = 1e4;
     let pr = || {
-        FnSystem(move |t: f64, y: &SVector<f64, 1>| {
+        Fixed(move |t: f64, y: &SVector<f64, 1>| {
             SVector::from([-lambda * (y[0] - t.cos()) - t.sin()])
         })
     };

@@ -1,8 +1,11 @@
 //! Stiff problems with exact solutions: the BDF solver must meet the tolerance in few steps
 //! where an explicit method is bound by stability.
 
-use mobman_sim::ode::{AdaptiveOptions, FnSystem, OdeSystem, Stats, Tolerances, bdf, dopri5};
-use nalgebra::{Matrix3, SVector, Vector3};
+mod common;
+
+use common::{Fixed, bdf, rk4_fixed};
+use mobman_ode::{BdfOptions, OdeSystem, Stats, Tolerances};
+use nalgebra::{DMatrix, Matrix3, SVector, Vector3};
 use std::convert::Infallible;
 use std::ops::ControlFlow;
 
@@ -11,7 +14,7 @@ fn grid(t1: f64, n: usize) -> Vec<f64> {
 }
 
 /// Largest error over `samples` and the end, in units of `rtol·|y|_max + atol`.
-fn bdf_error<const N: usize, S: OdeSystem<N, Error = Infallible>>(
+fn bdf_error<const N: usize, S: OdeSystem<Error = Infallible>>(
     sys: &mut S,
     exact: impl Fn(f64) -> SVector<f64, N>,
     t1: f64,
@@ -20,9 +23,9 @@ fn bdf_error<const N: usize, S: OdeSystem<N, Error = Infallible>>(
 ) -> (f64, Stats) {
     let unit = |y: &SVector<f64, N>| tol.rtol * y.amax() + tol.atol;
     let mut worst = 0.0_f64;
-    let opts = AdaptiveOptions {
+    let opts = BdfOptions {
         newton_tol,
-        ..AdaptiveOptions::new(tol)
+        ..BdfOptions::new(tol)
     };
     let (y, stats) = bdf(sys, 0.0, exact(0.0), t1, &grid(t1, 500), &opts, |t, y| {
         let e = exact(t);
@@ -37,8 +40,8 @@ fn bdf_error<const N: usize, S: OdeSystem<N, Error = Infallible>>(
 /// Prothero–Robinson: `y' = −λ (y − cos t) − sin t`, exact `y = cos t`.
 fn prothero_robinson(
     lambda: f64,
-) -> FnSystem<impl FnMut(f64, &SVector<f64, 1>) -> SVector<f64, 1>> {
-    FnSystem(move |t: f64, y: &SVector<f64, 1>| {
+) -> Fixed<1, impl FnMut(f64, &SVector<f64, 1>) -> SVector<f64, 1>> {
+    Fixed(move |t: f64, y: &SVector<f64, 1>| {
         SVector::from([-lambda * (y[0] - t.cos()) - t.sin()])
     })
 }
@@ -61,10 +64,10 @@ fn prothero_robinson_meets_the_tolerance_in_few_steps() {
 
 #[test]
 fn explicit_method_needs_stability_bound_steps_on_prothero_robinson() {
-    let opts = AdaptiveOptions::new(Tolerances::new(1e-6, 1e-8));
+    let opts = BdfOptions::new(Tolerances::new(1e-6, 1e-8));
     let ignore = |_t: f64, _y: &SVector<f64, 1>| ControlFlow::Continue(());
     let y0 = SVector::from([1.0]);
-    let (_, implicit) = bdf(
+    let (y, implicit) = bdf(
         &mut prothero_robinson(1e4),
         0.0,
         y0,
@@ -74,22 +77,18 @@ fn explicit_method_needs_stability_bound_steps_on_prothero_robinson() {
         ignore,
     )
     .unwrap();
-    let (y, explicit) = dopri5(
-        &mut prothero_robinson(1e4),
-        0.0,
-        y0,
-        10.0,
-        &[],
-        &opts,
-        ignore,
-    )
-    .unwrap();
-    eprintln!("PR bdf {implicit:?}\nPR dopri5 {explicit:?}");
     assert!((y[0] - 10f64.cos()).abs() < 1e-5);
-    assert!(
-        explicit.steps > 20 * implicit.steps,
-        "{implicit:?} vs {explicit:?}"
-    );
+    // RK4 is stable only for dt·λ < 2.78: 3600 steps over [0, 10] at least; at dt·λ = 3 it
+    // blows up, with 20 times the BDF's steps.
+    let dt = 3e-4;
+    assert!(10.0 / dt > 20.0 * implicit.steps as f64, "{implicit:?}");
+    let explicit = rk4_fixed(&mut prothero_robinson(1e4), 0.0, y0, 10.0, dt, &[], ignore);
+    assert!(explicit.is_err(), "{explicit:?}");
+    let (y, stats) = rk4_fixed(&mut prothero_robinson(1e4), 0.0, y0, 10.0, 2.5e-4, &[], ignore)
+        .unwrap();
+    eprintln!("PR bdf {implicit:?}\nPR rk4 {stats:?}");
+    assert!((y[0] - 10f64.cos()).abs() < 1e-5);
+    assert!(stats.steps > 20 * implicit.steps, "{implicit:?} vs {stats:?}");
 }
 
 /// `y' = A y` with `A = V diag(λ) V⁻¹`, λ = (−1, −50, −10⁴); the Jacobian is supplied.
@@ -115,19 +114,22 @@ impl StiffLinear {
     }
 }
 
-impl OdeSystem<3> for StiffLinear {
+impl OdeSystem for StiffLinear {
     type Error = Infallible;
-    fn rhs(&mut self, _t: f64, y: &Vector3<f64>) -> Result<Vector3<f64>, Infallible> {
-        Ok(self.a * y)
+    fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), Infallible> {
+        dy.copy_from_slice((self.a * Vector3::from_column_slice(y)).as_slice());
+        Ok(())
     }
     fn jacobian(
         &mut self,
         _t: f64,
-        _y: &Vector3<f64>,
-        _f: &Vector3<f64>,
-    ) -> Result<Matrix3<f64>, Infallible> {
+        _y: &mut [f64],
+        _f: &[f64],
+        jac: &mut DMatrix<f64>,
+    ) -> Result<(), Infallible> {
         self.jacobian_calls += 1;
-        Ok(self.a)
+        jac.copy_from(&self.a);
+        Ok(())
     }
 }
 
@@ -152,7 +154,7 @@ fn stiff_linear_system_matches_the_eigen_decomposition() {
 
         // The same with the default finite-difference Jacobian.
         let a = StiffLinear::new().a;
-        let mut fd = FnSystem(move |_t: f64, y: &Vector3<f64>| a * y);
+        let mut fd = Fixed(move |_t: f64, y: &Vector3<f64>| a * y);
         let (worst_fd, stats_fd) = bdf_error(&mut fd, stiff_linear_exact, 10.0, tol, None);
         eprintln!("stiff linear (FD J) rtol {rtol:e}: {worst_fd:.2} tol units, {stats_fd:?}");
         assert!(worst_fd < 60.0, "{worst_fd}");
@@ -164,8 +166,8 @@ fn stiff_linear_system_matches_the_eigen_decomposition() {
 }
 
 /// Kaps' problem, nonlinear and stiff for small ε: exact `y = (e^{−2t}, e^{−t})`.
-fn kaps(eps: f64) -> FnSystem<impl FnMut(f64, &SVector<f64, 2>) -> SVector<f64, 2>> {
-    FnSystem(move |_t: f64, y: &SVector<f64, 2>| {
+fn kaps(eps: f64) -> Fixed<2, impl FnMut(f64, &SVector<f64, 2>) -> SVector<f64, 2>> {
+    Fixed(move |_t: f64, y: &SVector<f64, 2>| {
         SVector::from([
             -(2.0 + 1.0 / eps) * y[0] + y[1] * y[1] / eps,
             y[0] - y[1] - y[1] * y[1],
@@ -204,24 +206,24 @@ fn a_looser_newton_tolerance_keeps_the_accuracy() {
 
 #[test]
 fn van_der_pol_agrees_with_the_explicit_method() {
-    // μ = 5: stiff enough to exercise Jacobian refreshes, mild enough for dopri5.
+    // μ = 5: stiff enough to exercise Jacobian refreshes, mild enough for RK4 at dt = 1e-4
+    // (global error ~1e-10 at the sample times, which end RK4 steps).
     let mu = 5.0;
     let van_der_pol = || {
-        FnSystem(move |_t: f64, y: &SVector<f64, 2>| {
+        Fixed(move |_t: f64, y: &SVector<f64, 2>| {
             SVector::from([y[1], mu * (1.0 - y[0] * y[0]) * y[1] - y[0]])
         })
     };
     let samples = grid(20.0, 200);
     let y0 = SVector::from([2.0, 0.0]);
     let mut reference = Vec::new();
-    let tight = AdaptiveOptions::new(Tolerances::new(1e-12, 1e-14));
-    dopri5(
+    rk4_fixed(
         &mut van_der_pol(),
         0.0,
         y0,
         20.0,
+        1e-4,
         &samples,
-        &tight,
         |_t, y| {
             reference.push(*y);
             ControlFlow::Continue(())
@@ -230,7 +232,7 @@ fn van_der_pol_agrees_with_the_explicit_method() {
     .unwrap();
     let mut worst = 0.0_f64;
     let mut i = 0;
-    let opts = AdaptiveOptions::new(Tolerances::new(1e-10, 1e-12));
+    let opts = BdfOptions::new(Tolerances::new(1e-10, 1e-12));
     let (_, stats) = bdf(
         &mut van_der_pol(),
         0.0,
@@ -245,7 +247,7 @@ fn van_der_pol_agrees_with_the_explicit_method() {
         },
     )
     .unwrap();
-    eprintln!("van der Pol: bdf vs dopri5 {worst:e}, {stats:?}");
+    eprintln!("van der Pol: bdf vs rk4 {worst:e}, {stats:?}");
     assert_eq!(i, samples.len());
     assert!(worst < 1e-6, "{worst:e}");
     assert!(
@@ -265,7 +267,7 @@ fn step_counts_match_scipy() {
     let ignore = |_t: f64, _y: &SVector<f64, 1>| ControlFlow::Continue(());
     let y0 = SVector::from([1.0]);
     for (rtol, scipy_steps, scipy_rhs) in [(1e-4, 75, 196), (1e-6, 118, 282), (1e-8, 220, 462)] {
-        let opts = AdaptiveOptions::new(Tolerances::new(rtol, rtol * 1e-2));
+        let opts = BdfOptions::new(Tolerances::new(rtol, rtol * 1e-2));
         let (_, stats) = bdf(
             &mut prothero_robinson(1e4),
             0.0,
@@ -287,8 +289,8 @@ fn step_counts_match_scipy() {
     }
     // Harmonic oscillator x'' = −4x, x(0) = 1, on [0, 20] at rtol 1e-6, atol 1e-9.
     let mut oscillator =
-        FnSystem(|_t: f64, y: &SVector<f64, 2>| SVector::from([y[1], -4.0 * y[0]]));
-    let opts = AdaptiveOptions::new(Tolerances::new(1e-6, 1e-9));
+        Fixed(|_t: f64, y: &SVector<f64, 2>| SVector::from([y[1], -4.0 * y[0]]));
+    let opts = BdfOptions::new(Tolerances::new(1e-6, 1e-9));
     let (_, stats) = bdf(
         &mut oscillator,
         0.0,
