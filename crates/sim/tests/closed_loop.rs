@@ -132,7 +132,7 @@ fn identical_input_gives_identical_output() {
     assert!(a.iter().zip(&b).all(|(x, y)| x == y));
 }
 
-/// Every sample time gets one sample, in order, also where the controller ticks at 20 kHz
+/// Every sample time gets one sample, in order (times within round-off), also where the controller ticks at 20 kHz
 /// and the solver stops 10,000 times; a diverging run is an error.
 #[test]
 fn samples_come_once_each_in_order_through_ticks_and_divergence() {
@@ -150,7 +150,12 @@ fn samples_come_once_each_in_order_through_ticks_and_divergence() {
         sampled.solver = solver;
         let mut times = Vec::new();
         sampled.run(|s| times.push(s.t)).unwrap();
-        assert_eq!(times, sampled.sample_times(), "{solver:?}");
+        // A sample within round-off of a tick is taken at the tick.
+        let expected = sampled.sample_times();
+        assert_eq!(times.len(), expected.len(), "{solver:?}");
+        for (t, e) in times.iter().zip(&expected) {
+            assert!((t - e).abs() <= 1e-9 * e.max(1.0), "{solver:?}: {t} vs {e}");
+        }
     }
 
     let mut diverging = paper(
