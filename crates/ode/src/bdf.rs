@@ -147,6 +147,20 @@ impl Bdf {
         t0: f64,
         y0: &[f64],
     ) -> Result<(), OdeError<S::Error>> {
+        self.start_keeping_jacobian(sys, t0, y0)?;
+        self.stats.jacobian_evals += 1;
+        self.y_predict.copy_from_slice(y0);
+        sys.jacobian(t0, &mut self.y_predict, &self.f0, &mut self.jac)
+            .map_err(|source| OdeError::Rhs { t: t0, source })
+    }
+
+    /// Order-1 start at `(t0, y0)` with `f0` and a fresh history, the Jacobian left as it is.
+    fn start_keeping_jacobian<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t0: f64,
+        y0: &[f64],
+    ) -> Result<(), OdeError<S::Error>> {
         assert_eq!(y0.len(), self.n, "the state size is fixed when the solver is made");
         if !t0.is_finite() {
             return Err(OdeError::InvalidInterval {
@@ -164,10 +178,6 @@ impl Bdf {
         if !all_finite(&self.f0) {
             return Err(OdeError::NonFinite { t: t0 });
         }
-        self.stats.jacobian_evals += 1;
-        self.y_predict.copy_from_slice(y0);
-        sys.jacobian(t0, &mut self.y_predict, &self.f0, &mut self.jac)
-            .map_err(|source| OdeError::Rhs { t: t0, source })?;
         self.order = 1;
         self.n_equal_steps = 0;
         self.lu_c = None;
@@ -195,6 +205,26 @@ impl Bdf {
         y: &[f64],
     ) -> Result<(), OdeError<S::Error>> {
         self.start(sys, t, y)
+    }
+
+    /// A cheaper restart at `(t, y)` for a small jump of `f`: [`restart`](Bdf::restart) but for
+    /// the Jacobian, which is kept (no finite differences: 2 right-hand side calls with the
+    /// automatic first step instead of `n + 2`). The Jacobian only steers the Newton
+    /// iteration, so the steps are those of a full restart as long as the iteration converges
+    /// with it; it is refreshed when it does not.
+    ///
+    /// # Errors
+    /// As for [`restart`](Bdf::restart).
+    ///
+    /// # Panics
+    /// If `y.len()` is not the state size.
+    pub fn restart_warm<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), OdeError<S::Error>> {
+        self.start_keeping_jacobian(sys, t, y)
     }
 
     /// Steps end exactly at `t_stop`, none goes past it; also starts a new step budget
@@ -539,6 +569,14 @@ impl Stepper for Bdf {
         y: &[f64],
     ) -> Result<(), OdeError<S::Error>> {
         Bdf::restart(self, sys, t, y)
+    }
+    fn restart_warm<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), OdeError<S::Error>> {
+        Bdf::restart_warm(self, sys, t, y)
     }
 }
 

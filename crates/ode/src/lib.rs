@@ -115,4 +115,18 @@ pub trait Stepper {
         t: f64,
         y: &[f64],
     ) -> Result<(), OdeError<S::Error>>;
+    /// A cheaper restart at `(t, y)` for a small jump of `f` (a sampled-data controller's new
+    /// command): what the method can keep across it, it keeps. The default is
+    /// [`restart`](Stepper::restart).
+    ///
+    /// # Errors
+    /// Those of [`restart`](Stepper::restart).
+    fn restart_warm<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), OdeError<S::Error>> {
+        self.restart(sys, t, y)
+    }
 }

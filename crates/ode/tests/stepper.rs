@@ -82,6 +82,56 @@ fn a_restart_after_a_jump_of_f_keeps_the_accuracy() {
     }
 }
 
+/// Integrates the decays with the forcing `u = t0` on each of 100 pieces `[t0, t0 + 0.01]`,
+/// restarting warm or in full at each; gives the largest error at the end and the work.
+fn forced_pieces(warm: bool) -> (f64, mobman_ode::Stats) {
+    let y0 = [1.0, -1.0, 0.5];
+    let mut sys = decays(0.0);
+    let mut solver = Bdf::new(&mut sys, 0.0, &y0, &options()).unwrap();
+    let mut exact = y0;
+    for k in 0..100 {
+        let (t0, u) = (0.01 * k as f64, 0.01 * k as f64);
+        if k > 0 {
+            let y = solver.state().to_vec();
+            let before = solver.stats();
+            sys = decays(u);
+            if warm {
+                solver.restart_warm(&mut sys, t0, &y).unwrap();
+                // One right-hand side (the first step's probe follows), no Jacobian.
+                let after = solver.stats();
+                assert_eq!(after.rhs_evals, before.rhs_evals + 1);
+                assert_eq!(after.jacobian_evals, before.jacobian_evals);
+            } else {
+                solver.restart(&mut sys, t0, &y).unwrap();
+            }
+        }
+        step_through(&mut solver, &mut sys, &[t0 + 0.01]);
+        for (i, e) in exact.iter_mut().enumerate() {
+            *e = decay_exact(i, *e, u, 0.01);
+        }
+    }
+    let error = solver
+        .state()
+        .iter()
+        .zip(exact)
+        .map(|(y, e)| (y - e).abs())
+        .fold(0.0, f64::max);
+    (error, solver.stats())
+}
+
+#[test]
+fn a_warm_restart_takes_the_steps_of_a_full_one_without_its_jacobians() {
+    let (warm, warm_stats) = forced_pieces(true);
+    let (full, full_stats) = forced_pieces(false);
+    eprintln!("warm {warm:e} {warm_stats:?}\nfull {full:e} {full_stats:?}");
+    assert_eq!(warm_stats.jacobian_evals, 1);
+    assert_eq!(full_stats.jacobian_evals, 100);
+    // The Jacobian is constant, so keeping it changes nothing but the work.
+    assert_eq!(warm, full);
+    assert_eq!(warm_stats.steps, full_stats.steps);
+    assert_eq!(warm_stats.rhs_evals, full_stats.rhs_evals);
+}
+
 #[test]
 fn the_step_budget_starts_again_at_each_stop_time() {
     let opts = BdfOptions {

@@ -259,37 +259,38 @@ impl Simulation {
             Solver::Bdf { .. } => {
                 let solver = Bdf::new(&mut sys, 0.0, y0, &self.options())
                     .map_err(|e| solver_failure(&e, &sys))?;
-                // The held command changes at every tick, but the state stays continuous:
-                // see `RESTART_BDF_AT_TICKS`.
-                let policy = Policy {
-                    restart_at_ticks: RESTART_BDF_AT_TICKS,
-                    stop_at_samples: false,
-                };
-                self.drive(solver, &mut sys, &bounds, &times, policy, on_point)
+                self.drive(solver, &mut sys, &bounds, &times, false, on_point)
             }
             Solver::Rk4 { step } => {
                 let solver = Rk4::new(0.0, y0, step).map_err(|e| solver_failure(&e, &sys))?;
-                // A restart costs RK4 nothing and starts its grid at the tick; samples end
-                // steps, so that their values come from the integration itself.
-                let policy = Policy {
-                    restart_at_ticks: true,
-                    stop_at_samples: true,
-                };
-                self.drive(solver, &mut sys, &bounds, &times, policy, on_point)
+                // Samples end RK4 steps, so that their values come from the integration itself
+                // (the grid does not move).
+                self.drive(solver, &mut sys, &bounds, &times, true, on_point)
             }
         }
     }
 
     /// The stepping loop: from boundary to boundary (stop times), the samples after each step
-    /// (dense output, linear in their number), the command at each tick, a restart at each
-    /// jump of the references (and at ticks, if `policy` says so).
+    /// (dense output, linear in their number; with `stop_at_samples` a step also ends at each
+    /// sample), a restart at each jump of the references, and at each controller tick the new
+    /// held command and a warm restart ([`Stepper::restart_warm`]).
+    ///
+    /// At a tick only `f` jumps, by the change of the held command (with noise, by the noise
+    /// times the gains), while the state is continuous. Measured with BDF on a 2 s copy of
+    /// `studies/circle-sampled` (20 kHz, noisy) and on the paper circle at 20 kHz (10 s, no
+    /// noise), each against the same run at rtol 1e-10 (docs/performance.md): a full restart
+    /// at every tick took 2.36 s and 13.1 s, 40,000 and 200,000 finite-difference Jacobians;
+    /// continuing the method across the ticks 3.86 s (the noisy kinks cost 310,000 rejected
+    /// steps) and 3.6 s; order 1 with the last step size and the Jacobian kept 1.29 s and
+    /// 5.3 s; the warm restart (the full one without the Jacobian) 1.17 s and 3.9 s, with the
+    /// steps of the full restart and its distance to the reference (1.6e-5 and 3.6e-5 m).
     fn drive<M: Stepper>(
         &self,
         mut solver: M,
         sys: &mut PieceSystem<'_, '_>,
         bounds: &[Boundary],
         times: &[f64],
-        policy: Policy,
+        stop_at_samples: bool,
         mut on_point: impl FnMut(SamplePoint) -> ControlFlow<()>,
     ) -> Result<(Stats, usize), SimError> {
         let mut next_sample = 0;
@@ -302,12 +303,13 @@ impl Simulation {
                 let ticked = self.tick(sys, b, &z)?;
                 // No restart at the end: nothing is integrated after it.
                 let last = i + 1 == bounds.len();
-                if (b.jump || ticked && policy.restart_at_ticks) && !last {
-                    solver
-                        .restart(sys, b.t, z.as_slice())
-                        .map_err(|e| solver_failure(&e, sys))?;
-                    restarts += 1;
-                }
+                let restarted = match (b.jump, ticked) {
+                    _ if last => Ok(false),
+                    (true, _) => solver.restart(sys, b.t, z.as_slice()).map(|()| true),
+                    (false, true) => solver.restart_warm(sys, b.t, z.as_slice()).map(|()| true),
+                    (false, false) => Ok(false),
+                };
+                restarts += usize::from(restarted.map_err(|e| solver_failure(&e, sys))?);
             }
             // The samples at a boundary belong to the new piece.
             while let Some(&t) = times.get(next_sample).filter(|&&t| t <= b.t) {
@@ -327,7 +329,7 @@ impl Simulation {
             };
             solver.set_stop_time(next.t);
             while solver.t() < next.t {
-                if policy.stop_at_samples {
+                if stop_at_samples {
                     let sample = times.get(next_sample).copied();
                     solver.set_stop_time(sample.map_or(next.t, |t| t.min(next.t)));
                 }
@@ -450,20 +452,6 @@ struct SamplePoint {
     held: Option<ControlOutput>,
 }
 
-/// Whether the BDF restarts at a controller tick, where the held command, so `f`, jumps while
-/// the state stays continuous. Measured on the paper circle with a controller rate and on
-/// `studies/circle-sampled` (docs/performance.md): see there for the numbers.
-const RESTART_BDF_AT_TICKS: bool = true;
-
-/// How a method meets the driver's stops.
-#[derive(Clone, Copy, Debug)]
-struct Policy {
-    /// Restart at every controller tick, not only at jumps of the references.
-    restart_at_ticks: bool,
-    /// End a step at every sample time too.
-    stop_at_samples: bool,
-}
-
 impl SamplePoint {
     /// Every signal at this point; a failure says when, why and in which state.
     fn evaluate(&self, closed_loop: &ClosedLoop<'_>) -> Result<Sample, SimError> {
@@ -513,3 +501,4 @@ fn diverged(t: f64, z: &State, reason: &str) -> SimError {
         state: z.iter().copied().collect(),
     }
 }
+
