@@ -356,17 +356,20 @@ impl Bdf {
             // (d − c f(t_new, y_predict + d) + ψ = 0, see `solve_bdf_system`). The sums start
             // from zero and run in the order of the former fixed-size code, so that the
             // arithmetic, hence the steps, are the same.
-            for i in 0..n {
-                let mut y = 0.0;
-                for j in 0..=order {
-                    y += self.d[j * n + i];
+            self.y_predict.fill(0.0);
+            self.psi.fill(0.0);
+            for (j, d_j) in self.d.chunks_exact(n.max(1)).take(order + 1).enumerate() {
+                for (y, d_ji) in self.y_predict.iter_mut().zip(d_j) {
+                    *y += d_ji;
                 }
-                self.y_predict[i] = y;
-                let mut psi = 0.0;
-                for j in 1..=order {
-                    psi += self.d[j * n + i] * gamma[j];
+                if j > 0 {
+                    for (psi, d_ji) in self.psi.iter_mut().zip(d_j) {
+                        *psi += d_ji * gamma[j];
+                    }
                 }
-                self.psi[i] = psi / alpha[order];
+            }
+            for psi in &mut self.psi {
+                *psi /= alpha[order];
             }
             self.opts.tol.scale(&self.y_predict, &mut self.scale);
             let c = h / alpha[order];

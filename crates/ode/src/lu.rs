@@ -10,9 +10,8 @@
 /// `P A = L U` with unit lower-triangular `L` and upper-triangular `U`, of a column-major
 /// `n × n` matrix.
 ///
-/// The strict triangles are kept in two full matrices, zero elsewhere: the substitutions then
-/// run over whole contiguous columns, which the compiler vectorizes, and the zeros change
-/// nothing.
+/// The strict triangles are kept in two full column-major matrices, so that the substitutions
+/// run over contiguous pieces of columns.
 #[derive(Debug, Clone)]
 pub(crate) struct Lu {
     n: usize,
@@ -122,17 +121,21 @@ impl Lu {
         for (x_i, &p) in x.iter_mut().zip(&self.perm) {
             *x_i = b[p];
         }
-        // Column j of the strict triangles is zero in row j, so x_j is final when it is read.
+        // Only the rows below (above) the diagonal of a column of L (U) are read: subtracting
+        // the zeros elsewhere, as the fixed-size version did, changes no finite result but the
+        // sign of a zero.
         for (j, column) in self.lower.chunks_exact(n).enumerate() {
-            let x_j = x[j];
-            for (x_i, l_ij) in x.iter_mut().zip(column) {
+            let (done, rest) = x.split_at_mut(j + 1);
+            let x_j = done[j];
+            for (x_i, l_ij) in rest.iter_mut().zip(&column[j + 1..]) {
                 *x_i -= l_ij * x_j;
             }
         }
         for (j, column) in self.upper.chunks_exact(n).enumerate().rev() {
-            x[j] /= self.diagonal[j];
-            let x_j = x[j];
-            for (x_i, u_ij) in x.iter_mut().zip(column) {
+            let (rest, done) = x.split_at_mut(j);
+            done[0] /= self.diagonal[j];
+            let x_j = done[0];
+            for (x_i, u_ij) in rest.iter_mut().zip(&column[..j]) {
                 *x_i -= u_ij * x_j;
             }
         }
