@@ -25,9 +25,7 @@ use crate::ndf::{
     Coefficients, DIFFERENCES, MAX_FACTOR, MAX_ORDER, MIN_FACTOR, NEWTON_MAXITER, Newton,
     NewtonBuffers, NewtonProblem, Rate, change_d, interpolate, solve_bdf_system,
 };
-use crate::support::{
-    InitialStepScratch, all_finite, eval, rms_scaled_by, select_initial_step,
-};
+use crate::support::{InitialStepScratch, all_finite, eval, rms_scaled_by, select_initial_step};
 use crate::{BdfOptions, OdeError, OdeSystem, Stats, Stepper};
 use nalgebra::DMatrix;
 
@@ -161,7 +159,11 @@ impl Bdf {
         t0: f64,
         y0: &[f64],
     ) -> Result<(), OdeError<S::Error>> {
-        assert_eq!(y0.len(), self.n, "the state size is fixed when the solver is made");
+        assert_eq!(
+            y0.len(),
+            self.n,
+            "the state size is fixed when the solver is made"
+        );
         if !t0.is_finite() {
             return Err(OdeError::InvalidInterval {
                 t0,
@@ -377,10 +379,7 @@ impl Bdf {
             let converged = loop {
                 if self.lu_c.is_none() {
                     self.stats.lu_decompositions += 1;
-                    self.lu_c = self
-                        .lu
-                        .factor_shifted(self.jac.as_slice(), c)
-                        .then_some(c);
+                    self.lu_c = self.lu.factor_shifted(self.jac.as_slice(), c).then_some(c);
                 }
                 let result = match self.lu_c {
                     Some(lu_c) => {
@@ -487,10 +486,7 @@ impl Bdf {
                     *d_j += next;
                 }
             }
-            self.accepted = Some(Accepted {
-                error_norm,
-                safety,
-            });
+            self.accepted = Some(Accepted { error_norm, safety });
             return Ok(t_new);
         }
     }
@@ -498,11 +494,7 @@ impl Bdf {
     /// Order and step size selection after `k + 1` equal steps (end of SciPy's `_step_impl`),
     /// pending from the last accepted step.
     fn adapt(&mut self) {
-        let Some(Accepted {
-            error_norm,
-            safety,
-        }) = self.accepted.take()
-        else {
+        let Some(Accepted { error_norm, safety }) = self.accepted.take() else {
             return;
         };
         let (order, n) = (self.order, self.n);

@@ -80,7 +80,7 @@ pub(super) fn change_d(d: &mut [f64], n: usize, order: usize, factor: f64, new: 
         for (j, d_j) in d[..rows].chunks_exact(n.max(1)).enumerate() {
             let ru_ji: f64 = (0..=order).map(|m| r[j][m] * u[m][i]).sum();
             for (new_ik, d_jk) in new_i.iter_mut().zip(d_j) {
-                *new_ik = ru_ji * d_jk + *new_ik;
+                *new_ik += ru_ji * d_jk;
             }
         }
     }
@@ -259,7 +259,7 @@ pub(super) fn interpolate(d: &[f64], order: usize, t_n: f64, h: f64, t: f64, out
     for j in 1..=order {
         p *= (t - (t_n - h * (j - 1) as f64)) / (h * j as f64);
         for (y, d_j) in out.iter_mut().zip(&d[j * n..(j + 1) * n]) {
-            *y = p * d_j + *y;
+            *y += p * d_j;
         }
     }
 }

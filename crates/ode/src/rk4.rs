@@ -61,7 +61,11 @@ impl Rk4 {
     }
 
     fn start<E>(&mut self, t: f64, y: &[f64]) -> Result<(), OdeError<E>> {
-        assert_eq!(y.len(), self.y.len(), "the state size is fixed when the stepper is made");
+        assert_eq!(
+            y.len(),
+            self.y.len(),
+            "the state size is fixed when the stepper is made"
+        );
         if !t.is_finite() {
             return Err(OdeError::InvalidInterval {
                 t0: t,

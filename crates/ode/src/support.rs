@@ -121,11 +121,21 @@ mod tests {
         let mut scratch = InitialStepScratch::new(1);
         let mut steps = Vec::new();
         for lambda in [1.0, 1e3] {
-            let mut sys = FnSystem(move |_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = -lambda * y[0]);
+            let mut sys =
+                FnSystem(move |_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = -lambda * y[0]);
             let (y0, f0) = ([1.0], [-lambda]);
             let mut stats = Stats::default();
             let h = select_initial_step(
-                &mut sys, 0.0, &y0, &f0, 10.0, 1.0, 1, &tol, &mut scratch, &mut stats,
+                &mut sys,
+                0.0,
+                &y0,
+                &f0,
+                10.0,
+                1.0,
+                1,
+                &tol,
+                &mut scratch,
+                &mut stats,
             );
             let h = h.unwrap();
             assert!(h > 0.0 && h <= 1.0);
@@ -139,7 +149,16 @@ mod tests {
         let mut sys = FnSystem(|_t: f64, _y: &[f64], dy: &mut [f64]| dy[0] = 0.0);
         let mut stats = Stats::default();
         let h = select_initial_step(
-            &mut sys, 0.0, &[0.0], &[0.0], 1e-9, 1.0, 1, &tol, &mut scratch, &mut stats,
+            &mut sys,
+            0.0,
+            &[0.0],
+            &[0.0],
+            1e-9,
+            1.0,
+            1,
+            &tol,
+            &mut scratch,
+            &mut stats,
         );
         assert_eq!(h.unwrap(), 1e-9);
     }

@@ -170,7 +170,10 @@ mod tests {
         }
         let mut y = [1.0];
         let mut jac = DMatrix::zeros(1, 1);
-        assert_eq!(Failing.jacobian(0.0, &mut y, &[1.0], &mut jac), Err("too big"));
+        assert_eq!(
+            Failing.jacobian(0.0, &mut y, &[1.0], &mut jac),
+            Err("too big")
+        );
         assert_eq!(y, [1.0]);
     }
 }

@@ -102,7 +102,8 @@ fn harmonic_oscillator_matches_the_rotation() {
 fn tightening_rtol_by_100_reduces_the_error() {
     let omega = 1.0;
     let exact = |t: f64| oscillator_exact(omega, t);
-    for integrate in [with_bdf] {
+    {
+        let integrate = with_bdf;
         let mut error = [0.0; 2];
         for (e, rtol) in error.iter_mut().zip([1e-5, 1e-7]) {
             let tol = Tolerances::new(rtol, 1e-14);
@@ -132,7 +133,8 @@ fn samples_land_exactly_on_the_requested_times() {
     ];
     let tol = Tolerances::new(1e-9, 1e-12);
     let y0 = oscillator_exact(omega, 0.0);
-    for integrate in [with_bdf] {
+    {
+        let integrate = with_bdf;
         let mut seen = Vec::new();
         let mut record = |t: f64, y: &SVector<f64, 2>| {
             seen.push((t, *y));
@@ -164,7 +166,8 @@ fn samples_land_exactly_on_the_requested_times() {
 #[test]
 fn break_stops_at_the_sample() {
     let samples = [0.5, 1.0, 1.5, 2.0];
-    for integrate in [with_bdf] {
+    {
+        let integrate = with_bdf;
         let mut calls = 0;
         let mut stop_at_one = |t: f64, _y: &SVector<f64, 1>| {
             calls += 1;

@@ -29,12 +29,10 @@ fn blow_up() -> Fixed<1, impl FnMut(f64, &V1) -> V1> {
 #[test]
 fn finite_time_blow_up_is_reported_with_its_time() {
     let y0 = SVector::from([1.0]);
-    for (name, result) in [
-        (
-            "bdf",
-            bdf(&mut blow_up(), 0.0, y0, 2.0, &[], &opts(), ignore),
-        ),
-    ] {
+    for (name, result) in [(
+        "bdf",
+        bdf(&mut blow_up(), 0.0, y0, 2.0, &[], &opts(), ignore),
+    )] {
         match result {
             Err(OdeError::StepSizeTooSmall { t, h }) => {
                 eprintln!("{name}: step size {h:e} too small at t = {t}");

@@ -41,9 +41,7 @@ fn bdf_error<const N: usize, S: OdeSystem<Error = Infallible>>(
 fn prothero_robinson(
     lambda: f64,
 ) -> Fixed<1, impl FnMut(f64, &SVector<f64, 1>) -> SVector<f64, 1>> {
-    Fixed(move |t: f64, y: &SVector<f64, 1>| {
-        SVector::from([-lambda * (y[0] - t.cos()) - t.sin()])
-    })
+    Fixed(move |t: f64, y: &SVector<f64, 1>| SVector::from([-lambda * (y[0] - t.cos()) - t.sin()]))
 }
 
 #[test]
@@ -84,11 +82,22 @@ fn explicit_method_needs_stability_bound_steps_on_prothero_robinson() {
     assert!(10.0 / dt > 20.0 * implicit.steps as f64, "{implicit:?}");
     let explicit = rk4_fixed(&mut prothero_robinson(1e4), 0.0, y0, 10.0, dt, &[], ignore);
     assert!(explicit.is_err(), "{explicit:?}");
-    let (y, stats) = rk4_fixed(&mut prothero_robinson(1e4), 0.0, y0, 10.0, 2.5e-4, &[], ignore)
-        .unwrap();
+    let (y, stats) = rk4_fixed(
+        &mut prothero_robinson(1e4),
+        0.0,
+        y0,
+        10.0,
+        2.5e-4,
+        &[],
+        ignore,
+    )
+    .unwrap();
     eprintln!("PR bdf {implicit:?}\nPR rk4 {stats:?}");
     assert!((y[0] - 10f64.cos()).abs() < 1e-5);
-    assert!(stats.steps > 20 * implicit.steps, "{implicit:?} vs {stats:?}");
+    assert!(
+        stats.steps > 20 * implicit.steps,
+        "{implicit:?} vs {stats:?}"
+    );
 }
 
 /// `y' = A y` with `A = V diag(λ) V⁻¹`, λ = (−1, −50, −10⁴); the Jacobian is supplied.
@@ -288,8 +297,7 @@ fn step_counts_match_scipy() {
         );
     }
     // Harmonic oscillator x'' = −4x, x(0) = 1, on [0, 20] at rtol 1e-6, atol 1e-9.
-    let mut oscillator =
-        Fixed(|_t: f64, y: &SVector<f64, 2>| SVector::from([y[1], -4.0 * y[0]]));
+    let mut oscillator = Fixed(|_t: f64, y: &SVector<f64, 2>| SVector::from([y[1], -4.0 * y[0]]));
     let opts = BdfOptions::new(Tolerances::new(1e-6, 1e-9));
     let (_, stats) = bdf(
         &mut oscillator,

@@ -8,8 +8,8 @@ use mobman_dynamics::{Reduced, Robot, Vector8, Vector10};
 use nalgebra::SVector;
 use rex_model::{Vector3, Vector5};
 
-use mobman_ode::OdeSystem;
 use crate::spd::solve_spd;
+use mobman_ode::OdeSystem;
 
 /// The closed-loop state `z = (q (10), w (8), η3r)`.
 pub type State = SVector<f64, 19>;

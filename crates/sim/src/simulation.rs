@@ -357,7 +357,12 @@ impl Simulation {
 
     /// At a controller tick, the command on the measured state `z` becomes the held one;
     /// whether `b` is a tick.
-    fn tick(&self, sys: &mut PieceSystem<'_, '_>, b: &Boundary, z: &State) -> Result<bool, SimError> {
+    fn tick(
+        &self,
+        sys: &mut PieceSystem<'_, '_>,
+        b: &Boundary,
+        z: &State,
+    ) -> Result<bool, SimError> {
         let (Some(sensing), Some(k)) = (&self.sensing, b.tick) else {
             return Ok(false);
         };
@@ -501,4 +506,3 @@ fn diverged(t: f64, z: &State, reason: &str) -> SimError {
         state: z.iter().copied().collect(),
     }
 }
-
