@@ -12,9 +12,9 @@ mod atomic;
 mod figures;
 mod inspect;
 mod plot;
+mod progress;
 mod report;
 mod run;
-mod scenario;
 mod sweep;
 
 use std::path::PathBuf;
