@@ -16,10 +16,12 @@ fn paper_circle(c: &mut Criterion) {
         |b| b.iter(|| sim.run(|s| assert!(s.t.is_finite())).unwrap()),
     );
     let closed_loop = sim.closed_loop();
+    let z = sim.initial_state();
+    let mut dz = vec![0.0; z.len()];
     group.bench_function("paper_circle_rhs (one closed-loop evaluation)", |b| {
         b.iter(|| {
             closed_loop
-                .evaluate(1.0, std::hint::black_box(&sim.initial), 0, None)
+                .evaluate(1.0, std::hint::black_box(&z), 0, None, &mut dz)
                 .unwrap()
         })
     });

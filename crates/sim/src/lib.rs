@@ -1,43 +1,47 @@
 //! Closed-loop simulation of a skid-steering mobile manipulator (spec §7).
 //!
-//! A [`Simulation`] holds the plant (a [`mobman_dynamics::Robot`]), optionally a different
-//! model of it for the controller, the desired motions ([`References`]), the [`Controllers`],
-//! the initial state and the [`Solver`]. [`Simulation::run`] integrates the 19-state closed
-//! loop `z = (q, w, η3r)` with one stepper of `mobman-ode` for the whole run, stopping at
+//! A [`Simulation`] of an arm of `N` joints (`W = N + 3` body coordinates and reduced
+//! velocities) holds the plant (a [`mobman_dynamics::Robot`]), optionally a different model of
+//! it for the controller, the desired motions ([`References`]), the [`Controllers`], the
+//! [`Initial`] state and the [`Solver`]. [`Simulation::run`] integrates the closed loop
+//! `z = (q, w, c)` (its [`Layout`]: `5 + N` coordinates, `3 + N` velocities and the dynamic
+//! controller's own state `c`) with one stepper of `mobman-ode` for the whole run, stopping at
 //! every discontinuity the references declare (and every controller tick) and restarting the
 //! method where `f` jumps, and hands a [`Sample`] of every signal to a sink at each multiple of
 //! the sample period, from the stepper's dense output; it returns a [`Summary`] with the
 //! solver's work and the tracking [`Metrics`]. A run that diverges stops with
 //! [`SimError::Diverged`], saying when, why and in which state.
 //!
-//! The integrators are those of the `mobman-ode` crate: a variable-order BDF for the stiff loop
-//! (the default) and a fixed-step RK4 for comparison.
+//! [`Run`] drives a simulation of any arm size through one object-safe interface, a sample as
+//! a row of the named [`columns`] of `trajectory.csv`: what a command line, a sweep or a
+//! binding needs.
 //!
 //! ```
 //! use mobman_controllers::{Circle, FactitiousForce, Samson, SineArm, SlotineLi};
-//! use mobman_dynamics::Robot;
-//! use mobman_sim::{Controllers, References, Simulation, Solver, State};
-//! use rex_model::Vector5;
+//! use mobman_dynamics::Robot5R;
+//! use mobman_sim::{Controllers, Initial, References, Simulation, Solver};
+//! use nalgebra::SVector;
 //!
-//! let plant = Robot::default();
+//! let plant = Robot5R::default();
 //! let c = plant.platform().params().half_width;
 //! let sim = Simulation {
 //!     references: References {
 //!         platform: Box::new(Circle::new(10.0, 0.1)?),
 //!         joints: Box::new(SineArm {
-//!             offset: Vector5::new(0.0, 0.5, 0.1, 0.1, 0.3),
-//!             amplitude: Vector5::new(3.0, 0.0, 0.0, 0.0, 0.0),
-//!             frequency: Vector5::new(0.5, 0.0, 0.0, 0.0, 0.0),
+//!             offset: SVector::from([0.0, 0.5, 0.1, 0.1, 0.3]),
+//!             amplitude: SVector::from([3.0, 0.0, 0.0, 0.0, 0.0]),
+//!             frequency: SVector::from([0.5, 0.0, 0.0, 0.0, 0.0]),
 //!         }),
 //!     },
 //!     controllers: Controllers {
 //!         kinematic: Box::new(Samson::new(1.0, 1.0, c)?),
-//!         arm: SlotineLi::new(1.0)?,
+//!         arm: Box::new(SlotineLi::new(1.0)?),
 //!         dynamic: Box::new(FactitiousForce::new(300.0)?),
 //!     },
 //!     plant,
 //!     model: None,
-//!     initial: State::from_fn(|i, _| [0.5, -0.5][..].get(i).copied().unwrap_or(0.0)),
+//!     // At rest at (x, y, θ) = (0.5, −0.5, 0), the joints at zero.
+//!     initial: Initial::at_rest(SVector::from([0.5, -0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])),
 //!     duration: 2.0,
 //!     solver: Solver::default(),
 //!     sample_period: 0.1,
@@ -45,7 +49,7 @@
 //! };
 //! let mut last = None;
 //! let summary = sim.run(|s| last = Some(*s)).unwrap();
-//! assert_eq!(summary.metrics.position.rms > 0.0, true);
+//! assert!(summary.metrics.position.rms > 0.0);
 //! assert!(summary.metrics.max_factitious < 1e-6);
 //! assert_eq!(last.unwrap().t, 2.0);
 //! # Ok::<(), mobman_controllers::Error>(())
@@ -53,12 +57,15 @@
 #![deny(missing_docs)]
 
 mod closed_loop;
+mod erased;
 mod metrics;
+mod rows;
 mod sensing;
 mod simulation;
-mod spd;
 
-pub use closed_loop::{ClosedLoop, Controllers, LoopError, References, Sample, State};
+pub use closed_loop::{ClosedLoop, Controllers, Layout, LoopError, References, Sample};
+pub use erased::Run;
 pub use metrics::{ErrorStats, Metrics};
+pub use rows::columns;
 pub use sensing::{Noise, Sensing, standard_normal};
-pub use simulation::{SimError, Simulation, Solver, Summary};
+pub use simulation::{Divergence, Initial, InvalidSetting, SimError, Simulation, Solver, Summary};

@@ -9,7 +9,7 @@ use crate::Sample;
 /// controller's state, the desired pose, the platform errors, the joint errors, the inputs, the
 /// joint torques and the tool point in the world frame.
 pub fn columns(joints: usize, controller_state: &[&str]) -> Vec<String> {
-    let names = |prefix: &str| (1..=joints).map(move |i| format!("{prefix}{i}"));
+    let names = |prefix: &'static str| (1..=joints).map(move |i| format!("{prefix}{i}"));
     let fixed = |names: &[&str]| names.iter().map(|s| s.to_string()).collect::<Vec<_>>();
     let mut c = fixed(&["t", "x", "y", "theta", "phi1", "phi2"]);
     c.extend(names("q"));
@@ -70,7 +70,13 @@ mod tests {
         sample.write_row(1, &Vector3::new(1.0, 2.0, 3.0), &mut row);
         assert_eq!(row.len(), columns.len());
         let at = |name: &str| row[columns.iter().position(|c| c == name).unwrap()];
-        assert_eq!((at("x"), at("theta"), at("phi2"), at("q1"), at("q2")), (0.0, 2.0, 11.0, 3.0, 4.0));
-        assert_eq!((at("eta1"), at("dq2"), at("eta3r"), at("tau2"), at("z_ee")), (20.0, 24.0, 7.0, 3.0, 3.0));
+        assert_eq!(
+            (at("x"), at("theta"), at("phi2"), at("q1"), at("q2")),
+            (0.0, 2.0, 11.0, 3.0, 4.0)
+        );
+        assert_eq!(
+            (at("eta1"), at("dq2"), at("eta3r"), at("tau2"), at("z_ee")),
+            (20.0, 24.0, 7.0, 3.0, 3.0)
+        );
     }
 }

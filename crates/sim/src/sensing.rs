@@ -4,7 +4,7 @@
 use rand::rngs::ChaCha8Rng;
 use rand::{Rng, RngExt, SeedableRng};
 
-use crate::Layout;
+use crate::{InvalidSetting, Layout};
 
 /// Standard deviations of the noise on each measured group (0 = exact).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -40,22 +40,27 @@ pub fn standard_normal(rng: &mut impl Rng) -> f64 {
 
 impl Sensing {
     /// Checks the rate and the deviations.
-    pub fn check(&self) -> Result<(), String> {
+    pub fn check(&self) -> Result<(), InvalidSetting> {
         if !(self.rate.is_finite() && self.rate > 0.0) {
-            return Err(format!(
-                "controller rate = {} Hz must be a finite number > 0",
-                self.rate
-            ));
+            return Err(InvalidSetting {
+                name: "sensing.rate",
+                value: self.rate,
+                allowed: "a finite number > 0 [Hz]",
+            });
         }
         let n = &self.noise;
         for (name, std) in [
-            ("position", n.position),
-            ("heading", n.heading),
-            ("joints", n.joints),
-            ("velocities", n.velocities),
+            ("sensing.position", n.position),
+            ("sensing.heading", n.heading),
+            ("sensing.joints", n.joints),
+            ("sensing.velocities", n.velocities),
         ] {
             if !(std.is_finite() && std >= 0.0) {
-                return Err(format!("noise {name} = {std} must be a finite number ≥ 0"));
+                return Err(InvalidSetting {
+                    name,
+                    value: std,
+                    allowed: "a finite number ≥ 0",
+                });
             }
         }
         Ok(())

@@ -1,16 +1,16 @@
 //! A whole closed-loop run: solver choice, restarts at discontinuities, samples on a fixed
 //! grid, divergence reports (spec §7).
 
+use std::convert::Infallible;
 use std::ops::ControlFlow;
 use std::time::Instant;
 
 use mobman_controllers::ControlOutput;
 use mobman_dynamics::Robot;
-use mobman_ode::{Bdf, BdfOptions, OdeError, Rk4, Stats, Stepper, Tolerances};
+use mobman_ode::{Bdf, BdfOptions, OdeError, OdeSystem, Rk4, Stats, Stepper, Tolerances};
+use nalgebra::SVector;
 
-use crate::closed_loop::{
-    ClosedLoop, Controllers, LoopError, PieceSystem, References, Sample, State,
-};
+use crate::closed_loop::{ClosedLoop, Controllers, Layout, LoopError, References, Sample};
 use crate::metrics::Metrics;
 use crate::sensing::Sensing;
 
@@ -23,13 +23,13 @@ pub enum Solver {
         rtol: f64,
         /// Absolute tolerance.
         atol: f64,
-        /// Largest step [s].
+        /// Largest step \[s\].
         max_step: f64,
     },
     /// Classic fixed-step Runge-Kutta 4, for comparison: needs `step` below the stiffness limit
     /// (about 1e-4 s for the paper's gains).
     Rk4 {
-        /// Step [s].
+        /// Step \[s\].
         step: f64,
     },
 }
@@ -41,7 +41,7 @@ impl Solver {
     pub const DEFAULT_RTOL: f64 = 1e-7;
     /// Default absolute tolerance of [`Solver::Bdf`].
     pub const DEFAULT_ATOL: f64 = 1e-9;
-    /// Default largest step of [`Solver::Bdf`] [s].
+    /// Default largest step of [`Solver::Bdf`] \[s\].
     pub const DEFAULT_MAX_STEP: f64 = 0.5;
 }
 
@@ -55,19 +55,64 @@ impl Default for Solver {
     }
 }
 
+/// A setting of a simulation that is out of range, named as in a scenario file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InvalidSetting {
+    /// The setting (`duration`, `output.sample_period`, `solver.step`, `sensing.rate`, ...).
+    pub name: &'static str,
+    /// The value given.
+    pub value: f64,
+    /// What is allowed.
+    pub allowed: &'static str,
+}
+
+impl std::fmt::Display for InvalidSetting {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let InvalidSetting {
+            name,
+            value,
+            allowed,
+        } = self;
+        write!(f, "`{name}` = {value} is not allowed: it must be {allowed}")
+    }
+}
+
+/// Why a run diverged.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Divergence {
+    /// The loop could not be evaluated (at a sample or at a controller tick).
+    Loop(LoopError),
+    /// The integrator gave up.
+    Solver(OdeError<LoopError>),
+}
+
+impl std::fmt::Display for Divergence {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Divergence::Loop(e) | Divergence::Solver(OdeError::Rhs { source: e, .. }) => {
+                write!(f, "{e}")
+            }
+            Divergence::Solver(e) => write!(f, "{e}"),
+        }
+    }
+}
+
 /// Why a run stopped.
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum SimError {
-    /// The setup is not valid (bad solver options, sample period, duration).
-    Invalid(String),
+    /// A setting is out of range.
+    Invalid(InvalidSetting),
+    /// The solver's options are not valid.
+    Options(OdeError<Infallible>),
     /// The run diverged or the solver gave up at time `t`.
     Diverged {
         /// When.
         t: f64,
         /// Why.
-        reason: String,
-        /// The last finite state the loop was evaluated at, `z = (q, w, η3r)`.
+        cause: Divergence,
+        /// The last finite state the loop was evaluated at, `z = (q, w, controller state)`.
         state: Vec<f64>,
     },
 }
@@ -75,12 +120,13 @@ pub enum SimError {
 impl std::fmt::Display for SimError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            SimError::Invalid(why) => write!(f, "invalid simulation setup: {why}"),
-            SimError::Diverged { t, reason, state } => {
+            SimError::Invalid(e) => write!(f, "invalid simulation setup: {e}"),
+            SimError::Options(e) => write!(f, "invalid solver options: {e}"),
+            SimError::Diverged { t, cause, state } => {
                 let q: Vec<String> = state.iter().take(10).map(|v| format!("{v:.4}")).collect();
                 write!(
                     f,
-                    "diverged at t = {t:.6} s: {reason} (q = [{}])",
+                    "diverged at t = {t:.6} s: {cause} (q = [{}])",
                     q.join(", ")
                 )
             }
@@ -90,6 +136,37 @@ impl std::fmt::Display for SimError {
 
 impl std::error::Error for SimError {}
 
+fn invalid(name: &'static str, value: f64, allowed: &'static str) -> SimError {
+    SimError::Invalid(InvalidSetting {
+        name,
+        value,
+        allowed,
+    })
+}
+
+/// The initial state of the plant: body coordinates, wheel angles and reduced velocities. The
+/// controller's state starts where the controller says.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Initial<const W: usize> {
+    /// Body coordinates `(x, y, θ, q1..qN)`.
+    pub q: SVector<f64, W>,
+    /// Wheel angles `(φ1, φ2)`.
+    pub wheels: [f64; 2],
+    /// Reduced velocities `(η1, η2, η3, q̇1..q̇N)`.
+    pub w: SVector<f64, W>,
+}
+
+impl<const W: usize> Initial<W> {
+    /// At rest at body coordinates `q`, wheel angles zero.
+    pub fn at_rest(q: SVector<f64, W>) -> Self {
+        Self {
+            q,
+            wheels: [0.0; 2],
+            w: SVector::zeros(),
+        }
+    }
+}
+
 /// What a finished run reports besides its samples.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Summary {
@@ -97,39 +174,39 @@ pub struct Summary {
     pub stats: Stats,
     /// Number of pieces the solver integrated as smooth (its restarts + 1).
     pub pieces: usize,
-    /// Wall time of the integration [s].
+    /// Wall time of the integration \[s\].
     pub wall_s: f64,
     /// Tracking metrics over the samples.
     pub metrics: Metrics,
 }
 
-/// A closed-loop simulation: everything needed for one run. Immutable; `run` can be called
-/// from many threads.
-pub struct Simulation {
+/// A closed-loop simulation of an arm of `N` joints (`W = N + 3`): everything needed for one
+/// run. Immutable; `run` can be called from many threads.
+pub struct Simulation<const N: usize, const W: usize> {
     /// The simulated robot.
-    pub plant: Robot,
+    pub plant: Robot<N, W>,
     /// The controller's model of the robot; `None` when it is the plant itself.
-    pub model: Option<Robot>,
+    pub model: Option<Robot<N, W>>,
     /// Desired motions.
-    pub references: References,
+    pub references: References<N>,
     /// Controllers.
-    pub controllers: Controllers,
-    /// Initial state `z(0)`.
-    pub initial: State,
-    /// Simulated time [s].
+    pub controllers: Controllers<N, W>,
+    /// Initial state of the plant.
+    pub initial: Initial<W>,
+    /// Simulated time \[s\].
     pub duration: f64,
     /// Integration method.
     pub solver: Solver,
-    /// Samples are reported at every multiple of this period [s].
+    /// Samples are reported at every multiple of this period \[s\].
     pub sample_period: f64,
     /// Sampled-data control on noisy measurements; `None` for the continuous controller on the
     /// exact state.
     pub sensing: Option<Sensing>,
 }
 
-impl Simulation {
+impl<const N: usize, const W: usize> Simulation<N, W> {
     /// The closed loop of this simulation.
-    pub fn closed_loop(&self) -> ClosedLoop<'_> {
+    pub fn closed_loop(&self) -> ClosedLoop<'_, N, W> {
         ClosedLoop {
             plant: &self.plant,
             model: self.model.as_ref(),
@@ -138,44 +215,53 @@ impl Simulation {
         }
     }
 
+    /// The closed-loop state `z(0) = (q, w, controller state)`.
+    pub fn initial_state(&self) -> Vec<f64> {
+        let layout = self.closed_loop().layout();
+        let mut z = vec![0.0; layout.len()];
+        let (q, rest) = z.split_at_mut(layout.w());
+        q[..3].copy_from_slice(&self.initial.q.as_slice()[..3]);
+        q[3..5].copy_from_slice(&self.initial.wheels);
+        q[5..].copy_from_slice(&self.initial.q.as_slice()[3..]);
+        rest[..W].copy_from_slice(self.initial.w.as_slice());
+        self.controllers.dynamic.initial_state(&mut rest[W..]);
+        z
+    }
+
     fn check(&self) -> Result<(), SimError> {
-        let bad = |what: String| Err(SimError::Invalid(what));
         if !(self.duration.is_finite() && self.duration > 0.0) {
-            return bad(format!(
-                "duration = {} must be a finite number > 0",
-                self.duration
-            ));
+            return Err(invalid("duration", self.duration, "a finite number > 0"));
         }
         let sp = self.sample_period;
-        if !(sp.is_finite() && sp > 0.0 && sp <= self.duration) {
-            return bad(format!(
-                "sample_period = {sp} must be > 0 and at most the duration"
-            ));
+        if !(sp.is_finite() && sp > 0.0 && sp <= self.duration && self.duration / sp <= 1e8) {
+            let allowed = "a number > 0, at most the duration, giving at most 1e8 samples";
+            return Err(invalid("output.sample_period", sp, allowed));
         }
-        if self.duration / sp > 1e8 {
-            return bad(format!("sample_period = {sp} gives more than 1e8 samples"));
-        }
-        if let Err(e) = self.options().validate::<()>() {
-            return bad(e.to_string());
-        }
+        self.options().validate().map_err(SimError::Options)?;
         if let Solver::Rk4 { step } = self.solver {
             if !(step.is_finite() && step > 0.0 && step <= self.duration) {
-                return bad(format!(
-                    "step = {step} must be > 0 and at most the duration"
-                ));
+                let allowed = "a number > 0 and at most the duration";
+                return Err(invalid("solver.step", step, allowed));
             }
         }
         if let Some(sensing) = &self.sensing {
             sensing.check().map_err(SimError::Invalid)?;
             if self.duration * sensing.rate > 1e8 {
-                return bad(format!(
-                    "controller rate = {} Hz gives more than 1e8 ticks",
-                    sensing.rate
-                ));
+                let allowed = "a rate giving at most 1e8 ticks over the duration";
+                return Err(invalid("sensing.rate", sensing.rate, allowed));
             }
         }
-        if let Some(i) = self.initial.iter().position(|v| !v.is_finite()) {
-            return bad(format!("initial state entry {i} is not finite"));
+        let initial = self.initial.q.iter().chain(&self.initial.w);
+        if let Some(&v) = initial.chain(&self.initial.wheels).find(|v| !v.is_finite()) {
+            return Err(invalid("initial", v, "finite numbers"));
+        }
+        if self.controllers.dynamic.state_names().len() > mobman_controllers::MAX_CONTROLLER_STATE {
+            let size = self.controllers.dynamic.state_names().len() as f64;
+            return Err(invalid(
+                "controller state size",
+                size,
+                "at most MAX_CONTROLLER_STATE entries",
+            ));
         }
         Ok(())
     }
@@ -206,7 +292,7 @@ impl Simulation {
     /// Runs the simulation, handing every sample to `sink` in time order. Integration restarts
     /// at each discontinuity of the references; a sample at a discontinuity belongs to the new
     /// piece.
-    pub fn run(&self, mut sink: impl FnMut(&Sample)) -> Result<Summary, SimError> {
+    pub fn run(&self, mut sink: impl FnMut(&Sample<N, W>)) -> Result<Summary, SimError> {
         let start = Instant::now();
         let closed_loop = self.closed_loop();
         let mut metrics = Metrics::default();
@@ -230,7 +316,7 @@ impl Simulation {
     /// of pieces it integrated as smooth.
     fn integrate(
         &self,
-        on_point: impl FnMut(SamplePoint) -> ControlFlow<()>,
+        on_point: impl FnMut(SamplePoint<'_, N, W>) -> ControlFlow<()>,
     ) -> Result<(Stats, usize), SimError> {
         self.check()?;
         let closed_loop = self.closed_loop();
@@ -246,15 +332,18 @@ impl Simulation {
             .into_iter()
             .map(|t| near(t).map_or(t, |b| b.t))
             .collect();
+        let initial = self.initial_state();
         let mut sys = PieceSystem {
             closed_loop: &closed_loop,
+            layout: closed_loop.layout(),
             piece: 0,
             held: None,
-            last_finite: (0.0, self.initial),
+            last_finite: (0.0, initial.clone()),
+            measured: Vec::with_capacity(initial.len()),
         };
         // The command of the tick at t = 0 is part of f from the start.
-        self.tick(&mut sys, &bounds[0], &self.initial)?;
-        let y0 = self.initial.as_slice();
+        self.tick(&mut sys, &bounds[0], &initial)?;
+        let y0 = initial.as_slice();
         match self.solver {
             Solver::Bdf { .. } => {
                 let solver = Bdf::new(&mut sys, 0.0, y0, &self.options())
@@ -287,17 +376,18 @@ impl Simulation {
     fn drive<M: Stepper>(
         &self,
         mut solver: M,
-        sys: &mut PieceSystem<'_, '_>,
+        sys: &mut PieceSystem<'_, '_, N, W>,
         bounds: &[Boundary],
         times: &[f64],
         stop_at_samples: bool,
-        mut on_point: impl FnMut(SamplePoint) -> ControlFlow<()>,
+        mut on_point: impl FnMut(SamplePoint<'_, N, W>) -> ControlFlow<()>,
     ) -> Result<(Stats, usize), SimError> {
         let mut next_sample = 0;
         let mut restarts = 0;
-        let mut y = State::zeros();
+        let mut y = vec![0.0; sys.layout.len()];
+        let mut z = y.clone();
         for (i, b) in bounds.iter().enumerate() {
-            let z = State::from_column_slice(solver.state());
+            z.copy_from_slice(solver.state());
             if i > 0 {
                 sys.piece += usize::from(b.jump);
                 let ticked = self.tick(sys, b, &z)?;
@@ -305,8 +395,8 @@ impl Simulation {
                 let last = i + 1 == bounds.len();
                 let restarted = match (b.jump, ticked) {
                     _ if last => Ok(false),
-                    (true, _) => solver.restart(sys, b.t, z.as_slice()).map(|()| true),
-                    (false, true) => solver.restart_warm(sys, b.t, z.as_slice()).map(|()| true),
+                    (true, _) => solver.restart(sys, b.t, &z).map(|()| true),
+                    (false, true) => solver.restart_warm(sys, b.t, &z).map(|()| true),
                     (false, false) => Ok(false),
                 };
                 restarts += usize::from(restarted.map_err(|e| solver_failure(&e, sys))?);
@@ -316,9 +406,9 @@ impl Simulation {
                 next_sample += 1;
                 let point = SamplePoint {
                     t,
-                    z,
+                    z: &z,
                     piece: sys.piece,
-                    held: sys.held,
+                    held: sys.held.as_ref(),
                 };
                 if on_point(point).is_break() {
                     return Ok((solver.stats(), restarts + 1));
@@ -339,12 +429,12 @@ impl Simulation {
                     .filter(|&&t_sample| t_sample <= t && t_sample < next.t)
                 {
                     next_sample += 1;
-                    solver.interpolate(t_sample, y.as_mut_slice());
+                    solver.interpolate(t_sample, &mut y);
                     let point = SamplePoint {
                         t: t_sample,
-                        z: y,
+                        z: &y,
                         piece: sys.piece,
-                        held: sys.held,
+                        held: sys.held.as_ref(),
                     };
                     if on_point(point).is_break() {
                         return Ok((solver.stats(), restarts + 1));
@@ -359,18 +449,18 @@ impl Simulation {
     /// whether `b` is a tick.
     fn tick(
         &self,
-        sys: &mut PieceSystem<'_, '_>,
+        sys: &mut PieceSystem<'_, '_, N, W>,
         b: &Boundary,
-        z: &State,
+        z: &[f64],
     ) -> Result<bool, SimError> {
         let (Some(sensing), Some(k)) = (&self.sensing, b.tick) else {
             return Ok(false);
         };
-        let measured = sensing.measure(z, k);
+        sensing.measure(z, sys.layout, k, &mut sys.measured);
         let command = sys
             .closed_loop
-            .command(b.t, &measured, sys.piece)
-            .map_err(|e| diverged(b.t, z, &e.to_string()))?;
+            .command(b.t, &sys.measured, sys.piece)
+            .map_err(|e| diverged(b.t, z, Divergence::Loop(e)))?;
         sys.held = Some(command);
         Ok(true)
     }
@@ -450,19 +540,45 @@ struct Boundary {
 }
 
 /// The state at a sample time, with what is needed to evaluate the loop there.
-struct SamplePoint {
+struct SamplePoint<'a, const N: usize, const W: usize> {
     t: f64,
-    z: State,
+    z: &'a [f64],
     piece: usize,
-    held: Option<ControlOutput>,
+    held: Option<&'a ControlOutput<N, W>>,
 }
 
-impl SamplePoint {
+impl<const N: usize, const W: usize> SamplePoint<'_, N, W> {
     /// Every signal at this point; a failure says when, why and in which state.
-    fn evaluate(&self, closed_loop: &ClosedLoop<'_>) -> Result<Sample, SimError> {
+    fn evaluate(&self, closed_loop: &ClosedLoop<'_, N, W>) -> Result<Sample<N, W>, SimError> {
         closed_loop
-            .sample(self.t, &self.z, self.piece, self.held.as_ref())
-            .map_err(|e| diverged(self.t, &self.z, &e.to_string()))
+            .sample(self.t, self.z, self.piece, self.held)
+            .map_err(|e| diverged(self.t, self.z, Divergence::Loop(e)))
+    }
+}
+
+/// The loop on its current smooth piece, as an ODE; remembers the last finite state it saw so
+/// that a failure can be reported with it.
+struct PieceSystem<'a, 'b, const N: usize, const W: usize> {
+    closed_loop: &'b ClosedLoop<'a, N, W>,
+    layout: Layout,
+    piece: usize,
+    held: Option<ControlOutput<N, W>>,
+    last_finite: (f64, Vec<f64>),
+    /// What the controller measured at the last tick.
+    measured: Vec<f64>,
+}
+
+impl<const N: usize, const W: usize> OdeSystem for PieceSystem<'_, '_, N, W> {
+    type Error = LoopError;
+
+    fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), LoopError> {
+        if y.iter().all(|v| v.is_finite()) {
+            self.last_finite.0 = t;
+            self.last_finite.1.copy_from_slice(y);
+        }
+        self.closed_loop
+            .evaluate(t, y, self.piece, self.held.as_ref(), dy)?;
+        Ok(())
     }
 }
 
@@ -487,22 +603,18 @@ fn finish(
 }
 
 /// A solver failure as a divergence, with the last finite state the loop was evaluated at.
-fn solver_failure(e: &OdeError<LoopError>, sys: &PieceSystem<'_, '_>) -> SimError {
-    let (t, z) = sys.last_finite;
-    diverged(e.time().unwrap_or(t), &z, &describe(e))
+fn solver_failure<const N: usize, const W: usize>(
+    e: &OdeError<LoopError>,
+    sys: &PieceSystem<'_, '_, N, W>,
+) -> SimError {
+    let (t, z) = &sys.last_finite;
+    diverged(e.time().unwrap_or(*t), z, Divergence::Solver(e.clone()))
 }
 
-fn describe(e: &OdeError<LoopError>) -> String {
-    match e {
-        OdeError::Rhs { source, .. } => source.to_string(),
-        other => other.to_string(),
-    }
-}
-
-fn diverged(t: f64, z: &State, reason: &str) -> SimError {
+fn diverged(t: f64, z: &[f64], cause: Divergence) -> SimError {
     SimError::Diverged {
         t,
-        reason: reason.to_string(),
-        state: z.iter().copied().collect(),
+        cause,
+        state: z.to_vec(),
     }
 }

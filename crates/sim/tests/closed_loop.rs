@@ -6,7 +6,7 @@ use common::paper;
 use mobman_controllers::{Circle, Square};
 use mobman_sim::{Sample, SimError, Solver};
 
-fn run(sim: &mobman_sim::Simulation) -> Vec<Sample> {
+fn run(sim: &common::Paper) -> Vec<Sample<5, 8>> {
     let mut samples = Vec::new();
     sim.run(|s| samples.push(*s)).unwrap();
     samples
@@ -18,9 +18,9 @@ fn velocity_errors_decay_as_the_error_equation_says() {
     let mut sim = paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
     sim.duration = 3.0;
     let samples = run(&sim);
-    let lyapunov = |s: &Sample| {
+    let lyapunov = |s: &Sample<5, 8>| {
         let m_c = sim.plant.reduced(&s.q, &s.w).m_c;
-        (0.5 * s.e.transpose() * m_c * s.e)[(0, 0)]
+        (0.5 * s.e().transpose() * m_c * s.e())[(0, 0)]
     };
     let lambda_max = samples
         .iter()
@@ -114,9 +114,9 @@ fn an_explicit_step_beyond_the_stiffness_limit_is_reported_as_divergence() {
     );
     sim.duration = 5.0;
     match sim.run(|_| {}) {
-        Err(SimError::Diverged { t, reason, state }) => {
+        Err(SimError::Diverged { t, cause, state }) => {
             assert!(t > 0.0 && t < 5.0, "t = {t}");
-            assert!(!reason.is_empty());
+            assert!(!cause.to_string().is_empty());
             assert_eq!(state.len(), 19);
             assert!(state.iter().all(|v| v.is_finite()));
         }
@@ -174,14 +174,20 @@ fn samples_come_once_each_in_order_through_ticks_and_divergence() {
 fn bad_setups_are_errors() {
     let mut sim = paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
     sim.sample_period = 0.0;
-    assert!(matches!(sim.run(|_| {}), Err(SimError::Invalid(_))));
+    match sim.run(|_| {}) {
+        Err(SimError::Invalid(e)) => assert_eq!(e.name, "output.sample_period"),
+        other => panic!("expected an invalid sample period, got {other:?}"),
+    }
     sim.sample_period = 0.01;
     sim.solver = Solver::Bdf {
         rtol: -1.0,
         atol: 1e-9,
         max_step: 1.0,
     };
-    assert!(matches!(sim.run(|_| {}), Err(SimError::Invalid(_))));
+    assert!(matches!(sim.run(|_| {}), Err(SimError::Options(_))));
     sim.solver = Solver::Rk4 { step: f64::NAN };
-    assert!(matches!(sim.run(|_| {}), Err(SimError::Invalid(_))));
+    match sim.run(|_| {}) {
+        Err(SimError::Invalid(e)) => assert_eq!(e.name, "solver.step"),
+        other => panic!("expected an invalid step, got {other:?}"),
+    }
 }

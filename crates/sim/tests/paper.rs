@@ -28,7 +28,7 @@ fn reference(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     (header, rows)
 }
 
-fn value(s: &Sample, name: &str) -> f64 {
+fn value(s: &Sample<5, 8>, name: &str) -> f64 {
     let idx = |prefix: &str| name[prefix.len()..].parse::<usize>().unwrap() - 1;
     match name {
         "t" => s.t,
@@ -42,12 +42,12 @@ fn value(s: &Sample, name: &str) -> f64 {
         "u1" | "u2" | "u3" => s.u[idx("u")],
         n if n.starts_with("e_q") => s.e_q[idx("e_q")],
         n if n.starts_with("tau") => s.tau[idx("tau")],
-        n if n.starts_with('q') => s.q[5 + idx("q")],
+        n if n.starts_with('q') => s.q[3 + idx("q")],
         other => panic!("unknown column {other}"),
     }
 }
 
-fn compare(sim: &Simulation, csv: &str, pos_tol: f64, torque_tol: f64) -> Vec<Sample> {
+fn compare(sim: &Simulation<5, 8>, csv: &str, pos_tol: f64, torque_tol: f64) -> Vec<Sample<5, 8>> {
     let mut samples = Vec::new();
     let summary = sim.run(|s| samples.push(*s)).unwrap();
     assert_eq!(samples.len(), 6001);

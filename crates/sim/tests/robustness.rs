@@ -6,13 +6,13 @@ use common::paper;
 use mobman_controllers::{ArtificialConstraint, Circle, Line, PointAhead, Samson};
 use mobman_sim::{Noise, Sample, Sensing, Simulation, Solver};
 
-fn run(sim: &Simulation) -> Vec<Sample> {
+fn run(sim: &Simulation<5, 8>) -> Vec<Sample<5, 8>> {
     let mut samples = Vec::new();
     sim.run(|s| samples.push(*s)).unwrap();
     samples
 }
 
-fn circle(duration: f64) -> Simulation {
+fn circle(duration: f64) -> Simulation<5, 8> {
     let mut sim = paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
     sim.duration = duration;
     sim
@@ -103,7 +103,7 @@ fn a_sampled_controller_below_the_stiffness_limit_diverges_and_says_so() {
     assert!(err.contains("diverged at t ="), "{err}");
 }
 
-fn rival(sim: &mut Simulation, x0: f64) {
+fn rival(sim: &mut Simulation<5, 8>, x0: f64) {
     let c = sim.plant.platform().params().half_width;
     sim.controllers.kinematic =
         Box::new(PointAhead::new(Samson::new(1.0, 1.0, c).unwrap(), x0).unwrap());
@@ -116,16 +116,15 @@ fn the_rival_controller_tracks_a_line_and_a_circle() {
     // ε = 0.01 it settles into a lateral limit cycle of ±0.3 m (docs/studies.md).
     let mut line = paper(Box::new(Line::new(1.0).unwrap()), Solver::default());
     line.duration = 30.0;
-    let terrain = rex_model::Terrain {
+    let terrain = rex_model::CoulombTerrain {
         sign_smoothing: 0.1,
-        ..line.plant.terrain().clone()
+        ..Default::default()
     };
-    line.plant = mobman_dynamics::Robot::new(
+    line.plant = mobman_dynamics::Robot5R::new(
         line.plant.platform().clone(),
-        line.plant.arm().clone(),
-        terrain,
-    )
-    .unwrap();
+        std::sync::Arc::new(mobman_dynamics::Arm5R::default()),
+        std::sync::Arc::new(terrain),
+    );
     rival(&mut line, 0.0);
     let samples = run(&line);
     let last = samples.last().unwrap();

@@ -1,17 +1,22 @@
 //! The paper's setup (spec §8), shared by tests and benches.
 
 use mobman_controllers::{FactitiousForce, PlatformTrajectory, Samson, SineArm, SlotineLi};
-use mobman_dynamics::Robot;
-use mobman_sim::{Controllers, References, Simulation, Solver, State};
+use mobman_dynamics::Robot5R;
+use mobman_sim::{Controllers, Initial, References, Simulation, Solver};
+use nalgebra::SVector;
 use rex_model::Vector5;
 
+/// The paper's simulation: five joints, eight body coordinates.
+pub type Paper = Simulation<5, 8>;
+
 /// The paper's robot, gains, arm reference and initial state on `platform`.
-pub fn paper(platform: Box<dyn PlatformTrajectory>, solver: Solver) -> Simulation {
-    let plant = Robot::default();
+pub fn paper(platform: Box<dyn PlatformTrajectory>, solver: Solver) -> Paper {
+    let plant = Robot5R::default();
     let c = plant.platform().params().half_width;
-    let mut initial = State::zeros();
-    initial[0] = 0.5;
-    initial[1] = -0.5;
+    let mut q = SVector::<f64, 8>::zeros();
+    q[0] = 0.5;
+    q[1] = -0.5;
+    let initial = Initial::at_rest(q);
     Simulation {
         references: References {
             platform,
@@ -23,7 +28,7 @@ pub fn paper(platform: Box<dyn PlatformTrajectory>, solver: Solver) -> Simulatio
         },
         controllers: Controllers {
             kinematic: Box::new(Samson::new(1.0, 1.0, c).unwrap()),
-            arm: SlotineLi::new(1.0).unwrap(),
+            arm: Box::new(SlotineLi::new(1.0).unwrap()),
             dynamic: Box::new(FactitiousForce::new(300.0).unwrap()),
         },
         plant,
