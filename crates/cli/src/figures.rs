@@ -2,13 +2,44 @@
 
 use std::path::Path;
 
-use mobman_sim::Sample;
-
 use crate::plot::{self, LineChart, Panel, Panels, Series};
 
-/// One signal over all samples.
-fn signal(samples: &[Sample], f: impl Fn(&Sample) -> f64) -> Vec<f64> {
-    samples.iter().map(f).collect()
+/// The samples of a run as rows of named columns (those of `trajectory.csv`).
+pub struct Rows {
+    columns: Vec<String>,
+    values: Vec<f64>,
+}
+
+impl Rows {
+    /// No rows yet, room for `capacity` of them.
+    pub fn new(columns: Vec<String>, capacity: usize) -> Self {
+        let values = Vec::with_capacity(columns.len() * capacity);
+        Self { columns, values }
+    }
+
+    /// Appends a row, one value per column.
+    pub fn push(&mut self, row: &[f64]) {
+        debug_assert_eq!(row.len(), self.columns.len());
+        self.values.extend_from_slice(row);
+    }
+
+    /// The column `name` over all rows; empty if there is no such column.
+    fn signal(&self, name: &str) -> Vec<f64> {
+        let Some(k) = self.columns.iter().position(|c| c == name) else {
+            return Vec::new();
+        };
+        self.values
+            .chunks_exact(self.columns.len())
+            .map(|row| row[k])
+            .collect()
+    }
+
+    /// The number of arm joints: the columns `q1, q2, ...`.
+    fn joints(&self) -> usize {
+        (1..)
+            .take_while(|i| self.columns.iter().any(|c| *c == format!("q{i}")))
+            .count()
+    }
 }
 
 fn solid<'a>(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Series<'a> {
@@ -21,13 +52,11 @@ fn solid<'a>(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Series<'a> {
 }
 
 /// Writes every figure of a run into `dir` as PNG and SVG.
-pub fn write_all(dir: &Path, samples: &[Sample]) -> anyhow::Result<()> {
-    let t = signal(samples, |s| s.t);
-    let (x, y) = (signal(samples, |s| s.q[0]), signal(samples, |s| s.q[1]));
-    let (x_d, y_d) = (
-        signal(samples, |s| s.desired.x),
-        signal(samples, |s| s.desired.y),
-    );
+pub fn write_all(dir: &Path, rows: &Rows) -> anyhow::Result<()> {
+    let t = rows.signal("t");
+    let (x, y) = (rows.signal("x"), rows.signal("y"));
+    let (x_d, y_d) = (rows.signal("x_d"), rows.signal("y_d"));
+    let joints = rows.joints();
     plot::line_chart(
         dir,
         "path",
@@ -48,31 +77,28 @@ pub fn write_all(dir: &Path, samples: &[Sample]) -> anyhow::Result<()> {
         },
     )?;
 
-    let e_q: Vec<Vec<f64>> = (0..5).map(|i| signal(samples, |s| s.e_q[i])).collect();
-    let labels = [
-        "e_q1 [rad]",
-        "e_q2 [rad]",
-        "e_q3 [rad]",
-        "e_q4 [rad]",
-        "e_q5 [rad]",
-    ];
+    let e_q: Vec<Vec<f64>> = (1..=joints)
+        .map(|i| rows.signal(&format!("e_q{i}")))
+        .collect();
+    let labels: Vec<String> = (1..=joints).map(|i| format!("e_q{i} [rad]")).collect();
     plot::panels(
         dir,
         "joint_errors",
         &Panels {
             title: "Joint errors (paper Figs. 6, 8)",
             x_label: "t [s]",
-            panels: (0..5)
+            panels: (0..joints)
                 .map(|i| Panel {
-                    y_label: labels[i],
+                    y_label: &labels[i],
                     series: vec![solid("", &t, &e_q[i])],
                 })
                 .collect(),
         },
     )?;
 
-    let errors: Vec<Vec<f64>> = (0..3)
-        .map(|i| signal(samples, |s| s.platform_errors[i]))
+    let errors: Vec<Vec<f64>> = ["x_e", "y_e", "theta_e"]
+        .iter()
+        .map(|name| rows.signal(name))
         .collect();
     plot::panels(
         dir,
@@ -91,9 +117,14 @@ pub fn write_all(dir: &Path, samples: &[Sample]) -> anyhow::Result<()> {
         },
     )?;
 
-    let u: Vec<Vec<f64>> = (0..3).map(|i| signal(samples, |s| s.u[i])).collect();
-    let tau: Vec<Vec<f64>> = (0..5).map(|i| signal(samples, |s| s.tau[i])).collect();
-    let tau_labels = ["τ1", "τ2", "τ3", "τ4", "τ5"];
+    let u: Vec<Vec<f64>> = ["u1", "u2", "u3"]
+        .iter()
+        .map(|name| rows.signal(name))
+        .collect();
+    let tau: Vec<Vec<f64>> = (1..=joints)
+        .map(|i| rows.signal(&format!("tau{i}")))
+        .collect();
+    let tau_labels: Vec<String> = (1..=joints).map(|i| format!("τ{i}")).collect();
     plot::panels(
         dir,
         "torques",
@@ -110,14 +141,26 @@ pub fn write_all(dir: &Path, samples: &[Sample]) -> anyhow::Result<()> {
                 },
                 Panel {
                     y_label: "joint torque [N·m]",
-                    series: (0..5).map(|i| solid(tau_labels[i], &t, &tau[i])).collect(),
+                    series: (0..joints)
+                        .map(|i| solid(&tau_labels[i], &t, &tau[i]))
+                        .collect(),
                 },
             ],
         },
     )?;
 
-    let eta3 = signal(samples, |s| s.w[2]);
-    let eta3r = signal(samples, |s| s.eta3r);
+    let eta3 = rows.signal("eta3");
+    // η3r is the factitious force's state; a controller without it has no reference to show.
+    let eta3r = rows.signal("eta3r");
+    let mut series = vec![solid("η3", &t, &eta3)];
+    if !eta3r.is_empty() {
+        series.push(Series {
+            label: "η3r",
+            x: &t,
+            y: &eta3r,
+            dashed: true,
+        });
+    }
     plot::line_chart(
         dir,
         "eta3",
@@ -125,15 +168,7 @@ pub fn write_all(dir: &Path, samples: &[Sample]) -> anyhow::Result<()> {
             title: "Lateral velocity η3 and its reference η3r",
             x_label: "t [s]",
             y_label: "η3 [m/s]",
-            series: vec![
-                solid("η3", &t, &eta3),
-                Series {
-                    label: "η3r",
-                    x: &t,
-                    y: &eta3r,
-                    dashed: true,
-                },
-            ],
+            series,
             equal_aspect: false,
         },
     )?;

@@ -4,7 +4,7 @@ use std::io::Write;
 use std::path::Path;
 
 use anyhow::{Context, bail};
-use mobman_dynamics::{Robot, Vector8, Vector10};
+use mobman_dynamics::Robot;
 use nalgebra::{Dim, Matrix, RawStorage};
 use serde::Deserialize;
 use serde_json::{Value, json};
@@ -51,19 +51,29 @@ fn to_fixed<const N: usize>(
     Ok(nalgebra::SVector::from_column_slice(values))
 }
 
-fn parse_states(text: &str) -> anyhow::Result<(Vec<(Vector10, Vector8)>, bool)> {
+/// States of an arm of `N` joints: `q` with `5 + N` entries, `w` with `W = 3 + N`.
+type States<const W: usize> = Vec<(Vec<f64>, nalgebra::SVector<f64, W>)>;
+
+fn parse_states<const N: usize, const W: usize>(text: &str) -> anyhow::Result<(States<W>, bool)> {
     let value: Value = serde_json::from_str(text).context("not valid JSON")?;
     let (items, many) = match value {
         Value::Array(items) => (items, true),
         one @ Value::Object(_) => (vec![one], false),
         _ => bail!("expected an object {{\"q\": [...], \"w\": [...]}} or an array of them"),
     };
-    let parse = |item: Value| -> anyhow::Result<(Vector10, Vector8)> {
+    let parse = |item: Value| -> anyhow::Result<(Vec<f64>, nalgebra::SVector<f64, W>)> {
         let state: State = serde_json::from_value(item)?;
-        Ok((
-            to_fixed::<10>("q", &state.q)?,
-            to_fixed::<8>("w", &state.w)?,
-        ))
+        if state.q.len() != N + 5 {
+            bail!(
+                "`q` has {} numbers; it must have exactly {} (x, y, θ, φ1, φ2 and {N} joints)",
+                state.q.len(),
+                N + 5
+            );
+        }
+        if let Some((i, v)) = state.q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            bail!("`q[{i}]` = {v} is not a finite number");
+        }
+        Ok((state.q, to_fixed::<W>("w", &state.w)?))
     };
     let states = items
         .into_iter()
@@ -91,15 +101,21 @@ fn column<R: Dim, S: RawStorage<f64, R>>(v: &Matrix<f64, R, nalgebra::U1, S>) ->
     Value::from(v.iter().copied().collect::<Vec<_>>())
 }
 
-/// All terms at one state, keyed as `mobman inspect` documents them.
-pub fn terms(robot: &Robot, q: &Vector10, w: &Vector8) -> Value {
-    let reduced = robot.reduced(q, w);
-    let rate = robot.reduced_rate(q, w);
-    let full = robot.full(q, &reduced.dq);
+/// All terms at one state (generalized coordinates `q`, reduced velocities `w`), keyed as
+/// `mobman inspect` documents them.
+pub fn terms<const N: usize, const W: usize>(
+    robot: &Robot<N, W>,
+    q: &[f64],
+    w: &nalgebra::SVector<f64, W>,
+) -> Value {
+    let body = Robot::<N, W>::body(q);
+    let reduced = robot.reduced(&body, w);
+    let rate = robot.reduced_rate(&body, w);
+    let full = robot.full(q, robot.velocity(q[2], w).as_slice());
     let theta = q[2];
     let platform = robot.platform();
     json!({
-        "q": column(q),
+        "q": Value::from(q.to_vec()),
         "w": column(w),
         "M": rows(&full.m),
         "C": rows(&full.c),
@@ -121,8 +137,8 @@ pub fn run(path: Option<&Path>, state: &Path) -> anyhow::Result<()> {
     let robot = load_scenario(path)?.robot().map_err(in_file(path))?;
     let text = std::fs::read_to_string(state)
         .with_context(|| format!("cannot read state file {}", state.display()))?;
-    let (states, many) =
-        parse_states(&text).with_context(|| format!("in state file {}", state.display()))?;
+    let (states, many) = parse_states::<5, 8>(&text)
+        .with_context(|| format!("in state file {}", state.display()))?;
     let mut out: Vec<Value> = states.iter().map(|(q, w)| terms(&robot, q, w)).collect();
     let value = if many {
         Value::from(out)

@@ -1,50 +1,8 @@
 //! The numbers of a run, named once for `summary.json`, `trajectory.csv` and sweep tables.
 
-use mobman_sim::{Metrics, Sample, Summary};
+use mobman_sim::{Metrics, Summary};
 
 use serde_json::{Map, Value, json};
-
-/// Columns of `trajectory.csv`, in order.
-pub fn trajectory_header() -> Vec<String> {
-    let mut h: Vec<String> = ["t", "x", "y", "theta", "phi1", "phi2"]
-        .map(String::from)
-        .into();
-    h.extend((1..=5).map(|i| format!("q{i}")));
-    h.extend(["eta1", "eta2", "eta3"].map(String::from));
-    h.extend((1..=5).map(|i| format!("dq{i}")));
-    h.extend(["eta3r", "x_d", "y_d", "theta_d", "x_e", "y_e", "theta_e"].map(String::from));
-    h.extend((1..=5).map(|i| format!("e_q{i}")));
-    h.extend(["u1", "u2", "u3"].map(String::from));
-    h.extend((1..=5).map(|i| format!("tau{i}")));
-    h
-}
-
-/// Number of columns of `trajectory.csv`.
-pub const TRAJECTORY_COLUMNS: usize = 39;
-
-/// One row of `trajectory.csv`, matching [`trajectory_header`]; on the stack, as it is built
-/// 6,000 times a run.
-pub fn trajectory_row(s: &Sample) -> [f64; TRAJECTORY_COLUMNS] {
-    let desired = [s.eta3r, s.desired.x, s.desired.y, s.desired.theta];
-    let parts: [&[f64]; 8] = [
-        &[s.t],
-        s.q.as_slice(),
-        s.w.as_slice(),
-        &desired,
-        &s.platform_errors,
-        s.e_q.as_slice(),
-        s.u.as_slice(),
-        s.tau.as_slice(),
-    ];
-    let mut row = [0.0; TRAJECTORY_COLUMNS];
-    let mut k = 0;
-    for part in parts {
-        row[k..k + part.len()].copy_from_slice(part);
-        k += part.len();
-    }
-    assert_eq!(k, TRAJECTORY_COLUMNS, "every column filled");
-    row
-}
 
 /// The metrics as `(name, value)` pairs, in a fixed order.
 pub fn metric_fields(m: &Metrics) -> Vec<(String, f64)> {
@@ -113,16 +71,6 @@ pub fn push_csv_numbers(line: &mut Vec<u8>, values: &[f64]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn a_row_has_a_value_for_every_column() {
-        assert_eq!(trajectory_header().len(), TRAJECTORY_COLUMNS);
-        let s = Sample {
-            t: 1.0,
-            ..Sample::default()
-        };
-        assert_eq!(trajectory_row(&s)[0], 1.0);
-    }
 
     #[test]
     fn numbers_round_trip() {

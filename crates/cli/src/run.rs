@@ -4,16 +4,13 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use mobman_sim::Sample;
 use serde_json::json;
 
 use crate::atomic::{AtomicFile, write_atomic};
-use crate::figures;
+use crate::figures::{self, Rows};
 use crate::inspect::{in_file, load_scenario};
 use crate::progress::Progress;
-use crate::report::{
-    metrics_json, push_csv_numbers, solver_json, trajectory_header, trajectory_row,
-};
+use crate::report::{metrics_json, push_csv_numbers, solver_json};
 use mobman_scenario::Scenario;
 
 /// Options of `mobman run`.
@@ -33,30 +30,30 @@ pub struct RunOptions<'a> {
 struct TrajectoryWriter {
     file: AtomicFile,
     line: Vec<u8>,
-    /// `None` without plots: 6,000 samples take 2.7 MB.
-    samples: Option<Vec<Sample>>,
+    /// `None` without plots: 6,000 samples take 2 MB.
+    samples: Option<Rows>,
 }
 
 impl TrajectoryWriter {
-    /// Starts a temporary `path` with the header; keeps the samples if `keep` is the number
-    /// expected.
-    fn create(path: &Path, keep: Option<usize>) -> anyhow::Result<Self> {
+    /// Starts a temporary `path` with the header `columns`; keeps the samples if `keep` is the
+    /// number expected.
+    fn create(path: &Path, columns: Vec<String>, keep: Option<usize>) -> anyhow::Result<Self> {
         let mut file = AtomicFile::create(path)?;
-        writeln!(file, "{}", trajectory_header().join(","))
+        writeln!(file, "{}", columns.join(","))
             .with_context(|| format!("cannot write {}", path.display()))?;
         Ok(Self {
             file,
             line: Vec::with_capacity(1024),
-            samples: keep.map(Vec::with_capacity),
+            samples: keep.map(|n| Rows::new(columns, n)),
         })
     }
 
-    fn push(&mut self, s: &Sample) -> std::io::Result<()> {
+    fn push(&mut self, row: &[f64]) -> std::io::Result<()> {
         self.line.clear();
-        push_csv_numbers(&mut self.line, &trajectory_row(s));
+        push_csv_numbers(&mut self.line, row);
         self.file.write_all(&self.line)?;
         if let Some(samples) = &mut self.samples {
-            samples.push(*s);
+            samples.push(row);
         }
         Ok(())
     }
@@ -84,12 +81,14 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     // renamed into place only if the run finishes.
     let trajectory_path = dir.join("trajectory.csv");
     let keep = (!opts.no_plots).then(|| sim.sample_times().len());
-    let mut writer = TrajectoryWriter::create(&trajectory_path, keep)?;
+    let mut writer = TrajectoryWriter::create(&trajectory_path, sim.columns(), keep)?;
     let mut write_error = None;
-    let result = sim.run(|s| {
-        progress.show(|| format!("simulating: t = {:7.2} s of {:.2} s", s.t, sim.duration));
+    let duration = sim.duration();
+    let result = sim.run_rows(&mut |row| {
+        // The time is the first column.
+        progress.show(|| format!("simulating: t = {:7.2} s of {duration:.2} s", row[0]));
         if write_error.is_none() {
-            write_error = writer.push(s).err();
+            write_error = writer.push(row).err();
         }
     });
     progress.finish();
@@ -136,7 +135,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         say!(
             "{}: {:.1} s simulated in {:.1} ms ({} steps, {} right-hand sides)",
             scenario.name,
-            sim.duration,
+            duration,
             summary.wall_s * 1e3,
             s.steps,
             s.rhs_evals

@@ -2,17 +2,20 @@
 //! simulation. The libraries check the ranges of what they build; their errors come back keyed
 //! by the scenario's dotted keys.
 
+use std::sync::Arc;
+
 use arm5r_model::ArmParams;
 use mobman_controllers as ctl;
-use mobman_dynamics::Robot;
-use mobman_sim::{Controllers, Noise, References, Sensing, Simulation, Solver, State};
-use rex_model::{PlatformParams, Terrain};
+use mobman_dynamics::{Arm5R, Robot5R};
+use mobman_sim::{Controllers, Initial, Noise, References, Sensing, Simulation, Solver};
+use nalgebra::SVector;
+use rex_model::{CoulombTerrain, PlatformParams};
 
 use crate::sections::overridden;
 use crate::{Arm, Dynamic, Error, Kinematic, Scenario, SolverSection, Trajectory};
 
 /// The closed-loop simulation of a scenario whose other values [`crate::check`] has checked.
-pub(crate) fn simulation(s: &Scenario) -> Result<Simulation, Error> {
+pub(crate) fn simulation(s: &Scenario) -> Result<Simulation<5, 8>, Error> {
     let plant = robot(&s.platform, &s.arm, &s.terrain, "")?;
     let model = controller_robot(s)?;
     let believed = model.as_ref().unwrap_or(&plant);
@@ -26,7 +29,7 @@ pub(crate) fn simulation(s: &Scenario) -> Result<Simulation, Error> {
         Trajectory::Line { speed } => Box::new(ctl::Line::new(speed).map_err(keyed("trajectory"))?),
     };
     let a = &s.arm_trajectory;
-    let joints = Box::new(ctl::SineArm {
+    let joints = Box::new(ctl::SineArm::<5> {
         offset: a.offset.into(),
         amplitude: a.amplitude.into(),
         frequency: a.frequency.into(),
@@ -37,7 +40,7 @@ pub(crate) fn simulation(s: &Scenario) -> Result<Simulation, Error> {
         .map_err(keyed("controller"))?;
     let (kinematic, dynamic): (
         Box<dyn ctl::KinematicController>,
-        Box<dyn ctl::DynamicController>,
+        Box<dyn ctl::DynamicController<5, 8>>,
     ) = match c.dynamic {
         Dynamic::FactitiousForce { kd } => (
             Box::new(samson),
@@ -50,16 +53,13 @@ pub(crate) fn simulation(s: &Scenario) -> Result<Simulation, Error> {
     };
     let controllers = Controllers {
         kinematic,
-        arm: ctl::SlotineLi::new(c.lambda).map_err(keyed("controller"))?,
+        arm: Box::new(ctl::SlotineLi::new(c.lambda).map_err(keyed("controller"))?),
         dynamic,
     };
-    let mut initial = State::zeros();
-    initial
-        .fixed_rows_mut::<3>(0)
-        .copy_from_slice(&s.initial.pose);
-    initial
-        .fixed_rows_mut::<5>(5)
-        .copy_from_slice(&s.initial.arm);
+    let mut q = SVector::<f64, 8>::zeros();
+    q.fixed_rows_mut::<3>(0).copy_from_slice(&s.initial.pose);
+    q.fixed_rows_mut::<5>(3).copy_from_slice(&s.initial.arm);
+    let initial = Initial::at_rest(q);
     let solver = match s.solver {
         SolverSection::Rk4 { step } => Solver::Rk4 { step },
         SolverSection::Bdf {
@@ -112,10 +112,9 @@ fn keyed(table: &'static str) -> impl Fn(ctl::Error) -> Error {
 pub(crate) fn robot(
     platform: &PlatformParams,
     arm: &Arm,
-    terrain: &Terrain,
+    terrain: &CoulombTerrain,
     prefix: &str,
-) -> Result<Robot, Error> {
-    use mobman_dynamics::Error as E;
+) -> Result<Robot5R, Error> {
     let keyed = |table: &str, e: &rex_model::Error| match e {
         rex_model::Error::InvalidParameter {
             name,
@@ -129,28 +128,32 @@ pub(crate) fn robot(
         ),
     };
     let platform = rex_model::Platform::new(platform.clone()).map_err(|e| keyed("platform", &e))?;
-    let arm = ArmParams {
+    terrain.validate().map_err(|e| keyed("terrain", &e))?;
+    let arm = Arm5R::new(ArmParams {
         mount: arm.mount,
         link_lengths: arm.link_lengths,
         link_masses: arm.link_masses,
         gripper_box: arm.gripper_box,
-    };
-    Robot::new(platform, arm, terrain.clone()).map_err(|e| match e {
-        E::Platform(e) => keyed("platform", &e),
-        E::Terrain(e) => keyed("terrain", &e),
-        E::InvalidArmParameter {
+    })
+    .map_err(|e| match e {
+        mobman_dynamics::Error::InvalidArmParameter {
             name,
             index,
             value,
             allowed,
         } => Error::invalid(format!("{prefix}arm.{name}.{index}"), value, allowed),
         other => Error::invalid(format!("{prefix}arm"), "(this choice)", &other.to_string()),
-    })
+    })?;
+    Ok(Robot5R::new(
+        platform,
+        Arc::new(arm),
+        Arc::new(terrain.clone()),
+    ))
 }
 
 /// The controller's model of the robot: the plant's description with the overrides of
 /// `[controller_model]`; `None` without that table (the controller then uses the plant).
-pub(crate) fn controller_robot(s: &Scenario) -> Result<Option<Robot>, Error> {
+pub(crate) fn controller_robot(s: &Scenario) -> Result<Option<Robot5R>, Error> {
     let Some(o) = &s.controller_model else {
         return Ok(None);
     };

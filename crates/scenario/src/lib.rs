@@ -1,6 +1,6 @@
 //! Scenario files of mobman (spec §10): a TOML description of the robot, the terrain, the desired
 //! motion, the controllers, the solver and the sampling, read into a [`Scenario`] and turned
-//! into a closed-loop [`mobman_sim::Simulation`].
+//! into a closed-loop simulation, behind [`mobman_sim::Run`] whatever the arm's size.
 //!
 //! Every table may be left out and takes the paper circle's values ([`Scenario::default`] is
 //! `scenarios/paper-circle.toml`). Kinds are tagged enums: `[trajectory] kind`
@@ -23,7 +23,12 @@
 //! let mut scenario = Scenario::default(); // the paper circle
 //! scenario.duration = 1.0;
 //! let simulation = scenario.simulation()?;
-//! let summary = simulation.run(|_| {}).expect("the paper circle does not diverge");
+//! let columns = simulation.columns();
+//! let mut last = Vec::new();
+//! let summary = simulation
+//!     .run_rows(&mut |row| last = row.to_vec())
+//!     .expect("the paper circle does not diverge");
+//! assert_eq!(last[columns.iter().position(|c| c == "t").unwrap()], 1.0);
 //! assert!(summary.metrics.position.rms < 1.0);
 //!
 //! let text = scenario.to_toml();
@@ -41,9 +46,9 @@ mod sections;
 
 use std::path::Path;
 
-use mobman_dynamics::Robot;
-use mobman_sim::Simulation;
-use rex_model::{PlatformParams, Terrain};
+use mobman_dynamics::Robot5R;
+use mobman_sim::Run;
+use rex_model::{CoulombTerrain, PlatformParams};
 use serde::{Deserialize, Serialize};
 
 pub use error::Error;
@@ -75,7 +80,7 @@ pub struct Scenario {
     /// Arm parameters.
     pub arm: Arm,
     /// Terrain and gravity.
-    pub terrain: Terrain,
+    pub terrain: CoulombTerrain,
     /// Desired platform motion.
     pub trajectory: Trajectory,
     /// Desired joint motion.
@@ -102,7 +107,7 @@ impl Default for Scenario {
             duration: 60.0,
             platform: PlatformParams::default(),
             arm: Arm::default(),
-            terrain: Terrain::default(),
+            terrain: CoulombTerrain::default(),
             trajectory: Trajectory::default(),
             arm_trajectory: ArmTrajectory::default(),
             initial: Initial::default(),
@@ -150,13 +155,13 @@ impl Scenario {
 
     /// The closed-loop simulation this scenario describes, its values checked as it is built;
     /// an error names the first bad key.
-    pub fn simulation(&self) -> Result<Simulation, Error> {
+    pub fn simulation(&self) -> Result<Box<dyn Run>, Error> {
         check::values(self)?;
-        build::simulation(self)
+        Ok(Box::new(build::simulation(self)?))
     }
 
     /// The plant: the robot of `[platform]`, `[arm]` and `[terrain]`.
-    pub fn robot(&self) -> Result<Robot, Error> {
+    pub fn robot(&self) -> Result<Robot5R, Error> {
         build::robot(&self.platform, &self.arm, &self.terrain, "")
     }
 }

@@ -20,6 +20,9 @@ pub trait Run: Send + Sync {
 
     /// Runs the simulation, handing every sample to `sink` as a row, in time order.
     fn run_rows(&self, sink: &mut dyn FnMut(&[f64])) -> Result<Summary, SimError>;
+
+    /// Runs the simulation for its summary alone (a sweep's run).
+    fn run_summary(&self) -> Result<Summary, SimError>;
 }
 
 impl<const N: usize, const W: usize> Run for Simulation<N, W> {
@@ -46,5 +49,9 @@ impl<const N: usize, const W: usize> Run for Simulation<N, W> {
             sample.write_row(state, &self.plant.tool_point(&sample.q), &mut row);
             sink(&row);
         })
+    }
+
+    fn run_summary(&self) -> Result<Summary, SimError> {
+        self.run(|_| {})
     }
 }

@@ -9,7 +9,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::Instant;
 
 use anyhow::{Context, bail};
-use mobman_sim::{Metrics, SimError, Simulation};
+use mobman_sim::{Metrics, Run, SimError};
 use rayon::prelude::*;
 
 use super::spec::Sweep;
@@ -75,7 +75,7 @@ const KEEP: usize = 100_000;
 
 /// One run, with its simulation if it was kept, as its `results.csv` row and status. A panic
 /// inside the run marks it failed.
-fn run_one(sweep: &Sweep, index: usize, kept: Option<Simulation>) -> (Vec<String>, String) {
+fn run_one(sweep: &Sweep, index: usize, kept: Option<Box<dyn Run>>) -> (Vec<String>, String) {
     let start = Instant::now();
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         let sim = match kept {
@@ -84,7 +84,7 @@ fn run_one(sweep: &Sweep, index: usize, kept: Option<Simulation>) -> (Vec<String
                 .simulation(index)
                 .map_err(|e| ("failed".to_string(), format!("{e:#}")))?,
         };
-        match sim.run(|_| {}) {
+        match sim.run_summary() {
             Ok(summary) => Ok(summary.metrics),
             Err(e @ SimError::Diverged { .. }) => Err(("diverged".to_string(), e.to_string())),
             Err(e) => Err(("failed".to_string(), e.to_string())),
@@ -211,7 +211,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     // another shard's) are only checked.
     let keep = remaining.len() <= KEEP;
     let built = pool
-        .install(|| -> anyhow::Result<Vec<Option<Simulation>>> {
+        .install(|| -> anyhow::Result<Vec<Option<Box<dyn Run>>>> {
             let built = remaining
                 .par_iter()
                 .map(|&i| sweep.simulation(i).map(|sim| keep.then_some(sim)))
@@ -252,7 +252,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         || -> anyhow::Result<()> {
             for batch in remaining.chunks(BATCH) {
                 // A batch's simulations are dropped with it.
-                let sims: Vec<Option<Simulation>> = built.by_ref().take(batch.len()).collect();
+                let sims: Vec<Option<Box<dyn Run>>> = built.by_ref().take(batch.len()).collect();
                 let rows: Vec<(Vec<String>, String)> = pool.install(|| {
                     batch
                         .par_iter()

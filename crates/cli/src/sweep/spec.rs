@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use mobman_scenario::Scenario;
-use mobman_sim::{Simulation, standard_normal};
+use mobman_sim::{Run, standard_normal};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 use serde::Deserialize;
@@ -285,7 +285,7 @@ impl Sweep {
     }
 
     /// The checked simulation of run `index`; errors name the run and its swept values.
-    pub fn simulation(&self, index: usize) -> anyhow::Result<Simulation> {
+    pub fn simulation(&self, index: usize) -> anyhow::Result<Box<dyn Run>> {
         let simulation = self.scenario(index).and_then(|s| Ok(s.simulation()?));
         simulation.with_context(|| {
             let assignments: Vec<String> = self
