@@ -160,6 +160,11 @@ impl Scenario {
         Ok(Box::new(build::simulation(self)?))
     }
 
+    /// The number of arm joints (the 5R's five; a URDF arm's movable joints on its chain).
+    pub fn joints(&self) -> usize {
+        5
+    }
+
     /// The plant: the robot of `[platform]`, `[arm]` and `[terrain]`.
     pub fn robot(&self) -> Result<Robot5R, Error> {
         build::robot(&self.platform, &self.arm, &self.terrain, "")

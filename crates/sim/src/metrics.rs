@@ -48,6 +48,14 @@ pub struct Metrics {
 }
 
 impl Metrics {
+    /// No samples yet, for an arm of `joints` joints.
+    pub fn new(joints: usize) -> Self {
+        Self {
+            joint_max: vec![0.0; joints],
+            ..Self::default()
+        }
+    }
+
     /// Takes one sample into account.
     pub fn add<const N: usize, const W: usize>(&mut self, s: &Sample<N, W>) {
         let [x_e, y_e, theta_e] = s.platform_errors;
@@ -55,7 +63,6 @@ impl Metrics {
         self.heading.add(theta_e);
         self.joints.add(s.e_q.norm());
         self.lateral_velocity.add(s.w[2]);
-        self.joint_max.resize(N, 0.0);
         for (max, e) in self.joint_max.iter_mut().zip(s.e_q.iter()) {
             *max = max.max(e.abs());
         }

@@ -295,7 +295,7 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
     pub fn run(&self, mut sink: impl FnMut(&Sample<N, W>)) -> Result<Summary, SimError> {
         let start = Instant::now();
         let closed_loop = self.closed_loop();
-        let mut metrics = Metrics::default();
+        let mut metrics = Metrics::new(N);
         let mut failure = None;
         let integrated = self.integrate(|point| match point.evaluate(&closed_loop) {
             Ok(sample) => {

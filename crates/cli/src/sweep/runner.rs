@@ -61,8 +61,9 @@ pub struct Options {
 /// Runs per batch: a batch's rows are appended in run order and fsynced together.
 const BATCH: usize = 64;
 
-fn metric_names() -> Vec<String> {
-    metric_fields(&Metrics::default())
+/// The names of the metrics of an arm of `joints` joints.
+fn metric_names(joints: usize) -> Vec<String> {
+    metric_fields(&Metrics::new(joints))
         .into_iter()
         .map(|(k, _)| k)
         .collect()
@@ -105,7 +106,7 @@ fn run_one(sweep: &Sweep, index: usize, kept: Option<Box<dyn Run>>) -> (Vec<Stri
         }
         Err((status, message)) => {
             row.extend([status.clone(), message]);
-            row.extend(metric_names().iter().map(|_| String::new()));
+            row.extend(metric_names(sweep.joints()).iter().map(|_| String::new()));
             status
         }
     };
@@ -164,7 +165,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         .clone()
         .unwrap_or_else(|| Path::new("out").join(stem));
     let (results, partial) = (dir.join("results.csv"), dir.join("results.partial.csv"));
-    let header = table::header(&sweep.keys(), &metric_names());
+    let header = table::header(&sweep.keys(), &metric_names(sweep.joints()));
     let keys = sweep.keys();
     let (grid_keys, random_keys) = keys.split_at(sweep.grid_dims());
     let mut manifest = Manifest {

@@ -71,6 +71,8 @@ pub struct Sweep {
     random: Vec<(String, Draw)>,
     /// Identity of the expanded sweep, shared by its shards.
     pub fingerprint: String,
+    /// The number of arm joints.
+    joints: usize,
 }
 
 /// FNV-1a, 64 bit: a stable hash for fingerprints (std's hasher may change between releases).
@@ -225,6 +227,7 @@ impl Sweep {
             seed,
             random,
             fingerprint,
+            joints: scenario.joints(),
         };
         // The keys' paths are checked once here; values when every run is built.
         let mut probe = sweep.written.clone();
@@ -282,6 +285,11 @@ impl Sweep {
             set_key(&mut table, &self.base, key, value)?;
         }
         Ok(Scenario::from_toml(&table)?)
+    }
+
+    /// The number of arm joints of every run (the base scenario's arm; the arm is not swept).
+    pub fn joints(&self) -> usize {
+        self.joints
     }
 
     /// The checked simulation of run `index`; errors name the run and its swept values.
@@ -440,6 +448,7 @@ mod tests {
             seed: 3,
             random,
             fingerprint: String::new(),
+            joints: 5,
         }
     }
 
