@@ -98,7 +98,8 @@ fn decompose_g3(g3: &Vector5, half_r: f64, h: Heading) -> [f64; 3] {
 /// The θ-derivatives of `(α, β, γ)` from `∂G3/∂θ`; `γ = nᵀ G3` on the `(x, y)` rows.
 fn decompose_g3_dtheta(g3: &Vector5, dg3: &Vector5, half_r: f64, h: Heading) -> [f64; 3] {
     let (s, co) = (h.sin, h.cos);
-    let dgamma = (co * g3[0] + s * g3[1]) * -1.0 + (-s * dg3[0] + co * dg3[1]);
+    // ∂γ/∂θ = (∂n/∂θ)ᵀ G3 + nᵀ ∂G3/∂θ with ∂n/∂θ = −(cosθ, sinθ).
+    let dgamma = -(co * g3[0] + s * g3[1]) + (-s * dg3[0] + co * dg3[1]);
     [half_r * dg3[3], half_r * dg3[4], dgamma]
 }
 
