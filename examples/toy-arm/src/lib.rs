@@ -5,7 +5,26 @@
 //! - [`CostTracking`] implements [`mobman_controllers::DynamicController`] with a state of two
 //!   entries: the factitious force's η3r and the running tracking cost `∫ |w − w_r|² dt`.
 //!
-//! The closed loop runs them with the paper's platform and terrain; see `tests/closed_loop.rs`.
+//! The closed loop runs them with the paper's platform and terrain; see `tests/closed_loop.rs`
+//! (and `tests/arm.rs` for the checks an arm's model should pass).
+//!
+//! ```
+//! use std::sync::Arc;
+//!
+//! use mobman_dynamics::Robot;
+//! use nalgebra::SVector;
+//! use rex_model::{CoulombTerrain, Platform, PlatformParams};
+//! use toy_arm::PlanarArm;
+//!
+//! let arm = PlanarArm { lengths: [0.6, 0.4], masses: [3.0, 2.0] };
+//! let platform = Platform::new(PlatformParams::default())?;
+//! let robot = Robot::<2, 5>::new(platform, Arc::new(arm), Arc::new(CoulombTerrain::default()));
+//! // Body coordinates (x, y, θ, q1, q2): the arm stretched out along the platform's x axis.
+//! let q = SVector::from([1.0, 2.0, 0.0, 0.0, 0.0]);
+//! assert!((robot.tool_point(&q) - nalgebra::Vector3::new(2.0, 2.0, 0.0)).norm() < 1e-12);
+//! assert!(robot.reduced(&q, &SVector::zeros()).m_c.cholesky().is_some());
+//! # Ok::<(), rex_model::Error>(())
+//! ```
 #![deny(missing_docs)]
 
 mod arm;
