@@ -1,7 +1,7 @@
 //! Cost of the model terms at one state of the paper's robot.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use mobman_dynamics::{Arm, Robot5R};
+use mobman_dynamics::Robot5R;
 use nalgebra::SVector;
 use rex_model::Heading;
 use std::hint::black_box;
