@@ -36,7 +36,7 @@ enum Command {
     Run {
         /// Scenario file (TOML); the built-in paper circle when absent.
         scenario: Option<PathBuf>,
-        /// Output directory [default: out/<scenario name>].
+        /// Output directory [default: out/SCENARIO_NAME, the scenario's `name`].
         #[arg(long)]
         out: Option<PathBuf>,
         /// Do not write PNG/SVG plots.
@@ -50,7 +50,7 @@ enum Command {
     Sweep {
         /// Sweep file (TOML): `base`, `[grid]`, `[random]`.
         sweep: PathBuf,
-        /// Output directory [default: out/<sweep file stem>].
+        /// Output directory [default: out/SWEEP_STEM, the sweep file's name without extension].
         #[arg(long)]
         out: Option<PathBuf>,
         /// Worker threads [default: all cores].

@@ -9,11 +9,11 @@ use crate::{Error, positive};
 /// Desired unicycle motion at one instant: pose, velocities and their rates.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Unicycle {
-    /// Desired x [m].
+    /// Desired x \[m\].
     pub x: f64,
-    /// Desired y [m].
+    /// Desired y \[m\].
     pub y: f64,
-    /// Desired heading θ_d [rad], continuous (not wrapped).
+    /// Desired heading θ_d \[rad\], continuous (not wrapped).
     pub theta: f64,
     /// Desired forward speed v_d [m/s].
     pub v: f64,

@@ -4,7 +4,7 @@
 /// trigonometry of the same θ at every evaluation; one value carries it so it is computed once.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Heading {
-    /// θ [rad], not wrapped.
+    /// θ \[rad\], not wrapped.
     pub theta: f64,
     /// `sin θ`.
     pub sin: f64,

@@ -10,21 +10,21 @@ use crate::{Error, Matrix5};
     serde(deny_unknown_fields, default)
 )]
 pub struct PlatformParams {
-    /// Mass of the chassis `m_p` [kg].
+    /// Mass of the chassis `m_p` \[kg\].
     pub mass: f64,
-    /// Mass of one wheel `m_k` [kg].
+    /// Mass of one wheel `m_k` \[kg\].
     pub wheel_mass: f64,
     /// Inertia of the chassis about z `I_z` [kg m²].
     pub inertia_z: f64,
     /// Inertia of one wheel about the vertical axis `I_zz` [kg m²].
     pub wheel_inertia_z: f64,
-    /// Wheel radius `r` [m].
+    /// Wheel radius `r` \[m\].
     pub wheel_radius: f64,
-    /// Half track `c` [m].
+    /// Half track `c` \[m\].
     pub half_width: f64,
-    /// Distance from the centre of mass to the front axle `a_f` [m].
+    /// Distance from the centre of mass to the front axle `a_f` \[m\].
     pub front_axle_distance: f64,
-    /// Distance from the centre of mass to the rear axle `a_r` [m].
+    /// Distance from the centre of mass to the rear axle `a_r` \[m\].
     pub rear_axle_distance: f64,
 }
 

@@ -73,7 +73,7 @@ pub const PAPER_CIRCLE: &str = include_str!("../../../scenarios/paper-circle.tom
 pub struct Scenario {
     /// Name of the scenario, used for the default output directory.
     pub name: String,
-    /// Simulated time [s].
+    /// Simulated time \[s\].
     pub duration: f64,
     /// Platform parameters.
     pub platform: PlatformParams,

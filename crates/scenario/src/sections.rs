@@ -9,16 +9,16 @@ use serde::{Deserialize, Deserializer, Serialize};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Arm {
-    /// Position of joint 1 in the platform frame [m].
+    /// Position of joint 1 in the platform frame \[m\].
     #[serde(deserialize_with = "exact")]
     pub mount: [f64; 3],
-    /// Lengths of links 1-4 [m].
+    /// Lengths of links 1-4 \[m\].
     #[serde(deserialize_with = "exact")]
     pub link_lengths: [f64; 4],
-    /// Masses of links 1-4 [kg].
+    /// Masses of links 1-4 \[kg\].
     #[serde(deserialize_with = "exact")]
     pub link_masses: [f64; 4],
-    /// Sides of the gripper box [m].
+    /// Sides of the gripper box \[m\].
     #[serde(deserialize_with = "exact")]
     pub gripper_box: [f64; 3],
 }
@@ -39,18 +39,18 @@ impl Default for Arm {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", deny_unknown_fields)]
 pub enum Trajectory {
-    /// `kind = "circle"`: radius R [m] > 0, angular rate Ω [rad/s] ≠ 0.
+    /// `kind = "circle"`: radius R \[m\] > 0, angular rate Ω [rad/s] ≠ 0.
     #[serde(rename = "circle")]
     Circle {
-        /// R [m].
+        /// R \[m\].
         radius: f64,
         /// Ω [rad/s]; negative drives the circle backwards.
         rate: f64,
     },
-    /// `kind = "square"`: side L [m] and speed V [m/s].
+    /// `kind = "square"`: side L \[m\] and speed V [m/s].
     #[serde(rename = "square")]
     Square {
-        /// L [m].
+        /// L \[m\].
         side: f64,
         /// V [m/s].
         speed: f64,
@@ -76,10 +76,10 @@ impl Default for Trajectory {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ArmTrajectory {
-    /// Offsets [rad].
+    /// Offsets \[rad\].
     #[serde(deserialize_with = "exact")]
     pub offset: [f64; 5],
-    /// Amplitudes [rad].
+    /// Amplitudes \[rad\].
     #[serde(deserialize_with = "exact")]
     pub amplitude: [f64; 5],
     /// Angular frequencies [rad/s].
@@ -104,7 +104,7 @@ pub struct Initial {
     /// `(x, y, θ)` [m, m, rad].
     #[serde(deserialize_with = "exact")]
     pub pose: [f64; 3],
-    /// Joint angles [rad].
+    /// Joint angles \[rad\].
     #[serde(deserialize_with = "exact")]
     pub arm: [f64; 5],
 }
@@ -169,7 +169,7 @@ pub enum Dynamic {
         #[serde(default = "kd")]
         kd: f64,
         /// The assumed longitudinal offset of the instantaneous centre of rotation, and of the
-        /// tracked point [m].
+        /// tracked point \[m\].
         #[serde(default = "x0")]
         x0: f64,
     },
@@ -241,14 +241,14 @@ pub enum SolverSection {
         /// Absolute tolerance, > 0.
         #[serde(default = "atol")]
         atol: f64,
-        /// Largest step [s], > 0.
+        /// Largest step \[s\], > 0.
         #[serde(default = "max_step")]
         max_step: f64,
     },
     /// `method = "rk4"`: fixed step, for comparison.
     #[serde(rename = "rk4")]
     Rk4 {
-        /// Step [s], > 0 and at most the duration.
+        /// Step \[s\], > 0 and at most the duration.
         #[serde(default = "step")]
         step: f64,
     },
@@ -285,14 +285,14 @@ impl Default for SolverSection {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SensingSection {
-    /// Controller rate [Hz]; absent: continuous control.
+    /// Controller rate \[Hz\]; absent: continuous control.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rate: Option<f64>,
-    /// Noise on x, y [m].
+    /// Noise on x, y \[m\].
     pub position: f64,
-    /// Noise on θ [rad].
+    /// Noise on θ \[rad\].
     pub heading: f64,
-    /// Noise on the joint angles [rad].
+    /// Noise on the joint angles \[rad\].
     pub joints: f64,
     /// Noise on the reduced velocities `(η, q̇_r)` [m/s, rad/s].
     pub velocities: f64,
@@ -304,7 +304,7 @@ pub struct SensingSection {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Output {
-    /// Samples are written at every multiple of this period [s].
+    /// Samples are written at every multiple of this period \[s\].
     pub sample_period: f64,
 }
 

@@ -29,15 +29,15 @@ impl ErrorStats {
 /// Tracking and effort metrics of a run.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Metrics {
-    /// Platform position error `sqrt(x_e² + y_e²)` [m].
+    /// Platform position error `sqrt(x_e² + y_e²)` \[m\].
     pub position: ErrorStats,
-    /// Heading error `θ_e` [rad].
+    /// Heading error `θ_e` \[rad\].
     pub heading: ErrorStats,
-    /// Norm of the joint errors `|e_q|` [rad].
+    /// Norm of the joint errors `|e_q|` \[rad\].
     pub joints: ErrorStats,
     /// Lateral slip velocity η3 [m/s].
     pub lateral_velocity: ErrorStats,
-    /// Largest `|e_q,i|` of each joint [rad].
+    /// Largest `|e_q,i|` of each joint \[rad\].
     pub joint_max: Vec<f64>,
     /// Largest side torque `max(|u1|, |u2|)` [N m].
     pub max_side_torque: f64,

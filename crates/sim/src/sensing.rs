@@ -9,11 +9,11 @@ use crate::{InvalidSetting, Layout};
 /// Standard deviations of the noise on each measured group (0 = exact).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Noise {
-    /// Platform position x, y [m].
+    /// Platform position x, y \[m\].
     pub position: f64,
-    /// Platform heading θ [rad].
+    /// Platform heading θ \[rad\].
     pub heading: f64,
-    /// Joint angles [rad].
+    /// Joint angles \[rad\].
     pub joints: f64,
     /// Reduced velocities `w = (η, q̇_r)` [m/s, rad/s].
     pub velocities: f64,
@@ -23,7 +23,7 @@ pub struct Noise {
 /// constant between ticks, while the plant is integrated continuously.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sensing {
-    /// Controller rate [Hz].
+    /// Controller rate \[Hz\].
     pub rate: f64,
     /// Measurement noise.
     pub noise: Noise,
