@@ -213,3 +213,109 @@ fn bad_sweeps_are_refused_before_any_run() {
         assert!(!dir.path().join("res/results.partial.csv").exists());
     }
 }
+
+/// SIGTERM in the middle of a sweep: every run finished before it is in
+/// `results.partial.csv`, no temporary file is left, and `--resume` redoes none of them.
+#[cfg(unix)]
+#[test]
+fn a_killed_sweep_keeps_every_finished_run() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Command;
+    use std::time::{Duration, Instant};
+
+    let dir = tempfile::tempdir().unwrap();
+    let grid = "[grid]\n\"controller.kd\" = [150.0, 200.0, 250.0, 300.0, 350.0, 400.0, 450.0, 500.0, 600.0, 700.0]\n\"controller.k1\" = [0.5, 1.0, 1.5, 2.0]\n";
+    setup(dir.path(), grid);
+    // Runs of the full 60 s, so that the sweep (40 runs) lasts long enough to be killed.
+    let scenarios = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    std::fs::copy(
+        scenarios.join("paper-circle.toml"),
+        dir.path().join("base.toml"),
+    )
+    .unwrap();
+    assert!(
+        sweep(dir.path(), "full", &["--no-plots", "--jobs", "1"])
+            .status
+            .success()
+    );
+
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .args([
+            "sweep",
+            "sweep.toml",
+            "--out",
+            "cut",
+            "--quiet",
+            "--no-plots",
+        ])
+        .args(["--jobs", "2"])
+        .current_dir(dir.path())
+        .spawn()
+        .unwrap();
+    let cut = dir.path().join("cut");
+    let partial = cut.join("results.partial.csv");
+    let rows = |text: &str| -> Vec<String> {
+        text.split_inclusive('\n')
+            .skip(1)
+            .filter(|l| l.ends_with('\n'))
+            .map(String::from)
+            .collect()
+    };
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while rows(&std::fs::read_to_string(&partial).unwrap_or_default()).len() < 5 {
+        assert!(Instant::now() < deadline, "no rows after 120 s");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the sweep ended before 5 rows were in its partial file"
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.signal(), Some(15), "the sweep ended before the kill");
+
+    let names = |dir: &Path| -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(names(&cut), ["results.partial.csv", "sweep.json"]);
+    let kept = rows(&std::fs::read_to_string(&partial).unwrap());
+    assert!((5..40).contains(&kept.len()), "{} rows", kept.len());
+
+    let resumed = mobman(
+        &[
+            "sweep",
+            "sweep.toml",
+            "--out",
+            "cut",
+            "--resume",
+            "--no-plots",
+        ],
+        dir.path(),
+    );
+    assert!(resumed.status.success());
+    let stdout = String::from_utf8_lossy(&resumed.stdout);
+    assert!(
+        stdout.contains(&format!("{} runs in", 40 - kept.len())),
+        "{} kept: {stdout}",
+        kept.len()
+    );
+    assert_eq!(
+        results_without_wall(&cut),
+        results_without_wall(&dir.path().join("full"))
+    );
+    // The kept rows are in results.csv as they were, wall time included.
+    let results = std::fs::read_to_string(cut.join("results.csv")).unwrap();
+    for row in &kept {
+        assert!(results.contains(row.as_str()), "{row}");
+    }
+    assert_eq!(names(&cut), ["results.csv", "sweep.json"]);
+}

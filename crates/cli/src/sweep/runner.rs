@@ -1,19 +1,21 @@
 //! `mobman sweep`: every run of a sweep file, in parallel, persisted as it goes, resumable and
 //! shardable.
 
-use std::fs::OpenOptions;
+use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::time::Instant;
+use std::sync::mpsc::{Receiver, RecvTimeoutError};
+use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
 use mobman_sim::{Metrics, Run, SimError};
 use rayon::prelude::*;
 
 use super::spec::Sweep;
-use super::table::{self, Manifest};
+use super::table::{self, Manifest, Row};
+use crate::atomic::write_atomic;
 use crate::progress::{PERIOD, Progress};
 use crate::report::metric_fields;
 
@@ -58,8 +60,9 @@ pub struct Options {
     pub quiet: bool,
 }
 
-/// Runs per batch: a batch's rows are appended in run order and fsynced together.
-const BATCH: usize = 64;
+/// The longest a finished run's row stays in the page cache only: rows written within it
+/// share one fsync.
+const SYNC: Duration = Duration::from_secs(1);
 
 /// The names of the metrics of an arm of `joints` joints.
 fn metric_names(joints: usize) -> Vec<String> {
@@ -112,6 +115,39 @@ fn run_one(sweep: &Sweep, index: usize, kept: Option<Box<dyn Run>>) -> (Vec<Stri
     };
     row.push(table::number_field(start.elapsed().as_secs_f64()));
     (row, status)
+}
+
+/// Appends each row of `rows` to the partial results `file` as it arrives, counting it in
+/// `manifest`. A write puts the row beyond the reach of a kill; for a crash of the machine
+/// the file is fsynced at most [`SYNC`] after a row was written.
+fn append_rows(
+    rows: Receiver<(Vec<String>, String)>,
+    file: &mut File,
+    manifest: &mut Manifest,
+) -> anyhow::Result<()> {
+    let mut unsynced: Option<Instant> = None;
+    loop {
+        let received = match unsynced {
+            None => rows.recv().map_err(|_| RecvTimeoutError::Disconnected),
+            Some(since) => rows.recv_timeout(SYNC.saturating_sub(since.elapsed())),
+        };
+        match received {
+            Ok((row, status)) => {
+                let mut text = table::writer(Vec::new());
+                text.write_record(&row)?;
+                file.write_all(&text.into_inner()?)?;
+                manifest.count(&status);
+                if unsynced.get_or_insert_with(Instant::now).elapsed() < SYNC {
+                    continue;
+                }
+            }
+            Err(RecvTimeoutError::Timeout) => {}
+            Err(RecvTimeoutError::Disconnected) => break,
+        }
+        file.sync_data()?;
+        unsynced = None;
+    }
+    Ok(file.sync_data()?)
 }
 
 /// Progress (runs done, rate and remaining time) while `work` runs.
@@ -181,7 +217,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         failed: 0,
     };
 
-    let mut done: Vec<(usize, String)> = Vec::new();
+    let mut done: Vec<Row> = Vec::new();
     let mut valid_bytes = 0;
     if opts.resume {
         let old = Manifest::read(&dir)?;
@@ -192,6 +228,8 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
             );
         }
         if old.complete {
+            // Left by a crash after the manifest was written, its rows are in results.csv.
+            let _ = std::fs::remove_file(&partial);
             report(&old, opts.quiet);
             return Ok(old.ok == old.runs_in_shard());
         }
@@ -206,7 +244,13 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
             dir.display()
         );
     }
-    let remaining = &mine[done.len()..];
+    let mut finished: Vec<usize> = done.iter().map(|r| r.run).collect();
+    finished.sort_unstable();
+    let remaining: Vec<usize> = mine
+        .iter()
+        .copied()
+        .filter(|i| finished.binary_search(i).is_err())
+        .collect();
     // Every run is built and checked before the first one starts. The runs still to do keep
     // their simulation (up to KEEP of them), so that each is built once; the others (done, or
     // another shard's) are only checked.
@@ -226,8 +270,8 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         .with_context(|| format!("in sweep file {}", path.display()))?;
 
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    for (_, status) in &done {
-        manifest.count(status);
+    for row in &done {
+        manifest.count(&row.status);
     }
     manifest.write(&dir)?;
 
@@ -243,7 +287,6 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         w.write_record(&header)?;
         w.flush()?;
     }
-    let mut built = built.into_iter();
     let counter = AtomicUsize::new(done.len());
     let start = Instant::now();
     with_progress(
@@ -251,42 +294,48 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         mine.len(),
         &counter,
         || -> anyhow::Result<()> {
-            for batch in remaining.chunks(BATCH) {
-                // A batch's simulations are dropped with it.
-                let sims: Vec<Option<Box<dyn Run>>> = built.by_ref().take(batch.len()).collect();
-                let rows: Vec<(Vec<String>, String)> = pool.install(|| {
-                    batch
-                        .par_iter()
-                        .zip(sims)
-                        .map(|(&i, sim)| {
+            let (send, rows) = std::sync::mpsc::channel();
+            std::thread::scope(|scope| {
+                let writer = scope.spawn(|| append_rows(rows, &mut file, &mut manifest));
+                // The runs are taken in order as threads come free (a simulation is dropped
+                // once its run is done), so rows arrive nearly in run order; one stops the
+                // others only when the writer has failed.
+                pool.install(|| {
+                    remaining.iter().zip(built).par_bridge().try_for_each_with(
+                        send,
+                        |send, (&i, sim)| {
                             let row = run_one(&sweep, i, sim);
                             counter.fetch_add(1, Ordering::Relaxed);
-                            row
-                        })
-                        .collect()
-                });
-                let mut text = table::writer(Vec::new());
-                for (row, status) in &rows {
-                    text.write_record(row)?;
-                    manifest.count(status);
-                }
-                file.write_all(&text.into_inner()?)?;
-                file.sync_data()
-                    .with_context(|| format!("cannot flush {}", partial.display()))?;
-            }
-            Ok(())
+                            send.send(row)
+                        },
+                    )
+                })
+                .ok();
+                writer
+                    .join()
+                    .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            })
+            .with_context(|| format!("cannot write {}", partial.display()))
         },
     )?;
     drop(file);
-    std::fs::rename(&partial, &results).with_context(|| {
-        format!(
-            "cannot rename {} to {}",
+    // The rows, in the order the runs finished, go to results.csv in run order.
+    let bytes =
+        std::fs::read(&partial).with_context(|| format!("cannot read {}", partial.display()))?;
+    let rows = table::finished_rows(&bytes, &header, &mine)?;
+    if rows.1.len() != mine.len() {
+        bail!(
+            "{} holds {} of the {} runs of the shard",
             partial.display(),
-            results.display()
-        )
-    })?;
+            rows.1.len(),
+            mine.len()
+        );
+    }
+    write_atomic(&results, |out| table::write_ordered(&bytes, rows, out))?;
     manifest.complete = true;
     manifest.write(&dir)?;
+    std::fs::remove_file(&partial)
+        .with_context(|| format!("cannot remove {}", partial.display()))?;
     if !opts.no_plots {
         super::plots::write_all(&dir, &manifest)?;
     }

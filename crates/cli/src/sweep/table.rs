@@ -3,6 +3,7 @@
 
 use std::fs::File;
 use std::io::{BufReader, Read, Write};
+use std::ops::Range;
 use std::path::Path;
 
 use anyhow::{Context, bail};
@@ -129,15 +130,27 @@ pub fn column(header: &csv::StringRecord, name: &str) -> anyhow::Result<usize> {
         .with_context(|| format!("no column {name}"))
 }
 
-/// The finished rows at the start of a partial results file: `(bytes that hold complete,
-/// valid rows, their (run index, status))`. A row counts only when it ends with a line break,
-/// has every column, an index among `expected` in order, and a known status: a row cut short
-/// by a crash is never taken for a finished one.
+/// A finished row of a partial results file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// The run index.
+    pub run: usize,
+    /// `ok`, `diverged` or `failed`.
+    pub status: String,
+    /// Where the row is in the file, its line break included.
+    pub span: Range<usize>,
+}
+
+/// The finished rows of a partial results file: `(bytes that hold the header and complete,
+/// valid rows, those rows in file order)`. Rows are appended as runs finish, so they may come
+/// in any order. A row counts only when it ends with a line break, has every column, an index
+/// among `expected` (sorted) not seen before, and a known status: a row cut short by a crash
+/// is never taken for a finished one, and the scan stops at the first row that does not count.
 pub fn finished_rows(
     bytes: &[u8],
     header: &[String],
     expected: &[usize],
-) -> anyhow::Result<(usize, Vec<(usize, String)>)> {
+) -> anyhow::Result<(usize, Vec<Row>)> {
     let mut rows = reader(bytes);
     let mut record = csv::StringRecord::new();
     // A record counts once the line break after it has been read.
@@ -156,23 +169,50 @@ pub fn finished_rows(
         .position(|c| c == "status")
         .context("no status column")?;
     let mut valid = complete(&rows).unwrap_or(0);
+    let mut seen = vec![false; expected.len()];
     let mut done = Vec::new();
-    for &next in expected {
-        // Invalid UTF-8 (a character cut in two) is a row cut short too.
-        if !rows.read_record(&mut record).unwrap_or(false) || record.len() != header.len() {
-            break;
-        }
+    // Invalid UTF-8 (a character cut in two) is a row cut short too.
+    while rows.read_record(&mut record).unwrap_or(false) && record.len() == header.len() {
         let Some(end) = complete(&rows) else { break };
         let status = &record[status_column];
-        if record[0].parse::<usize>().ok() != Some(next)
-            || !["ok", "diverged", "failed"].contains(&status)
-        {
+        let slot = record[0]
+            .parse::<usize>()
+            .ok()
+            .and_then(|run| Some((run, expected.binary_search(&run).ok()?)));
+        let Some((run, slot)) = slot.filter(|&(_, slot)| !seen[slot]) else {
+            break;
+        };
+        if !STATUSES.contains(&status) {
             break;
         }
-        done.push((next, status.to_string()));
+        seen[slot] = true;
+        done.push(Row {
+            run,
+            status: status.to_string(),
+            span: valid..end,
+        });
         valid = end;
     }
     Ok((valid, done))
+}
+
+/// The statuses of a row.
+pub const STATUSES: [&str; 3] = ["ok", "diverged", "failed"];
+
+/// Writes the header and the finished rows of a partial results file `bytes`, as
+/// [`finished_rows`] found them, ordered by run index, each byte for byte as it is in `bytes`.
+pub fn write_ordered(
+    bytes: &[u8],
+    (valid, mut rows): (usize, Vec<Row>),
+    out: &mut dyn Write,
+) -> anyhow::Result<()> {
+    let header_end = rows.first().map_or(valid, |r| r.span.start);
+    rows.sort_unstable_by_key(|r| r.run);
+    out.write_all(&bytes[..header_end])?;
+    for row in &rows {
+        out.write_all(&bytes[row.span.clone()])?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -245,9 +285,9 @@ mod tests {
             let (valid, done) = finished_rows(&full[..cut], &header(), &[0, 2, 4]).unwrap();
             let expected = if cut >= second_end { 2 } else { 1 };
             assert_eq!(done.len(), expected, "cut at {cut}");
-            assert_eq!(done[0], (0, "ok".to_string()));
+            assert_eq!((done[0].run, done[0].status.as_str()), (0, "ok"));
             if expected == 2 {
-                assert_eq!(done[1], (2, "diverged".to_string()));
+                assert_eq!((done[1].run, done[1].status.as_str()), (2, "diverged"));
                 assert_eq!(valid, second_end);
             }
         }
@@ -262,7 +302,52 @@ mod tests {
             finished_rows(&wrong, &header(), &[0, 2]).unwrap().1.len(),
             1
         );
+        // So does an index seen before, or an unknown status.
+        for (second, status) in [("0", "ok"), ("2", "okk")] {
+            let bad = rows(&[
+                ["0", "1", "ok", "", "0.5", "0.1"],
+                [second, "3", status, "", "0.5", "0.1"],
+            ]);
+            assert_eq!(
+                finished_rows(&bad, &header(), &[0, 2]).unwrap().1.len(),
+                1,
+                "{second} {status}"
+            );
+        }
         assert!(finished_rows(b"other\n", &header(), &[0]).is_err());
         assert_eq!(finished_rows(b"run,k,sta", &header(), &[0]).unwrap().0, 0);
+    }
+
+    /// Rows appended as runs finish come in any order; they are written back ordered by run
+    /// index, byte for byte.
+    #[test]
+    fn rows_in_any_order_are_finished_and_written_back_in_order() {
+        let ordered = [
+            ["0", "1", "ok", "", "0.5", "0.1"],
+            ["2", "3", "diverged", "at t, 3\nand \"then\"", "", "0.2"],
+            ["4", "5", "ok", "", "0.25", "0.3"],
+            ["6", "7", "failed", "x", "", "0.4"],
+        ];
+        let shuffled = rows(&[ordered[2], ordered[0], ordered[3], ordered[1]]);
+        let expected = [0, 2, 4, 6, 8];
+        let (valid, done) = finished_rows(&shuffled, &header(), &expected).unwrap();
+        assert_eq!(valid, shuffled.len());
+        let runs: Vec<usize> = done.iter().map(|r| r.run).collect();
+        assert_eq!(runs, [4, 0, 6, 2]);
+        let mut out = Vec::new();
+        write_ordered(&shuffled, (valid, done), &mut out).unwrap();
+        assert_eq!(out, rows(&ordered));
+        // A cut row at the end is left out.
+        let cut = &shuffled[..shuffled.len() - 3];
+        let found = finished_rows(cut, &header(), &expected).unwrap();
+        assert_eq!(found.1.len(), 3);
+        let mut out = Vec::new();
+        write_ordered(cut, found, &mut out).unwrap();
+        assert_eq!(out, rows(&[ordered[0], ordered[2], ordered[3]]));
+        // No rows: the header alone.
+        let header_only = rows(&[]);
+        let mut out = Vec::new();
+        write_ordered(&header_only, (header_only.len(), Vec::new()), &mut out).unwrap();
+        assert_eq!(out, header_only);
     }
 }
