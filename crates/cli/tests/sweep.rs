@@ -319,3 +319,93 @@ fn a_killed_sweep_keeps_every_finished_run() {
     }
     assert_eq!(names(&cut), ["results.csv", "sweep.json"]);
 }
+
+/// `merge` refuses to write onto one of its inputs, rejects an unknown status naming the file,
+/// the run and the allowed statuses, calls a read problem one, and leaves no output directory
+/// behind when it fails.
+#[test]
+fn a_failed_merge_touches_no_input_and_leaves_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(dir.path(), GRID);
+    let shards = ["s1", "s2"];
+    for (k, out) in ["1/2", "2/2"].iter().zip(shards) {
+        assert!(
+            sweep(dir.path(), out, &["--shard", k, "--no-plots"])
+                .status
+                .success()
+        );
+    }
+    let snapshot = |d: &str| -> Vec<(String, Vec<u8>)> {
+        let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir.path().join(d))
+            .unwrap()
+            .map(|e| {
+                let e = e.unwrap();
+                let bytes = std::fs::read(e.path()).unwrap_or_default();
+                (e.file_name().to_string_lossy().into_owned(), bytes)
+            })
+            .collect();
+        files.sort();
+        files
+    };
+    let merge = |out: &str| {
+        mobman(
+            &["merge", "s1", "s2", "--out", out, "--no-plots"],
+            dir.path(),
+        )
+    };
+    let stderr = |o: &Output| String::from_utf8_lossy(&o.stderr).into_owned();
+
+    // Onto an input, also spelled another way.
+    let before = snapshot("s2");
+    for out in ["s2", "./s2/", "s1/../s2"] {
+        let onto = merge(out);
+        assert!(!onto.status.success(), "{out}");
+        assert!(
+            stderr(&onto).contains("is the input s2"),
+            "{}",
+            stderr(&onto)
+        );
+        assert_eq!(snapshot("s2"), before);
+    }
+
+    // An unknown status.
+    let results = dir.path().join("s1/results.csv");
+    let good = std::fs::read_to_string(&results).unwrap();
+    let row = good.lines().nth(2).unwrap();
+    assert!(row.starts_with("2,") && row.contains(",ok,"), "{row}");
+    std::fs::write(
+        &results,
+        good.replacen(row, &row.replacen(",ok,", ",okk,", 1), 1),
+    )
+    .unwrap();
+    let unknown = merge("merged");
+    let message = stderr(&unknown);
+    assert!(!unknown.status.success());
+    for needle in [
+        "s1/results.csv",
+        "run 2",
+        "`okk`",
+        "`ok`, `diverged`, `failed`",
+    ] {
+        assert!(message.contains(needle), "{needle}: {message}");
+    }
+    assert!(!dir.path().join("merged").exists());
+
+    // A read problem (results.csv is a directory) is one, and says which file.
+    std::fs::remove_file(&results).unwrap();
+    std::fs::create_dir(&results).unwrap();
+    let unreadable = merge("merged");
+    let message = stderr(&unreadable);
+    assert!(!unreadable.status.success());
+    assert!(message.contains("cannot read s1/results.csv"), "{message}");
+    assert!(!message.contains("cannot write"), "{message}");
+    assert!(!dir.path().join("merged").exists());
+
+    // A failed merge into a directory that was there keeps it.
+    std::fs::create_dir(dir.path().join("kept")).unwrap();
+    assert!(!merge("kept").status.success());
+    assert!(dir.path().join("kept").is_dir());
+    std::fs::remove_dir(&results).unwrap();
+    std::fs::write(&results, good).unwrap();
+    assert!(merge("kept").status.success());
+}

@@ -4,17 +4,29 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 
-use super::table::{self, Manifest};
-use crate::atomic::write_atomic;
+use super::table::{self, Manifest, STATUSES};
+use crate::atomic::AtomicFile;
 
 /// Joins the shard directories `dirs` into `out`; checks that they are all shards of one
-/// sweep, complete, and that none is missing or given twice. Streams: memory does not grow
-/// with the number of runs.
+/// sweep, complete, that none is missing or given twice, and that `out` is none of them. Streams:
+/// memory does not grow with the number of runs. A failed merge leaves no `out` it created.
 pub fn run(dirs: &[PathBuf], out: &Path, no_plots: bool) -> anyhow::Result<bool> {
     let manifests: Vec<Manifest> = dirs
         .iter()
         .map(|d| Manifest::read(d))
         .collect::<anyhow::Result<_>>()?;
+    if let Ok(target) = out.canonicalize()
+        && let Some(dir) = dirs
+            .iter()
+            .find(|d| d.canonicalize().is_ok_and(|d| d == target))
+    {
+        bail!(
+            "--out {} is the input {}: merging into a shard would replace its results; choose \
+             another --out",
+            out.display(),
+            dir.display()
+        );
+    }
     let first = manifests.first().context("no shard directories given")?;
     let n = first.shard[1];
     let mut by_shard: Vec<Option<usize>> = vec![None; n];
@@ -49,55 +61,18 @@ pub fn run(dirs: &[PathBuf], out: &Path, no_plots: bool) -> anyhow::Result<bool>
     if !missing.is_empty() {
         bail!("shards missing: {}", missing.join(", "));
     }
-    let order: Vec<usize> = by_shard.into_iter().flatten().collect();
-    let mut readers: Vec<_> = order
-        .iter()
-        .map(|&i| table::results(&dirs[i]))
-        .collect::<anyhow::Result<_>>()?;
+    let order: Vec<&Path> = by_shard
+        .into_iter()
+        .flatten()
+        .map(|i| dirs[i].as_path())
+        .collect();
+    let created = !out.exists();
     std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-
-    let mut merged = Manifest {
-        shard: [1, 1],
-        ok: 0,
-        diverged: 0,
-        failed: 0,
-        ..first.clone()
-    };
-    write_atomic(&out.join("results.csv"), |w| {
-        let mut header = None;
-        for (k, r) in readers.iter_mut().enumerate() {
-            let h = r.next().context("empty results.csv")??;
-            if header.get_or_insert_with(|| h.clone()) != &h {
-                bail!("{} has a different header", dirs[order[k]].display());
-            }
-        }
-        let header = header.unwrap_or_default();
-        let status_column = table::column(&header, "status")?;
-        let mut w = table::writer(w);
-        w.write_record(&header)?;
-        // Shard K holds the runs i ≡ K − 1 (mod N), in order: the merged order is round robin.
-        for run in 0..first.runs {
-            let k = run % n;
-            let shard = dirs[order[k]].display();
-            let row = readers[k]
-                .next()
-                .with_context(|| format!("{shard} ends before run {run}"))??;
-            if row.len() != header.len() {
-                bail!("{shard}: run {run} has {} columns", row.len());
-            }
-            if row[0].parse::<usize>().ok() != Some(run) {
-                bail!("{shard}: expected run {run}, found `{}`", &row[0]);
-            }
-            merged.count(&row[status_column]);
-            w.write_record(&row)?;
-        }
-        Ok(w.flush()?)
-    })?;
-    merged.complete = true;
-    merged.write(out)?;
-    if !no_plots {
-        super::plots::write_all(out, &merged)?;
+    let merged = write(&order, first, out, no_plots);
+    if merged.is_err() && created {
+        let _ = std::fs::remove_dir_all(out);
     }
+    let merged = merged?;
     say!(
         "merged {n} shards, {} runs: {} ok, {} diverged, {} failed, into {}",
         merged.runs,
@@ -107,6 +82,76 @@ pub fn run(dirs: &[PathBuf], out: &Path, no_plots: bool) -> anyhow::Result<bool>
         out.display()
     );
     Ok(merged.ok == merged.runs)
+}
+
+/// Writes the merged `results.csv`, `sweep.json` and plots of the checked shards `dirs`
+/// (in shard order) into `out`; returns the merged manifest.
+fn write(dirs: &[&Path], first: &Manifest, out: &Path, no_plots: bool) -> anyhow::Result<Manifest> {
+    let n = dirs.len();
+    let mut readers: Vec<_> = dirs
+        .iter()
+        .map(|d| table::results(d))
+        .collect::<anyhow::Result<_>>()?;
+    let mut merged = Manifest {
+        shard: [1, 1],
+        ok: 0,
+        diverged: 0,
+        failed: 0,
+        ..first.clone()
+    };
+    let target = out.join("results.csv");
+    let mut file = AtomicFile::create(&target)?;
+    let shard = |k: usize| dirs[k].join("results.csv").display().to_string();
+    let mut header = None;
+    for (k, r) in readers.iter_mut().enumerate() {
+        let h = r
+            .next()
+            .with_context(|| format!("{} is empty", shard(k)))?
+            .with_context(|| format!("cannot read {}", shard(k)))?;
+        if header.get_or_insert_with(|| h.clone()) != &h {
+            bail!("{} has a different header", shard(k));
+        }
+    }
+    let header = header.unwrap_or_default();
+    let status_column = table::column(&header, "status")?;
+    let mut w = table::writer(&mut file);
+    let written =
+        |e: csv::Error| anyhow::Error::new(e).context(format!("cannot write {}", target.display()));
+    w.write_record(&header).map_err(written)?;
+    // Shard K holds the runs i ≡ K − 1 (mod N), in order: the merged order is round robin.
+    for run in 0..first.runs {
+        let k = run % n;
+        let row = readers[k]
+            .next()
+            .with_context(|| format!("{} ends before run {run}", shard(k)))?
+            .with_context(|| format!("cannot read {}", shard(k)))?;
+        if row.len() != header.len() {
+            bail!("{}: run {run} has {} columns", shard(k), row.len());
+        }
+        if row[0].parse::<usize>().ok() != Some(run) {
+            bail!("{}: expected run {run}, found `{}`", shard(k), &row[0]);
+        }
+        let status = &row[status_column];
+        if !STATUSES.contains(&status) {
+            bail!(
+                "{}: run {run} has status `{status}`, which is not allowed: it must be one of {}",
+                shard(k),
+                STATUSES.map(|s| format!("`{s}`")).join(", ")
+            );
+        }
+        merged.count(status);
+        w.write_record(&row).map_err(written)?;
+    }
+    w.flush()
+        .with_context(|| format!("cannot write {}", target.display()))?;
+    drop(w);
+    file.commit()?;
+    merged.complete = true;
+    merged.write(out)?;
+    if !no_plots {
+        super::plots::write_all(out, &merged)?;
+    }
+    Ok(merged)
 }
 
 #[cfg(test)]
