@@ -198,7 +198,18 @@ fn bad_sweeps_are_refused_before_any_run() {
             "[random]\ncount = 3\n\"terrain.gravity\" = { min = 2.0, max = 1.0 }\n",
             "terrain.gravity",
         ),
-        ("[random]\ncount = 0\n", "count"),
+        (
+            "[random]\ncount = 0\n",
+            "[random] `count` = 0 is not allowed",
+        ),
+        (
+            "[grid]\ncontroller.kd = [1.0]\n",
+            "quote the dotted key: \"controller.kd\" = [1.0]",
+        ),
+        (
+            "[random]\ncount = 2\ncontroller.kd = { min = 1.0, max = 2.0 }\n",
+            "quote the dotted key: \"controller.kd\"",
+        ),
         ("[gird]\n", "gird"),
     ] {
         setup(dir.path(), sweep_text);
@@ -408,4 +419,94 @@ fn a_failed_merge_touches_no_input_and_leaves_no_output() {
     std::fs::remove_dir(&results).unwrap();
     std::fs::write(&results, good).unwrap();
     assert!(merge("kept").status.success());
+}
+
+/// The keys cli.md calls sweepable are: `duration`, `name`, and `controller_model.*` also when
+/// the base has no `[controller_model]` (the override table is created).
+#[test]
+fn top_level_keys_and_controller_model_keys_are_sweepable() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(
+        dir.path(),
+        "[grid]\n\"duration\" = [1.0, 2.0]\n\"name\" = [\"a\", \"b\"]\n",
+    );
+    let out = sweep(dir.path(), "top", &["--no-plots"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(results_without_wall(&dir.path().join("top")).len(), 5);
+    setup(
+        dir.path(),
+        "[grid]\n\"controller_model.terrain.lateral_friction\" = [0.5, 0.1]\n\"controller_model.arm.link_masses.3\" = [1.0]\n",
+    );
+    let out = sweep(dir.path(), "believed", &["--no-plots"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows = results_without_wall(&dir.path().join("believed"));
+    // Believing the plant (0.5, mass 1.0) differs from believing 0.1: the override is used.
+    let metrics = |row: &str| row.split_once(",ok,").unwrap().1.to_string();
+    assert_ne!(metrics(&rows[1]), metrics(&rows[2]));
+    let plant = mobman(
+        &[
+            "run",
+            "base.toml",
+            "--out",
+            "plant",
+            "--no-plots",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(plant.status.success());
+    let summary = std::fs::read_to_string(dir.path().join("plant/summary.json")).unwrap();
+    let rms = summary
+        .split("\"position_error_rms\": ")
+        .nth(1)
+        .and_then(|s| s.split([',', '\n']).next())
+        .unwrap();
+    assert!(
+        rows[1].contains(&format!(",ok,,{rms},")),
+        "{rms}: {}",
+        rows[1]
+    );
+}
+
+/// A shard checks its own runs only: a bad value in another shard's run does not stop it, and
+/// stops that shard with the run named.
+#[test]
+fn a_shard_checks_its_own_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(dir.path(), "[grid]\n\"controller.kd\" = [100.0, -1.0]\n");
+    let first = mobman(
+        &[
+            "sweep",
+            "sweep.toml",
+            "--out",
+            "s1",
+            "--shard",
+            "1/2",
+            "--no-plots",
+        ],
+        dir.path(),
+    );
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    assert!(
+        String::from_utf8_lossy(&first.stdout).contains("checking the 1 runs of shard 1/2"),
+        "{}",
+        String::from_utf8_lossy(&first.stdout)
+    );
+    let second = sweep(dir.path(), "s2", &["--shard", "2/2", "--no-plots"]);
+    assert!(!second.status.success());
+    let stderr = String::from_utf8_lossy(&second.stderr);
+    assert!(stderr.contains("run 1 (controller.kd = -1.0)"), "{stderr}");
+    assert!(!dir.path().join("s2").exists());
 }

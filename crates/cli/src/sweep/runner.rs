@@ -150,9 +150,11 @@ fn append_rows(
     Ok(file.sync_data()?)
 }
 
-/// Progress (runs done, rate and remaining time) while `work` runs.
+/// Progress (`label` and how many of `total` are done, rate and remaining time) while `work`
+/// runs.
 fn with_progress<T>(
     mut progress: Progress,
+    label: &str,
     total: usize,
     done: &AtomicUsize,
     work: impl FnOnce() -> T,
@@ -170,7 +172,7 @@ fn with_progress<T>(
                     let n = done.load(Ordering::Relaxed);
                     let rate = n as f64 / start.elapsed().as_secs_f64().max(1e-9);
                     let eta = (total - n.min(total)) as f64 / rate.max(1e-9);
-                    format!("runs {n}/{total}  {rate:.1}/s  ETA {eta:.0} s")
+                    format!("{label} {n}/{total}  {rate:.1}/s  ETA {eta:.0} s")
                 });
             }
             progress.finish();
@@ -185,9 +187,7 @@ fn with_progress<T>(
 pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     let sweep = Sweep::load(path)?;
     let total = sweep.len();
-    let mine: Vec<usize> = (0..total)
-        .filter(|i| i % opts.shard.n == opts.shard.k - 1)
-        .collect();
+    let mine: Vec<usize> = (opts.shard.k - 1..total).step_by(opts.shard.n).collect();
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(jobs) = opts.jobs {
         pool = pool.num_threads(jobs);
@@ -251,23 +251,38 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         .copied()
         .filter(|i| finished.binary_search(i).is_err())
         .collect();
-    // Every run is built and checked before the first one starts. The runs still to do keep
-    // their simulation (up to KEEP of them), so that each is built once; the others (done, or
-    // another shard's) are only checked.
+    // The runs of this shard still to do are built and checked before the first one starts
+    // (each shard checks its own; the keys and ranges were checked for the whole sweep), and
+    // keep their simulation (up to KEEP of them), so that each is built once.
     let keep = remaining.len() <= KEEP;
-    let built = pool
-        .install(|| -> anyhow::Result<Vec<Option<Box<dyn Run>>>> {
-            let built = remaining
-                .par_iter()
-                .map(|&i| sweep.simulation(i).map(|sim| keep.then_some(sim)))
-                .collect::<anyhow::Result<Vec<_>>>()?;
-            (0..total)
-                .into_par_iter()
-                .filter(|i| remaining.binary_search(i).is_err())
-                .try_for_each(|i| sweep.simulation(i).map(drop))?;
-            Ok(built)
-        })
-        .with_context(|| format!("in sweep file {}", path.display()))?;
+    if opts.shard.n > 1 && !opts.quiet {
+        say!(
+            "checking the {} runs of shard {}/{} to do (each shard checks its own)",
+            remaining.len(),
+            opts.shard.k,
+            opts.shard.n
+        );
+    }
+    let checked = AtomicUsize::new(0);
+    let built = with_progress(
+        Progress::new(opts.quiet),
+        "checked",
+        remaining.len(),
+        &checked,
+        || {
+            pool.install(|| {
+                remaining
+                    .par_iter()
+                    .map(|&i| {
+                        let sim = sweep.simulation(i).map(|sim| keep.then_some(sim));
+                        checked.fetch_add(1, Ordering::Relaxed);
+                        sim
+                    })
+                    .collect::<anyhow::Result<Vec<_>>>()
+            })
+        },
+    )
+    .with_context(|| format!("in sweep file {}", path.display()))?;
 
     std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     for row in &done {
@@ -291,6 +306,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     let start = Instant::now();
     with_progress(
         Progress::new(opts.quiet),
+        "runs",
         mine.len(),
         &counter,
         || -> anyhow::Result<()> {

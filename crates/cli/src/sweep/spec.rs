@@ -99,9 +99,37 @@ fn parse_draw(key: &str, v: &Value) -> anyhow::Result<Draw> {
         }) if mean.is_finite() && std.is_finite() && std >= 0.0 => Ok(Draw::Normal { mean, std }),
         _ => bail!(
             "[random] `{key}` = {v} is not allowed: it must be {{ min = a, max = b }} with finite \
-             a < b, or {{ mean = m, std = s }} with finite m and s ≥ 0"
+             a < b, or {{ mean = m, std = s }} with finite m and s ≥ 0{}",
+            quote_hint(key, v)
         ),
     }
+}
+
+/// When `value` of `key` is a table holding what looks like a swept value deeper down, TOML
+/// read an unquoted dotted key (`controller.kd = [...]`) as nested tables: the hint to quote it.
+fn quote_hint(key: &str, value: &Value) -> String {
+    fn leaf(path: String, value: &Value) -> Option<(String, &Value)> {
+        let draw = |t: &Table| {
+            ["min", "max", "mean", "std"]
+                .iter()
+                .any(|k| t.contains_key(*k))
+        };
+        match value {
+            Value::Table(t) if draw(t) => Some((path, value)),
+            Value::Table(t) if t.len() == 1 => {
+                let (k, v) = t.iter().next()?;
+                leaf(format!("{path}.{k}"), v)
+            }
+            Value::Table(_) => None,
+            _ => Some((path, value)),
+        }
+    }
+    leaf(key.to_string(), value)
+        .filter(|(dotted, _)| dotted != key)
+        .map(|(dotted, v)| {
+            format!("; to sweep `{dotted}`, quote the dotted key: \"{dotted}\" = {v}")
+        })
+        .unwrap_or_default()
 }
 
 /// Sets the dotted `key` (`table.key`, `.N` indexes an array from 0) in `written`, a scenario
@@ -181,9 +209,10 @@ impl Sweep {
         for (key, values) in file.grid {
             match values {
                 Value::Array(values) if !values.is_empty() => grid.push((key, values)),
-                other => {
-                    bail!("[grid] `{key}` = {other} is not allowed: it must be a non-empty array")
-                }
+                other => bail!(
+                    "[grid] `{key}` = {other} is not allowed: it must be a non-empty array{}",
+                    quote_hint(&key, &other)
+                ),
             }
         }
         let (mut count, mut seed, mut random) = (1, 0, Vec::new());
@@ -219,6 +248,17 @@ impl Sweep {
             file.base
         );
         let fingerprint = format!("{:016x}", fnv1a(canonical.as_bytes()));
+        // `[controller_model.<table>]` takes any key of the plant's `[<table>]`, whether or not
+        // the base file has that override table; a key it does not write is the plant's (so
+        // that an array swept by entry starts as the plant's array).
+        let mut base = base;
+        if let Value::Table(t) = &mut base {
+            let plant: Table = ["platform", "arm", "terrain"]
+                .into_iter()
+                .filter_map(|k| Some((k.to_string(), t.get(k)?.clone())))
+                .collect();
+            t.insert("controller_model".into(), Value::Table(plant));
+        }
         let sweep = Sweep {
             written,
             base,
