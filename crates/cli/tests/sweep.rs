@@ -198,7 +198,18 @@ fn bad_sweeps_are_refused_before_any_run() {
             "[random]\ncount = 3\n\"terrain.gravity\" = { min = 2.0, max = 1.0 }\n",
             "terrain.gravity",
         ),
-        ("[random]\ncount = 0\n", "count"),
+        (
+            "[random]\ncount = 0\n",
+            "[random] `count` = 0 is not allowed",
+        ),
+        (
+            "[grid]\ncontroller.kd = [1.0]\n",
+            "quote the dotted key: \"controller.kd\" = [1.0]",
+        ),
+        (
+            "[random]\ncount = 2\ncontroller.kd = { min = 1.0, max = 2.0 }\n",
+            "quote the dotted key: \"controller.kd\"",
+        ),
         ("[gird]\n", "gird"),
     ] {
         setup(dir.path(), sweep_text);
@@ -212,4 +223,290 @@ fn bad_sweeps_are_refused_before_any_run() {
         assert!(!stderr.contains("panicked"));
         assert!(!dir.path().join("res/results.partial.csv").exists());
     }
+}
+
+/// SIGTERM in the middle of a sweep: every run finished before it is in
+/// `results.partial.csv`, no temporary file is left, and `--resume` redoes none of them.
+#[cfg(unix)]
+#[test]
+fn a_killed_sweep_keeps_every_finished_run() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Command;
+    use std::time::{Duration, Instant};
+
+    let dir = tempfile::tempdir().unwrap();
+    let grid = "[grid]\n\"controller.kd\" = [150.0, 200.0, 250.0, 300.0, 350.0, 400.0, 450.0, 500.0, 600.0, 700.0]\n\"controller.k1\" = [0.5, 1.0, 1.5, 2.0]\n";
+    setup(dir.path(), grid);
+    // Runs of the full 60 s, so that the sweep (40 runs) lasts long enough to be killed.
+    let scenarios = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    std::fs::copy(
+        scenarios.join("paper-circle.toml"),
+        dir.path().join("base.toml"),
+    )
+    .unwrap();
+    assert!(
+        sweep(dir.path(), "full", &["--no-plots", "--jobs", "1"])
+            .status
+            .success()
+    );
+
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .args([
+            "sweep",
+            "sweep.toml",
+            "--out",
+            "cut",
+            "--quiet",
+            "--no-plots",
+        ])
+        .args(["--jobs", "2"])
+        .current_dir(dir.path())
+        .spawn()
+        .unwrap();
+    let cut = dir.path().join("cut");
+    let partial = cut.join("results.partial.csv");
+    let rows = |text: &str| -> Vec<String> {
+        text.split_inclusive('\n')
+            .skip(1)
+            .filter(|l| l.ends_with('\n'))
+            .map(String::from)
+            .collect()
+    };
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while rows(&std::fs::read_to_string(&partial).unwrap_or_default()).len() < 5 {
+        assert!(Instant::now() < deadline, "no rows after 120 s");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the sweep ended before 5 rows were in its partial file"
+        );
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    let killed = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.signal(), Some(15), "the sweep ended before the kill");
+
+    let names = |dir: &Path| -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    };
+    assert_eq!(names(&cut), ["results.partial.csv", "sweep.json"]);
+    let kept = rows(&std::fs::read_to_string(&partial).unwrap());
+    assert!((5..40).contains(&kept.len()), "{} rows", kept.len());
+
+    let resumed = mobman(
+        &[
+            "sweep",
+            "sweep.toml",
+            "--out",
+            "cut",
+            "--resume",
+            "--no-plots",
+        ],
+        dir.path(),
+    );
+    assert!(resumed.status.success());
+    let stdout = String::from_utf8_lossy(&resumed.stdout);
+    assert!(
+        stdout.contains(&format!("{} runs in", 40 - kept.len())),
+        "{} kept: {stdout}",
+        kept.len()
+    );
+    assert_eq!(
+        results_without_wall(&cut),
+        results_without_wall(&dir.path().join("full"))
+    );
+    // The kept rows are in results.csv as they were, wall time included.
+    let results = std::fs::read_to_string(cut.join("results.csv")).unwrap();
+    for row in &kept {
+        assert!(results.contains(row.as_str()), "{row}");
+    }
+    assert_eq!(names(&cut), ["results.csv", "sweep.json"]);
+}
+
+/// `merge` refuses to write onto one of its inputs, rejects an unknown status naming the file,
+/// the run and the allowed statuses, calls a read problem one, and leaves no output directory
+/// behind when it fails.
+#[test]
+fn a_failed_merge_touches_no_input_and_leaves_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(dir.path(), GRID);
+    let shards = ["s1", "s2"];
+    for (k, out) in ["1/2", "2/2"].iter().zip(shards) {
+        assert!(
+            sweep(dir.path(), out, &["--shard", k, "--no-plots"])
+                .status
+                .success()
+        );
+    }
+    let snapshot = |d: &str| -> Vec<(String, Vec<u8>)> {
+        let mut files: Vec<(String, Vec<u8>)> = std::fs::read_dir(dir.path().join(d))
+            .unwrap()
+            .map(|e| {
+                let e = e.unwrap();
+                let bytes = std::fs::read(e.path()).unwrap_or_default();
+                (e.file_name().to_string_lossy().into_owned(), bytes)
+            })
+            .collect();
+        files.sort();
+        files
+    };
+    let merge = |out: &str| {
+        mobman(
+            &["merge", "s1", "s2", "--out", out, "--no-plots"],
+            dir.path(),
+        )
+    };
+    let stderr = |o: &Output| String::from_utf8_lossy(&o.stderr).into_owned();
+
+    // Onto an input, also spelled another way.
+    let before = snapshot("s2");
+    for out in ["s2", "./s2/", "s1/../s2"] {
+        let onto = merge(out);
+        assert!(!onto.status.success(), "{out}");
+        assert!(
+            stderr(&onto).contains("is the input s2"),
+            "{}",
+            stderr(&onto)
+        );
+        assert_eq!(snapshot("s2"), before);
+    }
+
+    // An unknown status.
+    let results = dir.path().join("s1/results.csv");
+    let good = std::fs::read_to_string(&results).unwrap();
+    let row = good.lines().nth(2).unwrap();
+    assert!(row.starts_with("2,") && row.contains(",ok,"), "{row}");
+    std::fs::write(
+        &results,
+        good.replacen(row, &row.replacen(",ok,", ",okk,", 1), 1),
+    )
+    .unwrap();
+    let unknown = merge("merged");
+    let message = stderr(&unknown);
+    assert!(!unknown.status.success());
+    for needle in [
+        "s1/results.csv",
+        "run 2",
+        "`okk`",
+        "`ok`, `diverged`, `failed`",
+    ] {
+        assert!(message.contains(needle), "{needle}: {message}");
+    }
+    assert!(!dir.path().join("merged").exists());
+
+    // A read problem (results.csv is a directory) is one, and says which file.
+    std::fs::remove_file(&results).unwrap();
+    std::fs::create_dir(&results).unwrap();
+    let unreadable = merge("merged");
+    let message = stderr(&unreadable);
+    assert!(!unreadable.status.success());
+    assert!(message.contains("cannot read s1/results.csv"), "{message}");
+    assert!(!message.contains("cannot write"), "{message}");
+    assert!(!dir.path().join("merged").exists());
+
+    // A failed merge into a directory that was there keeps it.
+    std::fs::create_dir(dir.path().join("kept")).unwrap();
+    assert!(!merge("kept").status.success());
+    assert!(dir.path().join("kept").is_dir());
+    std::fs::remove_dir(&results).unwrap();
+    std::fs::write(&results, good).unwrap();
+    assert!(merge("kept").status.success());
+}
+
+/// The keys cli.md calls sweepable are: `duration`, `name`, and `controller_model.*` also when
+/// the base has no `[controller_model]` (the override table is created).
+#[test]
+fn top_level_keys_and_controller_model_keys_are_sweepable() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(
+        dir.path(),
+        "[grid]\n\"duration\" = [1.0, 2.0]\n\"name\" = [\"a\", \"b\"]\n",
+    );
+    let out = sweep(dir.path(), "top", &["--no-plots"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(results_without_wall(&dir.path().join("top")).len(), 5);
+    setup(
+        dir.path(),
+        "[grid]\n\"controller_model.terrain.lateral_friction\" = [0.5, 0.1]\n\"controller_model.arm.link_masses.3\" = [1.0]\n",
+    );
+    let out = sweep(dir.path(), "believed", &["--no-plots"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows = results_without_wall(&dir.path().join("believed"));
+    // Believing the plant (0.5, mass 1.0) differs from believing 0.1: the override is used.
+    let metrics = |row: &str| row.split_once(",ok,").unwrap().1.to_string();
+    assert_ne!(metrics(&rows[1]), metrics(&rows[2]));
+    let plant = mobman(
+        &[
+            "run",
+            "base.toml",
+            "--out",
+            "plant",
+            "--no-plots",
+            "--quiet",
+        ],
+        dir.path(),
+    );
+    assert!(plant.status.success());
+    let summary = std::fs::read_to_string(dir.path().join("plant/summary.json")).unwrap();
+    let rms = summary
+        .split("\"position_error_rms\": ")
+        .nth(1)
+        .and_then(|s| s.split([',', '\n']).next())
+        .unwrap();
+    assert!(
+        rows[1].contains(&format!(",ok,,{rms},")),
+        "{rms}: {}",
+        rows[1]
+    );
+}
+
+/// A shard checks its own runs only: a bad value in another shard's run does not stop it, and
+/// stops that shard with the run named.
+#[test]
+fn a_shard_checks_its_own_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(dir.path(), "[grid]\n\"controller.kd\" = [100.0, -1.0]\n");
+    let first = mobman(
+        &[
+            "sweep",
+            "sweep.toml",
+            "--out",
+            "s1",
+            "--shard",
+            "1/2",
+            "--no-plots",
+        ],
+        dir.path(),
+    );
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
+    assert!(
+        String::from_utf8_lossy(&first.stdout).contains("checking the 1 runs of shard 1/2"),
+        "{}",
+        String::from_utf8_lossy(&first.stdout)
+    );
+    let second = sweep(dir.path(), "s2", &["--shard", "2/2", "--no-plots"]);
+    assert!(!second.status.success());
+    let stderr = String::from_utf8_lossy(&second.stderr);
+    assert!(stderr.contains("run 1 (controller.kd = -1.0)"), "{stderr}");
+    assert!(!dir.path().join("s2").exists());
 }
