@@ -287,7 +287,11 @@ fn a_killed_sweep_keeps_every_finished_run() {
         .unwrap();
     assert!(killed.success());
     let status = child.wait().unwrap();
-    assert_eq!(status.signal(), Some(15), "the sweep ended before the kill");
+    // Killed by the signal, or exiting 128 + 15 from a handler that cleaned up first.
+    assert!(
+        status.signal() == Some(15) || status.code() == Some(143),
+        "the sweep ended before the kill: {status:?}"
+    );
 
     let names = |dir: &Path| -> Vec<String> {
         let mut names: Vec<String> = std::fs::read_dir(dir)
