@@ -22,8 +22,26 @@ fn finite_all(key: &str, values: &[f64]) -> Result<(), Error> {
     Ok(())
 }
 
+/// The name names the default output directory `out/<name>`: a plain file name keeps every
+/// output inside `out/` (a downloaded scenario cannot write elsewhere).
+fn plain_name(name: &str) -> Result<(), Error> {
+    let plain =
+        !name.is_empty() && name != "." && name != ".." && !name.contains(['/', '\\', '\0']);
+    if plain {
+        Ok(())
+    } else {
+        Err(Error::invalid(
+            "name",
+            format!("{name:?}"),
+            "a plain file name (it names the output directory out/<name>): not empty, not `.` \
+             or `..`, without `/`, `\\` or NUL",
+        ))
+    }
+}
+
 /// Checks every value these tables hold, naming the first bad key.
 pub(crate) fn values(s: &Scenario) -> Result<(), Error> {
+    plain_name(&s.name)?;
     positive("duration", s.duration)?;
     finite_all("arm_trajectory.offset", &s.arm_trajectory.offset)?;
     finite_all("arm_trajectory.amplitude", &s.arm_trajectory.amplitude)?;

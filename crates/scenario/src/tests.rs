@@ -299,6 +299,33 @@ fn bad_values_are_named_with_what_is_allowed() {
 }
 
 #[test]
+fn a_name_must_be_a_plain_file_name() {
+    for bad in [
+        "../../x",
+        "/tmp/x",
+        "",
+        ".",
+        "..",
+        "a/b",
+        "a\\\\b",
+        "a\\u0000b",
+    ] {
+        let text = edited("name = \"paper-circle\"", &format!("name = \"{bad}\""));
+        let e = Scenario::parse(&text)
+            .unwrap()
+            .simulation()
+            .err()
+            .expect(bad);
+        assert_eq!(e.key(), Some("name"), "{bad}: {e}");
+        assert!(e.to_string().contains("a plain file name"), "{e}");
+    }
+    for good in ["x", "paper circle", "a.b", "...", "ünï"] {
+        let text = edited("name = \"paper-circle\"", &format!("name = \"{good}\""));
+        assert!(Scenario::parse(&text).unwrap().validate().is_ok(), "{good}");
+    }
+}
+
+#[test]
 fn a_loaded_file_s_errors_name_it() {
     let dir = std::env::temp_dir().join(format!("mobman-scenario-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

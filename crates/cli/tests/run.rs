@@ -1,0 +1,69 @@
+//! `mobman run` against hostile input and interruptions: where it writes, what it leaves behind,
+//! and its exit codes.
+
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+mod common;
+use common::mobman;
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// The paper circle with `edit` applied to its text, written as `dir/<file>`.
+fn scenario(dir: &Path, file: &str, edit: impl Fn(String) -> String) -> PathBuf {
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-circle.toml");
+    let path = dir.join(file);
+    std::fs::write(&path, edit(std::fs::read_to_string(base).unwrap())).unwrap();
+    path
+}
+
+/// Every file and directory under `dir`, relative to it, sorted.
+fn tree(dir: &Path) -> Vec<String> {
+    fn walk(root: &Path, dir: &Path, out: &mut Vec<String>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            out.push(path.strip_prefix(root).unwrap().display().to_string());
+            if path.is_dir() {
+                walk(root, &path, out);
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(dir, dir, &mut out);
+    out.sort();
+    out
+}
+
+#[test]
+fn a_name_that_is_not_a_plain_file_name_is_refused_and_nothing_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let cwd = dir.path().join("a/b");
+    std::fs::create_dir_all(&cwd).unwrap();
+    let absolute = dir.path().join("abs").display().to_string();
+    for name in ["../../x", "/tmp/x", absolute.as_str(), "", ".", ".."] {
+        let path = scenario(dir.path(), "s.toml", |t| {
+            t.replace("name = \"paper-circle\"", &format!("name = {name:?}"))
+                .replace("duration = 60.0", "duration = 0.1")
+        });
+        let out = mobman(&["run", path.to_str().unwrap(), "--no-plots"], &cwd);
+        assert!(!out.status.success(), "{name:?} was accepted");
+        let err = stderr(&out);
+        assert!(
+            err.contains("`name`") && err.contains("a plain file name"),
+            "{err}"
+        );
+        assert_eq!(tree(dir.path()), ["a", "a/b", "s.toml"], "{name:?}");
+    }
+    // A plain name goes to out/<name> below the working directory.
+    let path = scenario(dir.path(), "s.toml", |t| {
+        t.replace("duration = 60.0", "duration = 0.1")
+    });
+    let out = mobman(
+        &["run", path.to_str().unwrap(), "--no-plots", "--quiet"],
+        &cwd,
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(cwd.join("out/paper-circle/summary.json").is_file());
+}
