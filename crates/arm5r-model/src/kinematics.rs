@@ -1,4 +1,4 @@
-//! Forward kinematics of the link frames (spec §3), for drawing the arm and for its tool point.
+//! Forward kinematics of the link frames (docs/model.md, The arm), for drawing the arm and for its tool point.
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 

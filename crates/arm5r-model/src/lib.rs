@@ -2,11 +2,11 @@
 //!
 //! This crate can be used on its own: it knows nothing of the platform under the arm. It gives
 //! the arm's share of the equations of motion `M(q) q̈ + C(q, q̇) q̇ + D(q) = …` in the arm's
-//! own eight coordinates `q = (x, y, θ, q1, …, q5)`: the pose of the base it stands on (spec
-//! §1) and its five joints. The mass matrix is [`mass_matrix`]; the Christoffel-form Coriolis
+//! own eight coordinates `q = (x, y, θ, q1, …, q5)`: the pose of the base it stands on
+//! (docs/model.md, Frames and coordinates) and its five joints. The mass matrix is [`mass_matrix`]; the Christoffel-form Coriolis
 //! matrix and the gravity vector come with it from [`dynamics`] (or [`dynamics_with_heading`]),
 //! and [`potential_energy`] gives `V`. The arm itself, described by [`ArmParams`], is the one of
-//! spec §3: a vertical rod turned by joint 1 about the platform's z axis, two rods and a
+//! docs/model.md, The arm: a vertical rod turned by joint 1 about the platform's z axis, two rods and a
 //! massless wrist pitching about their local −y axes, and a box-shaped gripper rolling about
 //! the last link. [`link_frames`] and [`tool_point`] place it in the platform frame.
 //!
@@ -16,7 +16,7 @@
 //!
 //! Whatever else the base has (a skid-steering platform's wheel angles, say) the arm does not
 //! see; whoever assembles the full model places these eight rows and columns among its own
-//! coordinates and adds the platform's inertia (`M = M_arm ⊕ M_p`, spec §4).
+//! coordinates and adds the platform's inertia (`M = M_arm ⊕ M_p`, docs/model.md, Full and reduced model).
 //!
 //! ```
 //! use arm5r_model::{ArmParams, Vector8, dynamics, mass_matrix, tool_point};
@@ -50,11 +50,11 @@ pub type Vector8 = nalgebra::SVector<f64, 8>;
 /// A matrix over the arm's coordinates, rows and columns ordered as in [`Vector8`].
 pub type Matrix8 = nalgebra::SMatrix<f64, 8, 8>;
 
-/// Geometry and masses of the arm (spec §3), in SI units.
+/// Geometry and masses of the arm (docs/model.md, The arm), in SI units.
 ///
 /// Nothing is validated here; the caller checks that lengths, masses and box sides are
 /// positive and finite. With the `serde` feature the field names are the keys of a scenario
-/// file's `[arm]` table (spec §10); missing keys take the defaults.
+/// file's `[arm]` table (docs/cli.md, Scenario files); missing keys take the defaults.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -75,7 +75,7 @@ pub struct ArmParams {
 }
 
 impl Default for ArmParams {
-    /// The arm of the paper (spec §3 defaults).
+    /// The arm of the paper (docs/model.md, The arm defaults).
     fn default() -> Self {
         Self {
             mount: [0.0, 0.0, 0.0],
@@ -87,7 +87,7 @@ impl Default for ArmParams {
 }
 
 impl ArmParams {
-    /// The arm's total mass `Σ m_i`, e.g. for the static wheel loads of spec §2.
+    /// The arm's total mass `Σ m_i`, e.g. for the static wheel loads of docs/model.md, Platform.
     pub fn total_mass(&self) -> f64 {
         self.link_masses.iter().sum()
     }
@@ -99,13 +99,13 @@ pub struct ArmTerms {
     /// The mass matrix `M_arm(q)`: symmetric, positive semidefinite.
     pub m: Matrix8,
     /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of the first kind, so that
-    /// `Ṁ − 2C` is skew-symmetric (spec §4).
+    /// `Ṁ − 2C` is skew-symmetric (docs/model.md, Full and reduced model).
     pub c: Matrix8,
     /// The gravity vector `D(q) = ∂V/∂q`; only the q_r entries can be non-zero.
     pub d: Vector8,
 }
 
-/// The arm's mass matrix `M_arm(q)` (spec §4). It depends on θ and q1..q5 only.
+/// The arm's mass matrix `M_arm(q)` (docs/model.md, Full and reduced model). It depends on θ and q1..q5 only.
 pub fn mass_matrix(p: &ArmParams, q: &Vector8) -> Matrix8 {
     generated::mass_matrix(p, q)
 }

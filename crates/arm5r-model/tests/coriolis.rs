@@ -1,5 +1,5 @@
 //! The generated Christoffel-form C against exact derivatives of an independent numeric M,
-//! against Newton-Euler, and the skew-symmetry of Ṁ − 2C (spec §4).
+//! against Newton-Euler, and the skew-symmetry of Ṁ − 2C (docs/model.md, Full and reduced model).
 
 mod common;
 

@@ -20,7 +20,7 @@ const REFERENCE: &str = include_str!("data/model-default-robot.json");
 /// The reference rounds to 12 decimals.
 const TOL: f64 = 1e-9;
 
-// Default platform of spec §2.
+// Default platform of docs/model.md, Platform.
 const PLATFORM_MASS: f64 = 42.0;
 const WHEEL_MASS: f64 = 2.38;
 const INERTIA_Z: f64 = 5.0;
@@ -30,7 +30,7 @@ const HALF_WIDTH: f64 = 0.387;
 const FRONT_AXLE: f64 = 0.365;
 const REAR_AXLE: f64 = 0.365;
 
-/// M_p = diag(m_t, m_t, I_p, I_w, I_w) of spec §2.
+/// M_p = diag(m_t, m_t, I_p, I_w, I_w) of docs/model.md, Platform.
 fn platform_mass_matrix() -> Matrix10 {
     let m_t = PLATFORM_MASS + 4.0 * WHEEL_MASS;
     let d2_front = FRONT_AXLE.powi(2) + HALF_WIDTH.powi(2);
@@ -44,7 +44,7 @@ fn platform_mass_matrix() -> Matrix10 {
     m
 }
 
-/// q̇ = (G(θ) η, q̇_r) with the paper's G3 = (−sin θ, cos θ, 0, 0, 0) (spec §2).
+/// q̇ = (G(θ) η, q̇_r) with the paper's G3 = (−sin θ, cos θ, 0, 0, 0) (docs/model.md, Platform).
 fn rates(theta: f64, w: &[f64]) -> Vector10 {
     let (s, c) = theta.sin_cos();
     let (r, half) = (WHEEL_RADIUS, HALF_WIDTH);

@@ -1,4 +1,4 @@
-//! The arm's reference motion behind a trait, and Slotine-Li (spec §6.2).
+//! The arm's reference motion behind a trait, and Slotine-Li (docs/model.md, Controllers: Slotine-Li).
 
 use nalgebra::SVector;
 

@@ -17,7 +17,7 @@ pub enum Error {
     },
     /// `B_e*` is singular at the current state.
     SingularInput,
-    /// The factitious input cannot be held at zero: `β · M_c* e3` vanished (spec §6.3).
+    /// The factitious input cannot be held at zero: `β · M_c* e3` vanished (docs/model.md, Controllers: Factitious force).
     NotSolvable {
         /// The value of `β · M_c* e3`.
         value: f64,
@@ -38,7 +38,7 @@ impl fmt::Display for Error {
             Error::NotSolvable { value } => write!(
                 f,
                 "the factitious input cannot be held at zero: β·M_c*·e3 = {value:e} \
-                 (spec §6.3 solvability condition)"
+                 (the solvability condition of docs/model.md, Controllers: Factitious force)"
             ),
         }
     }

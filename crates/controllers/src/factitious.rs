@@ -1,4 +1,4 @@
-//! The dynamic level behind a trait, and the factitious-force controller (spec §6.3).
+//! The dynamic level behind a trait, and the factitious-force controller (docs/model.md, Controllers: Factitious force).
 
 use mobman_dynamics::{Reduced, Robot};
 use nalgebra::SVector;

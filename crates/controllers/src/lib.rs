@@ -1,13 +1,13 @@
-//! Controllers for a skid-steering mobile manipulator, behind small traits (spec §6).
+//! Controllers for a skid-steering mobile manipulator, behind small traits (docs/model.md, Controllers).
 //!
 //! - [`KinematicController`]: desired unicycle motion and the measured platform motion give the
 //!   reference auxiliary velocities `η1r, η2r` and their exact time derivatives. [`Samson`]
-//!   implements it (spec §6.1).
+//!   implements it (docs/model.md, Controllers: Samson).
 //! - [`ArmReferenceLaw`]: the joints' reference `q̇_ref, q̈_ref`; [`SlotineLi`] implements it
-//!   (spec §6.2).
+//!   (docs/model.md, Controllers: Slotine-Li).
 //! - [`DynamicController`]: the reduced model, the controller's own state and the references
 //!   give side torques, joint torques and the rate of that state, whose size the controller
-//!   declares. [`FactitiousForce`] implements it (spec §6.3), holding the factitious input `u3`
+//!   declares. [`FactitiousForce`] implements it (docs/model.md, Controllers: Factitious force), holding the factitious input `u3`
 //!   at zero for any admissible `(G3, B3)`; its state is η3r.
 //!
 //! Arm-level types are generic over the number of joints `N` and of reduced velocities

@@ -1,4 +1,4 @@
-//! The kinematic level: Samson's unicycle tracking law (spec §6.1).
+//! The kinematic level: Samson's unicycle tracking law (docs/model.md, Controllers: Samson).
 
 use std::f64::consts::{PI, TAU};
 
@@ -7,7 +7,8 @@ use crate::{Error, Unicycle, positive};
 /// The reference auxiliary velocities a kinematic controller asks of the dynamic one.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct KinematicReference {
-    /// `(η1r, η2r)`: reference left and right side velocities.
+    /// `(η1r, η2r) = ((v_r − c ω_r)/2, (v_r + c ω_r)/2)`: half the reference speeds of the left
+    /// and right sides (`η1 = ½ r φ̇1`, so `v = η1 + η2`; docs/model.md, Platform).
     pub eta_r: [f64; 2],
     /// Their exact time derivatives.
     pub eta_r_dot: [f64; 2],

@@ -1,4 +1,4 @@
-//! Desired motions with exact derivatives (spec §8, `[trajectory]`, `[arm_trajectory]`).
+//! Desired motions with exact derivatives (docs/model.md, Controllers: Desired motions, `[trajectory]`, `[arm_trajectory]`).
 
 use std::f64::consts::FRAC_PI_2;
 
@@ -178,7 +178,7 @@ pub trait JointTrajectory<const N: usize>: Send + Sync {
     fn desired(&self, t: f64) -> JointReference<N>;
 }
 
-/// `q_rd,i(t) = offset_i + amplitude_i sin(frequency_i t)` (spec §10, `[arm_trajectory]`).
+/// `q_rd,i(t) = offset_i + amplitude_i sin(frequency_i t)` (docs/cli.md, Scenario files, `[arm_trajectory]`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SineArm<const N: usize> {
     /// Offsets \[rad\].

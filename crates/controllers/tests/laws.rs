@@ -1,6 +1,6 @@
 //! The control laws against what they promise: exact reference derivatives, u3 = 0, and the
 //! closed-loop error equations: `M_c* ė + (C_c* + C_K + K_d) e = 0` of the factitious force
-//! (spec §6), and `M_a ė + (C_a + K_d) e = 0` of the rival on a plant that obeys its constraint
+//! (docs/model.md, Controllers), and `M_a ė + (C_a + K_d) e = 0` of the rival on a plant that obeys its constraint
 //! (docs/rival-controller.md), for the paper's columns and other admissible choices.
 
 use std::sync::Arc;

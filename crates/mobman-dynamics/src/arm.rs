@@ -16,7 +16,7 @@ pub struct ArmTerms<const W: usize> {
     /// whole mass and inertia about the platform's z axis).
     pub m: SMatrix<f64, W, W>,
     /// The Coriolis matrix from the Christoffel symbols of the first kind, so `Ṁ − 2C` is
-    /// skew-symmetric (spec §4).
+    /// skew-symmetric (docs/model.md, Full and reduced model).
     pub c: SMatrix<f64, W, W>,
     /// The gravity vector `D = ∂V/∂q`.
     pub d: SVector<f64, W>,
@@ -43,7 +43,7 @@ pub trait Arm<const N: usize, const W: usize>: Debug + Send + Sync {
     /// The potential energy `V(q)`, zero at the height of the platform frame's origin.
     fn potential_energy(&self, gravity: f64, q: &SVector<f64, W>) -> f64;
 
-    /// The arm's total mass (it loads the wheels, spec §2).
+    /// The arm's total mass (it loads the wheels, docs/model.md, Platform).
     fn mass(&self) -> f64;
 
     /// The frames of the arm's bodies in the platform frame at joint angles `joints`, from the
@@ -58,7 +58,7 @@ pub trait Arm<const N: usize, const W: usize>: Debug + Send + Sync {
     }
 }
 
-/// The paper's 5R arm (spec §3), its dynamics generated symbolically by `arm5r-model`.
+/// The paper's 5R arm (docs/model.md, The arm), its dynamics generated symbolically by `arm5r-model`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Arm5R {
     params: ArmParams,

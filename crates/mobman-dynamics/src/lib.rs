@@ -1,6 +1,6 @@
 //! The assembled model of a skid-steering platform carrying a serial arm: the full model in
-//! generalized coordinates `M q̈ + C q̇ + D + F = B_e u + Aᵀλ` (spec §4) and the reduced model
-//! in auxiliary velocities `M_c* ẇ + C_c* w + D_c* + F_c* = B_c* u` (spec §5).
+//! generalized coordinates `M q̈ + C q̇ + D + F = B_e u + Aᵀλ` (docs/model.md, Full and reduced model) and the reduced model
+//! in auxiliary velocities `M_c* ẇ + C_c* w + D_c* + F_c* = B_c* u` (docs/model.md, Full and reduced model).
 //!
 //! The plant is cut at two trait seams: the arm ([`Arm`]: its M, C, D on the moving base, its
 //! mass and the frames of its links) and the terrain ([`rex_model::Terrain`]). The paper's 5R

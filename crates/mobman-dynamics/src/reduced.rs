@@ -1,4 +1,4 @@
-//! The reduced model in auxiliary velocities (spec §5).
+//! The reduced model in auxiliary velocities (docs/model.md, Full and reduced model).
 
 use nalgebra::{DMatrix, SMatrix, SVector, Vector2};
 use rex_model::Matrix3;
@@ -40,7 +40,7 @@ pub struct ReducedRate {
 }
 
 impl<const N: usize, const W: usize> Robot<N, W> {
-    /// Everything of spec §5 but the rate terms, at body coordinates `q = (x, y, θ, q1..qN)`
+    /// Everything of docs/model.md, Full and reduced model but the rate terms, at body coordinates `q = (x, y, θ, q1..qN)`
     /// and reduced velocities `w`.
     ///
     /// `T = blockdiag(G, I_N)` is applied by blocks: the body coordinates take the pose rows

@@ -1,4 +1,4 @@
-//! The robot description and its full model in generalized coordinates (spec §4).
+//! The robot description and its full model in generalized coordinates (docs/model.md, Full and reduced model).
 
 use std::sync::Arc;
 
@@ -12,7 +12,7 @@ use crate::{Arm, Arm5R};
 ///
 /// `N` is the number of arm joints and `W = N + 3` the number of body coordinates
 /// `(x, y, θ, q1..qN)` and of reduced velocities `w = (η1, η2, η3, q̇1..q̇N)`. The generalized
-/// coordinates of spec §1 are `(x, y, θ, φ1, φ2, q1..qN)`; the wheel angles φ are cyclic (no
+/// coordinates of docs/model.md, Frames and coordinates are `(x, y, θ, φ1, φ2, q1..qN)`; the wheel angles φ are cyclic (no
 /// term depends on them), so the model's functions take the body coordinates and the wheels
 /// appear only in the full model and the velocities.
 #[derive(Clone, Debug)]
@@ -23,7 +23,7 @@ pub struct Robot<const N: usize, const W: usize> {
     total_mass: f64,
 }
 
-/// The full model at one state in the generalized coordinates of spec §1,
+/// The full model at one state in the generalized coordinates of docs/model.md, Frames and coordinates,
 /// `M q̈ + C q̇ + D + F = B_e u ⊕ u_r + Aᵀλ`; sized at run time (5 + N), for inspection and
 /// checks, not for the loop.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,4 +1,4 @@
-//! The pluggable third column of `G` and the factitious input direction `B3` (spec §2).
+//! The pluggable third column of `G` and the factitious input direction `B3` (docs/model.md, Platform).
 
 use std::fmt::Debug;
 
@@ -8,7 +8,7 @@ use crate::{Heading, PlatformParams, Vector5};
 /// `B3(θ)`. Both may depend on the heading θ only, as `A` does.
 ///
 /// A choice is checked when a [`crate::Platform`] is built with it: `A G3 = 0`, rank `G` = 3,
-/// `det B_e* ≠ 0`, the solvability condition of spec §6.3 on the platform's own inertia, and the
+/// `det B_e* ≠ 0`, the solvability condition of docs/model.md, Controllers: Factitious force on the platform's own inertia, and the
 /// consistency of [`FactitiousColumns::g3_dtheta`] with `g3`.
 pub trait FactitiousColumns: Debug + Send + Sync {
     /// The third column of `G` at heading `theta`.

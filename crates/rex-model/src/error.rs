@@ -36,7 +36,7 @@ pub enum Error {
         /// The determinant of `B_e*`.
         det: f64,
     },
-    /// The factitious input could not be set to zero: `β · M_c* e3 = 0` (spec §6.3).
+    /// The factitious input could not be set to zero: `β · M_c* e3 = 0` (docs/model.md, Controllers: Factitious force).
     NotSolvable {
         /// The heading where the check failed.
         theta: f64,
@@ -80,7 +80,7 @@ impl fmt::Display for Error {
             Error::NotSolvable { theta, value } => write!(
                 f,
                 "the factitious input cannot be held at zero at θ = {theta}: \
-                 β·M_c*·e3 = {value:e} (spec §6.3 solvability condition)"
+                 β·M_c*·e3 = {value:e} (the solvability condition of docs/model.md, Controllers: Factitious force)"
             ),
             Error::WrongDerivative { theta, difference } => write!(
                 f,

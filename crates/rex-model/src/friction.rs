@@ -1,4 +1,4 @@
-//! The terrain behind a trait, and the spec's smooth Coulomb model (spec §2, "Friction").
+//! The terrain behind a trait, and the spec's smooth Coulomb model (docs/model.md, Platform, "Friction").
 
 use std::fmt::Debug;
 
@@ -9,7 +9,7 @@ use crate::{Error, Heading, PlatformParams, Vector3};
 
 /// What the ground does to the platform: gravity and the generalized resistance `F` of the
 /// wheels' contact, on the platform's pose coordinates `(x, y, θ)` (its wheel entries are zero:
-/// the contact forces do no work on the wheel angles, spec §2).
+/// the contact forces do no work on the wheel angles, docs/model.md, Platform).
 ///
 /// `F` stands on the left-hand side of the dynamics; a physical terrain dissipates,
 /// `Fᵀ q̇ ≥ 0`.

@@ -1,4 +1,4 @@
-//! The platform model: constraints, kinematics and input matrices (spec §2).
+//! The platform model: constraints, kinematics and input matrices (docs/model.md, Platform).
 
 use std::f64::consts::PI;
 use std::sync::Arc;
@@ -43,8 +43,8 @@ impl Platform {
     }
 
     /// A platform with a user's choice of `(G3, B3)`, checked at 720 headings over a full turn
-    /// against the conditions of spec §2: `A G3 = 0`, rank `G` = 3, `det B_e* ≠ 0`, the
-    /// solvability `β · M_c* e3 ≠ 0` of spec §6.3 on the platform's inertia `Gᵀ M_p G`, and
+    /// against the conditions of docs/model.md, Platform: `A G3 = 0`, rank `G` = 3, `det B_e* ≠ 0`, the
+    /// solvability `β · M_c* e3 ≠ 0` of docs/model.md, Controllers: Factitious force on the platform's inertia `Gᵀ M_p G`, and
     /// `g3_dtheta` agreeing with a central difference of `g3`. The error names the condition
     /// and the heading where it failed.
     pub fn with_columns(

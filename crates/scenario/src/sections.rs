@@ -1,4 +1,4 @@
-//! The tables of a scenario file as serde types (spec §10). The kinds are tagged enums, so the
+//! The tables of a scenario file as serde types (docs/cli.md, Scenario files). The kinds are tagged enums, so the
 //! names and keys a table allows are written once, here, and serde's errors list them.
 
 use mobman_sim::Solver;
@@ -139,7 +139,7 @@ pub struct Controller {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kinematic")]
 pub enum Kinematic {
-    /// Samson's unicycle controller (spec §6.1).
+    /// Samson's unicycle controller (docs/model.md, Controllers: Samson).
     #[serde(rename = "samson")]
     Samson {
         /// Gain on the longitudinal error, > 0.
@@ -155,7 +155,7 @@ pub enum Kinematic {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "dynamic")]
 pub enum Dynamic {
-    /// The paper's controller with the factitious force (spec §6.3).
+    /// The paper's controller with the factitious force (docs/model.md, Controllers: Factitious force).
     #[serde(rename = "factitious-force")]
     FactitiousForce {
         /// Velocity-error gain `K_d = kd I_8`, > 0.

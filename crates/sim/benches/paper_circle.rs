@@ -1,4 +1,4 @@
-//! The whole 60 s paper circle (spec §8), as `mobman run --no-plots` integrates it.
+//! The whole 60 s paper circle (docs/model.md, Controllers: Desired motions), as `mobman run --no-plots` integrates it.
 
 #[path = "../tests/common/mod.rs"]
 mod common;

@@ -1,4 +1,4 @@
-//! The closed loop of spec §7: plant, kinematic, arm and dynamic controllers at one instant.
+//! The closed loop of docs/model.md, Closed loop and integration: plant, kinematic, arm and dynamic controllers at one instant.
 
 use mobman_controllers::{
     ArmReferenceLaw, ControlInput, ControlOutput, DynamicController, JointTrajectory,
@@ -171,7 +171,7 @@ impl<const N: usize, const W: usize> ClosedLoop<'_, N, W> {
         dz: &mut [f64],
     ) -> Result<Sample<N, W>, LoopError> {
         let (sample, plant, out) = self.signals(t, z, piece, held)?;
-        // spec §7: the plant feels the real inputs only; the factitious u3 never acts.
+        // docs/model.md, Closed loop and integration: the plant feels the real inputs only; the factitious u3 never acts.
         let mut force = plant.real_input * sample.u.fixed_rows::<2>(0);
         force.fixed_rows_mut::<N>(3).copy_from(&sample.tau);
         force -= plant.c_c * sample.w + plant.d_c + plant.f_c;

@@ -1,4 +1,4 @@
-//! Closed-loop simulation of a skid-steering mobile manipulator (spec §7).
+//! Closed-loop simulation of a skid-steering mobile manipulator (docs/model.md, Closed loop and integration).
 //!
 //! A [`Simulation`] of an arm of `N` joints (`W = N + 3` body coordinates and reduced
 //! velocities) holds the plant (a [`mobman_dynamics::Robot`]), optionally a different model of

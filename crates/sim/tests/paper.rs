@@ -1,4 +1,4 @@
-//! The paper's scenarios (spec §8) against the independent SciPy/Pinocchio reference.
+//! The paper's scenarios (docs/model.md, Controllers: Desired motions) against the independent SciPy/Pinocchio reference.
 
 mod common;
 

@@ -1,4 +1,4 @@
-//! The arm of spec §3 as plain data, and small 3-vector helpers generic over the scalar.
+//! The arm of docs/model.md, The arm as plain data, and small 3-vector helpers generic over the scalar.
 //!
 //! Written from the specification, independently of `derive/derive.py`: the base is a chain of
 //! two prismatic joints (x, y) and a revolute joint (θ), and every rotation is built from its

@@ -1,4 +1,4 @@
-//! Test-only numeric models of the arm, written from spec §3 without the symbolic derivation,
+//! Test-only numeric models of the arm, written from docs/model.md, The arm without the symbolic derivation,
 //! and the proptest strategies the tests share.
 #![allow(dead_code)] // each test binary uses its own part
 

@@ -1,4 +1,4 @@
-//! The paper's setup (spec §8), shared by tests and benches.
+//! The paper's setup (docs/model.md, Controllers: Desired motions), shared by tests and benches.
 
 use mobman_controllers::{FactitiousForce, PlatformTrajectory, Samson, SineArm, SlotineLi};
 use mobman_dynamics::Robot5R;
