@@ -123,8 +123,9 @@ impl<E> fmt::Display for OdeError<E> {
             ),
             Self::TooManySteps { t, steps } => write!(
                 f,
-                "gave up at t = {t} s after {steps} step attempts: raise max_steps, loosen \
-                 the tolerances, or use the stiff solver"
+                "gave up at t = {t} s after {steps} step attempts: the budget \
+                 `BdfOptions::max_steps` ran out; raise it, or loosen the tolerances if the \
+                 steps are needlessly small"
             ),
             Self::InvalidInterval { t0, t1 } => write!(
                 f,

@@ -1,5 +1,5 @@
-//! Kinematics and dynamics of the skid-steering platform REX, as fixed by the project's model
-//! specification (`model-spec.md` §1-§2).
+//! Kinematics and dynamics of the skid-steering platform REX, as docs/model.md states them
+//! (Frames and coordinates, Platform).
 //!
 //! The crate stands alone: it knows the platform's parameters and derived inertias
 //! ([`PlatformParams`]), the velocity constraint `A`, the kinematics `q̇_m = G η` with a pluggable
@@ -38,6 +38,6 @@ pub use columns::{FactitiousColumns, PaperColumns};
 pub use error::Error;
 pub use friction::{CoulombTerrain, LinearInParameters, Terrain};
 pub use heading::Heading;
-pub use params::PlatformParams;
+pub use params::{PARAMETER_RANGE, PlatformParams};
 pub use platform::{HeadingTerms, Platform};
 pub use types::{Matrix2x5, Matrix3, Matrix5, Matrix5x2, Matrix5x3, Vector3, Vector5};

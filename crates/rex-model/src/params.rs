@@ -1,4 +1,4 @@
-//! Platform parameters and the inertias derived from them (spec §2).
+//! Platform parameters and the inertias derived from them (docs/model.md, Platform).
 
 use crate::{Error, Matrix5};
 
@@ -69,17 +69,37 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), Error> 
     }
 }
 
+/// Checks that `value` is > 0 and within [`PARAMETER_RANGE`]: far beyond, products of the parameters
+/// overflow or lose their precision (a wheel radius of 1e300 makes `B_e*` singular in floating
+/// point), and the column checks would fail with a message that names no parameter.
+fn size(name: &'static str, value: f64) -> Result<(), Error> {
+    positive(name, value)?;
+    if PARAMETER_RANGE.contains(&value) {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            allowed: "a number in [1e-6, 1e6] (SI units)",
+        })
+    }
+}
+
+/// The range of every platform parameter, in SI units: twelve orders of magnitude.
+pub const PARAMETER_RANGE: std::ops::RangeInclusive<f64> = 1e-6..=1e6;
+
 impl PlatformParams {
-    /// Checks every parameter: all must be finite and > 0. The error names the first bad one.
+    /// Checks every parameter: all must be finite, > 0 and within [`PARAMETER_RANGE`]. The error names
+    /// the first bad one.
     pub fn validate(&self) -> Result<(), Error> {
-        positive("mass", self.mass)?;
-        positive("wheel_mass", self.wheel_mass)?;
-        positive("inertia_z", self.inertia_z)?;
-        positive("wheel_inertia_z", self.wheel_inertia_z)?;
-        positive("wheel_radius", self.wheel_radius)?;
-        positive("half_width", self.half_width)?;
-        positive("front_axle_distance", self.front_axle_distance)?;
-        positive("rear_axle_distance", self.rear_axle_distance)
+        size("mass", self.mass)?;
+        size("wheel_mass", self.wheel_mass)?;
+        size("inertia_z", self.inertia_z)?;
+        size("wheel_inertia_z", self.wheel_inertia_z)?;
+        size("wheel_radius", self.wheel_radius)?;
+        size("half_width", self.half_width)?;
+        size("front_axle_distance", self.front_axle_distance)?;
+        size("rear_axle_distance", self.rear_axle_distance)
     }
 
     /// Total platform mass `m_t = m_p + 4 m_k`.
@@ -107,7 +127,7 @@ impl PlatformParams {
     }
 
     /// The four contact points `(x_i, y_i)` in the platform frame: front-left, front-right,
-    /// rear-left, rear-right (spec §2, "Friction").
+    /// rear-left, rear-right (docs/model.md, Platform, "Friction").
     pub fn contact_points(&self) -> [(f64, f64); 4] {
         let (f, r, c) = (
             self.front_axle_distance,
@@ -153,5 +173,37 @@ mod tests {
             ..Default::default()
         };
         assert!(p.validate().is_err());
+    }
+
+    #[test]
+    fn sizes_beyond_twelve_orders_of_magnitude_are_named() {
+        for wheel_radius in [1e300, 1e7, 1e-7] {
+            let p = PlatformParams {
+                wheel_radius,
+                ..Default::default()
+            };
+            let Err(err) = crate::Platform::new(p) else {
+                panic!("{wheel_radius} accepted");
+            };
+            assert!(
+                matches!(
+                    err,
+                    Error::InvalidParameter {
+                        name: "wheel_radius",
+                        ..
+                    }
+                ),
+                "{err}"
+            );
+            assert!(err.to_string().contains("[1e-6, 1e6]"), "{err}");
+        }
+        // The ends of the range build: the column checks hold there.
+        for wheel_radius in [*PARAMETER_RANGE.start(), *PARAMETER_RANGE.end()] {
+            let p = PlatformParams {
+                wheel_radius,
+                ..Default::default()
+            };
+            assert!(crate::Platform::new(p).is_ok(), "{wheel_radius}");
+        }
     }
 }

@@ -7,10 +7,14 @@ use std::sync::Arc;
 use arm5r_model::ArmParams;
 use mobman_controllers as ctl;
 use mobman_dynamics::{Arm5R, Robot5R};
-use mobman_sim::{Controllers, Initial, Noise, References, Sensing, Simulation, Solver};
+use mobman_ode::OdeError;
+use mobman_sim::{
+    Controllers, Initial, InvalidSetting, Noise, References, Sensing, SimError, Simulation, Solver,
+};
 use nalgebra::SVector;
 use rex_model::{CoulombTerrain, PlatformParams};
 
+use crate::error::Number;
 use crate::sections::overridden;
 use crate::{Arm, Dynamic, Error, Kinematic, Scenario, SolverSection, Trajectory};
 
@@ -96,6 +100,25 @@ pub(crate) fn simulation(s: &Scenario) -> Result<Simulation<5, 8>, Error> {
     })
 }
 
+/// An error of the simulation's settings, keyed as in the scenario file (the names of
+/// [`mobman_sim::InvalidSetting`] are the scenario's keys; the solver's options are keys of
+/// `[solver]`).
+pub(crate) fn setting(e: SimError) -> Error {
+    match e {
+        SimError::Invalid(InvalidSetting {
+            name,
+            value,
+            allowed,
+        }) => Error::invalid(name, Number(value), allowed),
+        SimError::Options(OdeError::InvalidOption {
+            name,
+            value,
+            expected,
+        }) => Error::invalid(format!("solver.{name}"), Number(value), expected),
+        other => Error::invalid("solver", "(this choice)", &other.to_string()),
+    }
+}
+
 /// A controller library's error, keyed under `table`.
 fn keyed(table: &'static str) -> impl Fn(ctl::Error) -> Error {
     move |e| match e {
@@ -103,7 +126,7 @@ fn keyed(table: &'static str) -> impl Fn(ctl::Error) -> Error {
             name,
             value,
             allowed,
-        } => Error::invalid(format!("{table}.{name}"), value, allowed),
+        } => Error::invalid(format!("{table}.{name}"), Number(value), allowed),
         other => Error::invalid(table, "(this choice)", &other.to_string()),
     }
 }
@@ -120,7 +143,7 @@ pub(crate) fn robot(
             name,
             value,
             allowed,
-        } => Error::invalid(format!("{prefix}{table}.{name}"), value, allowed),
+        } => Error::invalid(format!("{prefix}{table}.{name}"), Number(*value), allowed),
         other => Error::invalid(
             format!("{prefix}{table}"),
             "(this choice)",
@@ -141,7 +164,11 @@ pub(crate) fn robot(
             index,
             value,
             allowed,
-        } => Error::invalid(format!("{prefix}arm.{name}.{index}"), value, allowed),
+        } => Error::invalid(
+            format!("{prefix}arm.{name}.{index}"),
+            Number(value),
+            allowed,
+        ),
         other => Error::invalid(format!("{prefix}arm"), "(this choice)", &other.to_string()),
     })?;
     Ok(Robot5R::new(

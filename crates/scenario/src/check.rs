@@ -1,13 +1,16 @@
-//! The checks of values that no library constructor makes (durations, tolerances, sampling,
-//! noise); the libraries check the rest when [`crate::build`] builds them.
+//! The checks of values that no library makes (the name, finite references and initial state,
+//! the scenario's ranges of the tolerances, noise without a rate); the libraries check the rest
+//! when [`crate::build`] builds them, the simulation's settings (duration, sampling, step,
+//! controller rate) included.
 
+use crate::error::Number;
 use crate::{Error, Scenario, SensingSection, SolverSection};
 
 fn check(key: &str, value: f64, ok: bool, allowed: &str) -> Result<(), Error> {
     if value.is_finite() && ok {
         Ok(())
     } else {
-        Err(Error::invalid(key, value, allowed))
+        Err(Error::invalid(key, Number(value), allowed))
     }
 }
 
@@ -42,37 +45,22 @@ fn plain_name(name: &str) -> Result<(), Error> {
 /// Checks every value these tables hold, naming the first bad key.
 pub(crate) fn values(s: &Scenario) -> Result<(), Error> {
     plain_name(&s.name)?;
-    positive("duration", s.duration)?;
     finite_all("arm_trajectory.offset", &s.arm_trajectory.offset)?;
     finite_all("arm_trajectory.amplitude", &s.arm_trajectory.amplitude)?;
     finite_all("arm_trajectory.frequency", &s.arm_trajectory.frequency)?;
     finite_all("initial.pose", &s.initial.pose)?;
     finite_all("initial.arm", &s.initial.arm)?;
-    match s.solver {
-        SolverSection::Bdf {
-            rtol,
-            atol,
-            max_step,
-        } => {
-            let rtol_ok = (1e-13..1.0).contains(&rtol);
-            check("solver.rtol", rtol, rtol_ok, "a number in [1e-13, 1)")?;
-            positive("solver.atol", atol)?;
-            positive("solver.max_step", max_step)?;
-        }
-        SolverSection::Rk4 { step } => {
-            let ok = step > 0.0 && step <= s.duration;
-            check(
-                "solver.step",
-                step,
-                ok,
-                "a number > 0 and at most the duration",
-            )?;
-        }
+    if let SolverSection::Bdf {
+        rtol,
+        atol,
+        max_step,
+    } = s.solver
+    {
+        let rtol_ok = (1e-13..1.0).contains(&rtol);
+        check("solver.rtol", rtol, rtol_ok, "a number in [1e-13, 1)")?;
+        positive("solver.atol", atol)?;
+        positive("solver.max_step", max_step)?;
     }
-    let sp = s.output.sample_period;
-    let sp_ok = sp > 0.0 && sp <= s.duration && s.duration / sp <= 1e7;
-    let allowed = "a number > 0, at most the duration, giving at most 1e7 samples";
-    check("output.sample_period", sp, sp_ok, allowed)?;
     sensing(&s.sensing)
 }
 
@@ -91,13 +79,9 @@ fn sensing(s: &SensingSection) -> Result<(), Error> {
             "a finite number ≥ 0",
         )?;
     }
-    match s.rate {
-        Some(rate) => check("sensing.rate", rate, rate > 0.0, "a finite number > 0 [Hz]"),
-        None if noise.iter().all(|&(_, v)| v == 0.0) => Ok(()),
-        None => {
-            let allowed =
-                "0 unless `sensing.rate` is given: noise is drawn at the controller's ticks";
-            Err(Error::invalid("sensing", "(noise without a rate)", allowed))
-        }
+    if s.rate.is_none() && noise.iter().any(|&(_, v)| v != 0.0) {
+        let allowed = "0 unless `sensing.rate` is given: noise is drawn at the controller's ticks";
+        return Err(Error::invalid("sensing", "(noise without a rate)", allowed));
     }
+    Ok(())
 }

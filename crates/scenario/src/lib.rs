@@ -1,4 +1,4 @@
-//! Scenario files of mobman (spec §10): a TOML description of the robot, the terrain, the desired
+//! Scenario files of mobman (docs/cli.md, Scenario files): a TOML description of the robot, the terrain, the desired
 //! motion, the controllers, the solver and the sampling, read into a [`Scenario`] and turned
 //! into a closed-loop simulation, behind [`mobman_sim::Run`] whatever the arm's size.
 //!
@@ -60,7 +60,7 @@ pub use sections::{
 /// The crate's error under the name the other crates use.
 pub type ScenarioError = Error;
 
-/// The built-in default, `scenarios/paper-circle.toml`: the paper's circle (spec §8).
+/// The built-in default, `scenarios/paper-circle.toml`: the paper's circle (docs/model.md, Controllers: Desired motions).
 pub const PAPER_CIRCLE: &str = include_str!("../../../scenarios/paper-circle.toml");
 
 /// A whole scenario. Every table may be left out and then takes the paper circle's values.
@@ -157,7 +157,9 @@ impl Scenario {
     /// an error names the first bad key.
     pub fn simulation(&self) -> Result<Box<dyn Run>, Error> {
         check::values(self)?;
-        Ok(Box::new(build::simulation(self)?))
+        let simulation = build::simulation(self)?;
+        simulation.validate().map_err(build::setting)?;
+        Ok(Box::new(simulation))
     }
 
     /// The number of arm joints (the 5R's five; a URDF arm's movable joints on its chain).

@@ -279,8 +279,8 @@ fn bad_values_are_named_with_what_is_allowed() {
     let extra: [(&str, &[&str]); 6] = [
         ("[solver]\nrtol = 2.0", &["solver.rtol", "[1e-13, 1)"]),
         (
-            "[solver]\nmethod = \"rk4\"\nstep = 100.0",
-            &["solver.step", "at most the duration"],
+            "[solver]\nmethod = \"rk4\"\nstep = 0.0",
+            &["`solver.step` = 0", "> 0"],
         ),
         ("[output]\nsample_period = 0.0", &["output.sample_period"]),
         ("[sensing]\nposition = 0.01", &["sensing", "rate"]),
@@ -323,6 +323,54 @@ fn a_name_must_be_a_plain_file_name() {
         let text = edited("name = \"paper-circle\"", &format!("name = \"{good}\""));
         assert!(Scenario::parse(&text).unwrap().validate().is_ok(), "{good}");
     }
+}
+
+/// Each message names the key at fault and what is allowed (issue 11, item 10), and every
+/// setting the simulation checks is refused here, before any run.
+#[test]
+fn settings_are_blamed_on_their_own_key() {
+    let cases: [(&str, &str, &str, &[&str]); 4] = [
+        (
+            "duration = 60.0",
+            "duration = 1e308",
+            "duration",
+            &["`duration` = 1e308", "1e7 times `output.sample_period`"],
+        ),
+        (
+            "wheel_radius = 0.127",
+            "wheel_radius = 1e300",
+            "platform.wheel_radius",
+            &["`platform.wheel_radius` = 1e300", "[1e-6, 1e6]"],
+        ),
+        (
+            "[controller]",
+            "[sensing]\nrate = 1e8\n\n[controller]",
+            "sensing.rate",
+            &["`sensing.rate` = 100000000", "1e8 / `duration`"],
+        ),
+        (
+            "[controller]",
+            "[solver]\nmethod = \"rk4\"\nstep = -1.0\n\n[controller]",
+            "solver.step",
+            &["`solver.step` = -1", "> 0"],
+        ),
+    ];
+    for (from, to, key, needles) in cases {
+        let e = Scenario::parse(&edited(from, to))
+            .unwrap()
+            .validate()
+            .unwrap_err();
+        assert_eq!(e.key(), Some(key), "{e}");
+        for needle in needles {
+            assert!(e.to_string().contains(needle), "missing {needle:?} in: {e}");
+        }
+    }
+    // A duration shorter than the sample period is valid: samples at 0 and at the end; a BDF
+    // run is not told about the rk4-only `solver.step`.
+    let short = Scenario::parse(&edited("duration = 60.0", "duration = 1e-12")).unwrap();
+    let simulation = short.simulation().unwrap();
+    assert_eq!(simulation.sample_times(), [0.0, 1e-12]);
+    assert!(simulation.run_summary().is_ok());
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! A whole closed-loop run: solver choice, restarts at discontinuities, samples on a fixed
-//! grid, divergence reports (spec §7).
+//! grid, divergence reports (docs/model.md, Closed loop and integration).
 
 use std::convert::Infallible;
 use std::ops::ControlFlow;
@@ -87,12 +87,31 @@ pub enum Divergence {
     Solver(OdeError<LoopError>),
 }
 
+/// The cause without its time, which [`SimError::Diverged`] states once, and advice that a
+/// scenario file can follow, by cause.
 impl std::fmt::Display for Divergence {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             Divergence::Loop(e) | Divergence::Solver(OdeError::Rhs { source: e, .. }) => {
                 write!(f, "{e}")
             }
+            Divergence::Solver(OdeError::NonFinite { .. }) => write!(
+                f,
+                "the state became NaN or infinite: the closed loop blows up (unstable gains or \
+                 initial state; with `solver.method = \"rk4\"`, a `solver.step` above its \
+                 stability limit, about 1e-4 s for the paper's gains)"
+            ),
+            Divergence::Solver(OdeError::StepSizeTooSmall { h, .. }) => write!(
+                f,
+                "the BDF step size collapsed to {h:e} s: the solution changes faster than a \
+                 double can follow (a blow-up in the making, or a kink of the model that no \
+                 boundary declares); if the state below is still sound, loosen `solver.rtol` \
+                 and `solver.atol`"
+            ),
+            Divergence::Solver(OdeError::TooManySteps { steps, .. }) => write!(
+                f,
+                "the budget of {steps} step attempts (`BdfOptions::max_steps`) ran out"
+            ),
             Divergence::Solver(e) => write!(f, "{e}"),
         }
     }
@@ -135,6 +154,12 @@ impl std::fmt::Display for SimError {
 }
 
 impl std::error::Error for SimError {}
+
+/// Most samples a run writes (`trajectory.csv` takes about 1 kB a sample).
+const MAX_SAMPLES: f64 = 1e7;
+
+/// Most controller ticks in a run (each restarts the integration).
+const MAX_TICKS: f64 = 1e8;
 
 fn invalid(name: &'static str, value: f64, allowed: &'static str) -> SimError {
     SimError::Invalid(InvalidSetting {
@@ -228,26 +253,33 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         z
     }
 
-    fn check(&self) -> Result<(), SimError> {
-        if !(self.duration.is_finite() && self.duration > 0.0) {
-            return Err(invalid("duration", self.duration, "a finite number > 0"));
+    /// Checks every setting, naming the first bad one as a scenario file does; [`Self::run`]
+    /// checks them too, before it starts.
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] or [`SimError::Options`].
+    pub fn validate(&self) -> Result<(), SimError> {
+        let (duration, sp) = (self.duration, self.sample_period);
+        if !(sp.is_finite() && sp > 0.0) {
+            return Err(invalid("output.sample_period", sp, "a finite number > 0"));
         }
-        let sp = self.sample_period;
-        if !(sp.is_finite() && sp > 0.0 && sp <= self.duration && self.duration / sp <= 1e8) {
-            let allowed = "a number > 0, at most the duration, giving at most 1e8 samples";
-            return Err(invalid("output.sample_period", sp, allowed));
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(invalid("duration", duration, "a finite number > 0"));
+        }
+        if duration / sp > MAX_SAMPLES {
+            let allowed = "at most 1e7 times `output.sample_period` (1e7 samples)";
+            return Err(invalid("duration", duration, allowed));
         }
         self.options().validate().map_err(SimError::Options)?;
         if let Solver::Rk4 { step } = self.solver {
-            if !(step.is_finite() && step > 0.0 && step <= self.duration) {
-                let allowed = "a number > 0 and at most the duration";
-                return Err(invalid("solver.step", step, allowed));
+            if !(step.is_finite() && step > 0.0) {
+                return Err(invalid("solver.step", step, "a finite number > 0"));
             }
         }
         if let Some(sensing) = &self.sensing {
             sensing.check().map_err(SimError::Invalid)?;
-            if self.duration * sensing.rate > 1e8 {
-                let allowed = "a rate giving at most 1e8 ticks over the duration";
+            if self.duration * sensing.rate > MAX_TICKS {
+                let allowed = "at most 1e8 / `duration` (1e8 controller ticks)";
                 return Err(invalid("sensing.rate", sensing.rate, allowed));
             }
         }
@@ -277,16 +309,33 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
                 // A looser Newton tolerance than SciPy's keeps the Jacobian longer: on the paper
                 // circle 45 instead of 131 Jacobians, with the same agreement with the reference.
                 newton_tol: Some(0.03),
+                // No budget of steps: a long run takes as many as it needs (100,000, the
+                // library's default, ends a valid run at about 3,600 s). A real failure ends
+                // at the step-size floor or a non-finite state, and a slow run shows in the
+                // progress line.
+                max_steps: usize::MAX,
                 ..BdfOptions::new(Tolerances::new(rtol, atol))
             },
             Solver::Rk4 { .. } => BdfOptions::default(),
         }
     }
 
-    /// Sample times `k · sample_period` up to the duration.
+    /// Sample times: `k · sample_period` up to the duration, each the double nearest the
+    /// decimal `k · sample_period` has at the period's precision (0.9, not
+    /// 0.8999999999999999, for a period of 0.1), and the duration last, also where the period
+    /// does not divide it.
     pub fn sample_times(&self) -> Vec<f64> {
-        let n = (self.duration / self.sample_period * (1.0 + 1e-12)).floor() as usize;
-        (0..=n).map(|k| k as f64 * self.sample_period).collect()
+        let (duration, period) = (self.duration, self.sample_period);
+        let n = (duration / period * (1.0 + 1e-12)).floor() as usize;
+        let at = decimal_multiples(period);
+        let mut times: Vec<f64> = (0..=n).map(at).collect();
+        match times.last_mut() {
+            Some(last) if n > 0 && (duration - *last).abs() <= 1e-12 * duration => {
+                *last = duration;
+            }
+            _ => times.push(duration),
+        }
+        times
     }
 
     /// Runs the simulation, handing every sample to `sink` in time order. Integration restarts
@@ -318,13 +367,15 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         &self,
         on_point: impl FnMut(SamplePoint<'_, N, W>) -> ControlFlow<()>,
     ) -> Result<(Stats, usize), SimError> {
-        self.check()?;
+        self.validate()?;
         let closed_loop = self.closed_loop();
         let bounds = self.boundaries();
+        // Round-off at the scale of the times; a run shorter than 1 s has a finer scale.
+        let scale = self.duration.min(1.0);
         let near = |t: f64| {
             bounds
                 .iter()
-                .find(|b| (t - b.t).abs() <= 1e-9 * b.t.abs().max(1.0))
+                .find(|b| (t - b.t).abs() <= 1e-9 * b.t.abs().max(scale))
         };
         // A sample within round-off of a boundary is taken exactly there, on the new piece.
         let times: Vec<f64> = self
@@ -348,20 +399,20 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             Solver::Bdf { .. } => {
                 let solver = Bdf::new(&mut sys, 0.0, y0, &self.options())
                     .map_err(|e| solver_failure(&e, &sys))?;
-                self.drive(solver, &mut sys, &bounds, &times, false, on_point)
+                self.drive(solver, &mut sys, &bounds, &times, on_point)
             }
             Solver::Rk4 { step } => {
+                // Samples come from the steps' continuous extension, as with BDF: steps that
+                // ended at the samples would shrink the step to the sample period and make
+                // the integration depend on the output.
                 let solver = Rk4::new(0.0, y0, step).map_err(|e| solver_failure(&e, &sys))?;
-                // Samples end RK4 steps, so that their values come from the integration itself
-                // (the grid does not move).
-                self.drive(solver, &mut sys, &bounds, &times, true, on_point)
+                self.drive(solver, &mut sys, &bounds, &times, on_point)
             }
         }
     }
 
     /// The stepping loop: from boundary to boundary (stop times), the samples after each step
-    /// (dense output, linear in their number; with `stop_at_samples` a step also ends at each
-    /// sample), a restart at each jump of the references, and at each controller tick the new
+    /// (dense output, linear in their number), a restart at each jump of the references, and at each controller tick the new
     /// held command and a warm restart ([`Stepper::restart_warm`]).
     ///
     /// At a tick only `f` jumps, by the change of the held command (with noise, by the noise
@@ -379,7 +430,6 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         sys: &mut PieceSystem<'_, '_, N, W>,
         bounds: &[Boundary],
         times: &[f64],
-        stop_at_samples: bool,
         mut on_point: impl FnMut(SamplePoint<'_, N, W>) -> ControlFlow<()>,
     ) -> Result<(Stats, usize), SimError> {
         let mut next_sample = 0;
@@ -419,10 +469,6 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             };
             solver.set_stop_time(next.t);
             while solver.t() < next.t {
-                if stop_at_samples {
-                    let sample = times.get(next_sample).copied();
-                    solver.set_stop_time(sample.map_or(next.t, |t| t.min(next.t)));
-                }
                 let t = solver.step(sys).map_err(|e| solver_failure(&e, sys))?;
                 while let Some(&t_sample) = times
                     .get(next_sample)
@@ -526,6 +572,32 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             });
         }
         bounds
+    }
+}
+
+/// `k ↦ k · period`, as the double nearest the decimal `k · period` has at the period's
+/// precision (the decimals of its shortest representation): with the period `P / 10^d` for
+/// integers `P`, `d`, the integer `k P` divided by `10^d` is correctly rounded while both are
+/// exact doubles. Otherwise (a period such as 1/3, or `k P` beyond 2^53) the product itself.
+fn decimal_multiples(period: f64) -> impl Fn(usize) -> f64 {
+    const EXACT: f64 = 9_007_199_254_740_992.0; // 2^53
+    // Shortest representation, as `<digits>[.<digits>]e<exponent>`.
+    let text = format!("{period:e}");
+    let (mantissa, exponent) = text.split_once('e').expect("`{:e}` writes an exponent");
+    let exponent: i32 = exponent.parse().expect("an integer exponent");
+    let fraction = mantissa.split_once('.').map_or(0, |(_, f)| f.len());
+    let decimals = (i32::try_from(fraction).unwrap_or(i32::MAX) - exponent).max(0);
+    // 10^d is exact up to 10^22.
+    let scale: f64 = format!("1e{decimals}").parse().unwrap_or(f64::INFINITY);
+    let units = (period * scale).round();
+    let exact = decimals <= 22 && units < EXACT;
+    move |k| {
+        let k_units = k as f64 * units;
+        if exact && k_units < EXACT {
+            k_units / scale
+        } else {
+            k as f64 * period
+        }
     }
 }
 

@@ -1,10 +1,12 @@
-//! Closed-loop behaviour the spec promises (§6.3, §7, §8), and failures reported, not panics.
+//! Closed-loop behaviour docs/model.md promises (Controllers, Closed loop and integration), and
+//! failures reported, not panics.
 
 mod common;
 
 use common::paper;
 use mobman_controllers::{Circle, Square};
-use mobman_sim::{Sample, SimError, Solver};
+use mobman_ode::OdeError;
+use mobman_sim::{Divergence, Sample, SimError, Solver};
 
 fn run(sim: &common::Paper) -> Vec<Sample<5, 8>> {
     let mut samples = Vec::new();
@@ -119,6 +121,8 @@ fn an_explicit_step_beyond_the_stiffness_limit_is_reported_as_divergence() {
             assert!(!cause.to_string().is_empty());
             assert_eq!(state.len(), 19);
             assert!(state.iter().all(|v| v.is_finite()));
+            let message = SimError::Diverged { t, cause, state }.to_string();
+            assert_eq!(message.matches("t =").count(), 1, "{message}");
         }
         other => panic!("expected divergence, got {other:?}"),
     }
@@ -190,4 +194,106 @@ fn bad_setups_are_errors() {
         Err(SimError::Invalid(e)) => assert_eq!(e.name, "solver.step"),
         other => panic!("expected an invalid step, got {other:?}"),
     }
+}
+
+/// No hidden budget: 4,000 s of the paper circle take about 150,000 step attempts, more than
+/// the library's default budget of 100,000, which used to end such a run as "diverged".
+#[test]
+fn a_long_run_is_not_cut_short_by_a_step_budget() {
+    let mut sim = paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
+    sim.duration = 4000.0;
+    sim.sample_period = 50.0;
+    let mut last = 0.0;
+    let summary = sim.run(|s| last = s.t).unwrap();
+    assert_eq!(last, 4000.0);
+    let attempts = summary.stats.steps + summary.stats.rejected;
+    assert!(attempts > 100_000, "{attempts} step attempts");
+}
+
+/// A blow-up, a collapsing step and a spent budget are told apart, each with its own advice,
+/// and the time is said once, by the run's error.
+#[test]
+fn divergence_messages_differ_by_cause_and_do_not_repeat_the_time() {
+    let causes = [
+        OdeError::NonFinite { t: 1.25 },
+        OdeError::StepSizeTooSmall { t: 1.25, h: 1e-15 },
+        OdeError::TooManySteps {
+            t: 1.25,
+            steps: 100,
+        },
+    ];
+    let messages: Vec<String> = causes
+        .into_iter()
+        .map(|e| {
+            let cause = Divergence::Solver(e);
+            assert!(!cause.to_string().contains("1.25"), "{cause}");
+            SimError::Diverged {
+                t: 1.25,
+                cause,
+                state: vec![0.0; 19],
+            }
+            .to_string()
+        })
+        .collect();
+    for m in &messages {
+        assert_eq!(m.matches("1.25").count(), 1, "{m}");
+    }
+    assert!(messages[0].contains("NaN or infinite") && messages[0].contains("solver.step"));
+    assert!(messages[1].contains("collapsed") && messages[1].contains("solver.rtol"));
+    assert!(messages[2].contains("max_steps"));
+}
+
+/// The last sample is at the duration also where the period does not divide it, and the times
+/// are the decimals of `k · period` (0.9, not 0.8999999999999999).
+#[test]
+fn sample_times_are_decimal_and_end_at_the_duration() {
+    let mut sim = paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
+    sim.duration = 1.0;
+    sim.sample_period = 0.3;
+    assert_eq!(sim.sample_times(), [0.0, 0.3, 0.6, 0.9, 1.0]);
+    sim.sample_period = 0.1;
+    let times = sim.sample_times();
+    assert_eq!(times.len(), 11);
+    for (k, t) in times.iter().enumerate() {
+        assert_eq!(t.to_string(), format!("{}", k as f64 / 10.0), "{t}");
+    }
+    assert_eq!(times[9], 0.9);
+    sim.duration = 60.0;
+    sim.sample_period = 0.01;
+    let times = sim.sample_times();
+    assert_eq!((times.len(), times[35], times[6000]), (6001, 0.35, 60.0));
+    // A period without a short decimal: its multiples, the duration last.
+    sim.duration = 1.0;
+    sim.sample_period = 1.0 / 3.0;
+    assert_eq!(sim.sample_times(), [0.0, 1.0 / 3.0, 2.0 * (1.0 / 3.0), 1.0]);
+    // A period longer than the duration: the start and the end.
+    sim.duration = 1e-12;
+    assert_eq!(sim.sample_times(), [0.0, 1e-12]);
+    let mut last = None;
+    sim.run(|s| last = Some(s.t)).unwrap();
+    assert_eq!(last, Some(1e-12));
+}
+
+/// RK4's samples come from its steps' continuous extension: the sample period neither shortens
+/// the step nor changes the integration (the samples on the grid are the same numbers).
+#[test]
+fn the_rk4_step_does_not_depend_on_the_sample_period() {
+    let mut sim = paper(
+        Box::new(Circle::new(10.0, 0.1).unwrap()),
+        Solver::Rk4 { step: 1e-4 },
+    );
+    sim.duration = 0.1;
+    sim.sample_period = 0.01;
+    let mut coarse = Vec::new();
+    let coarse_stats = sim.run(|s| coarse.push(*s)).unwrap().stats;
+    sim.sample_period = 3e-5;
+    let mut fine = Vec::new();
+    let fine_stats = sim.run(|s| fine.push(*s)).unwrap().stats;
+    assert_eq!(coarse_stats.steps, 1000);
+    assert_eq!(fine_stats.steps, coarse_stats.steps);
+    assert_eq!(fine.len(), 3335);
+    // 0.03 = 1000 · 3e-5 is on both sample grids and on the step grid.
+    let at = |samples: &[Sample<5, 8>], t: f64| *samples.iter().find(|s| s.t == t).unwrap();
+    assert_eq!(at(&coarse, 0.03), at(&fine, 0.03));
+    assert_eq!(at(&coarse, 0.1), at(&fine, 0.1));
 }
