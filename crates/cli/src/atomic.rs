@@ -6,19 +6,114 @@
 //! one, never a truncated mix; a temporary file dropped uncommitted removes itself; and a
 //! committed file survives a crash. The one trick kept (it measurably pays): a replaced large
 //! file is freed on a thread.
+//!
+//! A signal (Ctrl-C, `kill`) ends the process without running destructors, so every temporary
+//! file is registered while it exists, and [`remove_temp_files_on_signal`] installs a handler
+//! that removes them before the process exits.
 
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard, PoisonError};
 
 use anyhow::{Context, Result};
 use tempfile::NamedTempFile;
+
+/// The temporary files that exist now, for the signal handler.
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn pending() -> MutexGuard<'static, Vec<PathBuf>> {
+    PENDING.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+fn unregister(pending: &mut Vec<PathBuf>, path: &Path) {
+    if let Some(i) = pending.iter().position(|p| p == path) {
+        pending.swap_remove(i);
+    }
+}
+
+/// Installs a handler of SIGINT, SIGTERM and SIGHUP that removes the temporary files being
+/// written and exits with 128 + the signal's number (130, 143, 129), as a shell reports a
+/// process killed by it. The files already committed stay.
+pub fn remove_temp_files_on_signal() -> Result<()> {
+    #[cfg(unix)]
+    {
+        use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+        let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP])
+            .context("cannot install a signal handler")?;
+        std::thread::spawn(move || {
+            if let Some(signal) = signals.forever().next() {
+                // The lock is kept until the exit: no file is created or renamed meanwhile.
+                let pending = pending();
+                for path in pending.iter() {
+                    let _ = std::fs::remove_file(path);
+                }
+                std::process::exit(128 + signal);
+            }
+        });
+    }
+    Ok(())
+}
+
+/// A temporary file, registered from its creation until it is renamed or removed.
+struct Temp {
+    /// `None` once renamed.
+    file: Option<NamedTempFile>,
+}
+
+impl Temp {
+    fn file(&self) -> &NamedTempFile {
+        self.file
+            .as_ref()
+            .expect("a temporary file until persisted")
+    }
+
+    fn path(&self) -> &Path {
+        self.file().path()
+    }
+
+    /// Renames the file to `path`, with the registry locked so that a signal finds it either
+    /// registered or renamed.
+    fn persist(mut self, path: &Path) -> io::Result<()> {
+        let file = self.file.take().expect("persisted once");
+        let tmp = file.path().to_path_buf();
+        let mut pending = pending();
+        let renamed = file.persist(path).map(drop).map_err(|e| {
+            // Removes the temporary file.
+            drop(e.file);
+            e.error
+        });
+        unregister(&mut pending, &tmp);
+        renamed
+    }
+}
+
+impl Drop for Temp {
+    fn drop(&mut self) {
+        if let Some(file) = self.file.take() {
+            let path = file.path().to_path_buf();
+            // Removed before it is unregistered, so that a signal in between finds it.
+            drop(file);
+            unregister(&mut pending(), &path);
+        }
+    }
+}
+
+impl Write for Temp {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.file.as_mut().expect("not persisted").write(buf)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.file.as_mut().expect("not persisted").flush()
+    }
+}
 
 /// A file being written atomically: the content goes to a temporary file beside the target;
 /// [`AtomicFile::commit`] makes it durable and renames it over the target, and dropping it
 /// uncommitted (an error, a diverged run, a panic) removes it and leaves the target untouched.
 pub struct AtomicFile {
-    out: BufWriter<NamedTempFile>,
+    out: BufWriter<Temp>,
     path: PathBuf,
 }
 
@@ -83,7 +178,7 @@ pub fn write_atomic_via_path(path: &Path, write: impl FnOnce(&Path) -> Result<()
 
 /// A new, empty `.<name>.XXXXXX[.<ext>]` beside `path`, with the permissions of a plain new file
 /// (tempfile's own default, 0600, would make results unreadable to a group sharing them).
-fn create_temp(path: &Path) -> Result<NamedTempFile> {
+fn create_temp(path: &Path) -> Result<Temp> {
     let name = path
         .file_name()
         .with_context(|| format!("{} does not name a file", path.display()))?
@@ -98,14 +193,20 @@ fn create_temp(path: &Path) -> Result<NamedTempFile> {
     #[cfg(unix)]
     builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
     let dir = parent_dir(path);
-    builder
+    // Registered under the lock it is created under: a signal finds it either absent or
+    // registered.
+    let mut pending = pending();
+    let file = builder
         .tempfile_in(dir)
-        .with_context(|| format!("cannot create a temporary file in {}", dir.display()))
+        .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
+    pending.push(file.path().to_path_buf());
+    Ok(Temp { file: Some(file) })
 }
 
 /// Syncs `tmp` to disk, renames it to `path` and syncs the directory.
-fn persist(tmp: NamedTempFile, path: &Path) -> Result<()> {
-    tmp.as_file()
+fn persist(tmp: Temp, path: &Path) -> Result<()> {
+    tmp.file()
+        .as_file()
         .sync_all()
         .with_context(|| format!("cannot flush {} to disk", tmp.path().display()))
         .with_context(|| format!("cannot write {}", path.display()))?;
@@ -116,7 +217,6 @@ fn persist(tmp: NamedTempFile, path: &Path) -> Result<()> {
         .ok()
         .filter(|old| old.metadata().is_ok_and(|m| m.len() >= 1 << 20));
     tmp.persist(path)
-        .map_err(|e| e.error)
         .with_context(|| format!("cannot rename a temporary file to {}", path.display()))?;
     if let Some(old) = replaced {
         std::thread::spawn(move || drop(old));
@@ -263,6 +363,21 @@ mod tests {
         });
         assert!(result.is_err());
         assert_eq!(entries(dir.path()), ["plot.png"]);
+    }
+
+    #[test]
+    fn temporary_files_are_registered_while_they_exist() {
+        let dir = tempfile::tempdir().unwrap();
+        let registered = |dir: &Path| pending().iter().filter(|p| p.starts_with(dir)).count();
+        let mut file = AtomicFile::create(&dir.path().join("a.csv")).unwrap();
+        let dropped = AtomicFile::create(&dir.path().join("b.csv")).unwrap();
+        file.write_all(b"x").unwrap();
+        assert_eq!(registered(dir.path()), 2);
+        drop(dropped);
+        assert_eq!(registered(dir.path()), 1);
+        file.commit().unwrap();
+        assert_eq!(registered(dir.path()), 0);
+        assert_eq!(entries(dir.path()), ["a.csv"]);
     }
 
     #[test]

@@ -141,6 +141,9 @@ fn run() -> anyhow::Result<bool> {
 }
 
 fn main() -> ExitCode {
+    if let Err(err) = atomic::remove_temp_files_on_signal() {
+        eprintln!("warning: {err:#}");
+    }
     match run() {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::FAILURE,

@@ -67,3 +67,71 @@ fn a_name_that_is_not_a_plain_file_name_is_refused_and_nothing_is_written() {
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(cwd.join("out/paper-circle/summary.json").is_file());
 }
+
+fn names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// SIGTERM or SIGINT while the trajectory is being written: the temporary file is removed and
+/// the exit status is 128 + the signal (143, 130).
+#[cfg(unix)]
+#[test]
+fn a_signal_during_a_run_leaves_no_temporary_file() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+
+    let dir = tempfile::tempdir().unwrap();
+    // Far longer than the test waits: about 1e7 samples.
+    let path = scenario(dir.path(), "long.toml", |t| {
+        t.replace("duration = 60.0", "duration = 90000.0")
+    });
+    for (signal, code) in [("TERM", 143), ("INT", 130)] {
+        let res = dir.path().join(signal);
+        let mut child = Command::new(env!("CARGO_BIN_EXE_mobman"))
+            .args([
+                "run",
+                path.to_str().unwrap(),
+                "--no-plots",
+                "--quiet",
+                "--out",
+            ])
+            .arg(&res)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let hidden = |res: &Path| {
+            std::fs::read_dir(res)
+                .map(|entries| {
+                    entries
+                        .filter_map(Result::ok)
+                        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
+                        .count()
+                })
+                .unwrap_or(0)
+        };
+        let start = Instant::now();
+        while hidden(&res) == 0 {
+            assert!(
+                start.elapsed() < Duration::from_secs(60),
+                "no temporary file"
+            );
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        // Some rows written into it.
+        std::thread::sleep(Duration::from_millis(200));
+        let killed = Command::new("kill")
+            .args([&format!("-{signal}"), &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let status = child.wait().unwrap();
+        assert_eq!(status.code(), Some(code), "{signal}: {status:?}");
+        assert_eq!(names(&res), Vec::<String>::new(), "{signal}");
+    }
+}
