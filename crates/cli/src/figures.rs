@@ -51,6 +51,23 @@ fn solid<'a>(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Series<'a> {
     }
 }
 
+/// The figures [`write_all`] writes, each as `<stem>.png` and `<stem>.svg`.
+pub const STEMS: [&str; 6] = [
+    "path",
+    "joint_errors",
+    "platform_errors",
+    "torques",
+    "eta3",
+    "factitious_force",
+];
+
+/// The names of the files [`write_all`] writes.
+pub fn file_names() -> impl Iterator<Item = String> {
+    STEMS
+        .iter()
+        .flat_map(|stem| ["png", "svg"].map(|ext| format!("{stem}.{ext}")))
+}
+
 /// Writes every figure of a run into `dir` as PNG and SVG.
 pub fn write_all(dir: &Path, rows: &Rows) -> anyhow::Result<()> {
     let t = rows.signal("t");
@@ -184,4 +201,30 @@ pub fn write_all(dir: &Path, rows: &Rows) -> anyhow::Result<()> {
             equal_aspect: false,
         },
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The names the run removes as stale are the names it writes.
+    #[test]
+    fn the_files_written_are_the_file_names() {
+        let dir = tempfile::tempdir().unwrap();
+        let columns = mobman_sim::columns(5, &["eta3r"]);
+        let mut rows = Rows::new(columns.clone(), 3);
+        for t in [0.0, 0.5, 1.0] {
+            let row: Vec<f64> = (0..columns.len()).map(|i| t * i as f64).collect();
+            rows.push(&row);
+        }
+        write_all(dir.path(), &rows).unwrap();
+        let mut written: Vec<String> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        written.sort();
+        let mut expected: Vec<String> = file_names().collect();
+        expected.sort();
+        assert_eq!(written, expected);
+    }
 }

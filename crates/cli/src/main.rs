@@ -140,16 +140,19 @@ fn run() -> anyhow::Result<bool> {
     }
 }
 
+/// The exit status, one rule (docs/cli.md): 0 success; 1 a result was recorded, but a run in
+/// it diverged or failed; 2 no result: bad input or usage (clap's own usage errors exit 2
+/// too), or output that cannot be written.
 fn main() -> ExitCode {
     if let Err(err) = atomic::remove_temp_files_on_signal() {
         eprintln!("warning: {err:#}");
     }
     match run() {
         Ok(true) => ExitCode::SUCCESS,
-        Ok(false) => ExitCode::FAILURE,
+        Ok(false) => ExitCode::from(1),
         Err(err) => {
             eprintln!("error: {err:#}");
-            ExitCode::FAILURE
+            ExitCode::from(2)
         }
     }
 }

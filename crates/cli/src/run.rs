@@ -12,6 +12,7 @@ use crate::inspect::{in_file, load_scenario};
 use crate::progress::Progress;
 use crate::report::{metrics_json, push_csv_numbers, solver_json};
 use mobman_scenario::Scenario;
+use mobman_sim::SimError;
 
 /// Options of `mobman run`.
 pub struct RunOptions<'a> {
@@ -65,6 +66,20 @@ fn write_json(path: &Path, value: &serde_json::Value) -> anyhow::Result<()> {
     })
 }
 
+/// Removes the files `names` that an earlier run left in `dir` and this run does not write,
+/// so that they cannot pass for this run's (only mobman's own files, by name).
+fn remove_stale(dir: &Path, names: impl IntoIterator<Item = String>) {
+    for name in names {
+        let path = dir.join(name);
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                eprintln!("warning: cannot remove {}: {e}", path.display());
+            }
+            _ => {}
+        }
+    }
+}
+
 /// Runs `mobman run`; returns whether the simulation finished.
 pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     let scenario: Scenario = load_scenario(opts.scenario)?;
@@ -95,16 +110,15 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     let scenario_json = serde_json::to_value(&scenario)?;
     let summary = match result {
         Ok(summary) => summary,
+        // The scenario's checks refuse these before the run; bad input all the same.
+        Err(err @ (SimError::Invalid(_) | SimError::Options(_))) => {
+            return Err(err).with_context(|| format!("scenario {}", scenario.name));
+        }
         Err(err) => {
+            // The outputs of an earlier run must not pass for this one's.
+            remove_stale(&dir, figures::file_names().chain(["trajectory.csv".into()]));
             let report = json!({"status": "diverged", "message": err.to_string(), "scenario": scenario_json});
             write_json(&dir.join("summary.json"), &report)?;
-            // A trajectory of an earlier run must not pass for this one's.
-            match std::fs::remove_file(&trajectory_path) {
-                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                    eprintln!("warning: cannot remove {}: {e}", trajectory_path.display());
-                }
-                _ => {}
-            }
             eprintln!("error: scenario {}: {err}", scenario.name);
             eprintln!(
                 "  (summary written to {})",
@@ -118,6 +132,9 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         return Err(e).with_context(|| format!("cannot write {}", trajectory_path.display()));
     }
     let TrajectoryWriter { file, samples, .. } = writer;
+    if samples.is_none() {
+        remove_stale(&dir, figures::file_names());
+    }
     file.commit()?;
     let report = json!({
         "status": "ok",

@@ -68,6 +68,97 @@ fn a_name_that_is_not_a_plain_file_name_is_refused_and_nothing_is_written() {
     assert!(cwd.join("out/paper-circle/summary.json").is_file());
 }
 
+/// Exit status: 0 success, 1 a recorded run that diverged, 2 bad input or usage (nothing run).
+#[test]
+fn exit_codes_follow_one_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let short = |t: String| t.replace("duration = 60.0", "duration = 0.1");
+    let code = |args: &[&str]| mobman(args, d).status.code();
+    let ok = scenario(d, "ok.toml", short);
+    assert_eq!(code(&["run", "ok.toml", "--no-plots", "--quiet"]), Some(0));
+    let diverging = scenario(d, "div.toml", |t| {
+        format!("{t}\n[solver]\nmethod = \"rk4\"\nstep = 0.002\n")
+    });
+    let out = mobman(&["run", diverging.to_str().unwrap(), "--quiet"], d);
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    scenario(d, "bad.toml", |t| {
+        short(t).replace("mass = 42.0", "mass = -1.0")
+    });
+    scenario(d, "unknown.toml", |t| {
+        format!("{}\nspeed = 1.0\n", short(t))
+    });
+    std::fs::write(d.join("not-toml.toml"), "[[[").unwrap();
+    std::fs::write(d.join("file"), "").unwrap();
+    std::fs::write(d.join("state.json"), r#"{"q": [1, 2], "w": []}"#).unwrap();
+    for args in [
+        &["run", "bad.toml", "--no-plots"][..],
+        &["run", "unknown.toml", "--no-plots"],
+        &["run", "not-toml.toml"],
+        &["run", "no-such-file.toml"],
+        &["run", "ok.toml", "--out", "file/sub"],
+        &["run", "--bogus"],
+        &["bogus"],
+        &["inspect", "--state", "state.json"],
+        &["inspect", "--state", "no-such-state.json"],
+    ] {
+        let out = mobman(args, d);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr(&out));
+        assert!(!stderr(&out).contains("panicked"), "{args:?}");
+    }
+    drop(ok);
+}
+
+/// A setting the simulation would refuse is bad input, refused before the run: no
+/// summary.json saying "diverged".
+#[test]
+fn a_too_fast_controller_is_bad_input_before_the_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scenario(dir.path(), "s.toml", |t| {
+        format!("{t}\n[sensing]\nrate = 1e8\n")
+    });
+    let out = mobman(&["run", path.to_str().unwrap(), "--out", "res"], dir.path());
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("`sensing.rate` = 100000000"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(!dir.path().join("res/summary.json").exists());
+}
+
+/// The last sample is at the duration, where the period does not divide it, and the times are
+/// short decimals.
+#[test]
+fn the_trajectory_ends_at_the_duration_with_decimal_times() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scenario(dir.path(), "s.toml", |t| {
+        format!(
+            "{}\n[output]\nsample_period = 0.3\n",
+            t.replace("duration = 60.0", "duration = 1.0")
+        )
+    });
+    let out = mobman(
+        &[
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            "res",
+            "--quiet",
+            "--no-plots",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let csv = std::fs::read_to_string(dir.path().join("res/trajectory.csv")).unwrap();
+    let times: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(times, ["0.0", "0.3", "0.6", "0.9", "1.0"]);
+}
+
 fn names(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
@@ -75,6 +166,44 @@ fn names(dir: &Path) -> Vec<String> {
         .collect();
     names.sort();
     names
+}
+
+/// A run into the directory of an earlier one leaves only its own files: a diverged run or
+/// one without plots removes the earlier plots; other files stay.
+#[test]
+fn a_run_leaves_no_stale_outputs_of_an_earlier_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let short = scenario(d, "short.toml", |t| {
+        t.replace("duration = 60.0", "duration = 0.2")
+    });
+    let run = |args: &[&str]| {
+        let mut all = vec!["run"];
+        all.extend_from_slice(args);
+        all.extend_from_slice(&["--out", "res", "--quiet"]);
+        mobman(&all, d)
+    };
+    assert!(run(&[short.to_str().unwrap()]).status.success());
+    std::fs::write(d.join("res/notes.txt"), "mine").unwrap();
+    let with_plots = names(&d.join("res"));
+    assert_eq!(with_plots.len(), 15, "{with_plots:?}");
+
+    assert!(
+        run(&[short.to_str().unwrap(), "--no-plots"])
+            .status
+            .success()
+    );
+    assert_eq!(
+        names(&d.join("res")),
+        ["notes.txt", "summary.json", "trajectory.csv"]
+    );
+
+    assert!(run(&[short.to_str().unwrap()]).status.success());
+    let diverging = scenario(d, "div.toml", |t| {
+        format!("{t}\n[solver]\nmethod = \"rk4\"\nstep = 0.002\n")
+    });
+    assert_eq!(run(&[diverging.to_str().unwrap()]).status.code(), Some(1));
+    assert_eq!(names(&d.join("res")), ["notes.txt", "summary.json"]);
 }
 
 /// SIGTERM or SIGINT while the trajectory is being written: the temporary file is removed and
