@@ -374,7 +374,7 @@ fn a_failed_merge_touches_no_input_and_leaves_no_output() {
     let before = snapshot("s2");
     for out in ["s2", "./s2/", "s1/../s2"] {
         let onto = merge(out);
-        assert!(!onto.status.success(), "{out}");
+        assert_eq!(onto.status.code(), Some(2), "bad input exits 2: {out}");
         assert!(
             stderr(&onto).contains("is the input s2"),
             "{}",
@@ -395,7 +395,7 @@ fn a_failed_merge_touches_no_input_and_leaves_no_output() {
     .unwrap();
     let unknown = merge("merged");
     let message = stderr(&unknown);
-    assert!(!unknown.status.success());
+    assert_eq!(unknown.status.code(), Some(2));
     for needle in [
         "s1/results.csv",
         "run 2",
@@ -411,7 +411,7 @@ fn a_failed_merge_touches_no_input_and_leaves_no_output() {
     std::fs::create_dir(&results).unwrap();
     let unreadable = merge("merged");
     let message = stderr(&unreadable);
-    assert!(!unreadable.status.success());
+    assert_eq!(unreadable.status.code(), Some(2));
     assert!(message.contains("cannot read s1/results.csv"), "{message}");
     assert!(!message.contains("cannot write"), "{message}");
     assert!(!dir.path().join("merged").exists());
