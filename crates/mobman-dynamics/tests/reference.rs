@@ -1,4 +1,5 @@
-//! The default robot against independent values from Pinocchio (`../shared/reference`).
+//! The default robot against independent values from Pinocchio (`tests/data`, made by
+//! `benches-baseline/pinocchio_model.py`).
 
 use mobman_dynamics::Robot5R;
 use nalgebra::{DMatrix, SVector};
