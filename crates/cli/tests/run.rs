@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 mod common;
-use common::mobman;
+use common::{mobman, names};
 
 fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
@@ -157,15 +157,6 @@ fn the_trajectory_ends_at_the_duration_with_decimal_times() {
         .map(|l| l.split(',').next().unwrap())
         .collect();
     assert_eq!(times, ["0.0", "0.3", "0.6", "0.9", "1.0"]);
-}
-
-fn names(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    names
 }
 
 /// A run into the directory of an earlier one leaves only its own files: a diverged run or

@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 mod common;
-use common::mobman;
+use common::{mobman, names};
 
 /// A short base scenario and a sweep over it, written into `dir`.
 fn setup(dir: &Path, sweep: &str) -> PathBuf {
@@ -293,14 +293,6 @@ fn a_killed_sweep_keeps_every_finished_run() {
         "the sweep ended before the kill: {status:?}"
     );
 
-    let names = |dir: &Path| -> Vec<String> {
-        let mut names: Vec<String> = std::fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        names
-    };
     assert_eq!(names(&cut), ["results.partial.csv", "sweep.json"]);
     let kept = rows(&std::fs::read_to_string(&partial).unwrap());
     assert!((5..40).contains(&kept.len()), "{} rows", kept.len());

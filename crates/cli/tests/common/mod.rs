@@ -11,3 +11,15 @@ pub fn mobman(args: &[&str], dir: &Path) -> Output {
         .output()
         .unwrap()
 }
+
+/// The names of the entries of `dir`, sorted.
+// Not every test file lists directories; each compiles this module on its own.
+#[allow(dead_code)]
+pub fn names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
