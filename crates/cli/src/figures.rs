@@ -23,8 +23,21 @@ impl Rows {
         self.values.extend_from_slice(row);
     }
 
+    /// The number of rows.
+    pub fn len(&self) -> usize {
+        self.values
+            .len()
+            .checked_div(self.columns.len())
+            .unwrap_or(0)
+    }
+
+    /// Whether there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     /// The column `name` over all rows; empty if there is no such column.
-    fn signal(&self, name: &str) -> Vec<f64> {
+    pub fn signal(&self, name: &str) -> Vec<f64> {
         let Some(k) = self.columns.iter().position(|c| c == name) else {
             return Vec::new();
         };
@@ -35,7 +48,7 @@ impl Rows {
     }
 
     /// The number of arm joints: the columns `q1, q2, ...`.
-    fn joints(&self) -> usize {
+    pub fn joints(&self) -> usize {
         (1..)
             .take_while(|i| self.columns.iter().any(|c| *c == format!("q{i}")))
             .count()

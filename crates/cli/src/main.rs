@@ -8,6 +8,7 @@ macro_rules! say {
     }};
 }
 
+mod animation;
 mod atomic;
 mod figures;
 mod inspect;
@@ -32,16 +33,24 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Simulate one scenario: writes trajectory.csv, summary.json and plots.
+    /// Simulate one scenario: writes trajectory.csv, summary.json, plots and animation.html.
     Run {
         /// Scenario file (TOML); the built-in paper circle when absent.
         scenario: Option<PathBuf>,
         /// Output directory [default: out/SCENARIO_NAME, the scenario's `name`].
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Do not write PNG/SVG plots.
+        /// Do not write PNG/SVG plots nor animation.html.
         #[arg(long)]
         no_plots: bool,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Rebuild animation.html in a run directory from its summary.json and trajectory.csv.
+    Animate {
+        /// The output directory of `mobman run`.
+        dir: PathBuf,
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
@@ -134,6 +143,7 @@ fn run() -> anyhow::Result<bool> {
             out,
             no_plots,
         } => sweep::merge(&dirs, &out, no_plots),
+        Command::Animate { dir, quiet } => animation::animate(&dir, quiet).map(|()| true),
         Command::Inspect { scenario, state } => {
             inspect::run(scenario.as_deref(), &state).map(|()| true)
         }

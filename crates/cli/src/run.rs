@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use serde_json::json;
 
+use crate::animation;
 use crate::atomic::{AtomicFile, write_atomic};
 use crate::figures::{self, Rows};
 use crate::inspect::{in_file, load_scenario};
@@ -20,7 +21,7 @@ pub struct RunOptions<'a> {
     pub scenario: Option<&'a Path>,
     /// Output directory; `out/<scenario name>` when `None`.
     pub out: Option<PathBuf>,
-    /// Skip the PNG/SVG plots.
+    /// Skip the PNG/SVG plots and the animation.
     pub no_plots: bool,
     /// Print nothing but errors.
     pub quiet: bool,
@@ -116,7 +117,10 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         }
         Err(err) => {
             // The outputs of an earlier run must not pass for this one's.
-            remove_stale(&dir, figures::file_names().chain(["trajectory.csv".into()]));
+            remove_stale(
+                &dir,
+                figures::file_names().chain(["trajectory.csv".into(), animation::FILE.into()]),
+            );
             let report = json!({"status": "diverged", "message": err.to_string(), "scenario": scenario_json});
             write_json(&dir.join("summary.json"), &report)?;
             eprintln!("error: scenario {}: {err}", scenario.name);
@@ -133,7 +137,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     }
     let TrajectoryWriter { file, samples, .. } = writer;
     if samples.is_none() {
-        remove_stale(&dir, figures::file_names());
+        remove_stale(&dir, figures::file_names().chain([animation::FILE.into()]));
     }
     file.commit()?;
     let report = json!({
@@ -145,6 +149,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     write_json(&dir.join("summary.json"), &report)?;
     if let Some(samples) = samples {
         figures::write_all(&dir, &samples)?;
+        animation::write(&dir, &scenario, &samples)?;
     }
     if !opts.quiet {
         let m = &summary.metrics;

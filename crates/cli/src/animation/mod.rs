@@ -1,0 +1,200 @@
+//! `animation.html`: the run in 3D, one self-contained file that opens from disk with no
+//! network. The viewer (three.js and our `assets/viewer/src/viewer.js`, bundled by
+//! `assets/viewer/build.sh` and committed, so the Rust build needs no Node) and the run's scene
+//! are inlined into `assets/viewer/template.html`.
+//!
+//! The scene holds, per sample, the platform pose, the wheel angles, the arm's link frames and
+//! the tool point in the platform frame, all computed in Rust from the arm trait; the viewer
+//! places them and draws cylinders between consecutive frames plus each link's primitive
+//! visuals ([`Visual`]), for any number of joints.
+
+mod scene;
+
+use std::path::Path;
+
+use anyhow::{Context, bail};
+use mobman_scenario::Scenario;
+use nalgebra::UnitQuaternion;
+
+use crate::atomic::write_atomic;
+use crate::figures::Rows;
+pub use scene::{ArmDrawing, Origin, Shape, Visual};
+
+/// The file name of the animation in a run directory.
+pub const FILE: &str = "animation.html";
+
+const TEMPLATE: &str = include_str!("../../assets/viewer/template.html");
+const VIEWER: &str = include_str!("../../assets/viewer/dist/viewer.js");
+
+/// How the scenario's arm is drawn: the 5R's gripper box on its last frame, centred half its
+/// length along the last link (its far end is the tool point), and cylinders a little thinner
+/// than the box.
+pub fn drawing(scenario: &Scenario) -> ArmDrawing {
+    let [bx, by, bz] = scenario.arm.gripper_box;
+    ArmDrawing {
+        visuals: vec![Visual {
+            link: 4,
+            shape: Shape::Box { size: [bx, by, bz] },
+            origin: Origin::new([bx / 2.0, 0.0, 0.0], UnitQuaternion::identity()),
+        }],
+        radius: (0.25 * by.min(bz)).clamp(0.005, 0.05),
+    }
+}
+
+/// Escapes text for an HTML element's content.
+fn escape_html(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// The page for scenario `title` showing `scene`.
+pub fn html(title: &str, scene: &serde_json::Value) -> String {
+    // Inside <script>, "</script" would end the element: '<' can only occur in the JSON's
+    // strings, where \u003c means the same.
+    let data = scene.to_string().replace('<', "\\u003c");
+    // One pass over the template: a placeholder's text inside the data is not replaced again.
+    let mut out = String::with_capacity(TEMPLATE.len() + VIEWER.len() + data.len());
+    let mut rest = TEMPLATE;
+    while let Some(start) = rest.find("__") {
+        out.push_str(&rest[..start]);
+        let after = &rest[start..];
+        let (value, len) = if after.starts_with("__TITLE__") {
+            (escape_html(title), "__TITLE__".len())
+        } else if after.starts_with("__DATA__") {
+            (data.clone(), "__DATA__".len())
+        } else if after.starts_with("__VIEWER__") {
+            (VIEWER.to_string(), "__VIEWER__".len())
+        } else {
+            ("__".to_string(), 2)
+        };
+        out.push_str(&value);
+        rest = &after[len..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Writes `dir/animation.html` of `scenario` from its samples `rows`.
+pub fn write(dir: &Path, scenario: &Scenario, rows: &Rows) -> anyhow::Result<()> {
+    let robot = scenario.robot()?;
+    let scene = scene::scene(&scenario.name, &robot, &drawing(scenario), rows)?;
+    let page = html(&scenario.name, &scene);
+    write_atomic(&dir.join(FILE), |out| Ok(out.write_all(page.as_bytes())?))
+}
+
+/// Reads `trajectory.csv` into rows.
+fn read_trajectory(path: &Path) -> anyhow::Result<Rows> {
+    let mut reader = csv::ReaderBuilder::new()
+        .from_path(path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let columns: Vec<String> = reader
+        .headers()
+        .with_context(|| format!("cannot read {}", path.display()))?
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    let mut rows = Rows::new(columns.clone(), 0);
+    let mut row = Vec::with_capacity(columns.len());
+    for (line, record) in reader.records().enumerate() {
+        let record = record.with_context(|| format!("cannot read {}", path.display()))?;
+        row.clear();
+        for (value, name) in record.iter().zip(&columns) {
+            let v: f64 = value.trim().parse().map_err(|_| {
+                anyhow::anyhow!(
+                    "{}: row {}, column `{name}`: `{value}` is not a number",
+                    path.display(),
+                    line + 1
+                )
+            })?;
+            row.push(v);
+        }
+        rows.push(&row);
+    }
+    Ok(rows)
+}
+
+/// `mobman animate DIR`: rebuilds `DIR/animation.html` from the run's `summary.json` (its
+/// scenario) and `trajectory.csv`.
+pub fn animate(dir: &Path, quiet: bool) -> anyhow::Result<()> {
+    if !dir.is_dir() {
+        bail!(
+            "{} is not a run directory (no such directory)",
+            dir.display()
+        );
+    }
+    let summary_path = dir.join("summary.json");
+    let text = std::fs::read_to_string(&summary_path).with_context(|| {
+        format!(
+            "cannot read {} (is {} the output directory of `mobman run`?)",
+            summary_path.display(),
+            dir.display()
+        )
+    })?;
+    let summary: serde_json::Value = serde_json::from_str(&text)
+        .with_context(|| format!("{} is not valid JSON", summary_path.display()))?;
+    match summary.get("status").and_then(|s| s.as_str()) {
+        Some("ok") => {}
+        Some("diverged") => bail!(
+            "{}: the run diverged and left no trajectory to animate",
+            summary_path.display()
+        ),
+        other => bail!(
+            "{}: `status` is {}; it must be \"ok\"",
+            summary_path.display(),
+            other.map_or("missing".into(), |s| format!("\"{s}\""))
+        ),
+    }
+    let scenario_json = summary
+        .get("scenario")
+        .with_context(|| format!("{}: no `scenario`", summary_path.display()))?;
+    let scenario: Scenario = serde_json::from_value(scenario_json.clone())
+        .with_context(|| format!("{}: `scenario` is not a scenario", summary_path.display()))?;
+    scenario
+        .validate()
+        .with_context(|| format!("{}: `scenario`", summary_path.display()))?;
+    let rows = read_trajectory(&dir.join("trajectory.csv"))?;
+    write(dir, &scenario, &rows).with_context(|| format!("run directory {}", dir.display()))?;
+    if !quiet {
+        say!("{}", dir.join(FILE).display());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_page_inlines_data_that_cannot_end_its_script() {
+        let scene = serde_json::json!({"name": "</script><b>", "x": [1.0]});
+        let page = html("a<b & \"c\"", &scene);
+        assert!(page.contains("<title>mobman: a&lt;b &amp; &quot;c&quot;</title>"));
+        let data_start = page.find("id=\"mobman-data\"").unwrap();
+        let data = &page[data_start..];
+        let data = &data[data.find('>').unwrap() + 1..data.find("</script>").unwrap()];
+        let back: serde_json::Value = serde_json::from_str(data).unwrap();
+        assert_eq!(back, scene);
+        // The template's placeholders are all filled, and only once.
+        for placeholder in ["__TITLE__", "__DATA__", "__VIEWER__"] {
+            assert!(!page.contains(placeholder), "{placeholder}");
+        }
+        assert_eq!(page.matches("<script").count(), 2);
+    }
+
+    #[test]
+    fn the_bundle_is_safe_inside_a_script_element() {
+        assert!(!VIEWER.to_ascii_lowercase().contains("</script"));
+        // three.js's MIT licence travels with it.
+        assert!(VIEWER.starts_with("/* mobman viewer, bundling three.js"));
+        assert!(VIEWER.contains("Permission is hereby granted, free of charge"));
+    }
+}

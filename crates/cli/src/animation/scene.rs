@@ -1,0 +1,234 @@
+//! The scene of `animation.html` as JSON: what the viewer draws at every sample, computed here
+//! from the run's samples and the robot, so that the viewer needs no model of its own.
+
+use anyhow::bail;
+use mobman_controllers::wrap_angle;
+use mobman_dynamics::Robot;
+use nalgebra::{SVector, UnitQuaternion, Vector3};
+use rex_model::PlatformParams;
+use serde::Serialize;
+use serde_json::{Value, json};
+
+use crate::figures::Rows;
+
+/// A primitive shape fixed to one link's frame, as URDF `<visual>` elements give them.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Visual {
+    /// Index of the link frame (in [`mobman_dynamics::Arm::link_frames`]) the shape moves with.
+    pub link: usize,
+    /// The shape and its size.
+    #[serde(flatten)]
+    pub shape: Shape,
+    /// The shape's pose in the link's frame.
+    pub origin: Origin,
+}
+
+/// A primitive shape, centred on its origin.
+// The 5R draws only a box; cylinders and spheres are for URDF arms' visuals.
+#[allow(dead_code)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "shape", rename_all = "lowercase")]
+pub enum Shape {
+    /// A box of sides `size` along the origin's x, y, z \[m\].
+    Box {
+        /// Sides \[m\].
+        size: [f64; 3],
+    },
+    /// A cylinder along the origin's z axis (URDF's convention).
+    Cylinder {
+        /// Radius \[m\].
+        radius: f64,
+        /// Length \[m\].
+        length: f64,
+    },
+    /// A sphere.
+    Sphere {
+        /// Radius \[m\].
+        radius: f64,
+    },
+}
+
+/// A pose: translation and rotation as a unit quaternion `[x, y, z, w]` (three.js's order).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Origin {
+    /// Translation \[m\].
+    pub xyz: [f64; 3],
+    /// Rotation `[x, y, z, w]`.
+    pub quat: [f64; 4],
+}
+
+impl Origin {
+    /// The pose with translation `xyz` and rotation `rotation`.
+    pub fn new(xyz: [f64; 3], rotation: UnitQuaternion<f64>) -> Self {
+        let q = rotation.quaternion();
+        Self {
+            xyz,
+            quat: [q.i, q.j, q.k, q.w],
+        }
+    }
+}
+
+/// How an arm is drawn besides the cylinders between its frames: its visuals and the
+/// cylinders' radius.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ArmDrawing {
+    /// Primitive shapes on the links.
+    pub visuals: Vec<Visual>,
+    /// Radius of the cylinders between consecutive link frames \[m\].
+    pub radius: f64,
+}
+
+/// Visual-only numbers are rounded to a micrometre (or 1e-6 of a unit quaternion) to keep the
+/// file small; what the tests compare (times, platform pose, tool point) is written exactly.
+fn visual(v: f64) -> f64 {
+    (v * 1e6).round() / 1e6
+}
+
+fn visual_all(values: &[f64]) -> Vec<f64> {
+    values.iter().map(|&v| visual(v)).collect()
+}
+
+/// The column `name`, or an error naming it.
+fn column(rows: &Rows, name: &str) -> anyhow::Result<Vec<f64>> {
+    let values = rows.signal(name);
+    if values.is_empty() && !rows.is_empty() {
+        bail!("the trajectory has no column `{name}`");
+    }
+    Ok(values)
+}
+
+/// The times at which the desired heading jumps by more than 0.2 rad from one sample to the
+/// next (the square's corners): a smooth path turns far less between two samples.
+pub fn corners(t: &[f64], theta_d: &[f64]) -> Vec<f64> {
+    (1..theta_d.len())
+        .filter(|&i| wrap_angle(theta_d[i] - theta_d[i - 1]).abs() > 0.2)
+        .map(|i| t[i])
+        .collect()
+}
+
+/// The scene of scenario `name` run by `robot`, whose samples are `rows` (the columns of
+/// `trajectory.csv`), with the arm drawn as `drawing` says.
+pub fn scene<const N: usize, const W: usize>(
+    name: &str,
+    robot: &Robot<N, W>,
+    drawing: &ArmDrawing,
+    rows: &Rows,
+) -> anyhow::Result<Value> {
+    let t = column(rows, "t")?;
+    let n = t.len();
+    let joints: Vec<Vec<f64>> = (1..=N)
+        .map(|i| column(rows, &format!("q{i}")))
+        .collect::<anyhow::Result<_>>()?;
+    let arm = robot.arm();
+    let links = arm.link_frames(&SVector::zeros()).len();
+    for v in &drawing.visuals {
+        if v.link >= links {
+            bail!(
+                "a visual is on link {} but the arm has {links} link frames",
+                v.link
+            );
+        }
+    }
+    let mut frames = Vec::with_capacity(7 * links * n);
+    let mut tool: [Vec<f64>; 3] = std::array::from_fn(|_| Vec::with_capacity(n));
+    for i in 0..n {
+        let q = SVector::<f64, N>::from_fn(|k, _| joints[k][i]);
+        let f = arm.link_frames(&q);
+        debug_assert_eq!(f.len(), links);
+        for frame in &f {
+            let p = frame.translation.vector;
+            let r = frame.rotation.quaternion();
+            frames.extend([p.x, p.y, p.z, r.i, r.j, r.k, r.w].map(visual));
+        }
+        let p: Vector3<f64> = arm.tool_point(&q);
+        for (axis, v) in tool.iter_mut().zip(p.iter()) {
+            axis.push(*v);
+        }
+    }
+
+    let x_e = column(rows, "x_e")?;
+    let y_e = column(rows, "y_e")?;
+    let e_q: Vec<Vec<f64>> = (1..=N)
+        .map(|i| column(rows, &format!("e_q{i}")))
+        .collect::<anyhow::Result<_>>()?;
+    let position_error: Vec<f64> = (0..n).map(|i| visual(x_e[i].hypot(y_e[i]))).collect();
+    let joint_error: Vec<f64> = (0..n)
+        .map(|i| visual(e_q.iter().map(|e| e[i] * e[i]).sum::<f64>().sqrt()))
+        .collect();
+    let theta_d = column(rows, "theta_d")?;
+    let marks: Vec<Value> = corners(&t, &theta_d)
+        .into_iter()
+        .map(|t| json!({"t": t, "label": "corner"}))
+        .collect();
+    let p: &PlatformParams = robot.platform().params();
+    let [tool_x, tool_y, tool_z] = tool;
+    Ok(json!({
+        "version": 1,
+        "name": name,
+        "t": t,
+        "platform": {
+            "wheel_radius": p.wheel_radius,
+            "half_width": p.half_width,
+            "front_axle_distance": p.front_axle_distance,
+            "rear_axle_distance": p.rear_axle_distance,
+        },
+        "platform_path": {
+            "x": column(rows, "x")?,
+            "y": column(rows, "y")?,
+            "theta": column(rows, "theta")?,
+        },
+        "wheels": {
+            "phi1": visual_all(&column(rows, "phi1")?),
+            "phi2": visual_all(&column(rows, "phi2")?),
+        },
+        "desired": {
+            "x": visual_all(&column(rows, "x_d")?),
+            "y": visual_all(&column(rows, "y_d")?),
+            "theta": visual_all(&theta_d),
+        },
+        "tool_path": {
+            "x": visual_all(&column(rows, "x_ee")?),
+            "y": visual_all(&column(rows, "y_ee")?),
+            "z": visual_all(&column(rows, "z_ee")?),
+        },
+        "arm": {
+            "links": links,
+            "frames": frames,
+            "tool": {"x": tool_x, "y": tool_y, "z": tool_z},
+            "visuals": drawing.visuals,
+            "radius": drawing.radius,
+        },
+        "overlay": {
+            "position_error": position_error,
+            "heading_error": visual_all(&column(rows, "theta_e")?),
+            "joint_error": joint_error,
+            "u1": visual_all(&column(rows, "u1")?),
+            "u2": visual_all(&column(rows, "u2")?),
+        },
+        "marks": marks,
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    #[test]
+    fn corners_are_heading_jumps_not_smooth_turns() {
+        let t: Vec<f64> = (0..6).map(f64::from).collect();
+        // A smooth turn, a quarter turn left, and a wrap through ±π that is no jump.
+        let theta = [0.0, 0.1, 0.1 + FRAC_PI_2, 3.1, -3.1, -3.05];
+        assert_eq!(corners(&t, &theta), vec![2.0]);
+    }
+
+    #[test]
+    fn origins_keep_three_js_quaternion_order() {
+        let r = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), FRAC_PI_2);
+        let o = Origin::new([1.0, 2.0, 3.0], r);
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        for (a, b) in o.quat.iter().zip([0.0, 0.0, h, h]) {
+            assert!((a - b).abs() < 1e-15);
+        }
+    }
+}
