@@ -36,6 +36,16 @@ impl Rows {
         self.len() == 0
     }
 
+    /// The position of column `name`.
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+
+    /// The rows, in order.
+    pub fn iter(&self) -> impl Iterator<Item = &[f64]> {
+        self.values.chunks_exact(self.columns.len().max(1))
+    }
+
     /// The column `name` over all rows; empty if there is no such column.
     pub fn signal(&self, name: &str) -> Vec<f64> {
         let Some(k) = self.columns.iter().position(|c| c == name) else {

@@ -1,7 +1,7 @@
 //! The scene of `animation.html` as JSON: what the viewer draws at every sample, computed here
 //! from the run's samples and the robot, so that the viewer needs no model of its own.
 
-use anyhow::bail;
+use anyhow::{Context, bail};
 use mobman_controllers::wrap_angle;
 use mobman_dynamics::Robot;
 use nalgebra::{SVector, UnitQuaternion, Vector3};
@@ -88,6 +88,20 @@ fn visual_all(values: &[f64]) -> Vec<f64> {
     values.iter().map(|&v| visual(v)).collect()
 }
 
+/// Numbers shown as text, rounded to 6 significant digits: an error decaying like exp(−λt)
+/// keeps its magnitude (the overlay prints 3).
+fn shown(v: f64) -> f64 {
+    if v.is_finite() {
+        format!("{v:.5e}").parse().unwrap_or(v)
+    } else {
+        v
+    }
+}
+
+fn shown_all(values: &[f64]) -> Vec<f64> {
+    values.iter().map(|&v| shown(v)).collect()
+}
+
 /// The column `name`, or an error naming it.
 fn column(rows: &Rows, name: &str) -> anyhow::Result<Vec<f64>> {
     let values = rows.signal(name);
@@ -116,8 +130,12 @@ pub fn scene<const N: usize, const W: usize>(
 ) -> anyhow::Result<Value> {
     let t = column(rows, "t")?;
     let n = t.len();
-    let joints: Vec<Vec<f64>> = (1..=N)
-        .map(|i| column(rows, &format!("q{i}")))
+    let joints: Vec<usize> = (1..=N)
+        .map(|i| {
+            let name = format!("q{i}");
+            rows.index(&name)
+                .with_context(|| format!("the trajectory has no column `{name}`"))
+        })
         .collect::<anyhow::Result<_>>()?;
     let arm = robot.arm();
     let links = arm.link_frames(&SVector::zeros()).len();
@@ -131,8 +149,8 @@ pub fn scene<const N: usize, const W: usize>(
     }
     let mut frames = Vec::with_capacity(7 * links * n);
     let mut tool: [Vec<f64>; 3] = std::array::from_fn(|_| Vec::with_capacity(n));
-    for i in 0..n {
-        let q = SVector::<f64, N>::from_fn(|k, _| joints[k][i]);
+    for row in rows.iter() {
+        let q = SVector::<f64, N>::from_fn(|k, _| row[joints[k]]);
         let f = arm.link_frames(&q);
         debug_assert_eq!(f.len(), links);
         for frame in &f {
@@ -151,9 +169,9 @@ pub fn scene<const N: usize, const W: usize>(
     let e_q: Vec<Vec<f64>> = (1..=N)
         .map(|i| column(rows, &format!("e_q{i}")))
         .collect::<anyhow::Result<_>>()?;
-    let position_error: Vec<f64> = (0..n).map(|i| visual(x_e[i].hypot(y_e[i]))).collect();
+    let position_error: Vec<f64> = (0..n).map(|i| shown(x_e[i].hypot(y_e[i]))).collect();
     let joint_error: Vec<f64> = (0..n)
-        .map(|i| visual(e_q.iter().map(|e| e[i] * e[i]).sum::<f64>().sqrt()))
+        .map(|i| shown(e_q.iter().map(|e| e[i] * e[i]).sum::<f64>().sqrt()))
         .collect();
     let theta_d = column(rows, "theta_d")?;
     let marks: Vec<Value> = corners(&t, &theta_d)
@@ -200,10 +218,10 @@ pub fn scene<const N: usize, const W: usize>(
         },
         "overlay": {
             "position_error": position_error,
-            "heading_error": visual_all(&column(rows, "theta_e")?),
+            "heading_error": shown_all(&column(rows, "theta_e")?),
             "joint_error": joint_error,
-            "u1": visual_all(&column(rows, "u1")?),
-            "u2": visual_all(&column(rows, "u2")?),
+            "u1": shown_all(&column(rows, "u1")?),
+            "u2": shown_all(&column(rows, "u2")?),
         },
         "marks": marks,
     }))

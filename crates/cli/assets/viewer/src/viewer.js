@@ -66,13 +66,26 @@ topControls.screenSpacePanning = true;
 topControls.enabled = false;
 topControls.update();
 
-// ---- the ground: a grid of 1 m cells over the paths' extent
+// ---- the ground: a grid of 1 m cells over the paths' extent and 10 m beyond, so that the
+// follow camera sees ground behind the robot too. Each cell's side is its own segment: some
+// software rasterizers (SwiftShader) drop a whole line that passes behind the camera.
 {
-  const size = Math.ceil(span / 2) * 2 + 4;
-  const grid = new THREE.GridHelper(size, size, 0x9aa0aa, 0xd0d4da);
-  grid.rotation.x = Math.PI / 2;
-  grid.position.set(Math.round(centre.x), Math.round(centre.y), 0);
-  scene.add(grid);
+  const cells = Math.ceil(span / 2) * 2 + 20;
+  const x0 = Math.round(centre.x) - cells / 2, y0 = Math.round(centre.y) - cells / 2;
+  const minor = [], major = [];
+  for (let k = 0; k <= cells; k++) {
+    const into = (k + x0) % 5 === 0 ? major : minor;
+    const intoY = (k + y0) % 5 === 0 ? major : minor;
+    for (let j = 0; j < cells; j++) {
+      into.push(x0 + k, y0 + j, 0, x0 + k, y0 + j + 1, 0);
+      intoY.push(x0 + j, y0 + k, 0, x0 + j + 1, y0 + k, 0);
+    }
+  }
+  for (const [points, color] of [[minor, 0xd0d4da], [major, 0xa9afb8]]) {
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.Float32BufferAttribute(points, 3));
+    scene.add(new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color })));
+  }
   const axes = new THREE.AxesHelper(1);
   axes.position.z = 0.001;
   scene.add(axes);
@@ -237,11 +250,13 @@ function show(i) {
   toolTrail.geometry.setDrawRange(0, i + 1);
   const o = data.overlay;
   const fmt = (v, digits) => (Number.isFinite(v) ? v.toFixed(digits) : '–');
+  // |e_q| decays exponentially: its magnitude is what is read.
+  const exp = (v) => (Number.isFinite(v) ? v.toExponential(2) : '–');
   overlay.textContent =
     `${data.name}   t = ${fmt(data.t[i], 2)} s of ${fmt(data.t[n - 1], 2)} s\n` +
     `position error  ${fmt(o.position_error[i], 4)} m\n` +
     `heading error   ${fmt(o.heading_error[i], 4)} rad\n` +
-    `|e_q|           ${fmt(o.joint_error[i], 5)} rad\n` +
+    `|e_q|           ${exp(o.joint_error[i])} rad\n` +
     `u1 / u2         ${fmt(o.u1[i], 2)} / ${fmt(o.u2[i], 2)} N·m`;
   slider.value = String(i);
 }
