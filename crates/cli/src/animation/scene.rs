@@ -235,9 +235,9 @@ mod tests {
     #[test]
     fn corners_are_heading_jumps_not_smooth_turns() {
         let t: Vec<f64> = (0..6).map(f64::from).collect();
-        // A smooth turn, a quarter turn left, and a wrap through ±π that is no jump.
-        let theta = [0.0, 0.1, 0.1 + FRAC_PI_2, 3.1, -3.1, -3.05];
-        assert_eq!(corners(&t, &theta), vec![2.0]);
+        // A smooth turn through ±π (no jump), then a quarter turn left at t = 4.
+        let theta = [3.0, 3.1, -3.1, -3.05, -3.05 + FRAC_PI_2, -1.45];
+        assert_eq!(corners(&t, &theta), vec![4.0]);
     }
 
     #[test]
