@@ -25,6 +25,8 @@ pub(super) const MARGIN: u32 = 12;
 const MARGIN_RIGHT: u32 = 30;
 pub(super) const X_LABEL_AREA: u32 = 60;
 const LINE_WIDTH: u32 = 2;
+/// The shortest step of a drawn line, in pixels: the line's width.
+const MIN_STEP_PX: f64 = LINE_WIDTH as f64;
 /// At most this many x tick labels.
 const X_TICKS: usize = 10;
 /// At most this many y tick labels on a full-size plot, and on each of stacked panels.
@@ -297,12 +299,32 @@ fn draw_series<'a, DB: Backend + 'a>(
 }
 
 /// `run` cut into paths that share their end points wherever the path turns back by more than
-/// about 150° on screen (`px` = data units per pixel along x and y).
+/// about 150° on screen (`px` = data units per pixel along x and y). Points closer than
+/// [`MIN_STEP_PX`] to the last one kept are dropped first: the backend rounds to whole pixels,
+/// so the direction of a shorter step is noise, which would cut a straight path into dashes,
+/// or hide a spike two samples wide from the test so that its miter flies off the plot.
 fn split_at_reversals(run: &[(f64, f64)], px: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
     let screen = |a: (f64, f64), b: (f64, f64)| ((b.0 - a.0) / px.0, (b.1 - a.1) / px.1);
-    let mut pieces = vec![vec![run[0]]];
+    let mut kept = vec![run[0]];
+    for &p in &run[1..] {
+        let d = screen(*kept.last().expect("never empty"), p);
+        if d.0.hypot(d.1) >= MIN_STEP_PX {
+            kept.push(p);
+        }
+    }
+    // The run ends where it ends: its last point replaces the kept one too close to it.
+    let end = run[run.len() - 1];
+    if kept[kept.len() - 1] != end {
+        if kept.len() > 1 {
+            let last = kept.len() - 1;
+            kept[last] = end;
+        } else {
+            kept.push(end);
+        }
+    }
+    let mut pieces = vec![vec![kept[0]]];
     let mut last_dir: Option<(f64, f64)> = None;
-    for pair in run.windows(2) {
+    for pair in kept.windows(2) {
         let d = screen(pair[0], pair[1]);
         let len = d.0.hypot(d.1);
         if len < 1e-9 {
@@ -354,5 +376,28 @@ mod tests {
             .map(|i| (i as f64 * 0.1, (i as f64 * 0.1).sin()))
             .collect();
         assert_eq!(split_at_reversals(&smooth, (0.01, 0.01)).len(), 1);
+    }
+
+    /// A spike two samples wide, whose top step is less than a pixel, is cut at its top.
+    #[test]
+    fn a_two_sample_spike_is_cut() {
+        let spike = [(0.0, 0.0), (1.0, 0.0), (1.01, 100.0), (1.02, 99.95), (1.03, 0.0)];
+        let pieces = split_at_reversals(&spike, (0.01, 0.1));
+        assert_eq!(pieces.len(), 2, "{pieces:?}");
+        assert!(pieces[0].last().unwrap().1 > 99.0);
+        assert_eq!(pieces[0].last(), pieces[1].first());
+    }
+
+    /// A straight path of sub-pixel steps with sub-pixel jitter across it stays one piece and
+    /// keeps its end points.
+    #[test]
+    fn a_straight_path_of_tiny_noisy_steps_is_not_cut() {
+        let path: Vec<(f64, f64)> = (0..1000)
+            .map(|i| (10.0 + 1e-4 * f64::from(i % 3) - 1e-4, 0.001 * f64::from(i)))
+            .collect();
+        let pieces = split_at_reversals(&path, (0.02, 0.02));
+        assert_eq!(pieces.len(), 1);
+        assert_eq!(pieces[0][0], path[0]);
+        assert_eq!(pieces[0].last(), path.last());
     }
 }
