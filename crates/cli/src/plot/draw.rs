@@ -286,6 +286,13 @@ fn draw_series<'a, DB: Backend + 'a>(
             );
             let pieces: Vec<Vec<(f64, f64)>> =
                 lines.flat_map(|r| split_at_reversals(r, px)).collect();
+            if rasterized::<DB>() {
+                // plotters fills a thick bitmap line as one polygon, and leaves a long, nearly
+                // vertical one hollow and broken into dashes (the square's x = 10 side); a thin
+                // line, drawn pixel by pixel, fills it. The SVG's strokes need no help.
+                let thin = color.stroke_width(1);
+                chart.draw_series(pieces.iter().map(|r| PathElement::new(r.clone(), thin)))?;
+            }
             let anno = chart.draw_series(pieces.into_iter().map(|r| PathElement::new(r, style)))?;
             if !s.label.is_empty() {
                 anno.label(s.label)
@@ -296,6 +303,11 @@ fn draw_series<'a, DB: Backend + 'a>(
         chart.draw_series(singles.map(|r| Circle::new(r[0], 3, color.filled())))?;
     }
     Ok(())
+}
+
+/// Whether `DB` draws pixels (the PNG) rather than vector strokes (the SVG).
+fn rasterized<DB>() -> bool {
+    std::any::type_name::<DB>().contains("BitMapBackend")
 }
 
 /// `run` cut into paths that share their end points wherever the path turns back by more than
