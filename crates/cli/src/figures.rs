@@ -1,5 +1,6 @@
 //! The figures of one run (the paper's Figs. 5-8 and the signals behind them).
 
+use std::ops::Range;
 use std::path::Path;
 
 use crate::plot::{self, LineChart, Panel, Panels, Series};
@@ -74,10 +75,19 @@ fn solid<'a>(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Series<'a> {
     }
 }
 
+fn dashed<'a>(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Series<'a> {
+    Series {
+        dashed: true,
+        ..solid(label, x, y)
+    }
+}
+
 /// The figures [`write_all`] writes, each as `<stem>.png` and `<stem>.svg`.
-pub const STEMS: [&str; 6] = [
+pub const STEMS: [&str; 8] = [
     "path",
+    "joint_angles",
     "joint_errors",
+    "errors_log",
     "platform_errors",
     "torques",
     "eta3",
@@ -91,8 +101,44 @@ pub fn file_names() -> impl Iterator<Item = String> {
         .flat_map(|stem| ["png", "svg"].map(|ext| format!("{stem}.{ext}")))
 }
 
-/// Writes every figure of a run into `dir` as PNG and SVG.
-pub fn write_all(dir: &Path, rows: &Rows) -> anyhow::Result<()> {
+/// The start of the run's samples that set the torque plots' y range: the first 1 % of the
+/// run (at least its first sample) is left out, where the controller answers the initial error
+/// with a spike that would flatten everything after it.
+fn settled(t: &[f64]) -> usize {
+    let (Some(first), Some(last)) = (t.first(), t.last()) else {
+        return 0;
+    };
+    let from = first + 0.01 * (last - first);
+    t.iter().position(|&v| v > from).unwrap_or(t.len()).max(1)
+}
+
+/// The y range of `signals` set by their samples from index `from` on, and whether an earlier
+/// sample lies beyond it.
+fn range_from(from: usize, signals: &[&[f64]]) -> (Range<f64>, bool) {
+    let later = signals.iter().flat_map(|s| s.iter().skip(from)).copied();
+    let (lo, hi) = later
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if lo > hi {
+        return (-1.0..1.0, false);
+    }
+    let pad = 0.05
+        * (hi - lo)
+            .max(1e-12 * lo.abs().max(hi.abs()))
+            .max(f64::MIN_POSITIVE);
+    let range = lo - pad..hi + pad;
+    let off = signals
+        .iter()
+        .flat_map(|s| s.iter().take(from))
+        .any(|v| v.is_finite() && !range.contains(v));
+    (range, off)
+}
+
+/// Writes every figure of the run of scenario `name` into `dir` as PNG and SVG.
+pub fn write_all(dir: &Path, name: &str, rows: &Rows) -> anyhow::Result<()> {
+    let title = |what: &str| format!("{name}: {what}");
     let t = rows.signal("t");
     let (x, y) = (rows.signal("x"), rows.signal("y"));
     let (x_d, y_d) = (rows.signal("x_d"), rows.signal("y_d"));
@@ -101,36 +147,61 @@ pub fn write_all(dir: &Path, rows: &Rows) -> anyhow::Result<()> {
         dir,
         "path",
         &LineChart {
-            title: "Platform path (paper Figs. 5, 7)",
+            title: &title("platform path (paper Figs. 5, 7)"),
             x_label: "x [m]",
             y_label: "y [m]",
-            series: vec![
-                solid("platform", &x, &y),
-                Series {
-                    label: "desired",
-                    x: &x_d,
-                    y: &y_d,
-                    dashed: true,
-                },
-            ],
+            series: vec![solid("platform", &x, &y), dashed("desired", &x_d, &y_d)],
             equal_aspect: true,
+            log_y: false,
         },
     )?;
 
+    let q: Vec<Vec<f64>> = (1..=joints)
+        .map(|i| rows.signal(&format!("q{i}")))
+        .collect();
     let e_q: Vec<Vec<f64>> = (1..=joints)
         .map(|i| rows.signal(&format!("e_q{i}")))
         .collect();
+    // e_q = q − q_rd (docs/model.md, Controllers: Slotine-Li), so the reference is q − e_q.
+    let q_ref: Vec<Vec<f64>> = q
+        .iter()
+        .zip(&e_q)
+        .map(|(q, e)| q.iter().zip(e).map(|(q, e)| q - e).collect())
+        .collect();
+    let angle_labels: Vec<String> = (1..=joints).map(|i| format!("q{i} [rad]")).collect();
+    plot::panels(
+        dir,
+        "joint_angles",
+        &Panels {
+            title: &title("joint angles and their references"),
+            x_label: "t [s]",
+            panels: (0..joints)
+                .map(|i| Panel {
+                    y_label: &angle_labels[i],
+                    // One legend, in the last panel: a legend in every panel hides data.
+                    series: if i + 1 == joints {
+                        vec![solid("q", &t, &q[i]), dashed("reference", &t, &q_ref[i])]
+                    } else {
+                        vec![solid("", &t, &q[i]), dashed("", &t, &q_ref[i])]
+                    },
+                    y_range: None,
+                })
+                .collect(),
+        },
+    )?;
+
     let labels: Vec<String> = (1..=joints).map(|i| format!("e_q{i} [rad]")).collect();
     plot::panels(
         dir,
         "joint_errors",
         &Panels {
-            title: "Joint errors (paper Figs. 6, 8)",
+            title: &title("joint errors (paper Figs. 6, 8)"),
             x_label: "t [s]",
             panels: (0..joints)
                 .map(|i| Panel {
                     y_label: &labels[i],
                     series: vec![solid("", &t, &e_q[i])],
+                    y_range: None,
                 })
                 .collect(),
         },
@@ -140,11 +211,35 @@ pub fn write_all(dir: &Path, rows: &Rows) -> anyhow::Result<()> {
         .iter()
         .map(|name| rows.signal(name))
         .collect();
+    let joint_norm: Vec<f64> = (0..t.len())
+        .map(|k| e_q.iter().map(|e| e[k] * e[k]).sum::<f64>().sqrt())
+        .collect();
+    let position: Vec<f64> = errors[0]
+        .iter()
+        .zip(&errors[1])
+        .map(|(a, b)| a.hypot(*b))
+        .collect();
+    plot::line_chart(
+        dir,
+        "errors_log",
+        &LineChart {
+            title: &title("|e_q| and position error (a line where they decay like exp(−λt))"),
+            x_label: "t [s]",
+            y_label: "|e_q| [rad], position error [m]",
+            series: vec![
+                solid("|e_q| [rad]", &t, &joint_norm),
+                solid("position error [m]", &t, &position),
+            ],
+            equal_aspect: false,
+            log_y: true,
+        },
+    )?;
+
     plot::panels(
         dir,
         "platform_errors",
         &Panels {
-            title: "Platform errors in the platform frame",
+            title: &title("platform errors in the platform frame"),
             x_label: "t [s]",
             panels: ["x_e [m]", "y_e [m]", "θ_e [rad]"]
                 .iter()
@@ -152,6 +247,7 @@ pub fn write_all(dir: &Path, rows: &Rows) -> anyhow::Result<()> {
                 .map(|(label, e)| Panel {
                     y_label: label,
                     series: vec![solid("", &t, e)],
+                    y_range: None,
                 })
                 .collect(),
         },
@@ -165,11 +261,23 @@ pub fn write_all(dir: &Path, rows: &Rows) -> anyhow::Result<()> {
         .map(|i| rows.signal(&format!("tau{i}")))
         .collect();
     let tau_labels: Vec<String> = (1..=joints).map(|i| format!("τ{i}")).collect();
+    let from = settled(&t);
+    let (side_range, side_off) = range_from(from, &[&u[0], &u[1]]);
+    let tau_refs: Vec<&[f64]> = tau.iter().map(Vec::as_slice).collect();
+    let (tau_range, tau_off) = range_from(from, &tau_refs);
+    let start = t.get(from).copied().unwrap_or(0.0);
+    let torques_title = if side_off || tau_off {
+        title(&format!(
+            "side and joint torques (t < {start:.2} s off scale)"
+        ))
+    } else {
+        title("side and joint torques")
+    };
     plot::panels(
         dir,
         "torques",
         &Panels {
-            title: "Side torques and joint torques",
+            title: &torques_title,
             x_label: "t [s]",
             panels: vec![
                 Panel {
@@ -178,12 +286,14 @@ pub fn write_all(dir: &Path, rows: &Rows) -> anyhow::Result<()> {
                         solid("u1 (left)", &t, &u[0]),
                         solid("u2 (right)", &t, &u[1]),
                     ],
+                    y_range: Some(side_range),
                 },
                 Panel {
                     y_label: "joint torque [N·m]",
                     series: (0..joints)
                         .map(|i| solid(&tau_labels[i], &t, &tau[i]))
                         .collect(),
+                    y_range: Some(tau_range),
                 },
             ],
         },
@@ -194,34 +304,32 @@ pub fn write_all(dir: &Path, rows: &Rows) -> anyhow::Result<()> {
     let eta3r = rows.signal("eta3r");
     let mut series = vec![solid("η3", &t, &eta3)];
     if !eta3r.is_empty() {
-        series.push(Series {
-            label: "η3r",
-            x: &t,
-            y: &eta3r,
-            dashed: true,
-        });
+        series.push(dashed("η3r", &t, &eta3r));
     }
     plot::line_chart(
         dir,
         "eta3",
         &LineChart {
-            title: "Lateral velocity η3 and its reference η3r",
+            title: &title("lateral velocity η3 and its reference η3r"),
             x_label: "t [s]",
             y_label: "η3 [m/s]",
             series,
             equal_aspect: false,
+            log_y: false,
         },
     )?;
 
+    // u3 is a force along B3 = (sin θ, −cos θ, 0, …), a unit vector in the plane.
     plot::line_chart(
         dir,
         "factitious_force",
         &LineChart {
-            title: "Factitious input u3 (must stay zero)",
+            title: &title("factitious input u3 (must stay zero)"),
             x_label: "t [s]",
-            y_label: "u3",
+            y_label: "u3 [N]",
             series: vec![solid("u3", &t, &u[2])],
             equal_aspect: false,
+            log_y: false,
         },
     )
 }
@@ -240,7 +348,7 @@ mod tests {
             let row: Vec<f64> = (0..columns.len()).map(|i| t * i as f64).collect();
             rows.push(&row);
         }
-        write_all(dir.path(), &rows).unwrap();
+        write_all(dir.path(), "test", &rows).unwrap();
         let mut written: Vec<String> = std::fs::read_dir(dir.path())
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -249,5 +357,23 @@ mod tests {
         let mut expected: Vec<String> = file_names().collect();
         expected.sort();
         assert_eq!(written, expected);
+    }
+
+    /// The first 1 % of the run does not set the range, and is said to be off scale only if
+    /// it lies beyond the rest.
+    #[test]
+    fn a_spike_at_the_start_is_off_scale() {
+        let t: Vec<f64> = (0..=200).map(|i| f64::from(i) * 0.5).collect();
+        assert_eq!(settled(&t), 3, "t = 1.5 s is the first sample after 1 s");
+        assert_eq!(settled(&[0.0]), 1);
+        assert_eq!(settled(&[]), 0);
+        let spike = [400.0, 1.0, -1.0, 0.5];
+        let (range, off) = range_from(1, &[&spike, &[0.0, 2.0, 0.0, 0.0]]);
+        assert!(off);
+        assert!((range.start + 1.15).abs() < 1e-12 && (range.end - 2.15).abs() < 1e-12);
+        let (_, off) = range_from(1, &[&[0.5, 1.0, -1.0]]);
+        assert!(!off);
+        let (range, off) = range_from(1, &[&[3.0, 3.0]]);
+        assert!(!off && range.contains(&3.0));
     }
 }

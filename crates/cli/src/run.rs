@@ -148,7 +148,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     });
     write_json(&dir.join("summary.json"), &report)?;
     if let Some(samples) = samples {
-        figures::write_all(&dir, &samples)?;
+        figures::write_all(&dir, &scenario.name, &samples)?;
         animation::write(&dir, &scenario, &samples)?;
     }
     if !opts.quiet {

@@ -78,6 +78,8 @@ pub(super) struct Axis<'s> {
     /// The range shown, in units of `10^exponent`.
     pub(super) range: Range<f64>,
     pub(super) exponent: i32,
+    /// A log axis: `range` is in decades (log10 of the data), labelled as powers of ten.
+    pub(super) log: bool,
 }
 
 impl<'s> Axis<'s> {
@@ -93,11 +95,41 @@ impl<'s> Axis<'s> {
             label,
             range: range.start / unit..range.end / unit,
             exponent,
+            log: false,
+        }
+    }
+
+    /// A log axis over `decades` (log10 of the data).
+    pub(super) fn log(label: &'s str, decades: Range<f64>) -> Axis<'s> {
+        Axis {
+            label,
+            range: decades,
+            exponent: 0,
+            log: true,
+        }
+    }
+
+    /// The label of the tick at `v` (plot units), `format` giving that of a linear axis.
+    pub(super) fn tick_label(&self, format: TickFormat, v: f64) -> String {
+        if !self.log {
+            format.label(v)
+        } else if (v - v.round()).abs() < 1e-6 {
+            format!("1e{}", v.round())
+        } else {
+            format!("{:.1e}", 10f64.powf(v))
         }
     }
 
     fn scale(&self, v: f64) -> f64 {
         v / 10f64.powi(self.exponent)
+    }
+
+    /// `values` in decades for a log axis: NaN (a break in the line) where not positive.
+    pub(super) fn decades(values: &[f64]) -> Vec<f64> {
+        values
+            .iter()
+            .map(|&v| if v > 0.0 { v.log10() } else { f64::NAN })
+            .collect()
     }
 
     /// The power of ten the labels are divided by, as MATLAB shows it (`×10⁻⁵`).
@@ -235,6 +267,19 @@ mod tests {
             Some("×10⁶")
         );
         assert_eq!(Axis::new("x", -1.0..1.0).multiplier(), None);
+    }
+
+    #[test]
+    fn log_axes_label_decades_and_break_at_non_positive_values() {
+        let axis = Axis::log("e", -8.0..0.0);
+        let format = TickFormat::new(&axis.range, 5);
+        assert_eq!(axis.tick_label(format, -6.0), "1e-6");
+        assert_eq!(axis.tick_label(format, 0.0), "1e0");
+        assert_eq!(axis.tick_label(format, 2f64.log10()), "2.0e0");
+        let d = Axis::decades(&[100.0, 0.0, -1.0, 1e-3]);
+        assert_eq!(d[0], 2.0);
+        assert!(d[1].is_nan() && d[2].is_nan());
+        assert!((d[3] + 3.0).abs() < 1e-12);
     }
 
     #[test]

@@ -67,10 +67,22 @@ pub(super) fn titled<DB: Backend>(
 impl Figure for LineChart<'_> {
     fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let area = titled(root, self.title)?;
-        let mut paths: Vec<_> = self.series.iter().map(|s| finite_runs(s.x, s.y)).collect();
+        let mut paths: Vec<_> = self
+            .series
+            .iter()
+            .map(|s| {
+                if self.log_y {
+                    finite_runs(s.x, &Axis::decades(s.y))
+                } else {
+                    finite_runs(s.x, s.y)
+                }
+            })
+            .collect();
         let x = padded_range(paths.iter().flatten().flatten().map(|p| p.0));
         let y = padded_range(paths.iter().flatten().flatten().map(|p| p.1));
-        let (x, y) = if self.equal_aspect {
+        let (x, y) = if self.log_y {
+            (Axis::new(self.x_label, x), Axis::log(self.y_label, y))
+        } else if self.equal_aspect {
             // Tick labels of the unwidened y range estimate the width of the plot.
             let y_area = y_label_area(&area, &[&Axis::new("", y.clone())], Y_TICKS)?;
             let (w, h) = area.dim_in_pixel();
@@ -109,6 +121,7 @@ impl Figure for Panels<'_> {
         let empty = [Panel {
             y_label: "",
             series: Vec::new(),
+            y_range: None,
         }];
         let panels = if self.panels.is_empty() {
             &empty[..]
@@ -129,7 +142,10 @@ impl Figure for Panels<'_> {
             .enumerate()
             .map(|(k, (panel, runs))| {
                 let bottom = k + 1 == panels.len();
-                let y = padded_range(runs.iter().flatten().flatten().map(|p| p.1));
+                let y = panel
+                    .y_range
+                    .clone()
+                    .unwrap_or_else(|| padded_range(runs.iter().flatten().flatten().map(|p| p.1)));
                 let x = Axis {
                     label: if bottom { x.label } else { "" },
                     ..x.clone()
@@ -141,7 +157,13 @@ impl Figure for Panels<'_> {
                 }
             })
             .collect();
-        for (axes, runs) in all_axes.iter().zip(&mut paths) {
+        for ((axes, runs), panel) in all_axes.iter().zip(&mut paths).zip(panels) {
+            if let Some(r) = &panel.y_range {
+                // Off scale is drawn at the edge, inside the plot.
+                for p in runs.iter_mut().flatten().flatten() {
+                    p.1 = p.1.clamp(r.start, r.end);
+                }
+            }
             axes.rescale(runs.iter_mut().flatten().flatten());
         }
         // One width for all y label areas keeps the panels aligned.
@@ -225,8 +247,8 @@ pub(super) fn build_axes<'a, DB: Backend>(
         .configure_mesh()
         .x_labels(X_TICKS)
         .y_labels(y_ticks)
-        .x_label_formatter(&|v| x_format.label(*v))
-        .y_label_formatter(&|v| y_format.label(*v))
+        .x_label_formatter(&|v| axes.x.tick_label(x_format, *v))
+        .y_label_formatter(&|v| axes.y.tick_label(y_format, *v))
         .x_desc(axes.x.label)
         .y_desc(axes.y.label)
         .label_style((FONT, TICK_PX))
@@ -367,7 +389,8 @@ pub(super) fn y_label_area<DB: Backend>(
     for axis in axes {
         let format = TickFormat::new(&axis.range, ticks);
         for v in RangedCoordf64::from(axis.range.clone()).key_points(ticks) {
-            widest = widest.max(area.estimate_text_size(&format.label(v), &style)?.0);
+            let label = axis.tick_label(format, v);
+            widest = widest.max(area.estimate_text_size(&label, &style)?.0);
         }
     }
     Ok(widest + AXIS_PX + 22)
@@ -393,7 +416,13 @@ mod tests {
     /// A spike two samples wide, whose top step is less than a pixel, is cut at its top.
     #[test]
     fn a_two_sample_spike_is_cut() {
-        let spike = [(0.0, 0.0), (1.0, 0.0), (1.01, 100.0), (1.02, 99.95), (1.03, 0.0)];
+        let spike = [
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (1.01, 100.0),
+            (1.02, 99.95),
+            (1.03, 0.0),
+        ];
         let pieces = split_at_reversals(&spike, (0.01, 0.1));
         assert_eq!(pieces.len(), 2, "{pieces:?}");
         assert!(pieces[0].last().unwrap().1 > 99.0);

@@ -45,6 +45,8 @@ pub struct LineChart<'a> {
     pub series: Vec<Series<'a>>,
     /// Same scale on both axes, for paths in the plane.
     pub equal_aspect: bool,
+    /// A log y axis (values that are not positive break the line); ignores `equal_aspect`.
+    pub log_y: bool,
 }
 
 /// One panel of a [`Panels`] figure.
@@ -53,6 +55,8 @@ pub struct Panel<'a> {
     pub y_label: &'a str,
     /// The curves of this panel, coloured in order from the palette.
     pub series: Vec<Series<'a>>,
+    /// The y range shown, instead of the data's; what lies beyond is drawn at the edge.
+    pub y_range: Option<std::ops::Range<f64>>,
 }
 
 /// Panels stacked top to bottom sharing one x axis, e.g. the five joint errors.
@@ -205,6 +209,7 @@ mod tests {
             y_label: "q [rad]",
             series,
             equal_aspect: false,
+            log_y: false,
         }
     }
 
@@ -287,6 +292,7 @@ mod tests {
         let panel = |j: usize| Panel {
             y_label: "e [rad]",
             series: vec![series("e", &t, &e[j])],
+            y_range: None,
         };
         let five = Panels {
             title: "Errors",
@@ -300,10 +306,12 @@ mod tests {
             Panel {
                 y_label: "empty",
                 series: Vec::new(),
+                y_range: Some(-1.0..1.0),
             },
             Panel {
                 y_label: "point",
                 series: vec![series("", &[1.0], &[f64::NAN])],
+                y_range: None,
             },
         ];
         panels(

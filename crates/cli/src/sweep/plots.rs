@@ -131,6 +131,7 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
             y_label: METRIC_LABEL,
             series,
             equal_aspect: false,
+            log_y: false,
         };
         plot::line_chart(dir, "sweep", &chart)?;
     }
