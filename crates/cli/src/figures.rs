@@ -104,7 +104,7 @@ pub fn file_names() -> impl Iterator<Item = String> {
 /// The start of the run's samples that set the torque plots' y range: the first 1 % of the
 /// run (at least its first sample) is left out, where the controller answers the initial error
 /// with a spike that would flatten everything after it.
-fn settled(t: &[f64]) -> usize {
+pub fn settled(t: &[f64]) -> usize {
     let (Some(first), Some(last)) = (t.first(), t.last()) else {
         return 0;
     };
@@ -114,7 +114,7 @@ fn settled(t: &[f64]) -> usize {
 
 /// The y range of `signals` set by their samples from index `from` on, and whether an earlier
 /// sample lies beyond it.
-fn range_from(from: usize, signals: &[&[f64]]) -> (Range<f64>, bool) {
+pub fn range_from(from: usize, signals: &[&[f64]]) -> (Range<f64>, bool) {
     let later = signals.iter().flat_map(|s| s.iter().skip(from)).copied();
     let (lo, hi) = later
         .filter(|v| v.is_finite())

@@ -10,12 +10,14 @@ macro_rules! say {
 
 mod animation;
 mod atomic;
+mod compare;
 mod figures;
 mod inspect;
 mod plot;
 mod progress;
 mod report;
 mod run;
+mod rundir;
 mod sweep;
 
 use std::path::PathBuf;
@@ -51,6 +53,18 @@ enum Command {
     Animate {
         /// The output directory of `mobman run`.
         dir: PathBuf,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Overlay two or more runs: paths, errors and torques, named by their scenarios.
+    Compare {
+        /// The output directories of `mobman run`.
+        #[arg(required = true, num_args = 2..)]
+        dirs: Vec<PathBuf>,
+        /// Output directory.
+        #[arg(long, default_value = "out/compare")]
+        out: PathBuf,
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
@@ -144,6 +158,7 @@ fn run() -> anyhow::Result<bool> {
             no_plots,
         } => sweep::merge(&dirs, &out, no_plots),
         Command::Animate { dir, quiet } => animation::animate(&dir, quiet).map(|()| true),
+        Command::Compare { dirs, out, quiet } => compare::run(&dirs, &out, quiet).map(|()| true),
         Command::Inspect { scenario, state } => {
             inspect::run(scenario.as_deref(), &state).map(|()| true)
         }

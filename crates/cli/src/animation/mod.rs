@@ -12,12 +12,13 @@ mod scene;
 
 use std::path::Path;
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use mobman_scenario::Scenario;
 use nalgebra::UnitQuaternion;
 
 use crate::atomic::write_atomic;
 use crate::figures::Rows;
+use crate::rundir::RunDir;
 pub use scene::{ArmDrawing, Origin, Shape, Visual};
 
 /// The file name of the animation in a run directory.
@@ -91,78 +92,12 @@ pub fn write(dir: &Path, scenario: &Scenario, rows: &Rows) -> anyhow::Result<()>
     write_atomic(&dir.join(FILE), |out| Ok(out.write_all(page.as_bytes())?))
 }
 
-/// Reads `trajectory.csv` into rows.
-fn read_trajectory(path: &Path) -> anyhow::Result<Rows> {
-    let mut reader = csv::ReaderBuilder::new()
-        .from_path(path)
-        .with_context(|| format!("cannot read {}", path.display()))?;
-    let columns: Vec<String> = reader
-        .headers()
-        .with_context(|| format!("cannot read {}", path.display()))?
-        .iter()
-        .map(str::to_owned)
-        .collect();
-    let mut rows = Rows::new(columns.clone(), 0);
-    let mut row = Vec::with_capacity(columns.len());
-    for (line, record) in reader.records().enumerate() {
-        let record = record.with_context(|| format!("cannot read {}", path.display()))?;
-        row.clear();
-        for (value, name) in record.iter().zip(&columns) {
-            let v: f64 = value.trim().parse().map_err(|_| {
-                anyhow::anyhow!(
-                    "{}: row {}, column `{name}`: `{value}` is not a number",
-                    path.display(),
-                    line + 1
-                )
-            })?;
-            row.push(v);
-        }
-        rows.push(&row);
-    }
-    Ok(rows)
-}
-
 /// `mobman animate DIR`: rebuilds `DIR/animation.html` from the run's `summary.json` (its
 /// scenario) and `trajectory.csv`.
 pub fn animate(dir: &Path, quiet: bool) -> anyhow::Result<()> {
-    if !dir.is_dir() {
-        bail!(
-            "{} is not a run directory (no such directory)",
-            dir.display()
-        );
-    }
-    let summary_path = dir.join("summary.json");
-    let text = std::fs::read_to_string(&summary_path).with_context(|| {
-        format!(
-            "cannot read {} (is {} the output directory of `mobman run`?)",
-            summary_path.display(),
-            dir.display()
-        )
-    })?;
-    let summary: serde_json::Value = serde_json::from_str(&text)
-        .with_context(|| format!("{} is not valid JSON", summary_path.display()))?;
-    match summary.get("status").and_then(|s| s.as_str()) {
-        Some("ok") => {}
-        Some("diverged") => bail!(
-            "{}: the run diverged and left no trajectory to animate",
-            summary_path.display()
-        ),
-        other => bail!(
-            "{}: `status` is {}; it must be \"ok\"",
-            summary_path.display(),
-            other.map_or("missing".into(), |s| format!("\"{s}\""))
-        ),
-    }
-    let scenario_json = summary
-        .get("scenario")
-        .with_context(|| format!("{}: no `scenario`", summary_path.display()))?;
-    let scenario: Scenario = serde_json::from_value(scenario_json.clone())
-        .with_context(|| format!("{}: `scenario` is not a scenario", summary_path.display()))?;
-    scenario
-        .validate()
-        .with_context(|| format!("{}: `scenario`", summary_path.display()))?;
-    let rows = read_trajectory(&dir.join("trajectory.csv"))?;
-    write(dir, &scenario, &rows).with_context(|| format!("run directory {}", dir.display()))?;
+    let run = RunDir::load(dir)?;
+    write(dir, &run.scenario, &run.rows)
+        .with_context(|| format!("run directory {}", dir.display()))?;
     if !quiet {
         say!("{}", dir.join(FILE).display());
     }

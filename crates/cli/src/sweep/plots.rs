@@ -172,7 +172,16 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
                     .collect()
             })
             .collect();
-        let title = format!("RMS position error over {} × {}", keys[1], keys[0]);
+        // With random keys, each cell averages its draws: say over how many.
+        let draws = sum.iter().flatten().map(|c| c.1).max().unwrap_or(0);
+        let title = if m.random_keys.is_empty() {
+            format!("RMS position error over {} × {}", keys[1], keys[0])
+        } else {
+            format!(
+                "RMS position error over {} × {}, mean over {draws} draws",
+                keys[1], keys[0]
+            )
+        };
         let map = Heatmap {
             title: &title,
             x_label: &x.label,

@@ -1,0 +1,193 @@
+//! `mobman compare DIR1 DIR2 ...`: two or more runs overlaid (paths, errors, torques), each
+//! named by its scenario in the legends.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+
+use crate::figures::{Rows, range_from, settled};
+use crate::plot::{self, LineChart, Panel, Panels, Series};
+use crate::rundir::RunDir;
+
+/// What is compared of one run.
+struct Signals {
+    t: Vec<f64>,
+    x: Vec<f64>,
+    y: Vec<f64>,
+    x_d: Vec<f64>,
+    y_d: Vec<f64>,
+    position: Vec<f64>,
+    joints: Vec<f64>,
+    u1: Vec<f64>,
+    u2: Vec<f64>,
+    tau: Vec<f64>,
+}
+
+impl Signals {
+    fn of(rows: &Rows) -> Self {
+        let e = |name: &str| rows.signal(name);
+        let (x_e, y_e) = (e("x_e"), e("y_e"));
+        let n = rows.joints();
+        let norm = |prefix: &str| -> Vec<f64> {
+            let columns: Vec<Vec<f64>> = (1..=n).map(|i| e(&format!("{prefix}{i}"))).collect();
+            (0..rows.len())
+                .map(|k| columns.iter().map(|c| c[k] * c[k]).sum::<f64>().sqrt())
+                .collect()
+        };
+        Self {
+            t: e("t"),
+            x: e("x"),
+            y: e("y"),
+            x_d: e("x_d"),
+            y_d: e("y_d"),
+            position: x_e.iter().zip(&y_e).map(|(a, b)| a.hypot(*b)).collect(),
+            joints: norm("e_q"),
+            u1: e("u1"),
+            u2: e("u2"),
+            tau: norm("tau"),
+        }
+    }
+}
+
+fn line<'a>(label: &'a str, x: &'a [f64], y: &'a [f64], dashed: bool) -> Series<'a> {
+    Series {
+        label,
+        x,
+        y,
+        dashed,
+    }
+}
+
+/// The legend names: the scenarios' names, with the directory where two runs share one.
+fn names(runs: &[(PathBuf, RunDir)]) -> Vec<String> {
+    runs.iter()
+        .map(|(dir, run)| {
+            let name = &run.scenario.name;
+            let shared = runs
+                .iter()
+                .filter(|(_, r)| r.scenario.name == *name)
+                .count()
+                > 1;
+            if shared {
+                format!("{name} ({})", dir.display())
+            } else {
+                name.clone()
+            }
+        })
+        .collect()
+}
+
+/// Runs `mobman compare`: reads every run directory in `dirs`, writes the overlays into `out`.
+pub fn run(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
+    if dirs.len() < 2 {
+        bail!(
+            "compare needs at least two run directories, got {}",
+            dirs.len()
+        );
+    }
+    let runs: Vec<(PathBuf, RunDir)> = dirs
+        .iter()
+        .map(|d| Ok((d.clone(), RunDir::load(d)?)))
+        .collect::<anyhow::Result<_>>()?;
+    let names = names(&runs);
+    let signals: Vec<Signals> = runs.iter().map(|(_, r)| Signals::of(&r.rows)).collect();
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("cannot create output directory {}", out.display()))?;
+    let title = names.join(" vs ");
+
+    // The desired paths once each: runs of one trajectory share theirs.
+    let mut series: Vec<Series> = Vec::new();
+    for (name, s) in names.iter().zip(&signals) {
+        series.push(line(name, &s.x, &s.y, false));
+    }
+    let desired_labels: Vec<String> = names.iter().map(|n| format!("desired ({n})")).collect();
+    for (k, s) in signals.iter().enumerate() {
+        let seen = signals[..k]
+            .iter()
+            .any(|p| p.x_d == s.x_d && p.y_d == s.y_d);
+        if !seen {
+            let label = if k == 0 && signals.iter().all(|p| p.x_d == s.x_d && p.y_d == s.y_d) {
+                "desired"
+            } else {
+                &desired_labels[k]
+            };
+            series.push(line(label, &s.x_d, &s.y_d, true));
+        }
+    }
+    plot::line_chart(
+        out,
+        "compare_path",
+        &LineChart {
+            title: &format!("platform paths: {title}"),
+            x_label: "x [m]",
+            y_label: "y [m]",
+            series,
+            equal_aspect: true,
+            log_y: false,
+        },
+    )?;
+
+    for (stem, what, unit, pick) in [
+        (
+            "compare_position_error",
+            "position error",
+            "position error [m]",
+            (|s: &Signals| &s.position) as fn(&Signals) -> &Vec<f64>,
+        ),
+        (
+            "compare_joint_error",
+            "|e_q|",
+            "|e_q| [rad]",
+            |s: &Signals| &s.joints,
+        ),
+    ] {
+        plot::line_chart(
+            out,
+            stem,
+            &LineChart {
+                title: &format!("{what}: {title}"),
+                x_label: "t [s]",
+                y_label: unit,
+                series: names
+                    .iter()
+                    .zip(&signals)
+                    .map(|(n, s)| line(n, &s.t, pick(s), false))
+                    .collect(),
+                equal_aspect: false,
+                log_y: true,
+            },
+        )?;
+    }
+
+    let from = signals.iter().map(|s| settled(&s.t)).max().unwrap_or(0);
+    let panel = |label: &'static str, pick: fn(&Signals) -> &Vec<f64>| {
+        let all: Vec<&[f64]> = signals.iter().map(|s| pick(s).as_slice()).collect();
+        let (range, _) = range_from(from, &all);
+        Panel {
+            y_label: label,
+            series: names
+                .iter()
+                .zip(&signals)
+                .map(|(n, s)| line(n, &s.t, pick(s), false))
+                .collect(),
+            y_range: Some(range),
+        }
+    };
+    plot::panels(
+        out,
+        "compare_torques",
+        &Panels {
+            title: &format!("torques (scaled after the first 1 %): {title}"),
+            x_label: "t [s]",
+            panels: vec![
+                panel("u1 [N·m]", |s| &s.u1),
+                panel("u2 [N·m]", |s| &s.u2),
+                panel("|τ| [N·m]", |s| &s.tau),
+            ],
+        },
+    )?;
+    if !quiet {
+        say!("compared {} runs; figures in {}", runs.len(), out.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,94 @@
+//! A finished run read back from its output directory: the scenario in `summary.json` and the
+//! samples in `trajectory.csv` (for `mobman animate` and `mobman compare`).
+
+use std::path::Path;
+
+use anyhow::{Context, bail};
+use mobman_scenario::Scenario;
+
+use crate::figures::Rows;
+
+/// The scenario and samples of a run that finished.
+pub struct RunDir {
+    /// The scenario, as `summary.json` records it, checked.
+    pub scenario: Scenario,
+    /// The rows of `trajectory.csv`.
+    pub rows: Rows,
+}
+
+impl RunDir {
+    /// Reads the run in `dir`; errors name the file and what is wrong (a missing directory, a
+    /// summary that is not JSON or of a run that diverged, a scenario that does not check, a
+    /// cell that is not a number).
+    pub fn load(dir: &Path) -> anyhow::Result<Self> {
+        if !dir.is_dir() {
+            bail!(
+                "{} is not a run directory (no such directory)",
+                dir.display()
+            );
+        }
+        let summary_path = dir.join("summary.json");
+        let text = std::fs::read_to_string(&summary_path).with_context(|| {
+            format!(
+                "cannot read {} (is {} the output directory of `mobman run`?)",
+                summary_path.display(),
+                dir.display()
+            )
+        })?;
+        let summary: serde_json::Value = serde_json::from_str(&text)
+            .with_context(|| format!("{} is not valid JSON", summary_path.display()))?;
+        match summary.get("status").and_then(|s| s.as_str()) {
+            Some("ok") => {}
+            Some("diverged") => bail!(
+                "{}: the run diverged and left no trajectory",
+                summary_path.display()
+            ),
+            other => bail!(
+                "{}: `status` is {}; it must be \"ok\"",
+                summary_path.display(),
+                other.map_or("missing".into(), |s| format!("\"{s}\""))
+            ),
+        }
+        let scenario_json = summary
+            .get("scenario")
+            .with_context(|| format!("{}: no `scenario`", summary_path.display()))?;
+        let scenario: Scenario = serde_json::from_value(scenario_json.clone())
+            .with_context(|| format!("{}: `scenario` is not a scenario", summary_path.display()))?;
+        scenario
+            .validate()
+            .with_context(|| format!("{}: `scenario`", summary_path.display()))?;
+        let rows = read_trajectory(&dir.join("trajectory.csv"))?;
+        Ok(Self { scenario, rows })
+    }
+}
+
+/// Reads `trajectory.csv` into rows.
+fn read_trajectory(path: &Path) -> anyhow::Result<Rows> {
+    let mut reader = csv::ReaderBuilder::new()
+        .from_path(path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    let columns: Vec<String> = reader
+        .headers()
+        .with_context(|| format!("cannot read {}", path.display()))?
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    let mut rows = Rows::new(columns.clone(), 0);
+    let mut row = Vec::with_capacity(columns.len());
+    for (line, record) in reader.records().enumerate() {
+        let record = record.with_context(|| format!("cannot read {}", path.display()))?;
+        row.clear();
+        for (value, name) in record.iter().zip(&columns) {
+            let v: f64 = value.trim().parse().map_err(|_| {
+                anyhow::anyhow!(
+                    "{}: row {}, column `{name}`: `{value}` is not a number",
+                    path.display(),
+                    line + 1
+                )
+            })?;
+            row.push(v);
+        }
+        rows.push(&row);
+    }
+    Ok(rows)
+}
