@@ -119,7 +119,9 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
             // The outputs of an earlier run must not pass for this one's.
             remove_stale(
                 &dir,
-                figures::file_names().chain(["trajectory.csv".into(), animation::FILE.into()]),
+                figures::file_names()
+                    .chain(animation::FILES.map(String::from))
+                    .chain(["trajectory.csv".into()]),
             );
             let report = json!({"status": "diverged", "message": err.to_string(), "scenario": scenario_json});
             write_json(&dir.join("summary.json"), &report)?;
@@ -137,7 +139,10 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     }
     let TrajectoryWriter { file, samples, .. } = writer;
     if samples.is_none() {
-        remove_stale(&dir, figures::file_names().chain([animation::FILE.into()]));
+        remove_stale(
+            &dir,
+            figures::file_names().chain(animation::FILES.map(String::from)),
+        );
     }
     file.commit()?;
     let report = json!({

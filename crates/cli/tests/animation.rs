@@ -1,4 +1,4 @@
-//! `animation.html` of `mobman run` and `mobman animate`: the scene it holds against the run's
+//! `animation.html` (and `animation.gif`) of `mobman run` and `mobman animate`: the scene it holds against the run's
 //! trajectory, its rebuilding from a run directory, and the page in a real headless browser.
 
 use std::path::{Path, PathBuf};
@@ -141,11 +141,15 @@ fn animate_rebuilds_the_page_bit_for_bit() {
         &scenario(dir.path(), "paper-circle.toml", 3.0, 0.01),
     );
     let written = std::fs::read(res.join("animation.html")).unwrap();
+    let gif = std::fs::read(res.join("animation.gif")).unwrap();
+    assert!(gif.starts_with(b"GIF89a"));
     std::fs::remove_file(res.join("animation.html")).unwrap();
+    std::fs::remove_file(res.join("animation.gif")).unwrap();
     let out = mobman(&["animate", "res", "--quiet"], dir.path());
     assert!(out.status.success(), "{}", stderr(&out));
     assert!(out.stdout.is_empty());
     assert!(std::fs::read(res.join("animation.html")).unwrap() == written);
+    assert!(std::fs::read(res.join("animation.gif")).unwrap() == gif);
     let out = mobman(&["animate", "res"], dir.path());
     assert!(String::from_utf8_lossy(&out.stdout).contains("animation.html"));
 }
@@ -162,8 +166,10 @@ fn animate_refuses_what_is_not_a_finished_run() {
         assert_eq!(out.status.code(), Some(2), "{dir}: {}", stderr(&out));
         assert!(stderr(&out).contains(says), "{dir}: {}", stderr(&out));
         assert!(!d.join(dir).join("animation.html").exists());
+        assert!(!d.join(dir).join("animation.gif").exists());
     };
     std::fs::remove_file(res.join("animation.html")).unwrap();
+    std::fs::remove_file(res.join("animation.gif")).unwrap();
     refuse("nowhere", "no such directory");
 
     let copy = |name: &str, edit: &dyn Fn(&str, String) -> String| {

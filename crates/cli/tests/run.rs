@@ -177,8 +177,9 @@ fn a_run_leaves_no_stale_outputs_of_an_earlier_run() {
     assert!(run(&[short.to_str().unwrap()]).status.success());
     std::fs::write(d.join("res/notes.txt"), "mine").unwrap();
     let with_plots = names(&d.join("res"));
-    assert_eq!(with_plots.len(), 20, "{with_plots:?}");
+    assert_eq!(with_plots.len(), 21, "{with_plots:?}");
     assert!(with_plots.contains(&"animation.html".to_string()));
+    assert!(with_plots.contains(&"animation.gif".to_string()));
 
     assert!(
         run(&[short.to_str().unwrap(), "--no-plots"])

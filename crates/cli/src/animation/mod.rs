@@ -8,6 +8,7 @@
 //! places them and draws cylinders between consecutive frames plus each link's primitive
 //! visuals ([`Visual`]), for any number of joints.
 
+mod gif;
 mod scene;
 
 use std::path::Path;
@@ -23,6 +24,9 @@ pub use scene::{ArmDrawing, Origin, Shape, Visual};
 
 /// The file name of the animation in a run directory.
 pub const FILE: &str = "animation.html";
+
+/// The files [`write`] writes: the page and the top-view GIF.
+pub const FILES: [&str; 2] = [FILE, gif::FILE];
 
 const TEMPLATE: &str = include_str!("../../assets/viewer/template.html");
 const VIEWER: &str = include_str!("../../assets/viewer/dist/viewer.js");
@@ -84,15 +88,16 @@ pub fn html(title: &str, scene: &serde_json::Value) -> String {
     out
 }
 
-/// Writes `dir/animation.html` of `scenario` from its samples `rows`.
+/// Writes `dir/animation.html` and `dir/animation.gif` of `scenario` from its samples `rows`.
 pub fn write(dir: &Path, scenario: &Scenario, rows: &Rows) -> anyhow::Result<()> {
     let robot = scenario.robot()?;
     let scene = scene::scene(&scenario.name, &robot, &drawing(scenario), rows)?;
     let page = html(&scenario.name, &scene);
-    write_atomic(&dir.join(FILE), |out| Ok(out.write_all(page.as_bytes())?))
+    write_atomic(&dir.join(FILE), |out| Ok(out.write_all(page.as_bytes())?))?;
+    gif::write(dir, &scenario.name, &robot, rows)
 }
 
-/// `mobman animate DIR`: rebuilds `DIR/animation.html` from the run's `summary.json` (its
+/// `mobman animate DIR`: rebuilds `DIR/animation.html` and `animation.gif` from the run's `summary.json` (its
 /// scenario) and `trajectory.csv`.
 pub fn animate(dir: &Path, quiet: bool) -> anyhow::Result<()> {
     let run = RunDir::load(dir)?;

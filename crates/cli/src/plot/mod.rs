@@ -20,6 +20,7 @@ use anyhow::{Context, Result, ensure};
 
 use axis::usable;
 use save::save;
+pub(crate) use save::{FONT, register_embedded_font};
 
 /// One curve: `y[i]` over `x[i]`.
 pub struct Series<'a> {

@@ -12,7 +12,7 @@ use plotters::style::{FontStyle, register_font};
 use crate::atomic;
 
 const SIZE: (u32, u32) = (1000, 700);
-pub(super) const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 /// A plotters backend whose errors can become `anyhow` errors.
 pub(super) trait Backend: DrawingBackend<ErrorType: 'static> {}
@@ -49,7 +49,7 @@ pub(super) fn save(dir: &Path, stem: &str, figure: &impl Figure) -> Result<()> {
     })
 }
 
-fn register_embedded_font() -> Result<()> {
+pub(crate) fn register_embedded_font() -> Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         let bytes = include_bytes!("../../assets/DejaVuSans.ttf");

@@ -1,0 +1,200 @@
+//! `animation.gif`: the run seen from above, for READMEs and slides: the desired path, the
+//! travelled path up to the frame's time, the platform's outline with its wheels, and the arm's
+//! projection on the ground (its link frames' origins and the tool point, from the arm trait).
+
+use std::path::Path;
+
+use anyhow::Context;
+use mobman_dynamics::Robot;
+use nalgebra::{SVector, Vector3};
+use plotters::prelude::*;
+
+use crate::atomic::write_atomic_via_path;
+use crate::figures::Rows;
+use crate::plot::{FONT, register_embedded_font};
+
+/// The file name in a run directory.
+pub const FILE: &str = "animation.gif";
+/// Width and height in pixels.
+const SIZE: u32 = 400;
+/// At most this many frames, spread evenly over the run.
+const FRAMES: usize = 60;
+/// Time between frames: 60 frames play in 6 s.
+const DELAY_MS: u32 = 100;
+
+/// The sample of each frame: evenly spaced over `n` samples, the first and the last included.
+pub fn frame_samples(n: usize) -> Vec<usize> {
+    match n {
+        0 => Vec::new(),
+        1 => vec![0],
+        _ => {
+            let frames = FRAMES.min(n);
+            (0..frames).map(|k| k * (n - 1) / (frames - 1)).collect()
+        }
+    }
+}
+
+/// `p` in the platform frame to the world's ground plane at pose `(x, y, θ)`.
+fn world((x, y, theta): (f64, f64, f64), p: (f64, f64)) -> (f64, f64) {
+    let (sin, cos) = theta.sin_cos();
+    (x + cos * p.0 - sin * p.1, y + sin * p.0 + cos * p.1)
+}
+
+/// A rectangle centred at `c` with half sides `h` in the platform frame, as world corners.
+fn rectangle(pose: (f64, f64, f64), c: (f64, f64), h: (f64, f64)) -> Vec<(f64, f64)> {
+    [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .iter()
+        .map(|(sx, sy)| world(pose, (c.0 + sx * h.0, c.1 + sy * h.1)))
+        .collect()
+}
+
+/// Writes `dir/animation.gif` of the run of `robot` whose samples are `rows`.
+pub fn write<const N: usize, const W: usize>(
+    dir: &Path,
+    name: &str,
+    robot: &Robot<N, W>,
+    rows: &Rows,
+) -> anyhow::Result<()> {
+    register_embedded_font()?;
+    let get = |c: &str| {
+        let v = rows.signal(c);
+        anyhow::ensure!(v.len() == rows.len(), "the trajectory has no column `{c}`");
+        Ok(v)
+    };
+    let (t, x, y, theta) = (get("t")?, get("x")?, get("y")?, get("theta")?);
+    let (x_d, y_d) = (get("x_d")?, get("y_d")?);
+    let q: Vec<Vec<f64>> = (1..=N)
+        .map(|i| get(&format!("q{i}")))
+        .collect::<anyhow::Result<_>>()?;
+    let p = robot.platform().params();
+
+    // A square view over both paths and the arm's reach around them.
+    let finite = |v: &[f64]| {
+        v.iter()
+            .copied()
+            .filter(|a| a.is_finite())
+            .collect::<Vec<_>>()
+    };
+    let (xs, ys) = (
+        finite(&[x.clone(), x_d.clone()].concat()),
+        finite(&[y.clone(), y_d.clone()].concat()),
+    );
+    let lo_hi = |v: &[f64]| {
+        v.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &a| {
+                (l.min(a), h.max(a))
+            })
+    };
+    let ((x0, x1), (y0, y1)) = (lo_hi(&xs), lo_hi(&ys));
+    let (x0, x1, y0, y1) = if x0 <= x1 && y0 <= y1 {
+        (x0, x1, y0, y1)
+    } else {
+        (-1.0, 1.0, -1.0, 1.0)
+    };
+    let half = 0.5 * (x1 - x0).max(y1 - y0) + 2.5;
+    let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    let (xr, yr) = (cx - half..cx + half, cy - half..cy + half);
+
+    let path = dir.join(FILE);
+    write_atomic_via_path(&path, |tmp| {
+        let root = BitMapBackend::gif(tmp, (SIZE, SIZE), DELAY_MS)?.into_drawing_area();
+        let desired: Vec<(f64, f64)> = x_d.iter().copied().zip(y_d.iter().copied()).collect();
+        let travelled: Vec<(f64, f64)> = x.iter().copied().zip(y.iter().copied()).collect();
+        for i in frame_samples(t.len()) {
+            root.fill(&WHITE)?;
+            let mut chart = ChartBuilder::on(&root)
+                .margin(4)
+                .build_cartesian_2d(xr.clone(), yr.clone())?;
+            chart
+                .configure_mesh()
+                .disable_x_mesh()
+                .disable_y_mesh()
+                .x_labels(0)
+                .y_labels(0)
+                .draw()?;
+            let blue = RGBColor(44, 123, 229);
+            chart.draw_series(std::iter::once(PathElement::new(desired.clone(), blue)))?;
+            let orange = RGBColor(232, 89, 12).stroke_width(2);
+            chart.draw_series(std::iter::once(PathElement::new(
+                travelled[..=i].to_vec(),
+                orange,
+            )))?;
+            let pose = (x[i], y[i], theta[i]);
+            let (front, rear, c, r) = (
+                p.front_axle_distance,
+                p.rear_axle_distance,
+                p.half_width,
+                p.wheel_radius,
+            );
+            let body = rectangle(
+                pose,
+                (0.5 * (front - rear), 0.0),
+                (0.5 * (front + rear + r), c),
+            );
+            chart.draw_series(std::iter::once(Polygon::new(
+                body.clone(),
+                RGBColor(92, 102, 112).mix(0.8).filled(),
+            )))?;
+            for (wx, wy) in [(front, c), (front, -c), (-rear, c), (-rear, -c)] {
+                let wheel = rectangle(pose, (wx, wy), (r, 0.3 * r));
+                chart.draw_series(std::iter::once(Polygon::new(wheel, BLACK.filled())))?;
+            }
+            let nose = world(pose, (front + 0.5 * r, 0.0));
+            chart.draw_series(std::iter::once(Circle::new(
+                nose,
+                3,
+                RGBColor(250, 176, 5).filled(),
+            )))?;
+            // The arm's projection: its frames' origins and the tool point.
+            let joints = SVector::<f64, N>::from_fn(|k, _| q[k][i]);
+            let arm = robot.arm();
+            let mut points: Vec<Vector3<f64>> = arm
+                .link_frames(&joints)
+                .iter()
+                .map(|f| f.translation.vector)
+                .collect();
+            points.push(arm.tool_point(&joints));
+            let projected: Vec<(f64, f64)> =
+                points.iter().map(|v| world(pose, (v.x, v.y))).collect();
+            let red = RGBColor(201, 42, 42).stroke_width(3);
+            chart.draw_series(std::iter::once(PathElement::new(projected.clone(), red)))?;
+            if let Some(&tool) = projected.last() {
+                chart.draw_series(std::iter::once(Circle::new(
+                    tool,
+                    4,
+                    RGBColor(47, 158, 68).filled(),
+                )))?;
+            }
+            root.draw(&Text::new(
+                format!("{name}   t = {:.1} s", t[i]),
+                (10, 8),
+                (FONT, 16),
+            ))?;
+            root.present()?;
+        }
+        Ok(())
+    })
+    .with_context(|| format!("cannot write {}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frames_cover_the_run_from_first_to_last_sample() {
+        assert!(frame_samples(0).is_empty());
+        assert_eq!(frame_samples(1), [0]);
+        assert_eq!(frame_samples(3), [0, 1, 2]);
+        let f = frame_samples(6001);
+        assert_eq!(f.len(), FRAMES);
+        assert_eq!((f[0], f[FRAMES - 1]), (0, 6000));
+        assert!(f.windows(2).all(|w| w[0] < w[1]));
+    }
+
+    #[test]
+    fn the_platform_frame_turns_with_the_heading() {
+        let (a, b) = world((1.0, 2.0, std::f64::consts::FRAC_PI_2), (1.0, 0.0));
+        assert!((a - 1.0).abs() < 1e-12 && (b - 3.0).abs() < 1e-12);
+    }
+}
