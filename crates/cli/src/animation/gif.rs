@@ -16,11 +16,11 @@ use crate::plot::{FONT, register_embedded_font};
 /// The file name in a run directory.
 pub const FILE: &str = "animation.gif";
 /// Width and height in pixels.
-const SIZE: u32 = 400;
+const SIZE: u32 = 320;
 /// At most this many frames, spread evenly over the run.
-const FRAMES: usize = 60;
-/// Time between frames: 60 frames play in 6 s.
-const DELAY_MS: u32 = 100;
+const FRAMES: usize = 48;
+/// Time between frames: 48 frames play in 6 s.
+const DELAY_MS: u32 = 125;
 
 /// The sample of each frame: evenly spaced over `n` samples, the first and the last included.
 pub fn frame_samples(n: usize) -> Vec<usize> {
