@@ -8,7 +8,9 @@
 //! - [`DynamicController`]: the reduced model, the controller's own state and the references
 //!   give side torques, joint torques and the rate of that state, whose size the controller
 //!   declares. [`FactitiousForce`] implements it (docs/model.md, Controllers: Factitious force), holding the factitious input `u3`
-//!   at zero for any admissible `(G3, B3)`; its state is η3r.
+//!   at zero for any admissible `(G3, B3)`; its state is η3r. [`AdaptiveFactitiousForce`]
+//!   is the same law on terrain coefficients it estimates online (docs/adaptive.md); its state
+//!   is `(η3r, μ̂, f̂)`.
 //!
 //! Arm-level types are generic over the number of joints `N` and of reduced velocities
 //! `W = N + 3`.
@@ -30,6 +32,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod adaptive;
 mod arm;
 mod artificial;
 mod error;
@@ -37,6 +40,7 @@ mod factitious;
 mod samson;
 mod trajectory;
 
+pub use adaptive::{AdaptiveFactitiousForce, BOUNDARY_LAYER};
 pub use arm::{ArmReference, ArmReferenceLaw, SlotineLi};
 pub use artificial::{ArtificialConstraint, PointAhead};
 pub use error::Error;

@@ -54,6 +54,11 @@ pub(crate) fn simulation(s: &Scenario) -> Result<Simulation<5, 8>, Error> {
             Box::new(ctl::PointAhead::new(samson, x0).map_err(keyed("controller"))?),
             Box::new(ctl::ArtificialConstraint::new(kd, x0).map_err(keyed("controller"))?),
         ),
+        Dynamic::AdaptiveFactitiousForce {
+            kd,
+            adaptation_gain,
+            estimate_bounds,
+        } => (Box::new(samson), adaptive(s, kd, adaptation_gain, estimate_bounds)?),
     };
     let controllers = Controllers {
         kinematic,
@@ -188,4 +193,40 @@ pub(crate) fn controller_robot(s: &Scenario) -> Result<Option<Robot5R>, Error> {
     let arm = overridden(&s.arm, o.arm.as_ref(), "arm")?;
     let terrain = overridden(&s.terrain, o.terrain.as_ref(), "terrain")?;
     robot(&platform, &arm, &terrain, "controller_model.").map(Some)
+}
+
+/// The adaptive factitious force on the controller's terrain (`[controller_model.terrain]`
+/// over `[terrain]`), whose coefficients are its initial estimate; an initial estimate outside
+/// `controller.estimate_bounds` is keyed where that coefficient was written.
+fn adaptive(
+    s: &Scenario,
+    kd: f64,
+    gain: [f64; 2],
+    bounds: [[f64; 2]; 2],
+) -> Result<Box<dyn ctl::DynamicController<5, 8>>, Error> {
+    let overrides = s.controller_model.as_ref().and_then(|o| o.terrain.as_ref());
+    let terrain = overridden(&s.terrain, overrides, "terrain")?;
+    let controller = ctl::AdaptiveFactitiousForce::new(kd, Arc::new(terrain), gain, bounds);
+    controller
+        .map(|c| Box::new(c) as Box<dyn ctl::DynamicController<5, 8>>)
+        .map_err(|e| match e {
+            ctl::Error::InvalidParameter {
+                name: name @ ("longitudinal_friction" | "lateral_friction"),
+                value,
+                ..
+            } => {
+                let table = if overrides.is_some_and(|o| o.contains_key(name)) {
+                    "controller_model.terrain"
+                } else {
+                    "terrain"
+                };
+                Error::invalid(
+                    format!("{table}.{name}"),
+                    Number(value),
+                    "within `controller.estimate_bounds` (it is the adaptive controller's \
+                     initial estimate)",
+                )
+            }
+            other => keyed("controller")(other),
+        })
 }

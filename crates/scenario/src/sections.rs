@@ -173,6 +173,30 @@ pub enum Dynamic {
         #[serde(default = "x0")]
         x0: f64,
     },
+    /// The factitious force on terrain coefficients estimated online (docs/adaptive.md).
+    #[serde(rename = "adaptive-factitious-force")]
+    AdaptiveFactitiousForce {
+        /// Velocity-error gain `K_d = kd I_8`, > 0.
+        #[serde(default = "kd")]
+        kd: f64,
+        /// `Γ = diag(γ_μ, γ_f)`, each ≥ 0 (0 freezes that estimate).
+        #[serde(default = "adaptation_gain", deserialize_with = "exact")]
+        adaptation_gain: [f64; 2],
+        /// `[[μ_min, μ_max], [f_min, f_max]]`, `0 ≤ min < max`, holding the initial estimate.
+        #[serde(default = "estimate_bounds", deserialize_with = "exact_pairs")]
+        estimate_bounds: [[f64; 2]; 2],
+    },
+}
+
+/// The default adaptation gains `(γ_μ, γ_f)` (docs/adaptive.md, Gains).
+pub const ADAPTATION_GAIN: [f64; 2] = [2e-3, 2e-3];
+
+fn adaptation_gain() -> [f64; 2] {
+    ADAPTATION_GAIN
+}
+
+fn estimate_bounds() -> [[f64; 2]; 2] {
+    [[0.0, 2.0], [0.0, 2.0]]
 }
 
 fn one() -> f64 {
@@ -362,6 +386,24 @@ fn exact<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D:
     }
 
     d.deserialize_seq(Exact::<N>)
+}
+
+/// An array of exactly two arrays of exactly two numbers.
+fn exact_pairs<'de, D: Deserializer<'de>>(d: D) -> Result<[[f64; 2]; 2], D::Error> {
+    let rows = Vec::<Vec<f64>>::deserialize(d)?;
+    let pair = |row: &Vec<f64>| <[f64; 2]>::try_from(row.as_slice()).ok();
+    match rows.as_slice() {
+        [a, b] => match (pair(a), pair(b)) {
+            (Some(a), Some(b)) => Ok([a, b]),
+            _ => Err(D::Error::custom(
+                "invalid length, expected two arrays of 2 numbers each ([min, max])",
+            )),
+        },
+        _ => Err(D::Error::invalid_length(
+            rows.len(),
+            &"two arrays [min, max]",
+        )),
+    }
 }
 
 /// `section` with the keys of `overrides` replaced; an error names the key as
