@@ -50,6 +50,17 @@ pub enum Error {
         /// The difference between the given derivative and a central difference.
         difference: f64,
     },
+    /// A key of terrain patch `index` is not finite or outside its range.
+    InvalidPatch {
+        /// The patch's place in its list, from 0.
+        index: usize,
+        /// The key, as in the scenario file (`x.0`, `blend`, ...).
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What is allowed.
+        allowed: &'static str,
+    },
 }
 
 impl fmt::Display for Error {
@@ -86,6 +97,15 @@ impl fmt::Display for Error {
                 f,
                 "the derivative of G3 given at θ = {theta} differs from the derivative of G3 \
                  by {difference:e}"
+            ),
+            Error::InvalidPatch {
+                index,
+                name,
+                value,
+                allowed,
+            } => write!(
+                f,
+                "`patch.{index}.{name}` = {value} is not allowed: it must be {allowed}"
             ),
         }
     }

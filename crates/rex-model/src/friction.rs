@@ -99,7 +99,7 @@ impl CoulombTerrain {
     /// The wheel at `(x_i, y_i)` slips by `v_x − ω y_i` along the platform and `v_y + ω x_i`
     /// across it: both wheels of a side slip alike along, both of an axle alike across, so four
     /// smooth signs serve the four wheels.
-    fn unit_resistances(
+    pub(crate) fn unit_resistances(
         &self,
         p: &PlatformParams,
         mass: f64,

@@ -6,7 +6,8 @@
 //! third ("factitious") column, the input matrices `B` and `B_e`, the square input matrix
 //! `B_e* = Gᵀ B_e`, and the terrain's resistance `F` behind the [`Terrain`] trait, with the spec's smooth Coulomb
 //! model [`CoulombTerrain`], whose resistance is linear in its two coefficients
-//! ([`LinearInParameters`]).
+//! ([`LinearInParameters`]). [`PatchedTerrain`] lays rectangular [`Patch`]es of other friction on
+//! it, blended smoothly at their edges.
 //!
 //! A [`Platform`] is an immutable description, cheap to share between threads; every function
 //! of it takes the state explicitly and returns fixed-size nalgebra values on the stack.
@@ -31,6 +32,7 @@ mod error;
 mod friction;
 mod heading;
 mod params;
+mod patches;
 mod platform;
 mod types;
 
@@ -38,6 +40,7 @@ pub use columns::{FactitiousColumns, PaperColumns};
 pub use error::Error;
 pub use friction::{CoulombTerrain, LinearInParameters, Terrain};
 pub use heading::Heading;
+pub use patches::{Patch, PatchedTerrain};
 pub use params::{PARAMETER_RANGE, PlatformParams};
 pub use platform::{HeadingTerms, Platform};
 pub use types::{Matrix2x5, Matrix3, Matrix5, Matrix5x2, Matrix5x3, Vector3, Vector5};

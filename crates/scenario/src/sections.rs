@@ -189,7 +189,7 @@ pub enum Dynamic {
 }
 
 /// The default adaptation gains `(γ_μ, γ_f)` (docs/adaptive.md, Gains).
-pub const ADAPTATION_GAIN: [f64; 2] = [2e-3, 2e-3];
+pub const ADAPTATION_GAIN: [f64; 2] = [1e-2, 1e-2];
 
 fn adaptation_gain() -> [f64; 2] {
     ADAPTATION_GAIN
