@@ -396,7 +396,7 @@ fn bad_controller_model_and_sensing_values_are_named() {
         (
             "[controller]\ndynamic = \"pid\"",
             &[
-                "`controller.dynamic` = \"pid\" is not allowed: it must be `factitious-force` or `artificial-constraint`",
+                "`controller.dynamic` = \"pid\" is not allowed: it must be one of `factitious-force`, `artificial-constraint`, `adaptive-factitious-force`",
             ],
         ),
     ] {

@@ -69,6 +69,11 @@ impl<const N: usize, const W: usize> Robot<N, W> {
         Self::new(platform, self.arm.clone(), self.terrain.clone())
     }
 
+    /// The same platform and arm on another terrain.
+    pub fn with_terrain(&self, terrain: Arc<dyn Terrain>) -> Self {
+        Self::new(self.platform.clone(), self.arm.clone(), terrain)
+    }
+
     /// The platform model.
     pub fn platform(&self) -> &Platform {
         &self.platform

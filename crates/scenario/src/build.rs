@@ -12,7 +12,7 @@ use mobman_sim::{
     Controllers, Initial, InvalidSetting, Noise, References, Sensing, SimError, Simulation, Solver,
 };
 use nalgebra::SVector;
-use rex_model::{CoulombTerrain, PlatformParams};
+use rex_model::{CoulombTerrain, PatchedTerrain, PlatformParams, Terrain};
 
 use crate::error::Number;
 use crate::sections::overridden;
@@ -20,7 +20,8 @@ use crate::{Arm, Dynamic, Error, Kinematic, Scenario, SolverSection, Trajectory}
 
 /// The closed-loop simulation of a scenario whose other values [`crate::check`] has checked.
 pub(crate) fn simulation(s: &Scenario) -> Result<Simulation<5, 8>, Error> {
-    let plant = robot(&s.platform, &s.arm, &s.terrain, "")?;
+    let plant = robot(&s.platform, &s.arm, &s.terrain.ground(), "")?;
+    let plant = with_patches(plant, s)?;
     let model = controller_robot(s)?;
     let believed = model.as_ref().unwrap_or(&plant);
     let platform: Box<dyn ctl::PlatformTrajectory> = match s.trajectory {
@@ -191,7 +192,7 @@ pub(crate) fn controller_robot(s: &Scenario) -> Result<Option<Robot5R>, Error> {
     };
     let platform = overridden(&s.platform, o.platform.as_ref(), "platform")?;
     let arm = overridden(&s.arm, o.arm.as_ref(), "arm")?;
-    let terrain = overridden(&s.terrain, o.terrain.as_ref(), "terrain")?;
+    let terrain = overridden(&s.terrain.ground(), o.terrain.as_ref(), "terrain")?;
     robot(&platform, &arm, &terrain, "controller_model.").map(Some)
 }
 
@@ -205,7 +206,7 @@ fn adaptive(
     bounds: [[f64; 2]; 2],
 ) -> Result<Box<dyn ctl::DynamicController<5, 8>>, Error> {
     let overrides = s.controller_model.as_ref().and_then(|o| o.terrain.as_ref());
-    let terrain = overridden(&s.terrain, overrides, "terrain")?;
+    let terrain = overridden(&s.terrain.ground(), overrides, "terrain")?;
     let controller = ctl::AdaptiveFactitiousForce::new(kd, Arc::new(terrain), gain, bounds);
     controller
         .map(|c| Box::new(c) as Box<dyn ctl::DynamicController<5, 8>>)
@@ -229,4 +230,29 @@ fn adaptive(
             }
             other => keyed("controller")(other),
         })
+}
+
+/// The plant on the ground with `[[terrain.patch]]` laid on it (the robot itself when there are
+/// none); errors are keyed `terrain.patch.<index>.<key>`.
+pub(crate) fn with_patches(plant: Robot5R, s: &Scenario) -> Result<Robot5R, Error> {
+    if s.terrain.patch.is_empty() {
+        return Ok(plant);
+    }
+    let terrain = PatchedTerrain::new(s.terrain.ground(), s.terrain.patch.clone()).map_err(|e| {
+        match e {
+            rex_model::Error::InvalidPatch {
+                index,
+                name,
+                value,
+                allowed,
+            } => Error::invalid(
+                format!("terrain.patch.{index}.{name}"),
+                Number(value),
+                allowed,
+            ),
+            other => Error::invalid("terrain.patch", "(this choice)", &other.to_string()),
+        }
+    })?;
+    let terrain: Arc<dyn Terrain> = Arc::new(terrain);
+    Ok(plant.with_terrain(terrain))
 }

@@ -60,6 +60,21 @@ fn locate<'a, 'i>(
                 return Some(found);
             }
         }
+        // An array of tables (`[[terrain.patch]]`): each table's span is its header only too.
+        if let DeValue::Array(a) = value.get_ref() {
+            for (i, item) in a.iter().enumerate() {
+                if let DeValue::Table(t) = item.get_ref() {
+                    path.push(i.to_string());
+                    if let Some(found) = locate(t, span, path) {
+                        return Some(found);
+                    }
+                    if covers(item.span(), span) {
+                        return Some((item, false));
+                    }
+                    path.pop();
+                }
+            }
+        }
         if covers(value.span(), span) {
             return Some(within(value, span, path));
         }

@@ -48,13 +48,13 @@ use std::path::Path;
 
 use mobman_dynamics::Robot5R;
 use mobman_sim::Run;
-use rex_model::{CoulombTerrain, PlatformParams};
+use rex_model::PlatformParams;
 use serde::{Deserialize, Serialize};
 
 pub use error::Error;
 pub use sections::{
     Arm, ArmTrajectory, Controller, Dynamic, Initial, Kinematic, ModelOverrides, Output,
-    SensingSection, SolverSection, Trajectory,
+    SensingSection, SolverSection, TerrainSection, Trajectory,
 };
 
 /// The crate's error under the name the other crates use.
@@ -79,8 +79,8 @@ pub struct Scenario {
     pub platform: PlatformParams,
     /// Arm parameters.
     pub arm: Arm,
-    /// Terrain and gravity.
-    pub terrain: CoulombTerrain,
+    /// Terrain and gravity, with the plant's patches.
+    pub terrain: TerrainSection,
     /// Desired platform motion.
     pub trajectory: Trajectory,
     /// Desired joint motion.
@@ -107,7 +107,7 @@ impl Default for Scenario {
             duration: 60.0,
             platform: PlatformParams::default(),
             arm: Arm::default(),
-            terrain: CoulombTerrain::default(),
+            terrain: TerrainSection::default(),
             trajectory: Trajectory::default(),
             arm_trajectory: ArmTrajectory::default(),
             initial: Initial::default(),
@@ -167,11 +167,14 @@ impl Scenario {
         5
     }
 
-    /// The plant: the robot of `[platform]`, `[arm]` and `[terrain]`.
+    /// The plant: the robot of `[platform]`, `[arm]` and `[terrain]` with its patches.
     pub fn robot(&self) -> Result<Robot5R, Error> {
-        build::robot(&self.platform, &self.arm, &self.terrain, "")
+        let ground = build::robot(&self.platform, &self.arm, &self.terrain.ground(), "")?;
+        build::with_patches(ground, self)
     }
 }
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_adaptive;

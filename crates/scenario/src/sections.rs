@@ -35,6 +35,49 @@ impl Default for Arm {
     }
 }
 
+/// `[terrain]`: the keys of [`rex_model::CoulombTerrain`] for the ground, and `[[terrain.patch]]`
+/// rectangles of other friction ([`rex_model::Patch`]) that only the plant drives on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TerrainSection {
+    /// Gravitational acceleration `g` [m/s²].
+    pub gravity: f64,
+    /// Longitudinal (rolling) resistance coefficient μ.
+    pub longitudinal_friction: f64,
+    /// Lateral sliding friction coefficient f.
+    pub lateral_friction: f64,
+    /// Velocity scale ε of the smooth sign \[m/s\].
+    pub sign_smoothing: f64,
+    /// Patches of other friction, in the order they lie on the ground (a later one on top).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub patch: Vec<rex_model::Patch>,
+}
+
+impl TerrainSection {
+    /// The ground without its patches (what a controller may believe).
+    pub fn ground(&self) -> rex_model::CoulombTerrain {
+        rex_model::CoulombTerrain {
+            gravity: self.gravity,
+            longitudinal_friction: self.longitudinal_friction,
+            lateral_friction: self.lateral_friction,
+            sign_smoothing: self.sign_smoothing,
+        }
+    }
+}
+
+impl Default for TerrainSection {
+    fn default() -> Self {
+        let g = rex_model::CoulombTerrain::default();
+        Self {
+            gravity: g.gravity,
+            longitudinal_friction: g.longitudinal_friction,
+            lateral_friction: g.lateral_friction,
+            sign_smoothing: g.sign_smoothing,
+            patch: Vec::new(),
+        }
+    }
+}
+
 /// `[trajectory]`: the desired platform motion, by `kind`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", deny_unknown_fields)]

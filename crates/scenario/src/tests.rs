@@ -107,7 +107,7 @@ fn an_unknown_kind_is_named_with_the_allowed_ones() {
         &format!("{PAPER_CIRCLE}\n[solver]\nmethod = \"euler\"\n"),
         &[method],
     );
-    let dynamic = "`controller.dynamic` = \"pid\" is not allowed: it must be `factitious-force` or `artificial-constraint`";
+    let dynamic = "`controller.dynamic` = \"pid\" is not allowed: it must be one of `factitious-force`, `artificial-constraint`, `adaptive-factitious-force`";
     assert_error(
         &edited("dynamic = \"factitious-force\"", "dynamic = \"pid\""),
         &[dynamic],

@@ -430,6 +430,36 @@ mod tests {
         assert!(e.contains("`controller.kx`: unknown key"), "{e}");
     }
 
+    /// The adaptive controller's arrays and the patches' keys sweep by entry like any array.
+    #[test]
+    fn adaptive_and_patch_keys_are_sweepable() {
+        let text = "[controller]\ndynamic = \"adaptive-factitious-force\"\n\
+                    [[terrain.patch]]\nx = [5.0, 12.0]\ny = [-2.0, 4.0]\n\
+                    longitudinal_friction = 0.05\nlateral_friction = 0.2\nblend = 1.0\n";
+        let written: Table = text.parse().unwrap();
+        let base = Value::try_from(Scenario::parse(text).unwrap()).unwrap();
+        let mut t = written.clone();
+        set_key(&mut t, &base, "controller.adaptation_gain.1", Value::Float(0.5)).unwrap();
+        set_key(&mut t, &base, "controller.estimate_bounds.1.0", Value::Float(0.1)).unwrap();
+        set_key(&mut t, &base, "terrain.patch.0.lateral_friction", Value::Float(0.3)).unwrap();
+        set_key(&mut t, &base, "terrain.patch.0.x.1", Value::Float(9.0)).unwrap();
+        let s = Scenario::from_toml(&t).unwrap();
+        let Dynamic::AdaptiveFactitiousForce {
+            adaptation_gain,
+            estimate_bounds,
+            ..
+        } = s.controller.dynamic
+        else {
+            panic!("{:?}", s.controller.dynamic)
+        };
+        assert_eq!(adaptation_gain[1], 0.5);
+        assert_eq!(estimate_bounds[1], [0.1, 2.0]);
+        assert_eq!(s.terrain.patch[0].lateral_friction, 0.3);
+        assert_eq!(s.terrain.patch[0].x, [5.0, 9.0]);
+        s.validate().unwrap();
+        assert!(set_key(&mut t, &base, "terrain.patch.1.blend", Value::Float(1.0)).is_err());
+    }
+
     /// A swept kind starts from the keys written in the base file, not from the defaults of
     /// the base's kind: `solver.method = "rk4"` must not inherit BDF's `rtol`.
     #[test]
