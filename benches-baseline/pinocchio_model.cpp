@@ -39,7 +39,7 @@ int main(int argc, char **argv) {
     else if (a == "--repeat" && i + 1 < argc) repeat = std::atoi(argv[++i]);
     else { std::fprintf(stderr, "unknown argument %s\n", a.c_str()); return 2; }
   }
-  // model-spec §2, §3 defaults.
+  // docs/model.md, Platform, The arm defaults.
   const double m_p = 42.0, m_k = 2.38, i_z = 5.0, i_zz = 0.15, r = 0.127, c = 0.387,
                a_f = 0.365, a_r = 0.365;
   const double m_t = m_p + 4 * m_k;

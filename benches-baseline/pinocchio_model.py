@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""External baseline for the model terms: the paper's robot (model-spec §2-§4) in Pinocchio.
+"""External baseline for the model terms: the paper's robot (docs/model.md, Platform to Full and reduced model) in Pinocchio.
 
-Builds the default robot of model-spec §3 as a Pinocchio kinematic tree with the same ten
+Builds the default robot of docs/model.md, The arm as a Pinocchio kinematic tree with the same ten
 generalized coordinates as mobman, ``q = (x, y, θ, φ1, φ2, q1, …, q5)``:
 
 * x, y: prismatic joints along the world x and y axes (massless bodies);
@@ -11,7 +11,7 @@ generalized coordinates as mobman, ``q = (x, y, θ, φ1, φ2, q1, …, q5)``:
   with spin inertia ``I_w = ½ m_k r²`` about that axis only. They are decoupled from everything
   else (M gets ``I_w`` on the diagonal, C and D nothing), and are kept so that the problem has
   the same size (nv = 10) as mobman's ``full_model``; ``--no-wheels`` drops them (nv = 8);
-* the 5R arm exactly as in model-spec §3: joint 1 about the platform's z at the mount ``p_0``,
+* the 5R arm exactly as in docs/model.md, The arm: joint 1 about the platform's z at the mount ``p_0``,
   joints 2-4 about the local -y axis, joint 5 a roll about local x at joint 4, three thin rods
   and the gripper box with the inertias of the spec.
 
@@ -19,7 +19,7 @@ It then
 
 1. checks M (crba, upper triangle mirrored), C (computeCoriolisMatrix, at q̇ = (G η, q̇_r)) and
    D (computeGeneralizedGravity) against ``model-default-robot.json`` (the independent reference
-   in shared/reference) at its five states, and
+   committed in crates/mobman-dynamics/tests/data) at its five states, and
 2. times ``crba + computeCoriolisMatrix + computeGeneralizedGravity`` at one state (the same
    state as mobman's ``full_model`` criterion bench) with ``timeit``: best and median of
    several repeats of many calls each, in µs per state, and each function alone.
@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-# Defaults of model-spec §2, §3 and §10.
+# Defaults of docs/model.md, Platform, The arm, the scenario keys (docs/cli.md).
 PLATFORM = dict(
     mass=42.0,
     wheel_mass=2.38,
@@ -65,7 +65,7 @@ BENCH_W = [0.3, 0.7, 0.2, 0.5, -0.4, 0.6, 0.3, 1.0]
 
 
 def platform_terms(p=PLATFORM):
-    """m_t, I_p, I_w of model-spec §2."""
+    """m_t, I_p, I_w of docs/model.md, Platform."""
     m_t = p["mass"] + 4.0 * p["wheel_mass"]
     c = p["half_width"]
     d2 = 2.0 * (p["front_axle_distance"] ** 2 + c**2) + 2.0 * (p["rear_axle_distance"] ** 2 + c**2)
@@ -102,7 +102,7 @@ def build_model(wheels: bool = True) -> pin.Model:
             jw = model.addJoint(jth, pin.JointModelRY(), eye, name)
             model.appendBodyToJoint(jw, pin.Inertia(0.0, np.zeros(3), np.diag([0.0, i_w, 0.0])), eye)
 
-    # Arm, model-spec §3.
+    # Arm, docs/model.md, The arm.
     j1 = model.addJoint(
         jth, pin.JointModelRZ(), pin.SE3(np.eye(3), np.array(ARM["mount"], dtype=float)), "q1"
     )
@@ -132,7 +132,7 @@ def build_model(wheels: bool = True) -> pin.Model:
 
 
 def g_matrix(theta, p=PLATFORM):
-    """G(θ) of model-spec §2 with the paper's factitious column (5×3)."""
+    """G(θ) of docs/model.md, Platform with the paper's factitious column (5×3)."""
     c, r = p["half_width"], p["wheel_radius"]
     ct, st = math.cos(theta), math.sin(theta)
     return np.array(
@@ -233,8 +233,8 @@ def main(argv=None) -> int:
     parser.add_argument(
         "--reference",
         type=Path,
-        default=here.parent.parent / "shared" / "reference" / "model-default-robot.json",
-        help="model-default-robot.json (default: ../../shared/reference/ from this script)",
+        default=here.parent / "crates" / "mobman-dynamics" / "tests" / "data" / "model-default-robot.json",
+        help="model-default-robot.json (default: the committed copy in crates/mobman-dynamics/tests/data/)",
     )
     parser.add_argument("--number", type=int, default=20000, help="calls per timing repeat")
     parser.add_argument("--repeat", type=int, default=15, help="timing repeats")

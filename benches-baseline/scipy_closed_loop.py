@@ -1,16 +1,16 @@
 #!/usr/bin/env python3
-"""External baseline for a whole run: the paper circle (model-spec §8) in SciPy + Pinocchio.
+"""External baseline for a whole run: the paper circle (docs/model.md, the paper scenarios) in SciPy + Pinocchio.
 
 The same simulation as ``mobman run`` on ``scenarios/paper-circle.toml``, written as a
 reasonable Python user would write it:
 
-* the model of model-spec §2-§5: M, C, D of the arm on the moving base from Pinocchio
+* the model of docs/model.md, Platform to Full and reduced model: M, C, D of the arm on the moving base from Pinocchio
   (``crba``, ``computeCoriolisMatrix``, ``computeGeneralizedGravity`` on the robot that
   ``pinocchio_model.py`` beside this file builds, platform inertia included), the terrain
   resistance F, the kinematics G(θ) with the paper's factitious column, Ġ, B_e, B_e* = Gᵀ B_e and
   the reduced model M_c* = Tᵀ M T, C_c* = Tᵀ (C T + M Ṫ), D_c* = Tᵀ D, F_c* = Tᵀ F with
   T = blockdiag(G, I5), all evaluated at every right-hand side call;
-* the closed loop of model-spec §6-§7: Samson's kinematic controller (wrapped θ_e, analytic
+* the closed loop of docs/model.md, Controllers to Closed loop and integration: Samson's kinematic controller (wrapped θ_e, analytic
   η̇_r), the Slotine-Li arm reference and the factitious-force controller with η3r integrated so
   that u3 = 0 (C_K is identically zero for the Christoffel C and is left out, as mobman does);
 * state z = (q (10), w (8), η3r), integrated over 0..60 s with
@@ -18,10 +18,10 @@ reasonable Python user would write it:
   ``t_eval`` every 0.01 s (6001 samples), and then the loop's signals (u1, u2, u3, joint torques,
   platform and joint errors) evaluated at every sample, as mobman does for its trajectory.csv.
 
-It checks the reduced model against ``shared/reference/model-default-robot.json``, times the
+It checks the reduced model against ``crates/mobman-dynamics/tests/data/model-default-robot.json``, times the
 integration, the sample evaluation and both together (best and median of ``--repeat`` runs),
 prints solve_ivp's nfev/njev, and compares the samples with
-``shared/reference/paper-circle-reference.csv`` (one row per second) and, with ``--mobman``,
+``crates/sim/tests/data/paper-circle-reference.csv`` (one row per second) and, with ``--mobman``,
 with a mobman ``trajectory.csv`` (every sample).
 
 Run (needs ``pip install pin scipy`` in the interpreter's environment)::
@@ -53,7 +53,7 @@ from scipy.integrate import solve_ivp
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from pinocchio_model import ARM, GRAVITY, PLATFORM, build_model  # noqa: E402
 
-# Terrain (model-spec §2), controller and scenario (model-spec §8, scenarios/paper-circle.toml).
+# Terrain (docs/model.md, Platform), controller and scenario (docs/model.md, the paper scenarios, scenarios/paper-circle.toml).
 MU, F_LAT, EPS = 0.1, 0.5, 0.01
 K1, K2, KD, LAMBDA = 1.0, 1.0, 300.0, 1.0
 RADIUS, RATE = 10.0, 0.1
@@ -90,7 +90,7 @@ def heading_terms(theta):
 
 
 def resistance(theta, dq_m):
-    """Terrain resistance F on (x, y, θ) (model-spec §2, "Friction"); the wheel entries are 0."""
+    """Terrain resistance F on (x, y, θ) (docs/model.md, Platform, "Friction"); the wheel entries are 0."""
     s, c = math.sin(theta), math.cos(theta)
     v_x = c * dq_m[0] + s * dq_m[1]
     v_y = -s * dq_m[0] + c * dq_m[1]
@@ -117,7 +117,7 @@ class Reduced(NamedTuple):
 
 
 class RobotModel:
-    """The full model from Pinocchio and its reduction to auxiliary velocities (spec §4-§5)."""
+    """The full model from Pinocchio and its reduction to auxiliary velocities (docs/model.md, Full and reduced model)."""
 
     def __init__(self):
         self.model = build_model(wheels=True)
@@ -173,7 +173,7 @@ def desired_circle(t):
 
 
 def samson(t, pose, velocity):
-    """Samson's law (spec §6.1): η_r = (η1r, η2r), its exact rate, and (x_e, y_e, θ_e)."""
+    """Samson's law (docs/model.md, Controllers): η_r = (η1r, η2r), its exact rate, and (x_e, y_e, θ_e)."""
     x, y, theta = pose
     dx, dy, dtheta = velocity
     x_d, y_d, theta_d, v_d, omega_d = desired_circle(t)
@@ -197,7 +197,7 @@ def samson(t, pose, velocity):
 
 
 def slotine_li(t, q_r, dq_r):
-    """e_q, q̇_ref, q̈_ref (spec §6.2) for q_rd = offset + amplitude sin(frequency t)."""
+    """e_q, q̇_ref, q̈_ref (docs/model.md, Controllers) for q_rd = offset + amplitude sin(frequency t)."""
     ph = ARM_FREQUENCY * t
     q_d = ARM_OFFSET + ARM_AMPLITUDE * np.sin(ph)
     dq_d = ARM_AMPLITUDE * ARM_FREQUENCY * np.cos(ph)
@@ -217,7 +217,7 @@ class Signals(NamedTuple):
 
 
 def signals(robot, t, z):
-    """Every signal of the loop at (t, z), spec §6.3: the factitious-force controller."""
+    """Every signal of the loop at (t, z), docs/model.md, Controllers: the factitious-force controller."""
     q, w, eta3r = z[:10], z[10:18], z[18]
     r = robot.reduced(q, w)
     eta_r, deta_r, errors = samson(t, q[:3], r.dq[:3])
@@ -234,7 +234,7 @@ def signals(robot, t, z):
 
 
 def rhs(robot, t, z):
-    """ż of spec §7: the plant feels the real inputs (u1, u2, u_r) only."""
+    """ż of docs/model.md, Closed loop and integration: the plant feels the real inputs (u1, u2, u_r) only."""
     s = signals(robot, t, z)
     r = s.reduced
     force = np.concatenate([r.real_input @ s.u[:2], s.tau])
@@ -332,7 +332,7 @@ def compare(samples, other, label):
 
 def main(argv=None) -> int:
     here = Path(__file__).resolve().parent
-    ref_dir = here.parent.parent / "shared" / "reference"
+    ref_dir = here.parent / "crates" / "sim" / "tests" / "data"
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3, help="timed runs (at least 3)")
     parser.add_argument(

@@ -62,7 +62,7 @@ def main(argv=None) -> int:
     parser.add_argument("--mobman", type=Path, default=root / "target" / "release" / "mobman")
     parser.add_argument("--scenarios", type=Path, default=root / "scenarios")
     parser.add_argument(
-        "--reference-dir", type=Path, default=root.parent / "shared" / "reference"
+        "--reference-dir", type=Path, default=root / "crates" / "sim" / "tests" / "data"
     )
     parser.add_argument(
         "--rtol", nargs="*", default=["default", "1e-6", "1e-7", "1e-8"],

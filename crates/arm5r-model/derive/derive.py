@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
 """Symbolic derivation of the 5R arm's dynamics on a moving planar base.
 
-Builds the arm of spec §3 as a kinematic chain with SymPy, derives, in the eight coordinates
-q = (x, y, θ, q1..q5) of the arm on its moving base (spec §1 without the platform's wheel
+Builds the arm of docs/model.md, The arm as a kinematic chain with SymPy, derives, in the eight coordinates
+q = (x, y, θ, q1..q5) of the arm on its moving base (docs/model.md, Frames and coordinates without the platform's wheel
 angles, which the arm does not see),
 
 - the arm's mass matrix M_arm(q) = Σ_b (m_b Jv_bᵀ Jv_b + Jω_bᵀ R_b I_b R_bᵀ Jω_b),
 - its potential energy V(q) and the gravity vector D = ∂V/∂q,
-- the Coriolis matrix from the Christoffel symbols of the first kind (spec §4),
+- the Coriolis matrix from the Christoffel symbols of the first kind (docs/model.md, Full and reduced model),
   C_ij = Σ_k ½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) q̇_k,
 
 and writes them as allocation-free Rust (rustfmt-formatted) into `src/generated.rs`.
@@ -39,7 +39,7 @@ DEFAULT_OUT = CRATE_DIR / "src" / "generated.rs"
 REGENERATE = "python3 crates/arm5r-model/derive/derive.py --out crates/arm5r-model/src/generated.rs"
 
 # The arm's coordinates on the moving base and their rates: the base pose (x, y, θ) and the
-# joints (spec §1). The Rust code reads coordinate i as q[i].
+# joints (docs/model.md, Frames and coordinates). The Rust code reads coordinate i as q[i].
 COORDS = sp.symbols("x y theta q1 q2 q3 q4 q5", real=True)
 RATES = sp.symbols("dx dy dtheta dq1 dq2 dq3 dq4 dq5", real=True)
 X, Y, THETA, Q1, Q2, Q3, Q4, Q5 = COORDS
@@ -109,7 +109,7 @@ class Body:
 
 
 def arm_bodies():
-    """The chain of spec §3, in the platform frame (θ enters only through the base below).
+    """The chain of docs/model.md, The arm, in the platform frame (θ enters only through the base below).
 
     Consecutive rotations about one axis are written with the summed angle (q2 + q3, ...):
     exact, and it keeps the expressions in the sums of angles without any trigsimp."""
@@ -168,7 +168,7 @@ def angular_jacobian(body, axes):
 
 
 def mass_matrix_and_potential():
-    """M_arm (spec §4) and the arm's potential energy V (gravity along -z, spec §1)."""
+    """M_arm (docs/model.md, Full and reduced model) and the arm's potential energy V (gravity along -z, docs/model.md, Frames and coordinates)."""
     bodies, axes = arm_bodies()
     mass = sp.zeros(N, N)
     potential = sp.Integer(0)
@@ -189,7 +189,7 @@ def mass_matrix_and_potential():
 
 
 def coriolis_matrix(mass):
-    """C from the Christoffel symbols (spec §4): ½ (Ṁ + A - Aᵀ), A_ij = Σ_k ∂M_ik/∂q_j q̇_k.
+    """C from the Christoffel symbols (docs/model.md, Full and reduced model): ½ (Ṁ + A - Aᵀ), A_ij = Σ_k ∂M_ik/∂q_j q̇_k.
 
     Only the coordinates M depends on (θ, q1..q5; never x, y) are differentiated."""
     depends = [k for k in range(N) if any(e.has(COORDS[k]) for e in mass)]
@@ -414,7 +414,7 @@ HEADER = f"""\
 //     {REGENERATE}
 // `.ci/check-generated` fails when this file differs from a fresh derivation.
 
-//! The arm's M, C and D (spec §3, §4) as straight-line code with shared subexpressions.
+//! The arm's M, C and D (docs/model.md, The arm, Full and reduced model) as straight-line code with shared subexpressions.
 //!
 //! Coordinates q = (x, y, θ, q1..q5); `s_a`/`c_a` are the sine and cosine of the sum of
 //! the coordinates named in `a` (`s_q2_q3` = sin(q2 + q3)), `t<n>` are common subexpressions.
@@ -458,10 +458,10 @@ def generate():
         [],
     )
     docs = {
-        "mass": "/// M_arm(q), spec §4: the upper triangle, then mirrored.",
-        "dyn": "/// M_arm(q), C(q, q̇) (Christoffel, spec §4) and D(q) = ∂V/∂q in one pass, given\n"
+        "mass": "/// M_arm(q), docs/model.md, Full and reduced model: the upper triangle, then mirrored.",
+        "dyn": "/// M_arm(q), C(q, q̇) (Christoffel, docs/model.md, Full and reduced model) and D(q) = ∂V/∂q in one pass, given\n"
         "/// (sin θ, cos θ) of the heading q[2].",
-        "pot": "/// The arm's potential energy V(q) (gravity along -z, spec §1).",
+        "pot": "/// The arm's potential energy V(q) (gravity along -z, docs/model.md, Frames and coordinates).",
     }
     text = "\n".join(
         [HEADER, docs["mass"], *mass_fn, "", docs["dyn"], *dyn_fn, "", docs["pot"], *pot_fn, ""]

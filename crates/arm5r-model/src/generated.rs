@@ -4,14 +4,14 @@
 //     python3 crates/arm5r-model/derive/derive.py --out crates/arm5r-model/src/generated.rs
 // `.ci/check-generated` fails when this file differs from a fresh derivation.
 
-//! The arm's M, C and D (spec §3, §4) as straight-line code with shared subexpressions.
+//! The arm's M, C and D (docs/model.md, The arm, Full and reduced model) as straight-line code with shared subexpressions.
 //!
 //! Coordinates q = (x, y, θ, q1..q5); `s_a`/`c_a` are the sine and cosine of the sum of
 //! the coordinates named in `a` (`s_q2_q3` = sin(q2 + q3)), `t<n>` are common subexpressions.
 
 use crate::{ArmParams, ArmTerms, Matrix8, Vector8};
 
-/// M_arm(q), spec §4: the upper triangle, then mirrored.
+/// M_arm(q), docs/model.md, Full and reduced model: the upper triangle, then mirrored.
 pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector8) -> Matrix8 {
     let mut m = Matrix8::zeros();
     let [p0x, p0y, _] = p.mount;
@@ -171,7 +171,7 @@ pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector8) -> Matrix8 {
     m
 }
 
-/// M_arm(q), C(q, q̇) (Christoffel, spec §4) and D(q) = ∂V/∂q in one pass, given
+/// M_arm(q), C(q, q̇) (Christoffel, docs/model.md, Full and reduced model) and D(q) = ∂V/∂q in one pass, given
 /// (sin θ, cos θ) of the heading q[2].
 pub(crate) fn dynamics(
     p: &ArmParams,
@@ -621,7 +621,7 @@ pub(crate) fn dynamics(
     ArmTerms { m, c, d }
 }
 
-/// The arm's potential energy V(q) (gravity along -z, spec §1).
+/// The arm's potential energy V(q) (gravity along -z, docs/model.md, Frames and coordinates).
 pub(crate) fn potential_energy(p: &ArmParams, gravity: f64, q: &Vector8) -> f64 {
     let [_, _, p0z] = p.mount;
     let [l1, l2, l3, _] = p.link_lengths;
