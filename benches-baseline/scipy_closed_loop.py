@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""External baseline for a whole run: the paper circle (docs/model.md, the paper scenarios) in SciPy + Pinocchio.
+"""External baseline for a whole run: the paper circle (docs/reproduction.md) in SciPy + Pinocchio.
 
 The same simulation as ``mobman run`` on ``scenarios/paper-circle.toml``, written as a
 reasonable Python user would write it:
@@ -53,7 +53,7 @@ from scipy.integrate import solve_ivp
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from pinocchio_model import ARM, GRAVITY, PLATFORM, build_model  # noqa: E402
 
-# Terrain (docs/model.md, Platform), controller and scenario (docs/model.md, the paper scenarios, scenarios/paper-circle.toml).
+# Terrain (docs/model.md, Platform), controller and scenario (scenarios/paper-circle.toml).
 MU, F_LAT, EPS = 0.1, 0.5, 0.01
 K1, K2, KD, LAMBDA = 1.0, 1.0, 300.0, 1.0
 RADIUS, RATE = 10.0, 0.1
