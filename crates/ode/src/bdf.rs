@@ -190,82 +190,6 @@ impl Bdf {
         Ok(())
     }
 
-    /// Starts the method afresh at `(t, y)`, as [`new`](Bdf::new) does, keeping the buffers,
-    /// the stop time and the statistics: for a jump of `f` (a new smooth piece), where the
-    /// history of differences no longer describes the solution. Costs a right-hand side, a
-    /// Jacobian and, at the next step, the automatic first step's extra call.
-    ///
-    /// # Errors
-    /// As for [`new`](Bdf::new), but for the options.
-    ///
-    /// # Panics
-    /// If `y.len()` is not the state size.
-    pub fn restart<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        y: &[f64],
-    ) -> Result<(), OdeError<S::Error>> {
-        self.start(sys, t, y)
-    }
-
-    /// A cheaper restart at `(t, y)` for a small jump of `f`: [`restart`](Bdf::restart) but for
-    /// the Jacobian, which is kept (no finite differences: 2 right-hand side calls with the
-    /// automatic first step instead of `n + 2`). The Jacobian only steers the Newton
-    /// iteration, so the steps are those of a full restart as long as the iteration converges
-    /// with it; it is refreshed when it does not.
-    ///
-    /// # Errors
-    /// As for [`restart`](Bdf::restart).
-    ///
-    /// # Panics
-    /// If `y.len()` is not the state size.
-    pub fn restart_warm<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        y: &[f64],
-    ) -> Result<(), OdeError<S::Error>> {
-        self.start_keeping_jacobian(sys, t, y)
-    }
-
-    /// Steps end exactly at `t_stop`, none goes past it; also starts a new step budget
-    /// ([`BdfOptions::max_steps`]). A step asked for at or after the stop time is an error.
-    pub fn set_stop_time(&mut self, t_stop: f64) {
-        self.t_stop = t_stop;
-        self.attempts_base = self.stats.steps + self.stats.rejected;
-    }
-
-    /// The time of the last accepted step (or of the start).
-    #[must_use]
-    pub fn t(&self) -> f64 {
-        self.t
-    }
-
-    /// The state at [`t`](Bdf::t).
-    #[must_use]
-    pub fn state(&self) -> &[f64] {
-        &self.d[..self.n]
-    }
-
-    /// Work done since the solver was made, over all restarts.
-    #[must_use]
-    pub fn stats(&self) -> Stats {
-        self.stats
-    }
-
-    /// The state at `t` in the last step `[t − h, t_now]` into `out` (`n` long): Newton's
-    /// backward-difference form of the step's interpolating polynomial (SciPy's
-    /// `BdfDenseOutput`), accurate to about the tolerance; exactly the state at `t_now`.
-    /// Outside the last step it extrapolates.
-    pub fn interpolate(&self, t: f64, out: &mut [f64]) {
-        if t == self.t || self.first_step_pending {
-            out.copy_from_slice(self.state());
-        } else {
-            interpolate(&self.d, self.order, self.t, self.h_abs, t, out);
-        }
-    }
-
     /// Re-samples the history for the step size `factor · h` at the current order.
     fn rescale(&mut self, factor: f64) {
         change_d(&mut self.d, self.n, self.order, factor, &mut self.change);
@@ -300,6 +224,127 @@ impl Bdf {
         Ok(())
     }
 
+    /// Order and step size selection after `k + 1` equal steps (end of SciPy's `_step_impl`),
+    /// pending from the last accepted step.
+    fn adapt(&mut self) {
+        let Some(Accepted { error_norm, safety }) = self.accepted.take() else {
+            return;
+        };
+        let (order, n) = (self.order, self.n);
+        if self.n_equal_steps < order + 1 {
+            return;
+        }
+        let error_const = &self.coef.error_const;
+        let scale = &self.accepted_scale;
+        let error_m_norm = if order > 1 {
+            rms_scaled_by(
+                &self.d[order * n..(order + 1) * n],
+                error_const[order - 1],
+                scale,
+            )
+        } else {
+            f64::INFINITY
+        };
+        let error_p_norm = if order < MAX_ORDER {
+            rms_scaled_by(
+                &self.d[(order + 2) * n..(order + 3) * n],
+                error_const[order + 1],
+                scale,
+            )
+        } else {
+            f64::INFINITY
+        };
+        // Step factor each of the orders k − 1, k, k + 1 would allow; the first maximum wins.
+        let mut best = (1, f64::NEG_INFINITY);
+        for (i, norm) in [error_m_norm, error_norm, error_p_norm]
+            .into_iter()
+            .enumerate()
+        {
+            let factor = norm.powf(-1.0 / (order + i) as f64);
+            if factor > best.1 {
+                best = (i, factor);
+            }
+        }
+        self.order = order + best.0 - 1;
+        self.rescale(MAX_FACTOR.min(safety * best.1.max(1.0)));
+        self.lu_c = None;
+    }
+}
+
+impl Stepper for Bdf {
+    /// Starts the method afresh at `(t, y)`, as [`new`](Bdf::new) does, keeping the buffers,
+    /// the stop time and the statistics: for a jump of `f` (a new smooth piece), where the
+    /// history of differences no longer describes the solution. Costs a right-hand side, a
+    /// Jacobian and, at the next step, the automatic first step's extra call.
+    ///
+    /// # Errors
+    /// As for [`new`](Bdf::new), but for the options.
+    ///
+    /// # Panics
+    /// If `y.len()` is not the state size.
+    fn restart<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), OdeError<S::Error>> {
+        self.start(sys, t, y)
+    }
+
+    /// A cheaper restart at `(t, y)` for a small jump of `f`: [`restart`](Bdf::restart) but for
+    /// the Jacobian, which is kept (no finite differences: 2 right-hand side calls with the
+    /// automatic first step instead of `n + 2`). The Jacobian only steers the Newton
+    /// iteration, so the steps are those of a full restart as long as the iteration converges
+    /// with it; it is refreshed when it does not.
+    ///
+    /// # Errors
+    /// As for [`restart`](Bdf::restart).
+    ///
+    /// # Panics
+    /// If `y.len()` is not the state size.
+    fn restart_warm<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        t: f64,
+        y: &[f64],
+    ) -> Result<(), OdeError<S::Error>> {
+        self.start_keeping_jacobian(sys, t, y)
+    }
+
+    /// Steps end exactly at `t_stop`, none goes past it; also starts a new step budget
+    /// ([`BdfOptions::max_steps`]). A step asked for at or after the stop time is an error.
+    fn set_stop_time(&mut self, t_stop: f64) {
+        self.t_stop = t_stop;
+        self.attempts_base = self.stats.steps + self.stats.rejected;
+    }
+
+    /// The time of the last accepted step (or of the start).
+    fn t(&self) -> f64 {
+        self.t
+    }
+
+    /// The state at [`t`](Bdf::t).
+    fn state(&self) -> &[f64] {
+        &self.d[..self.n]
+    }
+
+    /// Work done since the solver was made, over all restarts.
+    fn stats(&self) -> Stats {
+        self.stats
+    }
+
+    /// The state at `t` in the last step `[t − h, t_now]` into `out` (`n` long): Newton's
+    /// backward-difference form of the step's interpolating polynomial (SciPy's
+    /// `BdfDenseOutput`), accurate to about the tolerance; exactly the state at `t_now`.
+    /// Outside the last step it extrapolates.
+    fn interpolate(&self, t: f64, out: &mut [f64]) {
+        if t == self.t || self.first_step_pending {
+            out.copy_from_slice(self.state());
+        } else {
+            interpolate(&self.d, self.order, self.t, self.h_abs, t, out);
+        }
+    }
+
     /// One accepted step (SciPy's `_step_impl`), after the order and step selection that the
     /// previous accepted step left pending; returns the new time.
     ///
@@ -308,7 +353,7 @@ impl Bdf {
     /// time of the failing call; [`OdeError::NonFinite`] if every trial step is NaN or
     /// infinite; [`OdeError::StepSizeTooSmall`] / [`OdeError::TooManySteps`] when the step
     /// control gives up (typically a blow-up or an undeclared discontinuity).
-    pub fn step<S: OdeSystem>(&mut self, sys: &mut S) -> Result<f64, OdeError<S::Error>> {
+    fn step<S: OdeSystem>(&mut self, sys: &mut S) -> Result<f64, OdeError<S::Error>> {
         let t = self.t;
         if !(t < self.t_stop) {
             return Err(OdeError::InvalidInterval {
@@ -489,89 +534,6 @@ impl Bdf {
             self.accepted = Some(Accepted { error_norm, safety });
             return Ok(t_new);
         }
-    }
-
-    /// Order and step size selection after `k + 1` equal steps (end of SciPy's `_step_impl`),
-    /// pending from the last accepted step.
-    fn adapt(&mut self) {
-        let Some(Accepted { error_norm, safety }) = self.accepted.take() else {
-            return;
-        };
-        let (order, n) = (self.order, self.n);
-        if self.n_equal_steps < order + 1 {
-            return;
-        }
-        let error_const = &self.coef.error_const;
-        let scale = &self.accepted_scale;
-        let error_m_norm = if order > 1 {
-            rms_scaled_by(
-                &self.d[order * n..(order + 1) * n],
-                error_const[order - 1],
-                scale,
-            )
-        } else {
-            f64::INFINITY
-        };
-        let error_p_norm = if order < MAX_ORDER {
-            rms_scaled_by(
-                &self.d[(order + 2) * n..(order + 3) * n],
-                error_const[order + 1],
-                scale,
-            )
-        } else {
-            f64::INFINITY
-        };
-        // Step factor each of the orders k − 1, k, k + 1 would allow; the first maximum wins.
-        let mut best = (1, f64::NEG_INFINITY);
-        for (i, norm) in [error_m_norm, error_norm, error_p_norm]
-            .into_iter()
-            .enumerate()
-        {
-            let factor = norm.powf(-1.0 / (order + i) as f64);
-            if factor > best.1 {
-                best = (i, factor);
-            }
-        }
-        self.order = order + best.0 - 1;
-        self.rescale(MAX_FACTOR.min(safety * best.1.max(1.0)));
-        self.lu_c = None;
-    }
-}
-
-impl Stepper for Bdf {
-    fn t(&self) -> f64 {
-        Bdf::t(self)
-    }
-    fn state(&self) -> &[f64] {
-        Bdf::state(self)
-    }
-    fn stats(&self) -> Stats {
-        Bdf::stats(self)
-    }
-    fn set_stop_time(&mut self, t_stop: f64) {
-        Bdf::set_stop_time(self, t_stop);
-    }
-    fn step<S: OdeSystem>(&mut self, sys: &mut S) -> Result<f64, OdeError<S::Error>> {
-        Bdf::step(self, sys)
-    }
-    fn interpolate(&self, t: f64, out: &mut [f64]) {
-        Bdf::interpolate(self, t, out);
-    }
-    fn restart<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        y: &[f64],
-    ) -> Result<(), OdeError<S::Error>> {
-        Bdf::restart(self, sys, t, y)
-    }
-    fn restart_warm<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        y: &[f64],
-    ) -> Result<(), OdeError<S::Error>> {
-        Bdf::restart_warm(self, sys, t, y)
     }
 }
 

@@ -31,7 +31,7 @@
 //! few hundred. Here the right-hand side jumps at `t = 5` (the forcing `cos t` becomes
 //! `cos t + 1`), so the driver stops there and restarts; samples come from the dense output.
 //! ```
-//! use mobman_ode::{Bdf, BdfOptions, FnSystem, Tolerances};
+//! use mobman_ode::{Bdf, BdfOptions, FnSystem, Stepper, Tolerances};
 //!
 //! let lambda = 1e4;
 //! let exact = |t: f64| t.cos() + if t >= 5.0 { 1.0 - (-lambda * (t - 5.0)).exp() } else { 0.0 };

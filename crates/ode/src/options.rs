@@ -78,8 +78,8 @@ pub struct BdfOptions {
     /// [`OdeError::StepSizeTooSmall`].
     pub min_step: f64,
     /// Budget of step attempts (accepted plus rejected) between two calls of
-    /// [`Bdf::new`](crate::Bdf::new), [`Bdf::restart`](crate::Bdf::restart) or
-    /// [`Bdf::set_stop_time`](crate::Bdf::set_stop_time), `≥ 1`.
+    /// [`Bdf::new`](crate::Bdf::new), [`Bdf::restart`](crate::Stepper::restart) or
+    /// [`Bdf::set_stop_time`](crate::Stepper::set_stop_time), `≥ 1`.
     pub max_steps: usize,
     /// Convergence tolerance of the simplified Newton iteration, in units of the error
     /// tolerance, in `(0, 1)`.

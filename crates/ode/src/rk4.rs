@@ -82,7 +82,9 @@ impl Rk4 {
         self.y.copy_from_slice(y);
         Ok(())
     }
+}
 
+impl Stepper for Rk4 {
     /// Moves to `(t, y)` and starts the grid there; evaluates nothing (a step has no memory but
     /// the grid).
     ///
@@ -91,7 +93,7 @@ impl Rk4 {
     ///
     /// # Panics
     /// If `y.len()` is not the state size.
-    pub fn restart<S: OdeSystem>(
+    fn restart<S: OdeSystem>(
         &mut self,
         _sys: &mut S,
         t: f64,
@@ -102,25 +104,22 @@ impl Rk4 {
 
     /// Steps end exactly at `t_stop`, none goes past it. A step asked for at or after the stop
     /// time is an error.
-    pub fn set_stop_time(&mut self, t_stop: f64) {
+    fn set_stop_time(&mut self, t_stop: f64) {
         self.t_stop = t_stop;
     }
 
     /// The time reached.
-    #[must_use]
-    pub fn t(&self) -> f64 {
+    fn t(&self) -> f64 {
         self.t
     }
 
     /// The state at [`t`](Rk4::t).
-    #[must_use]
-    pub fn state(&self) -> &[f64] {
+    fn state(&self) -> &[f64] {
         &self.y
     }
 
     /// Work done since the stepper was made (no rejections, Jacobians or LUs).
-    #[must_use]
-    pub fn stats(&self) -> Stats {
+    fn stats(&self) -> Stats {
         self.stats
     }
 
@@ -129,7 +128,7 @@ impl Rk4 {
     /// # Errors
     /// [`OdeError::InvalidInterval`] at or after the stop time; [`OdeError::Rhs`];
     /// [`OdeError::NonFinite`] with the start time of a step whose result is NaN or infinite.
-    pub fn step<S: OdeSystem>(&mut self, sys: &mut S) -> Result<f64, OdeError<S::Error>> {
+    fn step<S: OdeSystem>(&mut self, sys: &mut S) -> Result<f64, OdeError<S::Error>> {
         let t = self.t;
         if !(t < self.t_stop) {
             return Err(OdeError::InvalidInterval {
@@ -176,7 +175,7 @@ impl Rk4 {
     /// the third-order continuous extension of the step's stages (Hairer, Nørsett & Wanner,
     /// §II.6): `y + h Σ b_i(θ) k_i` with `b_1 = θ − 3θ²/2 + 2θ³/3`, `b_2 = b_3 = θ² − 2θ³/3`,
     /// `b_4 = −θ²/2 + 2θ³/3`.
-    pub fn interpolate(&self, t: f64, out: &mut [f64]) {
+    fn interpolate(&self, t: f64, out: &mut [f64]) {
         if t == self.t || self.h_last == 0.0 {
             out.copy_from_slice(&self.y);
             return;
@@ -191,35 +190,6 @@ impl Rk4 {
         for (i, out) in out.iter_mut().enumerate() {
             *out = self.y_prev[i] + h * (b1 * k1[i] + b23 * (k2[i] + k3[i]) + b4 * k4[i]);
         }
-    }
-}
-
-impl Stepper for Rk4 {
-    fn t(&self) -> f64 {
-        Rk4::t(self)
-    }
-    fn state(&self) -> &[f64] {
-        Rk4::state(self)
-    }
-    fn stats(&self) -> Stats {
-        Rk4::stats(self)
-    }
-    fn set_stop_time(&mut self, t_stop: f64) {
-        Rk4::set_stop_time(self, t_stop);
-    }
-    fn step<S: OdeSystem>(&mut self, sys: &mut S) -> Result<f64, OdeError<S::Error>> {
-        Rk4::step(self, sys)
-    }
-    fn interpolate(&self, t: f64, out: &mut [f64]) {
-        Rk4::interpolate(self, t, out);
-    }
-    fn restart<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t: f64,
-        y: &[f64],
-    ) -> Result<(), OdeError<S::Error>> {
-        Rk4::restart(self, sys, t, y)
     }
 }
 
