@@ -212,6 +212,9 @@ fn run_writes_the_trajectory_the_summary_and_the_plots() {
             );
         }
     }
+    // The SVGs name the font the PNGs are drawn with (embedded), with a generic fallback.
+    let svg = std::fs::read_to_string(res.join("path.svg")).unwrap();
+    assert!(svg.contains(r#"font-family="DejaVu Sans, sans-serif""#));
     let leftovers: Vec<_> = std::fs::read_dir(&res)
         .unwrap()
         .filter_map(|e| e.ok())

@@ -12,7 +12,8 @@ use plotters::style::{FontStyle, register_font};
 use crate::atomic;
 
 const SIZE: (u32, u32) = (1000, 700);
-pub(super) const FONT: &str = "sans-serif";
+/// The embedded font's name; SVG viewers without it fall back to any sans-serif.
+pub(super) const FONT: &str = "DejaVu Sans, sans-serif";
 
 /// A plotters backend whose errors can become `anyhow` errors.
 pub(super) trait Backend: DrawingBackend<ErrorType: 'static> {}
