@@ -1,53 +1,5 @@
-//! The numbers of a run, named once for `summary.json`, `trajectory.csv` and sweep tables.
-
-use mobman_sim::{Metrics, Summary};
-
-use serde_json::{Map, Value, json};
-
-/// The metrics as `(name, value)` pairs, in a fixed order.
-pub fn metric_fields(m: &Metrics) -> Vec<(String, f64)> {
-    let mut fields = Vec::new();
-    for (name, e) in [
-        ("position_error", &m.position),
-        ("heading_error", &m.heading),
-        ("joint_error", &m.joints),
-        ("lateral_velocity", &m.lateral_velocity),
-    ] {
-        fields.push((format!("{name}_rms"), e.rms));
-        fields.push((format!("{name}_max"), e.max));
-        fields.push((format!("{name}_final"), e.last));
-    }
-    for (i, v) in m.joint_max.iter().enumerate() {
-        fields.push((format!("e_q{}_max", i + 1), *v));
-    }
-    fields.push(("max_abs_side_torque".into(), m.max_side_torque));
-    fields.push(("max_abs_joint_torque".into(), m.max_joint_torque));
-    fields.push(("max_abs_u3".into(), m.max_factitious));
-    fields
-}
-
-/// Solver statistics of a run as JSON.
-pub fn solver_json(summary: &Summary) -> Value {
-    let s = &summary.stats;
-    json!({
-        "steps": s.steps,
-        "rejected_steps": s.rejected,
-        "rhs_evaluations": s.rhs_evals,
-        "jacobian_evaluations": s.jacobian_evals,
-        "lu_decompositions": s.lu_decompositions,
-        "restarts": summary.pieces - 1,
-        "wall_time_s": summary.wall_s,
-    })
-}
-
-/// The metrics as a JSON object.
-pub fn metrics_json(m: &Metrics) -> Value {
-    let map: Map<String, Value> = metric_fields(m)
-        .into_iter()
-        .map(|(k, v)| (k, json!(v)))
-        .collect();
-    Value::Object(map)
-}
+//! Numbers as CSV text, for `trajectory.csv` (the numbers themselves are named in
+//! `mobman-report`).
 
 /// Appends numbers as one CSV line to `line`: the shortest text that reads back to the same
 /// `f64` (NaN for non-finite values). The line is built in memory and written once, not two

@@ -4,15 +4,14 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use serde_json::json;
 
 use crate::atomic::{AtomicFile, write_atomic};
 use crate::figures::{self, Rows};
 use crate::inspect::{in_file, load_scenario};
 use crate::progress::Progress;
-use crate::report::{metrics_json, push_csv_numbers, solver_json};
+use crate::report::push_csv_numbers;
+use mobman_report::{is_bad_input, summary_json};
 use mobman_scenario::Scenario;
-use mobman_sim::SimError;
 
 /// Options of `mobman run`.
 pub struct RunOptions<'a> {
@@ -107,17 +106,16 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         }
     });
     progress.finish();
-    let scenario_json = serde_json::to_value(&scenario)?;
+    let report = summary_json(&scenario, &result);
     let summary = match result {
         Ok(summary) => summary,
         // The scenario's checks refuse these before the run; bad input all the same.
-        Err(err @ (SimError::Invalid(_) | SimError::Options(_))) => {
+        Err(err) if is_bad_input(&err) => {
             return Err(err).with_context(|| format!("scenario {}", scenario.name));
         }
         Err(err) => {
             // The outputs of an earlier run must not pass for this one's.
             remove_stale(&dir, figures::file_names().chain(["trajectory.csv".into()]));
-            let report = json!({"status": "diverged", "message": err.to_string(), "scenario": scenario_json});
             write_json(&dir.join("summary.json"), &report)?;
             eprintln!("error: scenario {}: {err}", scenario.name);
             eprintln!(
@@ -136,12 +134,6 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         remove_stale(&dir, figures::file_names());
     }
     file.commit()?;
-    let report = json!({
-        "status": "ok",
-        "scenario": scenario_json,
-        "solver": solver_json(&summary),
-        "metrics": metrics_json(&summary.metrics),
-    });
     write_json(&dir.join("summary.json"), &report)?;
     if let Some(samples) = samples {
         figures::write_all(&dir, &samples)?;

@@ -161,7 +161,7 @@ mod tests {
     /// A complete shard `k` of `n` of a sweep of `runs` runs whose messages are `messages[run]`.
     fn shard(dir: &Path, k: usize, n: usize, messages: &[&str]) {
         std::fs::create_dir_all(dir).unwrap();
-        let header = table::header(&["controller.kd".into()], &["m".into()]);
+        let header = mobman_sweep::header(&["controller.kd".into()], &["m".into()]);
         let mut w = table::writer(Vec::new());
         w.write_record(&header).unwrap();
         for (run, message) in messages.iter().enumerate().skip(k - 1).step_by(n) {

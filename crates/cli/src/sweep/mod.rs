@@ -3,7 +3,6 @@
 mod merge;
 mod plots;
 mod runner;
-mod spec;
 mod table;
 
 pub use merge::run as merge;

@@ -3,21 +3,18 @@
 
 use std::fs::{File, OpenOptions};
 use std::io::Write;
-use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError};
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
-use mobman_sim::{Metrics, Run, SimError};
-use rayon::prelude::*;
+use mobman_report::metric_names;
+use mobman_sweep::{RunRow, Sweep};
 
-use super::spec::Sweep;
 use super::table::{self, Manifest, Row};
 use crate::atomic::write_atomic;
 use crate::progress::{PERIOD, Progress};
-use crate::report::metric_fields;
 
 /// `K/N`: run only the runs `i` with `i % N == K − 1`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,64 +61,17 @@ pub struct Options {
 /// share one fsync.
 const SYNC: Duration = Duration::from_secs(1);
 
-/// The names of the metrics of an arm of `joints` joints.
-fn metric_names(joints: usize) -> Vec<String> {
-    metric_fields(&Metrics::new(joints))
-        .into_iter()
-        .map(|(k, _)| k)
-        .collect()
-}
-
 /// Simulations the check before the first run keeps for the runs (about 1.2 kB each): up to
 /// this many runs to do, each is built once; a larger shard builds each again when it runs
 /// rather than hold them all.
 const KEEP: usize = 100_000;
 
-/// One run, with its simulation if it was kept, as its `results.csv` row and status. A panic
-/// inside the run marks it failed.
-fn run_one(sweep: &Sweep, index: usize, kept: Option<Box<dyn Run>>) -> (Vec<String>, String) {
-    let start = Instant::now();
-    let outcome = catch_unwind(AssertUnwindSafe(|| {
-        let sim = match kept {
-            Some(sim) => sim,
-            None => sweep
-                .simulation(index)
-                .map_err(|e| ("failed".to_string(), format!("{e:#}")))?,
-        };
-        match sim.run_summary() {
-            Ok(summary) => Ok(summary.metrics),
-            Err(e @ SimError::Diverged { .. }) => Err(("diverged".to_string(), e.to_string())),
-            Err(e) => Err(("failed".to_string(), e.to_string())),
-        }
-    }))
-    .unwrap_or_else(|_| Err(("failed".into(), "internal error: the run panicked".into())));
-    let mut row = vec![index.to_string()];
-    row.extend(sweep.values(index).iter().map(table::value_field));
-    let status = match outcome {
-        Ok(metrics) => {
-            row.extend(["ok".to_string(), String::new()]);
-            row.extend(
-                metric_fields(&metrics)
-                    .into_iter()
-                    .map(|(_, v)| table::number_field(v)),
-            );
-            "ok".to_string()
-        }
-        Err((status, message)) => {
-            row.extend([status.clone(), message]);
-            row.extend(metric_names(sweep.joints()).iter().map(|_| String::new()));
-            status
-        }
-    };
-    row.push(table::number_field(start.elapsed().as_secs_f64()));
-    (row, status)
-}
-
 /// Appends each row of `rows` to the partial results `file` as it arrives, counting it in
 /// `manifest`. A write puts the row beyond the reach of a kill; for a crash of the machine
 /// the file is fsynced at most [`SYNC`] after a row was written.
 fn append_rows(
-    rows: Receiver<(Vec<String>, String)>,
+    rows: Receiver<RunRow>,
+    joints: usize,
     file: &mut File,
     manifest: &mut Manifest,
 ) -> anyhow::Result<()> {
@@ -132,11 +82,11 @@ fn append_rows(
             Some(since) => rows.recv_timeout(SYNC.saturating_sub(since.elapsed())),
         };
         match received {
-            Ok((row, status)) => {
+            Ok(row) => {
                 let mut text = table::writer(Vec::new());
-                text.write_record(&row)?;
+                text.write_record(row.fields(joints))?;
                 file.write_all(&text.into_inner()?)?;
-                manifest.count(&status);
+                manifest.count(row.status.as_str());
                 if unsynced.get_or_insert_with(Instant::now).elapsed() < SYNC {
                     continue;
                 }
@@ -201,7 +151,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         .clone()
         .unwrap_or_else(|| Path::new("out").join(stem));
     let (results, partial) = (dir.join("results.csv"), dir.join("results.partial.csv"));
-    let header = table::header(&sweep.keys(), &metric_names(sweep.joints()));
+    let header = mobman_sweep::header(&sweep.keys(), &metric_names(sweep.joints()));
     let keys = sweep.keys();
     let (grid_keys, random_keys) = keys.split_at(sweep.grid_dims());
     let mut manifest = Manifest {
@@ -269,18 +219,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         "checked",
         remaining.len(),
         &checked,
-        || {
-            pool.install(|| {
-                remaining
-                    .par_iter()
-                    .map(|&i| {
-                        let sim = sweep.simulation(i).map(|sim| keep.then_some(sim));
-                        checked.fetch_add(1, Ordering::Relaxed);
-                        sim
-                    })
-                    .collect::<anyhow::Result<Vec<_>>>()
-            })
-        },
+        || pool.install(|| sweep.check(&remaining, keep, &checked)),
     )
     .with_context(|| format!("in sweep file {}", path.display()))?;
 
@@ -312,21 +251,17 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         || -> anyhow::Result<()> {
             let (send, rows) = std::sync::mpsc::channel();
             std::thread::scope(|scope| {
-                let writer = scope.spawn(|| append_rows(rows, &mut file, &mut manifest));
-                // The runs are taken in order as threads come free (a simulation is dropped
-                // once its run is done), so rows arrive nearly in run order; one stops the
-                // others only when the writer has failed.
+                let writer =
+                    scope.spawn(|| append_rows(rows, sweep.joints(), &mut file, &mut manifest));
+                // One run stops the others only when the writer has failed.
                 pool.install(|| {
-                    remaining.iter().zip(built).par_bridge().try_for_each_with(
-                        send,
-                        |send, (&i, sim)| {
-                            let row = run_one(&sweep, i, sim);
-                            counter.fetch_add(1, Ordering::Relaxed);
-                            send.send(row)
-                        },
-                    )
+                    sweep.run_each(&remaining, built, |row| {
+                        counter.fetch_add(1, Ordering::Relaxed);
+                        send.send(row)
+                    })
                 })
                 .ok();
+                drop(send);
                 writer
                     .join()
                     .unwrap_or_else(|panic| std::panic::resume_unwind(panic))

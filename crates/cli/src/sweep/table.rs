@@ -1,5 +1,6 @@
 //! The files of a sweep directory: `sweep.json` (what the sweep is, whether it is complete) and
-//! the rows of `results.csv` (one per run, ordered by run index).
+//! the rows of `results.csv` (one per run, ordered by run index; a row's fields are
+//! [`mobman_sweep::RunRow::fields`]).
 
 use std::fs::File;
 use std::io::{BufReader, Read, Write};
@@ -8,7 +9,6 @@ use std::path::Path;
 
 use anyhow::{Context, bail};
 use serde::{Deserialize, Serialize};
-use toml::Value;
 
 use crate::atomic::write_atomic;
 
@@ -73,30 +73,6 @@ impl Manifest {
             "diverged" => self.diverged += 1,
             _ => self.failed += 1,
         }
-    }
-}
-
-/// The header of `results.csv`.
-pub fn header(keys: &[String], metrics: &[String]) -> Vec<String> {
-    let mut h = vec!["run".to_string()];
-    h.extend(keys.iter().cloned());
-    h.extend(["status".to_string(), "message".to_string()]);
-    h.extend(metrics.iter().cloned());
-    h.push("wall_s".into());
-    h
-}
-
-/// A number as a CSV field: the shortest text that reads back to the same `f64`.
-pub fn number_field(v: f64) -> String {
-    zmij::Buffer::new().format(v).to_string()
-}
-
-/// A swept value as a CSV field.
-pub fn value_field(v: &Value) -> String {
-    match v {
-        Value::Float(f) => number_field(*f),
-        Value::String(s) => s.clone(),
-        other => other.to_string(),
     }
 }
 

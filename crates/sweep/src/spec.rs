@@ -4,7 +4,6 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, bail};
 use mobman_scenario::Scenario;
 use mobman_sim::{Run, standard_normal};
 use rand::rngs::ChaCha8Rng;
@@ -12,13 +11,25 @@ use rand::{RngExt, SeedableRng};
 use serde::Deserialize;
 use toml::{Table, Value};
 
+use crate::Error;
+
 /// A distribution of a random key.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Draw {
     /// Uniform on `[min, max)`.
-    Uniform { min: f64, max: f64 },
+    Uniform {
+        /// The lower end, included.
+        min: f64,
+        /// The upper end, excluded.
+        max: f64,
+    },
     /// Normal with mean and standard deviation.
-    Normal { mean: f64, std: f64 },
+    Normal {
+        /// The mean.
+        mean: f64,
+        /// The standard deviation.
+        std: f64,
+    },
 }
 
 /// A sweep file's own tables; the swept keys are checked against the base scenario.
@@ -82,7 +93,7 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-fn parse_draw(key: &str, v: &Value) -> anyhow::Result<Draw> {
+fn parse_draw(key: &str, v: &Value) -> Result<Draw, Error> {
     let keys = DrawKeys::deserialize(v.clone()).ok();
     match keys {
         Some(DrawKeys {
@@ -97,11 +108,11 @@ fn parse_draw(key: &str, v: &Value) -> anyhow::Result<Draw> {
             mean: Some(mean),
             std: Some(std),
         }) if mean.is_finite() && std.is_finite() && std >= 0.0 => Ok(Draw::Normal { mean, std }),
-        _ => bail!(
-            "[random] `{key}` = {v} is not allowed: it must be {{ min = a, max = b }} with finite \
-             a < b, or {{ mean = m, std = s }} with finite m and s ≥ 0{}",
-            quote_hint(key, v)
-        ),
+        _ => Err(Error::Draw {
+            key: key.to_string(),
+            value: v.to_string(),
+            hint: quote_hint(key, v),
+        }),
     }
 }
 
@@ -132,23 +143,30 @@ fn quote_hint(key: &str, value: &Value) -> String {
         .unwrap_or_default()
 }
 
+fn unknown(key: &str, part: &str) -> Error {
+    Error::UnknownKey {
+        key: key.into(),
+        part: part.into(),
+    }
+}
+
 /// Sets the dotted `key` (`table.key`, `.N` indexes an array from 0) in `written`, a scenario
 /// file's table, to `value`. The key must exist in `base`, the same scenario with its defaults
 /// filled in, except that a new leaf in an existing table is allowed (a key of another kind,
 /// say) and left to the scenario schema. What `written` lacks on the way is added: an empty
 /// table (its defaults are the schema's, so that a swept kind, `solver.method` = "rk4" say,
 /// does not inherit the keys of the base's kind) or the base's array.
-pub fn set_key(written: &mut Table, base: &Value, key: &str, value: Value) -> anyhow::Result<()> {
+pub fn set_key(written: &mut Table, base: &Value, key: &str, value: Value) -> Result<(), Error> {
     fn set(
         here: &mut Value,
         base: Option<&Value>,
         parts: &[&str],
         key: &str,
         value: Value,
-    ) -> anyhow::Result<()> {
+    ) -> Result<(), Error> {
         let Some((part, rest)) = parts.split_first() else {
             if here.is_table() {
-                bail!("`{key}` is a table, not a key");
+                return Err(Error::IsTable { key: key.into() });
             }
             *here = value;
             return Ok(());
@@ -161,7 +179,7 @@ pub fn set_key(written: &mut Table, base: &Value, key: &str, value: Value) -> an
                         Some(Value::Table(_)) => Value::Table(Table::new()),
                         Some(other) => other.clone(),
                         None if rest.is_empty() => Value::Boolean(false),
-                        None => bail!("unknown key `{key}` (no `{part}` there)"),
+                        None => return Err(unknown(key, part)),
                     };
                     t.insert(part.to_string(), fresh);
                 }
@@ -170,11 +188,15 @@ pub fn set_key(written: &mut Table, base: &Value, key: &str, value: Value) -> an
             Value::Array(a) => {
                 let len = a.len();
                 let Some(i) = part.parse::<usize>().ok().filter(|&i| i < len) else {
-                    bail!("`{key}`: index {part} is out of range (the array has {len} entries)");
+                    return Err(Error::OutOfRange {
+                        key: key.into(),
+                        index: part.to_string(),
+                        len,
+                    });
                 };
                 set(&mut a[i], base.and_then(|b| b.get(i)), rest, key, value)
             }
-            _ => bail!("unknown key `{key}` (no `{part}` there)"),
+            _ => Err(unknown(key, part)),
         }
     }
     let parts: Vec<&str> = key.split('.').collect();
@@ -186,33 +208,73 @@ pub fn set_key(written: &mut Table, base: &Value, key: &str, value: Value) -> an
     result
 }
 
+/// The table that says which dotted keys `scenario` has: every key with its defaults filled
+/// in, and `[controller_model.<table>]` with every key of the plant's `[<table>]`, whether or
+/// not the scenario has that override table (a key it does not write is the plant's, so that
+/// an array swept by entry starts as the plant's array).
+pub fn key_base(scenario: &Scenario) -> Value {
+    let mut base = Value::try_from(scenario).expect("a scenario is a TOML table");
+    if let Value::Table(t) = &mut base {
+        let plant: Table = ["platform", "arm", "terrain"]
+            .into_iter()
+            .filter_map(|k| Some((k.to_string(), t.get(k)?.clone())))
+            .collect();
+        t.insert("controller_model".into(), Value::Table(plant));
+    }
+    base
+}
+
+/// The scenario file's table `written` with the dotted keys of `values` set ([`set_key`],
+/// the keys checked against `base`, a [`key_base`]), read as a scenario (its schema checked;
+/// its values are checked when its simulation is built).
+pub fn with_values<'a>(
+    written: &Table,
+    base: &Value,
+    values: impl IntoIterator<Item = (&'a str, Value)>,
+) -> Result<(Table, Scenario), Error> {
+    let mut table = written.clone();
+    for (key, value) in values {
+        set_key(&mut table, base, key, value)?;
+    }
+    let scenario = Scenario::from_toml(&table).map_err(Error::Scenario)?;
+    Ok((table, scenario))
+}
+
 impl Sweep {
     /// Reads a sweep file; its `base` is relative to the sweep file.
-    pub fn load(path: &Path) -> anyhow::Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("cannot read sweep file {}", path.display()))?;
-        Self::parse(path, &text).with_context(|| format!("in sweep file {}", path.display()))
+    pub fn load(path: &Path) -> Result<Self, Error> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::ReadSweep {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::parse(path.parent().unwrap_or(Path::new(".")), &text).map_err(|e| e.in_file(path))
     }
 
-    fn parse(path: &Path, text: &str) -> anyhow::Result<Self> {
-        let file: File = toml::from_str(text)?;
-        let base_path = path.parent().unwrap_or(Path::new(".")).join(&file.base);
-        let base_text = std::fs::read_to_string(&base_path)
-            .with_context(|| format!("cannot read base scenario {}", base_path.display()))?;
-        let scenario = Scenario::parse(&base_text)
-            .map_err(|e| e.in_file(&base_path))
-            .context("base scenario")?;
-        let written: Table = base_text.parse()?;
-        let base = Value::try_from(&scenario)?;
+    /// Reads a sweep from TOML text; its `base` is relative to `dir`.
+    pub fn parse(dir: &Path, text: &str) -> Result<Self, Error> {
+        let file: File = toml::from_str(text).map_err(Error::Syntax)?;
+        let base_path = dir.join(&file.base);
+        let base_text = std::fs::read_to_string(&base_path).map_err(|source| Error::ReadBase {
+            path: base_path.clone(),
+            source,
+        })?;
+        let scenario =
+            Scenario::parse(&base_text).map_err(|e| Error::Base(e.in_file(&base_path)))?;
+        // The scenario parsed, so the text is a TOML table.
+        let written: Table = base_text.parse().map_err(Error::Syntax)?;
+        let base = Value::try_from(&scenario).expect("a scenario is a TOML table");
 
         let mut grid = Vec::new();
         for (key, values) in file.grid {
             match values {
                 Value::Array(values) if !values.is_empty() => grid.push((key, values)),
-                other => bail!(
-                    "[grid] `{key}` = {other} is not allowed: it must be a non-empty array{}",
-                    quote_hint(&key, &other)
-                ),
+                other => {
+                    return Err(Error::Grid {
+                        hint: quote_hint(&key, &other),
+                        value: other.to_string(),
+                        key,
+                    });
+                }
             }
         }
         let (mut count, mut seed, mut random) = (1, 0, Vec::new());
@@ -220,18 +282,8 @@ impl Sweep {
             count = usize::try_from(r.count)
                 .ok()
                 .filter(|&n| n >= 1)
-                .with_context(|| {
-                    format!(
-                        "[random] `count` = {} is not allowed: it must be an integer ≥ 1",
-                        r.count
-                    )
-                })?;
-            seed = u64::try_from(r.seed).with_context(|| {
-                format!(
-                    "[random] `seed` = {} is not allowed: it must be an integer ≥ 0",
-                    r.seed
-                )
-            })?;
+                .ok_or(Error::Count(r.count))?;
+            seed = u64::try_from(r.seed).map_err(|_| Error::Seed(r.seed))?;
             for (key, v) in &r.draws {
                 random.push((key.clone(), parse_draw(key, v)?));
             }
@@ -240,28 +292,17 @@ impl Sweep {
             .iter()
             .find(|(k, _)| grid.iter().any(|(g, _)| g == k))
         {
-            bail!("`{key}` is both in [grid] and in [random]");
+            return Err(Error::Both { key: key.clone() });
         }
         let canonical = format!(
             "{}\n{:?}\n{grid:?}\n{count} {seed} {random:?}",
-            toml::to_string(&base)?,
+            toml::to_string(&base).expect("a scenario is a TOML table"),
             file.base
         );
         let fingerprint = format!("{:016x}", fnv1a(canonical.as_bytes()));
-        // `[controller_model.<table>]` takes any key of the plant's `[<table>]`, whether or not
-        // the base file has that override table; a key it does not write is the plant's (so
-        // that an array swept by entry starts as the plant's array).
-        let mut base = base;
-        if let Value::Table(t) = &mut base {
-            let plant: Table = ["platform", "arm", "terrain"]
-                .into_iter()
-                .filter_map(|k| Some((k.to_string(), t.get(k)?.clone())))
-                .collect();
-            t.insert("controller_model".into(), Value::Table(plant));
-        }
         let sweep = Sweep {
             written,
-            base,
+            base: key_base(&scenario),
             grid,
             count,
             seed,
@@ -280,6 +321,12 @@ impl Sweep {
     /// Number of runs: grid points × draws.
     pub fn len(&self) -> usize {
         self.grid.iter().map(|(_, v)| v.len()).product::<usize>() * self.count
+    }
+
+    /// Whether there are no runs; never for a loaded sweep (its arrays are not empty, its
+    /// `count` is at least 1).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
     }
 
     /// The swept keys, grid keys first, as they appear as columns.
@@ -319,12 +366,10 @@ impl Sweep {
 
     /// The scenario of run `index`, its schema checked (its values are checked as its
     /// simulation is built).
-    pub fn scenario(&self, index: usize) -> anyhow::Result<Scenario> {
-        let mut table = self.written.clone();
-        for (key, value) in self.keys().iter().zip(self.values(index)) {
-            set_key(&mut table, &self.base, key, value)?;
-        }
-        Ok(Scenario::from_toml(&table)?)
+    pub fn scenario(&self, index: usize) -> Result<Scenario, Error> {
+        let keys = self.keys();
+        let values = keys.iter().map(String::as_str).zip(self.values(index));
+        Ok(with_values(&self.written, &self.base, values)?.1)
     }
 
     /// The number of arm joints of every run (the base scenario's arm; the arm is not swept).
@@ -333,16 +378,22 @@ impl Sweep {
     }
 
     /// The checked simulation of run `index`; errors name the run and its swept values.
-    pub fn simulation(&self, index: usize) -> anyhow::Result<Box<dyn Run>> {
-        let simulation = self.scenario(index).and_then(|s| Ok(s.simulation()?));
-        simulation.with_context(|| {
+    pub fn simulation(&self, index: usize) -> Result<Box<dyn Run>, Error> {
+        let simulation = self
+            .scenario(index)
+            .and_then(|s| s.simulation().map_err(Error::Scenario));
+        simulation.map_err(|source| {
             let assignments: Vec<String> = self
                 .keys()
                 .iter()
                 .zip(self.values(index))
                 .map(|(k, v)| format!("{k} = {v}"))
                 .collect();
-            format!("run {index} ({})", assignments.join(", "))
+            Error::Run {
+                index,
+                assignments: assignments.join(", "),
+                source: Box::new(source),
+            }
         })
     }
 }
@@ -354,7 +405,7 @@ mod tests {
     use proptest::prelude::*;
 
     fn base() -> Value {
-        Value::try_from(Scenario::default()).unwrap()
+        key_base(&Scenario::default())
     }
 
     /// Every scenario and sweep file shipped in `scenarios/` loads, and every run of every
@@ -381,11 +432,12 @@ mod tests {
             let text = std::fs::read_to_string(path).unwrap();
             let table: Table = toml::from_str(&text).unwrap();
             if !table.contains_key("base") {
-                Scenario::load(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+                Scenario::load(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
                 continue;
             }
             sweeps += 1;
-            let sweep = Sweep::load(path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+            let sweep =
+                Sweep::load(path).unwrap_or_else(|e| panic!("{}: {}", path.display(), e.chain()));
             let runs: Vec<usize> = if sweep.len() <= 1000 {
                 (0..sweep.len()).collect()
             } else {
@@ -394,7 +446,7 @@ mod tests {
             for i in runs {
                 sweep
                     .simulation(i)
-                    .unwrap_or_else(|e| panic!("{} run {i}: {e:#}", path.display()));
+                    .unwrap_or_else(|e| panic!("{} run {i}: {}", path.display(), e.chain()));
             }
         }
         assert!(paths.len() >= 10 && sweeps >= 5, "{paths:?}");

@@ -1,0 +1,78 @@
+//! Every model term at a state, as `mobman inspect` prints it (docs/cli.md).
+
+use mobman_dynamics::Robot;
+use mobman_scenario::Scenario;
+use nalgebra::{Dim, Matrix, RawStorage, SVector};
+use serde_json::{Value, json};
+
+use crate::Error;
+
+fn rows<R: Dim, C: Dim, S: RawStorage<f64, R, C>>(m: &Matrix<f64, R, C, S>) -> Value {
+    Value::from(
+        m.row_iter()
+            .map(|r| r.iter().copied().collect::<Vec<_>>())
+            .collect::<Vec<_>>(),
+    )
+}
+
+fn column<R: Dim, S: RawStorage<f64, R>>(v: &Matrix<f64, R, nalgebra::U1, S>) -> Value {
+    Value::from(v.iter().copied().collect::<Vec<_>>())
+}
+
+/// All terms at one state (generalized coordinates `q`, reduced velocities `w`), keyed as
+/// `mobman inspect` documents them: vectors as arrays, matrices as arrays of rows.
+pub fn terms<const N: usize, const W: usize>(
+    robot: &Robot<N, W>,
+    q: &[f64],
+    w: &SVector<f64, W>,
+) -> Value {
+    let body = Robot::<N, W>::body(q);
+    let reduced = robot.reduced(&body, w);
+    let rate = robot.reduced_rate(&body, w);
+    let full = robot.full(q, robot.velocity(q[2], w).as_slice());
+    let theta = q[2];
+    let platform = robot.platform();
+    json!({
+        "q": Value::from(q.to_vec()),
+        "w": column(w),
+        "M": rows(&full.m),
+        "C": rows(&full.c),
+        "D": column(&full.d),
+        "F": column(&full.f),
+        "G": rows(&platform.kinematics(theta)),
+        "G_dot": rows(&platform.kinematics_dot(theta, reduced.dq[2])),
+        "B_e_star": rows(&reduced.b_e_star),
+        "M_c": rows(&reduced.m_c),
+        "C_c": rows(&reduced.c_c),
+        "C_K": rows(&rate.c_k),
+        "D_c": column(&reduced.d_c),
+        "F_c": column(&reduced.f_c),
+    })
+}
+
+/// Checks that `values` has exactly `expected` finite entries.
+fn check(name: &'static str, values: &[f64], expected: usize, what: String) -> Result<(), Error> {
+    if values.len() != expected {
+        return Err(Error::Length {
+            name,
+            got: values.len(),
+            expected,
+            what,
+        });
+    }
+    match values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        Some((index, &value)) => Err(Error::NotFinite { name, index, value }),
+        None => Ok(()),
+    }
+}
+
+/// [`terms`] of the plant of `scenario` (its `[platform]`, `[arm]` and `[terrain]`) at `q`
+/// (x, y, θ, φ1, φ2 and the joints) and `w` (3 + joints entries), their sizes and values
+/// checked.
+pub fn terms_at(scenario: &Scenario, q: &[f64], w: &[f64]) -> Result<Value, Error> {
+    let robot = scenario.robot()?;
+    let n = scenario.joints();
+    check("q", q, n + 5, format!(" (x, y, θ, φ1, φ2 and {n} joints)"))?;
+    check("w", w, n + 3, String::new())?;
+    Ok(terms(&robot, q, &SVector::<f64, 8>::from_column_slice(w)))
+}

@@ -1,0 +1,39 @@
+//! What mobman reports, computed once for the command-line tool and the Python package: a
+//! run's `summary.json` (its status, metrics and solver statistics, [`summary_json`]) and the
+//! model's terms at a state (`mobman inspect`, [`terms_at`]).
+//!
+//! The metrics are named once, in a fixed order ([`metric_fields`]): the same names are the
+//! keys of `summary.json`'s `metrics`, the columns of a sweep's `results.csv` and the keys of
+//! the Python package's `metrics`.
+//!
+//! ```
+//! use mobman_report::{metric_names, summary_json, terms_at};
+//! use mobman_scenario::Scenario;
+//!
+//! let mut scenario = Scenario::default(); // the paper circle
+//! scenario.duration = 0.5;
+//! let result = scenario.simulation()?.run_summary();
+//! let summary = summary_json(&scenario, &result);
+//! assert_eq!(summary["status"], "ok");
+//! for name in metric_names(scenario.joints()) {
+//!     assert!(summary["metrics"][&name].is_number(), "{name}");
+//! }
+//!
+//! let q = [0.0; 10];
+//! let w = [0.0; 8];
+//! let terms = terms_at(&scenario, &q, &w)?;
+//! assert_eq!(terms["M"].as_array().unwrap().len(), 10); // M is 10 × 10
+//! assert!(terms_at(&scenario, &q[..9], &w).is_err());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![deny(missing_docs)]
+
+mod error;
+mod inspect;
+mod summary;
+
+pub use error::Error;
+pub use inspect::{terms, terms_at};
+pub use summary::{
+    is_bad_input, metric_fields, metric_names, metrics_json, solver_json, summary_json,
+};

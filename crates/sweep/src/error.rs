@@ -1,0 +1,206 @@
+//! Errors of sweep files and of swept keys: each names the file, the key, the value and what
+//! is allowed. Context comes first and the cause is its `source`, so that a chain of them reads
+//! `in sweep file s.toml: base scenario: in scenario file b.toml: ...` (anyhow's `{:#}`, or
+//! [`Error::chain`]).
+
+use std::fmt;
+use std::path::PathBuf;
+
+use mobman_scenario::ScenarioError;
+
+/// What can be wrong with a sweep or a swept key.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum Error {
+    /// The sweep file cannot be read.
+    ReadSweep {
+        /// The sweep file.
+        path: PathBuf,
+        /// Why not.
+        source: std::io::Error,
+    },
+    /// An error inside the sweep file `path`.
+    InFile {
+        /// The sweep file.
+        path: PathBuf,
+        /// What is wrong there.
+        source: Box<Error>,
+    },
+    /// The text is not TOML or not a sweep (toml's message: unknown tables, a missing `base`).
+    Syntax(toml::de::Error),
+    /// The base scenario file cannot be read.
+    ReadBase {
+        /// The base scenario file.
+        path: PathBuf,
+        /// Why not.
+        source: std::io::Error,
+    },
+    /// The base scenario is not a valid scenario.
+    Base(ScenarioError),
+    /// A `[grid]` entry is not a non-empty array.
+    Grid {
+        /// The dotted key.
+        key: String,
+        /// The value as written.
+        value: String,
+        /// How to quote an unquoted dotted key, if that is what went wrong.
+        hint: String,
+    },
+    /// A `[random]` entry is not a distribution.
+    Draw {
+        /// The dotted key.
+        key: String,
+        /// The value as written.
+        value: String,
+        /// How to quote an unquoted dotted key, if that is what went wrong.
+        hint: String,
+    },
+    /// `[random] count` is not an integer ≥ 1.
+    Count(i64),
+    /// `[random] seed` is not an integer ≥ 0.
+    Seed(i64),
+    /// A key is both in `[grid]` and `[random]`.
+    Both {
+        /// The dotted key.
+        key: String,
+    },
+    /// A dotted key that the scenario does not have.
+    UnknownKey {
+        /// The dotted key.
+        key: String,
+        /// Its first part that does not exist.
+        part: String,
+    },
+    /// A dotted key that names a table, not a value.
+    IsTable {
+        /// The dotted key.
+        key: String,
+    },
+    /// An array index past the array's end (or not a number).
+    OutOfRange {
+        /// The dotted key.
+        key: String,
+        /// The index as written.
+        index: String,
+        /// The number of entries of the array.
+        len: usize,
+    },
+    /// The scenario with the swept values set is not valid.
+    Scenario(ScenarioError),
+    /// An error of run `index` of a sweep.
+    Run {
+        /// The run index.
+        index: usize,
+        /// `key = value` of each swept key of the run, joined by `, `.
+        assignments: String,
+        /// What is wrong with the run.
+        source: Box<Error>,
+    },
+}
+
+impl Error {
+    /// The same error inside the sweep file `path`.
+    pub fn in_file(self, path: impl Into<PathBuf>) -> Self {
+        Error::InFile {
+            path: path.into(),
+            source: Box::new(self),
+        }
+    }
+
+    /// The whole message: this error's text and each of its sources', joined by `: ` (as the
+    /// command-line tool prints it).
+    pub fn chain(&self) -> String {
+        let mut text = self.to_string();
+        let mut source = std::error::Error::source(self);
+        while let Some(e) = source {
+            text.push_str(": ");
+            text.push_str(&e.to_string());
+            source = e.source();
+        }
+        text
+    }
+
+    /// The dotted key the error is about, if any (of the innermost error that has one).
+    pub fn key(&self) -> Option<&str> {
+        match self {
+            Error::InFile { source, .. } | Error::Run { source, .. } => source.key(),
+            Error::Base(e) | Error::Scenario(e) => e.key(),
+            Error::Grid { key, .. }
+            | Error::Draw { key, .. }
+            | Error::Both { key }
+            | Error::UnknownKey { key, .. }
+            | Error::IsTable { key }
+            | Error::OutOfRange { key, .. } => Some(key),
+            Error::Count(_) => Some("count"),
+            Error::Seed(_) => Some("seed"),
+            Error::ReadSweep { .. } | Error::Syntax(_) | Error::ReadBase { .. } => None,
+        }
+    }
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::ReadSweep { path, .. } => {
+                write!(f, "cannot read sweep file {}", path.display())
+            }
+            Error::InFile { path, .. } => write!(f, "in sweep file {}", path.display()),
+            Error::Syntax(e) => e.fmt(f),
+            Error::ReadBase { path, .. } => {
+                write!(f, "cannot read base scenario {}", path.display())
+            }
+            Error::Base(_) => write!(f, "base scenario"),
+            Error::Grid { key, value, hint } => write!(
+                f,
+                "[grid] `{key}` = {value} is not allowed: it must be a non-empty array{hint}"
+            ),
+            Error::Draw { key, value, hint } => write!(
+                f,
+                "[random] `{key}` = {value} is not allowed: it must be {{ min = a, max = b }} \
+                 with finite a < b, or {{ mean = m, std = s }} with finite m and s ≥ 0{hint}"
+            ),
+            Error::Count(count) => write!(
+                f,
+                "[random] `count` = {count} is not allowed: it must be an integer ≥ 1"
+            ),
+            Error::Seed(seed) => write!(
+                f,
+                "[random] `seed` = {seed} is not allowed: it must be an integer ≥ 0"
+            ),
+            Error::Both { key } => write!(f, "`{key}` is both in [grid] and in [random]"),
+            Error::UnknownKey { key, part } => {
+                write!(f, "unknown key `{key}` (no `{part}` there)")
+            }
+            Error::IsTable { key } => write!(f, "`{key}` is a table, not a key"),
+            Error::OutOfRange { key, index, len } => write!(
+                f,
+                "`{key}`: index {index} is out of range (the array has {len} entries)"
+            ),
+            Error::Scenario(e) => e.fmt(f),
+            Error::Run {
+                index, assignments, ..
+            } => write!(f, "run {index} ({assignments})"),
+        }
+    }
+}
+
+impl std::error::Error for Error {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            Error::ReadSweep { source, .. } | Error::ReadBase { source, .. } => Some(source),
+            Error::InFile { source, .. } | Error::Run { source, .. } => Some(source.as_ref()),
+            Error::Base(e) => Some(e),
+            // Transparent: the scenario's own text and source.
+            Error::Scenario(e) => e.source(),
+            Error::Syntax(_)
+            | Error::Grid { .. }
+            | Error::Draw { .. }
+            | Error::Count(_)
+            | Error::Seed(_)
+            | Error::Both { .. }
+            | Error::UnknownKey { .. }
+            | Error::IsTable { .. }
+            | Error::OutOfRange { .. } => None,
+        }
+    }
+}

@@ -1,0 +1,169 @@
+//! The runs of a sweep: one run into its row of `results.csv`, and all of them in parallel.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use mobman_report::{metric_fields, metric_names};
+use mobman_sim::{Run, SimError};
+use rayon::prelude::*;
+use toml::Value;
+
+use crate::{Error, Sweep};
+
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// It finished.
+    Ok,
+    /// The integration diverged.
+    Diverged,
+    /// Its scenario is not valid, or the solver failed otherwise.
+    Failed,
+}
+
+impl Status {
+    /// `ok`, `diverged` or `failed`, as in `results.csv`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Diverged => "diverged",
+            Status::Failed => "failed",
+        }
+    }
+}
+
+/// One run of a sweep: a row of `results.csv`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunRow {
+    /// The run index.
+    pub run: usize,
+    /// The swept values, in the order of [`Sweep::keys`].
+    pub values: Vec<Value>,
+    /// How it ended.
+    pub status: Status,
+    /// Why it did not finish (empty when it did).
+    pub message: String,
+    /// The metrics ([`metric_fields`]) of a run that finished.
+    pub metrics: Option<Vec<(String, f64)>>,
+    /// How long it took \[s\].
+    pub wall_s: f64,
+}
+
+impl RunRow {
+    /// The row's fields as `results.csv` writes them, under [`header`]: a failed run has empty
+    /// metric fields, one for each of the `joints`-joint arm's metrics.
+    pub fn fields(&self, joints: usize) -> Vec<String> {
+        let mut row = vec![self.run.to_string()];
+        row.extend(self.values.iter().map(value_field));
+        row.extend([self.status.as_str().to_string(), self.message.clone()]);
+        match &self.metrics {
+            Some(metrics) => row.extend(metrics.iter().map(|(_, v)| number_field(*v))),
+            None => row.extend(metric_names(joints).iter().map(|_| String::new())),
+        }
+        row.push(number_field(self.wall_s));
+        row
+    }
+}
+
+/// The header of `results.csv`: the run index, the swept `keys`, status and message, the
+/// `metrics`' names and the wall time.
+pub fn header(keys: &[String], metrics: &[String]) -> Vec<String> {
+    let mut h = vec!["run".to_string()];
+    h.extend(keys.iter().cloned());
+    h.extend(["status".to_string(), "message".to_string()]);
+    h.extend(metrics.iter().cloned());
+    h.push("wall_s".into());
+    h
+}
+
+/// A number as a CSV field: the shortest text that reads back to the same `f64`.
+pub fn number_field(v: f64) -> String {
+    zmij::Buffer::new().format(v).to_string()
+}
+
+/// A swept value as a CSV field.
+pub fn value_field(v: &Value) -> String {
+    match v {
+        Value::Float(f) => number_field(*f),
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+impl Sweep {
+    /// Runs run `index`, with its simulation if one was kept by [`Sweep::check`]. A run that
+    /// does not finish is a row too, with its status and message; so is a panic inside it
+    /// (failed).
+    pub fn run_one(&self, index: usize, kept: Option<Box<dyn Run>>) -> RunRow {
+        let start = Instant::now();
+        let outcome = catch_unwind(AssertUnwindSafe(|| {
+            let sim = match kept {
+                Some(sim) => sim,
+                None => self
+                    .simulation(index)
+                    .map_err(|e| (Status::Failed, e.chain()))?,
+            };
+            match sim.run_summary() {
+                Ok(summary) => Ok(summary.metrics),
+                Err(e @ SimError::Diverged { .. }) => Err((Status::Diverged, e.to_string())),
+                Err(e) => Err((Status::Failed, e.to_string())),
+            }
+        }))
+        .unwrap_or_else(|_| {
+            Err((
+                Status::Failed,
+                "internal error: the run panicked".to_string(),
+            ))
+        });
+        let (status, message, metrics) = match outcome {
+            Ok(metrics) => (Status::Ok, String::new(), Some(metric_fields(&metrics))),
+            Err((status, message)) => (status, message, None),
+        };
+        RunRow {
+            run: index,
+            values: self.values(index),
+            status,
+            message,
+            metrics,
+            wall_s: start.elapsed().as_secs_f64(),
+        }
+    }
+
+    /// Builds and checks the simulations of the runs `indices`, in parallel in the current
+    /// rayon pool, counting each in `checked`; keeps them for [`Sweep::run_each`] if `keep`
+    /// (about 1.2 kB each), else each is built again when it runs. The first bad run is the
+    /// error.
+    pub fn check(
+        &self,
+        indices: &[usize],
+        keep: bool,
+        checked: &AtomicUsize,
+    ) -> Result<Vec<Option<Box<dyn Run>>>, Error> {
+        indices
+            .par_iter()
+            .map(|&i| {
+                let sim = self.simulation(i).map(|sim| keep.then_some(sim));
+                checked.fetch_add(1, Ordering::Relaxed);
+                sim
+            })
+            .collect()
+    }
+
+    /// Runs the runs `indices` with their simulations `built` (from [`Sweep::check`]) in the
+    /// current rayon pool, handing each row to `row` as it finishes; the first error of `row`
+    /// stops the rest. The runs are taken in order as threads come free (a simulation is
+    /// dropped once its run is done), so rows arrive nearly in run order.
+    pub fn run_each<E: Send>(
+        &self,
+        indices: &[usize],
+        built: Vec<Option<Box<dyn Run>>>,
+        row: impl Fn(RunRow) -> Result<(), E> + Sync + Send,
+    ) -> Result<(), E> {
+        indices
+            .iter()
+            .zip(built)
+            .par_bridge()
+            .try_for_each(|(&i, sim)| row(self.run_one(i, sim)))
+    }
+}
