@@ -35,5 +35,6 @@ mod summary;
 pub use error::Error;
 pub use inspect::{terms, terms_at};
 pub use summary::{
-    is_bad_input, metric_fields, metric_names, metrics_json, solver_json, summary_json,
+    controller_state_json, is_bad_input, metric_fields, metric_names, metrics_json, solver_json,
+    summary_json,
 };

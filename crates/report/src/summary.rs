@@ -57,6 +57,17 @@ pub fn metrics_json(m: &Metrics) -> Value {
     Value::Object(map)
 }
 
+/// The dynamic controller's own state at the end of the run by name (`eta3r`; an adaptive
+/// controller's final estimates `mu_hat`, `f_hat`).
+pub fn controller_state_json(summary: &Summary) -> Value {
+    let map: Map<String, Value> = summary
+        .controller_state
+        .iter()
+        .map(|&(k, v)| (k.to_string(), json!(v)))
+        .collect();
+    Value::Object(map)
+}
+
 /// Whether a run's error is bad input (a value the scenario's checks refuse before the run)
 /// rather than a run that diverged or failed: bad input gives no summary.
 pub fn is_bad_input(err: &SimError) -> bool {
@@ -75,6 +86,7 @@ pub fn summary_json(scenario: &impl Serialize, result: &Result<Summary, SimError
             "scenario": scenario,
             "solver": solver_json(summary),
             "metrics": metrics_json(&summary.metrics),
+            "controller_state_final": controller_state_json(summary),
         }),
         Err(err) => json!({"status": "diverged", "message": err.to_string(), "scenario": scenario}),
     }

@@ -203,6 +203,9 @@ pub struct Summary {
     pub wall_s: f64,
     /// Tracking metrics over the samples.
     pub metrics: Metrics,
+    /// The dynamic controller's own state at the last sample, by the names it declares (an
+    /// adaptive controller's final estimates).
+    pub controller_state: Vec<(&'static str, f64)>,
 }
 
 /// A closed-loop simulation of an arm of `N` joints (`W = N + 3`): everything needed for one
@@ -346,9 +349,11 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         let closed_loop = self.closed_loop();
         let mut metrics = Metrics::new(N);
         let mut failure = None;
+        let mut last_state = [0.0; mobman_controllers::MAX_CONTROLLER_STATE];
         let integrated = self.integrate(|point| match point.evaluate(&closed_loop) {
             Ok(sample) => {
                 metrics.add(&sample);
+                last_state = sample.controller_state;
                 sink(&sample);
                 ControlFlow::Continue(())
             }
@@ -357,7 +362,9 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
                 ControlFlow::Break(())
             }
         });
-        finish(integrated, failure, metrics, start)
+        let names = self.controllers.dynamic.state_names();
+        let controller_state = names.iter().copied().zip(last_state).collect();
+        finish(integrated, failure, metrics, controller_state, start)
     }
 
     /// Integrates the loop with one solver for the whole run, handing the state at every sample
@@ -660,6 +667,7 @@ fn finish(
     integrated: Result<(Stats, usize), SimError>,
     failure: Option<SimError>,
     metrics: Metrics,
+    controller_state: Vec<(&'static str, f64)>,
     start: Instant,
 ) -> Result<Summary, SimError> {
     if let Some(e) = failure {
@@ -671,6 +679,7 @@ fn finish(
         pieces,
         wall_s: start.elapsed().as_secs_f64(),
         metrics,
+        controller_state,
     })
 }
 
