@@ -20,9 +20,13 @@ use crate::{Arm, Dynamic, Error, Kinematic, Scenario, SolverSection, Trajectory}
 
 /// The closed-loop simulation of a scenario whose other values [`crate::check`] has checked.
 pub(crate) fn simulation(s: &Scenario) -> Result<Simulation<5, 8>, Error> {
-    let plant = robot(&s.platform, &s.arm, &s.terrain.ground(), "")?;
-    let plant = with_patches(plant, s)?;
-    let model = controller_robot(s)?;
+    let ground = robot(&s.platform, &s.arm, &s.terrain.ground(), "")?;
+    let plant = with_patches(ground.clone(), s)?;
+    // The controller never sees patches: without a model of its own it believes the ground.
+    let model = match controller_robot(s)? {
+        None if !s.terrain.patch.is_empty() => Some(ground),
+        model => model,
+    };
     let believed = model.as_ref().unwrap_or(&plant);
     let platform: Box<dyn ctl::PlatformTrajectory> = match s.trajectory {
         Trajectory::Circle { radius, rate } => {

@@ -138,3 +138,19 @@ fn bad_patches_are_named() {
         &["`controller_model.terrain.patch`: unknown key"],
     );
 }
+
+/// The controller believes the ground: a patch under the start changes the run, and the run is
+/// the same whether the controller's model is left out or written as the ground.
+#[test]
+fn the_controller_does_not_see_patches() {
+    let patch = "[[terrain.patch]]\nx = [-5.0, 5.0]\ny = [-5.0, 5.0]\n\
+                 longitudinal_friction = 0.05\nlateral_friction = 0.15\nblend = 1.0\n";
+    let run = |text: &str| {
+        let s = Scenario::parse(&format!("duration = 3.0\n{text}")).unwrap();
+        s.simulation().unwrap().run_summary().unwrap().metrics
+    };
+    let left_out = run(patch);
+    let ground = "[controller_model.terrain]\nlateral_friction = 0.5\n";
+    assert_eq!(left_out, run(&format!("{patch}{ground}")));
+    assert_ne!(left_out, run(""));
+}

@@ -1,0 +1,142 @@
+#!/usr/bin/env python3
+"""The adaptive factitious force's studies (docs/adaptive.md): runs `mobman run` on generated
+scenario files and prints markdown tables. Standard library only.
+
+    python3 scenarios/studies/adaptive_study.py MOBMAN OUT grid|noise|rate|patch
+
+MOBMAN is the release binary, OUT a scratch directory (every run writes only there).
+"""
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def run(mobman, out, name, text):
+    """Runs one scenario; returns (summary, rows of trajectory.csv as dicts of floats)."""
+    d = os.path.join(out, name)
+    os.makedirs(d, exist_ok=True)
+    path = os.path.join(d, "scenario.toml")
+    with open(path, "w") as f:
+        f.write(text)
+    subprocess.run([mobman, "run", path, "--out", os.path.join(d, "run"), "--no-plots", "--quiet"],
+                   check=False)
+    with open(os.path.join(d, "run", "summary.json")) as f:
+        summary = json.load(f)
+    rows = []
+    traj = os.path.join(d, "run", "trajectory.csv")
+    if os.path.exists(traj):
+        with open(traj) as f:
+            rows = [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
+    return summary, rows
+
+
+def adaptive(extra=""):
+    return '[controller]\ndynamic = "adaptive-factitious-force"\n' + extra
+
+
+def belief(mu, f):
+    return f"[controller_model.terrain]\nlongitudinal_friction = {mu}\nlateral_friction = {f}\n"
+
+
+def grid(mobman, out):
+    """The terrain-mismatch grid of docs/studies.md, adaptive at the default gains."""
+    base, _ = run(mobman, out, "matched", belief(0.1, 0.5))
+    ref = base["metrics"]["position_error_rms"]
+    print(f"matched non-adaptive RMS position error: {ref:.4f} m (limit 1.5x = {1.5 * ref:.4f} m)")
+    print("| believed f \\ μ | " + " | ".join(str(m) for m in MUS) + " |")
+    print("| --- |" + " --- |" * len(MUS))
+    worst = (0, 0, 0)
+    for f in FS:
+        cells = []
+        for mu in MUS:
+            s, _ = run(mobman, out, f"grid-{f}-{mu}", adaptive() + belief(mu, f))
+            m, e = s["metrics"], s["controller_state_final"]
+            rms = m["position_error_rms"]
+            err = [abs(e["mu_hat"] - 0.1) / 0.1, abs(e["f_hat"] - 0.5) / 0.5]
+            ok = rms <= 1.5 * ref and max(err) <= 0.2
+            worst = max(worst, (rms / ref, max(err), m["max_abs_u3"]))
+            cells.append(f"{rms:.3f} ({e['mu_hat']:.3f}, {e['f_hat']:.3f}){'' if ok else ' MISS'}")
+        print(f"| {f} | " + " | ".join(cells) + " |")
+    print(f"worst ratio to matched {worst[0]:.3f}, worst relative estimate error {worst[1]:.1e}, "
+          f"max |u3| {worst[2]:.2e}")
+
+
+MUS = [0.0, 0.05, 0.1, 0.2, 0.4]
+FS = [0.0, 0.25, 0.5, 0.75, 1.0]
+
+SAMPLED = """duration = {duration}
+[sensing]
+rate = {rate}
+position = 0.002
+heading = 0.002
+joints = 0.001
+velocities = {vel}
+seed = 1
+[solver]
+method = "rk4"
+step = {step}
+[output]
+sample_period = 0.05
+"""
+
+
+def estimates_stats(rows, t0):
+    late = [r for r in rows if r["t"] >= t0]
+    out = []
+    for k in ["mu_hat", "f_hat"]:
+        v = [r[k] for r in late]
+        mean = sum(v) / len(v)
+        out.append((mean, min(v), max(v), v[-1]))
+    return out
+
+
+def noise(mobman, out):
+    """Velocity noise at 20 kHz, 60 s: non-adaptive vs adaptive (from the truth and from a
+    wrong belief); how far the estimates wander after the start-up (t ≥ 20 s)."""
+    print("| velocity noise | controller | RMS / final position error [m] | μ̂ mean [min, max] | f̂ mean [min, max] |")
+    print("| --- | --- | --- | --- | --- |")
+    for vel in [0.0, 0.001, 0.003, 0.01]:
+        text = SAMPLED.format(duration=60.0, rate=20000.0, vel=vel, step=2e-5)
+        for label, extra in [("factitious force", ""), ("adaptive", adaptive()),
+                             ("adaptive, believed (0, 0.25)", adaptive() + belief(0.0, 0.25))]:
+            s, rows = run(mobman, out, f"noise-{vel}-{label[:12].replace(' ', '_')}-{len(extra)}", text + extra)
+            m = s["metrics"]
+            est = ""
+            if rows and "mu_hat" in rows[0]:
+                (mm, mlo, mhi, _), (fm, flo, fhi, _) = estimates_stats(rows, 20.0)
+                est = f"{mm:.3f} [{mlo:.3f}, {mhi:.3f}] | {fm:.3f} [{flo:.3f}, {fhi:.3f}]"
+            else:
+                est = "- | -"
+            print(f"| {vel} | {label} | {m['position_error_rms']:.3f} / {m['position_error_final']:.3f} | {est} |",
+                  flush=True)
+
+
+def rate(mobman, out):
+    """The controller-rate threshold with adaptation (no noise), 20 s."""
+    print("| rate [kHz] | factitious force | adaptive |")
+    print("| --- | --- | --- |")
+    for hz in [9000.0, 10000.0, 11000.0, 20000.0]:
+        text = SAMPLED.format(duration=20.0, rate=hz, vel=0.0, step=2e-5).replace(
+            "position = 0.002\nheading = 0.002\njoints = 0.001\n", "")
+        cells = []
+        for label, extra in [("ff", ""), ("ad", adaptive())]:
+            s, _ = run(mobman, out, f"rate-{hz}-{label}", text + extra)
+            if s["status"] == "ok":
+                cells.append(f"ok, {s['metrics']['position_error_rms']:.4f} m RMS")
+            else:
+                cells.append(s["message"].split(":")[0])
+        print(f"| {hz / 1000:g} | " + " | ".join(cells) + " |", flush=True)
+
+
+def main():
+    mobman, out, what = sys.argv[1], sys.argv[2], sys.argv[3]
+    {"grid": grid, "noise": noise, "rate": rate}[what](mobman, out)
+
+
+if __name__ == "__main__":
+    main()
