@@ -133,9 +133,66 @@ def rate(mobman, out):
         print(f"| {hz / 1000:g} | " + " | ".join(cells) + " |", flush=True)
 
 
+def quintic_weight(x, y, patch):
+    """The patch's weight at (x, y), as rex_model::Patch::weight computes it."""
+    def edge(v, lo, hi):
+        outside = max(lo - v, v - hi, 0.0)
+        t = max(1.0 - outside / patch["blend"], 0.0)
+        return t * t * t * (t * (6.0 * t - 15.0) + 10.0)
+    return edge(x, *patch["x"]) * edge(y, *patch["y"])
+
+
+def patch(mobman, out, png=None):
+    """scenarios/studies/terrain-patch.toml with the three controllers; with `png`, a figure of
+    the estimates against the coefficients under the robot, and the position errors (needs
+    matplotlib)."""
+    with open(os.path.join(HERE, "terrain-patch.toml")) as f:
+        text = f.read()
+    p = {"x": [4.0, 12.0], "y": [2.0, 12.0], "blend": 1.0, "mu": 0.03, "f": 0.15}
+    assert 'x = [4.0, 12.0]' in text and 'y = [2.0, 12.0]' in text, "the figure assumes these"
+    runs = {}
+    print("| controller | RMS / max / final position error [m] | heading RMS [rad] | η3 RMS [m/s] | max side torque [N·m] | max \\|u3\\| |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    for label, kind in [("adaptive", "adaptive-factitious-force"),
+                        ("factitious force", "factitious-force"),
+                        ("rival", "artificial-constraint")]:
+        t = text.replace('dynamic = "adaptive-factitious-force"', f'dynamic = "{kind}"')
+        s, rows = run(mobman, out, f"patch-{kind}", t)
+        runs[label] = rows
+        m = s["metrics"]
+        print(f"| {label} | {m['position_error_rms']:.3f} / {m['position_error_max']:.3f} / "
+              f"{m['position_error_final']:.4f} | {m['heading_error_rms']:.3f} | "
+              f"{m['lateral_velocity_rms']:.3f} | {m['max_abs_side_torque']:.1f} | {m['max_abs_u3']:.1e} |")
+    if png is None:
+        return
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    rows = runs["adaptive"]
+    t = [r["t"] for r in rows]
+    w = [quintic_weight(r["x"], r["y"], p) for r in rows]
+    fig, ax = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    for a, key, ground, on, name in [(ax[0], "mu_hat", 0.1, p["mu"], "μ"), (ax[1], "f_hat", 0.5, p["f"], "f")]:
+        a.plot(t, [(1 - k) * ground + k * on for k in w], "k--", label=f"{name} under the robot")
+        a.plot(t, [r[key] for r in rows], label=f"{name} estimate (adaptive)")
+        a.set_ylabel(name)
+        a.legend(loc="upper right", fontsize=8)
+    for label, rows in runs.items():
+        ax[2].plot([r["t"] for r in rows], [math.hypot(r["x_e"], r["y_e"]) for r in rows], label=label)
+    ax[2].set_ylabel("position error [m]")
+    ax[2].set_xlabel("t [s]")
+    ax[2].legend(loc="upper right", fontsize=8)
+    fig.suptitle("circle across a low-friction patch (terrain-patch.toml)")
+    fig.tight_layout()
+    fig.savefig(png, dpi=80)
+
+
 def main():
     mobman, out, what = sys.argv[1], sys.argv[2], sys.argv[3]
-    {"grid": grid, "noise": noise, "rate": rate}[what](mobman, out)
+    if what == "patch":
+        patch(mobman, out, sys.argv[4] if len(sys.argv) > 4 else None)
+    else:
+        {"grid": grid, "noise": noise, "rate": rate}[what](mobman, out)
 
 
 if __name__ == "__main__":
