@@ -4,16 +4,15 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use serde_json::json;
 
 use crate::animation;
 use crate::atomic::{AtomicFile, write_atomic};
 use crate::figures::{self, Rows};
 use crate::inspect::{in_file, load_scenario};
 use crate::progress::Progress;
-use crate::report::{metrics_json, push_csv_numbers, solver_json};
+use crate::report::push_csv_numbers;
+use mobman_report::{is_bad_input, summary_json};
 use mobman_scenario::Scenario;
-use mobman_sim::SimError;
 
 /// Options of `mobman run`.
 pub struct RunOptions<'a> {
@@ -108,11 +107,11 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         }
     });
     progress.finish();
-    let scenario_json = serde_json::to_value(&scenario)?;
+    let report = summary_json(&scenario, &result);
     let summary = match result {
         Ok(summary) => summary,
         // The scenario's checks refuse these before the run; bad input all the same.
-        Err(err @ (SimError::Invalid(_) | SimError::Options(_))) => {
+        Err(err) if is_bad_input(&err) => {
             return Err(err).with_context(|| format!("scenario {}", scenario.name));
         }
         Err(err) => {
@@ -123,7 +122,6 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
                     .chain(animation::FILES.map(String::from))
                     .chain(["trajectory.csv".into()]),
             );
-            let report = json!({"status": "diverged", "message": err.to_string(), "scenario": scenario_json});
             write_json(&dir.join("summary.json"), &report)?;
             eprintln!("error: scenario {}: {err}", scenario.name);
             eprintln!(
@@ -145,12 +143,6 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         );
     }
     file.commit()?;
-    let report = json!({
-        "status": "ok",
-        "scenario": scenario_json,
-        "solver": solver_json(&summary),
-        "metrics": metrics_json(&summary.metrics),
-    });
     write_json(&dir.join("summary.json"), &report)?;
     if let Some(samples) = samples {
         figures::write_all(&dir, &scenario.name, &samples)?;

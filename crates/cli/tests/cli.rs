@@ -212,6 +212,9 @@ fn run_writes_the_trajectory_the_summary_and_the_plots() {
             );
         }
     }
+    // The SVGs name the font the PNGs are drawn with (embedded), with a generic fallback.
+    let svg = std::fs::read_to_string(res.join("path.svg")).unwrap();
+    assert!(svg.contains(r#"font-family="DejaVu Sans, sans-serif""#));
     let leftovers: Vec<_> = std::fs::read_dir(&res)
         .unwrap()
         .filter_map(|e| e.ok())
@@ -396,7 +399,7 @@ fn bad_controller_model_and_sensing_values_are_named() {
         (
             "[controller]\ndynamic = \"pid\"",
             &[
-                "`controller.dynamic` = \"pid\" is not allowed: it must be `factitious-force` or `artificial-constraint`",
+                "`controller.dynamic` = \"pid\" is not allowed: it must be one of `factitious-force`, `artificial-constraint`, `adaptive-factitious-force`",
             ],
         ),
     ] {
