@@ -25,9 +25,16 @@ impl Figure for Heatmap<'_> {
         let area = titled(root, self.title)?;
         let (x_edges, y_edges) = (cell_edges(self.xs), cell_edges(self.ys));
         let span = |e: &[f64]| e.first().zip(e.last()).map_or(0.0..1.0, |(a, b)| *a..*b);
+        let axis = |label, edges: &[f64], log| {
+            if log {
+                Axis::log(label, span(edges))
+            } else {
+                Axis::new(label, span(edges))
+            }
+        };
         let axes = Axes {
-            x: Axis::new(self.x_label, span(&x_edges)),
-            y: Axis::new(self.y_label, span(&y_edges)),
+            x: axis(self.x_label, &x_edges, self.x_log),
+            y: axis(self.y_label, &y_edges, self.y_log),
             x_ticks: true,
         };
         let finite = || self.values.iter().flatten().copied().filter(|v| usable(*v));

@@ -82,6 +82,10 @@ pub struct Heatmap<'a> {
     pub xs: &'a [f64],
     /// Cell centres along y, increasing.
     pub ys: &'a [f64],
+    /// `xs` are log10 of the values shown: the axis is labelled in powers of ten.
+    pub x_log: bool,
+    /// `ys` are log10 of the values shown.
+    pub y_log: bool,
     /// One row per `ys` entry, one value per `xs` entry; NaN marks a failed cell (drawn grey).
     pub values: &'a [Vec<f64>],
     /// Label of the colour bar.
@@ -349,6 +353,8 @@ mod tests {
             title: "Sweep",
             x_label: "k_p",
             y_label: "k_d",
+            x_log: false,
+            y_log: true,
             xs,
             ys,
             values,

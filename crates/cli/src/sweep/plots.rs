@@ -17,6 +17,8 @@ const METRIC_LABEL: &str = "RMS position error [m]";
 struct KeyAxis {
     label: String,
     values: Vec<f64>,
+    /// `values` are log10 of the swept ones; `key` names them.
+    log: Option<String>,
 }
 
 fn key_axis(key: &str, texts: &[String]) -> KeyAxis {
@@ -30,11 +32,13 @@ fn key_axis(key: &str, texts: &[String]) -> KeyAxis {
                 KeyAxis {
                     label: format!("log10({key})"),
                     values: v.iter().map(|x| x.log10()).collect(),
+                    log: Some(key.to_string()),
                 }
             } else {
                 KeyAxis {
                     label: key.to_string(),
                     values: v,
+                    log: None,
                 }
             }
         }
@@ -58,6 +62,7 @@ fn key_axis(key: &str, texts: &[String]) -> KeyAxis {
             KeyAxis {
                 label: format!("{key} ({})", legend.join(", ")),
                 values,
+                log: None,
             }
         }
     }
@@ -182,10 +187,15 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
                 keys[1], keys[0]
             )
         };
+        // A log key's axis is labelled in its swept values (powers of ten), not in log10.
+        let label = |a: &'_ KeyAxis| a.log.clone().unwrap_or_else(|| a.label.clone());
+        let (x_label, y_label) = (label(x), label(y));
         let map = Heatmap {
             title: &title,
-            x_label: &x.label,
-            y_label: &y.label,
+            x_label: &x_label,
+            y_label: &y_label,
+            x_log: x.log.is_some(),
+            y_log: y.log.is_some(),
             xs: &xs,
             ys: &ys,
             values: &values,
