@@ -25,7 +25,7 @@ pub use scene::{ArmDrawing, Origin, Shape, Visual};
 /// The file name of the animation in a run directory.
 pub const FILE: &str = "animation.html";
 
-/// The files [`write`] writes: the page and the top-view GIF.
+/// The files [`write()`] writes: the page and the top-view GIF.
 pub const FILES: [&str; 2] = [FILE, gif::FILE];
 
 const TEMPLATE: &str = include_str!("../../assets/viewer/template.html");
