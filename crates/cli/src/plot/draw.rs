@@ -47,6 +47,9 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
+/// The palette entries of scatter groups: all but red, which marks failed runs.
+const DOT_COLOURS: [usize; 9] = [0, 1, 2, 4, 5, 6, 7, 8, 9];
+
 pub(super) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 /// Draws `title` centred at the top of `root` and returns the area below it.
@@ -192,9 +195,21 @@ impl Figure for Panels<'_> {
 impl Figure for Scatter<'_> {
     fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let area = titled(root, self.title)?;
-        let usable_point = |p: &&(f64, f64)| usable(p.0) && usable(p.1);
-        let mut ok: Vec<_> = self.points.iter().filter(usable_point).copied().collect();
-        let mut failed: Vec<_> = self.failed.iter().filter(usable_point).copied().collect();
+        let usable_point = |p: &(f64, f64)| usable(p.0) && usable(p.1);
+        // Each point with its group (all in group 0 without groups).
+        let (mut ok, groups): (Vec<(f64, f64)>, Vec<usize>) = self
+            .points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (*p, self.group_of.get(i).copied().unwrap_or(0)))
+            .filter(|(p, _)| usable_point(p))
+            .unzip();
+        let mut failed: Vec<_> = self
+            .failed
+            .iter()
+            .filter(|p| usable_point(p))
+            .copied()
+            .collect();
         let x = padded_range(ok.iter().chain(&failed).map(|p| p.0));
         let y = padded_range(ok.iter().chain(&failed).map(|p| p.1));
         let axes = Axes {
@@ -206,14 +221,26 @@ impl Figure for Scatter<'_> {
         let y_area = y_label_area(&area, &[&axes.y], Y_TICKS)?;
         let mut chart = build_axes(&area, &axes, y_area, Y_TICKS)?;
 
-        // A legend only when there is something to tell apart.
+        // A legend only when there is something to tell apart: the groups (when there are
+        // several, up to the palette's size) and the failed runs.
         let mut legend = Vec::new();
-        let blue = PALETTE[0].filled();
-        let dots = chart.draw_series(ok.iter().map(|&p| Circle::new(p, 4, blue)))?;
-        if !failed.is_empty() && !ok.is_empty() {
-            dots.label("succeeded")
-                .legend(move |c| Circle::new(c, 4, blue));
-            legend.push("succeeded");
+        let n_groups = groups.iter().max().map_or(0, |g| g + 1);
+        let named = n_groups > 1 && n_groups <= DOT_COLOURS.len();
+        for g in 0..n_groups {
+            let colour = PALETTE[DOT_COLOURS[g % DOT_COLOURS.len()]].filled();
+            let mine = ok.iter().zip(&groups).filter(|(_, k)| **k == g);
+            let dots = chart.draw_series(mine.map(|(&p, _)| Circle::new(p, 4, colour)))?;
+            let label = if named {
+                self.group_labels.get(g).map(String::as_str)
+            } else if !failed.is_empty() && g == 0 {
+                Some("succeeded")
+            } else {
+                None
+            };
+            if let Some(label) = label {
+                dots.label(label).legend(move |c| Circle::new(c, 4, colour));
+                legend.push(label);
+            }
         }
         let red = PALETTE[3].stroke_width(LINE_WIDTH);
         let crosses = chart.draw_series(failed.iter().map(|&p| Cross::new(p, 6, red)))?;

@@ -102,6 +102,10 @@ pub struct Scatter<'a> {
     pub y_label: &'a str,
     /// Successful points, drawn as dots.
     pub points: &'a [(f64, f64)],
+    /// The group of each point (e.g. its grid point), coloured apart; empty: one group.
+    pub group_of: &'a [usize],
+    /// The groups' legend labels, shown when there are 2 to 9 groups.
+    pub group_labels: &'a [String],
     /// Failed points, drawn as crosses.
     pub failed: &'a [(f64, f64)],
 }
@@ -392,6 +396,8 @@ mod tests {
             y_label: "t",
             points,
             failed,
+            group_of: &[],
+            group_labels: &[],
         };
         scatter(dir.path(), "both", &plot(&ok, &failed)).unwrap();
         assert_written(dir.path(), "both");
@@ -401,5 +407,16 @@ mod tests {
         assert_written(dir.path(), "failed");
         scatter(dir.path(), "none", &plot(&[], &[])).unwrap();
         assert_written(dir.path(), "none");
+        let labels = ["k = 1".to_string(), "k = 2".to_string()];
+        let grouped = Scatter {
+            group_of: &[0, 1, 1],
+            group_labels: &labels,
+            ..plot(&ok, &failed)
+        };
+        scatter(dir.path(), "grouped", &grouped).unwrap();
+        let svg = fs::read_to_string(dir.path().join("grouped.svg")).unwrap();
+        assert!(svg.contains("k = 1") && svg.contains("k = 2") && svg.contains("failed"));
+        // The second group's colour (tab10's orange) marks its dots.
+        assert!(svg.contains("#FF7F0E"));
     }
 }

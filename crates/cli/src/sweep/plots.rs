@@ -204,11 +204,49 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
         plot::heatmap(dir, "sweep_heatmap", &map)?;
     }
     if grid > 2 || !m.random_keys.is_empty() {
+        // Each run's grid point (the tuple of its grid keys' values), for the dots' colours.
+        let grid_axes = &axes[..grid];
+        let mut grid_points: Vec<Vec<u64>> = Vec::new();
+        let mut labels: Vec<String> = Vec::new();
+        let group: Vec<usize> = (0..metric.len())
+            .map(|r| {
+                let point: Vec<u64> = grid_axes.iter().map(|a| a.values[r].to_bits()).collect();
+                grid_points
+                    .iter()
+                    .position(|p| *p == point)
+                    .unwrap_or_else(|| {
+                        grid_points.push(point);
+                        let text: Vec<String> = grid_axes
+                            .iter()
+                            .zip(&keys)
+                            .map(|(a, k)| {
+                                let v = a.values[r];
+                                let v = if a.log.is_some() { 10f64.powf(v) } else { v };
+                                format!("{k} = {v}")
+                            })
+                            .collect();
+                        labels.push(text.join(", "));
+                        grid_points.len() - 1
+                    })
+            })
+            .collect();
         for (key, axis) in keys.iter().zip(&axes) {
             let pairs = axis.values.iter().copied().zip(metric.iter().copied());
+            let finished: Vec<bool> = metric.iter().map(|e| e.is_finite()).collect();
+            let group_of: Vec<usize> = group
+                .iter()
+                .zip(&finished)
+                .filter(|(_, ok)| **ok)
+                .map(|(g, _)| *g)
+                .collect();
             let (points, failed): (Vec<_>, Vec<_>) = pairs.partition(|p| p.1.is_finite());
             let failed: Vec<(f64, f64)> = failed.into_iter().map(|(x, _)| (x, 0.0)).collect();
-            let title = format!("{METRIC_LABEL} against {key} (failed runs as crosses at 0)");
+            // The legend names the grid points' colours; the title says what the crosses are.
+            let title = if failed.is_empty() {
+                format!("{METRIC_LABEL} against {key}")
+            } else {
+                format!("{METRIC_LABEL} against {key} (failed runs: crosses at 0)")
+            };
             let stem = format!("sweep_scatter_{}", key.replace('.', "_"));
             let scatter = Scatter {
                 title: &title,
@@ -216,6 +254,8 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
                 y_label: METRIC_LABEL,
                 points: &points,
                 failed: &failed,
+                group_of: &group_of,
+                group_labels: &labels,
             };
             plot::scatter(dir, &stem, &scatter)?;
         }
