@@ -123,13 +123,33 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
     let (axes, metric) = read(dir, &keys)?;
     let grid = m.grid_keys.len();
     if grid == 1 && m.random_keys.is_empty() {
-        let title = format!("{METRIC_LABEL} against {}", keys[0]);
-        let series = vec![Series {
+        // Runs that diverged or failed are marked, not dropped: a dot at 0 each (isolated
+        // points of a series are drawn as dots), where the line has its gap.
+        let failed_at_zero: Vec<f64> = metric
+            .iter()
+            .map(|e| if e.is_finite() { f64::NAN } else { 0.0 })
+            .collect();
+        let any_failed = metric.iter().any(|e| !e.is_finite());
+        let title = if any_failed {
+            format!("{METRIC_LABEL} against {} (failed runs at 0)", keys[0])
+        } else {
+            format!("{METRIC_LABEL} against {}", keys[0])
+        };
+        let mut series = vec![Series {
             label: "",
             x: &axes[0].values,
             y: &metric,
             dashed: false,
         }];
+        if any_failed {
+            series[0].label = "finished";
+            series.push(Series {
+                label: "diverged or failed",
+                x: &axes[0].values,
+                y: &failed_at_zero,
+                dashed: false,
+            });
+        }
         let chart = LineChart {
             title: &title,
             x_label: &axes[0].label,
