@@ -2,7 +2,7 @@
 """The adaptive factitious force's studies (docs/adaptive.md): runs `mobman run` on generated
 scenario files and prints markdown tables. Standard library only.
 
-    python3 scenarios/studies/adaptive_study.py MOBMAN OUT grid|noise|rate|patch
+    python3 scenarios/studies/adaptive_study.py MOBMAN OUT grid|noise|rate|khz|patch [PNG]
 
 MOBMAN is the release binary, OUT a scratch directory (every run writes only there).
 """
@@ -187,12 +187,26 @@ def patch(mobman, out, png=None):
     fig.savefig(png, dpi=80)
 
 
+def khz(mobman, out):
+    """The 1 kHz controller of docs/studies.md (kd = 25, pose and joint noise), with adaptation."""
+    print("| controller at 1 kHz, kd = 25 | RMS / final position error [m] | final (μ̂, f̂) |")
+    print("| --- | --- | --- |")
+    text = SAMPLED.format(duration=20.0, rate=1000.0, vel=0.0, step=2e-5)
+    for label, extra in [("factitious force", "[controller]\nkd = 25.0\n"),
+                         ("adaptive", adaptive("kd = 25.0\n")),
+                         ("adaptive, believed (0, 0.25)", adaptive("kd = 25.0\n") + belief(0.0, 0.25))]:
+        s, _ = run(mobman, out, f"khz-{len(extra)}", text + extra)
+        m, e = s["metrics"], s["controller_state_final"]
+        est = f"({e['mu_hat']:.4f}, {e['f_hat']:.4f})" if "mu_hat" in e else "-"
+        print(f"| {label} | {m['position_error_rms']:.3f} / {m['position_error_final']:.3f} | {est} |", flush=True)
+
+
 def main():
     mobman, out, what = sys.argv[1], sys.argv[2], sys.argv[3]
     if what == "patch":
         patch(mobman, out, sys.argv[4] if len(sys.argv) > 4 else None)
     else:
-        {"grid": grid, "noise": noise, "rate": rate}[what](mobman, out)
+        {"grid": grid, "noise": noise, "rate": rate, "khz": khz}[what](mobman, out)
 
 
 if __name__ == "__main__":
