@@ -37,6 +37,7 @@ pub struct AdaptiveFactitiousForce {
     gain: [f64; 2],
     bounds: [[f64; 2]; 2],
     initial: [f64; 2],
+    leakage: f64,
 }
 
 impl AdaptiveFactitiousForce {
@@ -90,7 +91,24 @@ impl AdaptiveFactitiousForce {
             gain,
             bounds,
             initial,
+            leakage: 0.0,
         })
+    }
+
+    /// The σ-modification `θ̂̇ = Proj(−Γ (Y_cᵀ e + σ (θ̂ − θ̂(0))))` with `σ = leakage` (finite,
+    /// ≥ 0; 0, the default, is the plain law): a pull back towards the initial estimate, for
+    /// the studies of docs/adaptive.md. With σ > 0 `V̇ ≤ 0` no longer holds, only ultimate
+    /// boundedness.
+    pub fn with_leakage(mut self, leakage: f64) -> Result<Self, Error> {
+        if !(leakage.is_finite() && leakage >= 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "leakage",
+                value: leakage,
+                allowed: "a finite number ≥ 0",
+            });
+        }
+        self.leakage = leakage;
+        Ok(self)
     }
 
     /// The mapped regressor `Y_c` on the η rows (3 × 2; the joint rows are zero) at the
@@ -153,7 +171,8 @@ impl<const N: usize, const W: usize> DynamicController<N, W> for AdaptiveFactiti
         let drive = y_c.transpose() * e.fixed_rows::<3>(0);
         out.state_dot[0] = eta3r_dot;
         for i in 0..2 {
-            out.state_dot[1 + i] = self.project(i, theta[i], -self.gain[i] * drive[i]);
+            let leak = self.leakage * (theta[i] - self.initial[i]);
+            out.state_dot[1 + i] = self.project(i, theta[i], -self.gain[i] * (drive[i] + leak));
         }
         Ok(out)
     }

@@ -227,3 +227,40 @@ fn bad_parameters_are_named() {
         "lateral_friction"
     );
 }
+
+/// The σ-modification adds `−γ σ (θ̂ − θ̂(0))` to the rate (away from the bounds), and a
+/// negative σ is refused.
+#[test]
+fn leakage_pulls_towards_the_initial_estimate() {
+    let truth = terrain(0.1, 0.5);
+    let robot = robot(&truth);
+    let c = case(&[0.2; 31]);
+    let model = robot.reduced(&c.q, &c.w);
+    let gain = [1e-2, 2e-2];
+    let plain = adaptive(terrain(0.3, 0.7), gain);
+    let leaky = plain.clone().with_leakage(50.0).unwrap();
+    let state = [0.0, 0.9, 1.1];
+    let input = ControlInput {
+        robot: &robot,
+        q: &c.q,
+        model: &model,
+        w: &c.w,
+        platform: &c.platform,
+        arm: &c.arm,
+        state: &state,
+    };
+    let (a, b) = (
+        plain.control(&input).unwrap(),
+        leaky.control(&input).unwrap(),
+    );
+    for (i, initial) in [0.3, 0.7].into_iter().enumerate() {
+        let expected = -gain[i] * 50.0 * (state[1 + i] - initial);
+        let got = b.state_dot[1 + i] - a.state_dot[1 + i];
+        assert!((got - expected).abs() < 1e-12, "{got} vs {expected}");
+    }
+    assert_eq!(a.u, b.u);
+    assert!(matches!(
+        plain.with_leakage(-1.0),
+        Err(Error::InvalidParameter { name: "leakage", .. })
+    ));
+}

@@ -63,9 +63,10 @@ pub(crate) fn simulation(s: &Scenario) -> Result<Simulation<5, 8>, Error> {
             kd,
             adaptation_gain,
             estimate_bounds,
+            leakage,
         } => (
             Box::new(samson),
-            adaptive(s, kd, adaptation_gain, estimate_bounds)?,
+            adaptive(s, kd, adaptation_gain, estimate_bounds, leakage)?,
         ),
     };
     let controllers = Controllers {
@@ -211,10 +212,12 @@ fn adaptive(
     kd: f64,
     gain: [f64; 2],
     bounds: [[f64; 2]; 2],
+    leakage: f64,
 ) -> Result<Box<dyn ctl::DynamicController<5, 8>>, Error> {
     let overrides = s.controller_model.as_ref().and_then(|o| o.terrain.as_ref());
     let terrain = overridden(&s.terrain.ground(), overrides, "terrain")?;
-    let controller = ctl::AdaptiveFactitiousForce::new(kd, Arc::new(terrain), gain, bounds);
+    let controller = ctl::AdaptiveFactitiousForce::new(kd, Arc::new(terrain), gain, bounds)
+        .and_then(|c| c.with_leakage(leakage));
     controller
         .map(|c| Box::new(c) as Box<dyn ctl::DynamicController<5, 8>>)
         .map_err(|e| match e {

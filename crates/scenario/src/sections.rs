@@ -228,6 +228,9 @@ pub enum Dynamic {
         /// `[[μ_min, μ_max], [f_min, f_max]]`, `0 ≤ min < max`, holding the initial estimate.
         #[serde(default = "estimate_bounds", deserialize_with = "exact_pairs")]
         estimate_bounds: [[f64; 2]; 2],
+        /// σ of the σ-modification, ≥ 0; 0 (the default) is the plain Lyapunov-based law.
+        #[serde(default)]
+        leakage: f64,
     },
 }
 

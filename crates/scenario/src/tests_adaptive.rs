@@ -28,6 +28,7 @@ fn the_adaptive_keys_have_working_defaults_and_round_trip() {
             kd: 300.0,
             adaptation_gain: sections::ADAPTATION_GAIN,
             estimate_bounds: [[0.0, 2.0], [0.0, 2.0]],
+            leakage: 0.0,
         }
     );
     s.validate().unwrap();
@@ -41,7 +42,8 @@ fn the_adaptive_keys_have_working_defaults_and_round_trip() {
 
 #[test]
 fn bad_adaptive_keys_are_named() {
-    let cases: [(&str, &[&str]); 6] = [
+    let cases: [(&str, &[&str]); 7] = [
+        ("leakage = -1.0", &["`controller.leakage` = -1", "≥ 0"]),
         (
             "adaptation_gain = [-1.0, 0.0]",
             &["`controller.adaptation_gain.0` = -1", "≥ 0"],
