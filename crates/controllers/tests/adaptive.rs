@@ -261,6 +261,9 @@ fn leakage_pulls_towards_the_initial_estimate() {
     assert_eq!(a.u, b.u);
     assert!(matches!(
         plain.with_leakage(-1.0),
-        Err(Error::InvalidParameter { name: "leakage", .. })
+        Err(Error::InvalidParameter {
+            name: "leakage",
+            ..
+        })
     ));
 }
