@@ -3,12 +3,12 @@
 six cells of the terrain-mismatch grid (noise-free) and the 60 s run with 10 mm/s velocity
 noise, for σ = controller.leakage in {0, 10, 100, 1000}. Run from the repository's root:
 
-    python3 scenarios/studies/adaptive_sigma.py   # needs target/release/mobman; writes /tmp/ad/study
+    python3 scenarios/studies/adaptive_sigma.py MOBMAN OUT   # OUT: a scratch directory
 """
 import sys
-sys.path.insert(0,'scenarios/studies')
+sys.path.insert(0, __import__('os').path.dirname(__import__('os').path.abspath(__file__)))
 import adaptive_study as a
-M='target/release/mobman'; O='/tmp/ad/study'
+M, O = sys.argv[1], sys.argv[2]
 print("| σ | grid: worst RMS [m] | grid: worst relative estimate error | noise 0.01: RMS / final [m] | noise 0.01: f̂ mean [min, max] |")
 print("| --- | --- | --- | --- | --- |")
 for sig in [0.0, 10.0, 100.0, 1000.0]:
