@@ -1,0 +1,124 @@
+//! `mobman.run` and its result, and `mobman.inspect`.
+
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use serde_json::Value as Json;
+
+use crate::convert::{json_to_array, json_to_py, value_error};
+use crate::scenario::Scenario;
+
+/// The result of a run: `status` "ok" or "diverged", the CLI's `summary.json` `message`,
+/// `metrics` and `solver`, and the `trajectory.csv` columns.
+#[pyclass(module = "mobman", frozen, get_all)]
+pub struct RunResult {
+    /// "ok" when the run finished, "diverged" when the integration did not.
+    status: String,
+    /// Why the run did not finish; None when it did.
+    message: Option<String>,
+    /// summary.json's metrics (empty for a diverged run).
+    metrics: Py<PyDict>,
+    /// summary.json's solver statistics (empty for a diverged run).
+    solver: Py<PyDict>,
+    /// trajectory.csv's columns by name, 1-D float64 arrays (for a diverged run, the samples
+    /// before it diverged).
+    columns: Py<PyDict>,
+}
+
+#[pymethods]
+impl RunResult {
+    /// The columns as a pandas DataFrame (needs pandas), in trajectory.csv's order.
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let pandas = py.import("pandas")?;
+        pandas.getattr("DataFrame")?.call1((self.columns.bind(py),))
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let samples = self
+            .columns
+            .bind(py)
+            .values()
+            .iter()
+            .next()
+            .and_then(|c| c.len().ok())
+            .unwrap_or(0);
+        format!("RunResult(status={:?}, samples={samples})", self.status)
+    }
+}
+
+/// Runs `scenario` as `mobman run` does, without writing files and without the GIL. A run
+/// that diverges is a result with status "diverged"; a scenario that cannot run raises
+/// ValueError with the CLI's message.
+#[pyfunction]
+pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
+    let inner = scenario.inner.clone();
+    let (columns, data, result) = py
+        .detach(|| {
+            let sim = inner.simulation()?;
+            let columns = sim.columns();
+            let mut data: Vec<Vec<f64>> = columns
+                .iter()
+                .map(|_| Vec::with_capacity(sim.sample_times().len()))
+                .collect();
+            let result = sim.run_rows(&mut |row| {
+                for (column, &v) in data.iter_mut().zip(row) {
+                    column.push(v);
+                }
+            });
+            Ok((columns, data, result))
+        })
+        .map_err(|e: mobman_scenario::ScenarioError| value_error(&e))?;
+    if let Err(err) = &result
+        && mobman_report::is_bad_input(err)
+    {
+        return Err(pyo3::exceptions::PyValueError::new_err(format!(
+            "scenario {}: {err}",
+            inner.name
+        )));
+    }
+    let summary = mobman_report::summary_json(&inner, &result);
+    let dict = |key: &str| -> PyResult<Py<PyDict>> {
+        match summary.get(key) {
+            Some(v) => Ok(json_to_py(py, v)?.cast_into::<PyDict>()?.unbind()),
+            None => Ok(PyDict::new(py).unbind()),
+        }
+    };
+    let table = PyDict::new(py);
+    for (name, values) in columns.into_iter().zip(data) {
+        table.set_item(name, PyArray1::from_vec(py, values))?;
+    }
+    Ok(RunResult {
+        status: summary["status"].as_str().unwrap_or("diverged").to_string(),
+        message: summary
+            .get("message")
+            .and_then(Json::as_str)
+            .map(String::from),
+        metrics: dict("metrics")?,
+        solver: dict("solver")?,
+        columns: table.unbind(),
+    })
+}
+
+/// Every model term of `mobman inspect` at the state `q` (x, y, θ, φ1, φ2 and the joints)
+/// and `w` (the reduced velocities, 3 + joints): a dict of float64 arrays, vectors 1-D and
+/// matrices 2-D, keyed as the CLI's JSON. Raises ValueError for states of the wrong size or
+/// with entries that are not finite.
+#[pyfunction]
+pub fn inspect<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    q: Vec<f64>,
+    w: Vec<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let terms = mobman_report::terms_at(&scenario.inner, &q, &w).map_err(|e| value_error(&e))?;
+    let out = PyDict::new(py);
+    if let Json::Object(map) = &terms {
+        for (key, value) in map {
+            match json_to_array(py, value)? {
+                Some(array) => out.set_item(key, array)?,
+                None => out.set_item(key, json_to_py(py, value)?)?,
+            }
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,125 @@
+//! `mobman.sweep`: every run of a sweep file in Rust's thread pool.
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::atomic::AtomicUsize;
+
+use mobman_report::metric_names;
+use mobman_sweep::{RunRow, Sweep};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyString};
+
+use crate::convert::{toml_to_py, value_error};
+
+/// Where a sweep comes from: a file, or TOML text whose `base` is relative to the current
+/// directory.
+enum Source {
+    File(PathBuf),
+    Text(String),
+}
+
+impl Source {
+    /// A `str` with a line break or a `=` is TOML text; any other `str` or path-like object is
+    /// a file.
+    fn of(value: &Bound<'_, PyAny>) -> PyResult<Self> {
+        if let Ok(s) = value.cast::<PyString>() {
+            let s: String = s.extract()?;
+            if s.contains('\n') || s.contains('=') {
+                return Ok(Source::Text(s));
+            }
+        }
+        Ok(Source::File(value.extract()?))
+    }
+}
+
+/// Runs every run of a sweep as `mobman sweep` does (the same rows as its results.csv, without
+/// files, resuming or shards), in a pool of `jobs` threads (all cores when None) and without
+/// the GIL. `path_or_toml` is a sweep file, or its TOML text with `base` relative to the
+/// current directory. Returns the rows, one dict per run in run order with results.csv's
+/// columns (the metrics None for a run that did not finish), or with `dataframe=True` a
+/// pandas DataFrame of them. A bad sweep file or run raises ValueError with the CLI's message.
+#[pyfunction]
+#[pyo3(signature = (path_or_toml, jobs=None, dataframe=false))]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    path_or_toml: &Bound<'py, PyAny>,
+    jobs: Option<usize>,
+    dataframe: bool,
+) -> PyResult<Bound<'py, PyAny>> {
+    if jobs == Some(0) {
+        return Err(PyValueError::new_err("jobs must be at least 1"));
+    }
+    let source = Source::of(path_or_toml)?;
+    let (sweep, file) = match &source {
+        Source::File(path) => (Sweep::load(path), Some(path.as_path())),
+        Source::Text(text) => (Sweep::parse(Path::new(""), text), None),
+    };
+    let sweep = sweep.map_err(|e| value_error(&e))?;
+    let rows = py.detach(|| run_all(&sweep, jobs, file))?;
+
+    let keys = sweep.keys();
+    let header = mobman_sweep::header(&keys, &metric_names(sweep.joints()));
+    let list = PyList::empty(py);
+    for row in &rows {
+        let dict = PyDict::new(py);
+        dict.set_item("run", row.run)?;
+        for (key, value) in keys.iter().zip(&row.values) {
+            dict.set_item(key, toml_to_py(py, value)?)?;
+        }
+        dict.set_item("status", row.status.as_str())?;
+        dict.set_item("message", &row.message)?;
+        let metrics = &header[keys.len() + 3..header.len() - 1];
+        match &row.metrics {
+            Some(values) => {
+                for (name, v) in values {
+                    dict.set_item(name, v)?;
+                }
+            }
+            None => {
+                for name in metrics {
+                    dict.set_item(name, py.None())?;
+                }
+            }
+        }
+        dict.set_item("wall_s", row.wall_s)?;
+        list.append(dict)?;
+    }
+    if dataframe {
+        let pandas = py.import("pandas")?;
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("columns", header)?;
+        return pandas.getattr("DataFrame")?.call((list,), Some(&kwargs));
+    }
+    Ok(list.into_any())
+}
+
+/// Checks and runs every run in a pool of `jobs` threads; the rows in run order.
+fn run_all(sweep: &Sweep, jobs: Option<usize>, file: Option<&Path>) -> PyResult<Vec<RunRow>> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(jobs) = jobs {
+        pool = pool.num_threads(jobs);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| PyValueError::new_err(format!("cannot start the worker threads: {e}")))?;
+    let all: Vec<usize> = (0..sweep.len()).collect();
+    // Every run is built and checked before the first starts, as in `mobman sweep`.
+    let built = pool
+        .install(|| sweep.check(&all, true, &AtomicUsize::new(0)))
+        .map_err(|e| match file {
+            Some(path) => value_error(&e.in_file(path)),
+            None => value_error(&e),
+        })?;
+    let rows = Mutex::new(Vec::with_capacity(all.len()));
+    pool.install(|| {
+        sweep.run_each(&all, built, |row| {
+            rows.lock().unwrap_or_else(|p| p.into_inner()).push(row);
+            Ok::<(), ()>(())
+        })
+    })
+    .ok();
+    let mut rows = rows.into_inner().unwrap_or_else(|p| p.into_inner());
+    rows.sort_unstable_by_key(|r| r.run);
+    Ok(rows)
+}

@@ -1,0 +1,73 @@
+"""Runs release the GIL: Python threads go on while a run runs, and two threads run two
+scenarios at once."""
+
+import hashlib
+import os
+import threading
+import time
+
+import pytest
+
+import mobman
+
+CPUS = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
+
+
+def work(scenario, n):
+    for _ in range(n):
+        assert mobman.run(scenario).status == "ok"
+
+
+def timed(f):
+    start = time.perf_counter()
+    f()
+    return time.perf_counter() - start
+
+
+def in_two_threads(f):
+    threads = [threading.Thread(target=f) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+
+
+def test_python_threads_run_while_a_run_runs():
+    # With the GIL held for the whole run, this thread could not count at all meanwhile.
+    scenario = mobman.Scenario.default().with_values({"duration": 600.0})
+    done = threading.Event()
+    runner = threading.Thread(target=lambda: (mobman.run(scenario), done.set()))
+    count = 0
+    runner.start()
+    while not done.is_set():
+        count += 1
+        time.sleep(0.0001)
+    runner.join()
+    assert count > 50
+
+
+@pytest.mark.skipif((CPUS or 1) < 2, reason="needs 2 CPUs")
+def test_two_threads_take_well_under_twice_one():
+    scenario = mobman.Scenario.default()
+    n = 8
+    work(scenario, 1)
+    data = b"x" * 20_000_000
+
+    def control():
+        # hashlib releases the GIL: what two threads can gain on this machine right now.
+        hashlib.sha256(data).digest()
+
+    # The best of five of each, interleaved, so that a moment of load does not decide it.
+    one_s, two_s, control_one, control_two = [], [], [], []
+    for _ in range(5):
+        one_s.append(timed(lambda: work(scenario, n)))
+        two_s.append(timed(lambda: in_two_threads(lambda: work(scenario, n))))
+        control_one.append(timed(control))
+        control_two.append(timed(lambda: in_two_threads(control)))
+    ratio = min(two_s) / min(one_s)
+    if min(control_two) / min(control_one) >= 1.7 and ratio >= 1.7:
+        pytest.skip(
+            "the machine gives this process no second core now: two threads of a "
+            f"GIL-free hash took {min(control_two) / min(control_one):.2f}× one"
+        )
+    assert ratio < 1.7, f"one thread {min(one_s):.3f} s, two threads {min(two_s):.3f} s"
