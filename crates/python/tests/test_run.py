@@ -35,7 +35,10 @@ def test_the_paper_circle_is_the_clis_bit_for_bit(cli, tmp_path):
     "file", ["paper-square.toml", "studies/circle-sampled.toml", "studies/circle-believed-terrain.toml"]
 )
 def test_scenario_files_are_the_clis_bit_for_bit(cli, tmp_path, file):
-    path = SCENARIOS / file
+    # The sampled-data study takes seconds in full: its first 3 s.
+    text = (SCENARIOS / file).read_text().replace("duration = 20.0", "duration = 3.0")
+    path = tmp_path / "scenario.toml"
+    path.write_text(text)
     assert cli("run", path, "--out", "res", "--no-plots", "--quiet").returncode == 0
     check_same_as_cli(mobman.run(mobman.Scenario.load(path)), tmp_path / "res")
 

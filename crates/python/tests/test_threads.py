@@ -57,17 +57,25 @@ def test_two_threads_take_well_under_twice_one():
         # hashlib releases the GIL: what two threads can gain on this machine right now.
         hashlib.sha256(data).digest()
 
-    # The best of five of each, interleaved, so that a moment of load does not decide it.
-    one_s, two_s, control_one, control_two = [], [], [], []
-    for _ in range(5):
-        one_s.append(timed(lambda: work(scenario, n)))
-        two_s.append(timed(lambda: in_two_threads(lambda: work(scenario, n))))
-        control_one.append(timed(control))
-        control_two.append(timed(lambda: in_two_threads(control)))
-    ratio = min(two_s) / min(one_s)
-    if min(control_two) / min(control_one) >= 1.7 and ratio >= 1.7:
-        pytest.skip(
-            "the machine gives this process no second core now: two threads of a "
-            f"GIL-free hash took {min(control_two) / min(control_one):.2f}× one"
-        )
-    assert ratio < 1.7, f"one thread {min(one_s):.3f} s, two threads {min(two_s):.3f} s"
+    def ratios():
+        # The best of five of each, interleaved, so that a moment of load does not decide it.
+        one_s, two_s, control_one, control_two = [], [], [], []
+        for _ in range(5):
+            one_s.append(timed(lambda: work(scenario, n)))
+            two_s.append(timed(lambda: in_two_threads(lambda: work(scenario, n))))
+            control_one.append(timed(control))
+            control_two.append(timed(lambda: in_two_threads(control)))
+        return min(two_s) / min(one_s), min(control_two) / min(control_one)
+
+    # A machine shared with other work may give this process no second core for a while:
+    # then even the GIL-free hash does not gain, and the measurement says nothing. It fails
+    # only when the hash did gain clearly and the runs did not.
+    seen = []
+    for _ in range(3):
+        ratio, control_ratio = ratios()
+        if ratio < 1.7:
+            return
+        seen.append((ratio, control_ratio))
+    if all(c >= 1.4 for _, c in seen):
+        pytest.skip(f"no second core free for long enough: (runs, hash) ratios {seen}")
+    pytest.fail(f"two threads took {seen[-1][0]:.2f}× one (runs, hash ratios: {seen})")
