@@ -5,8 +5,8 @@
 use std::sync::Arc;
 
 use mobman_controllers::{
-    AdaptiveFactitiousForce, ArmReference, ControlInput, DynamicController, Error,
-    FactitiousForce, KinematicReference,
+    AdaptiveFactitiousForce, ArmReference, ControlInput, DynamicController, Error, FactitiousForce,
+    KinematicReference,
 };
 use mobman_dynamics::{Arm5R, Robot5R};
 use nalgebra::{SVector, Vector2};
@@ -27,7 +27,11 @@ fn terrain(mu: f64, f: f64) -> CoulombTerrain {
 
 fn robot(truth: &CoulombTerrain) -> Robot5R {
     let platform = Platform::new(PlatformParams::default()).unwrap();
-    Robot5R::new(platform, Arc::new(Arm5R::default()), Arc::new(truth.clone()))
+    Robot5R::new(
+        platform,
+        Arc::new(Arm5R::default()),
+        Arc::new(truth.clone()),
+    )
 }
 
 fn adaptive(belief: CoulombTerrain, gain: [f64; 2]) -> AdaptiveFactitiousForce {
@@ -168,13 +172,21 @@ fn the_projection_keeps_the_estimates_within_their_bounds() {
     assert!(free[0] != 0.0 && free[1] != 0.0, "{free:?}");
     for i in 0..2 {
         // The bound the free update points at, and the opposite one.
-        let (towards, away) = if free[i] > 0.0 { (2.0, 0.0) } else { (0.0, 2.0) };
+        let (towards, away) = if free[i] > 0.0 {
+            (2.0, 0.0)
+        } else {
+            (0.0, 2.0)
+        };
         let at = |value: f64| {
             let mut theta = [1.0, 1.0];
             theta[i] = value;
             rate(theta[0], theta[1])[i]
         };
-        assert_eq!(at(towards), 0.0, "estimate {i} at the bound it is driven to");
+        assert_eq!(
+            at(towards),
+            0.0,
+            "estimate {i} at the bound it is driven to"
+        );
         // Half-way into the layer (0.01 of the interval = 0.02): half the update. The drive
         // does not depend on the estimate, only on its own coefficient's value through F̂.
         let half = at(towards - (towards - away).signum() * 0.01);
@@ -194,9 +206,24 @@ fn bad_parameters_are_named() {
         Error::InvalidParameter { name, .. } => name,
         other => panic!("{other}"),
     };
-    assert_eq!(name(make([-1.0, 0.0], ok, terrain(0.1, 0.5))), "adaptation_gain.0");
-    assert_eq!(name(make([0.0, f64::NAN], ok, terrain(0.1, 0.5))), "adaptation_gain.1");
-    assert_eq!(name(make([0.0; 2], [[-0.1, 2.0], [0.0, 2.0]], terrain(0.1, 0.5))), "estimate_bounds.0.0");
-    assert_eq!(name(make([0.0; 2], [[0.0, 2.0], [1.0, 1.0]], terrain(0.1, 0.5))), "estimate_bounds.1.1");
-    assert_eq!(name(make([0.0; 2], ok, terrain(0.1, 2.5))), "lateral_friction");
+    assert_eq!(
+        name(make([-1.0, 0.0], ok, terrain(0.1, 0.5))),
+        "adaptation_gain.0"
+    );
+    assert_eq!(
+        name(make([0.0, f64::NAN], ok, terrain(0.1, 0.5))),
+        "adaptation_gain.1"
+    );
+    assert_eq!(
+        name(make([0.0; 2], [[-0.1, 2.0], [0.0, 2.0]], terrain(0.1, 0.5))),
+        "estimate_bounds.0.0"
+    );
+    assert_eq!(
+        name(make([0.0; 2], [[0.0, 2.0], [1.0, 1.0]], terrain(0.1, 0.5))),
+        "estimate_bounds.1.1"
+    );
+    assert_eq!(
+        name(make([0.0; 2], ok, terrain(0.1, 2.5))),
+        "lateral_friction"
+    );
 }

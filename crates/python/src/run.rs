@@ -9,7 +9,8 @@ use crate::convert::{json_to_array, json_to_py, value_error};
 use crate::scenario::Scenario;
 
 /// The result of a run: `status` "ok" or "diverged", the CLI's `summary.json` `message`,
-/// `metrics` and `solver`, and the `trajectory.csv` columns.
+/// `metrics`, `solver` and `controller_state` (its `controller_state_final`), and the
+/// `trajectory.csv` columns.
 #[pyclass(module = "mobman", frozen, get_all)]
 pub struct RunResult {
     /// "ok" when the run finished, "diverged" when the integration did not.
@@ -20,6 +21,10 @@ pub struct RunResult {
     metrics: Py<PyDict>,
     /// summary.json's solver statistics (empty for a diverged run).
     solver: Py<PyDict>,
+    /// summary.json's controller_state_final: the dynamic controller's state at the end by
+    /// name (eta3r; an adaptive controller's estimates mu_hat, f_hat); empty for a diverged
+    /// run.
+    controller_state: Py<PyDict>,
     /// trajectory.csv's columns by name, 1-D float64 arrays (for a diverged run, the samples
     /// before it diverged).
     columns: Py<PyDict>,
@@ -95,6 +100,7 @@ pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
             .map(String::from),
         metrics: dict("metrics")?,
         solver: dict("solver")?,
+        controller_state: dict("controller_state_final")?,
         columns: table.unbind(),
     })
 }

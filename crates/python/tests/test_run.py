@@ -16,6 +16,8 @@ def check_same_as_cli(result, out):
     cli_solver = {k: v for k, v in summary["solver"].items() if k != "wall_time_s"}
     solver = {k: v for k, v in result.solver.items() if k != "wall_time_s"}
     assert solver == cli_solver and solver["steps"] > 0
+    assert result.controller_state == summary["controller_state_final"]
+    assert "eta3r" in result.controller_state
     trajectory = read_trajectory(out / "trajectory.csv")
     assert list(result.columns) == list(trajectory)
     for name, column in trajectory.items():
@@ -32,15 +34,30 @@ def test_the_paper_circle_is_the_clis_bit_for_bit(cli, tmp_path):
 
 
 @pytest.mark.parametrize(
-    "file", ["paper-square.toml", "studies/circle-sampled.toml", "studies/circle-believed-terrain.toml"]
+    "file",
+    [
+        "paper-square.toml",
+        "studies/circle-sampled.toml",
+        "studies/circle-believed-terrain.toml",
+        "studies/terrain-patch.toml",
+    ],
 )
 def test_scenario_files_are_the_clis_bit_for_bit(cli, tmp_path, file):
-    # The sampled-data study takes seconds in full: its first 3 s.
-    text = (SCENARIOS / file).read_text().replace("duration = 20.0", "duration = 3.0")
+    # Shortened where the whole run takes seconds; the patch is crossed from t ≈ 4 s on.
+    duration = {"studies/circle-sampled.toml": 3.0, "studies/terrain-patch.toml": 20.0}
+    text = "\n".join(
+        line for line in (SCENARIOS / file).read_text().split("\n") if not line.startswith("duration")
+    )
+    if file in duration:
+        text = f"duration = {duration[file]}\n{text}"
     path = tmp_path / "scenario.toml"
     path.write_text(text)
     assert cli("run", path, "--out", "res", "--no-plots", "--quiet").returncode == 0
-    check_same_as_cli(mobman.run(mobman.Scenario.load(path)), tmp_path / "res")
+    result = mobman.run(mobman.Scenario.load(path))
+    check_same_as_cli(result, tmp_path / "res")
+    if "patch" in file:
+        # The adaptive controller's final estimates.
+        assert set(result.controller_state) == {"eta3r", "mu_hat", "f_hat"}
 
 
 def test_a_diverged_run_is_a_result_with_the_clis_message(cli, tmp_path):
@@ -53,7 +70,7 @@ def test_a_diverged_run_is_a_result_with_the_clis_message(cli, tmp_path):
     assert result.status == summary["status"] == "diverged"
     assert result.message == summary["message"]
     assert result.message.startswith("diverged at t =")
-    assert result.metrics == {} and result.solver == {}
+    assert result.metrics == {} and result.solver == {} and result.controller_state == {}
     # The samples before it diverged.
     t = result.columns["t"]
     assert 0 < len(t) < 401 and t[0] == 0.0

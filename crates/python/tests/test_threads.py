@@ -71,7 +71,7 @@ def test_two_threads_take_well_under_twice_one():
     # then even the GIL-free hash does not gain, and the measurement says nothing. It fails
     # only when the hash did gain clearly and the runs did not.
     seen = []
-    for _ in range(3):
+    for _ in range(2):
         ratio, control_ratio = ratios()
         if ratio < 1.7:
             return

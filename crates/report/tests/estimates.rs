@@ -10,7 +10,11 @@ fn final_state(text: &str) -> (serde_json::Value, Vec<String>, Vec<f64>) {
     let mut last = Vec::new();
     let result = run.run_rows(&mut |row| last = row.to_vec());
     let summary = summary_json(&scenario, &result);
-    (summary["controller_state_final"].clone(), run.columns(), last)
+    (
+        summary["controller_state_final"].clone(),
+        run.columns(),
+        last,
+    )
 }
 
 #[test]
@@ -24,8 +28,14 @@ fn the_final_estimates_are_the_last_row_s_and_near_the_truth() {
         let i = columns.iter().position(|c| c == name).unwrap();
         assert_eq!(state[name].as_f64(), Some(last[i]), "{name}");
     }
-    let (mu, f) = (state["mu_hat"].as_f64().unwrap(), state["f_hat"].as_f64().unwrap());
-    assert!((mu - 0.1).abs() < 1e-3 && (f - 0.5).abs() < 5e-3, "{mu} {f}");
+    let (mu, f) = (
+        state["mu_hat"].as_f64().unwrap(),
+        state["f_hat"].as_f64().unwrap(),
+    );
+    assert!(
+        (mu - 0.1).abs() < 1e-3 && (f - 0.5).abs() < 5e-3,
+        "{mu} {f}"
+    );
     // The factitious force's state is η3r alone.
     let (state, _, _) = final_state("duration = 1.0\n");
     let keys: Vec<&String> = state.as_object().unwrap().keys().collect();

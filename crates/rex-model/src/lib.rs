@@ -40,7 +40,7 @@ pub use columns::{FactitiousColumns, PaperColumns};
 pub use error::Error;
 pub use friction::{CoulombTerrain, LinearInParameters, Terrain};
 pub use heading::Heading;
-pub use patches::{Patch, PatchedTerrain};
 pub use params::{PARAMETER_RANGE, PlatformParams};
+pub use patches::{Patch, PatchedTerrain};
 pub use platform::{HeadingTerms, Platform};
 pub use types::{Matrix2x5, Matrix3, Matrix5, Matrix5x2, Matrix5x3, Vector3, Vector5};

@@ -153,12 +153,23 @@ mod tests {
     fn inside_outside_and_in_the_band() {
         let t = PatchedTerrain::new(CoulombTerrain::default(), vec![patch()]).unwrap();
         assert_eq!(t.coefficients([4.0, 1.0]), [0.02, 0.1]);
-        assert_eq!(t.coefficients([2.0, -1.0]), [0.02, 0.1], "the corner is inside");
-        assert_eq!(t.coefficients([1.5, 1.0]), [0.1, 0.5], "the band's outer edge");
+        assert_eq!(
+            t.coefficients([2.0, -1.0]),
+            [0.02, 0.1],
+            "the corner is inside"
+        );
+        assert_eq!(
+            t.coefficients([1.5, 1.0]),
+            [0.1, 0.5],
+            "the band's outer edge"
+        );
         assert_eq!(t.coefficients([10.0, 10.0]), [0.1, 0.5]);
         // Half-way through the band the quintic is ½: the mean of the two.
         let [mu, f] = t.coefficients([6.25, 1.0]);
-        assert!((mu - 0.06).abs() < 1e-15 && (f - 0.3).abs() < 1e-15, "{mu} {f}");
+        assert!(
+            (mu - 0.06).abs() < 1e-15 && (f - 0.3).abs() < 1e-15,
+            "{mu} {f}"
+        );
         // A quarter of the band outside the edge the patch weighs q(0.75) = 0.896484375.
         let [_, f] = t.coefficients([4.0, 3.125]);
         let q = 0.896484375;
@@ -182,7 +193,10 @@ mod tests {
             (|p| p.y = [f64::NAN, 1.0], "y.0"),
             (|p| p.lateral_friction = -0.1, "lateral_friction"),
             (|p| p.blend = 0.0, "blend"),
-            (|p| p.longitudinal_friction = f64::INFINITY, "longitudinal_friction"),
+            (
+                |p| p.longitudinal_friction = f64::INFINITY,
+                "longitudinal_friction",
+            ),
         ];
         for (spoil, key) in cases {
             let mut p = patch();

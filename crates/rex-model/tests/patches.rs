@@ -88,7 +88,15 @@ fn no_kink_at_the_band_edges() {
     ] {
         let f = |s: f64| t.coefficients([x + s * dx, y + s * dy])[1];
         let (a, b, c) = (f(-h), f(0.0), f(h));
-        assert!((c - 2.0 * b + a).abs() < 1e-9, "kink at ({x}, {y}): {}", c - 2.0 * b + a);
-        assert!((c - a).abs() < 1e-9, "slope at ({x}, {y}): {}", (c - a) / (2.0 * h));
+        assert!(
+            (c - 2.0 * b + a).abs() < 1e-9,
+            "kink at ({x}, {y}): {}",
+            c - 2.0 * b + a
+        );
+        assert!(
+            (c - a).abs() < 1e-9,
+            "slope at ({x}, {y}): {}",
+            (c - a) / (2.0 * h)
+        );
     }
 }

@@ -63,7 +63,10 @@ pub(crate) fn simulation(s: &Scenario) -> Result<Simulation<5, 8>, Error> {
             kd,
             adaptation_gain,
             estimate_bounds,
-        } => (Box::new(samson), adaptive(s, kd, adaptation_gain, estimate_bounds)?),
+        } => (
+            Box::new(samson),
+            adaptive(s, kd, adaptation_gain, estimate_bounds)?,
+        ),
     };
     let controllers = Controllers {
         kinematic,
@@ -242,8 +245,8 @@ pub(crate) fn with_patches(plant: Robot5R, s: &Scenario) -> Result<Robot5R, Erro
     if s.terrain.patch.is_empty() {
         return Ok(plant);
     }
-    let terrain = PatchedTerrain::new(s.terrain.ground(), s.terrain.patch.clone()).map_err(|e| {
-        match e {
+    let terrain =
+        PatchedTerrain::new(s.terrain.ground(), s.terrain.patch.clone()).map_err(|e| match e {
             rex_model::Error::InvalidPatch {
                 index,
                 name,
@@ -255,8 +258,7 @@ pub(crate) fn with_patches(plant: Robot5R, s: &Scenario) -> Result<Robot5R, Erro
                 allowed,
             ),
             other => Error::invalid("terrain.patch", "(this choice)", &other.to_string()),
-        }
-    })?;
+        })?;
     let terrain: Arc<dyn Terrain> = Arc::new(terrain);
     Ok(plant.with_terrain(terrain))
 }

@@ -60,7 +60,10 @@ fn bad_adaptive_keys_are_named() {
         ),
         (
             "estimate_bounds = [[0.0, 2.0], [0.7, 0.6]]",
-            &["`controller.estimate_bounds.1.1` = 0.6", "greater than the lower bound"],
+            &[
+                "`controller.estimate_bounds.1.1` = 0.6",
+                "greater than the lower bound",
+            ],
         ),
         (
             "estimate_bounds = [[0.2, 2.0], [0.0, 2.0]]",
@@ -81,7 +84,10 @@ fn bad_adaptive_keys_are_named() {
     // Keys of another kind are unknown for the factitious force.
     assert_error(
         "[controller]\nadaptation_gain = [0.1, 0.1]\n",
-        &["`controller.adaptation_gain`: unknown key for", "dynamic = \"factitious-force\""],
+        &[
+            "`controller.adaptation_gain`: unknown key for",
+            "dynamic = \"factitious-force\"",
+        ],
     );
 }
 
@@ -112,7 +118,11 @@ fn patches_parse_build_and_round_trip() {
 #[test]
 fn bad_patches_are_named() {
     let cases: [(&str, &str, &[&str]); 4] = [
-        ("blend = 1.0", "blend = 0.0", &["`terrain.patch.0.blend` = 0", "> 0"]),
+        (
+            "blend = 1.0",
+            "blend = 0.0",
+            &["`terrain.patch.0.blend` = 0", "> 0"],
+        ),
         (
             "x = [5.0, 12.0]",
             "x = [5.0, 1.0]",

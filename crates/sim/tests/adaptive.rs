@@ -142,5 +142,8 @@ fn v_does_not_increase_on_the_exact_plant() {
     );
     // And the estimates have moved towards the truth.
     let last = samples.last().unwrap().controller_state;
-    assert!((last[1] - truth[0]).abs() < 0.01 && (last[2] - truth[1]).abs() < 0.05, "{last:?}");
+    assert!(
+        (last[1] - truth[0]).abs() < 0.01 && (last[2] - truth[1]).abs() < 0.05,
+        "{last:?}"
+    );
 }

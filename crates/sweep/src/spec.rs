@@ -491,9 +491,27 @@ mod tests {
         let written: Table = text.parse().unwrap();
         let base = Value::try_from(Scenario::parse(text).unwrap()).unwrap();
         let mut t = written.clone();
-        set_key(&mut t, &base, "controller.adaptation_gain.1", Value::Float(0.5)).unwrap();
-        set_key(&mut t, &base, "controller.estimate_bounds.1.0", Value::Float(0.1)).unwrap();
-        set_key(&mut t, &base, "terrain.patch.0.lateral_friction", Value::Float(0.3)).unwrap();
+        set_key(
+            &mut t,
+            &base,
+            "controller.adaptation_gain.1",
+            Value::Float(0.5),
+        )
+        .unwrap();
+        set_key(
+            &mut t,
+            &base,
+            "controller.estimate_bounds.1.0",
+            Value::Float(0.1),
+        )
+        .unwrap();
+        set_key(
+            &mut t,
+            &base,
+            "terrain.patch.0.lateral_friction",
+            Value::Float(0.3),
+        )
+        .unwrap();
         set_key(&mut t, &base, "terrain.patch.0.x.1", Value::Float(9.0)).unwrap();
         let s = Scenario::from_toml(&t).unwrap();
         let Dynamic::AdaptiveFactitiousForce {

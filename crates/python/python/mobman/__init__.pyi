@@ -53,6 +53,9 @@ class RunResult:
     def solver(self) -> dict[str, Union[int, float]]:
         """summary.json's solver statistics (empty for a diverged run)."""
     @property
+    def controller_state(self) -> dict[str, float]:
+        """summary.json's controller_state_final (eta3r; mu_hat, f_hat when adaptive)."""
+    @property
     def columns(self) -> dict[str, npt.NDArray[np.float64]]:
         """trajectory.csv's columns by name, 1-D float64 arrays."""
     def to_pandas(self) -> Any:
