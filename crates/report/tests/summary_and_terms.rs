@@ -1,0 +1,69 @@
+//! summary.json's shape for finished and diverged runs, and the checks of `terms_at`.
+
+use mobman_report::{Error, metric_names, summary_json, terms, terms_at};
+use mobman_scenario::Scenario;
+use nalgebra::SVector;
+
+#[test]
+fn a_finished_run_has_every_metric_by_name_and_a_diverged_one_a_message() {
+    let scenario = Scenario {
+        duration: 0.5,
+        ..Scenario::default()
+    };
+    let summary = summary_json(&scenario, &scenario.simulation().unwrap().run_summary());
+    assert_eq!(summary["status"], "ok");
+    let metrics = summary["metrics"].as_object().unwrap();
+    let mut names = metric_names(scenario.joints());
+    assert_eq!(names.len(), 12 + scenario.joints() + 3);
+    names.sort();
+    assert_eq!(metrics.keys().cloned().collect::<Vec<_>>(), names);
+    assert!(summary["solver"]["steps"].as_u64().unwrap() > 0);
+
+    // RK4 with a step 40 times too long for the paper's gains.
+    let diverging =
+        Scenario::parse("duration = 0.5\n[solver]\nmethod = \"rk4\"\nstep = 0.002\n").unwrap();
+    let result = diverging.simulation().unwrap().run_summary();
+    let summary = summary_json(&diverging, &result);
+    assert_eq!(summary["status"], "diverged");
+    assert_eq!(
+        summary["message"].as_str(),
+        Some(result.unwrap_err().to_string().as_str())
+    );
+    assert!(summary.get("metrics").is_none());
+}
+
+#[test]
+fn terms_at_checks_sizes_and_values_and_equals_terms() {
+    let scenario = Scenario::default();
+    let q: Vec<f64> = (0..10).map(|i| 0.1 * i as f64 - 0.3).collect();
+    let w: Vec<f64> = (0..8).map(|i| 0.05 * i as f64 - 0.2).collect();
+    let checked = terms_at(&scenario, &q, &w).unwrap();
+    let robot = scenario.robot().unwrap();
+    assert_eq!(checked, terms(&robot, &q, &SVector::from_column_slice(&w)));
+    // M is symmetric.
+    let m = checked["M"].as_array().unwrap();
+    for (i, row) in m.iter().enumerate() {
+        for (j, v) in row.as_array().unwrap().iter().enumerate() {
+            assert_eq!(*v, m[j][i]);
+        }
+    }
+    let e = terms_at(&scenario, &q[..9], &w).unwrap_err();
+    assert!(matches!(
+        e,
+        Error::Length {
+            name: "q",
+            got: 9,
+            expected: 10,
+            ..
+        }
+    ));
+    assert_eq!(
+        e.to_string(),
+        "`q` has 9 numbers; it must have exactly 10 (x, y, θ, φ1, φ2 and 5 joints)"
+    );
+    let mut bad = w.clone();
+    bad[3] = f64::NAN;
+    let e = terms_at(&scenario, &q, &bad).unwrap_err();
+    assert_eq!(e.to_string(), "`w[3]` = NaN is not a finite number");
+    assert!(terms_at(&scenario, &q, &w[..7]).is_err());
+}
