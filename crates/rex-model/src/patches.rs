@@ -186,9 +186,12 @@ mod tests {
         assert_eq!(t.coefficients([5.0, 1.0])[1], 0.1);
     }
 
+    /// A change that makes a patch bad, and the key it must be blamed on.
+    type Case = (fn(&mut Patch), &'static str);
+
     #[test]
     fn bad_patches_are_named_with_their_index() {
-        let cases: [(fn(&mut Patch), &str); 5] = [
+        let cases: [Case; 5] = [
             (|p| p.x = [1.0, 1.0], "x.1"),
             (|p| p.y = [f64::NAN, 1.0], "y.0"),
             (|p| p.lateral_friction = -0.1, "lateral_friction"),
