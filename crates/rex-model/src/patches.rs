@@ -188,7 +188,8 @@ mod tests {
 
     #[test]
     fn bad_patches_are_named_with_their_index() {
-        let cases: [(fn(&mut Patch), &str); 5] = [
+        type Spoil = fn(&mut Patch);
+        let cases: [(Spoil, &str); 5] = [
             (|p| p.x = [1.0, 1.0], "x.1"),
             (|p| p.y = [f64::NAN, 1.0], "y.0"),
             (|p| p.lateral_friction = -0.1, "lateral_friction"),
