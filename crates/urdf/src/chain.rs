@@ -179,11 +179,12 @@ impl<'r> Tree<'r> {
             let inertial = &link.inertial;
             let i = &inertial.inertia;
             let numbers = [i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz];
-            if !(inertial.mass.value.is_finite() && inertial.mass.value >= 0.0)
-                || !finite(&numbers)
-                || !finite(&inertial.origin.xyz.0)
-                || !finite(&inertial.origin.rpy.0)
-            {
+            let physical = inertial.mass.value.is_finite()
+                && inertial.mass.value >= 0.0
+                && finite(&numbers)
+                && finite(&inertial.origin.xyz.0)
+                && finite(&inertial.origin.rpy.0);
+            if !physical {
                 return Err(invalid(
                     format!("link \"{}\" <inertial>", link.name),
                     format!(

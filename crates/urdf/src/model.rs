@@ -153,8 +153,9 @@ impl<const N: usize, const W: usize> Arm<N, W> for UrdfArm<N, W> {
         }
         let mut composite = inertia;
         for j in (0..W - 1).rev() {
-            composite[j] = composite[j] + composite[j + 1];
-            b[j] = b[j] + b[j + 1];
+            let (ic, bc) = (composite[j + 1], b[j + 1]);
+            composite[j] += ic;
+            b[j] += bc;
         }
         let mut m = SMatrix::<f64, W, W>::zeros();
         let mut c = SMatrix::<f64, W, W>::zeros();
