@@ -9,7 +9,7 @@ use nalgebra::{Dim, Matrix, RawStorage};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
-use mobman_scenario::{Scenario, ScenarioError};
+use mobman_scenario::{Scenario, ScenarioError, WithRobot};
 
 /// One state as given in the file.
 #[derive(Deserialize)]
@@ -132,14 +132,36 @@ pub fn terms<const N: usize, const W: usize>(
     })
 }
 
+/// The terms at the states of a state file, for the plant's size of arm.
+struct Inspect<'a> {
+    state: &'a Path,
+    text: String,
+}
+
+impl WithRobot for Inspect<'_> {
+    type Output = anyhow::Result<(Vec<Value>, bool)>;
+
+    fn with<const N: usize, const W: usize>(
+        self,
+        robot: Robot<N, W>,
+    ) -> Result<Self::Output, ScenarioError> {
+        Ok(parse_states::<N, W>(&self.text)
+            .with_context(|| format!("in state file {}", self.state.display()))
+            .map(|(states, many)| {
+                let out = states.iter().map(|(q, w)| terms(&robot, q, w)).collect();
+                (out, many)
+            }))
+    }
+}
+
 /// Runs `mobman inspect`.
 pub fn run(path: Option<&Path>, state: &Path) -> anyhow::Result<()> {
-    let robot = load_scenario(path)?.robot().map_err(in_file(path))?;
+    let scenario = load_scenario(path)?;
     let text = std::fs::read_to_string(state)
         .with_context(|| format!("cannot read state file {}", state.display()))?;
-    let (states, many) = parse_states::<5, 8>(&text)
-        .with_context(|| format!("in state file {}", state.display()))?;
-    let mut out: Vec<Value> = states.iter().map(|(q, w)| terms(&robot, q, w)).collect();
+    let (mut out, many) = scenario
+        .with_robot(Inspect { state, text })
+        .map_err(in_file(path))??;
     let value = if many {
         Value::from(out)
     } else {

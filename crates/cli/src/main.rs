@@ -85,7 +85,8 @@ enum Command {
     Inspect {
         /// Scenario file (TOML); the built-in paper circle when absent.
         scenario: Option<PathBuf>,
-        /// JSON file with `{"q": [10 numbers], "w": [8 numbers]}` or an array of such objects.
+        /// JSON file with `{"q": [5 + n numbers], "w": [3 + n numbers]}` (n arm joints: 10 and 8 for
+        /// the 5R) or an array of such objects.
         #[arg(long)]
         state: PathBuf,
     },

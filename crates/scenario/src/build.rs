@@ -2,26 +2,158 @@
 //! simulation. The libraries check the ranges of what they build; their errors come back keyed
 //! by the scenario's dotted keys.
 
+use std::any::Any;
+use std::path::Path;
 use std::sync::Arc;
 
 use arm5r_model::ArmParams;
 use mobman_controllers as ctl;
-use mobman_dynamics::{Arm5R, Robot5R};
+use mobman_dynamics::{Arm5R, Robot};
 use mobman_ode::OdeError;
 use mobman_sim::{
-    Controllers, Initial, InvalidSetting, Noise, References, Sensing, SimError, Simulation, Solver,
+    Controllers, Initial, InvalidSetting, Noise, References, Run, Sensing, SimError, Simulation,
+    Solver,
 };
+use mobman_urdf::{Chain, ChainSpec, UrdfArm};
 use nalgebra::SVector;
 use rex_model::{CoulombTerrain, PlatformParams};
 
 use crate::error::Number;
 use crate::sections::overridden;
-use crate::{Arm, Dynamic, Error, Kinematic, Scenario, SolverSection, Trajectory};
+use crate::{Arm, Dynamic, Error, Kinematic, Scenario, SolverSection, Trajectory, WithRobot};
 
-/// The closed-loop simulation of a scenario whose other values [`crate::check`] has checked.
-pub(crate) fn simulation(s: &Scenario) -> Result<Simulation<5, 8>, Error> {
-    let plant = robot(&s.platform, &s.arm, &s.terrain, "")?;
-    let model = controller_robot(s)?;
+/// The arm of an `[arm]` table, read and checked, its number of joints known only at run time.
+pub(crate) enum ArmModel {
+    /// The paper's 5R.
+    FiveR(Arm5R),
+    /// A chain from a URDF file (boxed: much larger than the 5R).
+    Urdf(Box<Chain>),
+}
+
+impl ArmModel {
+    /// The number of joints.
+    pub(crate) fn joints(&self) -> usize {
+        match self {
+            ArmModel::FiveR(_) => 5,
+            ArmModel::Urdf(chain) => chain.len(),
+        }
+    }
+
+    /// The arm as the model of `N` joints; an error keyed `{prefix}arm` if it has another size.
+    fn typed<const N: usize, const W: usize>(
+        self,
+        prefix: &str,
+    ) -> Result<Arc<dyn mobman_dynamics::Arm<N, W>>, Error> {
+        match self {
+            ArmModel::FiveR(arm) => {
+                let any: Box<dyn Any> =
+                    Box::new(Arc::new(arm) as Arc<dyn mobman_dynamics::Arm<5, 8>>);
+                // Only when N = 5 is the 5R an arm of N joints.
+                any.downcast::<Arc<dyn mobman_dynamics::Arm<N, W>>>()
+                    .map(|arm| *arm)
+                    .map_err(|_| {
+                        Error::invalid(
+                            format!("{prefix}arm"),
+                            "(the 5R arm, 5 joints)",
+                            &format!("an arm of {N} joints, as the plant's"),
+                        )
+                    })
+            }
+            ArmModel::Urdf(chain) => {
+                let file = chain.file.clone();
+                let arm = UrdfArm::<N, W>::new(*chain).map_err(|source| Error::Urdf {
+                    file: None,
+                    key: format!("{prefix}arm.urdf"),
+                    urdf: file,
+                    source: Box::new(source),
+                })?;
+                Ok(Arc::new(arm))
+            }
+        }
+    }
+}
+
+/// Reads the arm of `arm`; errors are keyed under `prefix`.
+pub(crate) fn arm_model(arm: &Arm, prefix: &str) -> Result<ArmModel, Error> {
+    let Some(urdf) = &arm.urdf else {
+        return five_r(arm, prefix).map(ArmModel::FiveR);
+    };
+    let spec = ChainSpec {
+        base_link: arm.base_link.clone(),
+        tip_link: arm.tip_link.clone(),
+        mount: arm.mount,
+        mount_rpy: arm.mount_rpy,
+    };
+    Chain::load(Path::new(urdf), &spec)
+        .map(|chain| ArmModel::Urdf(Box::new(chain)))
+        .map_err(|source| Error::Urdf {
+            file: None,
+            key: format!("{prefix}arm.urdf"),
+            urdf: urdf.into(),
+            source: Box::new(source),
+        })
+}
+
+/// Calls `visitor` with the plant of `s` (`[platform]`, `[arm]`, `[terrain]`) typed by its
+/// number of joints: the one place where the run-time size becomes the const `N` (1 to 7).
+pub(crate) fn with_robot<V: WithRobot>(s: &Scenario, visitor: V) -> Result<V::Output, Error> {
+    let arm = arm_model(&s.arm, "")?;
+    macro_rules! sizes {
+        ($($n:literal => $w:literal),*) => {
+            match arm.joints() {
+                $($n => visitor.with(robot::<$n, $w>(&s.platform, arm, &s.terrain, "")?),)*
+                n => unreachable!("mobman-urdf gives 1 to {} joints, not {n}", mobman_urdf::MAX_JOINTS),
+            }
+        };
+    }
+    sizes!(1 => 4, 2 => 5, 3 => 6, 4 => 7, 5 => 8, 6 => 9, 7 => 10)
+}
+
+/// The visitor that builds the simulation.
+pub(crate) struct Simulate<'s>(pub(crate) &'s Scenario);
+
+impl WithRobot for Simulate<'_> {
+    type Output = Box<dyn Run>;
+
+    fn with<const N: usize, const W: usize>(
+        self,
+        plant: Robot<N, W>,
+    ) -> Result<Box<dyn Run>, Error> {
+        let simulation = simulation(self.0, plant)?;
+        simulation.validate().map_err(setting)?;
+        Ok(Box::new(simulation))
+    }
+}
+
+/// `values` as a vector of the arm's `N` joints; an error names the key and both lengths.
+fn per_joint<const N: usize>(key: &str, values: &[f64]) -> Result<SVector<f64, N>, Error> {
+    if values.len() == N {
+        return Ok(SVector::from_column_slice(values));
+    }
+    let written: Vec<String> = values.iter().map(|v| Number(*v).to_string()).collect();
+    Err(Error::Schema {
+        file: None,
+        key: key.into(),
+        value: Some(format!("[{}]", written.join(", "))),
+        message: format!(
+            "invalid length {}, expected an array of {N} numbers (one per joint of the arm)",
+            values.len()
+        ),
+    })
+}
+
+/// The closed-loop simulation of a scenario whose other values [`crate::check`] has checked,
+/// on its plant.
+fn simulation<const N: usize, const W: usize>(
+    s: &Scenario,
+    plant: Robot<N, W>,
+) -> Result<Simulation<N, W>, Error> {
+    let a = &s.arm_trajectory;
+    let offset = per_joint::<N>("arm_trajectory.offset", &a.offset)?;
+    let amplitude = per_joint::<N>("arm_trajectory.amplitude", &a.amplitude)?;
+    let frequency = per_joint::<N>("arm_trajectory.frequency", &a.frequency)?;
+    let arm_initial = per_joint::<N>("initial.arm", &s.initial.arm)?;
+    let model = controller_robot::<N, W>(s)?;
     let believed = model.as_ref().unwrap_or(&plant);
     let platform: Box<dyn ctl::PlatformTrajectory> = match s.trajectory {
         Trajectory::Circle { radius, rate } => {
@@ -32,11 +164,10 @@ pub(crate) fn simulation(s: &Scenario) -> Result<Simulation<5, 8>, Error> {
         }
         Trajectory::Line { speed } => Box::new(ctl::Line::new(speed).map_err(keyed("trajectory"))?),
     };
-    let a = &s.arm_trajectory;
-    let joints = Box::new(ctl::SineArm::<5> {
-        offset: a.offset.into(),
-        amplitude: a.amplitude.into(),
-        frequency: a.frequency.into(),
+    let joints = Box::new(ctl::SineArm::<N> {
+        offset,
+        amplitude,
+        frequency,
     });
     let c = &s.controller;
     let Kinematic::Samson { k1, k2 } = c.kinematic;
@@ -44,7 +175,7 @@ pub(crate) fn simulation(s: &Scenario) -> Result<Simulation<5, 8>, Error> {
         .map_err(keyed("controller"))?;
     let (kinematic, dynamic): (
         Box<dyn ctl::KinematicController>,
-        Box<dyn ctl::DynamicController<5, 8>>,
+        Box<dyn ctl::DynamicController<N, W>>,
     ) = match c.dynamic {
         Dynamic::FactitiousForce { kd } => (
             Box::new(samson),
@@ -60,9 +191,9 @@ pub(crate) fn simulation(s: &Scenario) -> Result<Simulation<5, 8>, Error> {
         arm: Box::new(ctl::SlotineLi::new(c.lambda).map_err(keyed("controller"))?),
         dynamic,
     };
-    let mut q = SVector::<f64, 8>::zeros();
+    let mut q = SVector::<f64, W>::zeros();
     q.fixed_rows_mut::<3>(0).copy_from_slice(&s.initial.pose);
-    q.fixed_rows_mut::<5>(3).copy_from_slice(&s.initial.arm);
+    q.fixed_rows_mut::<N>(3).copy_from(&arm_initial);
     let initial = Initial::at_rest(q);
     let solver = match s.solver {
         SolverSection::Rk4 { step } => Solver::Rk4 { step },
@@ -131,28 +262,9 @@ fn keyed(table: &'static str) -> impl Fn(ctl::Error) -> Error {
     }
 }
 
-/// A robot from its three descriptions; errors are keyed under `prefix` (`""` for the plant).
-pub(crate) fn robot(
-    platform: &PlatformParams,
-    arm: &Arm,
-    terrain: &CoulombTerrain,
-    prefix: &str,
-) -> Result<Robot5R, Error> {
-    let keyed = |table: &str, e: &rex_model::Error| match e {
-        rex_model::Error::InvalidParameter {
-            name,
-            value,
-            allowed,
-        } => Error::invalid(format!("{prefix}{table}.{name}"), Number(*value), allowed),
-        other => Error::invalid(
-            format!("{prefix}{table}"),
-            "(this choice)",
-            &other.to_string(),
-        ),
-    };
-    let platform = rex_model::Platform::new(platform.clone()).map_err(|e| keyed("platform", &e))?;
-    terrain.validate().map_err(|e| keyed("terrain", &e))?;
-    let arm = Arm5R::new(ArmParams {
+/// The 5R arm of `arm`, checked; errors keyed under `prefix`.
+fn five_r(arm: &Arm, prefix: &str) -> Result<Arm5R, Error> {
+    Arm5R::new(ArmParams {
         mount: arm.mount,
         link_lengths: arm.link_lengths,
         link_masses: arm.link_masses,
@@ -170,22 +282,46 @@ pub(crate) fn robot(
             allowed,
         ),
         other => Error::invalid(format!("{prefix}arm"), "(this choice)", &other.to_string()),
-    })?;
-    Ok(Robot5R::new(
-        platform,
-        Arc::new(arm),
-        Arc::new(terrain.clone()),
-    ))
+    })
+}
+
+/// A robot from its three descriptions; errors are keyed under `prefix` (`""` for the plant).
+pub(crate) fn robot<const N: usize, const W: usize>(
+    platform: &PlatformParams,
+    arm: ArmModel,
+    terrain: &CoulombTerrain,
+    prefix: &str,
+) -> Result<Robot<N, W>, Error> {
+    let keyed = |table: &str, e: &rex_model::Error| match e {
+        rex_model::Error::InvalidParameter {
+            name,
+            value,
+            allowed,
+        } => Error::invalid(format!("{prefix}{table}.{name}"), Number(*value), allowed),
+        other => Error::invalid(
+            format!("{prefix}{table}"),
+            "(this choice)",
+            &other.to_string(),
+        ),
+    };
+    let platform = rex_model::Platform::new(platform.clone()).map_err(|e| keyed("platform", &e))?;
+    terrain.validate().map_err(|e| keyed("terrain", &e))?;
+    let arm = arm.typed::<N, W>(prefix)?;
+    Ok(Robot::new(platform, arm, Arc::new(terrain.clone())))
 }
 
 /// The controller's model of the robot: the plant's description with the overrides of
-/// `[controller_model]`; `None` without that table (the controller then uses the plant).
-pub(crate) fn controller_robot(s: &Scenario) -> Result<Option<Robot5R>, Error> {
+/// `[controller_model]`; `None` without that table (the controller then uses the plant). Its
+/// arm must have the plant's `N` joints.
+fn controller_robot<const N: usize, const W: usize>(
+    s: &Scenario,
+) -> Result<Option<Robot<N, W>>, Error> {
     let Some(o) = &s.controller_model else {
         return Ok(None);
     };
+    let prefix = "controller_model.";
     let platform = overridden(&s.platform, o.platform.as_ref(), "platform")?;
     let arm = overridden(&s.arm, o.arm.as_ref(), "arm")?;
     let terrain = overridden(&s.terrain, o.terrain.as_ref(), "terrain")?;
-    robot(&platform, &arm, &terrain, "controller_model.").map(Some)
+    robot(&platform, arm_model(&arm, prefix)?, &terrain, prefix).map(Some)
 }

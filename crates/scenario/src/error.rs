@@ -46,6 +46,18 @@ pub enum Error {
         /// What is allowed.
         allowed: String,
     },
+    /// The URDF file of `[arm] urdf` cannot be read or does not give an arm (the URDF error
+    /// names the file, the element and what is allowed).
+    Urdf {
+        /// The scenario file, if the text came from one.
+        file: Option<PathBuf>,
+        /// Dotted key, `arm.urdf` or `controller_model.arm.urdf`.
+        key: String,
+        /// The URDF file as resolved.
+        urdf: PathBuf,
+        /// What is wrong with it (boxed: it is large and rare).
+        source: Box<mobman_urdf::Error>,
+    },
 }
 
 impl Error {
@@ -55,7 +67,8 @@ impl Error {
             Error::Read { .. } => {}
             Error::Syntax { file, .. }
             | Error::Schema { file, .. }
-            | Error::Invalid { file, .. } => {
+            | Error::Invalid { file, .. }
+            | Error::Urdf { file, .. } => {
                 *file = Some(path.to_path_buf());
             }
         }
@@ -65,7 +78,9 @@ impl Error {
     /// The dotted key the error is about, if any.
     pub fn key(&self) -> Option<&str> {
         match self {
-            Error::Schema { key, .. } | Error::Invalid { key, .. } => Some(key),
+            Error::Schema { key, .. } | Error::Invalid { key, .. } | Error::Urdf { key, .. } => {
+                Some(key)
+            }
             Error::Read { .. } | Error::Syntax { .. } => None,
         }
     }
@@ -103,7 +118,8 @@ impl fmt::Display for Error {
             }
             Error::Syntax { file, .. }
             | Error::Schema { file, .. }
-            | Error::Invalid { file, .. } => file,
+            | Error::Invalid { file, .. }
+            | Error::Urdf { file, .. } => file,
         };
         if let Some(file) = file {
             write!(f, "in scenario file {}: ", file.display())?;
@@ -124,6 +140,7 @@ impl fmt::Display for Error {
                 allowed,
                 ..
             } => write!(f, "`{key}` = {value} is not allowed: it must be {allowed}"),
+            Error::Urdf { key, source, .. } => write!(f, "`{key}`: {source}"),
         }
     }
 }
@@ -132,6 +149,7 @@ impl std::error::Error for Error {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             Error::Read { source, .. } => Some(source),
+            Error::Urdf { source, .. } => Some(source.as_ref()),
             _ => None,
         }
     }

@@ -46,12 +46,13 @@ mod sections;
 
 use std::path::Path;
 
-use mobman_dynamics::Robot5R;
+use mobman_dynamics::{Robot, Robot5R};
 use mobman_sim::Run;
 use rex_model::{CoulombTerrain, PlatformParams};
 use serde::{Deserialize, Serialize};
 
 pub use error::Error;
+pub use mobman_urdf;
 pub use sections::{
     Arm, ArmTrajectory, Controller, Dynamic, Initial, Kinematic, ModelOverrides, Output,
     SensingSection, SolverSection, Trajectory,
@@ -127,7 +128,40 @@ impl Scenario {
             file: path.to_path_buf(),
             source,
         })?;
-        Self::parse(&text).map_err(|e| e.in_file(path))
+        let mut scenario = Self::parse(&text).map_err(|e| e.in_file(path))?;
+        scenario.resolve_paths(path.parent().unwrap_or(Path::new("")));
+        Ok(scenario)
+    }
+
+    /// Makes the relative `[arm] urdf` paths (of the plant and of `[controller_model.arm]`)
+    /// absolute, relative to `dir` (the scenario file's folder, or the working directory for
+    /// `""`), so that the scenario written back (`to_toml`, summary.json) finds the same file
+    /// from anywhere.
+    pub fn resolve_paths(&mut self, dir: &Path) {
+        let resolve = |urdf: &str| {
+            let joined = dir.join(urdf);
+            let absolute = std::path::absolute(&joined).unwrap_or(joined);
+            // `a/scenarios/../robots` as `a/robots`, by the text alone (no file system look-up:
+            // a missing file is reported when the arm is built).
+            let mut clean = std::path::PathBuf::new();
+            for part in absolute.components() {
+                match part {
+                    std::path::Component::ParentDir if clean.parent().is_some() => {
+                        clean.pop();
+                    }
+                    std::path::Component::CurDir => {}
+                    other => clean.push(other),
+                }
+            }
+            clean.to_string_lossy().into_owned()
+        };
+        if let Some(urdf) = &mut self.arm.urdf {
+            *urdf = resolve(urdf);
+        }
+        let overridden = self.controller_model.as_mut().and_then(|o| o.arm.as_mut());
+        if let Some(toml::Value::String(urdf)) = overridden.and_then(|a| a.get_mut("urdf")) {
+            *urdf = resolve(urdf);
+        }
     }
 
     /// Reads a scenario from TOML text and checks its schema: known keys and kinds, types,
@@ -157,19 +191,60 @@ impl Scenario {
     /// an error names the first bad key.
     pub fn simulation(&self) -> Result<Box<dyn Run>, Error> {
         check::values(self)?;
-        let simulation = build::simulation(self)?;
-        simulation.validate().map_err(build::setting)?;
-        Ok(Box::new(simulation))
+        self.with_robot(build::Simulate(self))
     }
 
-    /// The number of arm joints (the 5R's five; a URDF arm's movable joints on its chain).
+    /// The number of arm joints (the 5R's five; a URDF arm's movable joints on its chain); 0
+    /// if the URDF file cannot be read ([`Scenario::simulation`] then says why).
     pub fn joints(&self) -> usize {
-        5
+        build::arm_model(&self.arm, "").map_or(0, |arm| arm.joints())
     }
 
-    /// The plant: the robot of `[platform]`, `[arm]` and `[terrain]`.
+    /// The plant of a scenario with a 5-joint arm (the 5R, or a URDF chain of 5 joints); for
+    /// any size use [`Scenario::with_robot`].
     pub fn robot(&self) -> Result<Robot5R, Error> {
-        build::robot(&self.platform, &self.arm, &self.terrain, "")
+        self.with_robot(FiveJoints)?
+    }
+
+    /// Calls `visitor` with the plant (the robot of `[platform]`, `[arm]` and `[terrain]`),
+    /// typed by its arm's number of joints.
+    pub fn with_robot<V: WithRobot>(&self, visitor: V) -> Result<V::Output, Error> {
+        build::with_robot(self, visitor)
+    }
+}
+
+/// What to do with a scenario's plant whatever its arm's size ([`Scenario::with_robot`]): a
+/// URDF arm's number of joints is known only once its file is read, and this is where it
+/// becomes the const `N` (1 to 7, `W = N + 3`) of the typed model.
+pub trait WithRobot {
+    /// What the visit gives.
+    type Output;
+
+    /// Does the work on the plant.
+    fn with<const N: usize, const W: usize>(
+        self,
+        robot: Robot<N, W>,
+    ) -> Result<Self::Output, Error>;
+}
+
+/// The visitor of [`Scenario::robot`].
+struct FiveJoints;
+
+impl WithRobot for FiveJoints {
+    type Output = Result<Robot5R, Error>;
+
+    fn with<const N: usize, const W: usize>(
+        self,
+        robot: Robot<N, W>,
+    ) -> Result<Self::Output, Error> {
+        let any: Box<dyn std::any::Any> = Box::new(robot);
+        Ok(any.downcast::<Robot5R>().map(|r| *r).map_err(|_| {
+            Error::invalid(
+                "arm",
+                format!("(an arm of {N} joints)"),
+                "an arm of 5 joints for this call; use Scenario::with_robot",
+            )
+        }))
     }
 }
 

@@ -15,12 +15,17 @@ fn root() -> PathBuf {
 }
 
 fn fixture(robot: &str) -> Value {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/data/pinocchio-{robot}.json"));
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/data/pinocchio-{robot}.json"));
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
 fn numbers(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
 }
 
 fn three(v: &Value) -> [f64; 3] {
@@ -37,7 +42,12 @@ fn check<const N: usize, const W: usize>(robot: &str) {
     };
     let chain = Chain::load(&root().join(f["urdf"].as_str().unwrap()), &spec).unwrap();
     let names: Vec<&str> = chain.joints.iter().map(|j| j.name.as_str()).collect();
-    let expected: Vec<&str> = f["joints"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+    let expected: Vec<&str> = f["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
     assert_eq!(names, expected);
     let arm = UrdfArm::<N, W>::new(chain).unwrap();
     assert!((arm.mass() - f["mass"].as_f64().unwrap()).abs() < 1e-12);
