@@ -4,15 +4,14 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use serde_json::json;
 
 use crate::atomic::{AtomicFile, write_atomic};
 use crate::figures::{self, Rows};
 use crate::inspect::{in_file, load_scenario};
 use crate::progress::Progress;
-use crate::report::{metrics_json, push_csv_numbers, solver_json};
+use crate::report::push_csv_numbers;
+use mobman_report::{is_bad_input, scenario_summary_json};
 use mobman_scenario::Scenario;
-use mobman_sim::SimError;
 
 /// Options of `mobman run`.
 pub struct RunOptions<'a> {
@@ -107,17 +106,16 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         }
     });
     progress.finish();
-    let scenario_json = serde_json::to_value(&scenario)?;
+    let report = scenario_summary_json(&scenario, &result);
     let summary = match result {
         Ok(summary) => summary,
         // The scenario's checks refuse these before the run; bad input all the same.
-        Err(err @ (SimError::Invalid(_) | SimError::Options(_))) => {
+        Err(err) if is_bad_input(&err) => {
             return Err(err).with_context(|| format!("scenario {}", scenario.name));
         }
         Err(err) => {
             // The outputs of an earlier run must not pass for this one's.
             remove_stale(&dir, figures::file_names().chain(["trajectory.csv".into()]));
-            let report = json!({"status": "diverged", "message": err.to_string(), "scenario": scenario_json});
             write_json(&dir.join("summary.json"), &report)?;
             eprintln!("error: scenario {}: {err}", scenario.name);
             eprintln!(
@@ -136,12 +134,6 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         remove_stale(&dir, figures::file_names());
     }
     file.commit()?;
-    let report = json!({
-        "status": "ok",
-        "scenario": scenario_json,
-        "solver": solver_json(&summary),
-        "metrics": metrics_json(&summary.metrics),
-    });
     write_json(&dir.join("summary.json"), &report)?;
     if let Some(samples) = samples {
         figures::write_all(&dir, &samples)?;
@@ -179,7 +171,45 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
             m.max_joint_torque,
             m.max_factitious
         );
+        if let Some(limits) = report.get("joint_limits") {
+            say!("  URDF limits:             {}", limits_line(limits));
+        }
         say!("  results in {}", dir.display());
     }
     Ok(true)
+}
+
+/// One line on the URDF limits of summary.json's `joint_limits`: which joints left their
+/// position range, which exceeded their effort.
+fn limits_line(limits: &serde_json::Value) -> String {
+    let names = |flag: &str| -> Vec<String> {
+        limits["joints"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter(|j| j[flag].as_bool() == Some(true))
+            .filter_map(|j| j["name"].as_str().map(str::to_string))
+            .collect()
+    };
+    let part = |flag: &str, good: &str, bad: &str| {
+        let names = names(flag);
+        if names.is_empty() {
+            good.to_string()
+        } else {
+            format!("{bad} ({})", names.join(", "))
+        }
+    };
+    format!(
+        "{}; {}",
+        part(
+            "left_position_limits",
+            "positions within",
+            "positions LEFT the limits"
+        ),
+        part(
+            "exceeds_effort_limit",
+            "torques within effort",
+            "torques EXCEED effort"
+        )
+    )
 }

@@ -227,3 +227,94 @@ fn inspect_takes_n_sized_states_and_agrees_with_pinocchio() {
         stderr(&out)
     );
 }
+
+/// The column `name` of a trajectory.csv.
+fn column(csv: &str, name: &str) -> Vec<f64> {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let i = header.iter().position(|h| *h == name).unwrap();
+    lines
+        .map(|l| l.split(',').nth(i).unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn summary_says_which_joints_leave_their_urdf_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    // Panda joint 4 must stay in [-3.0718, -0.0698]: aim it at -0.05.
+    let scenario = copied(dir.path(), "panda-square.toml", |t| {
+        short(t).replace(
+            "[0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]",
+            "[0.0, -0.3, 0.0, -0.05, 0.0, 2.0, 0.8]",
+        )
+    });
+    let out = mobman(
+        &[
+            "run",
+            scenario.to_str().unwrap(),
+            "--no-plots",
+            "--out",
+            "res",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("positions LEFT the limits (panda_joint4)"),
+        "{stdout}"
+    );
+    let summary: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("res/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let limits = &summary["joint_limits"];
+    assert_eq!(limits["within_position_limits"], false);
+    let csv = std::fs::read_to_string(dir.path().join("res/trajectory.csv")).unwrap();
+    let joints = limits["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), 7);
+    let mut effort_ok = true;
+    for (i, joint) in joints.iter().enumerate() {
+        assert_eq!(joint["name"], format!("panda_joint{}", i + 1));
+        assert_eq!(joint["left_position_limits"], i == 3, "{joint}");
+        // The same numbers by another route: the written samples.
+        let q = column(&csv, &format!("q{}", i + 1));
+        let tau = column(&csv, &format!("tau{}", i + 1));
+        let fold = |f: fn(f64, f64) -> f64, init| q.iter().copied().fold(init, f);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-15 * b.abs().max(1.0);
+        assert!(close(
+            joint["position_min"].as_f64().unwrap(),
+            fold(f64::min, f64::INFINITY)
+        ));
+        assert!(close(
+            joint["position_max"].as_f64().unwrap(),
+            fold(f64::max, f64::NEG_INFINITY)
+        ));
+        let peak = tau.iter().fold(0.0f64, |m, t| m.max(t.abs()));
+        // serde_json's float parsing may be off by an ulp (no `float_roundtrip` feature).
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-15 * b.abs().max(1.0);
+        assert!(close(joint["peak_abs_torque"].as_f64().unwrap(), peak));
+        let effort = joint["effort_limit"].as_f64().unwrap();
+        assert_eq!(joint["exceeds_effort_limit"], peak > effort);
+        effort_ok &= peak <= effort;
+    }
+    assert_eq!(limits["within_effort_limits"], effort_ok);
+    // The 5R has no URDF limits to report.
+    let paper = copied(dir.path(), "paper-circle.toml", short);
+    let out = mobman(
+        &[
+            "run",
+            paper.to_str().unwrap(),
+            "--no-plots",
+            "--quiet",
+            "--out",
+            "p",
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("p/summary.json")).unwrap())
+            .unwrap();
+    assert!(summary.get("joint_limits").is_none());
+}

@@ -200,6 +200,22 @@ impl Scenario {
         build::arm_model(&self.arm, "").map_or(0, |arm| arm.joints())
     }
 
+    /// The chain of a URDF arm (`[arm] urdf`): joint names, kinds and URDF limits; `None` for
+    /// the 5R.
+    pub fn urdf_chain(&self) -> Option<Result<mobman_urdf::Chain, Error>> {
+        self.arm.urdf.as_ref()?;
+        Some(build::arm_model(&self.arm, "").map(|arm| match arm {
+            build::ArmModel::Urdf(chain) => *chain,
+            build::ArmModel::FiveR(_) => unreachable!("an [arm] with urdf is a chain"),
+        }))
+    }
+
+    /// The number of arm joints of the plant, built and checked (an error says what is wrong
+    /// with `[platform]`, `[arm]` or `[terrain]`).
+    pub fn plant_joints(&self) -> Result<usize, Error> {
+        self.with_robot(Joints)
+    }
+
     /// The plant of a scenario with a 5-joint arm (the 5R, or a URDF chain of 5 joints); for
     /// any size use [`Scenario::with_robot`].
     pub fn robot(&self) -> Result<Robot5R, Error> {
@@ -225,6 +241,17 @@ pub trait WithRobot {
         self,
         robot: Robot<N, W>,
     ) -> Result<Self::Output, Error>;
+}
+
+/// The visitor of [`Scenario::plant_joints`].
+struct Joints;
+
+impl WithRobot for Joints {
+    type Output = usize;
+
+    fn with<const N: usize, const W: usize>(self, _: Robot<N, W>) -> Result<usize, Error> {
+        Ok(N)
+    }
 }
 
 /// The visitor of [`Scenario::robot`].

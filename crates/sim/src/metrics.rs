@@ -45,6 +45,11 @@ pub struct Metrics {
     pub max_joint_torque: f64,
     /// Largest `|u3|`: the factitious input, zero up to round-off when the method works.
     pub max_factitious: f64,
+    /// The smallest and largest angle (or position) of each joint over the samples
+    /// \[rad or m\], to compare with a real arm's limits.
+    pub joint_range: Vec<[f64; 2]>,
+    /// Largest `|τ_i|` of each joint [N m or N], to compare with a real arm's effort limits.
+    pub joint_torque_max: Vec<f64>,
 }
 
 impl Metrics {
@@ -52,6 +57,8 @@ impl Metrics {
     pub fn new(joints: usize) -> Self {
         Self {
             joint_max: vec![0.0; joints],
+            joint_range: vec![[f64::INFINITY, f64::NEG_INFINITY]; joints],
+            joint_torque_max: vec![0.0; joints],
             ..Self::default()
         }
     }
@@ -69,5 +76,12 @@ impl Metrics {
         self.max_side_torque = self.max_side_torque.max(s.u[0].abs()).max(s.u[1].abs());
         self.max_joint_torque = self.max_joint_torque.max(s.tau.amax());
         self.max_factitious = self.max_factitious.max(s.u[2].abs());
+        for (i, range) in self.joint_range.iter_mut().enumerate() {
+            let q = s.q[3 + i];
+            *range = [range[0].min(q), range[1].max(q)];
+        }
+        for (max, tau) in self.joint_torque_max.iter_mut().zip(s.tau.iter()) {
+            *max = max.max(tau.abs());
+        }
     }
 }
