@@ -68,7 +68,6 @@ int main(int argc, char **argv) {
   // The state of crates/urdf/benches/urdf_model.rs: q, and q̇ = (G η, q̇_r).
   const int n = model.nv - (wheels ? 5 : 3);
   std::vector<double> qa = {0.2, -1.1, 1.4, -1.7, -1.5, 0.4, 0.0};
-  std::vector<double> wa = {0.6, 0.3, 1.0, -0.8, 0.0, 0.0, 0.0};
   const double x = 0.5, y = -0.5, th = 0.3, w1 = 0.3, w2 = 0.7, w3 = 0.2;
   const double ct = std::cos(th), st = std::sin(th);
   std::vector<double> qf = {x, y, th}, vf = {ct * (w1 + w2) - st * w3, st * (w1 + w2) + ct * w3, (w2 - w1) / c};
@@ -81,7 +80,6 @@ int main(int argc, char **argv) {
   Eigen::VectorXd q(model.nq), dq(model.nv);
   for (size_t i = 0; i < qf.size(); ++i) { q[i] = qf[i]; dq[i] = vf[i]; }
   for (int i = 0; i < n; ++i) { q[qf.size() + i] = qa[i]; dq[vf.size() + i] = dqa[i]; }
-  (void)wa;
   if (model.nq != model.nv) { std::fprintf(stderr, "continuous joints: nq != nv, not handled\n"); return 2; }
 
   pin::crba(model, data, q);

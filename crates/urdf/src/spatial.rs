@@ -113,18 +113,27 @@ pub(crate) fn cross_motion(v: &Vector6) -> Matrix6 {
 /// the model: `B v = v ×* (I v)` (the bias force) and `B + Bᵀ = İ = (v ×*) I − I (v ×)`, since
 /// `(f ×̄*)` is skew-symmetric.
 pub(crate) fn body_coriolis(i: &Matrix6, v: &Vector6) -> Matrix6 {
-    let vx = cross_motion(v);
-    // v ×* = −(v ×)ᵀ.
-    let force_cross = -vx.transpose();
+    // By 3×3 blocks, with I = [[Ī, ĥ], [ĥᵀ, m 1]], (v ×) = [[ω̂, 0], [v̂, ω̂]] and
+    // (v ×*) = [[ω̂, v̂], [0, ω̂]]: half the work of the 6×6 products.
+    let block = |r: usize, c: usize| i.fixed_view::<3, 3>(r, c).into_owned();
+    let (ib, h) = (block(0, 0), block(0, 3));
+    let m = i[(3, 3)];
+    let w = Vector3::new(v[0], v[1], v[2]).cross_matrix();
+    let l = Vector3::new(v[3], v[4], v[5]).cross_matrix();
     let f = i * v;
     let n = Vector3::new(f[0], f[1], f[2]).cross_matrix();
-    let l = Vector3::new(f[3], f[4], f[5]).cross_matrix();
-    // s ×* f = (ω × n + v × f_l, ω × f_l) = (−n̂ ω − f̂ v, −f̂ ω) for s = (ω, v).
-    let mut bar = Matrix6::zeros();
-    bar.fixed_view_mut::<3, 3>(0, 0).copy_from(&(-n));
-    bar.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-l));
-    bar.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-l));
-    0.5 * (force_cross * i - i * vx + bar)
+    let fl = Vector3::new(f[3], f[4], f[5]).cross_matrix();
+    let (wh, hw) = (w * h, h * w);
+    // s ×* f = (ω × n + v × f_l, ω × f_l) = (−n̂ ω − f̂ v, −f̂ ω) for s = (ω, v): the (I v) ×̄* term.
+    let top_left = w * ib - ib * w + l * h.transpose() - h * l - n;
+    let top_right = wh - hw + m * l - fl;
+    let bottom_left = w * h.transpose() - h.transpose() * w - m * l - fl;
+    let mut out = Matrix6::zeros();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&(0.5 * top_left));
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(0.5 * top_right));
+    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&(0.5 * bottom_left));
+    // m ω̂ − m ω̂ = 0: the bottom-right block vanishes.
+    out
 }
 
 #[cfg(test)]
