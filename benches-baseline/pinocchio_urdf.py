@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Reference M, C, g from Pinocchio for URDF arms on the planar base, as test fixtures.
 
-For each robot (the UR5 and the Panda of `robots/`, copied from PyPI `example-robot-data`), the
+For each robot (the UR5, the Kinova Jaco 2 and the Panda of `robots/`, copied from PyPI `example-robot-data`), the
 URDF is loaded by Pinocchio's own parser and put on a base made of three joints in mobman's
 order: prismatic along the world's x, prismatic along the world's y, revolute about the world's
 z (not JointModelPlanar, whose velocity is expressed in the moving frame). base_link sits at the
@@ -37,6 +37,14 @@ ROBOTS = {
         "tip_link": "tool0",
         "mount": [0.12, -0.05, 0.3],
         "mount_rpy": [0.05, -0.1, 0.4],
+    },
+    # Three continuous joints: Pinocchio's (cos, sin) configuration.
+    "kinova": {
+        "urdf": "robots/kinova.urdf",
+        "base_link": "base",
+        "tip_link": "j2s6s200_end_effector",
+        "mount": [0.05, 0.1, 0.32],
+        "mount_rpy": [0.0, 0.1, 1.2],
     },
     "panda": {
         "urdf": "robots/panda.urdf",

@@ -129,9 +129,12 @@ pub(crate) fn body_coriolis(i: &Matrix6, v: &Vector6) -> Matrix6 {
     let top_right = wh - hw + m * l - fl;
     let bottom_left = w * h.transpose() - h.transpose() * w - m * l - fl;
     let mut out = Matrix6::zeros();
-    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&(0.5 * top_left));
-    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(0.5 * top_right));
-    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&(0.5 * bottom_left));
+    out.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(0.5 * top_left));
+    out.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&(0.5 * top_right));
+    out.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&(0.5 * bottom_left));
     // m ω̂ − m ω̂ = 0: the bottom-right block vanishes.
     out
 }

@@ -1,4 +1,4 @@
-//! The UR5 and the Panda on the planar base against Pinocchio's own URDF parser and algorithms
+//! The UR5, the Kinova Jaco 2 (three continuous joints) and the Panda on the planar base against Pinocchio's own URDF parser and algorithms
 //! (`crba`, `computeCoriolisMatrix`, `computeGeneralizedGravity`), from the fixtures that
 //! `benches-baseline/pinocchio_urdf.py` writes: every term within 1e-9.
 
@@ -76,6 +76,11 @@ fn check<const N: usize, const W: usize>(robot: &str) {
 #[test]
 fn ur5_matches_pinocchio() {
     check::<6, 9>("ur5");
+}
+
+#[test]
+fn kinova_with_continuous_joints_matches_pinocchio() {
+    check::<6, 9>("kinova");
 }
 
 #[test]
