@@ -318,3 +318,42 @@ fn summary_says_which_joints_leave_their_urdf_limits() {
             .unwrap();
     assert!(summary.get("joint_limits").is_none());
 }
+
+#[test]
+fn a_sweep_over_a_urdf_arm_finds_the_file_relative_to_its_base_scenario() {
+    let dir = tempfile::tempdir().unwrap();
+    copied(dir.path(), "ur5-circle.toml", short);
+    std::fs::write(
+        dir.path().join("scenarios/sweep.toml"),
+        "base = \"ur5-circle.toml\"\n[grid]\n\"arm.mount.0\" = [0.0, 0.1]\n",
+    )
+    .unwrap();
+    let elsewhere = dir.path().join("cwd");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    let sweep = dir.path().join("scenarios/sweep.toml");
+    let out = mobman(
+        &[
+            "sweep",
+            sweep.to_str().unwrap(),
+            "--no-plots",
+            "--quiet",
+            "--out",
+            "res",
+        ],
+        &elsewhere,
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let results = std::fs::read_to_string(elsewhere.join("res/results.csv")).unwrap();
+    let mut lines = results.lines();
+    let header = lines.next().unwrap();
+    assert!(
+        header.contains("e_q6_max") && !header.contains("e_q7_max"),
+        "{header}"
+    );
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 2, "{results}");
+    assert!(
+        rows.iter().all(|r| r.contains(",ok,") || r.contains("ok")),
+        "{results}"
+    );
+}

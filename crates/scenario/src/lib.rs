@@ -138,29 +138,11 @@ impl Scenario {
     /// `""`), so that the scenario written back (`to_toml`, summary.json) finds the same file
     /// from anywhere.
     pub fn resolve_paths(&mut self, dir: &Path) {
-        let resolve = |urdf: &str| {
-            let joined = dir.join(urdf);
-            let absolute = std::path::absolute(&joined).unwrap_or(joined);
-            // `a/scenarios/../robots` as `a/robots`, by the text alone (no file system look-up:
-            // a missing file is reported when the arm is built).
-            let mut clean = std::path::PathBuf::new();
-            for part in absolute.components() {
-                match part {
-                    std::path::Component::ParentDir if clean.parent().is_some() => {
-                        clean.pop();
-                    }
-                    std::path::Component::CurDir => {}
-                    other => clean.push(other),
-                }
-            }
-            clean.to_string_lossy().into_owned()
-        };
         if let Some(urdf) = &mut self.arm.urdf {
-            *urdf = resolve(urdf);
+            *urdf = resolve_path(urdf, dir);
         }
-        let overridden = self.controller_model.as_mut().and_then(|o| o.arm.as_mut());
-        if let Some(toml::Value::String(urdf)) = overridden.and_then(|a| a.get_mut("urdf")) {
-            *urdf = resolve(urdf);
+        if let Some(arm) = self.controller_model.as_mut().and_then(|o| o.arm.as_mut()) {
+            resolve_in(arm, dir);
         }
     }
 
@@ -226,6 +208,46 @@ impl Scenario {
     /// typed by its arm's number of joints.
     pub fn with_robot<V: WithRobot>(&self, visitor: V) -> Result<V::Output, Error> {
         build::with_robot(self, visitor)
+    }
+}
+
+/// `path` absolute, relative to `dir` if it is relative, `..` and `.` removed by the text alone
+/// (no file system look-up: a missing file is reported when the arm is built).
+fn resolve_path(path: &str, dir: &Path) -> String {
+    let joined = dir.join(path);
+    let absolute = std::path::absolute(&joined).unwrap_or(joined);
+    let mut clean = std::path::PathBuf::new();
+    for part in absolute.components() {
+        match part {
+            std::path::Component::ParentDir if clean.parent().is_some() => {
+                clean.pop();
+            }
+            std::path::Component::CurDir => {}
+            other => clean.push(other),
+        }
+    }
+    clean.to_string_lossy().into_owned()
+}
+
+/// An `[arm]` table's `urdf` resolved against `dir`.
+fn resolve_in(arm: &mut toml::Table, dir: &Path) {
+    if let Some(toml::Value::String(urdf)) = arm.get_mut("urdf") {
+        *urdf = resolve_path(urdf, dir);
+    }
+}
+
+/// The `[arm] urdf` paths of a scenario file's table as written (the plant's and
+/// `[controller_model.arm]`'s) resolved against `dir`, the scenario file's folder: for whoever
+/// keeps the table and reads it again elsewhere (a sweep's base).
+pub fn resolve_table_paths(table: &mut toml::Table, dir: &Path) {
+    if let Some(toml::Value::Table(arm)) = table.get_mut("arm") {
+        resolve_in(arm, dir);
+    }
+    let model = table
+        .get_mut("controller_model")
+        .and_then(|m| m.as_table_mut());
+    if let Some(toml::Value::Table(arm)) = model.and_then(|m| m.get_mut("arm")) {
+        resolve_in(arm, dir);
     }
 }
 

@@ -258,10 +258,15 @@ impl Sweep {
             path: base_path.clone(),
             source,
         })?;
-        let scenario =
+        let mut scenario =
             Scenario::parse(&base_text).map_err(|e| Error::Base(e.in_file(&base_path)))?;
         // The scenario parsed, so the text is a TOML table.
-        let written: Table = base_text.parse().map_err(Error::Syntax)?;
+        let mut written: Table = base_text.parse().map_err(Error::Syntax)?;
+        // An arm's URDF file is relative to the base scenario file, and every run rereads the
+        // table.
+        let base_dir = base_path.parent().unwrap_or(Path::new(""));
+        scenario.resolve_paths(base_dir);
+        mobman_scenario::resolve_table_paths(&mut written, base_dir);
         let base = Value::try_from(&scenario).expect("a scenario is a TOML table");
 
         let mut grid = Vec::new();
