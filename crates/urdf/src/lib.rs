@@ -46,6 +46,7 @@ mod chain;
 mod error;
 mod model;
 mod spatial;
+mod tree;
 
 pub use chain::{Chain, ChainJoint, ChainSpec, JointKind, MAX_JOINTS, pose};
 pub use error::Error;

@@ -1,0 +1,212 @@
+//! The robot's links and joints, indexed and checked to form one tree (one root, one parent
+//! per link, no cycle, unique names, physical inertials): what chain extraction walks.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use nalgebra::{Isometry3, Matrix3};
+use urdf_rs::JointType;
+
+use crate::chain::pose;
+use crate::{Error, Inertia};
+
+/// The robot's links and joints, indexed, checked to form one tree.
+pub(crate) struct Tree<'r> {
+    pub(crate) robot: &'r urdf_rs::Robot,
+    pub(crate) file: &'r Path,
+    pub(crate) link_index: HashMap<&'r str, usize>,
+    /// For each link, the index of the joint whose child it is.
+    pub(crate) parent_joint: Vec<Option<usize>>,
+    /// For each link, the joints whose parent it is.
+    pub(crate) child_joints: Vec<Vec<usize>>,
+    /// For each joint, (parent link, child link).
+    pub(crate) ends: Vec<(usize, usize)>,
+    pub(crate) root: usize,
+}
+
+pub(crate) fn finite(values: &[f64]) -> bool {
+    values.iter().all(|v| v.is_finite())
+}
+
+pub(crate) fn type_name(t: &JointType) -> &'static str {
+    match t {
+        JointType::Revolute => "revolute",
+        JointType::Continuous => "continuous",
+        JointType::Prismatic => "prismatic",
+        JointType::Fixed => "fixed",
+        JointType::Floating => "floating",
+        JointType::Planar => "planar",
+        JointType::Spherical => "spherical",
+    }
+}
+
+impl<'r> Tree<'r> {
+    pub(crate) fn new(robot: &'r urdf_rs::Robot, file: &'r Path) -> Result<Self, Error> {
+        let invalid = |element: String, message: String| Error::invalid(file, element, message);
+        let mut link_index = HashMap::new();
+        for (i, link) in robot.links.iter().enumerate() {
+            if link_index.insert(link.name.as_str(), i).is_some() {
+                return Err(invalid(
+                    format!("link \"{}\"", link.name),
+                    "two links have this name; link names must be unique".into(),
+                ));
+            }
+            let inertial = &link.inertial;
+            let i = &inertial.inertia;
+            let numbers = [i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz];
+            let physical = inertial.mass.value.is_finite()
+                && inertial.mass.value >= 0.0
+                && finite(&numbers)
+                && finite(&inertial.origin.xyz.0)
+                && finite(&inertial.origin.rpy.0);
+            if !physical {
+                return Err(invalid(
+                    format!("link \"{}\" <inertial>", link.name),
+                    format!(
+                        "mass {} and inertia {numbers:?} are not allowed: the mass must be a finite number >= 0, the inertia and origin finite",
+                        inertial.mass.value
+                    ),
+                ));
+            }
+        }
+        let mut joint_names = HashMap::new();
+        let mut parent_joint = vec![None; robot.links.len()];
+        let mut child_joints = vec![Vec::new(); robot.links.len()];
+        let mut ends = Vec::with_capacity(robot.joints.len());
+        for (j, joint) in robot.joints.iter().enumerate() {
+            let element = || format!("joint \"{}\"", joint.name);
+            if joint_names.insert(joint.name.as_str(), j).is_some() {
+                return Err(invalid(
+                    element(),
+                    "two joints have this name; joint names must be unique".into(),
+                ));
+            }
+            let link = |name: &str, role: &str| {
+                link_index.get(name).copied().ok_or_else(|| {
+                    invalid(
+                        element(),
+                        format!("its {role} link \"{name}\" is not a <link> of the robot"),
+                    )
+                })
+            };
+            let parent = link(&joint.parent.link, "parent")?;
+            let child = link(&joint.child.link, "child")?;
+            if let Some(other) = parent_joint[child] {
+                let other: &urdf_rs::Joint = &robot.joints[other];
+                return Err(invalid(
+                    element(),
+                    format!(
+                        "its child link \"{}\" is already the child of joint \"{}\"; a URDF is a tree: every link has at most one parent joint",
+                        joint.child.link, other.name
+                    ),
+                ));
+            }
+            if !finite(&joint.origin.xyz.0) || !finite(&joint.origin.rpy.0) {
+                return Err(invalid(
+                    element(),
+                    "its <origin> must have finite xyz and rpy".into(),
+                ));
+            }
+            parent_joint[child] = Some(j);
+            child_joints[parent].push(j);
+            ends.push((parent, child));
+        }
+        let roots: Vec<usize> = (0..robot.links.len())
+            .filter(|&l| parent_joint[l].is_none())
+            .collect();
+        let root = match roots[..] {
+            [root] => root,
+            [] => {
+                return Err(invalid(
+                    "the joints".into(),
+                    "form a cycle: no link is the root; a URDF is a tree with one root link".into(),
+                ));
+            }
+            _ => {
+                let names: Vec<String> = roots
+                    .iter()
+                    .map(|&l| format!("\"{}\"", robot.links[l].name))
+                    .collect();
+                return Err(invalid(
+                    "the links".into(),
+                    format!(
+                        "{} have no parent joint; a URDF is one tree with one root link (a cycle elsewhere also leaves two roots)",
+                        names.join(", ")
+                    ),
+                ));
+            }
+        };
+        let tree = Tree {
+            robot,
+            file,
+            link_index,
+            parent_joint,
+            child_joints,
+            ends,
+            root,
+        };
+        // With one parent per link and one root, a link the root does not reach lies on a cycle.
+        let mut reached = vec![false; robot.links.len()];
+        tree.walk(root, &mut |l| reached[l] = true);
+        if let Some(l) = reached.iter().position(|r| !r) {
+            return Err(invalid(
+                format!("link \"{}\"", robot.links[l].name),
+                "lies on a cycle of joints; a URDF is a tree".into(),
+            ));
+        }
+        Ok(tree)
+    }
+
+    /// Calls `visit` on `link` and every link below it, parents before children.
+    pub(crate) fn walk(&self, link: usize, visit: &mut impl FnMut(usize)) {
+        let mut stack = vec![link];
+        while let Some(l) = stack.pop() {
+            visit(l);
+            stack.extend(self.child_joints[l].iter().rev().map(|&j| self.ends[j].1));
+        }
+    }
+
+    pub(crate) fn link(&self, name: &str, key: &str) -> Result<usize, Error> {
+        self.link_index.get(name).copied().ok_or_else(|| {
+            let mut names: Vec<&str> = self.link_index.keys().copied().collect();
+            names.sort_unstable();
+            Error::invalid(
+                self.file,
+                format!("{key} \"{name}\""),
+                format!("no link of this name; the links are {}", names.join(", ")),
+            )
+        })
+    }
+
+    pub(crate) fn name(&self, link: usize) -> &'r str {
+        &self.robot.links[link].name
+    }
+
+    /// The joints from `link` up to `ancestor`, nearest first, or `None` if `ancestor` is not
+    /// above `link`.
+    pub(crate) fn path_up(&self, mut link: usize, ancestor: usize) -> Option<Vec<usize>> {
+        let mut path = Vec::new();
+        while link != ancestor {
+            let j = self.parent_joint[link]?;
+            path.push(j);
+            link = self.ends[j].0;
+        }
+        Some(path)
+    }
+
+    pub(crate) fn origin(&self, joint: usize) -> Isometry3<f64> {
+        let o = &self.robot.joints[joint].origin;
+        pose(o.xyz.0, o.rpy.0)
+    }
+
+    /// The link's own inertia in its frame.
+    pub(crate) fn inertia(&self, link: usize) -> Inertia {
+        let inertial = &self.robot.links[link].inertial;
+        let i = &inertial.inertia;
+        let about_com = Matrix3::new(
+            i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+        );
+        Inertia::at_centre(inertial.mass.value, about_com)
+            .transformed(&pose(inertial.origin.xyz.0, inertial.origin.rpy.0))
+    }
+}
