@@ -38,6 +38,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod arm;
 mod build;
 mod check;
 mod document;
