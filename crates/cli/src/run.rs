@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 
+use crate::animation;
 use crate::atomic::{AtomicFile, write_atomic};
 use crate::figures::{self, Rows};
 use crate::inspect::{in_file, load_scenario};
@@ -19,7 +20,7 @@ pub struct RunOptions<'a> {
     pub scenario: Option<&'a Path>,
     /// Output directory; `out/<scenario name>` when `None`.
     pub out: Option<PathBuf>,
-    /// Skip the PNG/SVG plots.
+    /// Skip the PNG/SVG plots and the animation.
     pub no_plots: bool,
     /// Print nothing but errors.
     pub quiet: bool,
@@ -115,7 +116,12 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         }
         Err(err) => {
             // The outputs of an earlier run must not pass for this one's.
-            remove_stale(&dir, figures::file_names().chain(["trajectory.csv".into()]));
+            remove_stale(
+                &dir,
+                figures::file_names()
+                    .chain(animation::FILES.map(String::from))
+                    .chain(["trajectory.csv".into()]),
+            );
             write_json(&dir.join("summary.json"), &report)?;
             eprintln!("error: scenario {}: {err}", scenario.name);
             eprintln!(
@@ -131,12 +137,16 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     }
     let TrajectoryWriter { file, samples, .. } = writer;
     if samples.is_none() {
-        remove_stale(&dir, figures::file_names());
+        remove_stale(
+            &dir,
+            figures::file_names().chain(animation::FILES.map(String::from)),
+        );
     }
     file.commit()?;
     write_json(&dir.join("summary.json"), &report)?;
     if let Some(samples) = samples {
-        figures::write_all(&dir, &samples)?;
+        figures::write_all(&dir, &scenario.name, &samples)?;
+        animation::write(&dir, &scenario, &samples)?;
     }
     if !opts.quiet {
         let m = &summary.metrics;

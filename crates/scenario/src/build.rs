@@ -16,7 +16,7 @@ use mobman_sim::{
 };
 use mobman_urdf::{Chain, ChainSpec, UrdfArm};
 use nalgebra::SVector;
-use rex_model::{CoulombTerrain, PlatformParams};
+use rex_model::{CoulombTerrain, PatchedTerrain, PlatformParams, Terrain};
 
 use crate::error::Number;
 use crate::sections::overridden;
@@ -94,14 +94,16 @@ pub(crate) fn arm_model(arm: &Arm, prefix: &str) -> Result<ArmModel, Error> {
         })
 }
 
-/// Calls `visitor` with the plant of `s` (`[platform]`, `[arm]`, `[terrain]`) typed by its
-/// number of joints: the one place where the run-time size becomes the const `N` (1 to 7).
+/// Calls `visitor` with the plant of `s` (`[platform]`, `[arm]`, `[terrain]` with its patches)
+/// typed by its number of joints: the one place where the run-time size becomes the const `N`
+/// (1 to 7).
 pub(crate) fn with_robot<V: WithRobot>(s: &Scenario, visitor: V) -> Result<V::Output, Error> {
     let arm = arm_model(&s.arm, "")?;
+    let ground = s.terrain.ground();
     macro_rules! sizes {
         ($($n:literal => $w:literal),*) => {
             match arm.joints() {
-                $($n => visitor.with(robot::<$n, $w>(&s.platform, arm, &s.terrain, "")?),)*
+                $($n => visitor.with(with_patches(robot::<$n, $w>(&s.platform, arm, &ground, "")?, s)?),)*
                 n => unreachable!("mobman-urdf gives 1 to {} joints, not {n}", mobman_urdf::MAX_JOINTS),
             }
         };
@@ -153,7 +155,13 @@ fn simulation<const N: usize, const W: usize>(
     let amplitude = per_joint::<N>("arm_trajectory.amplitude", &a.amplitude)?;
     let frequency = per_joint::<N>("arm_trajectory.frequency", &a.frequency)?;
     let arm_initial = per_joint::<N>("initial.arm", &s.initial.arm)?;
-    let model = controller_robot::<N, W>(s)?;
+    // The controller never sees patches: without a model of its own it believes the ground.
+    let model = match controller_robot::<N, W>(s)? {
+        None if !s.terrain.patch.is_empty() => {
+            Some(plant.with_terrain(Arc::new(s.terrain.ground())))
+        }
+        model => model,
+    };
     let believed = model.as_ref().unwrap_or(&plant);
     let platform: Box<dyn ctl::PlatformTrajectory> = match s.trajectory {
         Trajectory::Circle { radius, rate } => {
@@ -184,6 +192,15 @@ fn simulation<const N: usize, const W: usize>(
         Dynamic::ArtificialConstraint { kd, x0 } => (
             Box::new(ctl::PointAhead::new(samson, x0).map_err(keyed("controller"))?),
             Box::new(ctl::ArtificialConstraint::new(kd, x0).map_err(keyed("controller"))?),
+        ),
+        Dynamic::AdaptiveFactitiousForce {
+            kd,
+            adaptation_gain,
+            estimate_bounds,
+            leakage,
+        } => (
+            Box::new(samson),
+            adaptive::<N, W>(s, kd, adaptation_gain, estimate_bounds, leakage)?,
         ),
     };
     let controllers = Controllers {
@@ -322,6 +339,71 @@ fn controller_robot<const N: usize, const W: usize>(
     let prefix = "controller_model.";
     let platform = overridden(&s.platform, o.platform.as_ref(), "platform")?;
     let arm = overridden(&s.arm, o.arm.as_ref(), "arm")?;
-    let terrain = overridden(&s.terrain, o.terrain.as_ref(), "terrain")?;
+    let terrain = overridden(&s.terrain.ground(), o.terrain.as_ref(), "terrain")?;
     robot(&platform, arm_model(&arm, prefix)?, &terrain, prefix).map(Some)
+}
+
+/// The adaptive factitious force on the controller's terrain (`[controller_model.terrain]`
+/// over `[terrain]`), whose coefficients are its initial estimate; an initial estimate outside
+/// `controller.estimate_bounds` is keyed where that coefficient was written.
+fn adaptive<const N: usize, const W: usize>(
+    s: &Scenario,
+    kd: f64,
+    gain: [f64; 2],
+    bounds: [[f64; 2]; 2],
+    leakage: f64,
+) -> Result<Box<dyn ctl::DynamicController<N, W>>, Error> {
+    let overrides = s.controller_model.as_ref().and_then(|o| o.terrain.as_ref());
+    let terrain = overridden(&s.terrain.ground(), overrides, "terrain")?;
+    let controller = ctl::AdaptiveFactitiousForce::new(kd, Arc::new(terrain), gain, bounds)
+        .and_then(|c| c.with_leakage(leakage));
+    controller
+        .map(|c| Box::new(c) as Box<dyn ctl::DynamicController<N, W>>)
+        .map_err(|e| match e {
+            ctl::Error::InvalidParameter {
+                name: name @ ("longitudinal_friction" | "lateral_friction"),
+                value,
+                ..
+            } => {
+                let table = if overrides.is_some_and(|o| o.contains_key(name)) {
+                    "controller_model.terrain"
+                } else {
+                    "terrain"
+                };
+                Error::invalid(
+                    format!("{table}.{name}"),
+                    Number(value),
+                    "within `controller.estimate_bounds` (it is the adaptive controller's \
+                     initial estimate)",
+                )
+            }
+            other => keyed("controller")(other),
+        })
+}
+
+/// The plant on the ground with `[[terrain.patch]]` laid on it (the robot itself when there are
+/// none); errors are keyed `terrain.patch.<index>.<key>`.
+pub(crate) fn with_patches<const N: usize, const W: usize>(
+    plant: Robot<N, W>,
+    s: &Scenario,
+) -> Result<Robot<N, W>, Error> {
+    if s.terrain.patch.is_empty() {
+        return Ok(plant);
+    }
+    let terrain =
+        PatchedTerrain::new(s.terrain.ground(), s.terrain.patch.clone()).map_err(|e| match e {
+            rex_model::Error::InvalidPatch {
+                index,
+                name,
+                value,
+                allowed,
+            } => Error::invalid(
+                format!("terrain.patch.{index}.{name}"),
+                Number(value),
+                allowed,
+            ),
+            other => Error::invalid("terrain.patch", "(this choice)", &other.to_string()),
+        })?;
+    let terrain: Arc<dyn Terrain> = Arc::new(terrain);
+    Ok(plant.with_terrain(terrain))
 }

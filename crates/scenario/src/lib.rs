@@ -49,14 +49,14 @@ use std::path::Path;
 
 use mobman_dynamics::{Robot, Robot5R};
 use mobman_sim::Run;
-use rex_model::{CoulombTerrain, PlatformParams};
+use rex_model::PlatformParams;
 use serde::{Deserialize, Serialize};
 
 pub use error::Error;
 pub use mobman_urdf;
 pub use sections::{
     Arm, ArmTrajectory, Controller, Dynamic, Initial, Kinematic, ModelOverrides, Output,
-    SensingSection, SolverSection, Trajectory,
+    SensingSection, SolverSection, TerrainSection, Trajectory,
 };
 
 /// The crate's error under the name the other crates use.
@@ -81,8 +81,8 @@ pub struct Scenario {
     pub platform: PlatformParams,
     /// Arm parameters.
     pub arm: Arm,
-    /// Terrain and gravity.
-    pub terrain: CoulombTerrain,
+    /// Terrain and gravity, with the plant's patches.
+    pub terrain: TerrainSection,
     /// Desired platform motion.
     pub trajectory: Trajectory,
     /// Desired joint motion.
@@ -109,7 +109,7 @@ impl Default for Scenario {
             duration: 60.0,
             platform: PlatformParams::default(),
             arm: Arm::default(),
-            terrain: CoulombTerrain::default(),
+            terrain: TerrainSection::default(),
             trajectory: Trajectory::default(),
             arm_trajectory: ArmTrajectory::default(),
             initial: Initial::default(),
@@ -300,3 +300,5 @@ impl WithRobot for FiveJoints {
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_adaptive;

@@ -6,6 +6,49 @@ use mobman_sim::Solver;
 use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize};
 
+/// `[terrain]`: the keys of [`rex_model::CoulombTerrain`] for the ground, and `[[terrain.patch]]`
+/// rectangles of other friction ([`rex_model::Patch`]) that only the plant drives on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TerrainSection {
+    /// Gravitational acceleration `g` [m/s²].
+    pub gravity: f64,
+    /// Longitudinal (rolling) resistance coefficient μ.
+    pub longitudinal_friction: f64,
+    /// Lateral sliding friction coefficient f.
+    pub lateral_friction: f64,
+    /// Velocity scale ε of the smooth sign \[m/s\].
+    pub sign_smoothing: f64,
+    /// Patches of other friction, in the order they lie on the ground (a later one on top).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub patch: Vec<rex_model::Patch>,
+}
+
+impl TerrainSection {
+    /// The ground without its patches (what a controller may believe).
+    pub fn ground(&self) -> rex_model::CoulombTerrain {
+        rex_model::CoulombTerrain {
+            gravity: self.gravity,
+            longitudinal_friction: self.longitudinal_friction,
+            lateral_friction: self.lateral_friction,
+            sign_smoothing: self.sign_smoothing,
+        }
+    }
+}
+
+impl Default for TerrainSection {
+    fn default() -> Self {
+        let g = rex_model::CoulombTerrain::default();
+        Self {
+            gravity: g.gravity,
+            longitudinal_friction: g.longitudinal_friction,
+            lateral_friction: g.lateral_friction,
+            sign_smoothing: g.sign_smoothing,
+            patch: Vec::new(),
+        }
+    }
+}
+
 /// `[trajectory]`: the desired platform motion, by `kind`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", deny_unknown_fields)]
@@ -142,6 +185,33 @@ pub enum Dynamic {
         #[serde(default = "x0")]
         x0: f64,
     },
+    /// The factitious force on terrain coefficients estimated online (docs/adaptive.md).
+    #[serde(rename = "adaptive-factitious-force")]
+    AdaptiveFactitiousForce {
+        /// Velocity-error gain `K_d = kd I_8`, > 0.
+        #[serde(default = "kd")]
+        kd: f64,
+        /// `Γ = diag(γ_μ, γ_f)`, each ≥ 0 (0 freezes that estimate).
+        #[serde(default = "adaptation_gain", deserialize_with = "exact")]
+        adaptation_gain: [f64; 2],
+        /// `[[μ_min, μ_max], [f_min, f_max]]`, `0 ≤ min < max`, holding the initial estimate.
+        #[serde(default = "estimate_bounds", deserialize_with = "exact_pairs")]
+        estimate_bounds: [[f64; 2]; 2],
+        /// σ of the σ-modification, ≥ 0; 0 (the default) is the plain Lyapunov-based law.
+        #[serde(default)]
+        leakage: f64,
+    },
+}
+
+/// The default adaptation gains `(γ_μ, γ_f)` (docs/adaptive.md, Gains).
+pub const ADAPTATION_GAIN: [f64; 2] = [1e-2, 1e-2];
+
+fn adaptation_gain() -> [f64; 2] {
+    ADAPTATION_GAIN
+}
+
+fn estimate_bounds() -> [[f64; 2]; 2] {
+    [[0.0, 2.0], [0.0, 2.0]]
 }
 
 fn one() -> f64 {
@@ -331,6 +401,24 @@ pub(crate) fn exact<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[
     }
 
     d.deserialize_seq(Exact::<N>)
+}
+
+/// An array of exactly two arrays of exactly two numbers.
+fn exact_pairs<'de, D: Deserializer<'de>>(d: D) -> Result<[[f64; 2]; 2], D::Error> {
+    let rows = Vec::<Vec<f64>>::deserialize(d)?;
+    let pair = |row: &Vec<f64>| <[f64; 2]>::try_from(row.as_slice()).ok();
+    match rows.as_slice() {
+        [a, b] => match (pair(a), pair(b)) {
+            (Some(a), Some(b)) => Ok([a, b]),
+            _ => Err(D::Error::custom(
+                "invalid length, expected two arrays of 2 numbers each ([min, max])",
+            )),
+        },
+        _ => Err(D::Error::invalid_length(
+            rows.len(),
+            &"two arrays [min, max]",
+        )),
+    }
 }
 
 /// `section` with the keys of `overrides` replaced; an error names the key as

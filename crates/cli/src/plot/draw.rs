@@ -25,6 +25,8 @@ pub(super) const MARGIN: u32 = 12;
 const MARGIN_RIGHT: u32 = 30;
 pub(super) const X_LABEL_AREA: u32 = 60;
 const LINE_WIDTH: u32 = 2;
+/// The shortest step of a drawn line, in pixels: the line's width.
+const MIN_STEP_PX: f64 = LINE_WIDTH as f64;
 /// At most this many x tick labels.
 const X_TICKS: usize = 10;
 /// At most this many y tick labels on a full-size plot, and on each of stacked panels.
@@ -44,6 +46,9 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
 ];
+
+/// The palette entries of scatter groups: all but red, which marks failed runs.
+const DOT_COLOURS: [usize; 9] = [0, 1, 2, 4, 5, 6, 7, 8, 9];
 
 pub(super) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
@@ -65,10 +70,22 @@ pub(super) fn titled<DB: Backend>(
 impl Figure for LineChart<'_> {
     fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let area = titled(root, self.title)?;
-        let mut paths: Vec<_> = self.series.iter().map(|s| finite_runs(s.x, s.y)).collect();
+        let mut paths: Vec<_> = self
+            .series
+            .iter()
+            .map(|s| {
+                if self.log_y {
+                    finite_runs(s.x, &Axis::decades(s.y))
+                } else {
+                    finite_runs(s.x, s.y)
+                }
+            })
+            .collect();
         let x = padded_range(paths.iter().flatten().flatten().map(|p| p.0));
         let y = padded_range(paths.iter().flatten().flatten().map(|p| p.1));
-        let (x, y) = if self.equal_aspect {
+        let (x, y) = if self.log_y {
+            (Axis::new(self.x_label, x), Axis::log(self.y_label, y))
+        } else if self.equal_aspect {
             // Tick labels of the unwidened y range estimate the width of the plot.
             let y_area = y_label_area(&area, &[&Axis::new("", y.clone())], Y_TICKS)?;
             let (w, h) = area.dim_in_pixel();
@@ -107,6 +124,7 @@ impl Figure for Panels<'_> {
         let empty = [Panel {
             y_label: "",
             series: Vec::new(),
+            y_range: None,
         }];
         let panels = if self.panels.is_empty() {
             &empty[..]
@@ -127,7 +145,10 @@ impl Figure for Panels<'_> {
             .enumerate()
             .map(|(k, (panel, runs))| {
                 let bottom = k + 1 == panels.len();
-                let y = padded_range(runs.iter().flatten().flatten().map(|p| p.1));
+                let y = panel
+                    .y_range
+                    .clone()
+                    .unwrap_or_else(|| padded_range(runs.iter().flatten().flatten().map(|p| p.1)));
                 let x = Axis {
                     label: if bottom { x.label } else { "" },
                     ..x.clone()
@@ -139,7 +160,13 @@ impl Figure for Panels<'_> {
                 }
             })
             .collect();
-        for (axes, runs) in all_axes.iter().zip(&mut paths) {
+        for ((axes, runs), panel) in all_axes.iter().zip(&mut paths).zip(panels) {
+            if let Some(r) = &panel.y_range {
+                // Off scale is drawn at the edge, inside the plot.
+                for p in runs.iter_mut().flatten().flatten() {
+                    p.1 = p.1.clamp(r.start, r.end);
+                }
+            }
             axes.rescale(runs.iter_mut().flatten().flatten());
         }
         // One width for all y label areas keeps the panels aligned.
@@ -168,9 +195,21 @@ impl Figure for Panels<'_> {
 impl Figure for Scatter<'_> {
     fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let area = titled(root, self.title)?;
-        let usable_point = |p: &&(f64, f64)| usable(p.0) && usable(p.1);
-        let mut ok: Vec<_> = self.points.iter().filter(usable_point).copied().collect();
-        let mut failed: Vec<_> = self.failed.iter().filter(usable_point).copied().collect();
+        let usable_point = |p: &(f64, f64)| usable(p.0) && usable(p.1);
+        // Each point with its group (all in group 0 without groups).
+        let (mut ok, groups): (Vec<(f64, f64)>, Vec<usize>) = self
+            .points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (*p, self.group_of.get(i).copied().unwrap_or(0)))
+            .filter(|(p, _)| usable_point(p))
+            .unzip();
+        let mut failed: Vec<_> = self
+            .failed
+            .iter()
+            .filter(|p| usable_point(p))
+            .copied()
+            .collect();
         let x = padded_range(ok.iter().chain(&failed).map(|p| p.0));
         let y = padded_range(ok.iter().chain(&failed).map(|p| p.1));
         let axes = Axes {
@@ -182,14 +221,26 @@ impl Figure for Scatter<'_> {
         let y_area = y_label_area(&area, &[&axes.y], Y_TICKS)?;
         let mut chart = build_axes(&area, &axes, y_area, Y_TICKS)?;
 
-        // A legend only when there is something to tell apart.
+        // A legend only when there is something to tell apart: the groups (when there are
+        // several, up to the palette's size) and the failed runs.
         let mut legend = Vec::new();
-        let blue = PALETTE[0].filled();
-        let dots = chart.draw_series(ok.iter().map(|&p| Circle::new(p, 4, blue)))?;
-        if !failed.is_empty() && !ok.is_empty() {
-            dots.label("succeeded")
-                .legend(move |c| Circle::new(c, 4, blue));
-            legend.push("succeeded");
+        let n_groups = groups.iter().max().map_or(0, |g| g + 1);
+        let named = n_groups > 1 && n_groups <= DOT_COLOURS.len();
+        for g in 0..n_groups {
+            let colour = PALETTE[DOT_COLOURS[g % DOT_COLOURS.len()]].filled();
+            let mine = ok.iter().zip(&groups).filter(|(_, k)| **k == g);
+            let dots = chart.draw_series(mine.map(|(&p, _)| Circle::new(p, 4, colour)))?;
+            let label = if named {
+                self.group_labels.get(g).map(String::as_str)
+            } else if !failed.is_empty() && g == 0 {
+                Some("succeeded")
+            } else {
+                None
+            };
+            if let Some(label) = label {
+                dots.label(label).legend(move |c| Circle::new(c, 4, colour));
+                legend.push(label);
+            }
         }
         let red = PALETTE[3].stroke_width(LINE_WIDTH);
         let crosses = chart.draw_series(failed.iter().map(|&p| Cross::new(p, 6, red)))?;
@@ -223,8 +274,8 @@ pub(super) fn build_axes<'a, DB: Backend>(
         .configure_mesh()
         .x_labels(X_TICKS)
         .y_labels(y_ticks)
-        .x_label_formatter(&|v| x_format.label(*v))
-        .y_label_formatter(&|v| y_format.label(*v))
+        .x_label_formatter(&|v| axes.x.tick_label(x_format, *v))
+        .y_label_formatter(&|v| axes.y.tick_label(y_format, *v))
         .x_desc(axes.x.label)
         .y_desc(axes.y.label)
         .label_style((FONT, TICK_PX))
@@ -284,6 +335,13 @@ fn draw_series<'a, DB: Backend + 'a>(
             );
             let pieces: Vec<Vec<(f64, f64)>> =
                 lines.flat_map(|r| split_at_reversals(r, px)).collect();
+            if rasterized::<DB>() {
+                // plotters fills a thick bitmap line as one polygon, and leaves a long, nearly
+                // vertical one hollow and broken into dashes (the square's x = 10 side); a thin
+                // line, drawn pixel by pixel, fills it. The SVG's strokes need no help.
+                let thin = color.stroke_width(1);
+                chart.draw_series(pieces.iter().map(|r| PathElement::new(r.clone(), thin)))?;
+            }
             let anno = chart.draw_series(pieces.into_iter().map(|r| PathElement::new(r, style)))?;
             if !s.label.is_empty() {
                 anno.label(s.label)
@@ -296,13 +354,38 @@ fn draw_series<'a, DB: Backend + 'a>(
     Ok(())
 }
 
+/// Whether `DB` draws pixels (the PNG) rather than vector strokes (the SVG).
+fn rasterized<DB>() -> bool {
+    std::any::type_name::<DB>().contains("BitMapBackend")
+}
+
 /// `run` cut into paths that share their end points wherever the path turns back by more than
-/// about 150° on screen (`px` = data units per pixel along x and y).
+/// about 150° on screen (`px` = data units per pixel along x and y). Points closer than
+/// [`MIN_STEP_PX`] to the last one kept are dropped first: the backend rounds to whole pixels,
+/// so the direction of a shorter step is noise, which would cut a straight path into dashes,
+/// or hide a spike two samples wide from the test so that its miter flies off the plot.
 fn split_at_reversals(run: &[(f64, f64)], px: (f64, f64)) -> Vec<Vec<(f64, f64)>> {
     let screen = |a: (f64, f64), b: (f64, f64)| ((b.0 - a.0) / px.0, (b.1 - a.1) / px.1);
-    let mut pieces = vec![vec![run[0]]];
+    let mut kept = vec![run[0]];
+    for &p in &run[1..] {
+        let d = screen(*kept.last().expect("never empty"), p);
+        if d.0.hypot(d.1) >= MIN_STEP_PX {
+            kept.push(p);
+        }
+    }
+    // The run ends where it ends: its last point replaces the kept one too close to it.
+    let end = run[run.len() - 1];
+    if kept[kept.len() - 1] != end {
+        if kept.len() > 1 {
+            let last = kept.len() - 1;
+            kept[last] = end;
+        } else {
+            kept.push(end);
+        }
+    }
+    let mut pieces = vec![vec![kept[0]]];
     let mut last_dir: Option<(f64, f64)> = None;
-    for pair in run.windows(2) {
+    for pair in kept.windows(2) {
         let d = screen(pair[0], pair[1]);
         let len = d.0.hypot(d.1);
         if len < 1e-9 {
@@ -333,7 +416,8 @@ pub(super) fn y_label_area<DB: Backend>(
     for axis in axes {
         let format = TickFormat::new(&axis.range, ticks);
         for v in RangedCoordf64::from(axis.range.clone()).key_points(ticks) {
-            widest = widest.max(area.estimate_text_size(&format.label(v), &style)?.0);
+            let label = axis.tick_label(format, v);
+            widest = widest.max(area.estimate_text_size(&label, &style)?.0);
         }
     }
     Ok(widest + AXIS_PX + 22)
@@ -354,5 +438,34 @@ mod tests {
             .map(|i| (i as f64 * 0.1, (i as f64 * 0.1).sin()))
             .collect();
         assert_eq!(split_at_reversals(&smooth, (0.01, 0.01)).len(), 1);
+    }
+
+    /// A spike two samples wide, whose top step is less than a pixel, is cut at its top.
+    #[test]
+    fn a_two_sample_spike_is_cut() {
+        let spike = [
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (1.01, 100.0),
+            (1.02, 99.95),
+            (1.03, 0.0),
+        ];
+        let pieces = split_at_reversals(&spike, (0.01, 0.1));
+        assert_eq!(pieces.len(), 2, "{pieces:?}");
+        assert!(pieces[0].last().unwrap().1 > 99.0);
+        assert_eq!(pieces[0].last(), pieces[1].first());
+    }
+
+    /// A straight path of sub-pixel steps with sub-pixel jitter across it stays one piece and
+    /// keeps its end points.
+    #[test]
+    fn a_straight_path_of_tiny_noisy_steps_is_not_cut() {
+        let path: Vec<(f64, f64)> = (0..1000)
+            .map(|i| (10.0 + 1e-4 * f64::from(i % 3) - 1e-4, 0.001 * f64::from(i)))
+            .collect();
+        let pieces = split_at_reversals(&path, (0.02, 0.02));
+        assert_eq!(pieces.len(), 1);
+        assert_eq!(pieces[0][0], path[0]);
+        assert_eq!(pieces[0].last(), path.last());
     }
 }

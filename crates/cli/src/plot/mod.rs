@@ -20,6 +20,7 @@ use anyhow::{Context, Result, ensure};
 
 use axis::usable;
 use save::save;
+pub(crate) use save::{FONT, register_embedded_font};
 
 /// One curve: `y[i]` over `x[i]`.
 pub struct Series<'a> {
@@ -45,6 +46,8 @@ pub struct LineChart<'a> {
     pub series: Vec<Series<'a>>,
     /// Same scale on both axes, for paths in the plane.
     pub equal_aspect: bool,
+    /// A log y axis (values that are not positive break the line); ignores `equal_aspect`.
+    pub log_y: bool,
 }
 
 /// One panel of a [`Panels`] figure.
@@ -53,6 +56,8 @@ pub struct Panel<'a> {
     pub y_label: &'a str,
     /// The curves of this panel, coloured in order from the palette.
     pub series: Vec<Series<'a>>,
+    /// The y range shown, instead of the data's; what lies beyond is drawn at the edge.
+    pub y_range: Option<std::ops::Range<f64>>,
 }
 
 /// Panels stacked top to bottom sharing one x axis, e.g. the five joint errors.
@@ -77,6 +82,10 @@ pub struct Heatmap<'a> {
     pub xs: &'a [f64],
     /// Cell centres along y, increasing.
     pub ys: &'a [f64],
+    /// `xs` are log10 of the values shown: the axis is labelled in powers of ten.
+    pub x_log: bool,
+    /// `ys` are log10 of the values shown.
+    pub y_log: bool,
     /// One row per `ys` entry, one value per `xs` entry; NaN marks a failed cell (drawn grey).
     pub values: &'a [Vec<f64>],
     /// Label of the colour bar.
@@ -93,6 +102,10 @@ pub struct Scatter<'a> {
     pub y_label: &'a str,
     /// Successful points, drawn as dots.
     pub points: &'a [(f64, f64)],
+    /// The group of each point (e.g. its grid point), coloured apart; empty: one group.
+    pub group_of: &'a [usize],
+    /// The groups' legend labels, shown when there are 2 to 9 groups.
+    pub group_labels: &'a [String],
     /// Failed points, drawn as crosses.
     pub failed: &'a [(f64, f64)],
 }
@@ -205,6 +218,7 @@ mod tests {
             y_label: "q [rad]",
             series,
             equal_aspect: false,
+            log_y: false,
         }
     }
 
@@ -287,6 +301,7 @@ mod tests {
         let panel = |j: usize| Panel {
             y_label: "e [rad]",
             series: vec![series("e", &t, &e[j])],
+            y_range: None,
         };
         let five = Panels {
             title: "Errors",
@@ -300,10 +315,12 @@ mod tests {
             Panel {
                 y_label: "empty",
                 series: Vec::new(),
+                y_range: Some(-1.0..1.0),
             },
             Panel {
                 y_label: "point",
                 series: vec![series("", &[1.0], &[f64::NAN])],
+                y_range: None,
             },
         ];
         panels(
@@ -340,6 +357,8 @@ mod tests {
             title: "Sweep",
             x_label: "k_p",
             y_label: "k_d",
+            x_log: false,
+            y_log: true,
             xs,
             ys,
             values,
@@ -377,6 +396,8 @@ mod tests {
             y_label: "t",
             points,
             failed,
+            group_of: &[],
+            group_labels: &[],
         };
         scatter(dir.path(), "both", &plot(&ok, &failed)).unwrap();
         assert_written(dir.path(), "both");
@@ -386,5 +407,16 @@ mod tests {
         assert_written(dir.path(), "failed");
         scatter(dir.path(), "none", &plot(&[], &[])).unwrap();
         assert_written(dir.path(), "none");
+        let labels = ["k = 1".to_string(), "k = 2".to_string()];
+        let grouped = Scatter {
+            group_of: &[0, 1, 1],
+            group_labels: &labels,
+            ..plot(&ok, &failed)
+        };
+        scatter(dir.path(), "grouped", &grouped).unwrap();
+        let svg = fs::read_to_string(dir.path().join("grouped.svg")).unwrap();
+        assert!(svg.contains("k = 1") && svg.contains("k = 2") && svg.contains("failed"));
+        // The second group's colour (tab10's orange) marks its dots.
+        assert!(svg.contains("#FF7F0E"));
     }
 }

@@ -13,7 +13,7 @@ use crate::atomic;
 
 const SIZE: (u32, u32) = (1000, 700);
 /// The embedded font's name; SVG viewers without it fall back to any sans-serif.
-pub(super) const FONT: &str = "DejaVu Sans, sans-serif";
+pub(crate) const FONT: &str = "DejaVu Sans, sans-serif";
 
 /// A plotters backend whose errors can become `anyhow` errors.
 pub(super) trait Backend: DrawingBackend<ErrorType: 'static> {}
@@ -50,7 +50,7 @@ pub(super) fn save(dir: &Path, stem: &str, figure: &impl Figure) -> Result<()> {
     })
 }
 
-fn register_embedded_font() -> Result<()> {
+pub(crate) fn register_embedded_font() -> Result<()> {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         let bytes = include_bytes!("../../assets/DejaVuSans.ttf");

@@ -17,6 +17,8 @@ const METRIC_LABEL: &str = "RMS position error [m]";
 struct KeyAxis {
     label: String,
     values: Vec<f64>,
+    /// `values` are log10 of the swept ones; `key` names them.
+    log: Option<String>,
 }
 
 fn key_axis(key: &str, texts: &[String]) -> KeyAxis {
@@ -30,11 +32,13 @@ fn key_axis(key: &str, texts: &[String]) -> KeyAxis {
                 KeyAxis {
                     label: format!("log10({key})"),
                     values: v.iter().map(|x| x.log10()).collect(),
+                    log: Some(key.to_string()),
                 }
             } else {
                 KeyAxis {
                     label: key.to_string(),
                     values: v,
+                    log: None,
                 }
             }
         }
@@ -58,6 +62,7 @@ fn key_axis(key: &str, texts: &[String]) -> KeyAxis {
             KeyAxis {
                 label: format!("{key} ({})", legend.join(", ")),
                 values,
+                log: None,
             }
         }
     }
@@ -118,19 +123,40 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
     let (axes, metric) = read(dir, &keys)?;
     let grid = m.grid_keys.len();
     if grid == 1 && m.random_keys.is_empty() {
-        let title = format!("{METRIC_LABEL} against {}", keys[0]);
-        let series = vec![Series {
+        // Runs that diverged or failed are marked, not dropped: a dot at 0 each (isolated
+        // points of a series are drawn as dots), where the line has its gap.
+        let failed_at_zero: Vec<f64> = metric
+            .iter()
+            .map(|e| if e.is_finite() { f64::NAN } else { 0.0 })
+            .collect();
+        let any_failed = metric.iter().any(|e| !e.is_finite());
+        let title = if any_failed {
+            format!("{METRIC_LABEL} against {} (failed runs at 0)", keys[0])
+        } else {
+            format!("{METRIC_LABEL} against {}", keys[0])
+        };
+        let mut series = vec![Series {
             label: "",
             x: &axes[0].values,
             y: &metric,
             dashed: false,
         }];
+        if any_failed {
+            series[0].label = "finished";
+            series.push(Series {
+                label: "diverged or failed",
+                x: &axes[0].values,
+                y: &failed_at_zero,
+                dashed: false,
+            });
+        }
         let chart = LineChart {
             title: &title,
             x_label: &axes[0].label,
             y_label: METRIC_LABEL,
             series,
             equal_aspect: false,
+            log_y: false,
         };
         plot::line_chart(dir, "sweep", &chart)?;
     }
@@ -171,11 +197,25 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
                     .collect()
             })
             .collect();
-        let title = format!("RMS position error over {} × {}", keys[1], keys[0]);
+        // With random keys, each cell averages its draws: say over how many.
+        let draws = sum.iter().flatten().map(|c| c.1).max().unwrap_or(0);
+        let title = if m.random_keys.is_empty() {
+            format!("RMS position error over {} × {}", keys[1], keys[0])
+        } else {
+            format!(
+                "RMS position error over {} × {}, mean over {draws} draws",
+                keys[1], keys[0]
+            )
+        };
+        // A log key's axis is labelled in its swept values (powers of ten), not in log10.
+        let label = |a: &'_ KeyAxis| a.log.clone().unwrap_or_else(|| a.label.clone());
+        let (x_label, y_label) = (label(x), label(y));
         let map = Heatmap {
             title: &title,
-            x_label: &x.label,
-            y_label: &y.label,
+            x_label: &x_label,
+            y_label: &y_label,
+            x_log: x.log.is_some(),
+            y_log: y.log.is_some(),
             xs: &xs,
             ys: &ys,
             values: &values,
@@ -184,11 +224,49 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
         plot::heatmap(dir, "sweep_heatmap", &map)?;
     }
     if grid > 2 || !m.random_keys.is_empty() {
+        // Each run's grid point (the tuple of its grid keys' values), for the dots' colours.
+        let grid_axes = &axes[..grid];
+        let mut grid_points: Vec<Vec<u64>> = Vec::new();
+        let mut labels: Vec<String> = Vec::new();
+        let group: Vec<usize> = (0..metric.len())
+            .map(|r| {
+                let point: Vec<u64> = grid_axes.iter().map(|a| a.values[r].to_bits()).collect();
+                grid_points
+                    .iter()
+                    .position(|p| *p == point)
+                    .unwrap_or_else(|| {
+                        grid_points.push(point);
+                        let text: Vec<String> = grid_axes
+                            .iter()
+                            .zip(&keys)
+                            .map(|(a, k)| {
+                                let v = a.values[r];
+                                let v = if a.log.is_some() { 10f64.powf(v) } else { v };
+                                format!("{k} = {v}")
+                            })
+                            .collect();
+                        labels.push(text.join(", "));
+                        grid_points.len() - 1
+                    })
+            })
+            .collect();
         for (key, axis) in keys.iter().zip(&axes) {
             let pairs = axis.values.iter().copied().zip(metric.iter().copied());
+            let finished: Vec<bool> = metric.iter().map(|e| e.is_finite()).collect();
+            let group_of: Vec<usize> = group
+                .iter()
+                .zip(&finished)
+                .filter(|(_, ok)| **ok)
+                .map(|(g, _)| *g)
+                .collect();
             let (points, failed): (Vec<_>, Vec<_>) = pairs.partition(|p| p.1.is_finite());
             let failed: Vec<(f64, f64)> = failed.into_iter().map(|(x, _)| (x, 0.0)).collect();
-            let title = format!("{METRIC_LABEL} against {key} (failed runs as crosses at 0)");
+            // The legend names the grid points' colours; the title says what the crosses are.
+            let title = if failed.is_empty() {
+                format!("{METRIC_LABEL} against {key}")
+            } else {
+                format!("{METRIC_LABEL} against {key} (failed runs: crosses at 0)")
+            };
             let stem = format!("sweep_scatter_{}", key.replace('.', "_"));
             let scatter = Scatter {
                 title: &title,
@@ -196,6 +274,8 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
                 y_label: METRIC_LABEL,
                 points: &points,
                 failed: &failed,
+                group_of: &group_of,
+                group_labels: &labels,
             };
             plot::scatter(dir, &stem, &scatter)?;
         }

@@ -1,0 +1,140 @@
+//! `animation.html`: the run in 3D, one self-contained file that opens from disk with no
+//! network. The viewer (three.js and our `assets/viewer/src/viewer.js`, bundled by
+//! `assets/viewer/build.sh` and committed, so the Rust build needs no Node) and the run's scene
+//! are inlined into `assets/viewer/template.html`.
+//!
+//! The scene holds, per sample, the platform pose, the wheel angles, the arm's link frames and
+//! the tool point in the platform frame, all computed in Rust from the arm trait; the viewer
+//! places them and draws cylinders between consecutive frames plus each link's primitive
+//! visuals ([`Visual`]), for any number of joints.
+
+mod gif;
+mod scene;
+
+use std::path::Path;
+
+use anyhow::Context;
+use mobman_scenario::Scenario;
+use nalgebra::UnitQuaternion;
+
+use crate::atomic::write_atomic;
+use crate::figures::Rows;
+use crate::rundir::RunDir;
+pub use scene::{ArmDrawing, Origin, Shape, Visual};
+
+/// The file name of the animation in a run directory.
+pub const FILE: &str = "animation.html";
+
+/// The files [`write()`] writes: the page and the top-view GIF.
+pub const FILES: [&str; 2] = [FILE, gif::FILE];
+
+const TEMPLATE: &str = include_str!("../../assets/viewer/template.html");
+const VIEWER: &str = include_str!("../../assets/viewer/dist/viewer.js");
+
+/// How the scenario's arm is drawn: the 5R's gripper box on its last frame, centred half its
+/// length along the last link (its far end is the tool point), and cylinders a little thinner
+/// than the box.
+pub fn drawing(scenario: &Scenario) -> ArmDrawing {
+    let [bx, by, bz] = scenario.arm.gripper_box;
+    ArmDrawing {
+        visuals: vec![Visual {
+            link: 4,
+            shape: Shape::Box { size: [bx, by, bz] },
+            origin: Origin::new([bx / 2.0, 0.0, 0.0], UnitQuaternion::identity()),
+        }],
+        radius: (0.25 * by.min(bz)).clamp(0.005, 0.05),
+    }
+}
+
+/// Escapes text for an HTML element's content.
+fn escape_html(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// The page for scenario `title` showing `scene`.
+pub fn html(title: &str, scene: &serde_json::Value) -> String {
+    // Inside <script>, "</script" would end the element: '<' can only occur in the JSON's
+    // strings, where \u003c means the same.
+    let data = scene.to_string().replace('<', "\\u003c");
+    // One pass over the template: a placeholder's text inside the data is not replaced again.
+    let mut out = String::with_capacity(TEMPLATE.len() + VIEWER.len() + data.len());
+    let mut rest = TEMPLATE;
+    while let Some(start) = rest.find("__") {
+        out.push_str(&rest[..start]);
+        let after = &rest[start..];
+        let (value, len) = if after.starts_with("__TITLE__") {
+            (escape_html(title), "__TITLE__".len())
+        } else if after.starts_with("__DATA__") {
+            (data.clone(), "__DATA__".len())
+        } else if after.starts_with("__VIEWER__") {
+            (VIEWER.to_string(), "__VIEWER__".len())
+        } else {
+            ("__".to_string(), 2)
+        };
+        out.push_str(&value);
+        rest = &after[len..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Writes `dir/animation.html` and `dir/animation.gif` of `scenario` from its samples `rows`.
+pub fn write(dir: &Path, scenario: &Scenario, rows: &Rows) -> anyhow::Result<()> {
+    let robot = scenario.robot()?;
+    let scene = scene::scene(&scenario.name, &robot, &drawing(scenario), rows)?;
+    let page = html(&scenario.name, &scene);
+    write_atomic(&dir.join(FILE), |out| Ok(out.write_all(page.as_bytes())?))?;
+    gif::write(dir, &scenario.name, &robot, rows)
+}
+
+/// `mobman animate DIR`: rebuilds `DIR/animation.html` and `animation.gif` from the run's `summary.json` (its
+/// scenario) and `trajectory.csv`.
+pub fn animate(dir: &Path, quiet: bool) -> anyhow::Result<()> {
+    let run = RunDir::load(dir)?;
+    write(dir, &run.scenario, &run.rows)
+        .with_context(|| format!("run directory {}", dir.display()))?;
+    if !quiet {
+        say!("{}", dir.join(FILE).display());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_page_inlines_data_that_cannot_end_its_script() {
+        let scene = serde_json::json!({"name": "</script><b>", "x": [1.0]});
+        let page = html("a<b & \"c\"", &scene);
+        assert!(page.contains("<title>mobman: a&lt;b &amp; &quot;c&quot;</title>"));
+        let data_start = page.find("id=\"mobman-data\"").unwrap();
+        let data = &page[data_start..];
+        let data = &data[data.find('>').unwrap() + 1..data.find("</script>").unwrap()];
+        let back: serde_json::Value = serde_json::from_str(data).unwrap();
+        assert_eq!(back, scene);
+        // The template's placeholders are all filled, and only once.
+        for placeholder in ["__TITLE__", "__DATA__", "__VIEWER__"] {
+            assert!(!page.contains(placeholder), "{placeholder}");
+        }
+        assert_eq!(page.matches("<script").count(), 2);
+    }
+
+    #[test]
+    fn the_bundle_is_safe_inside_a_script_element() {
+        assert!(!VIEWER.to_ascii_lowercase().contains("</script"));
+        // three.js's MIT licence travels with it.
+        assert!(VIEWER.starts_with("/* mobman viewer, bundling three.js"));
+        assert!(VIEWER.contains("Permission is hereby granted, free of charge"));
+    }
+}
