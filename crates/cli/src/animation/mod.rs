@@ -14,7 +14,8 @@ mod scene;
 use std::path::Path;
 
 use anyhow::Context;
-use mobman_scenario::Scenario;
+use mobman_dynamics::Robot;
+use mobman_scenario::{Scenario, ScenarioError, WithRobot};
 use nalgebra::UnitQuaternion;
 
 use crate::atomic::write_atomic;
@@ -33,8 +34,15 @@ const VIEWER: &str = include_str!("../../assets/viewer/dist/viewer.js");
 
 /// How the scenario's arm is drawn: the 5R's gripper box on its last frame, centred half its
 /// length along the last link (its far end is the tool point), and cylinders a little thinner
-/// than the box.
+/// than the box. An arm from a URDF file is drawn by its cylinders alone (its meshes are not
+/// read).
 pub fn drawing(scenario: &Scenario) -> ArmDrawing {
+    if scenario.arm.urdf.is_some() {
+        return ArmDrawing {
+            visuals: Vec::new(),
+            radius: 0.03,
+        };
+    }
     let [bx, by, bz] = scenario.arm.gripper_box;
     ArmDrawing {
         visuals: vec![Visual {
@@ -90,11 +98,40 @@ pub fn html(title: &str, scene: &serde_json::Value) -> String {
 
 /// Writes `dir/animation.html` and `dir/animation.gif` of `scenario` from its samples `rows`.
 pub fn write(dir: &Path, scenario: &Scenario, rows: &Rows) -> anyhow::Result<()> {
-    let robot = scenario.robot()?;
-    let scene = scene::scene(&scenario.name, &robot, &drawing(scenario), rows)?;
-    let page = html(&scenario.name, &scene);
-    write_atomic(&dir.join(FILE), |out| Ok(out.write_all(page.as_bytes())?))?;
-    gif::write(dir, &scenario.name, &robot, rows)
+    scenario.with_robot(Animation {
+        dir,
+        scenario,
+        rows,
+    })?
+}
+
+/// [`write()`] for the plant's size of arm.
+struct Animation<'a> {
+    dir: &'a Path,
+    scenario: &'a Scenario,
+    rows: &'a Rows,
+}
+
+impl WithRobot for Animation<'_> {
+    type Output = anyhow::Result<()>;
+
+    fn with<const N: usize, const W: usize>(
+        self,
+        robot: Robot<N, W>,
+    ) -> Result<Self::Output, ScenarioError> {
+        let Animation {
+            dir,
+            scenario,
+            rows,
+        } = self;
+        let write = || {
+            let scene = scene::scene(&scenario.name, &robot, &drawing(scenario), rows)?;
+            let page = html(&scenario.name, &scene);
+            write_atomic(&dir.join(FILE), |out| Ok(out.write_all(page.as_bytes())?))?;
+            gif::write(dir, &scenario.name, &robot, rows)
+        };
+        Ok(write())
+    }
 }
 
 /// `mobman animate DIR`: rebuilds `DIR/animation.html` and `animation.gif` from the run's `summary.json` (its
