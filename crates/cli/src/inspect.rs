@@ -61,7 +61,8 @@ fn parse_states(text: &str) -> anyhow::Result<(Vec<State>, bool)> {
 /// Runs `mobman inspect`.
 pub fn run(path: Option<&Path>, state: &Path) -> anyhow::Result<()> {
     let scenario = load_scenario(path)?;
-    scenario.robot().map_err(in_file(path))?;
+    // The scenario's errors before the state file's.
+    scenario.plant_joints().map_err(in_file(path))?;
     let text = std::fs::read_to_string(state)
         .with_context(|| format!("cannot read state file {}", state.display()))?;
     let in_state_file = || format!("in state file {}", state.display());

@@ -11,7 +11,7 @@ use crate::figures::{self, Rows};
 use crate::inspect::{in_file, load_scenario};
 use crate::progress::Progress;
 use crate::report::push_csv_numbers;
-use mobman_report::{is_bad_input, summary_json};
+use mobman_report::{is_bad_input, scenario_summary_json};
 use mobman_scenario::Scenario;
 
 /// Options of `mobman run`.
@@ -107,7 +107,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         }
     });
     progress.finish();
-    let report = summary_json(&scenario, &result);
+    let report = scenario_summary_json(&scenario, &result);
     let summary = match result {
         Ok(summary) => summary,
         // The scenario's checks refuse these before the run; bad input all the same.
@@ -181,7 +181,45 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
             m.max_joint_torque,
             m.max_factitious
         );
+        if let Some(limits) = report.get("joint_limits") {
+            say!("  URDF limits:             {}", limits_line(limits));
+        }
         say!("  results in {}", dir.display());
     }
     Ok(true)
+}
+
+/// One line on the URDF limits of summary.json's `joint_limits`: which joints left their
+/// position range, which exceeded their effort.
+fn limits_line(limits: &serde_json::Value) -> String {
+    let names = |flag: &str| -> Vec<String> {
+        limits["joints"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter(|j| j[flag].as_bool() == Some(true))
+            .filter_map(|j| j["name"].as_str().map(str::to_string))
+            .collect()
+    };
+    let part = |flag: &str, good: &str, bad: &str| {
+        let names = names(flag);
+        if names.is_empty() {
+            good.to_string()
+        } else {
+            format!("{bad} ({})", names.join(", "))
+        }
+    };
+    format!(
+        "{}; {}",
+        part(
+            "left_position_limits",
+            "positions within",
+            "positions LEFT the limits"
+        ),
+        part(
+            "exceeds_effort_limit",
+            "torques within effort",
+            "torques EXCEED effort"
+        )
+    )
 }

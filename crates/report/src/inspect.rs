@@ -1,7 +1,7 @@
 //! Every model term at a state, as `mobman inspect` prints it (docs/cli.md).
 
 use mobman_dynamics::Robot;
-use mobman_scenario::Scenario;
+use mobman_scenario::{Scenario, ScenarioError, WithRobot};
 use nalgebra::{Dim, Matrix, RawStorage, SVector};
 use serde_json::{Value, json};
 
@@ -70,9 +70,27 @@ fn check(name: &'static str, values: &[f64], expected: usize, what: String) -> R
 /// (x, y, θ, φ1, φ2 and the joints) and `w` (3 + joints entries), their sizes and values
 /// checked.
 pub fn terms_at(scenario: &Scenario, q: &[f64], w: &[f64]) -> Result<Value, Error> {
-    let robot = scenario.robot()?;
-    let n = scenario.joints();
-    check("q", q, n + 5, format!(" (x, y, θ, φ1, φ2 and {n} joints)"))?;
-    check("w", w, n + 3, String::new())?;
-    Ok(terms(&robot, q, &SVector::<f64, 8>::from_column_slice(w)))
+    scenario.with_robot(TermsAt { q, w })?
+}
+
+/// [`terms_at`] for the plant's size of arm.
+struct TermsAt<'a> {
+    q: &'a [f64],
+    w: &'a [f64],
+}
+
+impl WithRobot for TermsAt<'_> {
+    type Output = Result<Value, Error>;
+
+    fn with<const N: usize, const W: usize>(
+        self,
+        robot: Robot<N, W>,
+    ) -> Result<Self::Output, ScenarioError> {
+        let (q, w) = (self.q, self.w);
+        Ok(
+            check("q", q, N + 5, format!(" (x, y, θ, φ1, φ2 and {N} joints)"))
+                .and_then(|()| check("w", w, N + 3, String::new()))
+                .map(|()| terms(&robot, q, &SVector::<f64, W>::from_column_slice(w))),
+        )
+    }
 }

@@ -1,5 +1,7 @@
 //! The numbers of a run, named once for `summary.json`, sweep tables and Python.
 
+use mobman_scenario::Scenario;
+use mobman_scenario::mobman_urdf::Chain;
 use mobman_sim::{Metrics, SimError, Summary};
 use serde::Serialize;
 use serde_json::{Map, Value, json};
@@ -90,4 +92,52 @@ pub fn summary_json(scenario: &impl Serialize, result: &Result<Summary, SimError
         }),
         Err(err) => json!({"status": "diverged", "message": err.to_string(), "scenario": scenario}),
     }
+}
+
+/// Whether a run of a URDF arm is feasible on the real arm, joint by joint: the sampled range of
+/// each joint against its URDF position limits (`lower`, `upper`; `null` for a continuous joint
+/// or one without limits) and its peak `|τ|` against its effort limit (`null` if the URDF gives
+/// none). The verdicts `within_position_limits` and `within_effort_limits` hold for all joints.
+pub fn joint_limits_json(chain: &Chain, m: &Metrics) -> Value {
+    let mut all_positions = true;
+    let mut all_efforts = true;
+    let joints: Vec<Value> = chain
+        .joints
+        .iter()
+        .zip(m.joint_range.iter().zip(&m.joint_torque_max))
+        .map(|(joint, (&[low, high], &peak))| {
+            let left = joint
+                .limits
+                .is_some_and(|(lower, upper)| low < lower || high > upper);
+            let exceeds = joint.effort.is_some_and(|effort| peak > effort);
+            all_positions &= !left;
+            all_efforts &= !exceeds;
+            json!({
+                "name": joint.name,
+                "position_min": low,
+                "position_max": high,
+                "lower": joint.limits.map(|l| l.0),
+                "upper": joint.limits.map(|l| l.1),
+                "left_position_limits": left,
+                "peak_abs_torque": peak,
+                "effort_limit": joint.effort,
+                "exceeds_effort_limit": exceeds,
+            })
+        })
+        .collect();
+    json!({
+        "within_position_limits": all_positions,
+        "within_effort_limits": all_efforts,
+        "joints": joints,
+    })
+}
+
+/// [`summary_json`] of a run of `scenario`, with `joint_limits` ([`joint_limits_json`]) when
+/// the arm comes from a URDF file and the run finished.
+pub fn scenario_summary_json(scenario: &Scenario, result: &Result<Summary, SimError>) -> Value {
+    let mut summary = summary_json(scenario, result);
+    if let (Ok(run), Some(Ok(chain))) = (result, scenario.urdf_chain()) {
+        summary["joint_limits"] = joint_limits_json(&chain, &run.metrics);
+    }
+    summary
 }

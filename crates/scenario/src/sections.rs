@@ -1,39 +1,10 @@
 //! The tables of a scenario file as serde types (docs/cli.md, Scenario files). The kinds are tagged enums, so the
 //! names and keys a table allows are written once, here, and serde's errors list them.
 
+pub use crate::arm::Arm;
 use mobman_sim::Solver;
 use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize};
-
-/// `[arm]`: the 5R arm (the keys of [`arm5r_model::ArmParams`]; arrays of exactly these lengths).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Arm {
-    /// Position of joint 1 in the platform frame \[m\].
-    #[serde(deserialize_with = "exact")]
-    pub mount: [f64; 3],
-    /// Lengths of links 1-4 \[m\].
-    #[serde(deserialize_with = "exact")]
-    pub link_lengths: [f64; 4],
-    /// Masses of links 1-4 \[kg\].
-    #[serde(deserialize_with = "exact")]
-    pub link_masses: [f64; 4],
-    /// Sides of the gripper box \[m\].
-    #[serde(deserialize_with = "exact")]
-    pub gripper_box: [f64; 3],
-}
-
-impl Default for Arm {
-    fn default() -> Self {
-        let p = arm5r_model::ArmParams::default();
-        Self {
-            mount: p.mount,
-            link_lengths: p.link_lengths,
-            link_masses: p.link_masses,
-            gripper_box: p.gripper_box,
-        }
-    }
-}
 
 /// `[terrain]`: the keys of [`rex_model::CoulombTerrain`] for the ground, and `[[terrain.patch]]`
 /// rectangles of other friction ([`rex_model::Patch`]) that only the plant drives on.
@@ -115,27 +86,25 @@ impl Default for Trajectory {
     }
 }
 
-/// `[arm_trajectory]`: `q_rd,i(t) = offset_i + amplitude_i sin(frequency_i t)`.
+/// `[arm_trajectory]`: `q_rd,i(t) = offset_i + amplitude_i sin(frequency_i t)`, one entry per
+/// arm joint (the arrays' length is checked against the arm when the simulation is built).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ArmTrajectory {
     /// Offsets \[rad\].
-    #[serde(deserialize_with = "exact")]
-    pub offset: [f64; 5],
+    pub offset: Vec<f64>,
     /// Amplitudes \[rad\].
-    #[serde(deserialize_with = "exact")]
-    pub amplitude: [f64; 5],
+    pub amplitude: Vec<f64>,
     /// Angular frequencies [rad/s].
-    #[serde(deserialize_with = "exact")]
-    pub frequency: [f64; 5],
+    pub frequency: Vec<f64>,
 }
 
 impl Default for ArmTrajectory {
     fn default() -> Self {
         Self {
-            offset: [0.0, 0.5, 0.1, 0.1, 0.3],
-            amplitude: [3.0, 0.0, 0.0, 0.0, 0.0],
-            frequency: [0.5, 0.0, 0.0, 0.0, 0.0],
+            offset: vec![0.0, 0.5, 0.1, 0.1, 0.3],
+            amplitude: vec![3.0, 0.0, 0.0, 0.0, 0.0],
+            frequency: vec![0.5, 0.0, 0.0, 0.0, 0.0],
         }
     }
 }
@@ -147,16 +116,16 @@ pub struct Initial {
     /// `(x, y, θ)` [m, m, rad].
     #[serde(deserialize_with = "exact")]
     pub pose: [f64; 3],
-    /// Joint angles \[rad\].
-    #[serde(deserialize_with = "exact")]
-    pub arm: [f64; 5],
+    /// Joint angles \[rad\], one per arm joint (checked against the arm when the simulation
+    /// is built).
+    pub arm: Vec<f64>,
 }
 
 impl Default for Initial {
     fn default() -> Self {
         Self {
             pose: [0.5, -0.5, 0.0],
-            arm: [0.0; 5],
+            arm: vec![0.0; 5],
         }
     }
 }
@@ -404,7 +373,7 @@ pub struct ModelOverrides {
 
 /// An array of exactly `N` numbers: serde's arrays take the first `N` entries of a longer one and
 /// drop the rest without a word.
-fn exact<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
+pub(crate) fn exact<'de, D: Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
     struct Exact<const N: usize>;
 
     impl<'de, const N: usize> serde::de::Visitor<'de> for Exact<N> {
