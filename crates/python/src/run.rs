@@ -9,7 +9,8 @@ use crate::convert::{json_to_array, json_to_py, value_error};
 use crate::scenario::Scenario;
 
 /// The result of a run: `status` "ok" or "diverged", the CLI's `summary.json` `message`,
-/// `metrics`, `solver` and `controller_state` (its `controller_state_final`), and the
+/// `metrics`, `solver`, `controller_state` (its `controller_state_final`), `joint_limits`
+/// (URDF arms), and the
 /// `trajectory.csv` columns.
 #[pyclass(module = "mobman", frozen, get_all)]
 pub struct RunResult {
@@ -25,6 +26,10 @@ pub struct RunResult {
     /// name (eta3r; an adaptive controller's estimates mu_hat, f_hat); empty for a diverged
     /// run.
     controller_state: Py<PyDict>,
+    /// summary.json's joint_limits for an arm from a URDF file: each joint's sampled range
+    /// against its position limits and its peak |τ| against its effort limit, and the two
+    /// verdicts; empty for the 5R or a diverged run.
+    joint_limits: Py<PyDict>,
     /// trajectory.csv's columns by name, 1-D float64 arrays (for a diverged run, the samples
     /// before it diverged).
     columns: Py<PyDict>,
@@ -81,7 +86,7 @@ pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
             inner.name
         )));
     }
-    let summary = mobman_report::summary_json(&inner, &result);
+    let summary = mobman_report::scenario_summary_json(&inner, &result);
     let dict = |key: &str| -> PyResult<Py<PyDict>> {
         match summary.get(key) {
             Some(v) => Ok(json_to_py(py, v)?.cast_into::<PyDict>()?.unbind()),
@@ -101,6 +106,7 @@ pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
         metrics: dict("metrics")?,
         solver: dict("solver")?,
         controller_state: dict("controller_state_final")?,
+        joint_limits: dict("joint_limits")?,
         columns: table.unbind(),
     })
 }

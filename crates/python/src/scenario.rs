@@ -35,10 +35,17 @@ impl Scenario {
             Some(path) => e.in_file(path),
             None => e,
         };
-        let inner = Inner::parse(text).map_err(|e| value_error(&in_file(e)))?;
-        inner.validate().map_err(|e| value_error(&in_file(e)))?;
+        let mut inner = Inner::parse(text).map_err(|e| value_error(&in_file(e)))?;
         // It parsed as a scenario, so it is a TOML table.
-        let written = text.parse::<Table>().map_err(|e| value_error(&e))?;
+        let mut written = text.parse::<Table>().map_err(|e| value_error(&e))?;
+        // A relative `[arm] urdf` is relative to the file, as for `mobman run` (text without
+        // a file: to the working directory); resolved, the scenario runs from anywhere.
+        let dir = file
+            .and_then(std::path::Path::parent)
+            .unwrap_or(std::path::Path::new(""));
+        inner.resolve_paths(dir);
+        mobman_scenario::resolve_table_paths(&mut written, dir);
+        inner.validate().map_err(|e| value_error(&in_file(e)))?;
         Ok(Self { written, inner })
     }
 }

@@ -18,6 +18,7 @@ def check_same_as_cli(result, out):
     assert solver == cli_solver and solver["steps"] > 0
     assert result.controller_state == summary["controller_state_final"]
     assert "eta3r" in result.controller_state
+    assert result.joint_limits == summary.get("joint_limits", {})
     trajectory = read_trajectory(out / "trajectory.csv")
     assert list(result.columns) == list(trajectory)
     for name, column in trajectory.items():
@@ -60,6 +61,20 @@ def test_scenario_files_are_the_clis_bit_for_bit(cli, tmp_path, file):
         assert set(result.controller_state) == {"eta3r", "mu_hat", "f_hat"}
 
 
+@pytest.mark.parametrize("file", ["ur5-circle.toml", "panda-square.toml"])
+def test_urdf_arms_are_the_clis_bit_for_bit(cli, tmp_path, file):
+    # The loaded scenario holds the URDF's resolved path, so its TOML runs from anywhere.
+    scenario = mobman.Scenario.load(SCENARIOS / file).with_values({"duration": 4.0})
+    path = tmp_path / "scenario.toml"
+    path.write_text(scenario.to_toml())
+    assert cli("run", path, "--out", "res", "--no-plots", "--quiet").returncode == 0
+    result = mobman.run(scenario)
+    check_same_as_cli(result, tmp_path / "res")
+    summary = read_json(tmp_path / "res" / "summary.json")
+    assert result.joint_limits == summary["joint_limits"]
+    assert len(result.joint_limits["joints"]) == sum(c.startswith("tau") for c in result.columns)
+
+
 def test_a_diverged_run_is_a_result_with_the_clis_message(cli, tmp_path):
     text = short_circle() + '\n[solver]\nmethod = "rk4"\nstep = 0.002\n'
     (tmp_path / "s.toml").write_text(text)
@@ -71,6 +86,7 @@ def test_a_diverged_run_is_a_result_with_the_clis_message(cli, tmp_path):
     assert result.message == summary["message"]
     assert result.message.startswith("diverged at t =")
     assert result.metrics == {} and result.solver == {} and result.controller_state == {}
+    assert result.joint_limits == {}
     # The samples before it diverged.
     t = result.columns["t"]
     assert 0 < len(t) < 401 and t[0] == 0.0

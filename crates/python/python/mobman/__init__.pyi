@@ -56,6 +56,9 @@ class RunResult:
     def controller_state(self) -> dict[str, float]:
         """summary.json's controller_state_final (eta3r; mu_hat, f_hat when adaptive)."""
     @property
+    def joint_limits(self) -> dict[str, Any]:
+        """summary.json's joint_limits for a URDF arm (empty for the 5R or a diverged run)."""
+    @property
     def columns(self) -> dict[str, npt.NDArray[np.float64]]:
         """trajectory.csv's columns by name, 1-D float64 arrays."""
     def to_pandas(self) -> Any:
