@@ -145,12 +145,6 @@ impl fmt::Display for Error {
     }
 }
 
-impl std::error::Error for Error {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            Error::Read { source, .. } => Some(source),
-            Error::Urdf { source, .. } => Some(source.as_ref()),
-            _ => None,
-        }
-    }
-}
+/// The messages already end with their causes' (the read error, the URDF error), so no
+/// `source` is given: a chain printer (anyhow's `{:#}`) would say each cause twice.
+impl std::error::Error for Error {}

@@ -86,10 +86,6 @@ impl fmt::Display for Error {
 }
 
 impl std::error::Error for Error {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            Error::Read { source, .. } => Some(source),
-            _ => None,
-        }
-    }
+    // No `source`: the message of `Read` already ends with the read error's, and a chain
+    // printer (anyhow's `{:#}`) would say it twice.
 }
