@@ -9,14 +9,17 @@ use serde_json::Value;
 mod common;
 use common::mobman;
 
-/// `scenarios/<base>` with `duration` and `sample_period` replaced, written as `dir/<base>`.
+/// `scenarios/<base>` with `duration` and `sample_period` replaced, written as `dir/<base>`
+/// (a URDF file named relative to `scenarios/` still found).
 fn scenario(dir: &Path, base: &str, duration: f64, sample_period: f64) -> PathBuf {
-    let from = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenarios")
-        .join(base);
-    let text = std::fs::read_to_string(from)
+    let scenarios = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let text = std::fs::read_to_string(scenarios.join(base))
         .unwrap()
-        .replace("duration = 60.0", &format!("duration = {duration:?}"));
+        .replace("duration = 60.0", &format!("duration = {duration:?}"))
+        .replace(
+            "urdf = \"../",
+            &format!("urdf = \"{}/../", scenarios.display()),
+        );
     let path = dir.join(base);
     let text = format!("{text}\n[output]\nsample_period = {sample_period:?}\n");
     std::fs::write(&path, text).unwrap();
@@ -255,6 +258,24 @@ fn browser_tools() -> Result<(PathBuf, PathBuf), String> {
 /// fails there; elsewhere it is skipped with a message.
 #[test]
 fn a_headless_browser_shows_the_run() {
+    let Some(report) = browser_check("paper-square.toml", 12.0) else {
+        return;
+    };
+    assert_eq!(report["marks"], 1);
+}
+
+/// The same for an arm from a URDF file (the UR5 on the circle: six joints, no corner).
+#[test]
+fn a_headless_browser_shows_a_urdf_arm() {
+    let Some(report) = browser_check("ur5-circle.toml", 6.0) else {
+        return;
+    };
+    assert_eq!(report["marks"], 0);
+}
+
+/// Runs `scenarios/<base>` for `duration` and checks its page in the browser (check.mjs):
+/// no failure, ten samples checked; the report, or None when the browser test is skipped.
+fn browser_check(base: &str, duration: f64) -> Option<Value> {
     let (folder, chromium) = match browser_tools() {
         Ok(tools) => tools,
         Err(why) => {
@@ -263,14 +284,11 @@ fn a_headless_browser_shows_the_run() {
             eprintln!(
                 "skipped the browser test: {why} (MOBMAN_BROWSER_TEST=required makes this fail)"
             );
-            return;
+            return None;
         }
     };
     let dir = tempfile::tempdir().unwrap();
-    let res = run(
-        dir.path(),
-        &scenario(dir.path(), "paper-square.toml", 12.0, 0.05),
-    );
+    let res = run(dir.path(), &scenario(dir.path(), base, duration, 0.05));
     let out = Command::new("node")
         .arg(folder.join("check.mjs"))
         .arg(&res)
@@ -282,5 +300,5 @@ fn a_headless_browser_shows_the_run() {
     let report: Value = serde_json::from_str(stdout.trim()).unwrap();
     assert_eq!(report["failures"], 0);
     assert_eq!(report["samples_checked"], 10);
-    assert_eq!(report["marks"], 1);
+    Some(report)
 }
