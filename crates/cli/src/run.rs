@@ -13,6 +13,7 @@ use crate::progress::Progress;
 use crate::report::push_csv_numbers;
 use mobman_report::{is_bad_input, scenario_summary_json};
 use mobman_scenario::Scenario;
+use mobman_sim::SimError;
 
 /// Options of `mobman run`.
 pub struct RunOptions<'a> {
@@ -115,13 +116,26 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
             return Err(err).with_context(|| format!("scenario {}", scenario.name));
         }
         Err(err) => {
-            // The outputs of an earlier run must not pass for this one's.
+            // The outputs of an earlier run must not pass for this one's. The animation shows
+            // the samples up to the divergence, its time marked; the rest is not written.
+            let diverged_at = match &err {
+                SimError::Diverged { t, .. } => Some(*t),
+                _ => None,
+            };
+            let TrajectoryWriter { samples, .. } = writer;
+            let animated = samples
+                .filter(|s| !s.is_empty() && write_error.is_none())
+                .zip(diverged_at);
+            let stale_animation = animation::FILES.iter().filter(|_| animated.is_none());
             remove_stale(
                 &dir,
                 figures::file_names()
-                    .chain(animation::FILES.map(String::from))
+                    .chain(stale_animation.map(|f| f.to_string()))
                     .chain(["trajectory.csv".into()]),
             );
+            if let Some((samples, t)) = &animated {
+                animation::write(&dir, &scenario, samples, Some(*t))?;
+            }
             write_json(&dir.join("summary.json"), &report)?;
             eprintln!("error: scenario {}: {err}", scenario.name);
             eprintln!(
@@ -146,7 +160,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     write_json(&dir.join("summary.json"), &report)?;
     if let Some(samples) = samples {
         figures::write_all(&dir, &scenario.name, &samples)?;
-        animation::write(&dir, &scenario, &samples)?;
+        animation::write(&dir, &scenario, &samples, None)?;
     }
     if !opts.quiet {
         let m = &summary.metrics;

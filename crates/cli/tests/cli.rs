@@ -238,12 +238,14 @@ fn a_diverging_run_is_reported_not_written_as_complete() {
         dir.path(),
     );
     assert_clean_error(&out, &["diverged at t ="]);
-    // Neither the stale trajectory of an earlier run nor a partial one of this run is left.
-    let names: Vec<_> = std::fs::read_dir(&res)
+    // Neither the stale trajectory of an earlier run nor a partial one of this run is left;
+    // the animation shows the samples up to the divergence.
+    let mut names: Vec<_> = std::fs::read_dir(&res)
         .unwrap()
         .map(|e| e.unwrap().file_name())
         .collect();
-    assert_eq!(names, ["summary.json"]);
+    names.sort();
+    assert_eq!(names, ["animation.gif", "animation.html", "summary.json"]);
     let summary: Value =
         serde_json::from_str(&std::fs::read_to_string(res.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "diverged");

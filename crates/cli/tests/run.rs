@@ -160,7 +160,8 @@ fn the_trajectory_ends_at_the_duration_with_decimal_times() {
 }
 
 /// A run into the directory of an earlier one leaves only its own files: a diverged run or
-/// one without plots removes the earlier plots; other files stay.
+/// one without plots removes the earlier plots (a diverged run writes its animation up to the
+/// divergence, unless without plots); other files stay.
 #[test]
 fn a_run_leaves_no_stale_outputs_of_an_earlier_run() {
     let dir = tempfile::tempdir().unwrap();
@@ -196,6 +197,24 @@ fn a_run_leaves_no_stale_outputs_of_an_earlier_run() {
         format!("{t}\n[solver]\nmethod = \"rk4\"\nstep = 0.002\n")
     });
     assert_eq!(run(&[diverging.to_str().unwrap()]).status.code(), Some(1));
+    // The animation shows the samples up to the divergence, its time marked on the slider.
+    assert_eq!(
+        names(&d.join("res")),
+        [
+            "animation.gif",
+            "animation.html",
+            "notes.txt",
+            "summary.json"
+        ]
+    );
+    let page = std::fs::read_to_string(d.join("res/animation.html")).unwrap();
+    assert!(page.contains(r#""label":"diverged"#));
+    assert!(
+        run(&[diverging.to_str().unwrap(), "--no-plots"])
+            .status
+            .code()
+            == Some(1)
+    );
     assert_eq!(names(&d.join("res")), ["notes.txt", "summary.json"]);
 }
 

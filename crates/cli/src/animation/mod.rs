@@ -96,12 +96,19 @@ pub fn html(title: &str, scene: &serde_json::Value) -> String {
     out
 }
 
-/// Writes `dir/animation.html` and `dir/animation.gif` of `scenario` from its samples `rows`.
-pub fn write(dir: &Path, scenario: &Scenario, rows: &Rows) -> anyhow::Result<()> {
+/// Writes `dir/animation.html` and `dir/animation.gif` of `scenario` from its samples `rows`,
+/// of a run that diverged at `diverged_at` if it did (the time is marked on the slider).
+pub fn write(
+    dir: &Path,
+    scenario: &Scenario,
+    rows: &Rows,
+    diverged_at: Option<f64>,
+) -> anyhow::Result<()> {
     scenario.with_robot(Animation {
         dir,
         scenario,
         rows,
+        diverged_at,
     })?
 }
 
@@ -110,6 +117,7 @@ struct Animation<'a> {
     dir: &'a Path,
     scenario: &'a Scenario,
     rows: &'a Rows,
+    diverged_at: Option<f64>,
 }
 
 impl WithRobot for Animation<'_> {
@@ -123,9 +131,16 @@ impl WithRobot for Animation<'_> {
             dir,
             scenario,
             rows,
+            diverged_at,
         } = self;
         let write = || {
-            let scene = scene::scene(&scenario.name, &robot, &drawing(scenario), rows)?;
+            let scene = scene::scene(
+                &scenario.name,
+                &robot,
+                &drawing(scenario),
+                rows,
+                diverged_at,
+            )?;
             let page = html(&scenario.name, &scene);
             write_atomic(&dir.join(FILE), |out| Ok(out.write_all(page.as_bytes())?))?;
             gif::write(dir, &scenario.name, &robot, rows)
@@ -138,7 +153,7 @@ impl WithRobot for Animation<'_> {
 /// scenario) and `trajectory.csv`.
 pub fn animate(dir: &Path, quiet: bool) -> anyhow::Result<()> {
     let run = RunDir::load(dir)?;
-    write(dir, &run.scenario, &run.rows)
+    write(dir, &run.scenario, &run.rows, None)
         .with_context(|| format!("run directory {}", dir.display()))?;
     if !quiet {
         say!("{}", dir.join(FILE).display());

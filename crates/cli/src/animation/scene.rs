@@ -121,12 +121,14 @@ pub fn corners(t: &[f64], theta_d: &[f64]) -> Vec<f64> {
 }
 
 /// The scene of scenario `name` run by `robot`, whose samples are `rows` (the columns of
-/// `trajectory.csv`), with the arm drawn as `drawing` says.
+/// `trajectory.csv`), with the arm drawn as `drawing` says; a run that diverged at
+/// `diverged_at` has that time marked (at its last sample if the time is later).
 pub fn scene<const N: usize, const W: usize>(
     name: &str,
     robot: &Robot<N, W>,
     drawing: &ArmDrawing,
     rows: &Rows,
+    diverged_at: Option<f64>,
 ) -> anyhow::Result<Value> {
     let t = column(rows, "t")?;
     let n = t.len();
@@ -174,9 +176,19 @@ pub fn scene<const N: usize, const W: usize>(
         .map(|i| shown(e_q.iter().map(|e| e[i] * e[i]).sum::<f64>().sqrt()))
         .collect();
     let theta_d = column(rows, "theta_d")?;
+    let last = t.last().copied().unwrap_or(0.0);
     let marks: Vec<Value> = corners(&t, &theta_d)
         .into_iter()
         .map(|t| json!({"t": t, "label": "corner"}))
+        .chain(diverged_at.map(|t_d| {
+            // The slider ends at the last sample; a later divergence is marked there.
+            let label = if t_d > last {
+                format!("diverged at t = {t_d} s, after this sample")
+            } else {
+                "diverged".to_string()
+            };
+            json!({"t": t_d.min(last), "label": label})
+        }))
         .collect();
     let p: &PlatformParams = robot.platform().params();
     let [tool_x, tool_y, tool_z] = tool;
