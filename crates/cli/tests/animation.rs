@@ -2,12 +2,12 @@
 //! trajectory, its rebuilding from a run directory, and the page in a real headless browser.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
 use serde_json::Value;
 
 mod common;
-use common::mobman;
+use common::{mobman, numbers, stderr};
 
 /// `scenarios/<base>` with `duration` and `sample_period` replaced, written as `dir/<base>`
 /// (a URDF file named relative to `scenarios/` still found).
@@ -34,10 +34,6 @@ fn run(dir: &Path, scenario: &Path) -> PathBuf {
     );
     assert!(out.status.success(), "{}", stderr(&out));
     dir.join("res")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
 /// The columns of a `trajectory.csv`, by name.
@@ -68,14 +64,6 @@ fn scene(dir: &Path) -> Value {
     let start = page.find(open).unwrap() + open.len();
     let end = start + page[start..].find("</script>").unwrap();
     serde_json::from_str(&page[start..end]).unwrap()
-}
-
-fn numbers(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
 }
 
 /// The scene's times and platform poses are the trajectory's, exactly; its tool point in the

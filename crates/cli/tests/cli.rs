@@ -6,11 +6,7 @@ use std::process::Output;
 use serde_json::Value;
 
 mod common;
-use common::mobman;
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+use common::{mobman, names, stderr};
 
 fn scenarios() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios")
@@ -240,12 +236,10 @@ fn a_diverging_run_is_reported_not_written_as_complete() {
     assert_clean_error(&out, &["diverged at t ="]);
     // Neither the stale trajectory of an earlier run nor a partial one of this run is left;
     // the animation shows the samples up to the divergence.
-    let mut names: Vec<_> = std::fs::read_dir(&res)
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
-    names.sort();
-    assert_eq!(names, ["animation.gif", "animation.html", "summary.json"]);
+    assert_eq!(
+        names(&res),
+        ["animation.gif", "animation.html", "summary.json"]
+    );
     let summary: Value =
         serde_json::from_str(&std::fs::read_to_string(res.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "diverged");

@@ -2,14 +2,9 @@
 //! and its exit codes.
 
 use std::path::{Path, PathBuf};
-use std::process::Output;
 
 mod common;
-use common::{mobman, names};
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+use common::{mobman, names, stderr};
 
 /// The paper circle with `edit` applied to its text, written as `dir/<file>`.
 fn scenario(dir: &Path, file: &str, edit: impl Fn(String) -> String) -> PathBuf {

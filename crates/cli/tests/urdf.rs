@@ -1,19 +1,14 @@
 //! `mobman run` and `mobman inspect` with an arm from a URDF file.
 
 use std::path::{Path, PathBuf};
-use std::process::Output;
 
 use serde_json::Value;
 
 mod common;
-use common::mobman;
+use common::{mobman, numbers, stderr};
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
 /// `scenarios/<name>` copied to `dir/scenarios/` with `edit` applied, the URDF files copied to
@@ -114,14 +109,6 @@ fn a_bad_urdf_arm_is_bad_input() {
         }
         assert!(!e.contains("panicked"), "{e}");
     }
-}
-
-fn numbers(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
 }
 
 /// inspect on the UR5 at the states of the Pinocchio fixture (crates/urdf/tests/data): its

@@ -1,7 +1,12 @@
 //! What the integration test files share.
 
+// Not every test file uses every helper; each compiles this module on its own.
+#![allow(dead_code)]
+
 use std::path::Path;
 use std::process::{Command, Output};
+
+use serde_json::Value;
 
 /// Runs the `mobman` binary with `args` in `dir`.
 pub fn mobman(args: &[&str], dir: &Path) -> Output {
@@ -13,8 +18,6 @@ pub fn mobman(args: &[&str], dir: &Path) -> Output {
 }
 
 /// The names of the entries of `dir`, sorted.
-// Not every test file lists directories; each compiles this module on its own.
-#[allow(dead_code)]
 pub fn names(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .unwrap()
@@ -22,4 +25,18 @@ pub fn names(dir: &Path) -> Vec<String> {
         .collect();
     names.sort();
     names
+}
+
+/// The standard error of a finished `mobman`.
+pub fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// A JSON array of numbers.
+pub fn numbers(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
 }
