@@ -81,14 +81,16 @@ fn edited(from: &str, to: &str) -> String {
     PAPER_CIRCLE.replacen(from, to, 1)
 }
 
-fn error_of(text: &str) -> String {
+/// The message of the first error of `text`: reading it, or building its simulation.
+pub(crate) fn error_of(text: &str) -> String {
     match Scenario::parse(text) {
         Ok(s) => s.simulation().err().expect("an error").to_string(),
         Err(e) => e.to_string(),
     }
 }
 
-fn assert_error(text: &str, needles: &[&str]) {
+/// The error of `text` contains every one of `needles`.
+pub(crate) fn assert_error(text: &str, needles: &[&str]) {
     let e = error_of(text);
     for needle in needles {
         assert!(e.contains(needle), "missing {needle:?} in: {e}");

@@ -2,20 +2,7 @@
 //! the error of each kind of mistake.
 
 use super::*;
-
-fn error_of(text: &str) -> String {
-    match Scenario::parse(text) {
-        Ok(s) => s.simulation().err().expect("an error").to_string(),
-        Err(e) => e.to_string(),
-    }
-}
-
-fn assert_error(text: &str, needles: &[&str]) {
-    let e = error_of(text);
-    for needle in needles {
-        assert!(e.contains(needle), "missing {needle:?} in: {e}");
-    }
-}
+use crate::tests::assert_error;
 
 const ADAPTIVE: &str = "[controller]\ndynamic = \"adaptive-factitious-force\"\n";
 
