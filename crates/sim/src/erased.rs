@@ -1,6 +1,6 @@
 //! A simulation of any arm size behind one object-safe interface.
 
-use crate::{SimError, Simulation, Summary, columns};
+use crate::{Cancel, SimError, Simulation, Summary, columns};
 
 /// A simulation driven without knowing its arm's size: what a command line, a sweep or a
 /// language binding needs. Samples come as rows of numbers in the order of
@@ -19,10 +19,25 @@ pub trait Run: Send + Sync {
     fn sample_times(&self) -> Vec<f64>;
 
     /// Runs the simulation, handing every sample to `sink` as a row, in time order.
-    fn run_rows(&self, sink: &mut dyn FnMut(&[f64])) -> Result<Summary, SimError>;
+    fn run_rows(&self, sink: &mut dyn FnMut(&[f64])) -> Result<Summary, SimError> {
+        self.run_rows_cancellable(&Cancel::new(), sink)
+    }
 
     /// Runs the simulation for its summary alone (a sweep's run).
-    fn run_summary(&self) -> Result<Summary, SimError>;
+    fn run_summary(&self) -> Result<Summary, SimError> {
+        self.run_summary_cancellable(&Cancel::new())
+    }
+
+    /// [`Run::run_rows`] that stops with [`SimError::Cancelled`] once `cancel` is set
+    /// ([`Simulation::run_cancellable`]).
+    fn run_rows_cancellable(
+        &self,
+        cancel: &Cancel,
+        sink: &mut dyn FnMut(&[f64]),
+    ) -> Result<Summary, SimError>;
+
+    /// [`Run::run_summary`] that stops with [`SimError::Cancelled`] once `cancel` is set.
+    fn run_summary_cancellable(&self, cancel: &Cancel) -> Result<Summary, SimError>;
 }
 
 impl<const N: usize, const W: usize> Run for Simulation<N, W> {
@@ -42,16 +57,20 @@ impl<const N: usize, const W: usize> Run for Simulation<N, W> {
         Simulation::sample_times(self)
     }
 
-    fn run_rows(&self, sink: &mut dyn FnMut(&[f64])) -> Result<Summary, SimError> {
+    fn run_rows_cancellable(
+        &self,
+        cancel: &Cancel,
+        sink: &mut dyn FnMut(&[f64]),
+    ) -> Result<Summary, SimError> {
         let state = self.controllers.dynamic.state_names().len();
         let mut row = Vec::with_capacity(self.columns().len());
-        self.run(|sample| {
+        self.run_cancellable(cancel, |sample| {
             sample.write_row(state, &self.plant.tool_point(&sample.q), &mut row);
             sink(&row);
         })
     }
 
-    fn run_summary(&self) -> Result<Summary, SimError> {
-        self.run(|_| {})
+    fn run_summary_cancellable(&self, cancel: &Cancel) -> Result<Summary, SimError> {
+        self.run_cancellable(cancel, |_| {})
     }
 }

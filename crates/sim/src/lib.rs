@@ -10,7 +10,8 @@
 //! method where `f` jumps, and hands a [`Sample`] of every signal to a sink at each multiple of
 //! the sample period, from the stepper's dense output; it returns a [`Summary`] with the
 //! solver's work and the tracking [`Metrics`]. A run that diverges stops with
-//! [`SimError::Diverged`], saying when, why and in which state.
+//! [`SimError::Diverged`], saying when, why and in which state. A [`Cancel`] flag set from
+//! another thread stops a run early ([`Simulation::run_cancellable`]).
 //!
 //! [`Run`] drives a simulation of any arm size through one object-safe interface, a sample as
 //! a row of the named [`columns`] of `trajectory.csv`: what a command line, a sweep or a
@@ -56,6 +57,7 @@
 //! ```
 #![deny(missing_docs)]
 
+mod cancel;
 mod closed_loop;
 mod erased;
 mod metrics;
@@ -63,6 +65,7 @@ mod rows;
 mod sensing;
 mod simulation;
 
+pub use cancel::Cancel;
 pub use closed_loop::{ClosedLoop, Controllers, Layout, LoopError, References, Sample};
 pub use erased::Run;
 pub use metrics::{ErrorStats, Metrics};

@@ -10,6 +10,7 @@ use mobman_dynamics::Robot;
 use mobman_ode::{Bdf, BdfOptions, OdeError, OdeSystem, Rk4, Stats, Stepper, Tolerances};
 use nalgebra::SVector;
 
+use crate::Cancel;
 use crate::closed_loop::{ClosedLoop, Controllers, Layout, LoopError, References, Sample};
 use crate::metrics::Metrics;
 use crate::sensing::Sensing;
@@ -134,6 +135,11 @@ pub enum SimError {
         /// The last finite state the loop was evaluated at, `z = (q, w, controller state)`.
         state: Vec<f64>,
     },
+    /// The run was stopped through its [`Cancel`] flag at time `t`.
+    Cancelled {
+        /// The solver's time when it stopped.
+        t: f64,
+    },
 }
 
 impl std::fmt::Display for SimError {
@@ -141,6 +147,7 @@ impl std::fmt::Display for SimError {
         match self {
             SimError::Invalid(e) => write!(f, "invalid simulation setup: {e}"),
             SimError::Options(e) => write!(f, "invalid solver options: {e}"),
+            SimError::Cancelled { t } => write!(f, "cancelled at t = {t:.6} s"),
             SimError::Diverged { t, cause, state } => {
                 let q: Vec<String> = state.iter().take(10).map(|v| format!("{v:.4}")).collect();
                 write!(
@@ -344,13 +351,23 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
     /// Runs the simulation, handing every sample to `sink` in time order. Integration restarts
     /// at each discontinuity of the references; a sample at a discontinuity belongs to the new
     /// piece.
-    pub fn run(&self, mut sink: impl FnMut(&Sample<N, W>)) -> Result<Summary, SimError> {
+    pub fn run(&self, sink: impl FnMut(&Sample<N, W>)) -> Result<Summary, SimError> {
+        self.run_cancellable(&Cancel::new(), sink)
+    }
+
+    /// [`Self::run`] that stops before its next solver step once `cancel` is set, with
+    /// [`SimError::Cancelled`] (the samples before it have gone to `sink`).
+    pub fn run_cancellable(
+        &self,
+        cancel: &Cancel,
+        mut sink: impl FnMut(&Sample<N, W>),
+    ) -> Result<Summary, SimError> {
         let start = Instant::now();
         let closed_loop = self.closed_loop();
         let mut metrics = Metrics::new(N);
         let mut failure = None;
         let mut last_state = [0.0; mobman_controllers::MAX_CONTROLLER_STATE];
-        let integrated = self.integrate(|point| match point.evaluate(&closed_loop) {
+        let integrated = self.integrate(cancel, |point| match point.evaluate(&closed_loop) {
             Ok(sample) => {
                 metrics.add(&sample);
                 last_state = sample.controller_state;
@@ -372,6 +389,7 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
     /// of pieces it integrated as smooth.
     fn integrate(
         &self,
+        cancel: &Cancel,
         on_point: impl FnMut(SamplePoint<'_, N, W>) -> ControlFlow<()>,
     ) -> Result<(Stats, usize), SimError> {
         self.validate()?;
@@ -406,21 +424,22 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             Solver::Bdf { .. } => {
                 let solver = Bdf::new(&mut sys, 0.0, y0, &self.options())
                     .map_err(|e| solver_failure(&e, &sys))?;
-                self.drive(solver, &mut sys, &bounds, &times, on_point)
+                self.drive(solver, &mut sys, &bounds, &times, cancel, on_point)
             }
             Solver::Rk4 { step } => {
                 // Samples come from the steps' continuous extension, as with BDF: steps that
                 // ended at the samples would shrink the step to the sample period and make
                 // the integration depend on the output.
                 let solver = Rk4::new(0.0, y0, step).map_err(|e| solver_failure(&e, &sys))?;
-                self.drive(solver, &mut sys, &bounds, &times, on_point)
+                self.drive(solver, &mut sys, &bounds, &times, cancel, on_point)
             }
         }
     }
 
     /// The stepping loop: from boundary to boundary (stop times), the samples after each step
     /// (dense output, linear in their number), a restart at each jump of the references, and at each controller tick the new
-    /// held command and a warm restart ([`Stepper::restart_warm`]).
+    /// held command and a warm restart ([`Stepper::restart_warm`]); `cancel` is read before
+    /// every step (one relaxed load, nothing next to a step).
     ///
     /// At a tick only `f` jumps, by the change of the held command (with noise, by the noise
     /// times the gains), while the state is continuous. Measured with BDF on a 2 s copy of
@@ -437,6 +456,7 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         sys: &mut PieceSystem<'_, '_, N, W>,
         bounds: &[Boundary],
         times: &[f64],
+        cancel: &Cancel,
         mut on_point: impl FnMut(SamplePoint<'_, N, W>) -> ControlFlow<()>,
     ) -> Result<(Stats, usize), SimError> {
         let mut next_sample = 0;
@@ -476,6 +496,9 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             };
             solver.set_stop_time(next.t);
             while solver.t() < next.t {
+                if cancel.is_cancelled() {
+                    return Err(SimError::Cancelled { t: solver.t() });
+                }
                 let t = solver.step(sys).map_err(|e| solver_failure(&e, sys))?;
                 while let Some(&t_sample) = times
                     .get(next_sample)

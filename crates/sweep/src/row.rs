@@ -5,7 +5,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use mobman_report::{metric_fields, metric_names};
-use mobman_sim::{Run, SimError};
+use mobman_sim::{Cancel, Run, SimError};
 use rayon::prelude::*;
 use toml::Value;
 
@@ -96,38 +96,56 @@ impl Sweep {
     /// does not finish is a row too, with its status and message; so is a panic inside it
     /// (failed).
     pub fn run_one(&self, index: usize, kept: Option<Box<dyn Run>>) -> RunRow {
+        self.run_one_cancellable(index, kept, &Cancel::new())
+            .expect("a flag never set cancels nothing")
+    }
+
+    /// [`Sweep::run_one`] that gives no row once `cancel` is set: a run that has not started
+    /// does not start, and one under way stops before its next solver step.
+    pub fn run_one_cancellable(
+        &self,
+        index: usize,
+        kept: Option<Box<dyn Run>>,
+        cancel: &Cancel,
+    ) -> Option<RunRow> {
+        if cancel.is_cancelled() {
+            return None;
+        }
         let start = Instant::now();
+        // Err(None): cancelled, no row.
         let outcome = catch_unwind(AssertUnwindSafe(|| {
             let sim = match kept {
                 Some(sim) => sim,
                 None => self
                     .simulation(index)
-                    .map_err(|e| (Status::Failed, e.chain()))?,
+                    .map_err(|e| Some((Status::Failed, e.chain())))?,
             };
-            match sim.run_summary() {
+            match sim.run_summary_cancellable(cancel) {
                 Ok(summary) => Ok(summary.metrics),
-                Err(e @ SimError::Diverged { .. }) => Err((Status::Diverged, e.to_string())),
-                Err(e) => Err((Status::Failed, e.to_string())),
+                Err(SimError::Cancelled { .. }) => Err(None),
+                Err(e @ SimError::Diverged { .. }) => Err(Some((Status::Diverged, e.to_string()))),
+                Err(e) => Err(Some((Status::Failed, e.to_string()))),
             }
         }))
         .unwrap_or_else(|_| {
-            Err((
+            Err(Some((
                 Status::Failed,
                 "internal error: the run panicked".to_string(),
-            ))
+            )))
         });
         let (status, message, metrics) = match outcome {
             Ok(metrics) => (Status::Ok, String::new(), Some(metric_fields(&metrics))),
-            Err((status, message)) => (status, message, None),
+            Err(Some((status, message))) => (status, message, None),
+            Err(None) => return None,
         };
-        RunRow {
+        Some(RunRow {
             run: index,
             values: self.values(index),
             status,
             message,
             metrics,
             wall_s: start.elapsed().as_secs_f64(),
-        }
+        })
     }
 
     /// Builds and checks the simulations of the runs `indices`, in parallel in the current
@@ -160,10 +178,26 @@ impl Sweep {
         built: Vec<Option<Box<dyn Run>>>,
         row: impl Fn(RunRow) -> Result<(), E> + Sync + Send,
     ) -> Result<(), E> {
+        self.run_each_cancellable(indices, built, &Cancel::new(), row)
+    }
+
+    /// [`Sweep::run_each`] that stops once `cancel` is set: the runs under way stop before
+    /// their next solver step and the others do not start, none of them giving a row (the rows
+    /// handed out are of runs that finished before). Whether it was cancelled is the flag's.
+    pub fn run_each_cancellable<E: Send>(
+        &self,
+        indices: &[usize],
+        built: Vec<Option<Box<dyn Run>>>,
+        cancel: &Cancel,
+        row: impl Fn(RunRow) -> Result<(), E> + Sync + Send,
+    ) -> Result<(), E> {
         indices
             .iter()
             .zip(built)
             .par_bridge()
-            .try_for_each(|(&i, sim)| row(self.run_one(i, sim)))
+            .try_for_each(|(&i, sim)| {
+                self.run_one_cancellable(i, sim, cancel)
+                    .map_or(Ok(()), &row)
+            })
     }
 }
