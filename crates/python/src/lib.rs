@@ -3,12 +3,13 @@
 //! runs with the CLI's `trajectory.csv` columns and `summary.json` numbers, the model terms of
 //! `mobman inspect` and sweeps in Rust's thread pool. Every number comes from the same library
 //! code as the CLI's (`mobman-scenario`, `mobman-report`, `mobman-sweep`), so both give the
-//! same bits; runs release the GIL.
+//! same bits; runs release the GIL, and Ctrl-C stops them with KeyboardInterrupt.
 //!
 //! Bad input raises `ValueError` with the CLI's message (the text after its `error: `).
 #![deny(missing_docs)]
 
 mod convert;
+mod interrupt;
 mod run;
 mod scenario;
 mod sweep;

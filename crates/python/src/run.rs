@@ -6,6 +6,7 @@ use pyo3::types::PyDict;
 use serde_json::Value as Json;
 
 use crate::convert::{json_to_array, json_to_py, value_error};
+use crate::interrupt::interruptible;
 use crate::scenario::Scenario;
 
 /// The result of a run: `status` "ok" or "diverged", the CLI's `summary.json` `message`,
@@ -58,26 +59,33 @@ impl RunResult {
 
 /// Runs `scenario` as `mobman run` does, without writing files and without the GIL. A run
 /// that diverges is a result with status "diverged"; a scenario that cannot run raises
-/// ValueError with the CLI's message.
+/// ValueError with the CLI's message. Ctrl-C stops the run within about 50 ms with
+/// KeyboardInterrupt (on Python's main thread, which alone handles signals).
 #[pyfunction]
 pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
     let inner = scenario.inner.clone();
-    let (columns, data, result) = py
+    // The columns are allocated here, not on the run's thread: glibc gives a new thread an
+    // arena of its own, where every run's large columns would be fresh pages (+7 % on a 600 s
+    // run, measured).
+    let (sim, columns, mut data) = py
         .detach(|| {
             let sim = inner.simulation()?;
             let columns = sim.columns();
-            let mut data: Vec<Vec<f64>> = columns
+            let samples = sim.sample_times().len();
+            let data: Vec<Vec<f64>> = columns
                 .iter()
-                .map(|_| Vec::with_capacity(sim.sample_times().len()))
+                .map(|_| Vec::with_capacity(samples))
                 .collect();
-            let result = sim.run_rows(&mut |row| {
-                for (column, &v) in data.iter_mut().zip(row) {
-                    column.push(v);
-                }
-            });
-            Ok((columns, data, result))
+            Ok((sim, columns, data))
         })
         .map_err(|e: mobman_scenario::ScenarioError| value_error(&e))?;
+    let result = interruptible(py, |cancel| {
+        sim.run_rows_cancellable(cancel, &mut |row| {
+            for (column, &v) in data.iter_mut().zip(row) {
+                column.push(v);
+            }
+        })
+    })?;
     if let Err(err) = &result
         && mobman_report::is_bad_input(err)
     {

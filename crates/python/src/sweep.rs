@@ -5,12 +5,14 @@ use std::sync::Mutex;
 use std::sync::atomic::AtomicUsize;
 
 use mobman_report::metric_names;
+use mobman_sim::Cancel;
 use mobman_sweep::{RunRow, Sweep};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 
 use crate::convert::{toml_to_py, value_error};
+use crate::interrupt::interruptible;
 
 /// Where a sweep comes from: a file, or TOML text whose `base` is relative to the current
 /// directory.
@@ -39,6 +41,8 @@ impl Source {
 /// current directory. Returns the rows, one dict per run in run order with results.csv's
 /// columns (the metrics None for a run that did not finish), or with `dataframe=True` a
 /// pandas DataFrame of them. A bad sweep file or run raises ValueError with the CLI's message.
+/// Ctrl-C stops the runs under way and skips the rest with KeyboardInterrupt, returning no
+/// rows.
 #[pyfunction]
 #[pyo3(signature = (path_or_toml, jobs=None, dataframe=false))]
 pub fn sweep<'py>(
@@ -56,7 +60,7 @@ pub fn sweep<'py>(
         Source::Text(text) => (Sweep::parse(Path::new(""), text), None),
     };
     let sweep = sweep.map_err(|e| value_error(&e))?;
-    let rows = py.detach(|| run_all(&sweep, jobs, file))?;
+    let rows = interruptible(py, |cancel| run_all(&sweep, jobs, file, cancel))??;
 
     let keys = sweep.keys();
     let header = mobman_sweep::header(&keys, &metric_names(sweep.joints()));
@@ -94,8 +98,14 @@ pub fn sweep<'py>(
     Ok(list.into_any())
 }
 
-/// Checks and runs every run in a pool of `jobs` threads; the rows in run order.
-fn run_all(sweep: &Sweep, jobs: Option<usize>, file: Option<&Path>) -> PyResult<Vec<RunRow>> {
+/// Checks and runs every run in a pool of `jobs` threads; the rows in run order (those that
+/// finished before `cancel` was set, if it was).
+fn run_all(
+    sweep: &Sweep,
+    jobs: Option<usize>,
+    file: Option<&Path>,
+    cancel: &Cancel,
+) -> PyResult<Vec<RunRow>> {
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(jobs) = jobs {
         pool = pool.num_threads(jobs);
@@ -113,7 +123,7 @@ fn run_all(sweep: &Sweep, jobs: Option<usize>, file: Option<&Path>) -> PyResult<
         })?;
     let rows = Mutex::new(Vec::with_capacity(all.len()));
     pool.install(|| {
-        sweep.run_each(&all, built, |row| {
+        sweep.run_each_cancellable(&all, built, cancel, |row| {
             rows.lock().unwrap_or_else(|p| p.into_inner()).push(row);
             Ok::<(), ()>(())
         })
