@@ -65,7 +65,8 @@ class RunResult:
         """The columns as a pandas DataFrame (needs pandas)."""
 
 def run(scenario: Scenario) -> RunResult:
-    """Runs the scenario as `mobman run` does, without files and without the GIL."""
+    """Runs the scenario as `mobman run` does, without files and without the GIL; Ctrl-C
+    stops it with KeyboardInterrupt."""
 
 def inspect(
     scenario: Scenario, q: Sequence[float], w: Sequence[float]
