@@ -181,11 +181,60 @@ fn keyed(doc: &DeTable<'_>, text: &str, e: &toml::de::Error) -> Error {
             format!("it must be {allowed}"),
         );
     }
+    if let (Some(t), [name]) = (table, path.as_slice()) {
+        if let Some(key) = culprit(doc, name, &message) {
+            let value = t.get(key.as_str()).and_then(|v| text.get(v.span()));
+            let value = value.map(str::to_string);
+            return schema(vec![name.clone(), key], value, message);
+        }
+    }
     let value = match found {
         Some((v, false)) if table.is_none() => text.get(v.span()).map(str::to_string),
         _ => None,
     };
     schema(path, value, message)
+}
+
+/// The key of the tagged table `name` whose value gives the error `message`. serde reads a
+/// tagged table whole before it looks at its keys, so toml can only point at the table, and
+/// serde's message names no key. Each key is read again alone, with the table's tags (a tag
+/// alone, with the default scenario's other tags), the rest of the scenario at its defaults:
+/// serde checks a key's value as it reads it, before it looks for missing keys, so a key that
+/// alone gives the same message is the one (of two keys with the same fault, the first).
+fn culprit(doc: &DeTable<'_>, name: &str, message: &str) -> Option<String> {
+    let tags: Vec<&str> = TAGS
+        .iter()
+        .filter(|(table, _, _)| *table == name)
+        .map(|(_, tag, _)| *tag)
+        .collect();
+    if tags.is_empty() {
+        return None;
+    }
+    // The document as written, its left-out tags filled in (as `parse` did).
+    let doc = Spanned::new(0..0, doc.clone());
+    let whole = toml::Table::deserialize(toml::de::Deserializer::from(doc)).ok()?;
+    let table = whole.get(name)?.as_table()?;
+    let defaults = toml::Table::try_from(Scenario::default()).ok()?;
+    let pick = |from: &toml::Table| -> toml::Table {
+        let tagged = from.iter().filter(|(k, _)| tags.contains(&k.as_str()));
+        tagged.map(|(k, v)| (k.clone(), v.clone())).collect()
+    };
+    let (written_tags, default_tags) = (pick(table), pick(defaults.get(name)?.as_table()?));
+    let is_tag = |k: &String| tags.contains(&k.as_str());
+    let keys = table
+        .keys()
+        .filter(|k| is_tag(k))
+        .chain(table.keys().filter(|k| !is_tag(k)));
+    keys.cloned().find(|key| {
+        let mut alone = if is_tag(key) {
+            default_tags.clone()
+        } else {
+            written_tags.clone()
+        };
+        alone.insert(key.clone(), table[key].clone());
+        let probe = toml::Table::from_iter([(name.to_string(), toml::Value::Table(alone))]);
+        matches!(Scenario::deserialize(probe), Err(e) if e.message() == message)
+    })
 }
 
 #[cfg(test)]
@@ -230,7 +279,10 @@ mod tests {
                 "`arm.mount.1` = \"a\" is not allowed",
             ),
             ("duration = true\n", "`duration` = true is not allowed"),
-            ("[controller]\nkd = \"a\"\n", "`controller`: invalid type"),
+            (
+                "[controller]\nkd = \"a\"\n",
+                "`controller.kd` = \"a\" is not allowed: invalid type: string \"a\", expected f64",
+            ),
             (
                 "durashun = 1.0\n",
                 "`durashun`: unknown key, expected one of `name`, `duration`",

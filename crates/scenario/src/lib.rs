@@ -302,3 +302,5 @@ impl WithRobot for FiveJoints {
 mod tests;
 #[cfg(test)]
 mod tests_adaptive;
+#[cfg(test)]
+mod tests_tagged;
