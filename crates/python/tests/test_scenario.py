@@ -76,9 +76,9 @@ def test_a_swept_kind_takes_its_own_defaults():
         ({"terrain.lateral_friction": float("nan")}, "terrain.lateral_friction"),
         ({"trajectory.kind": "ellipse"}, "trajectory.kind"),
         ({"platform.mass": "heavy"}, "platform.mass"),
-        # A key of a tagged kind with a wrong type is blamed on its table (the scenario
-        # schema's message, the same for a file).
-        ({"controller.kd": "stiff"}, "controller"),
+        # A key of a tagged kind with a wrong type is named itself, as in a file.
+        ({"controller.kd": "stiff"}, "controller.kd"),
+        ({"solver.rtol": [1e-6]}, "solver.rtol"),
         ({"arm.link_masses": [1.0, 2.0]}, "arm.link_masses"),
     ],
 )
@@ -115,6 +115,23 @@ def test_bad_files_raise_the_clis_message(cli, tmp_path, monkeypatch, text):
     with pytest.raises(ValueError) as error:
         mobman.Scenario.from_toml(text)
     assert str(error.value) == message.replace("in scenario file bad.toml: ", "")
+
+
+def test_a_wrong_type_in_a_tagged_table_raises_the_clis_message_naming_the_key(
+    cli, tmp_path, monkeypatch
+):
+    # serde reads [controller] whole (two tagged kinds in one table); the key is named all
+    # the same, with the file, the value and what is allowed.
+    (tmp_path / "bad.toml").write_text('[controller]\ndynamic = "factitious-force"\nkd = "stiff"\n')
+    message = cli_error(cli("run", "bad.toml", "--out", "res", "--no-plots"))
+    assert message == (
+        'in scenario file bad.toml: `controller.kd` = "stiff" is not allowed: '
+        'invalid type: string "stiff", expected f64'
+    )
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(ValueError) as error:
+        mobman.Scenario.load("bad.toml")
+    assert str(error.value) == message
 
 
 def test_a_missing_file_raises_the_clis_message(cli, tmp_path, monkeypatch):

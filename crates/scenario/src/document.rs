@@ -114,7 +114,8 @@ fn quoted<'m>(message: &'m str, prefix: &str) -> Option<(&'m str, &'m str)> {
 }
 
 /// toml's error, keyed. Inside a tagged table serde has buffered the keys and toml can only point
-/// at the table; there the key comes from serde's message, which names it.
+/// at the table; there the key comes from serde's message where it names it (unknown and
+/// missing keys, unknown kinds), and from [`culprit`] where it does not (a wrong value).
 fn keyed(doc: &DeTable<'_>, text: &str, e: &toml::de::Error) -> Error {
     let message = e.message().to_string();
     let mut path = Vec::new();
@@ -221,20 +222,21 @@ fn culprit(doc: &DeTable<'_>, name: &str, message: &str) -> Option<String> {
     };
     let (written_tags, default_tags) = (pick(table), pick(defaults.get(name)?.as_table()?));
     let is_tag = |k: &String| tags.contains(&k.as_str());
-    let keys = table
+    let mut keys = table
         .keys()
         .filter(|k| is_tag(k))
         .chain(table.keys().filter(|k| !is_tag(k)));
-    keys.cloned().find(|key| {
+    keys.find(|key| {
         let mut alone = if is_tag(key) {
             default_tags.clone()
         } else {
             written_tags.clone()
         };
-        alone.insert(key.clone(), table[key].clone());
+        alone.insert((*key).clone(), table[*key].clone());
         let probe = toml::Table::from_iter([(name.to_string(), toml::Value::Table(alone))]);
         matches!(Scenario::deserialize(probe), Err(e) if e.message() == message)
     })
+    .cloned()
 }
 
 #[cfg(test)]

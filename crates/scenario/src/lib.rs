@@ -14,6 +14,7 @@
 //! ```text
 //! in scenario file my.toml: `trajectory.kind` = "ellipse" is not allowed: it must be one of `circle`, `square`, `line`
 //! in scenario file my.toml: `trajectory.side`: unknown key for kind = "circle", expected `radius` or `rate`
+//! in scenario file my.toml: `controller.kd` = "high" is not allowed: invalid type: string "high", expected f64
 //! in scenario file my.toml: `platform.mass` = -42 is not allowed: it must be a finite number > 0
 //! ```
 //!

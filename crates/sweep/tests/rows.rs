@@ -89,6 +89,22 @@ fn errors_chain_their_context_first() {
             path.display()
         )
     );
+    // A swept value of the wrong type inside a tagged table is named by its key.
+    let sweep = Sweep::parse(
+        &d,
+        "base = \"base.toml\"\n[grid]\n\"controller.kd\" = [\"x\"]\n",
+    );
+    let e = sweep
+        .unwrap()
+        .check(&[0], false, &Default::default())
+        .err()
+        .unwrap();
+    assert_eq!(e.key(), Some("controller.kd"));
+    assert_eq!(
+        e.chain(),
+        "run 0 (controller.kd = \"x\"): `controller.kd` = \"x\" is not allowed: invalid type: \
+         string \"x\", expected f64"
+    );
     let e = Sweep::parse(Path::new("/nonexistent"), "base = \"b.toml\"\n").unwrap_err();
     assert!(
         e.chain()
