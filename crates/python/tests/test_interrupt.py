@@ -5,6 +5,7 @@ once it is inside the run, as Ctrl-C sends it to the foreground process.
 """
 
 import os
+import select
 import signal
 import subprocess
 import sys
@@ -54,6 +55,9 @@ def interrupted(tmp_path, setup, call):
         text=True,
     )
     try:
+        # The import may be slow on a loaded machine, but not a minute.
+        ready, _, _ = select.select([child.stdout], [], [], 60)
+        assert ready, "the child did not start its call within 60 s"
         assert child.stdout.readline().strip() == "READY", child.stderr.read()
         time.sleep(INSIDE_S)
         sent = time.monotonic()
