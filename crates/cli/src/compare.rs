@@ -160,7 +160,8 @@ pub fn run(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
     }
 
     let from = signals.iter().map(|s| settled(&s.t)).max().unwrap_or(0);
-    let panel = |label: &'static str, pick: fn(&Signals) -> &Vec<f64>| {
+    // One legend, beside the top panel: the panels share their runs.
+    let panel = |label: &'static str, pick: fn(&Signals) -> &Vec<f64>, legend: bool| {
         let all: Vec<&[f64]> = signals.iter().map(|s| pick(s).as_slice()).collect();
         let (range, _) = range_from(from, &all);
         Panel {
@@ -168,7 +169,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
             series: names
                 .iter()
                 .zip(&signals)
-                .map(|(n, s)| line(n, &s.t, pick(s), false))
+                .map(|(n, s)| line(if legend { n } else { "" }, &s.t, pick(s), false))
                 .collect(),
             y_range: Some(range),
         }
@@ -180,9 +181,9 @@ pub fn run(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
             title: &format!("torques (scaled after the first 1 %): {title}"),
             x_label: "t [s]",
             panels: vec![
-                panel("u1 [N·m]", |s| &s.u1),
-                panel("u2 [N·m]", |s| &s.u2),
-                panel("|τ| [N·m]", |s| &s.tau),
+                panel("u1 [N·m]", |s| &s.u1, true),
+                panel("u2 [N·m]", |s| &s.u2, false),
+                panel("|τ| [N·m]", |s| &s.tau, false),
             ],
         },
     )?;

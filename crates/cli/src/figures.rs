@@ -178,8 +178,8 @@ pub fn write_all(dir: &Path, name: &str, rows: &Rows) -> anyhow::Result<()> {
             panels: (0..joints)
                 .map(|i| Panel {
                     y_label: &angle_labels[i],
-                    // One legend, in the last panel: a legend in every panel hides data.
-                    series: if i + 1 == joints {
+                    // One legend, beside the top panel: the panels share their series.
+                    series: if i == 0 {
                         vec![solid("q", &t, &q[i]), dashed("reference", &t, &q_ref[i])]
                     } else {
                         vec![solid("", &t, &q[i]), dashed("", &t, &q_ref[i])]

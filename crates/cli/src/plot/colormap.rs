@@ -46,7 +46,7 @@ impl Figure for Heatmap<'_> {
 
         let (main, bar) = area.split_horizontally(area.dim_in_pixel().0.saturating_sub(COLORBAR_W));
         let y_area = y_label_area(&main, &[&axes.y], Y_TICKS)?;
-        let mut chart = build_axes(&main, &axes, y_area, Y_TICKS)?;
+        let mut chart = build_axes(&main, &axes, y_area, 0, Y_TICKS)?;
         let cells = self
             .values
             .iter()
@@ -62,7 +62,7 @@ impl Figure for Heatmap<'_> {
             let upper = axes.point((x_edges[ix + 1], y_edges[iy + 1]));
             Rectangle::new([lower, upper], color.filled())
         }))?;
-        finish(&mut chart, &axes, &[], &[])?;
+        finish(&main, &mut chart, &axes, &[])?;
         let any_failed = self.values.iter().flatten().any(|v| !usable(*v));
         colorbar(&bar, &Axis::new(self.colorbar_label, c), any_failed)
     }

@@ -12,7 +12,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::axis::{
     Axes, Axis, TickFormat, equal_scale, exponent_of, finite_runs, padded_range, usable,
 };
-use super::legend::{finish, legend_labels};
+use super::legend::{Entry, Mark, entries, finish, legend_width, right_margin};
 use super::save::{Backend, FONT, Figure};
 use super::{LineChart, Panel, Panels, Scatter, Series};
 
@@ -21,10 +21,8 @@ pub(super) const AXIS_PX: u32 = 20;
 pub(super) const TICK_PX: u32 = 16;
 pub(super) const LEGEND_PX: u32 = 16;
 pub(super) const MARGIN: u32 = 12;
-/// Room for the last x tick label, which is centred on the right edge of the plot.
-const MARGIN_RIGHT: u32 = 30;
 pub(super) const X_LABEL_AREA: u32 = 60;
-const LINE_WIDTH: u32 = 2;
+pub(super) const LINE_WIDTH: u32 = 2;
 /// The shortest step of a drawn line, in pixels: the line's width.
 const MIN_STEP_PX: f64 = LINE_WIDTH as f64;
 /// At most this many x tick labels.
@@ -34,7 +32,7 @@ pub(super) const Y_TICKS: usize = 8;
 const PANEL_Y_TICKS: usize = 4;
 const GRID: RGBColor = RGBColor(220, 220, 220);
 /// matplotlib's tab10.
-const PALETTE: [RGBColor; 10] = [
+pub(super) const PALETTE: [RGBColor; 10] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
     RGBColor(44, 160, 44),
@@ -83,13 +81,17 @@ impl Figure for LineChart<'_> {
             .collect();
         let x = padded_range(paths.iter().flatten().flatten().map(|p| p.0));
         let y = padded_range(paths.iter().flatten().flatten().map(|p| p.1));
+        let legend = entries(&self.series);
+        let legend_w = legend_width(&area, &legend)?;
         let (x, y) = if self.log_y {
             (Axis::new(self.x_label, x), Axis::log(self.y_label, y))
         } else if self.equal_aspect {
             // Tick labels of the unwidened y range estimate the width of the plot.
             let y_area = y_label_area(&area, &[&Axis::new("", y.clone())], Y_TICKS)?;
             let (w, h) = area.dim_in_pixel();
-            let plot_w = w.saturating_sub(MARGIN + MARGIN_RIGHT + y_area).max(1);
+            let plot_w = w
+                .saturating_sub(MARGIN + right_margin(legend_w) + y_area)
+                .max(1);
             let plot_h = h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(1);
             let (x, y) = equal_scale(x, y, (plot_w, plot_h));
             let exponent = exponent_of(&x).max(exponent_of(&y));
@@ -107,14 +109,9 @@ impl Figure for LineChart<'_> {
         };
         axes.rescale(paths.iter_mut().flatten().flatten());
         let y_area = y_label_area(&area, &[&axes.y], Y_TICKS)?;
-        let mut chart = build_axes(&area, &axes, y_area, Y_TICKS)?;
+        let mut chart = build_axes(&area, &axes, y_area, legend_w, Y_TICKS)?;
         draw_series(&mut chart, &self.series, &paths)?;
-        finish(
-            &mut chart,
-            &axes,
-            &legend_labels(&self.series),
-            &paths.concat(),
-        )
+        finish(&area, &mut chart, &axes, &legend)
     }
 }
 
@@ -172,21 +169,19 @@ impl Figure for Panels<'_> {
         // One width for all y label areas keeps the panels aligned.
         let ys: Vec<&Axis> = all_axes.iter().map(|a| &a.y).collect();
         let y_area = y_label_area(&area, &ys, PANEL_Y_TICKS)?;
+        let legends: Vec<Vec<Entry>> = panels.iter().map(|p| entries(&p.series)).collect();
+        let legend_w = legend_width(&area, &legends.concat())?;
 
         // Equal plot heights: the bottom panel also holds the shared x axis labels.
         let n = panels.len() as u32;
         let panel_h = area.dim_in_pixel().1.saturating_sub(X_LABEL_AREA) / n;
         let breaks: Vec<u32> = (1..n).map(|k| k * panel_h).collect();
         let areas = area.split_by_breakpoints([] as [u32; 0], &breaks);
-        for (((panel, sub), axes), runs) in panels.iter().zip(&areas).zip(&all_axes).zip(&paths) {
-            let mut chart = build_axes(sub, axes, y_area, PANEL_Y_TICKS)?;
+        let drawn = panels.iter().zip(&areas).zip(&all_axes).zip(&paths);
+        for ((((panel, sub), axes), runs), legend) in drawn.zip(&legends) {
+            let mut chart = build_axes(sub, axes, y_area, legend_w, PANEL_Y_TICKS)?;
             draw_series(&mut chart, &panel.series, runs)?;
-            finish(
-                &mut chart,
-                axes,
-                &legend_labels(&panel.series),
-                &runs.concat(),
-            )?;
+            finish(sub, &mut chart, axes, legend)?;
         }
         Ok(())
     }
@@ -218,53 +213,63 @@ impl Figure for Scatter<'_> {
             x_ticks: true,
         };
         axes.rescale(ok.iter_mut().chain(&mut failed));
-        let y_area = y_label_area(&area, &[&axes.y], Y_TICKS)?;
-        let mut chart = build_axes(&area, &axes, y_area, Y_TICKS)?;
 
         // A legend only when there is something to tell apart: the groups (when there are
         // several, up to the palette's size) and the failed runs.
-        let mut legend = Vec::new();
         let n_groups = groups.iter().max().map_or(0, |g| g + 1);
         let named = n_groups > 1 && n_groups <= DOT_COLOURS.len();
-        for g in 0..n_groups {
-            let colour = PALETTE[DOT_COLOURS[g % DOT_COLOURS.len()]].filled();
-            let mine = ok.iter().zip(&groups).filter(|(_, k)| **k == g);
-            let dots = chart.draw_series(mine.map(|(&p, _)| Circle::new(p, 4, colour)))?;
-            let label = if named {
-                self.group_labels.get(g).map(String::as_str)
-            } else if !failed.is_empty() && g == 0 {
-                Some("succeeded")
-            } else {
-                None
-            };
-            if let Some(label) = label {
-                dots.label(label).legend(move |c| Circle::new(c, 4, colour));
-                legend.push(label);
-            }
-        }
-        let red = PALETTE[3].stroke_width(LINE_WIDTH);
-        let crosses = chart.draw_series(failed.iter().map(|&p| Cross::new(p, 6, red)))?;
+        let colour = |g: usize| PALETTE[DOT_COLOURS[g % DOT_COLOURS.len()]];
+        let mut legend: Vec<Entry> = (0..n_groups)
+            .filter_map(|g| {
+                let label = if named {
+                    self.group_labels.get(g).map(String::as_str)
+                } else if !failed.is_empty() && g == 0 {
+                    Some("succeeded")
+                } else {
+                    None
+                };
+                label.map(|label| Entry {
+                    label,
+                    mark: Mark::Dot,
+                    colour: colour(g),
+                })
+            })
+            .collect();
+        let red = PALETTE[3];
         if !failed.is_empty() {
-            crosses
-                .label("failed")
-                .legend(move |c| Cross::new(c, 6, red));
-            legend.push("failed");
+            legend.push(Entry {
+                label: "failed",
+                mark: Mark::Cross,
+                colour: red,
+            });
         }
-        let singles: Vec<_> = ok.iter().chain(&failed).map(|&p| vec![p]).collect();
-        finish(&mut chart, &axes, &legend, &singles)
+        let legend_w = legend_width(&area, &legend)?;
+        let y_area = y_label_area(&area, &[&axes.y], Y_TICKS)?;
+        let mut chart = build_axes(&area, &axes, y_area, legend_w, Y_TICKS)?;
+        for g in 0..n_groups {
+            let mine = ok.iter().zip(&groups).filter(|(_, k)| **k == g);
+            let dot = colour(g).filled();
+            chart.draw_series(mine.map(|(&p, _)| Circle::new(p, 4, dot)))?;
+        }
+        let cross = red.stroke_width(LINE_WIDTH);
+        chart.draw_series(failed.iter().map(|&p| Cross::new(p, 6, cross)))?;
+        finish(&area, &mut chart, &axes, &legend)
     }
 }
 
+/// The axes, grid and tick labels of a plot in `area`, with a column `legend_w` wide (0: none)
+/// left free on its right for the legend.
 pub(super) fn build_axes<'a, DB: Backend>(
     area: &'a DrawingArea<DB, Shift>,
     axes: &Axes,
     y_label_area: u32,
+    legend_w: u32,
     y_ticks: usize,
 ) -> Result<Chart<'a, DB>> {
     let x_area = if axes.x_ticks { X_LABEL_AREA } else { 0 };
     let mut chart = ChartBuilder::on(area)
         .margin(MARGIN)
-        .margin_right(MARGIN_RIGHT)
+        .margin_right(right_margin(legend_w))
         .x_label_area_size(x_area)
         .y_label_area_size(y_label_area)
         .build_cartesian_2d(axes.x.range.clone(), axes.y.range.clone())?;
@@ -318,12 +323,7 @@ fn draw_series<'a, DB: Backend + 'a>(
         let lines = runs.iter().filter(|r| r.len() > 1);
         if s.dashed {
             let dashes = lines.map(|r| DashedPathElement::new(r.iter().copied(), 10, 6, style));
-            let anno = chart.draw_series(dashes)?;
-            if !s.label.is_empty() {
-                anno.label(s.label).legend(move |(x, y)| {
-                    DashedPathElement::new([(x, y), (x + 24, y)], 10, 6, style)
-                });
-            }
+            chart.draw_series(dashes)?;
         } else {
             // plotters miters thick bitmap lines; at a near-reversal (a one-sample spike) the
             // miter point flies off across the image, so such paths are cut at the spike.
@@ -342,11 +342,7 @@ fn draw_series<'a, DB: Backend + 'a>(
                 let thin = color.stroke_width(1);
                 chart.draw_series(pieces.iter().map(|r| PathElement::new(r.clone(), thin)))?;
             }
-            let anno = chart.draw_series(pieces.into_iter().map(|r| PathElement::new(r, style)))?;
-            if !s.label.is_empty() {
-                anno.label(s.label)
-                    .legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], style));
-            }
+            chart.draw_series(pieces.into_iter().map(|r| PathElement::new(r, style)))?;
         }
         let singles = runs.iter().filter(|r| r.len() == 1);
         chart.draw_series(singles.map(|r| Circle::new(r[0], 3, color.filled())))?;

@@ -2,8 +2,8 @@
 //!
 //! Every function writes `<stem>.png` (1000 × 700 px) and a matching `<stem>.svg` into a
 //! directory, both atomically. The look follows MATLAB's defaults: a boxed white plot with a
-//! light grid, tick labels and axis labels outside, a legend in whichever corner hides the least
-//! data, and a fixed ten-colour palette (matplotlib's tab10). Non-finite values are skipped (a
+//! light grid, tick labels and axis labels outside, a legend right of the plot (so it hides no
+//! data), and a fixed ten-colour palette (matplotlib's tab10). Non-finite values are skipped (a
 //! line breaks there); empty or constant data still gives a readable, if empty, figure.
 //!
 //! Text uses DejaVu Sans, embedded in the binary (`assets/`), so no system fonts are needed.

@@ -228,6 +228,11 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
         let grid_axes = &axes[..grid];
         let mut grid_points: Vec<Vec<u64>> = Vec::new();
         let mut labels: Vec<String> = Vec::new();
+        // The legend names the grid keys that tell the grid points apart, not those of one value.
+        let varying: Vec<bool> = grid_axes
+            .iter()
+            .map(|a| levels(a.values.iter().copied()).len() > 1)
+            .collect();
         let group: Vec<usize> = (0..metric.len())
             .map(|r| {
                 let point: Vec<u64> = grid_axes.iter().map(|a| a.values[r].to_bits()).collect();
@@ -239,7 +244,9 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
                         let text: Vec<String> = grid_axes
                             .iter()
                             .zip(&keys)
-                            .map(|(a, k)| {
+                            .zip(&varying)
+                            .filter(|(_, varies)| **varies)
+                            .map(|((a, k), _)| {
                                 let v = a.values[r];
                                 let v = if a.log.is_some() { 10f64.powf(v) } else { v };
                                 format!("{k} = {v}")
