@@ -181,7 +181,8 @@ impl Figure for Panels<'_> {
         for ((((panel, sub), axes), runs), legend) in drawn.zip(&legends) {
             let mut chart = build_axes(sub, axes, y_area, legend_w, PANEL_Y_TICKS)?;
             draw_series(&mut chart, &panel.series, runs)?;
-            finish(sub, &mut chart, axes, legend)?;
+            // On the whole figure: a legend taller than its panel goes on down the column.
+            finish(&area, &mut chart, axes, legend)?;
         }
         Ok(())
     }

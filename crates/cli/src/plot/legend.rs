@@ -338,6 +338,38 @@ mod tests {
         plot::panels(d, "panels", &panels).unwrap();
         assert_legends_hide_nothing(d, "panels", 2);
 
+        // A legend taller than its panel, as `mobman compare` of many runs draws.
+        let runs: Vec<String> = (1..=12).map(|i| format!("run {i}")).collect();
+        let many: Vec<Series> = runs
+            .iter()
+            .map(|label| Series {
+                label,
+                x: &x,
+                y: &y,
+                dashed: false,
+            })
+            .collect();
+        let unlabelled = || Series {
+            label: "",
+            x: &x,
+            y: &y,
+            dashed: false,
+        };
+        let tall = Panels {
+            title: "tall",
+            x_label: "t",
+            panels: [many, vec![unlabelled()], vec![unlabelled()]]
+                .into_iter()
+                .map(|series| Panel {
+                    y_label: "y",
+                    series,
+                    y_range: None,
+                })
+                .collect(),
+        };
+        plot::panels(d, "tall", &tall).unwrap();
+        assert_legends_hide_nothing(d, "tall", 1);
+
         let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0), (0.5, 0.5)];
         // As a sweep names its grid points.
         let labels = ["k = 1", "k = 2", "k = 3"]
