@@ -1,7 +1,7 @@
 //! Cost of the model terms at one state of the paper's robot.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use mobman_dynamics::Robot5R;
+use mobman_dynamics::{FullModel, Robot5R};
 use nalgebra::SVector;
 use rex_model::Heading;
 use std::hint::black_box;
@@ -16,6 +16,19 @@ fn model(c: &mut Criterion) {
     c.bench_function("full_model (M, C, D, F at one state)", |b| {
         b.iter(|| robot.full(black_box(&generalized), black_box(dq.as_slice())))
     });
+    let mut full = FullModel::zeros(10);
+    c.bench_function(
+        "full_model_into (the same, into terms allocated once)",
+        |b| {
+            b.iter(|| {
+                robot.full_into(
+                    black_box(&generalized),
+                    black_box(dq.as_slice()),
+                    black_box(&mut full),
+                )
+            })
+        },
+    );
     c.bench_function("full_model_arm_only (generated M, C, D)", |b| {
         b.iter(|| {
             robot

@@ -38,6 +38,19 @@ pub struct FullModel {
     pub f: DVector<f64>,
 }
 
+impl FullModel {
+    /// Zero terms for `coordinates` generalized coordinates (`5 + N`), to be filled by
+    /// [`Robot::full_into`].
+    pub fn zeros(coordinates: usize) -> Self {
+        Self {
+            m: DMatrix::zeros(coordinates, coordinates),
+            c: DMatrix::zeros(coordinates, coordinates),
+            d: DVector::zeros(coordinates),
+            f: DVector::zeros(coordinates),
+        }
+    }
+}
+
 impl Default for Robot<5, 8> {
     /// The paper's robot: Table 1 platform, the spec's 5R arm and terrain.
     fn default() -> Self {
@@ -136,36 +149,56 @@ impl<const N: usize, const W: usize> Robot<N, W> {
     }
 
     /// M, C, D and F in the generalized coordinates `(x, y, θ, φ1, φ2, q1..qN)` at `(q, q̇)`,
-    /// slices of `5 + N` entries.
+    /// slices of `5 + N` entries. Allocates the terms; [`Self::full_into`] reuses them.
     pub fn full(&self, q: &[f64], dq: &[f64]) -> FullModel {
+        let mut full = FullModel::zeros(N + 5);
+        self.full_into(q, dq, &mut full);
+        full
+    }
+
+    /// [`Self::full`] written into `full` (made by `FullModel::zeros(5 + N)`), so that a caller
+    /// evaluating many states allocates once, as with Pinocchio's `Data`.
+    ///
+    /// # Panics
+    /// If `full` is not sized for `5 + N` coordinates.
+    pub fn full_into(&self, q: &[f64], dq: &[f64], full: &mut FullModel) {
+        let n = N + 5;
+        assert!(
+            full.m.shape() == (n, n) && full.c.shape() == (n, n),
+            "FullModel sized for {} coordinates, the robot has {n}",
+            full.m.nrows()
+        );
         let (body_q, body_dq) = (Self::body(q), Self::body(dq));
         let heading = Heading::new(q[2]);
         let arm = self
             .arm
             .dynamics(self.terrain.gravity(), heading, &body_q, &body_dq);
         let f_pose = self.resistance(&body_q, heading, &body_dq);
-        // Body index → generalized index: the wheels sit at 3 and 4.
-        let at = |i: usize| if i < 3 { i } else { i + 2 };
-        let n = N + 5;
-        let mut full = FullModel {
-            m: DMatrix::zeros(n, n),
-            c: DMatrix::zeros(n, n),
-            d: DVector::zeros(n),
-            f: DVector::zeros(n),
+        // A body column's entries in a generalized column: the wheels sit at 3 and 4, whose rows
+        // and columns are zero but for the wheels' inertia. Filled and copied as slices (both
+        // column-major): nalgebra's `fill` and indexing on a `DMatrix` go through its strided
+        // iterator and bounds checks (2.6 k of this function's 5.9 k instructions, now 0.2 k).
+        let place = |to: &mut [f64], from: &[f64]| {
+            to[..3].copy_from_slice(&from[..3]);
+            to[3..5].fill(0.0);
+            to[5..].copy_from_slice(&from[3..]);
         };
-        for i in 0..W {
-            for j in 0..W {
-                full.m[(at(i), at(j))] = arm.m[(i, j)];
-                full.c[(at(i), at(j))] = arm.c[(i, j)];
+        for (to, from) in [(&mut full.m, &arm.m), (&mut full.c, &arm.c)] {
+            let to = to.as_mut_slice();
+            to[3 * n..5 * n].fill(0.0);
+            for (j, from) in from.as_slice().chunks_exact(W).enumerate() {
+                let at = if j < 3 { j } else { j + 2 };
+                place(&mut to[at * n..][..n], from);
             }
-            full.d[at(i)] = arm.d[i];
         }
+        place(full.d.as_mut_slice(), arm.d.as_slice());
         let m_p = self.platform.mass_matrix();
         for i in 0..5 {
             full.m[(i, i)] += m_p[(i, i)];
         }
-        full.f.rows_mut(0, 3).copy_from(&f_pose);
-        full
+        let f = full.f.as_mut_slice();
+        f.fill(0.0);
+        f[..3].copy_from_slice(f_pose.as_slice());
     }
 
     /// Total mechanical energy `½ q̇ᵀ M q̇ + V(q)` at body coordinates `q` and reduced

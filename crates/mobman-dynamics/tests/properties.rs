@@ -5,7 +5,7 @@ mod common;
 use std::sync::Arc;
 
 use common::{Vector8, generalized};
-use mobman_dynamics::Robot5R;
+use mobman_dynamics::{FullModel, Robot5R};
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 use rex_model::{FactitiousColumns, PaperColumns, Platform, PlatformParams, Vector5};
@@ -120,6 +120,21 @@ proptest! {
                 prop_assert_eq!(full.c[(k, wheel)], 0.0);
             }
         }
+    }
+
+    /// `full_into` leaves nothing of an earlier state in the terms it reuses: filled at another
+    /// state first (a dirty buffer, NaN in every entry), it equals `full` exactly.
+    #[test]
+    fn full_into_a_reused_model_equals_full(robot in common::robot(), (q, wheels, w) in common::state()) {
+        let dq = velocity(&robot, &q, &w);
+        let mut reused = FullModel::zeros(10);
+        for term in [&mut reused.m, &mut reused.c] {
+            term.fill(f64::NAN);
+        }
+        reused.d.fill(f64::NAN);
+        reused.f.fill(f64::NAN);
+        robot.full_into(&generalized(&q, wheels), dq.as_slice(), &mut reused);
+        prop_assert_eq!(reused, robot.full(&generalized(&q, wheels), dq.as_slice()));
     }
 
     /// The reduced terms against dense products with `T = blockdiag(G, I5)` and `Ṫ`.
