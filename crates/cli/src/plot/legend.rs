@@ -22,7 +22,7 @@ const GAP: u32 = 10;
 const SAMPLE_W: u32 = 30;
 const SAMPLE_LEN: i32 = 24;
 const PADDING: u32 = 10;
-/// From one entry to the next, 1.25 font sizes.
+/// From one line of text to the next, 1.25 font sizes (plotters' spacing).
 const LINE_H: u32 = LEGEND_PX * 5 / 4;
 
 /// How a legend entry shows its series.
@@ -34,7 +34,7 @@ pub(super) enum Mark {
     Cross,
 }
 
-/// One line of a legend.
+/// One entry of a legend: a sample of its series and the label.
 #[derive(Clone, Copy)]
 pub(super) struct Entry<'a> {
     pub(super) label: &'a str,
