@@ -77,6 +77,18 @@ fn names(runs: &[(PathBuf, RunDir)]) -> Vec<String> {
         .collect()
 }
 
+/// A figure's title: what it shows and the runs' names joined by "vs" while that fits the
+/// line (80 characters; a title character is ~11 px of the 1000 px figure), else the number of
+/// runs, which the legend names.
+fn title(what: &str, names: &[String]) -> String {
+    let joined = format!("{what}: {}", names.join(" vs "));
+    if joined.chars().count() <= 80 {
+        joined
+    } else {
+        format!("{what}: {} runs", names.len())
+    }
+}
+
 /// Runs `mobman compare`: reads every run directory in `dirs`, writes the overlays into `out`.
 pub fn run(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
     if dirs.len() < 2 {
@@ -93,7 +105,6 @@ pub fn run(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
     let signals: Vec<Signals> = runs.iter().map(|(_, r)| Signals::of(&r.rows)).collect();
     std::fs::create_dir_all(out)
         .with_context(|| format!("cannot create output directory {}", out.display()))?;
-    let title = names.join(" vs ");
 
     // The desired paths once each: runs of one trajectory share theirs.
     let mut series: Vec<Series> = Vec::new();
@@ -118,7 +129,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
         out,
         "compare_path",
         &LineChart {
-            title: &format!("platform paths: {title}"),
+            title: &title("platform paths", &names),
             x_label: "x [m]",
             y_label: "y [m]",
             series,
@@ -145,7 +156,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
             out,
             stem,
             &LineChart {
-                title: &format!("{what}: {title}"),
+                title: &title(what, &names),
                 x_label: "t [s]",
                 y_label: unit,
                 series: names
@@ -178,7 +189,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
         out,
         "compare_torques",
         &Panels {
-            title: &format!("torques (scaled after the first 1 %): {title}"),
+            title: &title("torques (scaled after the first 1 %)", &names),
             x_label: "t [s]",
             panels: vec![
                 panel("u1 [N·m]", |s| &s.u1, true),
@@ -191,4 +202,20 @@ pub fn run(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
         say!("compared {} runs; figures in {}", runs.len(), out.display());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::title;
+
+    #[test]
+    fn a_title_names_the_runs_while_they_fit_on_its_line() {
+        let two = ["paper-circle".to_string(), "rival-circle".to_string()];
+        assert_eq!(
+            title("platform paths", &two),
+            "platform paths: paper-circle vs rival-circle"
+        );
+        let eight: Vec<String> = (0..8).map(|k| format!("terrain-mismatch-{k}")).collect();
+        assert_eq!(title("platform paths", &eight), "platform paths: 8 runs");
+    }
 }
