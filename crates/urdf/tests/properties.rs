@@ -45,29 +45,40 @@ fn mass_matrix<const N: usize, const W: usize>(
     terms(a, q, &SVector::zeros()).m
 }
 
+/// `Err(message)` unless `condition`: the checks report, so that a test can show they fail.
+macro_rules! ensure {
+    ($condition:expr, $($message:tt)+) => {
+        if !$condition {
+            return Err(format!($($message)+));
+        }
+    };
+}
+
 /// M symmetric positive definite, `Ṁ = C + Cᵀ` (so `Ṁ − 2C` is skew), `C q̇` the Lagrangian's
 /// velocity terms, C from symmetric Christoffel symbols, `D = ∇V`; M and V differentiated
-/// numerically.
+/// numerically. `coriolis` maps the model's C before the checks.
 fn check_structure<const N: usize, const W: usize>(
     a: &UrdfArm<N, W>,
+    coriolis: Coriolis<W>,
     q: SVector<f64, W>,
     dq: SVector<f64, W>,
     other: SVector<f64, W>,
-) {
+) -> Result<(), String> {
     let t = terms(a, &q, &dq);
+    let c = coriolis(t.c);
     let scale = 1.0 + t.m.amax();
-    assert!(
+    ensure!(
         (t.m - t.m.transpose()).amax() <= 1e-14 * scale,
         "M not symmetric"
     );
     // Cholesky succeeds exactly for a symmetric positive definite matrix.
-    assert!(t.m.cholesky().is_some(), "M not positive definite: {}", t.m);
+    ensure!(t.m.cholesky().is_some(), "M not positive definite: {}", t.m);
 
     let h = 1e-6;
     let m_dot = (mass_matrix(a, &(q + h * dq)) - mass_matrix(a, &(q - h * dq))) / (2.0 * h);
-    let skew = m_dot - t.c - t.c.transpose();
+    let skew = m_dot - c - c.transpose();
     let tol = 1e-6 * scale * (1.0 + dq.amax()).powi(2);
-    assert!(skew.amax() < tol, "Ṁ − C − Cᵀ = {:e}", skew.amax());
+    ensure!(skew.amax() < tol, "Ṁ − C − Cᵀ = {:e}", skew.amax());
 
     // Lagrange: C q̇ = Ṁ q̇ − ½ ∂(q̇ᵀ M q̇)/∂q.
     let mut grad = SVector::<f64, W>::zeros();
@@ -78,14 +89,14 @@ fn check_structure<const N: usize, const W: usize>(
         grad[k] = (dq.dot(&(mp * dq)) - dq.dot(&(mm * dq))) / (4.0 * h);
         grad_v[k] = (a.potential_energy(G, &(q + e)) - a.potential_energy(G, &(q - e))) / (2.0 * h);
     }
-    let lagrange = m_dot * dq - grad - t.c * dq;
-    assert!(
+    let lagrange = m_dot * dq - grad - c * dq;
+    ensure!(
         lagrange.amax() < tol,
         "C q̇ off the Lagrangian by {:e}",
         lagrange.amax()
     );
     let gravity = grad_v - t.d;
-    assert!(
+    ensure!(
         gravity.amax() < 1e-6 * (1.0 + t.d.amax()),
         "D off ∇V by {:e}",
         gravity.amax()
@@ -93,49 +104,134 @@ fn check_structure<const N: usize, const W: usize>(
 
     // Christoffel symbols of the first kind are symmetric in their last two indices:
     // C(q, x) y = C(q, y) x.
-    let c_other = terms(a, &q, &other).c;
-    let sym = t.c * other - c_other * dq;
-    assert!(sym.amax() < 1e-11 * scale * (1.0 + dq.amax() + other.amax()).powi(2));
+    let c_other = coriolis(terms(a, &q, &other).c);
+    let sym = c * other - c_other * dq;
+    ensure!(
+        sym.amax() < 1e-11 * scale * (1.0 + dq.amax() + other.amax()).powi(2),
+        "C(q, x) y − C(q, y) x = {:e}",
+        sym.amax()
+    );
+    Ok(())
 }
 
-/// Free motion (no torque) keeps `T + V`: RK4 for 0.2 s in steps of 1e-4 s.
-fn check_energy<const N: usize, const W: usize>(
+/// A map applied to the model's C before it is used: the identity for the model, a deliberate
+/// error in the tests that show the energy check can fail.
+type Coriolis<const W: usize> = fn(SMatrix<f64, W, W>) -> SMatrix<f64, W, W>;
+
+/// The free motion's length (s) and RK4's coarsest step count over it; the energy is compared
+/// at `SAMPLES` times common to every step size.
+const DURATION: f64 = 0.2;
+const COARSE_STEPS: usize = 500;
+const SAMPLES: usize = 100;
+
+/// The worst energy error `max |E(t) − E(0)|` over the samples of a free motion (no torque)
+/// integrated by RK4 in `steps` steps, and the size of the energies summed (`T + |V|`, at
+/// its largest), against which round-off is measured.
+fn energy_drift<const N: usize, const W: usize>(
     a: &UrdfArm<N, W>,
-    q: SVector<f64, W>,
-    dq: SVector<f64, W>,
-) {
+    coriolis: Coriolis<W>,
+    (q, dq): (SVector<f64, W>, SVector<f64, W>),
+    steps: usize,
+) -> (f64, f64) {
     let energy = |q: &SVector<f64, W>, dq: &SVector<f64, W>| {
-        0.5 * dq.dot(&(mass_matrix(a, q) * dq)) + a.potential_energy(G, q)
+        (
+            0.5 * dq.dot(&(mass_matrix(a, q) * dq)),
+            a.potential_energy(G, q),
+        )
     };
+    // None where Cholesky fails: M is positive definite along any motion that did not blow up.
     let accel = |q: &SVector<f64, W>, dq: &SVector<f64, W>| {
         let t = terms(a, q, dq);
-        t.m.cholesky()
-            .expect("M is positive definite")
-            .solve(&(-(t.c * dq) - t.d))
+        Some(t.m.cholesky()?.solve(&(-(coriolis(t.c) * dq) - t.d)))
     };
-    let (mut q, mut dq) = (q, dq);
-    let e0 = energy(&q, &dq);
-    let step = 1e-4;
-    for _ in 0..2000 {
-        let (k1q, k1v) = (dq, accel(&q, &dq));
+    let step = DURATION / steps as f64;
+    let rk4 = |q: SVector<f64, W>, dq: SVector<f64, W>| {
+        let (k1q, k1v) = (dq, accel(&q, &dq)?);
         let (k2q, k2v) = (
             dq + 0.5 * step * k1v,
-            accel(&(q + 0.5 * step * k1q), &(dq + 0.5 * step * k1v)),
+            accel(&(q + 0.5 * step * k1q), &(dq + 0.5 * step * k1v))?,
         );
         let (k3q, k3v) = (
             dq + 0.5 * step * k2v,
-            accel(&(q + 0.5 * step * k2q), &(dq + 0.5 * step * k2v)),
+            accel(&(q + 0.5 * step * k2q), &(dq + 0.5 * step * k2v))?,
         );
         let (k4q, k4v) = (
             dq + step * k3v,
-            accel(&(q + step * k3q), &(dq + step * k3v)),
+            accel(&(q + step * k3q), &(dq + step * k3v))?,
         );
-        q += step / 6.0 * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
-        dq += step / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        Some((
+            q + step / 6.0 * (k1q + 2.0 * k2q + 2.0 * k3q + k4q),
+            dq + step / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v),
+        ))
+    };
+    let (mut q, mut dq) = (q, dq);
+    let (t0, v0) = energy(&q, &dq);
+    let (mut worst, mut size) = (0.0f64, t0 + v0.abs());
+    for k in 1..=steps {
+        let Some(next) = rk4(q, dq) else {
+            return (f64::INFINITY, size);
+        };
+        (q, dq) = next;
+        if k % (steps / SAMPLES) == 0 {
+            let (t, v) = energy(&q, &dq);
+            let error = (t + v - (t0 + v0)).abs();
+            // A motion that blew up has no drift to compare (and `max` would drop a NaN).
+            if !error.is_finite() {
+                return (f64::INFINITY, size);
+            }
+            worst = worst.max(error);
+            size = size.max(t + v.abs());
+        }
     }
-    let drift = (energy(&q, &dq) - e0).abs();
-    let scale = 1.0 + e0.abs() + 0.5 * dq.dot(&(mass_matrix(a, &q) * dq));
-    assert!(drift < 1e-7 * scale, "energy drifted by {drift:e} of {e0}");
+    (worst, size)
+}
+
+/// Below this relative drift RK4's error is round-off (some 1e-14 over a few thousand steps),
+/// where the ratio of two drifts is noise.
+const ROUND_OFF: f64 = 1e-12;
+/// RK4 is of order 4: halving the step divides its truncation error by 16, once the step is
+/// small enough. A ratio outside these bounds (an order below 3 or above 6) is not that: a
+/// drift that does not vanish, or a coarse step still outside RK4's asymptotic range, which
+/// could hide one (an unstable coarse run gives any ratio).
+const RATIOS: std::ops::Range<f64> = 8.0..64.0;
+/// Halvings tried before giving up: a chain with a fast mode (a light link whipped about by
+/// heavy ones) may need a step 8 times finer than most before its drift falls at RK4's order.
+const MAX_HALVINGS: u32 = 6;
+
+/// Free motion (no torque) keeps `T + V`, checked without a bound on the drift, which would
+/// depend on the chain's fastest mode: the drift must sit at round-off, or shrink at RK4's
+/// order as the step halves. The true model conserves the energy, so its drift is truncation error
+/// alone and converges to zero; a model whose dynamics do not conserve it drifts by its own
+/// amount whatever the step, and the ratio falls towards 1. Returns the relative drifts (over
+/// the size of the energies) at every step tried, from `COARSE_STEPS` steps on, halving at
+/// most `max_halvings` times.
+fn energy_converges<const N: usize, const W: usize>(
+    a: &UrdfArm<N, W>,
+    coriolis: Coriolis<W>,
+    start: (SVector<f64, W>, SVector<f64, W>),
+    max_halvings: u32,
+) -> Result<Vec<f64>, Vec<f64>> {
+    let mut drifts: Vec<f64> = Vec::new();
+    for halving in 0..=max_halvings {
+        let (drift, size) = energy_drift(a, coriolis, start, COARSE_STEPS << halving);
+        let relative = drift / size;
+        let ratio = drifts.last().map_or(f64::NAN, |coarse| coarse / relative);
+        drifts.push(relative);
+        if relative < ROUND_OFF || RATIOS.contains(&ratio) {
+            return Ok(drifts);
+        }
+    }
+    Err(drifts)
+}
+
+/// `cases` random chains per test, unless `PROPTEST_CASES` asks for another number.
+fn config(cases: u32) -> ProptestConfig {
+    let default = ProptestConfig::default();
+    let cases = match std::env::var_os("PROPTEST_CASES") {
+        Some(_) => default.cases,
+        None => cases,
+    };
+    ProptestConfig { cases, ..default }
 }
 
 macro_rules! properties {
@@ -144,14 +240,7 @@ macro_rules! properties {
             use super::*;
 
             proptest! {
-                // A fixed seed: the same chains every run. With random ones, a chain with a
-                // fast mode once made RK4's own truncation error (2.2e-6 of 4.3) exceed the
-                // energy bound, a failure of the integrator, not of the model.
-                #![proptest_config(ProptestConfig {
-                    cases: 24,
-                    rng_seed: proptest::test_runner::RngSeed::Fixed(20261216),
-                    ..ProptestConfig::default()
-                })]
+                #![proptest_config(config(24))]
 
                 #[test]
                 fn structure(
@@ -162,7 +251,8 @@ macro_rules! properties {
                     other in prop::array::uniform::<_, $w>(-1.5..1.5f64),
                 ) {
                     let a = arm::<$n, $w>(&joints, &bodies, &on_base, mount);
-                    check_structure(&a, q.into(), dq.into(), other.into());
+                    let checked = check_structure(&a, |c| c, q.into(), dq.into(), other.into());
+                    prop_assert!(checked.is_ok(), "{}", checked.unwrap_err());
                 }
 
                 #[test]
@@ -172,7 +262,55 @@ macro_rules! properties {
                     dq in prop::array::uniform::<_, $w>(-1.0..1.0f64),
                 ) {
                     let a = arm::<$n, $w>(&joints, &bodies, &on_base, [0.1, 0.0, 0.3]);
-                    check_energy(&a, q.into(), dq.into());
+                    let d = energy_converges(&a, |c| c, (q.into(), dq.into()), MAX_HALVINGS);
+                    if std::env::var_os("MOBMAN_ENERGY_LOG").is_some() {
+                        eprintln!("ENERGY {} {} {:?}", $n, d.is_ok(), d);
+                    }
+                    prop_assert!(d.is_ok(), "energy drift does not converge: {:?}", d);
+                }
+
+                /// C one per cent too large, so that the dynamics do not conserve the energy:
+                /// the check fails at the steps where the true C passes it.
+                #[test]
+                fn energy_fails_with_a_scaled_coriolis(
+                    (joints, bodies, on_base) in common::chain($n),
+                    q in prop::array::uniform::<_, $w>(-2.0..2.0f64),
+                    dq in prop::array::uniform::<_, $w>(-1.0..1.0f64),
+                ) {
+                    let a = arm::<$n, $w>(&joints, &bodies, &on_base, [0.1, 0.0, 0.3]);
+                    let start = (q.into(), dq.into());
+                    let exact = energy_converges(&a, |c| c, start, MAX_HALVINGS);
+                    prop_assert!(exact.is_ok(), "energy drift does not converge: {:?}", exact);
+                    let halvings = exact.map_or(0, |d| d.len() as u32 - 1);
+                    let d = energy_converges(&a, |c| 1.01 * c, start, halvings);
+                    if std::env::var_os("MOBMAN_ENERGY_LOG").is_some() {
+                        eprintln!("WRONG {} {} {:?}", $n, d.is_ok(), d);
+                    }
+                    prop_assert!(d.is_err(), "a scaled C passed: {:?}", d);
+                }
+            }
+
+            // Cᵀ for C in the structure checks: fewer chains, since they are cheap anyway.
+            proptest! {
+                #![proptest_config(config(8))]
+
+                /// Cᵀ for C: the power `q̇ᵀ(½Ṁ − C)q̇` sees only C's symmetric part, ½Ṁ for
+                /// both, so the energy cannot tell them apart; the Lagrangian and the
+                /// Christoffel symmetry do.
+                #[test]
+                fn a_transposed_coriolis_fails_the_structure(
+                    (joints, bodies, on_base) in common::chain($n),
+                    mount in prop::array::uniform3(-0.3..0.3f64),
+                    q in prop::array::uniform::<_, $w>(-2.0..2.0f64),
+                    dq in prop::array::uniform::<_, $w>(-1.5..1.5f64),
+                    other in prop::array::uniform::<_, $w>(-1.5..1.5f64),
+                ) {
+                    let a = arm::<$n, $w>(&joints, &bodies, &on_base, mount);
+                    let checked = check_structure(&a, |c| c.transpose(), q.into(), dq.into(), other.into());
+                    if std::env::var_os("MOBMAN_ENERGY_LOG").is_some() {
+                        eprintln!("TRANSPOSED {} {:?}", $n, checked);
+                    }
+                    prop_assert!(checked.is_err(), "Cᵀ passed the structure checks");
                 }
             }
         }
