@@ -3,6 +3,8 @@
 use std::ops::Range;
 use std::path::Path;
 
+use rex_model::PatchedTerrain;
+
 use crate::plot::{self, LineChart, Panel, Panels, Series};
 
 /// The samples of a run as rows of named columns (those of `trajectory.csv`).
@@ -94,10 +96,15 @@ pub const STEMS: [&str; 8] = [
     "factitious_force",
 ];
 
-/// The names of the files [`write_all`] writes.
+/// The figure [`write_all`] adds for a controller that estimates the terrain (the columns
+/// `mu_hat`, `f_hat` of `dynamic = "adaptive-factitious-force"`).
+pub const ESTIMATES: &str = "terrain_estimates";
+
+/// The names of the files [`write_all`] may write.
 pub fn file_names() -> impl Iterator<Item = String> {
     STEMS
         .iter()
+        .chain([&ESTIMATES])
         .flat_map(|stem| ["png", "svg"].map(|ext| format!("{stem}.{ext}")))
 }
 
@@ -136,8 +143,14 @@ pub fn range_from(from: usize, signals: &[&[f64]]) -> (Range<f64>, bool) {
     (range, off)
 }
 
-/// Writes every figure of the run of scenario `name` into `dir` as PNG and SVG.
-pub fn write_all(dir: &Path, name: &str, rows: &Rows) -> anyhow::Result<()> {
+/// Writes every figure of the run of scenario `name` into `dir` as PNG and SVG. `terrain` is
+/// the plant's: the estimates figure shows its coefficients under the platform.
+pub fn write_all(
+    dir: &Path,
+    name: &str,
+    rows: &Rows,
+    terrain: &PatchedTerrain,
+) -> anyhow::Result<()> {
     let title = |what: &str| format!("{name}: {what}");
     let t = rows.signal("t");
     let (x, y) = (rows.signal("x"), rows.signal("y"));
@@ -319,6 +332,37 @@ pub fn write_all(dir: &Path, name: &str, rows: &Rows) -> anyhow::Result<()> {
         },
     )?;
 
+    let (mu_hat, f_hat) = (rows.signal("mu_hat"), rows.signal("f_hat"));
+    if !mu_hat.is_empty() && !f_hat.is_empty() {
+        // What the estimates converge to where the excitation allows: the coefficients of the
+        // ground under the platform at each sample (patches included).
+        let (mu, f): (Vec<f64>, Vec<f64>) = x
+            .iter()
+            .zip(&y)
+            .map(|(&x, &y)| terrain.coefficients([x, y]).into())
+            .unzip();
+        plot::panels(
+            dir,
+            ESTIMATES,
+            &Panels {
+                title: &title("terrain estimates and the plant's terrain under the platform"),
+                x_label: "t [s]",
+                panels: vec![
+                    Panel {
+                        y_label: "longitudinal friction μ",
+                        series: vec![solid("estimate", &t, &mu_hat), dashed("plant", &t, &mu)],
+                        y_range: None,
+                    },
+                    Panel {
+                        y_label: "lateral friction f",
+                        series: vec![solid("estimate", &t, &f_hat), dashed("plant", &t, &f)],
+                        y_range: None,
+                    },
+                ],
+            },
+        )?;
+    }
+
     // u3 is a force along B3 = (sin θ, −cos θ, 0, …), a unit vector in the plane.
     plot::line_chart(
         dir,
@@ -338,25 +382,32 @@ pub fn write_all(dir: &Path, name: &str, rows: &Rows) -> anyhow::Result<()> {
 mod tests {
     use super::*;
 
-    /// The names the run removes as stale are the names it writes.
+    /// The names the run removes as stale are the names it writes: all of them for the
+    /// adaptive controller's state, all but the estimates for the factitious force's.
     #[test]
     fn the_files_written_are_the_file_names() {
-        let dir = tempfile::tempdir().unwrap();
-        let columns = mobman_sim::columns(5, &["eta3r"]);
-        let mut rows = Rows::new(columns.clone(), 3);
-        for t in [0.0, 0.5, 1.0] {
-            let row: Vec<f64> = (0..columns.len()).map(|i| t * i as f64).collect();
-            rows.push(&row);
+        let terrain = PatchedTerrain::new(Default::default(), Vec::new()).unwrap();
+        for state in [&["eta3r"][..], &["eta3r", "mu_hat", "f_hat"]] {
+            let dir = tempfile::tempdir().unwrap();
+            let columns = mobman_sim::columns(5, state);
+            let mut rows = Rows::new(columns.clone(), 3);
+            for t in [0.0, 0.5, 1.0] {
+                let row: Vec<f64> = (0..columns.len()).map(|i| t * i as f64).collect();
+                rows.push(&row);
+            }
+            write_all(dir.path(), "test", &rows, &terrain).unwrap();
+            let mut written: Vec<String> = std::fs::read_dir(dir.path())
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            written.sort();
+            let adaptive = state.contains(&"mu_hat");
+            let mut expected: Vec<String> = file_names()
+                .filter(|f| adaptive || !f.starts_with(ESTIMATES))
+                .collect();
+            expected.sort();
+            assert_eq!(written, expected, "state {state:?}");
         }
-        write_all(dir.path(), "test", &rows).unwrap();
-        let mut written: Vec<String> = std::fs::read_dir(dir.path())
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        written.sort();
-        let mut expected: Vec<String> = file_names().collect();
-        expected.sort();
-        assert_eq!(written, expected);
     }
 
     /// The first 1 % of the run does not set the range, and is said to be off scale only if

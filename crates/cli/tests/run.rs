@@ -187,7 +187,20 @@ fn a_run_leaves_no_stale_outputs_of_an_earlier_run() {
         ["notes.txt", "summary.json", "trajectory.csv"]
     );
 
+    // The adaptive controller's run adds its estimates figure; a run without it removes it.
+    let adaptive = scenario(d, "adaptive.toml", |t| {
+        t.replace("duration = 60.0", "duration = 0.2").replace(
+            r#"dynamic = "factitious-force""#,
+            r#"dynamic = "adaptive-factitious-force""#,
+        )
+    });
+    assert!(run(&[adaptive.to_str().unwrap()]).status.success());
+    let adaptive_files = names(&d.join("res"));
+    for file in ["terrain_estimates.png", "terrain_estimates.svg"] {
+        assert!(adaptive_files.contains(&file.to_string()), "{adaptive_files:?}");
+    }
     assert!(run(&[short.to_str().unwrap()]).status.success());
+    assert_eq!(names(&d.join("res")), with_plots);
     let diverging = scenario(d, "div.toml", |t| {
         format!("{t}\n[solver]\nmethod = \"rk4\"\nstep = 0.002\n")
     });
