@@ -197,7 +197,10 @@ fn a_run_leaves_no_stale_outputs_of_an_earlier_run() {
     assert!(run(&[adaptive.to_str().unwrap()]).status.success());
     let adaptive_files = names(&d.join("res"));
     for file in ["terrain_estimates.png", "terrain_estimates.svg"] {
-        assert!(adaptive_files.contains(&file.to_string()), "{adaptive_files:?}");
+        assert!(
+            adaptive_files.contains(&file.to_string()),
+            "{adaptive_files:?}"
+        );
     }
     assert!(run(&[short.to_str().unwrap()]).status.success());
     assert_eq!(names(&d.join("res")), with_plots);
