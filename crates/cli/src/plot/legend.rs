@@ -307,26 +307,25 @@ mod tests {
             assert_legends_hide_nothing(d, stem, 1);
         }
 
+        // One solid line over the corners for each label ("" for a line without a legend).
+        fn solid<'a>(labels: &'a [String], x: &'a [f64], y: &'a [f64]) -> Vec<Series<'a>> {
+            labels
+                .iter()
+                .map(|label| Series {
+                    label,
+                    x,
+                    y,
+                    dashed: false,
+                })
+                .collect()
+        }
+        let lines = |labels| solid(labels, &x, &y);
         let taus: Vec<String> = (1..=5).map(|i| format!("τ{i}")).collect();
-        let five: Vec<Series> = taus
-            .iter()
-            .map(|label| Series {
-                label,
-                x: &x,
-                y: &y,
-                dashed: false,
-            })
-            .collect();
-        let unlabelled = vec![Series {
-            label: "",
-            x: &x,
-            y: &y,
-            dashed: false,
-        }];
+        let unlabelled = [String::new()];
         let panels = Panels {
             title: "panels",
             x_label: "t",
-            panels: [series(), five, unlabelled]
+            panels: [series(), lines(&taus), lines(&unlabelled)]
                 .into_iter()
                 .map(|series| Panel {
                     y_label: "y",
@@ -340,25 +339,10 @@ mod tests {
 
         // A legend taller than its panel, as `mobman compare` of many runs draws.
         let runs: Vec<String> = (1..=12).map(|i| format!("run {i}")).collect();
-        let many: Vec<Series> = runs
-            .iter()
-            .map(|label| Series {
-                label,
-                x: &x,
-                y: &y,
-                dashed: false,
-            })
-            .collect();
-        let unlabelled = || Series {
-            label: "",
-            x: &x,
-            y: &y,
-            dashed: false,
-        };
         let tall = Panels {
             title: "tall",
             x_label: "t",
-            panels: [many, vec![unlabelled()], vec![unlabelled()]]
+            panels: [lines(&runs), lines(&unlabelled), lines(&unlabelled)]
                 .into_iter()
                 .map(|series| Panel {
                     y_label: "y",
