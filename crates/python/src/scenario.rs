@@ -116,18 +116,20 @@ impl Scenario {
         self.inner.duration
     }
 
-    /// The number of arm joints.
+    /// The number of arm joints; ValueError if the arm's URDF file cannot be read.
     #[getter]
-    fn joints(&self) -> usize {
-        self.inner.joints()
+    fn joints(&self) -> PyResult<usize> {
+        self.inner.joints().map_err(|e| value_error(&e))
     }
 
     fn __repr__(&self) -> String {
+        let joints = self
+            .inner
+            .joints()
+            .map_or_else(|_| "?".to_string(), |n| n.to_string());
         format!(
-            "Scenario(name={:?}, duration={}, joints={})",
-            self.inner.name,
-            self.inner.duration,
-            self.inner.joints()
+            "Scenario(name={:?}, duration={}, joints={joints})",
+            self.inner.name, self.inner.duration,
         )
     }
 }

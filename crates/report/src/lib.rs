@@ -15,7 +15,7 @@
 //! let result = scenario.simulation()?.run_summary();
 //! let summary = summary_json(&scenario, &result);
 //! assert_eq!(summary["status"], "ok");
-//! for name in metric_names(scenario.joints()) {
+//! for name in metric_names(scenario.joints()?) {
 //!     assert!(summary["metrics"][&name].is_number(), "{name}");
 //! }
 //!

@@ -13,8 +13,8 @@ fn a_finished_run_has_every_metric_by_name_and_a_diverged_one_a_message() {
     let summary = summary_json(&scenario, &scenario.simulation().unwrap().run_summary());
     assert_eq!(summary["status"], "ok");
     let metrics = summary["metrics"].as_object().unwrap();
-    let mut names = metric_names(scenario.joints());
-    assert_eq!(names.len(), 12 + scenario.joints() + 3);
+    let mut names = metric_names(scenario.joints().unwrap());
+    assert_eq!(names.len(), 12 + scenario.joints().unwrap() + 3);
     names.sort();
     assert_eq!(metrics.keys().cloned().collect::<Vec<_>>(), names);
     assert!(summary["solver"]["steps"].as_u64().unwrap() > 0);

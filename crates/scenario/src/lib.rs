@@ -178,10 +178,10 @@ impl Scenario {
         self.with_robot(build::Simulate(self))
     }
 
-    /// The number of arm joints (the 5R's five; a URDF arm's movable joints on its chain); 0
-    /// if the URDF file cannot be read ([`Scenario::simulation`] then says why).
-    pub fn joints(&self) -> usize {
-        build::arm_model(&self.arm, "").map_or(0, |arm| arm.joints())
+    /// The number of arm joints (the 5R's five; a URDF arm's movable joints on its chain); an
+    /// error keyed `arm.…` if the URDF file cannot be read or has no such chain.
+    pub fn joints(&self) -> Result<usize, Error> {
+        build::arm_model(&self.arm, "").map(|arm| arm.joints())
     }
 
     /// The chain of a URDF arm (`[arm] urdf`): joint names, kinds and URDF limits; `None` for

@@ -28,7 +28,7 @@ fn run(mut s: Scenario, duration: f64) -> (Vec<String>, Vec<f64>, mobman_sim::Me
 #[test]
 fn ur5_circle_converges_with_the_factitious_input_at_round_off() {
     let s = scenario("ur5-circle.toml");
-    assert_eq!(s.joints(), 6);
+    assert_eq!(s.joints().unwrap(), 6);
     let (columns, last, metrics) = run(s, 20.0);
     for name in ["q6", "dq6", "e_q6", "tau6", "x_ee", "y_ee", "z_ee"] {
         assert!(columns.iter().any(|c| c == name), "{name} in {columns:?}");
@@ -52,7 +52,7 @@ fn ur5_circle_converges_with_the_factitious_input_at_round_off() {
 #[test]
 fn panda_square_converges_with_the_factitious_input_at_round_off() {
     let s = scenario("panda-square.toml");
-    assert_eq!(s.joints(), 7);
+    assert_eq!(s.joints().unwrap(), 7);
     let (columns, _, metrics) = run(s, 8.0);
     assert!(columns.iter().any(|c| c == "tau7"));
     assert!(metrics.position.last < 0.1, "{:?}", metrics.position);
@@ -81,7 +81,7 @@ fn the_urdf_path_is_resolved_against_the_scenario_file_and_survives_to_toml() {
     // Written back and read from text (no file, another working directory): the same arm.
     let again = Scenario::parse(&s.to_toml()).unwrap();
     assert_eq!(again, s);
-    assert_eq!(again.joints(), 6);
+    assert_eq!(again.joints().unwrap(), 6);
     assert!(again.to_toml().contains("tip_link = \"tool0\""));
     assert!(!again.to_toml().contains("link_masses"));
 }

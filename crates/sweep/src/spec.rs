@@ -313,7 +313,9 @@ impl Sweep {
             seed,
             random,
             fingerprint,
-            joints: scenario.joints(),
+            joints: scenario
+                .joints()
+                .map_err(|e| Error::Base(e.in_file(&base_path)))?,
         };
         // The keys' paths are checked once here; values when every run is built.
         let mut probe = sweep.written.clone();

@@ -110,4 +110,17 @@ fn errors_chain_their_context_first() {
         e.chain()
             .starts_with("cannot read base scenario /nonexistent/b.toml: ")
     );
+    // A base whose URDF arm cannot be read fails the sweep before any run (its results.csv
+    // would have no joint columns).
+    std::fs::write(d.join("arm.toml"), "[arm]\nurdf = \"no-such.urdf\"\n").unwrap();
+    let e = Sweep::parse(&d, "base = \"arm.toml\"\n").unwrap_err();
+    let chain = e.chain();
+    assert!(
+        chain.starts_with(&format!(
+            "base scenario: in scenario file {}: `arm.urdf`",
+            d.join("arm.toml").display()
+        )),
+        "{chain}"
+    );
+    assert!(chain.contains("cannot read URDF file"), "{chain}");
 }

@@ -35,7 +35,7 @@ class Scenario:
         """Simulated time [s]."""
     @property
     def joints(self) -> int:
-        """The number of arm joints."""
+        """The number of arm joints; ValueError if the arm's URDF file cannot be read."""
     def __eq__(self, other: object) -> bool: ...
 
 class RunResult:
