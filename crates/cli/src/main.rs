@@ -35,21 +35,23 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Simulate one scenario: writes trajectory.csv, summary.json, plots and animation.html.
+    /// Simulate one scenario: writes trajectory.csv, summary.json, plots, animation.html and
+    /// animation.gif.
     Run {
         /// Scenario file (TOML); the built-in paper circle when absent.
         scenario: Option<PathBuf>,
         /// Output directory [default: out/SCENARIO_NAME, the scenario's `name`].
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Do not write PNG/SVG plots nor animation.html.
+        /// Do not write PNG/SVG plots nor animation.html and animation.gif.
         #[arg(long)]
         no_plots: bool,
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
     },
-    /// Rebuild animation.html in a run directory from its summary.json and trajectory.csv.
+    /// Rebuild animation.html and animation.gif in a run directory from its summary.json and
+    /// trajectory.csv.
     Animate {
         /// The output directory of `mobman run`.
         dir: PathBuf,
@@ -100,7 +102,7 @@ enum Command {
         /// Output directory.
         #[arg(long, default_value = "out/merged")]
         out: PathBuf,
-        /// Do not write PNG/SVG plots.
+        /// Do not write the sweep's PNG/SVG plots.
         #[arg(long)]
         no_plots: bool,
     },

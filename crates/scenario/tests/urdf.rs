@@ -246,3 +246,37 @@ fn the_controller_s_model_may_move_the_mount_but_must_keep_the_size() {
         ],
     );
 }
+
+#[test]
+fn a_divergence_message_shows_all_of_q_for_the_arm_s_size() {
+    // RK4 at 1 ms is ten times beyond the stability limit of the paper's gains.
+    let text = ur5_text(|t| {
+        let start = t.find("[solver]").unwrap();
+        let end = t[start + 1..]
+            .find("\n[")
+            .map_or(t.len(), |i| start + 1 + i + 1);
+        format!(
+            "{}[solver]\nmethod = \"rk4\"\nstep = 1e-3\n{}",
+            &t[..start],
+            &t[end..]
+        )
+    });
+    let mut s = Scenario::parse(&text).unwrap();
+    s.duration = 1.0;
+    let e = s.simulation().unwrap().run_summary().unwrap_err();
+    let mobman_sim::SimError::Diverged {
+        ref state,
+        coordinates,
+        ..
+    } = e
+    else {
+        panic!("expected a divergence, got {e}");
+    };
+    // z = (q, w, η3r): 5 + 6 coordinates, 3 + 6 velocities, one controller state.
+    assert_eq!((state.len(), coordinates), (21, 11));
+    let message = e.to_string();
+    let q = message.split("(q = [").nth(1).expect("q is shown");
+    let q = q.split(']').next().unwrap();
+    assert_eq!(q.split(", ").count(), 11, "{message}");
+    assert!(message.contains("solver.step"), "{message}");
+}

@@ -11,7 +11,9 @@ use mobman_ode::{Bdf, BdfOptions, OdeError, OdeSystem, Rk4, Stats, Stepper, Tole
 use nalgebra::SVector;
 
 use crate::Cancel;
-use crate::closed_loop::{ClosedLoop, Controllers, Layout, LoopError, References, Sample};
+use crate::closed_loop::{
+    BLOW_UP_ADVICE, ClosedLoop, Controllers, Layout, LoopError, References, Sample,
+};
 use crate::metrics::Metrics;
 use crate::sensing::Sensing;
 
@@ -98,9 +100,7 @@ impl std::fmt::Display for Divergence {
             }
             Divergence::Solver(OdeError::NonFinite { .. }) => write!(
                 f,
-                "the state became NaN or infinite: the closed loop blows up (unstable gains or \
-                 initial state; with `solver.method = \"rk4\"`, a `solver.step` above its \
-                 stability limit, about 1e-4 s for the paper's gains)"
+                "the state became NaN or infinite: the closed loop blows up {BLOW_UP_ADVICE}"
             ),
             Divergence::Solver(OdeError::StepSizeTooSmall { h, .. }) => write!(
                 f,
@@ -134,6 +134,9 @@ pub enum SimError {
         cause: Divergence,
         /// The last finite state the loop was evaluated at, `z = (q, w, controller state)`.
         state: Vec<f64>,
+        /// How many entries of `state` are the generalized coordinates `q`: 5 + the number of
+        /// joints (10 for the 5R). The message shows those.
+        coordinates: usize,
     },
     /// The run was stopped through its [`Cancel`] flag at time `t`.
     Cancelled {
@@ -148,8 +151,17 @@ impl std::fmt::Display for SimError {
             SimError::Invalid(e) => write!(f, "invalid simulation setup: {e}"),
             SimError::Options(e) => write!(f, "invalid solver options: {e}"),
             SimError::Cancelled { t } => write!(f, "cancelled at t = {t:.6} s"),
-            SimError::Diverged { t, cause, state } => {
-                let q: Vec<String> = state.iter().take(10).map(|v| format!("{v:.4}")).collect();
+            SimError::Diverged {
+                t,
+                cause,
+                state,
+                coordinates,
+            } => {
+                let q: Vec<String> = state
+                    .iter()
+                    .take(*coordinates)
+                    .map(|v| format!("{v:.4}"))
+                    .collect();
                 write!(
                     f,
                     "diverged at t = {t:.6} s: {cause} (q = [{}])",
@@ -536,7 +548,7 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         let command = sys
             .closed_loop
             .command(b.t, &sys.measured, sys.piece)
-            .map_err(|e| diverged(b.t, z, Divergence::Loop(e)))?;
+            .map_err(|e| diverged::<N>(b.t, z, Divergence::Loop(e)))?;
         sys.held = Some(command);
         Ok(true)
     }
@@ -654,7 +666,7 @@ impl<const N: usize, const W: usize> SamplePoint<'_, N, W> {
     fn evaluate(&self, closed_loop: &ClosedLoop<'_, N, W>) -> Result<Sample<N, W>, SimError> {
         closed_loop
             .sample(self.t, self.z, self.piece, self.held)
-            .map_err(|e| diverged(self.t, self.z, Divergence::Loop(e)))
+            .map_err(|e| diverged::<N>(self.t, self.z, Divergence::Loop(e)))
     }
 }
 
@@ -712,13 +724,15 @@ fn solver_failure<const N: usize, const W: usize>(
     sys: &PieceSystem<'_, '_, N, W>,
 ) -> SimError {
     let (t, z) = &sys.last_finite;
-    diverged(e.time().unwrap_or(*t), z, Divergence::Solver(e.clone()))
+    diverged::<N>(e.time().unwrap_or(*t), z, Divergence::Solver(e.clone()))
 }
 
-fn diverged(t: f64, z: &[f64], cause: Divergence) -> SimError {
+/// A divergence at `t` in state `z` of a run with an arm of `N` joints.
+fn diverged<const N: usize>(t: f64, z: &[f64], cause: Divergence) -> SimError {
     SimError::Diverged {
         t,
         cause,
         state: z.to_vec(),
+        coordinates: 5 + N,
     }
 }

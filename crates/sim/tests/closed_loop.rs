@@ -116,13 +116,26 @@ fn an_explicit_step_beyond_the_stiffness_limit_is_reported_as_divergence() {
     );
     sim.duration = 5.0;
     match sim.run(|_| {}) {
-        Err(SimError::Diverged { t, cause, state }) => {
+        Err(error) => {
+            let SimError::Diverged {
+                t,
+                ref state,
+                coordinates,
+                ..
+            } = error
+            else {
+                panic!("expected divergence, got {error}");
+            };
             assert!(t > 0.0 && t < 5.0, "t = {t}");
-            assert!(!cause.to_string().is_empty());
             assert_eq!(state.len(), 19);
+            assert_eq!(coordinates, 10);
             assert!(state.iter().all(|v| v.is_finite()));
-            let message = SimError::Diverged { t, cause, state }.to_string();
+            let message = error.to_string();
             assert_eq!(message.matches("t =").count(), 1, "{message}");
+            // The message shows q, the first ten entries of the state, and what to try.
+            let q = message.split("(q = [").nth(1).expect("the state is shown");
+            assert_eq!(q.split(", ").count(), 10, "{message}");
+            assert!(message.contains("solver.step"), "{message}");
         }
         other => panic!("expected divergence, got {other:?}"),
     }
@@ -231,6 +244,7 @@ fn divergence_messages_differ_by_cause_and_do_not_repeat_the_time() {
                 t: 1.25,
                 cause,
                 state: vec![0.0; 19],
+                coordinates: 10,
             }
             .to_string()
         })
