@@ -4,7 +4,7 @@
 //!
 //! The plant is cut at two trait seams: the arm ([`Arm`]: its M, C, D on the moving base, its
 //! mass and the frames of its links) and the terrain ([`rex_model::Terrain`]). The paper's 5R
-//! is [`Arm5R`], the spec's terrain [`rex_model::CoulombTerrain`]. A [`Robot`] joins a
+//! is [`Arm5R`], the default terrain [`rex_model::CoulombTerrain`]. A [`Robot`] joins a
 //! [`rex_model::Platform`], an arm of `N` joints and a terrain; it is immutable and `Sync`, so
 //! simulations running in parallel share one. [`Robot::reduced`] gives [`Reduced`] (M_c*,
 //! C_c*, D_c*, F_c*, B_e*) in fixed-size types without allocating; [`Robot::full`] and

@@ -52,7 +52,7 @@ impl FullModel {
 }
 
 impl Default for Robot<5, 8> {
-    /// The paper's robot: Table 1 platform, the spec's 5R arm and terrain.
+    /// The paper's robot: Table 1 platform, the 5R arm and the terrain of docs/model.md.
     fn default() -> Self {
         let platform =
             Platform::new(PlatformParams::default()).expect("the default platform is valid");

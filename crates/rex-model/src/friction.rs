@@ -1,4 +1,4 @@
-//! The terrain behind a trait, and the spec's smooth Coulomb model (docs/model.md, Platform, "Friction").
+//! The terrain behind a trait, and the smooth Coulomb model (docs/model.md, Platform, "Friction").
 
 use std::fmt::Debug;
 
@@ -47,7 +47,7 @@ pub trait LinearInParameters<const P: usize>: Terrain {
     ) -> SMatrix<f64, 3, P>;
 }
 
-/// The spec's terrain: static normal loads, Coulomb friction with the smooth sign
+/// The default terrain (docs/model.md): static normal loads, Coulomb friction with the smooth sign
 /// `tanh(v/ε)`, the same coefficients everywhere. Its fields are the keys of `[terrain]`.
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(

@@ -4,7 +4,7 @@
 //! The crate stands alone: it knows the platform's parameters and derived inertias
 //! ([`PlatformParams`]), the velocity constraint `A`, the kinematics `q̇_m = G η` with a pluggable
 //! third ("factitious") column, the input matrices `B` and `B_e`, the square input matrix
-//! `B_e* = Gᵀ B_e`, and the terrain's resistance `F` behind the [`Terrain`] trait, with the spec's smooth Coulomb
+//! `B_e* = Gᵀ B_e`, and the terrain's resistance `F` behind the [`Terrain`] trait, with the smooth Coulomb
 //! model [`CoulombTerrain`], whose resistance is linear in its two coefficients
 //! ([`LinearInParameters`]). [`PatchedTerrain`] lays rectangular [`Patch`]es of other friction on
 //! it, blended smoothly at their edges.

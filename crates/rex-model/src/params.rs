@@ -115,7 +115,7 @@ impl PlatformParams {
         self.inertia_z + 4.0 * self.wheel_inertia_z + self.wheel_mass * 2.0 * (front + rear)
     }
 
-    /// Spin inertia attached to each wheel angle, `I_w = ½ m_k r²` (erratum 7 of the spec).
+    /// Spin inertia attached to each wheel angle, `I_w = ½ m_k r²` (erratum 7 of docs/model.md).
     pub fn i_w(&self) -> f64 {
         0.5 * self.wheel_mass * self.wheel_radius.powi(2)
     }

@@ -1,5 +1,5 @@
-//! Terrain that changes under the robot: rectangular patches of other friction on the spec's
-//! Coulomb terrain, blended smoothly at their edges (docs/model.md, Platform, "Terrain patches").
+//! Terrain that changes under the robot: rectangular patches of other friction on the
+//! smooth Coulomb terrain, blended smoothly at their edges (docs/model.md, Platform, "Terrain patches").
 
 use crate::params::{non_negative, positive};
 use crate::{CoulombTerrain, Error, Heading, PlatformParams, Terrain, Vector3};
@@ -80,7 +80,7 @@ impl Patch {
     }
 }
 
-/// The spec's Coulomb terrain with patches of other friction: at each position the
+/// The smooth Coulomb terrain ([`CoulombTerrain`]) with patches of other friction: at each position the
 /// coefficients are the ground's, then each patch in turn pulls them towards its own by its
 /// weight (a later patch lies on top of an earlier one). Gravity and the smooth sign are the
 /// ground's everywhere. The coefficients stay ≥ 0, so the terrain still dissipates.

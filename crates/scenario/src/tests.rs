@@ -327,7 +327,7 @@ fn a_name_must_be_a_plain_file_name() {
     }
 }
 
-/// Each message names the key at fault and what is allowed (issue 11, item 10), and every
+/// Each message names the key at fault and what is allowed, and every
 /// setting the simulation checks is refused here, before any run.
 #[test]
 fn settings_are_blamed_on_their_own_key() {
