@@ -1,4 +1,4 @@
-//! The terrain behind a trait, and the smooth Coulomb model (docs/model.md, Platform, "Friction").
+//! The terrain behind a trait, and the smooth Coulomb model (docs/model.md, Platform, "Terrain").
 
 use std::fmt::Debug;
 

@@ -127,7 +127,7 @@ impl PlatformParams {
     }
 
     /// The four contact points `(x_i, y_i)` in the platform frame: front-left, front-right,
-    /// rear-left, rear-right (docs/model.md, Platform, "Friction").
+    /// rear-left, rear-right (docs/model.md, Platform, "Terrain").
     pub fn contact_points(&self) -> [(f64, f64); 4] {
         let (f, r, c) = (
             self.front_axle_distance,

@@ -7,7 +7,7 @@ use serde::{Deserialize, Deserializer, Serialize};
 use crate::sections::exact;
 
 /// `[arm]`: the 5R arm (the keys of [`arm5r_model::ArmParams`]; arrays of exactly these lengths),
-/// or with `urdf` a serial chain from a URDF file (docs/cli.md, Arms from URDF); the 5R's
+/// or with `urdf` a serial chain from a URDF file (docs/model.md, Arms from URDF); the 5R's
 /// `link_lengths`, `link_masses`, `gripper_box` are then an error, and `base_link`, `tip_link`,
 /// `mount_rpy` are without it.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,4 +1,4 @@
-//! Parameter sweeps of mobman (docs/cli.md, Sweeps): a sweep file names a base scenario, a
+//! Parameter sweeps of mobman (docs/cli.md, `mobman sweep`): a sweep file names a base scenario, a
 //! Cartesian `[grid]` and seeded `[random]` draws over the scenario's dotted keys
 //! (`controller.kd`, `arm.link_masses.2`); [`Sweep`] expands them into numbered runs, and
 //! [`Sweep::run_one`] runs one into a [`RunRow`], the row of `results.csv`. The runs go in
