@@ -19,7 +19,8 @@ pub const FILE: &str = "animation.gif";
 const SIZE: u32 = 320;
 /// At most this many frames, spread evenly over the run.
 const FRAMES: usize = 48;
-/// Time between frames: 48 frames play in 6 s.
+/// Time between frames; a GIF stores hundredths of a second, so a frame shows 0.13 s and 48
+/// frames play in 6.24 s.
 const DELAY_MS: u32 = 125;
 
 /// The sample of each frame: evenly spaced over `n` samples, the first and the last included.
