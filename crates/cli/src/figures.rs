@@ -316,14 +316,17 @@ pub fn write_all(
     // η3r is the factitious force's state; a controller without it has no reference to show.
     let eta3r = rows.signal("eta3r");
     let mut series = vec![solid("η3", &t, &eta3)];
-    if !eta3r.is_empty() {
+    let what = if eta3r.is_empty() {
+        "lateral velocity η3"
+    } else {
         series.push(dashed("η3r", &t, &eta3r));
-    }
+        "lateral velocity η3 and its reference η3r"
+    };
     plot::line_chart(
         dir,
         "eta3",
         &LineChart {
-            title: &title("lateral velocity η3 and its reference η3r"),
+            title: &title(what),
             x_label: "t [s]",
             y_label: "η3 [m/s]",
             series,

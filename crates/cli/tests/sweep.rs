@@ -506,3 +506,34 @@ fn a_shard_checks_its_own_runs() {
     assert!(stderr.contains("run 1 (controller.kd = -1.0)"), "{stderr}");
     assert!(!dir.path().join("s2").exists());
 }
+
+/// The figures are over the keys that vary: a grid key of one value fixes it for every run and
+/// is no axis, so one varying key gives the line, two the heat map, and no scatter is written.
+#[test]
+fn grid_keys_of_one_value_are_no_axes() {
+    let dir = tempfile::tempdir().unwrap();
+    let figures = |dir: &Path| -> Vec<String> {
+        names(dir)
+            .into_iter()
+            .filter(|n| n.ends_with(".png"))
+            .collect()
+    };
+    setup(
+        dir.path(),
+        "[grid]\n\"controller.kd\" = [100.0, 300.0]\n\"controller.k1\" = [1.0]\n",
+    );
+    assert!(sweep(dir.path(), "line", &[]).status.success());
+    assert_eq!(figures(&dir.path().join("line")), ["sweep.png"]);
+    setup(
+        dir.path(),
+        "[grid]\n\"controller.kd\" = [100.0, 300.0]\n\"controller.k1\" = [1.0]\n\
+         \"controller.k2\" = [0.5, 1.0]\n",
+    );
+    assert!(sweep(dir.path(), "map", &[]).status.success());
+    assert_eq!(figures(&dir.path().join("map")), ["sweep_heatmap.png"]);
+    // The heat map's cells are labelled with the values as results.csv writes them.
+    let svg = std::fs::read_to_string(dir.path().join("map/sweep_heatmap.svg")).unwrap();
+    for value in ["100.0", "300.0", "0.5", "1.0"] {
+        assert!(svg.contains(&format!("\n{value}\n")), "{value}");
+    }
+}

@@ -80,6 +80,8 @@ pub(super) struct Axis<'s> {
     pub(super) exponent: i32,
     /// A log axis: `range` is in decades (log10 of the data), labelled as powers of ten.
     pub(super) log: bool,
+    /// An axis of cells: cell `i` is centred at `i` and its tick labelled `cells[i]`.
+    pub(super) cells: Option<&'s [String]>,
 }
 
 impl<'s> Axis<'s> {
@@ -96,6 +98,15 @@ impl<'s> Axis<'s> {
             range: range.start / unit..range.end / unit,
             exponent,
             log: false,
+            cells: None,
+        }
+    }
+
+    /// An axis of one cell per label, in order (a heat map's swept values as written).
+    pub(super) fn cells(label: &'s str, cells: &'s [String]) -> Axis<'s> {
+        Axis {
+            cells: Some(cells),
+            ..Axis::with_exponent(label, -0.5..cells.len() as f64 - 0.5, 0)
         }
     }
 
@@ -106,12 +117,26 @@ impl<'s> Axis<'s> {
             range: decades,
             exponent: 0,
             log: true,
+            cells: None,
         }
+    }
+
+    /// How many ticks to ask plotters for, at most `ticks`: for cells no more than there are
+    /// cells, so that the ticks fall on the cells' centres (whole numbers).
+    pub(super) fn ticks(&self, ticks: usize) -> usize {
+        self.cells.map_or(ticks, |c| ticks.min(c.len()).max(1))
     }
 
     /// The label of the tick at `v` (plot units), `format` giving that of a linear axis.
     pub(super) fn tick_label(&self, format: TickFormat, v: f64) -> String {
-        if !self.log {
+        if let Some(cells) = self.cells {
+            let i = v.round();
+            let on_a_cell = (v - i).abs() < 1e-6 && i >= 0.0;
+            on_a_cell
+                .then(|| cells.get(i as usize).cloned())
+                .flatten()
+                .unwrap_or_default()
+        } else if !self.log {
             format.label(v)
         } else if (v - v.round()).abs() < 1e-6 {
             format!("1e{}", v.round())
@@ -218,6 +243,28 @@ impl TickFormat {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A heat map's axis shows the swept values as written, one on each cell's centre, and
+    /// plotters' ticks fall on the centres for any number of cells.
+    #[test]
+    fn cell_axes_label_each_cell_with_its_value() {
+        let values: Vec<String> = ["30", "100", "300", "1e3", "3e3"].map(String::from).into();
+        let axis = Axis::cells("controller.kd", &values);
+        let format = TickFormat::new(&axis.range, 10);
+        assert_eq!(axis.tick_label(format, 1.0), "100");
+        assert_eq!(axis.tick_label(format, 4.0), "3e3");
+        assert_eq!(axis.tick_label(format, 0.5), "");
+        assert_eq!(axis.tick_label(format, 5.0), "");
+        for n in [1, 2, 3, 5, 8, 12, 25] {
+            let values: Vec<String> = (0..n).map(|i| i.to_string()).collect();
+            let axis = Axis::cells("k", &values);
+            let ticks = RangedCoordf64::from(axis.range.clone()).key_points(axis.ticks(10));
+            assert!(!ticks.is_empty(), "{n} cells");
+            for t in ticks {
+                assert!((t - t.round()).abs() < 1e-9, "{n} cells: a tick at {t}");
+            }
+        }
+    }
 
     #[test]
     fn ranges_are_padded_and_never_empty() {

@@ -23,18 +23,9 @@ const FAILED_GREY: RGBColor = RGBColor(190, 190, 190);
 impl Figure for Heatmap<'_> {
     fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let area = titled(root, self.title)?;
-        let (x_edges, y_edges) = (cell_edges(self.xs), cell_edges(self.ys));
-        let span = |e: &[f64]| e.first().zip(e.last()).map_or(0.0..1.0, |(a, b)| *a..*b);
-        let axis = |label, edges: &[f64], log| {
-            if log {
-                Axis::log(label, span(edges))
-            } else {
-                Axis::new(label, span(edges))
-            }
-        };
         let axes = Axes {
-            x: axis(self.x_label, &x_edges, self.x_log),
-            y: axis(self.y_label, &y_edges, self.y_log),
+            x: Axis::cells(self.x_label, self.xs),
+            y: Axis::cells(self.y_label, self.ys),
             x_ticks: true,
         };
         let finite = || self.values.iter().flatten().copied().filter(|v| usable(*v));
@@ -58,9 +49,8 @@ impl Figure for Heatmap<'_> {
             } else {
                 FAILED_GREY
             };
-            let lower = axes.point((x_edges[ix], y_edges[iy]));
-            let upper = axes.point((x_edges[ix + 1], y_edges[iy + 1]));
-            Rectangle::new([lower, upper], color.filled())
+            let (x, y) = (ix as f64, iy as f64);
+            Rectangle::new([(x - 0.5, y - 0.5), (x + 0.5, y + 0.5)], color.filled())
         }))?;
         finish(&main, &mut chart, &axes, &[])?;
         let any_failed = self.values.iter().flatten().any(|v| !usable(*v));
@@ -127,35 +117,9 @@ fn colorbar<DB: Backend>(area: &DrawingArea<DB, Shift>, c: &Axis, any_failed: bo
     Ok(())
 }
 
-/// Cell boundaries around increasing cell centres: the midpoints, and half a spacing beyond the
-/// first and last centre.
-fn cell_edges(centres: &[f64]) -> Vec<f64> {
-    match centres {
-        [] => Vec::new(),
-        [c] => {
-            let r = padded_range(std::iter::once(*c));
-            vec![r.start, r.end]
-        }
-        _ => {
-            let n = centres.len();
-            let mut edges = vec![centres[0] - (centres[1] - centres[0]) / 2.0];
-            edges.extend(centres.windows(2).map(|w| w[0] / 2.0 + w[1] / 2.0));
-            edges.push(centres[n - 1] + (centres[n - 1] - centres[n - 2]) / 2.0);
-            edges
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn cells_are_bounded_halfway_between_centres() {
-        assert_eq!(cell_edges(&[1.0, 2.0, 4.0]), [0.5, 1.5, 3.0, 5.0]);
-        assert_eq!(cell_edges(&[2.0]), [1.8, 2.2]);
-        assert!(cell_edges(&[]).is_empty());
-    }
 
     #[test]
     fn plotters_viridis_is_matplotlibs() {

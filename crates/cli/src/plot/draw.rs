@@ -50,19 +50,35 @@ const DOT_COLOURS: [usize; 9] = [0, 1, 2, 4, 5, 6, 7, 8, 9];
 
 pub(super) type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Draws `title` centred at the top of `root` and returns the area below it.
+/// Draws `title` centred at the top of `root` and returns the area below it. A title wider
+/// than the figure is wrapped at spaces into as many lines as it needs.
 pub(super) fn titled<DB: Backend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
 ) -> Result<DrawingArea<DB, Shift>> {
     // plotters draws ab_glyph text about a quarter of its size above its layout box: without
     // the extra margin, capitals touch the top edge of the PNG.
-    let area = root.margin(8, 0, 0, 0);
-    if title.is_empty() {
-        Ok(area)
-    } else {
-        Ok(area.titled(title, (FONT, TITLE_PX))?)
+    let mut area = root.margin(8, 0, 0, 0);
+    let font = TextStyle::from((FONT, TITLE_PX));
+    let width = area.dim_in_pixel().0.saturating_sub(2 * MARGIN);
+    let mut line = String::new();
+    for word in title.split(' ') {
+        let longer = if line.is_empty() {
+            word.to_string()
+        } else {
+            format!("{line} {word}")
+        };
+        if !line.is_empty() && area.estimate_text_size(&longer, &font)?.0 > width {
+            area = area.titled(&line, font.clone())?;
+            line = word.to_string();
+        } else {
+            line = longer;
+        }
     }
+    if !line.is_empty() {
+        area = area.titled(&line, font)?;
+    }
+    Ok(area)
 }
 
 impl Figure for LineChart<'_> {
@@ -274,11 +290,12 @@ pub(super) fn build_axes<'a, DB: Backend>(
         .x_label_area_size(x_area)
         .y_label_area_size(y_label_area)
         .build_cartesian_2d(axes.x.range.clone(), axes.y.range.clone())?;
-    let x_format = TickFormat::new(&axes.x.range, X_TICKS);
+    let (x_ticks, y_ticks) = (axes.x.ticks(X_TICKS), axes.y.ticks(y_ticks));
+    let x_format = TickFormat::new(&axes.x.range, x_ticks);
     let y_format = TickFormat::new(&axes.y.range, y_ticks);
     chart
         .configure_mesh()
-        .x_labels(X_TICKS)
+        .x_labels(x_ticks)
         .y_labels(y_ticks)
         .x_label_formatter(&|v| axes.x.tick_label(x_format, *v))
         .y_label_formatter(&|v| axes.y.tick_label(y_format, *v))
@@ -411,6 +428,7 @@ pub(super) fn y_label_area<DB: Backend>(
     let style = TextStyle::from((FONT, TICK_PX));
     let mut widest = 0;
     for axis in axes {
+        let ticks = axis.ticks(ticks);
         let format = TickFormat::new(&axis.range, ticks);
         for v in RangedCoordf64::from(axis.range.clone()).key_points(ticks) {
             let label = axis.tick_label(format, v);

@@ -18,7 +18,6 @@ use std::path::Path;
 
 use anyhow::{Context, Result, ensure};
 
-use axis::usable;
 use save::save;
 pub(crate) use save::{FONT, register_embedded_font};
 
@@ -78,14 +77,10 @@ pub struct Heatmap<'a> {
     pub x_label: &'a str,
     /// Vertical axis label.
     pub y_label: &'a str,
-    /// Cell centres along x, increasing.
-    pub xs: &'a [f64],
-    /// Cell centres along y, increasing.
-    pub ys: &'a [f64],
-    /// `xs` are log10 of the values shown: the axis is labelled in powers of ten.
-    pub x_log: bool,
-    /// `ys` are log10 of the values shown.
-    pub y_log: bool,
+    /// The cells' labels along x, left to right (equal cells, whatever the values' spacing).
+    pub xs: &'a [String],
+    /// The cells' labels along y, bottom to top.
+    pub ys: &'a [String],
     /// One row per `ys` entry, one value per `xs` entry; NaN marks a failed cell (drawn grey).
     pub values: &'a [Vec<f64>],
     /// Label of the colour bar.
@@ -140,13 +135,6 @@ pub fn heatmap(dir: &Path, stem: &str, map: &Heatmap) -> Result<()> {
             map.title,
             row.len(),
             map.xs.len()
-        );
-    }
-    for (name, grid) in [("x", map.xs), ("y", map.ys)] {
-        ensure!(
-            grid.iter().all(|v| usable(*v)) && grid.windows(2).all(|w| w[0] < w[1]),
-            "heat map '{}': the {name} grid must be finite and strictly increasing",
-            map.title
         );
     }
     save(dir, stem, map)
@@ -211,6 +199,15 @@ mod tests {
         }
     }
 
+    /// The texts an SVG draws, in order.
+    fn texts(svg: &str) -> Vec<&str> {
+        svg.split("<text")
+            .skip(1)
+            .filter_map(|e| e.split_once('>').map(|(_, rest)| rest))
+            .filter_map(|rest| rest.split_once("</text>").map(|(text, _)| text.trim()))
+            .collect()
+    }
+
     fn chart<'a>(series: Vec<Series<'a>>) -> LineChart<'a> {
         LineChart {
             title: "Title",
@@ -239,6 +236,30 @@ mod tests {
         // The first two palette colours, and many dashes for the dashed series.
         assert!(svg.contains("#1F77B4") && svg.contains("#FF7F0E"));
         assert!(svg.matches("#FF7F0E").count() > 20);
+    }
+
+    /// A title wider than the figure is wrapped at spaces: its words all drawn, in order, on
+    /// lines that each fit (the SVG's text elements hold one line each).
+    #[test]
+    fn a_long_title_is_wrapped_not_cut() {
+        let dir = tempfile::tempdir().unwrap();
+        let words: Vec<String> = (0..40).map(|i| format!("word{i}")).collect();
+        let title = words.join(" ");
+        let t = [0.0, 1.0];
+        let long = LineChart {
+            title: &title,
+            ..chart(vec![series("q", &t, &t)])
+        };
+        line_chart(dir.path(), "long", &long).unwrap();
+        let svg = fs::read_to_string(dir.path().join("long.svg")).unwrap();
+        let lines: Vec<&str> = texts(&svg)
+            .into_iter()
+            .filter(|text| text.starts_with("word"))
+            .collect();
+        assert!(lines.len() >= 2, "{lines:?}");
+        assert_eq!(lines.join(" "), title);
+        // 40 words of ~6 characters at 26 px are ~3300 px: no line holds more than a third.
+        assert!(lines.iter().all(|l| l.split(' ').count() < 20), "{lines:?}");
     }
 
     #[test]
@@ -350,15 +371,13 @@ mod tests {
     #[test]
     fn heatmap_writes_files_and_checks_its_grid() {
         let dir = tempfile::tempdir().unwrap();
-        let xs = [1.0, 2.0, 4.0];
-        let ys = [0.1, 0.2];
+        let labels = |v: &[&str]| -> Vec<String> { v.iter().map(|s| s.to_string()).collect() };
+        let (xs, ys) = (labels(&["1", "2", "4"]), labels(&["0.1", "1e3"]));
         let values = vec![vec![1.0, f64::NAN, 3.0], vec![4.0, 5.0, 6.0]];
         let map = |xs, ys, values| Heatmap {
             title: "Sweep",
             x_label: "k_p",
             y_label: "k_d",
-            x_log: false,
-            y_log: true,
             xs,
             ys,
             values,
@@ -375,14 +394,20 @@ mod tests {
         let all_failed = vec![vec![f64::NAN; 3]; 2];
         heatmap(dir.path(), "failed", &map(&xs, &ys, &all_failed)).unwrap();
         assert_written(dir.path(), "failed");
-        let one = [vec![1e-9]];
-        heatmap(dir.path(), "cell", &map(&[5.0], &[0.0], &one)).unwrap();
+        let (one, five, zero) = ([vec![1e-9]], labels(&["5"]), labels(&["0"]));
+        heatmap(dir.path(), "cell", &map(&five, &zero, &one)).unwrap();
         assert_written(dir.path(), "cell");
         heatmap(dir.path(), "empty", &map(&[], &[], &[])).unwrap();
         assert_written(dir.path(), "empty");
 
         assert!(heatmap(dir.path(), "short", &map(&xs, &ys, &values[..1])).is_err());
-        assert!(heatmap(dir.path(), "unsorted", &map(&[2.0, 1.0, 3.0], &ys, &values)).is_err());
+        assert!(heatmap(dir.path(), "narrow", &map(&xs[..2], &ys, &values)).is_err());
+        // The cells are labelled with the values as given.
+        let svg = fs::read_to_string(dir.path().join("map.svg")).unwrap();
+        let drawn = texts(&svg);
+        for label in ["1", "2", "4", "0.1", "1e3"] {
+            assert!(drawn.contains(&label), "{label} not in {drawn:?}");
+        }
     }
 
     #[test]

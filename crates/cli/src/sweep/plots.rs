@@ -17,11 +17,31 @@ const METRIC_LABEL: &str = "RMS position error [m]";
 struct KeyAxis {
     label: String,
     values: Vec<f64>,
-    /// `values` are log10 of the swept ones; `key` names them.
-    log: Option<String>,
+    /// Each run's value as `results.csv` writes it (what legends and heat-map cells show).
+    texts: Vec<String>,
 }
 
-fn key_axis(key: &str, texts: &[String]) -> KeyAxis {
+impl KeyAxis {
+    /// Whether the key takes more than one value: one of a single value is no axis.
+    fn varies(&self) -> bool {
+        levels(self.values.iter().copied()).len() > 1
+    }
+
+    /// The key's distinct values in increasing order, and their texts: a heat map's cells.
+    fn cells(&self) -> (Vec<f64>, Vec<String>) {
+        let values = levels(self.values.iter().copied());
+        let texts = values
+            .iter()
+            .map(|v| {
+                let first = self.values.iter().position(|x| x == v);
+                first.map_or_else(String::new, |i| self.texts[i].clone())
+            })
+            .collect();
+        (values, texts)
+    }
+}
+
+fn key_axis(key: &str, texts: Vec<String>) -> KeyAxis {
     let numbers: Option<Vec<f64>> = texts.iter().map(|t| t.parse::<f64>().ok()).collect();
     match numbers {
         Some(v) => {
@@ -32,13 +52,13 @@ fn key_axis(key: &str, texts: &[String]) -> KeyAxis {
                 KeyAxis {
                     label: format!("log10({key})"),
                     values: v.iter().map(|x| x.log10()).collect(),
-                    log: Some(key.to_string()),
+                    texts,
                 }
             } else {
                 KeyAxis {
                     label: key.to_string(),
                     values: v,
-                    log: None,
+                    texts,
                 }
             }
         }
@@ -62,7 +82,7 @@ fn key_axis(key: &str, texts: &[String]) -> KeyAxis {
             KeyAxis {
                 label: format!("{key} ({})", legend.join(", ")),
                 values,
-                log: None,
+                texts,
             }
         }
     }
@@ -102,7 +122,7 @@ fn read(dir: &Path, keys: &[String]) -> anyhow::Result<(Vec<KeyAxis>, Vec<f64>)>
     }
     let axes = keys
         .iter()
-        .zip(&texts)
+        .zip(texts)
         .map(|(k, t)| key_axis(k, t))
         .collect();
     Ok((axes, metrics))
@@ -116,176 +136,194 @@ fn levels(values: impl Iterator<Item = f64>) -> Vec<f64> {
     v
 }
 
-/// Writes the sweep's figures into `dir`: a line for a one-key grid, a heat map for a two-key
-/// grid (mean over the random draws of each cell), and a scatter against every key otherwise.
+/// Writes the sweep's figures into `dir`: a line for a grid of one key, a heat map for a grid
+/// of two (mean over the random draws of each cell), and a scatter against every key otherwise.
+/// A grid key of one value fixes it for every run and is no axis.
 pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
     let keys = m.keys();
     let (axes, metric) = read(dir, &keys)?;
-    let grid = m.grid_keys.len();
-    if grid == 1 && m.random_keys.is_empty() {
-        // Runs that diverged or failed are marked, not dropped: a dot at 0 each (isolated
-        // points of a series are drawn as dots), where the line has its gap.
-        let failed_at_zero: Vec<f64> = metric
+    let grid: Vec<usize> = (0..m.grid_keys.len())
+        .filter(|&i| axes[i].varies())
+        .collect();
+    let random = !m.random_keys.is_empty();
+    if let [k] = grid[..]
+        && !random
+    {
+        line(dir, &keys[k], &axes[k], &metric)?;
+    }
+    if let [y, x] = grid[..] {
+        heatmap(dir, m, (&keys[x], &axes[x]), (&keys[y], &axes[y]), &metric)?;
+    }
+    if grid.len() > 2 || random {
+        let varying: Vec<usize> = grid
             .iter()
-            .map(|e| if e.is_finite() { f64::NAN } else { 0.0 })
+            .copied()
+            .chain(m.grid_keys.len()..keys.len())
             .collect();
-        let any_failed = metric.iter().any(|e| !e.is_finite());
-        let title = if any_failed {
-            format!("{METRIC_LABEL} against {} (failed runs at 0)", keys[0])
-        } else {
-            format!("{METRIC_LABEL} against {}", keys[0])
-        };
-        let mut series = vec![Series {
-            label: "",
-            x: &axes[0].values,
-            y: &metric,
+        scatters(dir, &keys, &axes, &grid, &varying, &metric)?;
+    }
+    Ok(())
+}
+
+/// The metric against the one swept key.
+fn line(dir: &Path, key: &str, axis: &KeyAxis, metric: &[f64]) -> anyhow::Result<()> {
+    // Runs that diverged or failed are marked, not dropped: a dot at 0 each (isolated
+    // points of a series are drawn as dots), where the line has its gap.
+    let failed_at_zero: Vec<f64> = metric
+        .iter()
+        .map(|e| if e.is_finite() { f64::NAN } else { 0.0 })
+        .collect();
+    let any_failed = metric.iter().any(|e| !e.is_finite());
+    let title = if any_failed {
+        format!("{METRIC_LABEL} against {key} (failed runs at 0)")
+    } else {
+        format!("{METRIC_LABEL} against {key}")
+    };
+    let mut series = vec![Series {
+        label: "",
+        x: &axis.values,
+        y: metric,
+        dashed: false,
+    }];
+    if any_failed {
+        series[0].label = "finished";
+        series.push(Series {
+            label: "diverged or failed",
+            x: &axis.values,
+            y: &failed_at_zero,
             dashed: false,
-        }];
-        if any_failed {
-            series[0].label = "finished";
-            series.push(Series {
-                label: "diverged or failed",
-                x: &axes[0].values,
-                y: &failed_at_zero,
-                dashed: false,
-            });
-        }
-        let chart = LineChart {
-            title: &title,
-            x_label: &axes[0].label,
-            y_label: METRIC_LABEL,
-            series,
-            equal_aspect: false,
-            log_y: false,
-        };
-        plot::line_chart(dir, "sweep", &chart)?;
+        });
     }
-    if grid == 2 {
-        let (x, y) = (&axes[1], &axes[0]);
-        let (xs, ys) = (
-            levels(x.values.iter().copied()),
-            levels(y.values.iter().copied()),
-        );
-        let mut sum = vec![vec![(0.0, 0usize, false); xs.len()]; ys.len()];
-        for ((vx, vy), e) in x.values.iter().zip(&y.values).zip(&metric) {
-            let (Some(ix), Some(iy)) = (
-                xs.iter().position(|v| v == vx),
-                ys.iter().position(|v| v == vy),
-            ) else {
-                continue;
-            };
-            let cell = &mut sum[iy][ix];
-            if e.is_finite() {
-                cell.0 += e;
-                cell.1 += 1
-            } else {
-                cell.2 = true
-            }
-        }
-        // A cell with any failed run is marked failed.
-        let values: Vec<Vec<f64>> = sum
-            .iter()
-            .map(|row| {
-                row.iter()
-                    .map(|&(s, n, failed)| {
-                        if failed || n == 0 {
-                            f64::NAN
-                        } else {
-                            s / n as f64
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
-        // With random keys, each cell averages its draws: say over how many.
-        let draws = sum.iter().flatten().map(|c| c.1).max().unwrap_or(0);
-        let title = if m.random_keys.is_empty() {
-            format!("RMS position error over {} × {}", keys[1], keys[0])
+    let chart = LineChart {
+        title: &title,
+        x_label: &axis.label,
+        y_label: METRIC_LABEL,
+        series,
+        equal_aspect: false,
+        log_y: false,
+    };
+    plot::line_chart(dir, "sweep", &chart)
+}
+
+/// The metric over the two swept keys, a cell per pair of values labelled as written.
+fn heatmap(
+    dir: &Path,
+    m: &Manifest,
+    (x_key, x): (&str, &KeyAxis),
+    (y_key, y): (&str, &KeyAxis),
+    metric: &[f64],
+) -> anyhow::Result<()> {
+    let ((xs, x_texts), (ys, y_texts)) = (x.cells(), y.cells());
+    let mut sum = vec![vec![(0.0, 0usize, false); xs.len()]; ys.len()];
+    for ((vx, vy), e) in x.values.iter().zip(&y.values).zip(metric) {
+        let (Some(ix), Some(iy)) = (
+            xs.iter().position(|v| v == vx),
+            ys.iter().position(|v| v == vy),
+        ) else {
+            continue;
+        };
+        let cell = &mut sum[iy][ix];
+        if e.is_finite() {
+            cell.0 += e;
+            cell.1 += 1
         } else {
-            format!(
-                "RMS position error over {} × {}, mean over {draws} draws",
-                keys[1], keys[0]
-            )
-        };
-        // A log key's axis is labelled in its swept values (powers of ten), not in log10.
-        let label = |a: &'_ KeyAxis| a.log.clone().unwrap_or_else(|| a.label.clone());
-        let (x_label, y_label) = (label(x), label(y));
-        let map = Heatmap {
-            title: &title,
-            x_label: &x_label,
-            y_label: &y_label,
-            x_log: x.log.is_some(),
-            y_log: y.log.is_some(),
-            xs: &xs,
-            ys: &ys,
-            values: &values,
-            colorbar_label: METRIC_LABEL,
-        };
-        plot::heatmap(dir, "sweep_heatmap", &map)?;
-    }
-    if grid > 2 || !m.random_keys.is_empty() {
-        // Each run's grid point (the tuple of its grid keys' values), for the dots' colours.
-        let grid_axes = &axes[..grid];
-        let mut grid_points: Vec<Vec<u64>> = Vec::new();
-        let mut labels: Vec<String> = Vec::new();
-        // The legend names the grid keys that tell the grid points apart, not those of one value.
-        let varying: Vec<bool> = grid_axes
-            .iter()
-            .map(|a| levels(a.values.iter().copied()).len() > 1)
-            .collect();
-        let group: Vec<usize> = (0..metric.len())
-            .map(|r| {
-                let point: Vec<u64> = grid_axes.iter().map(|a| a.values[r].to_bits()).collect();
-                grid_points
-                    .iter()
-                    .position(|p| *p == point)
-                    .unwrap_or_else(|| {
-                        grid_points.push(point);
-                        let text: Vec<String> = grid_axes
-                            .iter()
-                            .zip(&keys)
-                            .zip(&varying)
-                            .filter(|(_, varies)| **varies)
-                            .map(|((a, k), _)| {
-                                let v = a.values[r];
-                                let v = if a.log.is_some() { 10f64.powf(v) } else { v };
-                                format!("{k} = {v}")
-                            })
-                            .collect();
-                        labels.push(text.join(", "));
-                        grid_points.len() - 1
-                    })
-            })
-            .collect();
-        for (key, axis) in keys.iter().zip(&axes) {
-            let pairs = axis.values.iter().copied().zip(metric.iter().copied());
-            let finished: Vec<bool> = metric.iter().map(|e| e.is_finite()).collect();
-            let group_of: Vec<usize> = group
-                .iter()
-                .zip(&finished)
-                .filter(|(_, ok)| **ok)
-                .map(|(g, _)| *g)
-                .collect();
-            let (points, failed): (Vec<_>, Vec<_>) = pairs.partition(|p| p.1.is_finite());
-            let failed: Vec<(f64, f64)> = failed.into_iter().map(|(x, _)| (x, 0.0)).collect();
-            // The legend names the grid points' colours; the title says what the crosses are.
-            let title = if failed.is_empty() {
-                format!("{METRIC_LABEL} against {key}")
-            } else {
-                format!("{METRIC_LABEL} against {key} (failed runs: crosses at 0)")
-            };
-            let stem = format!("sweep_scatter_{}", key.replace('.', "_"));
-            let scatter = Scatter {
-                title: &title,
-                x_label: &axis.label,
-                y_label: METRIC_LABEL,
-                points: &points,
-                failed: &failed,
-                group_of: &group_of,
-                group_labels: &labels,
-            };
-            plot::scatter(dir, &stem, &scatter)?;
+            cell.2 = true
         }
+    }
+    // A cell with any failed run is marked failed.
+    let values: Vec<Vec<f64>> = sum
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|&(s, n, failed)| {
+                    if failed || n == 0 {
+                        f64::NAN
+                    } else {
+                        s / n as f64
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    // With random keys, each cell averages its draws: say over how many.
+    let draws = sum.iter().flatten().map(|c| c.1).max().unwrap_or(0);
+    let title = if m.random_keys.is_empty() {
+        format!("RMS position error over {x_key} × {y_key}")
+    } else {
+        format!("RMS position error over {x_key} × {y_key}, mean over {draws} draws")
+    };
+    let map = Heatmap {
+        title: &title,
+        x_label: x_key,
+        y_label: y_key,
+        xs: &x_texts,
+        ys: &y_texts,
+        values: &values,
+        colorbar_label: METRIC_LABEL,
+    };
+    plot::heatmap(dir, "sweep_heatmap", &map)
+}
+
+/// The metric against each key in `varying`, the dots coloured by their point of the
+/// `grid` keys.
+fn scatters(
+    dir: &Path,
+    keys: &[String],
+    axes: &[KeyAxis],
+    grid: &[usize],
+    varying: &[usize],
+    metric: &[f64],
+) -> anyhow::Result<()> {
+    // Each run's grid point (the tuple of its grid keys' values), for the dots' colours; the
+    // legend names them by the values as written.
+    let mut grid_points: Vec<Vec<u64>> = Vec::new();
+    let mut labels: Vec<String> = Vec::new();
+    let group: Vec<usize> = (0..metric.len())
+        .map(|r| {
+            let point: Vec<u64> = grid.iter().map(|&k| axes[k].values[r].to_bits()).collect();
+            grid_points
+                .iter()
+                .position(|p| *p == point)
+                .unwrap_or_else(|| {
+                    grid_points.push(point);
+                    let text: Vec<String> = grid
+                        .iter()
+                        .map(|&k| format!("{} = {}", keys[k], axes[k].texts[r]))
+                        .collect();
+                    labels.push(text.join(", "));
+                    grid_points.len() - 1
+                })
+        })
+        .collect();
+    for &k in varying {
+        let (key, axis) = (&keys[k], &axes[k]);
+        let pairs = axis.values.iter().copied().zip(metric.iter().copied());
+        let finished: Vec<bool> = metric.iter().map(|e| e.is_finite()).collect();
+        let group_of: Vec<usize> = group
+            .iter()
+            .zip(&finished)
+            .filter(|(_, ok)| **ok)
+            .map(|(g, _)| *g)
+            .collect();
+        let (points, failed): (Vec<_>, Vec<_>) = pairs.partition(|p| p.1.is_finite());
+        let failed: Vec<(f64, f64)> = failed.into_iter().map(|(x, _)| (x, 0.0)).collect();
+        // The legend names the grid points' colours; the title says what the crosses are.
+        let title = if failed.is_empty() {
+            format!("{METRIC_LABEL} against {key}")
+        } else {
+            format!("{METRIC_LABEL} against {key} (failed runs: crosses at 0)")
+        };
+        let stem = format!("sweep_scatter_{}", key.replace('.', "_"));
+        let scatter = Scatter {
+            title: &title,
+            x_label: &axis.label,
+            y_label: METRIC_LABEL,
+            points: &points,
+            failed: &failed,
+            group_of: &group_of,
+            group_labels: &labels,
+        };
+        plot::scatter(dir, &stem, &scatter)?;
     }
     Ok(())
 }
