@@ -25,7 +25,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-/// Modelling, control and simulation of the REX skid-steering platform with a 5R arm.
+/// Modelling, control and simulation of skid-steering mobile manipulators (the REX platform
+/// with the paper's 5R arm or an arm from a URDF file).
 #[derive(Parser)]
 #[command(name = "mobman", version, about)]
 struct Cli {
