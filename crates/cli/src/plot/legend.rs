@@ -322,35 +322,30 @@ mod tests {
         let lines = |labels| solid(labels, &x, &y);
         let taus: Vec<String> = (1..=5).map(|i| format!("τ{i}")).collect();
         let unlabelled = [String::new()];
-        let panels = Panels {
-            title: "panels",
-            x_label: "t",
-            panels: [series(), lines(&taus), lines(&unlabelled)]
-                .into_iter()
-                .map(|series| Panel {
-                    y_label: "y",
-                    series,
-                    y_range: None,
-                })
-                .collect(),
-        };
+        fn stacked<'a>(title: &'a str, panels: [Vec<Series<'a>>; 3]) -> Panels<'a> {
+            Panels {
+                title,
+                x_label: "t",
+                panels: panels
+                    .into_iter()
+                    .map(|series| Panel {
+                        y_label: "y",
+                        series,
+                        y_range: None,
+                    })
+                    .collect(),
+            }
+        }
+        let panels = stacked("panels", [series(), lines(&taus), lines(&unlabelled)]);
         plot::panels(d, "panels", &panels).unwrap();
         assert_legends_hide_nothing(d, "panels", 2);
 
         // A legend taller than its panel, as `mobman compare` of many runs draws.
         let runs: Vec<String> = (1..=12).map(|i| format!("run {i}")).collect();
-        let tall = Panels {
-            title: "tall",
-            x_label: "t",
-            panels: [lines(&runs), lines(&unlabelled), lines(&unlabelled)]
-                .into_iter()
-                .map(|series| Panel {
-                    y_label: "y",
-                    series,
-                    y_range: None,
-                })
-                .collect(),
-        };
+        let tall = stacked(
+            "tall",
+            [lines(&runs), lines(&unlabelled), lines(&unlabelled)],
+        );
         plot::panels(d, "tall", &tall).unwrap();
         assert_legends_hide_nothing(d, "tall", 1);
 
