@@ -247,6 +247,10 @@ macro_rules! properties {
             proptest! {
                 #![proptest_config(config(24))]
 
+                /// The structural facts hold for the model, and fail for Cᵀ in place of C: the
+                /// power `q̇ᵀ(½Ṁ − C)q̇` sees only C's symmetric part, ½Ṁ for both, so the energy
+                /// cannot tell them apart; the structure checks can (the Lagrangian's velocity
+                /// terms first).
                 #[test]
                 fn structure(
                     (joints, bodies, on_base) in common::chain($n),
@@ -258,23 +262,15 @@ macro_rules! properties {
                     let a = arm::<$n, $w>(&joints, &bodies, &on_base, mount);
                     let checked = check_structure(&a, |c| c, q.into(), dq.into(), other.into());
                     prop_assert!(checked.is_ok(), "{}", checked.unwrap_err());
+                    let transposed = check_structure(&a, |c| c.transpose(), q.into(), dq.into(), other.into());
+                    prop_assert!(transposed.is_err(), "Cᵀ passed the structure checks");
                 }
 
-                #[test]
-                fn energy(
-                    (joints, bodies, on_base) in common::chain($n),
-                    q in prop::array::uniform::<_, $w>(-2.0..2.0f64),
-                    dq in prop::array::uniform::<_, $w>(-1.0..1.0f64),
-                ) {
-                    let a = arm::<$n, $w>(&joints, &bodies, &on_base, [0.1, 0.0, 0.3]);
-                    let d = energy_converges(&a, |c| c, (q.into(), dq.into()), MAX_HALVINGS);
-                    prop_assert!(d.is_ok(), "energy drift does not converge: {:?}", d);
-                }
-
-                /// C doubled, so that the dynamics do not conserve the energy: the check fails
+                /// Energy is conserved by the free motion: RK4's drift converges to zero with
+                /// the step. With C doubled the dynamics do not conserve it, and the check fails
                 /// at the steps where the true C passes it.
                 #[test]
-                fn energy_fails_with_a_doubled_coriolis(
+                fn energy(
                     (joints, bodies, on_base) in common::chain($n),
                     q in prop::array::uniform::<_, $w>(-2.0..2.0f64),
                     dq in prop::array::uniform::<_, $w>(-1.0..1.0f64),
@@ -286,22 +282,6 @@ macro_rules! properties {
                     let halvings = exact.map_or(0, |d| d.len() as u32 - 1);
                     let d = energy_converges(&a, |c| 2.0 * c, start, halvings);
                     prop_assert!(d.is_err(), "2 C passed: {:?}", d);
-                }
-
-                /// Cᵀ for C: the power `q̇ᵀ(½Ṁ − C)q̇` sees only C's symmetric part, ½Ṁ for
-                /// both, so the energy cannot tell them apart; the structure checks can (the
-                /// Lagrangian's velocity terms first).
-                #[test]
-                fn a_transposed_coriolis_fails_the_structure(
-                    (joints, bodies, on_base) in common::chain($n),
-                    mount in prop::array::uniform3(-0.3..0.3f64),
-                    q in prop::array::uniform::<_, $w>(-2.0..2.0f64),
-                    dq in prop::array::uniform::<_, $w>(-1.5..1.5f64),
-                    other in prop::array::uniform::<_, $w>(-1.5..1.5f64),
-                ) {
-                    let a = arm::<$n, $w>(&joints, &bodies, &on_base, mount);
-                    let checked = check_structure(&a, |c| c.transpose(), q.into(), dq.into(), other.into());
-                    prop_assert!(checked.is_err(), "Cᵀ passed the structure checks");
                 }
             }
         }
