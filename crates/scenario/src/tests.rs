@@ -377,8 +377,8 @@ fn settings_are_blamed_on_their_own_key() {
 
 #[test]
 fn a_loaded_file_s_errors_name_it() {
-    let dir = std::env::temp_dir().join(format!("mobman-scenario-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let temp = tempfile::tempdir().unwrap();
+    let dir = temp.path();
     let path = dir.join("bad.toml");
     std::fs::write(&path, "[trajectory]\nkind = \"ellipse\"\n").unwrap();
     let e = Scenario::load(&path).unwrap_err();
@@ -390,5 +390,4 @@ fn a_loaded_file_s_errors_name_it() {
     );
     let e = Scenario::load(&dir.join("none.toml")).unwrap_err();
     assert!(e.to_string().contains("none.toml"), "{e}");
-    std::fs::remove_dir_all(&dir).unwrap();
 }

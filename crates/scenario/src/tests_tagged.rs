@@ -92,8 +92,8 @@ fn of_two_bad_values_the_first_is_named_and_the_good_ones_never() {
 
 #[test]
 fn the_file_is_named_with_the_exact_key() {
-    let dir = std::env::temp_dir().join(format!("mobman-scenario-tagged-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let temp = tempfile::tempdir().unwrap();
+    let dir = temp.path();
     let path = dir.join("bad-gain.toml");
     std::fs::write(&path, "[controller]\nkd = \"high\"\n").unwrap();
     let e = Scenario::load(&path).unwrap_err();

@@ -12,7 +12,8 @@
 //! ```
 //! use mobman_sweep::{Sweep, Status};
 //!
-//! let dir = tempfile_dir();
+//! let temp = tempfile::tempdir()?;
+//! let dir = temp.path();
 //! std::fs::write(dir.join("base.toml"), "duration = 0.2\n")?;
 //! let sweep = Sweep::parse(&dir, "base = \"base.toml\"\n[grid]\n\"controller.kd\" = [100.0, 300.0]\n")?;
 //! assert_eq!((sweep.len(), sweep.keys()), (2, vec!["controller.kd".to_string()]));
@@ -21,11 +22,6 @@
 //! assert_eq!(row.values, [toml::Value::Float(300.0)]);
 //! assert!(row.metrics.unwrap()[0].0 == "position_error_rms");
 //! assert!(Sweep::parse(&dir, "base = \"base.toml\"\n[grid]\n\"controller.kx.y\" = [1.0]\n").is_err());
-//! # fn tempfile_dir() -> std::path::PathBuf {
-//! #     let d = std::env::temp_dir().join(format!("mobman-sweep-doc-{}", std::process::id()));
-//! #     std::fs::create_dir_all(&d).unwrap();
-//! #     d
-//! # }
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![deny(missing_docs)]

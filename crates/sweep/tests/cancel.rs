@@ -7,8 +7,9 @@ use mobman_sim::Cancel;
 use mobman_sweep::{RunRow, Status, Sweep};
 
 fn sweep(duration: f64, runs: usize) -> Sweep {
-    let d = std::env::temp_dir().join(format!("mobman-sweep-cancel-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
+    // The base file is read by `parse`: the directory may go with it.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
     let base = format!("duration = {duration:?}\n[output]\nsample_period = 100.0\n");
     std::fs::write(d.join(format!("base-{runs}.toml")), base).unwrap();
     let kd: Vec<String> = (0..runs).map(|i| format!("{}.0", 200 + i)).collect();
@@ -16,7 +17,7 @@ fn sweep(duration: f64, runs: usize) -> Sweep {
         "base = \"base-{runs}.toml\"\n[grid]\n\"controller.kd\" = [{}]\n",
         kd.join(", ")
     );
-    Sweep::parse(&d, &text).unwrap()
+    Sweep::parse(d, &text).unwrap()
 }
 
 fn run(

@@ -7,10 +7,10 @@ use mobman_scenario::Scenario;
 use mobman_sweep::{Error, Status, Sweep, header, key_base, set_key, with_values};
 use toml::{Table, Value};
 
-fn dir() -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("mobman-sweep-rows-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    std::fs::write(d.join("base.toml"), "duration = 0.3\n").unwrap();
+/// A temporary directory (removed when dropped) holding a short `base.toml`.
+fn dir() -> tempfile::TempDir {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("base.toml"), "duration = 0.3\n").unwrap();
     d
 }
 
@@ -43,7 +43,8 @@ fn with_values_is_set_key_after_set_key_then_the_schema() {
 
 #[test]
 fn rows_have_the_header_s_fields_and_a_bad_run_fails_naming_its_key() {
-    let d = dir();
+    let dir = dir();
+    let d = dir.path();
     let text = "base = \"base.toml\"\n[grid]\n\"platform.mass\" = [42.0, -1.0]\n";
     let sweep = Sweep::parse(&d, text).unwrap();
     let header = header(&sweep.keys(), &metric_names(sweep.joints()));
@@ -72,7 +73,8 @@ fn rows_have_the_header_s_fields_and_a_bad_run_fails_naming_its_key() {
 
 #[test]
 fn errors_chain_their_context_first() {
-    let d = dir();
+    let dir = dir();
+    let d = dir.path();
     let path = d.join("s.toml");
     std::fs::write(
         &path,
