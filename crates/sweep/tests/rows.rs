@@ -46,7 +46,7 @@ fn rows_have_the_header_s_fields_and_a_bad_run_fails_naming_its_key() {
     let dir = dir();
     let d = dir.path();
     let text = "base = \"base.toml\"\n[grid]\n\"platform.mass\" = [42.0, -1.0]\n";
-    let sweep = Sweep::parse(&d, text).unwrap();
+    let sweep = Sweep::parse(d, text).unwrap();
     let header = header(&sweep.keys(), &metric_names(sweep.joints()));
     let ok = sweep.run_one(0, None);
     assert_eq!(ok.status, Status::Ok);
@@ -93,7 +93,7 @@ fn errors_chain_their_context_first() {
     );
     // A swept value of the wrong type inside a tagged table is named by its key.
     let sweep = Sweep::parse(
-        &d,
+        d,
         "base = \"base.toml\"\n[grid]\n\"controller.kd\" = [\"x\"]\n",
     );
     let e = sweep
@@ -115,7 +115,7 @@ fn errors_chain_their_context_first() {
     // A base whose URDF arm cannot be read fails the sweep before any run (its results.csv
     // would have no joint columns).
     std::fs::write(d.join("arm.toml"), "[arm]\nurdf = \"no-such.urdf\"\n").unwrap();
-    let e = Sweep::parse(&d, "base = \"arm.toml\"\n").unwrap_err();
+    let e = Sweep::parse(d, "base = \"arm.toml\"\n").unwrap_err();
     let chain = e.chain();
     assert!(
         chain.starts_with(&format!(
