@@ -14,7 +14,6 @@ use crate::report::push_csv_numbers;
 use mobman_report::{is_bad_input, scenario_summary_json};
 use mobman_scenario::Scenario;
 use mobman_sim::SimError;
-use rex_model::PatchedTerrain;
 
 /// Options of `mobman run`.
 pub struct RunOptions<'a> {
@@ -163,9 +162,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         // An earlier run's figure that this one does not draw (the estimates) must not stay.
         remove_stale(&dir, figures::file_names());
         // The plant's terrain; the simulation was built from it, so it is valid.
-        let terrain =
-            PatchedTerrain::new(scenario.terrain.ground(), scenario.terrain.patch.clone())
-                .context("the scenario's terrain")?;
+        let terrain = scenario.terrain.plant().context("the scenario's terrain")?;
         figures::write_all(&dir, &scenario.name, &samples, &terrain)?;
         animation::write(&dir, &scenario, &samples, None)?;
     }

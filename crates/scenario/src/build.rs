@@ -16,7 +16,7 @@ use mobman_sim::{
 };
 use mobman_urdf::{Chain, ChainSpec, UrdfArm};
 use nalgebra::SVector;
-use rex_model::{CoulombTerrain, PatchedTerrain, PlatformParams, Terrain};
+use rex_model::{CoulombTerrain, PlatformParams, Terrain};
 
 use crate::error::Number;
 use crate::sections::overridden;
@@ -390,20 +390,19 @@ pub(crate) fn with_patches<const N: usize, const W: usize>(
     if s.terrain.patch.is_empty() {
         return Ok(plant);
     }
-    let terrain =
-        PatchedTerrain::new(s.terrain.ground(), s.terrain.patch.clone()).map_err(|e| match e {
-            rex_model::Error::InvalidPatch {
-                index,
-                name,
-                value,
-                allowed,
-            } => Error::invalid(
-                format!("terrain.patch.{index}.{name}"),
-                Number(value),
-                allowed,
-            ),
-            other => Error::invalid("terrain.patch", "(this choice)", &other.to_string()),
-        })?;
+    let terrain = s.terrain.plant().map_err(|e| match e {
+        rex_model::Error::InvalidPatch {
+            index,
+            name,
+            value,
+            allowed,
+        } => Error::invalid(
+            format!("terrain.patch.{index}.{name}"),
+            Number(value),
+            allowed,
+        ),
+        other => Error::invalid("terrain.patch", "(this choice)", &other.to_string()),
+    })?;
     let terrain: Arc<dyn Terrain> = Arc::new(terrain);
     Ok(plant.with_terrain(terrain))
 }

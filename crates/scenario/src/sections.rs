@@ -34,6 +34,11 @@ impl TerrainSection {
             sign_smoothing: self.sign_smoothing,
         }
     }
+
+    /// The plant's terrain: the ground with its patches laid on it.
+    pub fn plant(&self) -> Result<rex_model::PatchedTerrain, rex_model::Error> {
+        rex_model::PatchedTerrain::new(self.ground(), self.patch.clone())
+    }
 }
 
 impl Default for TerrainSection {
