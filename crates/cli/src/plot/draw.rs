@@ -59,26 +59,36 @@ pub(super) fn titled<DB: Backend>(
     // plotters draws ab_glyph text about a quarter of its size above its layout box: without
     // the extra margin, capitals touch the top edge of the PNG.
     let mut area = root.margin(8, 0, 0, 0);
+    if title.is_empty() {
+        return Ok(area);
+    }
     let font = TextStyle::from((FONT, TITLE_PX));
     let width = area.dim_in_pixel().0.saturating_sub(2 * MARGIN);
-    let mut line = String::new();
-    for word in title.split(' ') {
-        let longer = if line.is_empty() {
-            word.to_string()
-        } else {
-            format!("{line} {word}")
-        };
-        if !line.is_empty() && area.estimate_text_size(&longer, &font)?.0 > width {
-            area = area.titled(&line, font.clone())?;
-            line = word.to_string();
-        } else {
-            line = longer;
-        }
-    }
-    if !line.is_empty() {
-        area = area.titled(&line, font)?;
+    for line in text_lines(&area, title, &font, width)? {
+        area = area.titled(&line, font.clone())?;
     }
     Ok(area)
+}
+
+/// `text` in lines broken at spaces, each at most `max_w` pixels wide in `font` on `area` (a
+/// word wider than that has a line of its own).
+pub(super) fn text_lines<DB: Backend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    font: &TextStyle,
+    max_w: u32,
+) -> Result<Vec<String>> {
+    let mut lines: Vec<String> = Vec::new();
+    for word in text.split(' ') {
+        match lines.last_mut() {
+            Some(line) if area.estimate_text_size(&format!("{line} {word}"), font)?.0 <= max_w => {
+                line.push(' ');
+                line.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    Ok(lines)
 }
 
 impl Figure for LineChart<'_> {

@@ -10,7 +10,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::Series;
 use super::axis::Axes;
-use super::draw::{Chart, LEGEND_PX, LINE_WIDTH, MARGIN, PALETTE};
+use super::draw::{Chart, LEGEND_PX, LINE_WIDTH, MARGIN, PALETTE, text_lines};
 use super::save::{Backend, FONT};
 
 /// Room for the last x tick label, which is centred on the right edge of the plot.
@@ -68,16 +68,7 @@ fn wrap<DB: Backend>(
     let mut widest = 0;
     let mut all = Vec::with_capacity(entries.len());
     for entry in entries {
-        let mut lines: Vec<String> = Vec::new();
-        for word in entry.label.split(' ') {
-            match lines.last_mut() {
-                Some(line) if width(&format!("{line} {word}"))? <= max_w => {
-                    line.push(' ');
-                    line.push_str(word);
-                }
-                _ => lines.push(word.to_string()),
-            }
-        }
+        let lines = text_lines(area, entry.label, &font, max_w)?;
         for line in &lines {
             widest = widest.max(width(line)?);
         }
