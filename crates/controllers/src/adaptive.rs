@@ -95,6 +95,12 @@ impl AdaptiveFactitiousForce {
         })
     }
 
+    /// The law with another velocity-error gain ([`FactitiousForce::with_damping`]).
+    pub fn with_damping(mut self, damping: crate::Damping) -> Result<Self, Error> {
+        self.law = FactitiousForce::with_damping(damping)?;
+        Ok(self)
+    }
+
     /// The σ-modification `θ̂̇ = Proj(−Γ (Y_cᵀ e + σ (θ̂ − θ̂(0))))` with `σ = leakage` (finite,
     /// ≥ 0; 0, the default, is the plain law): a pull back towards the initial estimate, for
     /// the studies of docs/adaptive.md. With σ > 0 `V̇ ≤ 0` no longer holds, only ultimate
@@ -162,17 +168,21 @@ impl AdaptiveFactitiousForce {
 }
 
 impl<const N: usize, const W: usize> DynamicController<N, W> for AdaptiveFactitiousForce {
-    fn control(&self, input: &ControlInput<'_, N, W>) -> Result<ControlOutput<N, W>, Error> {
+    fn control(
+        &self,
+        input: &ControlInput<'_, N, W>,
+        state_dot: &mut [f64],
+    ) -> Result<ControlOutput<N, W>, Error> {
         let theta = Vector2::new(input.state[1], input.state[2]);
         let (f_c, y_c) = self.estimated_resistance(input, &theta);
-        let (mut out, eta3r_dot) = self.law.law(input, input.state[0], &f_c)?;
+        let (out, eta3r_dot) = self.law.law(input, input.state[0], &f_c)?;
         let e = input.w - out.w_r;
         // θ̂̇ = Proj(−Γ Y_cᵀ e): Y_c acts on the η rows only.
         let drive = y_c.transpose() * e.fixed_rows::<3>(0);
-        out.state_dot[0] = eta3r_dot;
+        state_dot[0] = eta3r_dot;
         for i in 0..2 {
             let leak = self.leakage * (theta[i] - self.initial[i]);
-            out.state_dot[1 + i] = self.project(i, theta[i], -self.gain[i] * (drive[i] + leak));
+            state_dot[1 + i] = self.project(i, theta[i], -self.gain[i] * (drive[i] + leak));
         }
         Ok(out)
     }

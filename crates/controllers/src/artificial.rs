@@ -28,7 +28,7 @@ use rex_model::{Heading, Vector3, Vector5};
 
 use crate::{
     ControlInput, ControlOutput, DynamicController, Error, KinematicController, KinematicReference,
-    MAX_CONTROLLER_STATE, Samson, Unicycle, finite, positive,
+    Samson, Unicycle, finite, positive,
 };
 
 /// Samson's law applied to the point `x0` ahead of the centre of mass.
@@ -132,7 +132,11 @@ impl<const N: usize, const W: usize> DynamicController<N, W> for ArtificialConst
     /// On `w_a = (v1, v2, q̇_r)` with `T_a = T blockdiag(S, I)`: `M_a = Sᵀ M_c* S`,
     /// `C_a = Sᵀ (C_c* S + M_c* Ṡ)`, `D_a = Sᵀ D_c*`, `F_a = Sᵀ F_c*`, with the reduced model
     /// evaluated at the assumed motion; `Sᵀ` acts on the η block of a reduced vector.
-    fn control(&self, input: &ControlInput<'_, N, W>) -> Result<ControlOutput<N, W>, Error> {
+    fn control(
+        &self,
+        input: &ControlInput<'_, N, W>,
+        _state_dot: &mut [f64],
+    ) -> Result<ControlOutput<N, W>, Error> {
         let (robot, q, w) = (input.robot, input.q, input.w);
         let platform = robot.platform();
         let (c, half_r) = (
@@ -186,7 +190,6 @@ impl<const N: usize, const W: usize> DynamicController<N, W> for ArtificialConst
             u: Vector3::new(u_m[0], u_m[1], 0.0),
             tau: tau_r.into_owned(),
             w_r,
-            state_dot: [0.0; MAX_CONTROLLER_STATE],
         })
     }
 }
@@ -310,7 +313,7 @@ mod tests {
                 arm: &arm,
                 state: &[],
             };
-            let out = ctl.control(&input).unwrap();
+            let out = ctl.control(&input, &mut []).unwrap();
             assert_close(&out.u.as_slice()[..2], &u);
             assert_eq!(out.u[2], 0.0, "u3 = {}", out.u[2]);
             assert_close(out.tau.as_slice(), &tau);

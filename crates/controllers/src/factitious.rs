@@ -1,13 +1,10 @@
 //! The dynamic level behind a trait, and the factitious-force controller (docs/model.md, Controllers: Factitious force).
 
 use mobman_dynamics::{Reduced, Robot};
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector};
 use rex_model::Vector3;
 
 use crate::{ArmReference, Error, KinematicReference, positive};
-
-/// The largest state a dynamic controller may declare ([`DynamicController::state_names`]).
-pub const MAX_CONTROLLER_STATE: usize = 8;
 
 /// Everything a dynamic controller sees at one instant, for an arm of `N` joints and
 /// `W = N + 3` reduced velocities.
@@ -38,8 +35,6 @@ pub struct ControlOutput<const N: usize, const W: usize> {
     pub tau: SVector<f64, N>,
     /// The reference velocity `w_r` the controller tracks.
     pub w_r: SVector<f64, W>,
-    /// Rate of the controller's state; entries past its declared size are unused.
-    pub state_dot: [f64; MAX_CONTROLLER_STATE],
 }
 
 /// A dynamic controller: reduced model, its own state and the references → torques.
@@ -47,14 +42,19 @@ pub struct ControlOutput<const N: usize, const W: usize> {
 /// Only [`control`](Self::control) is required. A controller with a state of its own (an
 /// integrated reference, parameter estimates) names its entries in
 /// [`state_names`](Self::state_names), which also fixes their number, starts them in
-/// [`initial_state`](Self::initial_state) and returns their rate in
-/// [`ControlOutput::state_dot`]; the simulator integrates them with the plant.
+/// [`initial_state`](Self::initial_state) and writes their rate into `state_dot` (as many
+/// entries as it names); the simulator integrates them with the plant, or a sampled-data
+/// [`crate::Controller`] holds them between its ticks.
 pub trait DynamicController<const N: usize, const W: usize>: Send + Sync {
-    /// The command at one instant.
-    fn control(&self, input: &ControlInput<'_, N, W>) -> Result<ControlOutput<N, W>, Error>;
+    /// The command at one instant, and the rate of the controller's state into `state_dot`.
+    fn control(
+        &self,
+        input: &ControlInput<'_, N, W>,
+        state_dot: &mut [f64],
+    ) -> Result<ControlOutput<N, W>, Error>;
 
-    /// The names of the controller's state entries (at most [`MAX_CONTROLLER_STATE`]); they
-    /// are also the names of their output columns. Default: no state.
+    /// The names of the controller's state entries, any number of them; they are also the
+    /// names of their output columns. Default: no state.
     fn state_names(&self) -> &[&'static str] {
         &[]
     }
@@ -65,21 +65,86 @@ pub trait DynamicController<const N: usize, const W: usize>: Send + Sync {
     }
 }
 
+/// The velocity-error gain `K_d` of the factitious-force law (docs/model.md, Controllers:
+/// Factitious force).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Damping {
+    /// `K_d = kd I`.
+    Scalar(f64),
+    /// `K_d = diag(kd)`, one entry per reduced velocity (3 + the arm's joints).
+    Diagonal(Vec<f64>),
+    /// `K_d = κ M_c*(q)` with `κ` [1/s]: every coordinate's error decays at the rate κ, so a
+    /// sampled-data loop of period `T` is stable for `κ T < 2` whatever the inertias.
+    Inertia(f64),
+}
+
+impl Damping {
+    /// Checks the gains: finite and > 0.
+    fn checked(self) -> Result<Self, Error> {
+        match &self {
+            Damping::Scalar(kd) => positive("kd", *kd).map(|_| self),
+            Damping::Diagonal(kd) => {
+                if kd.is_empty() {
+                    return Err(Error::InvalidParameter {
+                        name: "kd",
+                        value: f64::NAN,
+                        allowed: "a number or a non-empty array of numbers",
+                    });
+                }
+                for &v in kd {
+                    positive("kd", v)?;
+                }
+                Ok(self)
+            }
+            Damping::Inertia(kappa) => positive("kd_inertia", *kappa).map(|_| self),
+        }
+    }
+
+    /// `K_d e` with the controller's `M_c*`.
+    fn times<const W: usize>(
+        &self,
+        m_c: &SMatrix<f64, W, W>,
+        e: &SVector<f64, W>,
+    ) -> Result<SVector<f64, W>, Error> {
+        match self {
+            Damping::Scalar(kd) => Ok(*kd * e),
+            Damping::Diagonal(kd) if kd.len() == W => {
+                Ok(SVector::<f64, W>::from_fn(|i, _| kd[i] * e[i]))
+            }
+            Damping::Diagonal(kd) => Err(Error::GainLength {
+                got: kd.len(),
+                expected: W,
+            }),
+            Damping::Inertia(kappa) => Ok(*kappa * (m_c * e)),
+        }
+    }
+}
+
 /// `τ = M_c* ẇ_r + C_c* w_r + D_c* + F_c* − (C_K + K_d) e`, `u = (B_c*)⁻¹ τ`, with `η̇3r`
 /// chosen so that the factitious input `u3` vanishes. The closed loop is then
 /// `M_c* ė + (C_c* + C_K + K_d) e = 0`. `C_K` vanishes identically for the model's `C_c*`
 /// ([`mobman_dynamics::ReducedRate`]), so the law leaves it out. Its state is η3r.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct FactitiousForce {
-    kd: f64,
+    damping: Damping,
 }
 
 impl FactitiousForce {
     /// `K_d = kd I` with `kd > 0`.
     pub fn new(kd: f64) -> Result<Self, Error> {
+        Self::with_damping(Damping::Scalar(kd))
+    }
+
+    /// The law with any [`Damping`] (each gain finite and > 0).
+    pub fn with_damping(damping: Damping) -> Result<Self, Error> {
         Ok(Self {
-            kd: positive("kd", kd)?,
+            damping: damping.checked()?,
         })
+    }
+
+    /// The gain `K_d`.
+    pub fn damping(&self) -> &Damping {
+        &self.damping
     }
 
     /// The law with the terrain's resistance `f_c` in place of the model's `F_c*` (an adaptive
@@ -103,7 +168,8 @@ impl FactitiousForce {
         dw_r[0] = kin.eta_r_dot[0];
         dw_r[1] = kin.eta_r_dot[1];
         dw_r.fixed_rows_mut::<N>(3).copy_from(&arm.ddq_ref);
-        let mut tau = r.m_c * dw_r + r.c_c * w_r + r.d_c + f_c - self.kd * e;
+        let damping = self.damping.times(&r.m_c, &e)?;
+        let mut tau = r.m_c * dw_r + r.c_c * w_r + r.d_c + f_c - damping;
 
         let b_inv = r.b_e_star.try_inverse().ok_or(Error::SingularInput)?;
         // β = row 3 of (B_c*)⁻¹ = (row 3 of B_e*⁻¹, 0): u3 = β·τ = 0 fixes η̇3r.
@@ -121,16 +187,19 @@ impl FactitiousForce {
             u: b_inv * tau.fixed_rows::<3>(0),
             tau: tau.fixed_rows::<N>(3).into_owned(),
             w_r,
-            state_dot: [0.0; MAX_CONTROLLER_STATE],
         };
         Ok((out, eta3r_dot))
     }
 }
 
 impl<const N: usize, const W: usize> DynamicController<N, W> for FactitiousForce {
-    fn control(&self, input: &ControlInput<'_, N, W>) -> Result<ControlOutput<N, W>, Error> {
-        let (mut out, eta3r_dot) = self.law(input, input.state[0], &input.model.f_c)?;
-        out.state_dot[0] = eta3r_dot;
+    fn control(
+        &self,
+        input: &ControlInput<'_, N, W>,
+        state_dot: &mut [f64],
+    ) -> Result<ControlOutput<N, W>, Error> {
+        let (out, eta3r_dot) = self.law(input, input.state[0], &input.model.f_c)?;
+        state_dot[0] = eta3r_dot;
         Ok(out)
     }
 

@@ -35,6 +35,7 @@
 mod adaptive;
 mod arm;
 mod artificial;
+mod controller;
 mod error;
 mod factitious;
 mod samson;
@@ -43,10 +44,11 @@ mod trajectory;
 pub use adaptive::{AdaptiveFactitiousForce, BOUNDARY_LAYER};
 pub use arm::{ArmReference, ArmReferenceLaw, SlotineLi};
 pub use artificial::{ArtificialConstraint, PointAhead};
-pub use error::Error;
-pub use factitious::{
-    ControlInput, ControlOutput, DynamicController, FactitiousForce, MAX_CONTROLLER_STATE,
+pub use controller::{
+    AntiWindup, Command, Controller, ControllerState, Controllers, Limits, Reference, References,
 };
+pub use error::Error;
+pub use factitious::{ControlInput, ControlOutput, Damping, DynamicController, FactitiousForce};
 pub use samson::{KinematicController, KinematicReference, Samson, wrap_angle};
 pub use trajectory::{
     Circle, JointReference, JointTrajectory, Line, PlatformTrajectory, SineArm, Square, Unicycle,

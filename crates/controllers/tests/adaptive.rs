@@ -97,14 +97,16 @@ proptest! {
         let c = case(&v);
         let model = robot.reduced(&c.q, &c.w);
         let input = ControlInput { robot: &robot, q: &c.q, model: &model, w: &c.w, platform: &c.platform, arm: &c.arm, state: &[eta3r] };
-        let plain = FactitiousForce::new(KD).unwrap().control(&input).unwrap();
+        let mut plain_dot = [0.0];
+        let plain = FactitiousForce::new(KD).unwrap().control(&input, &mut plain_dot).unwrap();
         let state = [eta3r, mu, f];
-        let ours = adaptive(truth.clone(), [0.0; 2]).control(&ControlInput { state: &state, ..input }).unwrap();
+        let mut ours_dot = [0.0; 3];
+        let ours = adaptive(truth.clone(), [0.0; 2]).control(&ControlInput { state: &state, ..input }, &mut ours_dot).unwrap();
         prop_assert_eq!(ours.u, plain.u);
         prop_assert_eq!(ours.tau, plain.tau);
         prop_assert_eq!(ours.w_r, plain.w_r);
-        prop_assert_eq!(ours.state_dot[0], plain.state_dot[0]);
-        prop_assert_eq!(&ours.state_dot[1..3], &[0.0, 0.0]);
+        prop_assert_eq!(ours_dot[0], plain_dot[0]);
+        prop_assert_eq!(&ours_dot[1..3], &[0.0, 0.0]);
     }
 
     /// `V̇ = eᵀ M_c* ė + ½ eᵀ Ṁ_c* e + θ̃ᵀ Γ⁻¹ θ̂̇` with `ẇ` from the plant's dynamics under the
@@ -120,7 +122,8 @@ proptest! {
         let ctl = adaptive(terrain(mu_hat, f_hat), gain);
         let state = [eta3r, mu_hat, f_hat];
         let input = ControlInput { robot: &robot, q: &c.q, model: &model, w: &c.w, platform: &c.platform, arm: &c.arm, state: &state };
-        let out = ctl.control(&input).unwrap();
+        let mut state_dot = [0.0; 3];
+        let out = ctl.control(&input, &mut state_dot).unwrap();
         prop_assert!(out.u[2].abs() <= 1e-9 * (1.0 + out.u.norm()), "u3 = {}", out.u[2]);
         // The plant: M_c* ẇ = Gᵀ B u_m ⊕ u_r − C_c* w − D_c* − F_c* (the true terrain).
         let mut force = model.real_input * out.u.fixed_rows::<2>(0);
@@ -130,14 +133,14 @@ proptest! {
         let mut dw_r = Vector8::zeros();
         dw_r[0] = c.platform.eta_r_dot[0];
         dw_r[1] = c.platform.eta_r_dot[1];
-        dw_r[2] = out.state_dot[0];
+        dw_r[2] = state_dot[0];
         dw_r.fixed_rows_mut::<5>(3).copy_from(&c.arm.ddq_ref);
         let e = c.w - out.w_r;
         let de = dw - dw_r;
         let m_dot = robot.reduced_rate(&c.q, &c.w).m_c_dot;
         let m_dot_e = &m_dot * nalgebra::DVector::from_column_slice(e.as_slice());
         let theta_err = [mu_hat - mu, f_hat - f];
-        let adaptation: f64 = (0..2).map(|i| theta_err[i] * out.state_dot[1 + i] / gain[i]).sum();
+        let adaptation: f64 = (0..2).map(|i| theta_err[i] * state_dot[1 + i] / gain[i]).sum();
         let v_dot = e.dot(&(model.m_c * de)) + 0.5 * e.as_slice().iter().zip(m_dot_e.iter()).map(|(a, b)| a * b).sum::<f64>() + adaptation;
         let expected = -KD * e.norm_squared();
         let scale = 1.0 + KD * e.norm_squared() + (model.m_c * de).norm() * e.norm() + adaptation.abs();
@@ -165,8 +168,9 @@ fn the_projection_keeps_the_estimates_within_their_bounds() {
             arm: &c.arm,
             state: &state,
         };
-        let out = ctl.control(&input).unwrap();
-        [out.state_dot[1], out.state_dot[2]]
+        let mut state_dot = [0.0; 3];
+        ctl.control(&input, &mut state_dot).unwrap();
+        [state_dot[1], state_dot[2]]
     };
     let free = rate(1.0, 1.0);
     assert!(free[0] != 0.0 && free[1] != 0.0, "{free:?}");
@@ -249,16 +253,15 @@ fn leakage_pulls_towards_the_initial_estimate() {
         arm: &c.arm,
         state: &state,
     };
-    let (a, b) = (
-        plain.control(&input).unwrap(),
-        leaky.control(&input).unwrap(),
-    );
+    let (mut a, mut b) = ([0.0; 3], [0.0; 3]);
+    let plain_out = plain.control(&input, &mut a).unwrap();
+    let leaky_out = leaky.control(&input, &mut b).unwrap();
     for (i, initial) in [0.3, 0.7].into_iter().enumerate() {
         let expected = -gain[i] * 50.0 * (state[1 + i] - initial);
-        let got = b.state_dot[1 + i] - a.state_dot[1 + i];
+        let got = b[1 + i] - a[1 + i];
         assert!((got - expected).abs() < 1e-12, "{got} vs {expected}");
     }
-    assert_eq!(a.u, b.u);
+    assert_eq!(plain_out.u, leaky_out.u);
     assert!(matches!(
         plain.with_leakage(-1.0),
         Err(Error::InvalidParameter {

@@ -194,7 +194,7 @@ fn rival_at(
         arm: &arm,
         state: &[],
     };
-    (ctl.control(&input).unwrap(), kin, arm)
+    (ctl.control(&input, &mut []).unwrap(), kin, arm)
 }
 
 fn array<const N: usize>(range: std::ops::Range<f64>) -> impl Strategy<Value = [f64; N]> {
@@ -237,7 +237,8 @@ proptest! {
         let dq_r: Vector5 = w.fixed_rows::<5>(3).into_owned();
         let arm = SlotineLi::new(1.0).unwrap().reference(&joints, &q_r, &dq_r);
         let ctl = FactitiousForce::new(kd).unwrap();
-        let out = ctl.control(&ControlInput { robot: &robot, q: &q, model: &model, w: &w, platform: &platform, arm: &arm, state: &[eta3r] }).unwrap();
+        let mut state_dot = [0.0];
+        let out = ctl.control(&ControlInput { robot: &robot, q: &q, model: &model, w: &w, platform: &platform, arm: &arm, state: &[eta3r] }, &mut state_dot).unwrap();
         prop_assert!(out.u[2].abs() < 1e-9 * (1.0 + out.u.norm()), "u3 = {}", out.u[2]);
 
         // The plant only feels the real inputs.
@@ -247,7 +248,7 @@ proptest! {
         let mut dw_r = Vector8::zeros();
         dw_r[0] = platform.eta_r_dot[0];
         dw_r[1] = platform.eta_r_dot[1];
-        dw_r[2] = out.state_dot[0];
+        dw_r[2] = state_dot[0];
         dw_r.fixed_rows_mut::<5>(3).copy_from(&arm.ddq_ref);
         let e = w - out.w_r;
         // The spec's error equation, with the C_K the law drops because it vanishes.

@@ -87,6 +87,15 @@ impl<const N: usize, const W: usize> Robot<N, W> {
         Self::new(self.platform.clone(), self.arm.clone(), terrain)
     }
 
+    /// Whether `other` is this very robot (a clone of it: the same platform, arm and terrain
+    /// objects), so that its model gives the same bits; a controller on the plant's own model
+    /// shares the plant's evaluation.
+    pub fn is(&self, other: &Robot<N, W>) -> bool {
+        self.platform.is(&other.platform)
+            && Arc::ptr_eq(&self.arm, &other.arm)
+            && Arc::ptr_eq(&self.terrain, &other.terrain)
+    }
+
     /// The platform model.
     pub fn platform(&self) -> &Platform {
         &self.platform
@@ -120,6 +129,14 @@ impl<const N: usize, const W: usize> Robot<N, W> {
     /// heading θ, `q̇ = T(θ) w` with `T = blockdiag(G(θ), I_N)`.
     pub fn velocity(&self, theta: f64, w: &SVector<f64, W>) -> DVector<f64> {
         self.velocity_map(theta) * w
+    }
+
+    /// [`Self::velocity`] into `dq` (`5 + N` entries), without allocating: what a sampled-data
+    /// loop measures at every tick.
+    pub fn velocity_into(&self, theta: f64, w: &SVector<f64, W>, dq: &mut [f64]) {
+        let eta = w.fixed_rows::<3>(0).into_owned();
+        dq[..5].copy_from_slice(self.platform.velocity(theta, &eta).as_slice());
+        dq[5..].copy_from_slice(&w.as_slice()[3..]);
     }
 
     /// `T(θ) = blockdiag(G(θ), I_N)`, `(5 + N) × (3 + N)`, so that `q̇ = T w`.

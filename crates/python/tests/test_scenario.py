@@ -126,7 +126,8 @@ def test_a_wrong_type_in_a_tagged_table_raises_the_clis_message_naming_the_key(
     message = cli_error(cli("run", "bad.toml", "--out", "res", "--no-plots"))
     assert message == (
         'in scenario file bad.toml: `controller.kd` = "stiff" is not allowed: '
-        'invalid type: string "stiff", expected f64'
+        'invalid type: string "stiff", expected a number or an array of numbers '
+        '(one per reduced velocity)'
     )
     monkeypatch.chdir(tmp_path)
     with pytest.raises(ValueError) as error:

@@ -37,6 +37,12 @@ pub struct Platform {
 }
 
 impl Platform {
+    /// Whether `other` is this very description (the same parameters and the same columns
+    /// object, as after a clone): a model of the robot then gives the same bits as this one.
+    pub fn is(&self, other: &Platform) -> bool {
+        self.params == other.params && Arc::ptr_eq(&self.columns, &other.columns)
+    }
+
     /// A platform with the paper's factitious columns ([`PaperColumns`]).
     pub fn new(params: PlatformParams) -> Result<Self, Error> {
         Self::with_columns(params, Arc::new(PaperColumns))

@@ -20,7 +20,10 @@ use rex_model::{CoulombTerrain, PlatformParams, Terrain};
 
 use crate::error::Number;
 use crate::sections::overridden;
-use crate::{Arm, Dynamic, Error, Kinematic, Scenario, SolverSection, Trajectory, WithRobot};
+use crate::{
+    AntiWindupKey, Arm, Dynamic, Error, JointTorque, Kd, Kinematic, Scenario, SolverSection,
+    Trajectory, WithRobot,
+};
 
 /// The arm of an `[arm]` table, read and checked, its number of joints known only at run time.
 pub(crate) enum ArmModel {
@@ -184,23 +187,55 @@ fn simulation<const N: usize, const W: usize>(
     let (kinematic, dynamic): (
         Box<dyn ctl::KinematicController>,
         Box<dyn ctl::DynamicController<N, W>>,
-    ) = match c.dynamic {
-        Dynamic::FactitiousForce { kd } => (
+    ) = match &c.dynamic {
+        Dynamic::FactitiousForce { kd, kd_inertia } => (
             Box::new(samson),
-            Box::new(ctl::FactitiousForce::new(kd).map_err(keyed("controller"))?),
+            Box::new(
+                ctl::FactitiousForce::with_damping(damping::<W>(kd, *kd_inertia)?)
+                    .map_err(keyed("controller"))?,
+            ),
         ),
-        Dynamic::ArtificialConstraint { kd, x0 } => (
-            Box::new(ctl::PointAhead::new(samson, x0).map_err(keyed("controller"))?),
-            Box::new(ctl::ArtificialConstraint::new(kd, x0).map_err(keyed("controller"))?),
-        ),
+        Dynamic::ArtificialConstraint { kd, kd_inertia, x0 } => {
+            let kd = match (kd, kd_inertia) {
+                (Some(Kd::Scalar(kd)), None) => *kd,
+                (_, Some(kappa)) => {
+                    return Err(Error::invalid(
+                        "controller.kd_inertia",
+                        Number(*kappa),
+                        "left out for dynamic = \"artificial-constraint\": its law acts on \
+                         (v1, v2, q̇_r), and an inertia-shaped gain is derived only for the \
+                         factitious force (docs/model.md, Controllers); give `kd`",
+                    ));
+                }
+                _ => {
+                    return Err(Error::invalid(
+                        "controller.kd",
+                        "(an array)",
+                        "a number for dynamic = \"artificial-constraint\" (a diagonal K_d is \
+                         for the factitious force)",
+                    ));
+                }
+            };
+            (
+                Box::new(ctl::PointAhead::new(samson, *x0).map_err(keyed("controller"))?),
+                Box::new(ctl::ArtificialConstraint::new(kd, *x0).map_err(keyed("controller"))?),
+            )
+        }
         Dynamic::AdaptiveFactitiousForce {
             kd,
+            kd_inertia,
             adaptation_gain,
             estimate_bounds,
             leakage,
         } => (
             Box::new(samson),
-            adaptive::<N, W>(s, kd, adaptation_gain, estimate_bounds, leakage)?,
+            adaptive::<N, W>(
+                s,
+                damping::<W>(kd, *kd_inertia)?,
+                *adaptation_gain,
+                *estimate_bounds,
+                *leakage,
+            )?,
         ),
     };
     let controllers = Controllers {
@@ -208,6 +243,7 @@ fn simulation<const N: usize, const W: usize>(
         arm: Box::new(ctl::SlotineLi::new(c.lambda).map_err(keyed("controller"))?),
         dynamic,
     };
+    let limits = limits::<N>(s)?;
     let mut q = SVector::<f64, W>::zeros();
     q.fixed_rows_mut::<3>(0).copy_from_slice(&s.initial.pose);
     q.fixed_rows_mut::<N>(3).copy_from(&arm_initial);
@@ -235,17 +271,94 @@ fn simulation<const N: usize, const W: usize>(
         },
         seed: n.seed,
     });
+    let references = References { platform, joints };
+    let model = model.unwrap_or_else(|| plant.clone());
     Ok(Simulation {
+        controller: ctl::Controller::new(model, references, controllers, limits, s.duration),
         plant,
-        model,
-        references: References { platform, joints },
-        controllers,
         initial,
         duration: s.duration,
         solver,
         sample_period: s.output.sample_period,
         sensing,
     })
+}
+
+/// `K_d` from `controller.kd` (a number or 3 + N numbers) or `controller.kd_inertia`, one of
+/// which is given ([`Dynamic`]'s reading fills in the paper's `kd`).
+fn damping<const W: usize>(
+    kd: &Option<Kd>,
+    kd_inertia: Option<f64>,
+) -> Result<ctl::Damping, Error> {
+    Ok(match (kd, kd_inertia) {
+        (_, Some(kappa)) => ctl::Damping::Inertia(kappa),
+        (Some(Kd::Diagonal(values)), None) => {
+            if values.len() != W {
+                let written: Vec<String> = values.iter().map(|v| Number(*v).to_string()).collect();
+                return Err(Error::Schema {
+                    file: None,
+                    key: "controller.kd".into(),
+                    value: Some(format!("[{}]", written.join(", "))),
+                    message: format!(
+                        "invalid length {}, expected a number or an array of {W} numbers (one per \
+                         reduced velocity: η1, η2, η3 and the arm's {} joints)",
+                        values.len(),
+                        W - 3
+                    ),
+                });
+            }
+            ctl::Damping::Diagonal(values.clone())
+        }
+        (Some(Kd::Scalar(kd)), None) => ctl::Damping::Scalar(*kd),
+        (None, None) => ctl::Damping::Scalar(crate::sections::KD),
+    })
+}
+
+/// The actuator limits of `[limits]`, `joint_torque = "urdf"` read from the arm's URDF file.
+fn limits<const N: usize>(s: &Scenario) -> Result<ctl::Limits<N>, Error> {
+    let l = &s.limits;
+    let joint_torque = match &l.joint_torque {
+        None => None,
+        Some(JointTorque::Values(values)) => Some(per_joint::<N>("limits.joint_torque", values)?),
+        Some(JointTorque::Urdf(_)) => {
+            let not_urdf = || {
+                Error::invalid(
+                    "limits.joint_torque",
+                    "\"urdf\"",
+                    "one limit per joint for the 5R arm (\"urdf\" takes the effort limits of an \
+                     arm from a URDF file)",
+                )
+            };
+            let chain = s.urdf_chain().ok_or_else(not_urdf)??;
+            let mut efforts = SVector::<f64, N>::zeros();
+            for (limit, joint) in efforts.iter_mut().zip(&chain.joints) {
+                *limit = joint.effort.ok_or_else(|| {
+                    Error::invalid(
+                        "limits.joint_torque",
+                        "\"urdf\"",
+                        &format!(
+                            "numbers: joint `{}` of {} has no effort limit (a `<limit \
+                             effort>` > 0)",
+                            joint.name,
+                            chain.file.display()
+                        ),
+                    )
+                })?;
+            }
+            Some(efforts)
+        }
+    };
+    let anti_windup = match l.anti_windup {
+        AntiWindupKey::Freeze => ctl::AntiWindup::Freeze,
+        AntiWindupKey::Off => ctl::AntiWindup::Off,
+    };
+    ctl::Limits {
+        side_torque: l.side_torque,
+        joint_torque,
+        anti_windup,
+    }
+    .checked()
+    .map_err(keyed("limits"))
 }
 
 /// An error of the simulation's settings, keyed as in the scenario file (the names of
@@ -348,14 +461,15 @@ fn controller_robot<const N: usize, const W: usize>(
 /// `controller.estimate_bounds` is keyed where that coefficient was written.
 fn adaptive<const N: usize, const W: usize>(
     s: &Scenario,
-    kd: f64,
+    damping: ctl::Damping,
     gain: [f64; 2],
     bounds: [[f64; 2]; 2],
     leakage: f64,
 ) -> Result<Box<dyn ctl::DynamicController<N, W>>, Error> {
     let overrides = s.controller_model.as_ref().and_then(|o| o.terrain.as_ref());
     let terrain = overridden(&s.terrain.ground(), overrides, "terrain")?;
-    let controller = ctl::AdaptiveFactitiousForce::new(kd, Arc::new(terrain), gain, bounds)
+    let controller = ctl::AdaptiveFactitiousForce::new(1.0, Arc::new(terrain), gain, bounds)
+        .and_then(|c| c.with_damping(damping))
         .and_then(|c| c.with_leakage(leakage));
     controller
         .map(|c| Box::new(c) as Box<dyn ctl::DynamicController<N, W>>)

@@ -253,7 +253,10 @@ mod tests {
         assert!(matches!(s.solver, crate::SolverSection::Bdf { rtol, .. } if rtol == 1e-8));
         assert_eq!(
             s.controller.dynamic,
-            crate::Dynamic::FactitiousForce { kd: 100.0 }
+            crate::Dynamic::FactitiousForce {
+                kd: Some(crate::Kd::Scalar(100.0)),
+                kd_inertia: None
+            }
         );
         for (table, tag, optional) in TAGS {
             let defaults = toml::Table::try_from(Scenario::default()).unwrap();
@@ -283,7 +286,8 @@ mod tests {
             ("duration = true\n", "`duration` = true is not allowed"),
             (
                 "[controller]\nkd = \"a\"\n",
-                "`controller.kd` = \"a\" is not allowed: invalid type: string \"a\", expected f64",
+                "`controller.kd` = \"a\" is not allowed: invalid type: string \"a\", expected a \
+                 number or an array of numbers (one per reduced velocity)",
             ),
             (
                 "durashun = 1.0\n",

@@ -14,7 +14,7 @@
 //! ```text
 //! in scenario file my.toml: `trajectory.kind` = "ellipse" is not allowed: it must be one of `circle`, `square`, `line`
 //! in scenario file my.toml: `trajectory.side`: unknown key for kind = "circle", expected `radius` or `rate`
-//! in scenario file my.toml: `controller.kd` = "high" is not allowed: invalid type: string "high", expected f64
+//! in scenario file my.toml: `controller.kd` = "high" is not allowed: invalid type: string "high", expected a number or an array of numbers (one per reduced velocity)
 //! in scenario file my.toml: `platform.mass` = -42 is not allowed: it must be a finite number > 0
 //! ```
 //!
@@ -56,8 +56,9 @@ use serde::{Deserialize, Serialize};
 pub use error::Error;
 pub use mobman_urdf;
 pub use sections::{
-    Arm, ArmTrajectory, Controller, Dynamic, Initial, Kinematic, ModelOverrides, Output,
-    SensingSection, SolverSection, TerrainSection, Trajectory,
+    AntiWindupKey, Arm, ArmTrajectory, Controller, Dynamic, Initial, JointTorque, Kd, Kinematic,
+    LimitsSection, ModelOverrides, Output, SensingSection, SolverSection, TerrainSection,
+    Trajectory, UrdfWord,
 };
 
 /// The crate's error under the name the other crates use.
@@ -95,6 +96,9 @@ pub struct Scenario {
     /// What the controller believes about the robot, where it differs from the plant.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub controller_model: Option<ModelOverrides>,
+    /// Actuator limits.
+    #[serde(skip_serializing_if = "LimitsSection::is_empty")]
+    pub limits: LimitsSection,
     /// Noisy measurements and a sampled-data controller.
     pub sensing: SensingSection,
     /// Integration method and tolerances.
@@ -116,6 +120,7 @@ impl Default for Scenario {
             initial: Initial::default(),
             controller: Controller::default(),
             controller_model: None,
+            limits: LimitsSection::default(),
             sensing: SensingSection::default(),
             solver: SolverSection::default(),
             output: Output::default(),

@@ -175,16 +175,23 @@ pub enum Dynamic {
     /// The paper's controller with the factitious force (docs/model.md, Controllers: Factitious force).
     #[serde(rename = "factitious-force")]
     FactitiousForce {
-        /// Velocity-error gain `K_d = kd I_8`, > 0.
-        #[serde(default = "kd")]
-        kd: f64,
+        /// Velocity-error gain `K_d = kd I` or `diag(kd)`; the paper's 300 when neither `kd`
+        /// nor `kd_inertia` is given.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        kd: Option<Kd>,
+        /// `K_d = κ M_c*(q)` with κ = `kd_inertia` [1/s], > 0; instead of `kd`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        kd_inertia: Option<f64>,
     },
     /// The rival with an artificial constraint (docs/rival-controller.md).
     #[serde(rename = "artificial-constraint")]
     ArtificialConstraint {
-        /// Velocity-error gain, > 0.
-        #[serde(default = "kd")]
-        kd: f64,
+        /// Velocity-error gain, > 0 (a number only).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        kd: Option<Kd>,
+        /// Refused with a message: the rival's law has no inertia-shaped gain.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        kd_inertia: Option<f64>,
         /// The assumed longitudinal offset of the instantaneous centre of rotation, and of the
         /// tracked point \[m\].
         #[serde(default = "x0")]
@@ -193,9 +200,12 @@ pub enum Dynamic {
     /// The factitious force on terrain coefficients estimated online (docs/adaptive.md).
     #[serde(rename = "adaptive-factitious-force")]
     AdaptiveFactitiousForce {
-        /// Velocity-error gain `K_d = kd I_8`, > 0.
-        #[serde(default = "kd")]
-        kd: f64,
+        /// Velocity-error gain, as for `factitious-force`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        kd: Option<Kd>,
+        /// `K_d = κ M_c*(q)`, as for `factitious-force`.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        kd_inertia: Option<f64>,
         /// `Γ = diag(γ_μ, γ_f)`, each ≥ 0 (0 freezes that estimate).
         #[serde(default = "adaptation_gain", deserialize_with = "exact")]
         adaptation_gain: [f64; 2],
@@ -223,8 +233,78 @@ fn one() -> f64 {
     1.0
 }
 
-fn kd() -> f64 {
-    300.0
+/// The paper's `kd`.
+pub const KD: f64 = 300.0;
+
+/// `controller.kd`: a number (`K_d = kd I`) or an array of 3 + n numbers (a diagonal `K_d`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Kd {
+    /// `K_d = kd I`.
+    Scalar(f64),
+    /// `K_d = diag(kd)`, one entry per reduced velocity `(η1, η2, η3, q̇1..q̇n)`.
+    Diagonal(Vec<f64>),
+}
+
+impl<'de> Deserialize<'de> for Kd {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = Kd;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                write!(
+                    f,
+                    "a number or an array of numbers (one per reduced velocity)"
+                )
+            }
+
+            fn visit_f64<E>(self, v: f64) -> Result<Kd, E> {
+                Ok(Kd::Scalar(v))
+            }
+
+            fn visit_i64<E>(self, v: i64) -> Result<Kd, E> {
+                Ok(Kd::Scalar(v as f64))
+            }
+
+            fn visit_u64<E>(self, v: u64) -> Result<Kd, E> {
+                Ok(Kd::Scalar(v as f64))
+            }
+
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Kd, A::Error> {
+                let mut values = Vec::new();
+                while let Some(v) = seq.next_element::<f64>()? {
+                    values.push(v);
+                }
+                Ok(Kd::Diagonal(values))
+            }
+        }
+
+        d.deserialize_any(Visitor)
+    }
+}
+
+impl Dynamic {
+    /// `kd` and `kd_inertia` as given, the paper's `kd` filled in when neither is; both given
+    /// is an error.
+    fn with_default_gain(mut self) -> Result<Self, String> {
+        let (Dynamic::FactitiousForce { kd, kd_inertia }
+        | Dynamic::ArtificialConstraint { kd, kd_inertia, .. }
+        | Dynamic::AdaptiveFactitiousForce { kd, kd_inertia, .. }) = &mut self;
+        match (&kd, &kd_inertia) {
+            (Some(_), Some(_)) => {
+                return Err(
+                    "`kd` and `kd_inertia` are both given: give exactly one (`kd` for \
+                            K_d = kd I or diag(kd), `kd_inertia` for K_d = kd_inertia M_c*)"
+                        .into(),
+                );
+            }
+            (None, None) => *kd = Some(Kd::Scalar(KD)),
+            _ => {}
+        }
+        Ok(self)
+    }
 }
 
 fn x0() -> f64 {
@@ -235,7 +315,10 @@ impl Default for Controller {
     fn default() -> Self {
         Self {
             kinematic: Kinematic::Samson { k1: 1.0, k2: 1.0 },
-            dynamic: Dynamic::FactitiousForce { kd: kd() },
+            dynamic: Dynamic::FactitiousForce {
+                kd: Some(Kd::Scalar(KD)),
+                kd_inertia: None,
+            },
             lambda: one(),
         }
     }
@@ -256,7 +339,10 @@ impl<'de> Deserialize<'de> for Controller {
         let part = |e: toml::de::Error| D::Error::custom(e.message());
         let controller = Controller {
             kinematic: Kinematic::deserialize(whole.clone()).map_err(part)?,
-            dynamic: Dynamic::deserialize(whole.clone()).map_err(part)?,
+            dynamic: Dynamic::deserialize(whole.clone())
+                .map_err(part)?
+                .with_default_gain()
+                .map_err(D::Error::custom)?,
             lambda: ArmReference::deserialize(whole).map_err(part)?.lambda,
         };
         let known = toml::Table::try_from(&controller).map_err(D::Error::custom)?;
@@ -342,6 +428,92 @@ pub struct SensingSection {
     pub velocities: f64,
     /// Seed of the noise.
     pub seed: u64,
+}
+
+/// `[limits]`: symmetric limits on the commands the drives receive; the plant gets the clamped
+/// commands (docs/model.md, Controllers: Actuator limits).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LimitsSection {
+    /// `|u1|, |u2| ≤ side_torque` [N m].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub side_torque: Option<f64>,
+    /// `|τ_i| ≤` one limit per joint [N m], or `"urdf"`: the URDF arm's effort limits.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joint_torque: Option<JointTorque>,
+    /// What the controller's integrated states do while a command is clamped.
+    pub anti_windup: AntiWindupKey,
+}
+
+impl LimitsSection {
+    /// No limit set and the default anti-windup: the table is left out when written.
+    pub fn is_empty(&self) -> bool {
+        *self == Self::default()
+    }
+}
+
+/// `limits.joint_torque`: numbers, or the URDF's effort limits.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum JointTorque {
+    /// One limit per joint [N m].
+    Values(Vec<f64>),
+    /// `"urdf"`: each joint's `<limit effort>`.
+    Urdf(UrdfWord),
+}
+
+/// The word `"urdf"`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum UrdfWord {
+    /// `"urdf"`.
+    #[serde(rename = "urdf")]
+    Urdf,
+}
+
+impl<'de> Deserialize<'de> for JointTorque {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = JointTorque;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                write!(f, "an array of numbers (one per joint) or \"urdf\"")
+            }
+
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<JointTorque, E> {
+                match v {
+                    "urdf" => Ok(JointTorque::Urdf(UrdfWord::Urdf)),
+                    other => Err(E::invalid_value(serde::de::Unexpected::Str(other), &self)),
+                }
+            }
+
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<JointTorque, A::Error> {
+                let mut values = Vec::new();
+                while let Some(v) = seq.next_element::<f64>()? {
+                    values.push(v);
+                }
+                Ok(JointTorque::Values(values))
+            }
+        }
+
+        d.deserialize_any(Visitor)
+    }
+}
+
+/// `limits.anti_windup`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum AntiWindupKey {
+    /// `"freeze"`: the controller's state is held while a command is clamped.
+    #[default]
+    #[serde(rename = "freeze")]
+    Freeze,
+    /// `"off"`: no anti-windup, for comparison.
+    #[serde(rename = "off")]
+    Off,
 }
 
 /// `[output]`: sampling of the written trajectory.

@@ -24,12 +24,22 @@ fn the_paper_square_differs_only_in_name_and_trajectory() {
 #[test]
 fn missing_tables_and_keys_take_the_defaults() {
     let s = Scenario::parse("name = \"x\"\n[controller]\nkd = 100.0\n").unwrap();
-    assert_eq!(s.controller.dynamic, Dynamic::FactitiousForce { kd: 100.0 });
+    assert_eq!(
+        s.controller.dynamic,
+        Dynamic::FactitiousForce {
+            kd: Some(crate::Kd::Scalar(100.0)),
+            kd_inertia: None
+        }
+    );
     assert_eq!(s.platform, PlatformParams::default());
     let s = Scenario::parse("[controller]\ndynamic = \"artificial-constraint\"\n").unwrap();
     assert_eq!(
         s.controller.dynamic,
-        Dynamic::ArtificialConstraint { kd: 300.0, x0: 0.2 }
+        Dynamic::ArtificialConstraint {
+            kd: Some(crate::Kd::Scalar(300.0)),
+            kd_inertia: None,
+            x0: 0.2
+        }
     );
     let s = Scenario::parse("[solver]\nmethod = \"rk4\"\n").unwrap();
     assert_eq!(s.solver, SolverSection::Rk4 { step: 5e-5 });
@@ -169,7 +179,11 @@ fn a_key_of_another_kind_is_named_with_this_kind_s_keys() {
     let s = Scenario::parse(&ac).unwrap();
     assert_eq!(
         s.controller.dynamic,
-        Dynamic::ArtificialConstraint { kd: 300.0, x0: 0.3 }
+        Dynamic::ArtificialConstraint {
+            kd: Some(crate::Kd::Scalar(300.0)),
+            kd_inertia: None,
+            x0: 0.3
+        }
     );
 }
 

@@ -12,7 +12,8 @@ fn the_adaptive_keys_have_working_defaults_and_round_trip() {
     assert_eq!(
         s.controller.dynamic,
         Dynamic::AdaptiveFactitiousForce {
-            kd: 300.0,
+            kd: Some(crate::Kd::Scalar(300.0)),
+            kd_inertia: None,
             adaptation_gain: sections::ADAPTATION_GAIN,
             estimate_bounds: [[0.0, 2.0], [0.0, 2.0]],
             leakage: 0.0,

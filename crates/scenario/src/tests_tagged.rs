@@ -32,7 +32,9 @@ fn a_value_of_the_wrong_type_in_a_tagged_table_is_named_by_its_key() {
         ),
         (
             "[controller]\nkd = [1, 2]\nlambda = 2.0",
-            "`controller.kd` = [1, 2] is not allowed: invalid type: sequence, expected f64".into(),
+            "`controller.kd` = [1, 2] is not allowed: invalid length 2, expected a number or an \
+             array of 8 numbers (one per reduced velocity: η1, η2, η3 and the arm's 5 joints)"
+                .into(),
         ),
         (
             "[controller]\nlambda = \"x\"",
@@ -102,7 +104,8 @@ fn the_file_is_named_with_the_exact_key() {
         e.to_string(),
         format!(
             "in scenario file {}: `controller.kd` = \"high\" is not allowed: invalid type: \
-             string \"high\", expected f64",
+             string \"high\", expected a number or an array of numbers (one per reduced \
+             velocity)",
             path.display()
         )
     );

@@ -1,33 +1,12 @@
 //! The closed loop of docs/model.md, Closed loop and integration: plant, kinematic, arm and dynamic controllers at one instant.
 
-use mobman_controllers::{
-    ArmReferenceLaw, ControlInput, ControlOutput, DynamicController, JointTrajectory,
-    KinematicController, MAX_CONTROLLER_STATE, PlatformTrajectory, Unicycle,
-};
+use mobman_controllers::{Command, Controller, Reference, Unicycle};
 use mobman_dynamics::{Reduced, Robot};
 use nalgebra::SVector;
 use rex_model::Vector3;
 
 /// A state magnitude beyond which a run is taken to have diverged.
 const BLOW_UP: f64 = 1e8;
-
-/// The controllers of a closed loop for an arm of `N` joints, `W = N + 3`.
-pub struct Controllers<const N: usize, const W: usize> {
-    /// Platform level.
-    pub kinematic: Box<dyn KinematicController>,
-    /// Arm reference.
-    pub arm: Box<dyn ArmReferenceLaw<N>>,
-    /// Dynamic level.
-    pub dynamic: Box<dyn DynamicController<N, W>>,
-}
-
-/// Desired motions of the platform and the joints.
-pub struct References<const N: usize> {
-    /// Desired platform motion.
-    pub platform: Box<dyn PlatformTrajectory>,
-    /// Desired joint motion.
-    pub joints: Box<dyn JointTrajectory<N>>,
-}
 
 /// Where the parts of the closed-loop state `z = (q, w, c)` sit: the generalized coordinates
 /// `q = (x, y, θ, φ1, φ2, q1..qN)`, the reduced velocities `w = (η1, η2, η3, q̇1..q̇N)` and the
@@ -66,7 +45,7 @@ impl Layout {
 }
 
 /// Every signal of the loop at one instant.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Sample<const N: usize, const W: usize> {
     /// Time \[s\].
     pub t: f64,
@@ -76,17 +55,17 @@ pub struct Sample<const N: usize, const W: usize> {
     pub wheels: [f64; 2],
     /// Reduced velocities `(η, q̇_r)`.
     pub w: SVector<f64, W>,
-    /// The dynamic controller's state; entries past its declared size are zero.
-    pub controller_state: [f64; MAX_CONTROLLER_STATE],
+    /// The dynamic controller's state (with a sampled-data controller, as of its last tick).
+    pub controller_state: Vec<f64>,
     /// Desired platform motion.
     pub desired: Unicycle,
     /// Platform errors `(x_e, y_e, θ_e)` in the platform frame.
     pub platform_errors: [f64; 3],
     /// Joint errors `e_q = q_r − q_rd`.
     pub e_q: SVector<f64, N>,
-    /// `(u1, u2, u3)`: side torques and the factitious input.
+    /// `(u1, u2, u3)`: side torques (as applied, after the limits) and the factitious input.
     pub u: Vector3,
-    /// Joint torques.
+    /// Joint torques, as applied.
     pub tau: SVector<f64, N>,
     /// The reference velocity `w_r` the dynamic controller tracks.
     pub w_r: SVector<f64, W>,
@@ -144,156 +123,167 @@ impl std::error::Error for LoopError {
     }
 }
 
-/// The closed loop: the plant, the controller's model of it, references and controllers.
+/// The closed loop: the plant and the controller.
 pub struct ClosedLoop<'a, const N: usize, const W: usize> {
-    /// The simulated robot.
-    pub plant: &'a Robot<N, W>,
-    /// The controller's model of the robot; `None` when it is the plant itself.
-    pub model: Option<&'a Robot<N, W>>,
-    /// Desired motions.
-    pub references: &'a References<N>,
-    /// Controllers.
-    pub controllers: &'a Controllers<N, W>,
+    plant: &'a Robot<N, W>,
+    controller: &'a Controller<N, W>,
+    layout: Layout,
+    /// The controller computes with the plant's own robot, so the plant's evaluation serves it.
+    shared: bool,
 }
 
-impl<const N: usize, const W: usize> ClosedLoop<'_, N, W> {
-    /// Where the parts of the state sit.
-    pub fn layout(&self) -> Layout {
-        Layout {
+impl<'a, const N: usize, const W: usize> ClosedLoop<'a, N, W> {
+    /// The loop of `plant` and `controller`; with `held_state` the controller holds its own
+    /// state (sampled-data control) and the loop's state `z = (q, w)` has no entries for it.
+    pub fn new(plant: &'a Robot<N, W>, controller: &'a Controller<N, W>, held_state: bool) -> Self {
+        let layout = Layout {
             joints: N,
-            controller: self.controllers.dynamic.state_names().len(),
+            controller: if held_state {
+                0
+            } else {
+                controller.state_names().len()
+            },
+        };
+        Self {
+            plant,
+            controller,
+            layout,
+            shared: controller.model.is(plant),
         }
     }
 
-    /// Evaluates the loop at `(t, z)` on smooth piece `piece` of the references: every signal,
-    /// and the state's rate into `dz`. With `held`, the controller is not evaluated: its last
-    /// command is applied (sampled-data control with zero-order hold).
+    /// Where the parts of the state sit.
+    pub fn layout(&self) -> Layout {
+        self.layout
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &'a Controller<N, W> {
+        self.controller
+    }
+
+    /// Evaluates the loop at `(t, z)` on smooth piece `piece` of the references: the state's
+    /// rate into `dz`. With `held`, the controller is not evaluated: its last command is
+    /// applied (sampled-data control with zero-order hold) and `z` holds no controller state.
     #[inline]
     pub fn evaluate(
         &self,
         t: f64,
         z: &[f64],
         piece: usize,
-        held: Option<&ControlOutput<N, W>>,
+        held: Option<&Command<N, W>>,
         dz: &mut [f64],
-    ) -> Result<Sample<N, W>, LoopError> {
-        let (sample, plant, out) = self.signals(t, z, piece, held)?;
+    ) -> Result<(), LoopError> {
+        let (q, w) = self.coordinates(z)?;
+        let layout = self.layout;
+        let plant = self.plant.reduced(&q, &w);
+        let (dq, rest) = dz.split_at_mut(layout.w());
+        let (dw, state_dot) = rest.split_at_mut(W);
+        let command = match held {
+            Some(command) => *command,
+            None => {
+                let state = &z[layout.controller_start()..];
+                self.control(t, piece, &q, &w, &plant, state, state_dot)?.1
+            }
+        };
         // docs/model.md, Closed loop and integration: the plant feels the real inputs only; the factitious u3 never acts.
-        let mut force = plant.real_input * sample.u.fixed_rows::<2>(0);
-        force.fixed_rows_mut::<N>(3).copy_from(&sample.tau);
-        force -= plant.c_c * sample.w + plant.d_c + plant.f_c;
-        let dw = plant
+        let mut force = plant.real_input * command.u.fixed_rows::<2>(0);
+        force.fixed_rows_mut::<N>(3).copy_from(&command.tau);
+        force -= plant.c_c * w + plant.d_c + plant.f_c;
+        let acceleration = plant
             .m_c
             .cholesky()
             .ok_or(LoopError::NotPositiveDefinite)?
             .solve(&force);
-
-        let layout = self.layout();
-        let (dq, rest) = dz.split_at_mut(layout.w());
         dq[..3].copy_from_slice(&plant.dq.as_slice()[..3]);
         dq[3..5].copy_from_slice(plant.dphi.as_slice());
         dq[5..].copy_from_slice(&plant.dq.as_slice()[3..]);
-        rest[..W].copy_from_slice(dw.as_slice());
-        rest[W..].copy_from_slice(&out.state_dot[..layout.controller]);
-        Ok(sample)
+        dw.copy_from_slice(acceleration.as_slice());
+        Ok(())
     }
 
-    /// Every signal of the loop at `(t, z)`, without the plant's acceleration.
+    /// Every signal of the loop at `(t, z)`. With `held`, the last tick's command and the
+    /// controller's state as of that tick; otherwise the controller at this state.
     pub fn sample(
         &self,
         t: f64,
         z: &[f64],
         piece: usize,
-        held: Option<&ControlOutput<N, W>>,
+        held: Option<(&Command<N, W>, &[f64])>,
     ) -> Result<Sample<N, W>, LoopError> {
-        Ok(self.signals(t, z, piece, held)?.0)
-    }
-
-    /// The controller's command at a (measured) state.
-    pub fn command(
-        &self,
-        t: f64,
-        z: &[f64],
-        piece: usize,
-    ) -> Result<ControlOutput<N, W>, LoopError> {
-        Ok(self.signals(t, z, piece, None)?.2)
-    }
-
-    /// The signals, the plant's reduced model and the controller's output (or `held`).
-    #[inline(always)]
-    fn signals(
-        &self,
-        t: f64,
-        z: &[f64],
-        piece: usize,
-        held: Option<&ControlOutput<N, W>>,
-    ) -> Result<(Sample<N, W>, Reduced<W>, ControlOutput<N, W>), LoopError> {
-        let magnitude = z.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-        if !(magnitude <= BLOW_UP) {
-            return Err(LoopError::BlowUp { magnitude });
-        }
-        let layout = self.layout();
-        let q = Robot::<N, W>::body(z);
-        let w = SVector::<f64, W>::from_column_slice(&z[layout.w()..layout.controller_start()]);
-        let state = &z[layout.controller_start()..];
+        let (q, w) = self.coordinates(z)?;
         let plant = self.plant.reduced(&q, &w);
-        // The controller sees the state through its own model of the robot.
-        let own_model;
-        let (robot, model) = match self.model {
-            Some(robot) => {
-                own_model = robot.reduced(&q, &w);
-                (robot, &own_model)
-            }
-            None => (self.plant, &plant),
-        };
-
-        let desired = self.references.platform.desired(t, piece);
-        let pose = [q[0], q[1], q[2]];
-        let velocity = [model.dq[0], model.dq[1], model.dq[2]];
-        let platform = self
-            .controllers
-            .kinematic
-            .reference(&desired, &pose, &velocity);
-        let q_r = q.fixed_rows::<N>(3).into_owned();
-        let dq_r = w.fixed_rows::<N>(3).into_owned();
-        let arm = self
-            .controllers
-            .arm
-            .reference(&self.references.joints.desired(t), &q_r, &dq_r);
-        let out = match held {
-            Some(out) => *out,
-            None => {
-                let input = ControlInput {
-                    robot,
-                    q: &q,
-                    model,
-                    w: &w,
-                    platform: &platform,
-                    arm: &arm,
-                    state,
+        let (reference, command, state) = match held {
+            Some((command, state)) => {
+                let reference = match self.own_model(&q, &w) {
+                    Some(model) => self.controller.reference(t, piece, &q, &w, &model),
+                    None => self.controller.reference(t, piece, &q, &w, &plant),
                 };
-                self.controllers
-                    .dynamic
-                    .control(&input)
-                    .map_err(LoopError::Control)?
+                (reference, *command, state.to_vec())
+            }
+            None => {
+                let state = z[self.layout.controller_start()..].to_vec();
+                let mut rate = vec![0.0; state.len()];
+                let (reference, command) =
+                    self.control(t, piece, &q, &w, &plant, &state, &mut rate)?;
+                (reference, command, state)
             }
         };
-
-        let mut controller_state = [0.0; MAX_CONTROLLER_STATE];
-        controller_state[..state.len()].copy_from_slice(state);
-        let sample = Sample {
+        Ok(Sample {
             t,
             q,
             wheels: [z[3], z[4]],
             w,
-            controller_state,
-            desired,
-            platform_errors: platform.errors,
-            e_q: arm.e_q,
-            u: out.u,
-            tau: out.tau,
-            w_r: out.w_r,
-        };
-        Ok((sample, plant, out))
+            controller_state: state,
+            desired: reference.desired,
+            platform_errors: reference.platform.errors,
+            e_q: reference.arm.e_q,
+            u: command.u,
+            tau: command.tau,
+            w_r: command.w_r,
+        })
+    }
+
+    /// Body coordinates and reduced velocities of `z`, after the blow-up check.
+    #[inline(always)]
+    fn coordinates(&self, z: &[f64]) -> Result<(SVector<f64, W>, SVector<f64, W>), LoopError> {
+        let magnitude = z.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+        if !(magnitude <= BLOW_UP) {
+            return Err(LoopError::BlowUp { magnitude });
+        }
+        let q = Robot::<N, W>::body(z);
+        let w = SVector::<f64, W>::from_column_slice(&z[self.layout.w()..self.layout.w() + W]);
+        Ok((q, w))
+    }
+
+    /// The controller's reduced model at `(q, w)`; `None` when it is the plant's own robot,
+    /// whose evaluation the loop already has.
+    #[inline(always)]
+    fn own_model(&self, q: &SVector<f64, W>, w: &SVector<f64, W>) -> Option<Reduced<W>> {
+        (!self.shared).then(|| self.controller.model.reduced(q, w))
+    }
+
+    /// The controller at the exact state (continuous control): references and command, the
+    /// state's rate into `state_dot`.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn control(
+        &self,
+        t: f64,
+        piece: usize,
+        q: &SVector<f64, W>,
+        w: &SVector<f64, W>,
+        plant: &Reduced<W>,
+        state: &[f64],
+        state_dot: &mut [f64],
+    ) -> Result<(Reference<N>, Command<N, W>), LoopError> {
+        let own = self.own_model(q, w);
+        let model = own.as_ref().unwrap_or(plant);
+        let reference = self.controller.reference(t, piece, q, w, model);
+        let command = self
+            .controller
+            .command(q, w, model, &reference, state, state_dot)
+            .map_err(LoopError::Control)?;
+        Ok((reference, command))
     }
 }

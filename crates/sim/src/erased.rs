@@ -46,7 +46,7 @@ impl<const N: usize, const W: usize> Run for Simulation<N, W> {
     }
 
     fn columns(&self) -> Vec<String> {
-        columns(N, self.controllers.dynamic.state_names())
+        columns(N, self.controller.state_names())
     }
 
     fn duration(&self) -> f64 {
@@ -62,10 +62,9 @@ impl<const N: usize, const W: usize> Run for Simulation<N, W> {
         cancel: &Cancel,
         sink: &mut dyn FnMut(&[f64]),
     ) -> Result<Summary, SimError> {
-        let state = self.controllers.dynamic.state_names().len();
         let mut row = Vec::with_capacity(self.columns().len());
         self.run_cancellable(cancel, |sample| {
-            sample.write_row(state, &self.plant.tool_point(&sample.q), &mut row);
+            sample.write_row(&self.plant.tool_point(&sample.q), &mut row);
             sink(&row);
         })
     }

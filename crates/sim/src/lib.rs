@@ -18,41 +18,43 @@
 //! binding needs.
 //!
 //! ```
-//! use mobman_controllers::{Circle, FactitiousForce, Samson, SineArm, SlotineLi};
+//! use mobman_controllers::{Circle, FactitiousForce, Limits, Samson, SineArm, SlotineLi};
 //! use mobman_dynamics::Robot5R;
-//! use mobman_sim::{Controllers, Initial, References, Simulation, Solver};
+//! use mobman_sim::{Controller, Controllers, Initial, References, Simulation, Solver};
 //! use nalgebra::SVector;
 //!
 //! let plant = Robot5R::default();
 //! let c = plant.platform().params().half_width;
+//! let references = References {
+//!     platform: Box::new(Circle::new(10.0, 0.1)?),
+//!     joints: Box::new(SineArm {
+//!         offset: SVector::from([0.0, 0.5, 0.1, 0.1, 0.3]),
+//!         amplitude: SVector::from([3.0, 0.0, 0.0, 0.0, 0.0]),
+//!         frequency: SVector::from([0.5, 0.0, 0.0, 0.0, 0.0]),
+//!     }),
+//! };
+//! let laws = Controllers {
+//!     kinematic: Box::new(Samson::new(1.0, 1.0, c)?),
+//!     arm: Box::new(SlotineLi::new(1.0)?),
+//!     dynamic: Box::new(FactitiousForce::new(300.0)?),
+//! };
+//! let duration = 2.0;
 //! let sim = Simulation {
-//!     references: References {
-//!         platform: Box::new(Circle::new(10.0, 0.1)?),
-//!         joints: Box::new(SineArm {
-//!             offset: SVector::from([0.0, 0.5, 0.1, 0.1, 0.3]),
-//!             amplitude: SVector::from([3.0, 0.0, 0.0, 0.0, 0.0]),
-//!             frequency: SVector::from([0.5, 0.0, 0.0, 0.0, 0.0]),
-//!         }),
-//!     },
-//!     controllers: Controllers {
-//!         kinematic: Box::new(Samson::new(1.0, 1.0, c)?),
-//!         arm: Box::new(SlotineLi::new(1.0)?),
-//!         dynamic: Box::new(FactitiousForce::new(300.0)?),
-//!     },
+//!     // The controller on the plant's own model, without limits.
+//!     controller: Controller::new(plant.clone(), references, laws, Limits::default(), duration),
 //!     plant,
-//!     model: None,
 //!     // At rest at (x, y, θ) = (0.5, −0.5, 0), the joints at zero.
 //!     initial: Initial::at_rest(SVector::from([0.5, -0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])),
-//!     duration: 2.0,
+//!     duration,
 //!     solver: Solver::default(),
 //!     sample_period: 0.1,
 //!     sensing: None,
 //! };
 //! let mut last = None;
-//! let summary = sim.run(|s| last = Some(*s)).unwrap();
+//! let summary = sim.run(|s| last = Some(s.t)).unwrap();
 //! assert!(summary.metrics.position.rms > 0.0);
 //! assert!(summary.metrics.max_factitious < 1e-6);
-//! assert_eq!(last.unwrap().t, 2.0);
+//! assert_eq!(last.unwrap(), 2.0);
 //! # Ok::<(), mobman_controllers::Error>(())
 //! ```
 #![deny(missing_docs)]
@@ -66,9 +68,10 @@ mod sensing;
 mod simulation;
 
 pub use cancel::Cancel;
-pub use closed_loop::{ClosedLoop, Controllers, Layout, LoopError, References, Sample};
+pub use closed_loop::{ClosedLoop, Layout, LoopError, Sample};
 pub use erased::Run;
 pub use metrics::{ErrorStats, Metrics};
+pub use mobman_controllers::{Controller, Controllers, References};
 pub use rows::columns;
 pub use sensing::{Noise, Sensing, standard_normal};
 pub use simulation::{Divergence, Initial, InvalidSetting, SimError, Simulation, Solver, Summary};

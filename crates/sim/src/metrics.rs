@@ -50,17 +50,33 @@ pub struct Metrics {
     pub joint_range: Vec<[f64; 2]>,
     /// Largest `|τ_i|` of each joint [N m or N], to compare with a real arm's effort limits.
     pub joint_torque_max: Vec<f64>,
+    /// The limit of each actuator `(u1, u2, τ1..τN)` [N m], `None` where unlimited.
+    pub limits: Vec<Option<f64>>,
+    /// The share of the samples at which each actuator `(u1, u2, τ1..τN)` is at its limit.
+    pub at_limit: Vec<f64>,
+    at_limit_count: Vec<usize>,
+    samples: usize,
 }
 
 impl Metrics {
-    /// No samples yet, for an arm of `joints` joints.
+    /// No samples yet, for an arm of `joints` joints and no actuator limits.
     pub fn new(joints: usize) -> Self {
         Self {
             joint_max: vec![0.0; joints],
             joint_range: vec![[f64::INFINITY, f64::NEG_INFINITY]; joints],
             joint_torque_max: vec![0.0; joints],
+            limits: vec![None; joints + 2],
+            at_limit: vec![0.0; joints + 2],
+            at_limit_count: vec![0; joints + 2],
             ..Self::default()
         }
+    }
+
+    /// The same, counting the samples at which each actuator is at its limit.
+    pub fn with_limits<const N: usize>(mut self, limits: &mobman_controllers::Limits<N>) -> Self {
+        let joints = (0..N).map(|i| limits.joint_torque.map(|l| l[i]));
+        self.limits = [limits.side_torque; 2].into_iter().chain(joints).collect();
+        self
     }
 
     /// Takes one sample into account.
@@ -82,6 +98,15 @@ impl Metrics {
         }
         for (max, tau) in self.joint_torque_max.iter_mut().zip(s.tau.iter()) {
             *max = max.max(tau.abs());
+        }
+        self.samples += 1;
+        let commands = s.u.iter().take(2).chain(s.tau.iter());
+        for (i, (command, limit)) in commands.zip(&self.limits).enumerate() {
+            // A clamped command is the limit itself.
+            if limit.is_some_and(|limit| command.abs() >= limit) {
+                self.at_limit_count[i] += 1;
+            }
+            self.at_limit[i] = self.at_limit_count[i] as f64 / self.samples as f64;
         }
     }
 }

@@ -25,9 +25,9 @@ pub fn columns(joints: usize, controller_state: &[&str]) -> Vec<String> {
 }
 
 impl<const N: usize, const W: usize> Sample<N, W> {
-    /// Writes this sample into `row` (cleared first) in the order of [`columns`], with
-    /// `controller_state` entries of its state and the tool point `tool` (world frame).
-    pub fn write_row(&self, controller_state: usize, tool: &Vector3<f64>, row: &mut Vec<f64>) {
+    /// Writes this sample into `row` (cleared first) in the order of [`columns`], with the tool
+    /// point `tool` (world frame).
+    pub fn write_row(&self, tool: &Vector3<f64>, row: &mut Vec<f64>) {
         let q = self.q.as_slice();
         let d = &self.desired;
         row.clear();
@@ -36,7 +36,7 @@ impl<const N: usize, const W: usize> Sample<N, W> {
         row.extend_from_slice(&self.wheels);
         row.extend_from_slice(&q[3..]);
         row.extend_from_slice(self.w.as_slice());
-        row.extend_from_slice(&self.controller_state[..controller_state]);
+        row.extend_from_slice(&self.controller_state);
         row.extend_from_slice(&[d.x, d.y, d.theta]);
         row.extend_from_slice(&self.platform_errors);
         row.extend_from_slice(self.e_q.as_slice());
@@ -57,7 +57,7 @@ mod tests {
             q: nalgebra::SVector::from_fn(|i, _| i as f64),
             wheels: [10.0, 11.0],
             w: nalgebra::SVector::from_fn(|i, _| 20.0 + i as f64),
-            controller_state: [7.0; mobman_controllers::MAX_CONTROLLER_STATE],
+            controller_state: vec![7.0],
             desired: Default::default(),
             platform_errors: [0.0; 3],
             e_q: nalgebra::SVector::zeros(),
@@ -67,7 +67,7 @@ mod tests {
         };
         let columns = columns(2, &["eta3r"]);
         let mut row = Vec::new();
-        sample.write_row(1, &Vector3::new(1.0, 2.0, 3.0), &mut row);
+        sample.write_row(&Vector3::new(1.0, 2.0, 3.0), &mut row);
         assert_eq!(row.len(), columns.len());
         let at = |name: &str| row[columns.iter().position(|c| c == name).unwrap()];
         assert_eq!(

@@ -5,15 +5,13 @@ use std::convert::Infallible;
 use std::ops::ControlFlow;
 use std::time::Instant;
 
-use mobman_controllers::ControlOutput;
+use mobman_controllers::{Command, Controller, ControllerState};
 use mobman_dynamics::Robot;
 use mobman_ode::{Bdf, BdfOptions, OdeError, OdeSystem, Rk4, Stats, Stepper, Tolerances};
 use nalgebra::SVector;
 
 use crate::Cancel;
-use crate::closed_loop::{
-    BLOW_UP_ADVICE, ClosedLoop, Controllers, Layout, LoopError, References, Sample,
-};
+use crate::closed_loop::{BLOW_UP_ADVICE, ClosedLoop, Layout, LoopError, Sample};
 use crate::metrics::Metrics;
 use crate::sensing::Sensing;
 
@@ -232,12 +230,9 @@ pub struct Summary {
 pub struct Simulation<const N: usize, const W: usize> {
     /// The simulated robot.
     pub plant: Robot<N, W>,
-    /// The controller's model of the robot; `None` when it is the plant itself.
-    pub model: Option<Robot<N, W>>,
-    /// Desired motions.
-    pub references: References<N>,
-    /// Controllers.
-    pub controllers: Controllers<N, W>,
+    /// The controller: desired motions, laws, its model of the robot (a clone of `plant` for
+    /// the plant's own model, which then shares the plant's evaluation) and limits.
+    pub controller: Controller<N, W>,
     /// Initial state of the plant.
     pub initial: Initial<W>,
     /// Simulated time \[s\].
@@ -247,22 +242,19 @@ pub struct Simulation<const N: usize, const W: usize> {
     /// Samples are reported at every multiple of this period \[s\].
     pub sample_period: f64,
     /// Sampled-data control on noisy measurements; `None` for the continuous controller on the
-    /// exact state.
+    /// exact state. With it, the run calls [`Controller::step`] at every tick, as a robot's loop
+    /// would, and the controller holds its own state.
     pub sensing: Option<Sensing>,
 }
 
 impl<const N: usize, const W: usize> Simulation<N, W> {
     /// The closed loop of this simulation.
     pub fn closed_loop(&self) -> ClosedLoop<'_, N, W> {
-        ClosedLoop {
-            plant: &self.plant,
-            model: self.model.as_ref(),
-            references: &self.references,
-            controllers: &self.controllers,
-        }
+        ClosedLoop::new(&self.plant, &self.controller, self.sensing.is_some())
     }
 
-    /// The closed-loop state `z(0) = (q, w, controller state)`.
+    /// The closed-loop state `z(0) = (q, w, controller state)`; without the controller's state
+    /// when it holds its own (sampled-data control).
     pub fn initial_state(&self) -> Vec<f64> {
         let layout = self.closed_loop().layout();
         let mut z = vec![0.0; layout.len()];
@@ -271,7 +263,9 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         q[3..5].copy_from_slice(&self.initial.wheels);
         q[5..].copy_from_slice(&self.initial.q.as_slice()[3..]);
         rest[..W].copy_from_slice(self.initial.w.as_slice());
-        self.controllers.dynamic.initial_state(&mut rest[W..]);
+        if layout.controller > 0 {
+            rest[W..].copy_from_slice(self.controller.initial_state().state());
+        }
         z
     }
 
@@ -308,14 +302,6 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         let initial = self.initial.q.iter().chain(&self.initial.w);
         if let Some(&v) = initial.chain(&self.initial.wheels).find(|v| !v.is_finite()) {
             return Err(invalid("initial", v, "finite numbers"));
-        }
-        if self.controllers.dynamic.state_names().len() > mobman_controllers::MAX_CONTROLLER_STATE {
-            let size = self.controllers.dynamic.state_names().len() as f64;
-            return Err(invalid(
-                "controller state size",
-                size,
-                "at most MAX_CONTROLLER_STATE entries",
-            ));
         }
         Ok(())
     }
@@ -376,13 +362,13 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
     ) -> Result<Summary, SimError> {
         let start = Instant::now();
         let closed_loop = self.closed_loop();
-        let mut metrics = Metrics::new(N);
+        let mut metrics = Metrics::new(N).with_limits(&self.controller.limits);
         let mut failure = None;
-        let mut last_state = [0.0; mobman_controllers::MAX_CONTROLLER_STATE];
+        let mut last_state = Vec::new();
         let integrated = self.integrate(cancel, |point| match point.evaluate(&closed_loop) {
             Ok(sample) => {
                 metrics.add(&sample);
-                last_state = sample.controller_state;
+                last_state.clone_from(&sample.controller_state);
                 sink(&sample);
                 ControlFlow::Continue(())
             }
@@ -391,7 +377,7 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
                 ControlFlow::Break(())
             }
         });
-        let names = self.controllers.dynamic.state_names();
+        let names = self.controller.state_names();
         let controller_state = names.iter().copied().zip(last_state).collect();
         finish(integrated, failure, metrics, controller_state, start)
     }
@@ -426,8 +412,10 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             layout: closed_loop.layout(),
             piece: 0,
             held: None,
+            controller: self.controller.initial_state(),
             last_finite: (0.0, initial.clone()),
             measured: Vec::with_capacity(initial.len()),
+            rates: vec![0.0; N + 5],
         };
         // The command of the tick at t = 0 is part of f from the start.
         self.tick(&mut sys, &bounds[0], &initial)?;
@@ -493,13 +481,7 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             // The samples at a boundary belong to the new piece.
             while let Some(&t) = times.get(next_sample).filter(|&&t| t <= b.t) {
                 next_sample += 1;
-                let point = SamplePoint {
-                    t,
-                    z: &z,
-                    piece: sys.piece,
-                    held: sys.held.as_ref(),
-                };
-                if on_point(point).is_break() {
+                if on_point(sys.point(t, &z)).is_break() {
                     return Ok((solver.stats(), restarts + 1));
                 }
             }
@@ -518,13 +500,7 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
                 {
                     next_sample += 1;
                     solver.interpolate(t_sample, &mut y);
-                    let point = SamplePoint {
-                        t: t_sample,
-                        z: &y,
-                        piece: sys.piece,
-                        held: sys.held.as_ref(),
-                    };
-                    if on_point(point).is_break() {
+                    if on_point(sys.point(t_sample, &y)).is_break() {
                         return Ok((solver.stats(), restarts + 1));
                     }
                 }
@@ -533,8 +509,8 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         Ok((solver.stats(), restarts + 1))
     }
 
-    /// At a controller tick, the command on the measured state `z` becomes the held one;
-    /// whether `b` is a tick.
+    /// At a controller tick, [`Controller::step`] on the measured state `z` gives the command
+    /// that is held until the next tick; whether `b` is a tick.
     fn tick(
         &self,
         sys: &mut PieceSystem<'_, '_, N, W>,
@@ -545,10 +521,13 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             return Ok(false);
         };
         sensing.measure(z, sys.layout, k, &mut sys.measured);
-        let command = sys
-            .closed_loop
-            .command(b.t, &sys.measured, sys.piece)
-            .map_err(|e| diverged::<N>(b.t, z, Divergence::Loop(e)))?;
+        let (q, w) = sys.measured.split_at(N + 5);
+        let w = SVector::<f64, W>::from_column_slice(w);
+        self.plant.velocity_into(q[2], &w, &mut sys.rates);
+        let command = self
+            .controller
+            .step(&mut sys.controller, b.t, q, &sys.rates)
+            .map_err(|e| diverged::<N>(b.t, z, Divergence::Loop(LoopError::Control(e))))?;
         sys.held = Some(command);
         Ok(true)
     }
@@ -561,12 +540,17 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             jump: false,
             tick: self.sensing.map(|_| 0),
         }];
-        let mut jumps = self
-            .references
-            .platform
-            .discontinuities(self.duration)
-            .into_iter()
-            .peekable();
+        // A sampled-data controller's jumps change only its commands at its ticks: the plant's
+        // rate between two ticks is smooth.
+        let jumps = match self.sensing {
+            Some(_) => Vec::new(),
+            None => self
+                .controller
+                .references
+                .platform
+                .discontinuities(self.duration),
+        };
+        let mut jumps = jumps.into_iter().peekable();
         let period = self.sensing.map_or(f64::INFINITY, |s| 1.0 / s.rate);
         let mut k = 1u64;
         loop {
@@ -658,7 +642,7 @@ struct SamplePoint<'a, const N: usize, const W: usize> {
     t: f64,
     z: &'a [f64],
     piece: usize,
-    held: Option<&'a ControlOutput<N, W>>,
+    held: Option<(&'a Command<N, W>, &'a [f64])>,
 }
 
 impl<const N: usize, const W: usize> SamplePoint<'_, N, W> {
@@ -676,10 +660,36 @@ struct PieceSystem<'a, 'b, const N: usize, const W: usize> {
     closed_loop: &'b ClosedLoop<'a, N, W>,
     layout: Layout,
     piece: usize,
-    held: Option<ControlOutput<N, W>>,
+    /// The command held since the last tick (sampled-data control).
+    held: Option<Command<N, W>>,
+    /// The controller's own state (sampled-data control).
+    controller: ControllerState,
     last_finite: (f64, Vec<f64>),
     /// What the controller measured at the last tick.
     measured: Vec<f64>,
+    /// The measured generalized velocities at the last tick.
+    rates: Vec<f64>,
+}
+
+impl<const N: usize, const W: usize> PieceSystem<'_, '_, N, W> {
+    /// The state `z` at sample time `t`, with the piece and the held command it is evaluated
+    /// with (a sampled-data controller's piece is the one its ticks see).
+    fn point<'s>(&'s self, t: f64, z: &'s [f64]) -> SamplePoint<'s, N, W> {
+        match &self.held {
+            Some(command) => SamplePoint {
+                t,
+                z,
+                piece: self.closed_loop.controller().piece(t),
+                held: Some((command, self.controller.state())),
+            },
+            None => SamplePoint {
+                t,
+                z,
+                piece: self.piece,
+                held: None,
+            },
+        }
+    }
 }
 
 impl<const N: usize, const W: usize> OdeSystem for PieceSystem<'_, '_, N, W> {

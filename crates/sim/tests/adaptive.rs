@@ -32,18 +32,26 @@ struct Both {
 }
 
 impl DynamicController<5, 8> for Both {
-    fn control(&self, input: &ControlInput<'_, 5, 8>) -> Result<ControlOutput<5, 8>, Error> {
-        let plain = self.plain.control(input)?;
+    fn control(
+        &self,
+        input: &ControlInput<'_, 5, 8>,
+        state_dot: &mut [f64],
+    ) -> Result<ControlOutput<5, 8>, Error> {
+        let plain = self.plain.control(input, state_dot)?;
         let state = [input.state[0], self.truth[0], self.truth[1]];
-        let ours = self.adaptive.control(&ControlInput {
-            state: &state,
-            ..*input
-        })?;
+        let mut ours_dot = [0.0; 3];
+        let ours = self.adaptive.control(
+            &ControlInput {
+                state: &state,
+                ..*input
+            },
+            &mut ours_dot,
+        )?;
         let same = ours.u == plain.u
             && ours.tau == plain.tau
             && ours.w_r == plain.w_r
-            && ours.state_dot[0].to_bits() == plain.state_dot[0].to_bits()
-            && ours.state_dot[1..3] == [0.0, 0.0];
+            && ours_dot[0].to_bits() == state_dot[0].to_bits()
+            && ours_dot[1..3] == [0.0, 0.0];
         self.calls.fetch_add(1, Ordering::Relaxed);
         if !same {
             self.differences.fetch_add(1, Ordering::Relaxed);
@@ -71,14 +79,18 @@ fn frozen_at_the_truth_it_is_the_factitious_force_over_a_run() {
     });
     struct Shared(Arc<Both>);
     impl DynamicController<5, 8> for Shared {
-        fn control(&self, input: &ControlInput<'_, 5, 8>) -> Result<ControlOutput<5, 8>, Error> {
-            self.0.control(input)
+        fn control(
+            &self,
+            input: &ControlInput<'_, 5, 8>,
+            state_dot: &mut [f64],
+        ) -> Result<ControlOutput<5, 8>, Error> {
+            self.0.control(input, state_dot)
         }
         fn state_names(&self) -> &[&'static str] {
             self.0.state_names()
         }
     }
-    sim.controllers.dynamic = Box::new(Shared(both.clone()));
+    sim.controller.laws.dynamic = Box::new(Shared(both.clone()));
     sim.run(|_| {}).unwrap();
     let calls = both.calls.load(Ordering::Relaxed);
     assert!(calls > 1000, "{calls} evaluations");
@@ -104,10 +116,10 @@ fn v_does_not_increase_on_the_exact_plant() {
         ..CoulombTerrain::default()
     };
     let truth = [0.1, 0.5];
-    sim.controllers.dynamic =
+    sim.controller.laws.dynamic =
         Box::new(AdaptiveFactitiousForce::new(KD, Arc::new(belief), gain, bounds()).unwrap());
     let mut samples: Vec<Sample<5, 8>> = Vec::new();
-    sim.run(|s| samples.push(*s)).unwrap();
+    sim.run(|s| samples.push(s.clone())).unwrap();
     let lyapunov = |s: &Sample<5, 8>| {
         let m_c = sim.plant.reduced(&s.q, &s.w).m_c;
         let e = s.e();
@@ -141,7 +153,7 @@ fn v_does_not_increase_on_the_exact_plant() {
         "V fell by {drop:e}, ∫ eᵀK_d e = {dissipated:e}"
     );
     // And the estimates have moved towards the truth.
-    let last = samples.last().unwrap().controller_state;
+    let last = &samples.last().unwrap().controller_state;
     assert!(
         (last[1] - truth[0]).abs() < 0.01 && (last[2] - truth[1]).abs() < 0.05,
         "{last:?}"

@@ -20,13 +20,13 @@ fn a_run_cancelled_from_its_sink_stops_at_the_next_step_with_the_same_samples_be
     for solver in [Solver::default(), Solver::Rk4 { step: 5e-5 }] {
         let sim = circle(3.0, solver);
         let mut full: Vec<Sample<5, 8>> = Vec::new();
-        sim.run(|s| full.push(*s)).unwrap();
+        sim.run(|s| full.push(s.clone())).unwrap();
         assert_eq!(full.last().unwrap().t, 3.0);
 
         let cancel = Cancel::new();
         let mut part: Vec<Sample<5, 8>> = Vec::new();
         let result = sim.run_cancellable(&cancel, |s| {
-            part.push(*s);
+            part.push(s.clone());
             if s.t >= 1.0 {
                 cancel.cancel();
             }

@@ -10,7 +10,7 @@ use mobman_sim::{Divergence, Sample, SimError, Solver};
 
 fn run(sim: &common::Paper) -> Vec<Sample<5, 8>> {
     let mut samples = Vec::new();
-    sim.run(|s| samples.push(*s)).unwrap();
+    sim.run(|s| samples.push(s.clone())).unwrap();
     samples
 }
 
@@ -71,7 +71,7 @@ fn the_factitious_input_stays_zero_and_the_circle_converges() {
 fn the_square_shows_an_impulse_at_each_corner() {
     let sim = paper(Box::new(Square::new(10.0, 1.0).unwrap()), Solver::default());
     let samples = run(&sim);
-    let at = |t: f64| samples[(t * 100.0).round() as usize];
+    let at = |t: f64| samples[(t * 100.0).round() as usize].clone();
     for corner in [10.0, 20.0, 30.0, 40.0] {
         let before = at(corner - 0.01).platform_errors[2].abs();
         let after = at(corner).platform_errors[2].abs();
@@ -299,15 +299,15 @@ fn the_rk4_step_does_not_depend_on_the_sample_period() {
     sim.duration = 0.1;
     sim.sample_period = 0.01;
     let mut coarse = Vec::new();
-    let coarse_stats = sim.run(|s| coarse.push(*s)).unwrap().stats;
+    let coarse_stats = sim.run(|s| coarse.push(s.clone())).unwrap().stats;
     sim.sample_period = 3e-5;
     let mut fine = Vec::new();
-    let fine_stats = sim.run(|s| fine.push(*s)).unwrap().stats;
+    let fine_stats = sim.run(|s| fine.push(s.clone())).unwrap().stats;
     assert_eq!(coarse_stats.steps, 1000);
     assert_eq!(fine_stats.steps, coarse_stats.steps);
     assert_eq!(fine.len(), 3335);
     // 0.03 = 1000 · 3e-5 is on both sample grids and on the step grid.
-    let at = |samples: &[Sample<5, 8>], t: f64| *samples.iter().find(|s| s.t == t).unwrap();
+    let at = |samples: &[Sample<5, 8>], t: f64| samples.iter().find(|s| s.t == t).unwrap().clone();
     assert_eq!(at(&coarse, 0.03), at(&fine, 0.03));
     assert_eq!(at(&coarse, 0.1), at(&fine, 0.1));
 }

@@ -49,7 +49,7 @@ fn value(s: &Sample<5, 8>, name: &str) -> f64 {
 
 fn compare(sim: &Simulation<5, 8>, csv: &str, pos_tol: f64, torque_tol: f64) -> Vec<Sample<5, 8>> {
     let mut samples = Vec::new();
-    let summary = sim.run(|s| samples.push(*s)).unwrap();
+    let summary = sim.run(|s| samples.push(s.clone())).unwrap();
     assert_eq!(samples.len(), 6001);
     let (header, rows) = reference(csv);
     let mut worst = vec![0.0f64; header.len()];

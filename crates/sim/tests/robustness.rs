@@ -2,13 +2,15 @@
 
 mod common;
 
+use std::sync::Arc;
+
 use common::paper;
 use mobman_controllers::{ArtificialConstraint, Circle, Line, PointAhead, Samson};
 use mobman_sim::{Noise, Sample, Sensing, Simulation, Solver};
 
 fn run(sim: &Simulation<5, 8>) -> Vec<Sample<5, 8>> {
     let mut samples = Vec::new();
-    sim.run(|s| samples.push(*s)).unwrap();
+    sim.run(|s| samples.push(s.clone())).unwrap();
     samples
 }
 
@@ -22,7 +24,14 @@ fn circle(duration: f64) -> Simulation<5, 8> {
 fn a_controller_model_equal_to_the_plant_changes_nothing() {
     let nominal = circle(10.0);
     let mut mirrored = circle(10.0);
-    mirrored.model = Some(mirrored.plant.clone());
+    // A robot of its own: the same description, not the plant's objects.
+    let plant = &mirrored.plant;
+    mirrored.controller.model = mobman_dynamics::Robot::new(
+        plant.platform().clone(),
+        Arc::new(mobman_dynamics::Arm5R::default()),
+        Arc::new(rex_model::CoulombTerrain::default()),
+    );
+    assert!(!mirrored.controller.model.is(plant));
     assert_eq!(run(&nominal), run(&mirrored));
 }
 
@@ -105,9 +114,9 @@ fn a_sampled_controller_below_the_stiffness_limit_diverges_and_says_so() {
 
 fn rival(sim: &mut Simulation<5, 8>, x0: f64) {
     let c = sim.plant.platform().params().half_width;
-    sim.controllers.kinematic =
+    sim.controller.laws.kinematic =
         Box::new(PointAhead::new(Samson::new(1.0, 1.0, c).unwrap(), x0).unwrap());
-    sim.controllers.dynamic = Box::new(ArtificialConstraint::new(300.0, x0).unwrap());
+    sim.controller.laws.dynamic = Box::new(ArtificialConstraint::new(300.0, x0).unwrap());
 }
 
 #[test]

@@ -467,7 +467,13 @@ mod tests {
         set_key(&mut t, &base(), "arm.link_masses.3", Value::Float(1.5)).unwrap();
         set_key(&mut t, &base(), "duration", Value::Float(2.0)).unwrap();
         let s = Scenario::from_toml(&t).unwrap();
-        assert_eq!(s.controller.dynamic, Dynamic::FactitiousForce { kd: 100.0 });
+        assert_eq!(
+            s.controller.dynamic,
+            Dynamic::FactitiousForce {
+                kd: Some(mobman_scenario::Kd::Scalar(100.0)),
+                kd_inertia: None
+            }
+        );
         assert_eq!(s.arm.link_masses, [3.0, 2.0, 1.0, 1.5]);
         assert_eq!(s.duration, 2.0);
         let mut t = Table::new();
@@ -554,7 +560,11 @@ mod tests {
         assert_eq!(s.solver, SolverSection::Rk4 { step: 5e-5 });
         assert_eq!(
             s.controller.dynamic,
-            Dynamic::ArtificialConstraint { kd: 300.0, x0: 0.2 }
+            Dynamic::ArtificialConstraint {
+                kd: Some(mobman_scenario::Kd::Scalar(300.0)),
+                kd_inertia: None,
+                x0: 0.2
+            }
         );
         // A key written for the base's kind stays, and is an error for the other kind.
         let mut t: Table = "[solver]\nmethod = \"bdf\"\nrtol = 1e-8\n".parse().unwrap();

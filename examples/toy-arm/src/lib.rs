@@ -35,17 +35,21 @@ use mobman_controllers::{ControlInput, ControlOutput, DynamicController, Error, 
 
 /// The factitious-force law, integrating besides η3r the running cost `∫ |e|² dt` of the
 /// velocity error `e = w − w_r`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct CostTracking {
     /// The law it wraps.
     pub inner: FactitiousForce,
 }
 
 impl<const N: usize, const W: usize> DynamicController<N, W> for CostTracking {
-    fn control(&self, input: &ControlInput<'_, N, W>) -> Result<ControlOutput<N, W>, Error> {
-        let (mut out, eta3r_dot) = self.inner.law(input, input.state[0], &input.model.f_c)?;
-        out.state_dot[0] = eta3r_dot;
-        out.state_dot[1] = (input.w - out.w_r).norm_squared();
+    fn control(
+        &self,
+        input: &ControlInput<'_, N, W>,
+        state_dot: &mut [f64],
+    ) -> Result<ControlOutput<N, W>, Error> {
+        let (out, eta3r_dot) = self.inner.law(input, input.state[0], &input.model.f_c)?;
+        state_dot[0] = eta3r_dot;
+        state_dot[1] = (input.w - out.w_r).norm_squared();
         Ok(out)
     }
 

@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use mobman_controllers::{Circle, FactitiousForce, Samson, SineArm, SlotineLi};
+use mobman_controllers::{Circle, Controller, FactitiousForce, Limits, Samson, SineArm, SlotineLi};
 use mobman_dynamics::Robot;
 use mobman_sim::{Controllers, Initial, References, Run, Sample, Simulation, Solver};
 use nalgebra::SVector;
@@ -20,24 +20,24 @@ fn simulation(duration: f64, sample_period: f64) -> Simulation<2, 5> {
         masses: [3.0, 2.0],
     };
     let plant = Robot::new(platform, Arc::new(arm), Arc::new(CoulombTerrain::default()));
+    let references = References {
+        platform: Box::new(Circle::new(10.0, 0.1).unwrap()),
+        joints: Box::new(SineArm {
+            offset: SVector::from([0.3, -0.5]),
+            amplitude: SVector::from([0.5, 0.3]),
+            frequency: SVector::from([0.5, 0.8]),
+        }),
+    };
+    let laws = Controllers {
+        kinematic: Box::new(Samson::new(1.0, 1.0, c).unwrap()),
+        arm: Box::new(SlotineLi::new(1.0).unwrap()),
+        dynamic: Box::new(CostTracking {
+            inner: FactitiousForce::new(300.0).unwrap(),
+        }),
+    };
     Simulation {
+        controller: Controller::new(plant.clone(), references, laws, Limits::default(), duration),
         plant,
-        model: None,
-        references: References {
-            platform: Box::new(Circle::new(10.0, 0.1).unwrap()),
-            joints: Box::new(SineArm {
-                offset: SVector::from([0.3, -0.5]),
-                amplitude: SVector::from([0.5, 0.3]),
-                frequency: SVector::from([0.5, 0.8]),
-            }),
-        },
-        controllers: Controllers {
-            kinematic: Box::new(Samson::new(1.0, 1.0, c).unwrap()),
-            arm: Box::new(SlotineLi::new(1.0).unwrap()),
-            dynamic: Box::new(CostTracking {
-                inner: FactitiousForce::new(300.0).unwrap(),
-            }),
-        },
         initial: Initial::at_rest(SVector::from([0.5, -0.5, 0.0, 0.0, 0.0])),
         duration,
         solver: Solver::default(),
@@ -48,7 +48,7 @@ fn simulation(duration: f64, sample_period: f64) -> Simulation<2, 5> {
 
 fn run(sim: &Simulation<2, 5>) -> Vec<Sample<2, 5>> {
     let mut samples = Vec::new();
-    sim.run(|s| samples.push(*s)).unwrap();
+    sim.run(|s| samples.push(s.clone())).unwrap();
     samples
 }
 

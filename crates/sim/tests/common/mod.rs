@@ -1,6 +1,8 @@
 //! The paper's setup (docs/model.md, Controllers: Desired motions), shared by tests and benches.
 
-use mobman_controllers::{FactitiousForce, PlatformTrajectory, Samson, SineArm, SlotineLi};
+use mobman_controllers::{
+    Controller, FactitiousForce, Limits, PlatformTrajectory, Samson, SineArm, SlotineLi,
+};
 use mobman_dynamics::Robot5R;
 use mobman_sim::{Controllers, Initial, References, Simulation, Solver};
 use nalgebra::SVector;
@@ -17,24 +19,25 @@ pub fn paper(platform: Box<dyn PlatformTrajectory>, solver: Solver) -> Paper {
     q[0] = 0.5;
     q[1] = -0.5;
     let initial = Initial::at_rest(q);
+    let duration = 60.0;
+    let references = References {
+        platform,
+        joints: Box::new(SineArm {
+            offset: Vector5::new(0.0, 0.5, 0.1, 0.1, 0.3),
+            amplitude: Vector5::new(3.0, 0.0, 0.0, 0.0, 0.0),
+            frequency: Vector5::new(0.5, 0.0, 0.0, 0.0, 0.0),
+        }),
+    };
+    let laws = Controllers {
+        kinematic: Box::new(Samson::new(1.0, 1.0, c).unwrap()),
+        arm: Box::new(SlotineLi::new(1.0).unwrap()),
+        dynamic: Box::new(FactitiousForce::new(300.0).unwrap()),
+    };
     Simulation {
-        references: References {
-            platform,
-            joints: Box::new(SineArm {
-                offset: Vector5::new(0.0, 0.5, 0.1, 0.1, 0.3),
-                amplitude: Vector5::new(3.0, 0.0, 0.0, 0.0, 0.0),
-                frequency: Vector5::new(0.5, 0.0, 0.0, 0.0, 0.0),
-            }),
-        },
-        controllers: Controllers {
-            kinematic: Box::new(Samson::new(1.0, 1.0, c).unwrap()),
-            arm: Box::new(SlotineLi::new(1.0).unwrap()),
-            dynamic: Box::new(FactitiousForce::new(300.0).unwrap()),
-        },
+        controller: Controller::new(plant.clone(), references, laws, Limits::default(), duration),
         plant,
-        model: None,
         initial,
-        duration: 60.0,
+        duration,
         solver,
         sample_period: 0.01,
         sensing: None,
