@@ -340,3 +340,106 @@ impl<const N: usize, const W: usize> Controller<N, W> {
         Ok(command)
     }
 }
+
+/// What [`StepController::step`] returns: the commands to send, sized at run time.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepOutput {
+    /// Side torques `(u1, u2)` \[N m\], after the limits.
+    pub u: [f64; 2],
+    /// Joint torques \[N m\], after the limits.
+    pub tau: Vec<f64>,
+    /// Whether a limit clamped any command.
+    pub saturated: bool,
+}
+
+/// A controller with its state, whatever its arm's size: what a robot's loop, a binding or
+/// another simulator holds and calls at every tick.
+pub trait StepController: Send + Sync {
+    /// The number of arm joints n.
+    fn joints(&self) -> usize;
+
+    /// The rate the controller was designed for \[Hz\].
+    fn rate(&self) -> f64;
+
+    /// The names of its state entries.
+    fn state_names(&self) -> &[&'static str];
+
+    /// Its state as of the last call.
+    fn state(&self) -> &[f64];
+
+    /// The time of the last call; `None` before the first.
+    fn time(&self) -> Option<f64>;
+
+    /// Back to the initial state, as before the first call.
+    fn reset(&mut self);
+
+    /// One tick at time `t` on the measured `q` and `q̇` (5 + n entries each):
+    /// [`Controller::step`].
+    fn step(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<StepOutput, Error>;
+}
+
+/// A [`Controller`] with its [`ControllerState`] and its rate: a [`StepController`].
+pub struct Stepped<const N: usize, const W: usize> {
+    controller: Controller<N, W>,
+    state: ControllerState,
+    rate: f64,
+}
+
+impl<const N: usize, const W: usize> Stepped<N, W> {
+    /// `controller` at `rate` \[Hz\], finite and > 0, in its initial state.
+    pub fn new(controller: Controller<N, W>, rate: f64) -> Result<Self, Error> {
+        if !(rate.is_finite() && rate > 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "rate",
+                value: rate,
+                allowed: "a finite number > 0 [Hz]",
+            });
+        }
+        let state = controller.initial_state();
+        Ok(Self {
+            controller,
+            state,
+            rate,
+        })
+    }
+
+    /// The controller.
+    pub fn controller(&self) -> &Controller<N, W> {
+        &self.controller
+    }
+}
+
+impl<const N: usize, const W: usize> StepController for Stepped<N, W> {
+    fn joints(&self) -> usize {
+        N
+    }
+
+    fn rate(&self) -> f64 {
+        self.rate
+    }
+
+    fn state_names(&self) -> &[&'static str] {
+        self.controller.state_names()
+    }
+
+    fn state(&self) -> &[f64] {
+        self.state.state()
+    }
+
+    fn time(&self) -> Option<f64> {
+        self.state.time()
+    }
+
+    fn reset(&mut self) {
+        self.state = self.controller.initial_state();
+    }
+
+    fn step(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<StepOutput, Error> {
+        let command = self.controller.step(&mut self.state, t, q, dq)?;
+        Ok(StepOutput {
+            u: [command.u[0], command.u[1]],
+            tau: command.tau.as_slice().to_vec(),
+            saturated: command.saturated,
+        })
+    }
+}

@@ -46,6 +46,7 @@ pub use arm::{ArmReference, ArmReferenceLaw, SlotineLi};
 pub use artificial::{ArtificialConstraint, PointAhead};
 pub use controller::{
     AntiWindup, Command, Controller, ControllerState, Controllers, Limits, Reference, References,
+    StepController, StepOutput, Stepped,
 };
 pub use error::Error;
 pub use factitious::{ControlInput, ControlOutput, Damping, DynamicController, FactitiousForce};

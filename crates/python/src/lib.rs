@@ -8,6 +8,7 @@
 //! Bad input raises `ValueError` with the CLI's message (the text after its `error: `).
 #![deny(missing_docs)]
 
+mod controller;
 mod convert;
 mod interrupt;
 mod run;
@@ -21,6 +22,8 @@ use pyo3::prelude::*;
 fn _mobman(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scenario::Scenario>()?;
     m.add_class::<run::RunResult>()?;
+    m.add_class::<controller::Controller>()?;
+    m.add_class::<controller::Command>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::inspect, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;

@@ -35,6 +35,6 @@ mod summary;
 pub use error::Error;
 pub use inspect::{terms, terms_at};
 pub use summary::{
-    controller_state_json, is_bad_input, joint_limits_json, metric_fields, metric_names,
-    metrics_json, scenario_summary_json, solver_json, summary_json,
+    actuator_limits_json, controller_state_json, is_bad_input, joint_limits_json, metric_fields,
+    metric_names, metrics_json, scenario_summary_json, solver_json, summary_json,
 };

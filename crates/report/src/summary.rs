@@ -70,6 +70,23 @@ pub fn controller_state_json(summary: &Summary) -> Value {
     Value::Object(map)
 }
 
+/// The actuators with a limit (`[limits]`), by column name (`u1`, `u2`, `tau1`..): the limit and
+/// the share of the samples at which the applied command is at it; `None` without limits.
+pub fn actuator_limits_json(m: &Metrics) -> Option<Value> {
+    let joints = m.limits.len().saturating_sub(2);
+    let names = ["u1".to_string(), "u2".to_string()]
+        .into_iter()
+        .chain((1..=joints).map(|i| format!("tau{i}")));
+    let map: Map<String, Value> = names
+        .zip(m.limits.iter().zip(&m.at_limit))
+        .filter_map(|(name, (limit, share))| {
+            let limit = (*limit)?;
+            Some((name, json!({"limit": limit, "time_at_limit": share})))
+        })
+        .collect();
+    (!map.is_empty()).then_some(Value::Object(map))
+}
+
 /// Whether a run's error is bad input (a value the scenario's checks refuse before the run)
 /// rather than a run that diverged or failed: bad input gives no summary.
 pub fn is_bad_input(err: &SimError) -> bool {
@@ -83,13 +100,19 @@ pub fn summary_json(scenario: &impl Serialize, result: &Result<Summary, SimError
     // A scenario always serializes (every key is a plain TOML value).
     let scenario = serde_json::to_value(scenario).unwrap_or(Value::Null);
     match result {
-        Ok(summary) => json!({
-            "status": "ok",
-            "scenario": scenario,
-            "solver": solver_json(summary),
-            "metrics": metrics_json(&summary.metrics),
-            "controller_state_final": controller_state_json(summary),
-        }),
+        Ok(summary) => {
+            let mut json = json!({
+                "status": "ok",
+                "scenario": scenario,
+                "solver": solver_json(summary),
+                "metrics": metrics_json(&summary.metrics),
+                "controller_state_final": controller_state_json(summary),
+            });
+            if let Some(limits) = actuator_limits_json(&summary.metrics) {
+                json["actuator_limits"] = limits;
+            }
+            json
+        }
         Err(err) => json!({"status": "diverged", "message": err.to_string(), "scenario": scenario}),
     }
 }

@@ -130,6 +130,24 @@ impl WithRobot for Simulate<'_> {
     }
 }
 
+/// The visitor that builds the stepped controller.
+pub(crate) struct Stepping<'s>(pub(crate) &'s Scenario);
+
+impl WithRobot for Stepping<'_> {
+    type Output = Box<dyn ctl::StepController>;
+
+    fn with<const N: usize, const W: usize>(
+        self,
+        plant: Robot<N, W>,
+    ) -> Result<Box<dyn ctl::StepController>, Error> {
+        let simulation = simulation(self.0, plant)?;
+        simulation.validate().map_err(setting)?;
+        let rate = simulation.sensing.map_or(f64::NAN, |s| s.rate);
+        let stepped = ctl::Stepped::new(simulation.controller, rate).map_err(keyed("sensing"))?;
+        Ok(Box::new(stepped))
+    }
+}
+
 /// `values` as a vector of the arm's `N` joints; an error names the key and both lengths.
 fn per_joint<const N: usize>(key: &str, values: &[f64]) -> Result<SVector<f64, N>, Error> {
     if values.len() == N {

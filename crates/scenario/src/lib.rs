@@ -183,6 +183,22 @@ impl Scenario {
         self.with_robot(build::Simulate(self))
     }
 
+    /// The scenario's controller as a value that a robot's loop steps
+    /// ([`mobman_controllers::StepController`]): the desired motions, the laws, the controller's
+    /// model (`[controller_model]`) and `[limits]`, at `sensing.rate`, which it needs.
+    pub fn controller(&self) -> Result<Box<dyn mobman_controllers::StepController>, Error> {
+        check::values(self)?;
+        if self.sensing.rate.is_none() {
+            return Err(Error::invalid(
+                "sensing.rate",
+                "(not given)",
+                "a controller rate [Hz]: a stepped controller holds its state and its commands \
+                 from one tick to the next at that rate",
+            ));
+        }
+        self.with_robot(build::Stepping(self))
+    }
+
     /// The number of arm joints (the 5R's five; a URDF arm's movable joints on its chain); an
     /// error keyed `arm.…` if the URDF file cannot be read or has no such chain.
     pub fn joints(&self) -> Result<usize, Error> {

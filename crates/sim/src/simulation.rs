@@ -306,7 +306,9 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         Ok(())
     }
 
-    fn options(&self) -> BdfOptions {
+    /// The BDF options of [`Solver::Bdf`] as the run uses them (the library's defaults for RK4):
+    /// what an external loop that integrates the plant the same way needs.
+    pub fn options(&self) -> BdfOptions {
         match self.solver {
             Solver::Bdf {
                 rtol,
