@@ -7,8 +7,8 @@ use std::sync::Arc;
 
 use mobman_controllers::{
     ArmReference, ArmReferenceLaw, ArtificialConstraint, Circle, ControlInput, ControlOutput,
-    DynamicController, FactitiousForce, JointReference, KinematicController, KinematicReference,
-    PlatformTrajectory, PointAhead, Samson, SlotineLi, Unicycle,
+    Damping, DynamicController, FactitiousForce, JointReference, KinematicController,
+    KinematicReference, PlatformTrajectory, PointAhead, Samson, SlotineLi, Unicycle,
 };
 use mobman_dynamics::{Arm5R, Robot5R};
 use nalgebra::{DMatrix, RowVector3, SMatrix, SVector, Vector2};
@@ -225,18 +225,25 @@ proptest! {
     #[test]
     fn the_closed_loop_obeys_the_error_equation(
         q in array::<8>(-2.0..2.0), w in array::<8>(-1.0..1.0), eta3r in -0.5..0.5f64,
-        choice in 0..3usize, kd in 1.0..500.0f64,
+        choice in 0..3usize, kd in 1.0..500.0f64, gain in 0..3usize,
     ) {
         let robot = robot(columns(choice));
         let (q, w) = (Vector8::from(q), Vector8::from(w));
         let model = robot.reduced(&q, &w);
+        // K_d = kd I, a diagonal, or κ M_c* (κ = kd / 10 [1/s]), written out independently.
+        let diagonal: Vec<f64> = (0..8).map(|i| kd * (1.0 + i as f64)).collect();
+        let (damping, k_d) = match gain {
+            0 => (Damping::Scalar(kd), DMatrix::identity(8, 8) * kd),
+            1 => (Damping::Diagonal(diagonal.clone()), DMatrix::from_diagonal(&nalgebra::DVector::from_vec(diagonal))),
+            _ => (Damping::Inertia(kd / 10.0), DMatrix::from_column_slice(8, 8, model.m_c.as_slice()) * (kd / 10.0)),
+        };
         let samson = Samson::new(1.0, 1.0, 0.387).unwrap();
         let (unicycle, joints) = desired();
         let platform = samson.reference(&unicycle, &[q[0], q[1], q[2]], &[model.dq[0], model.dq[1], model.dq[2]]);
         let q_r: Vector5 = q.fixed_rows::<5>(3).into_owned();
         let dq_r: Vector5 = w.fixed_rows::<5>(3).into_owned();
         let arm = SlotineLi::new(1.0).unwrap().reference(&joints, &q_r, &dq_r);
-        let ctl = FactitiousForce::new(kd).unwrap();
+        let ctl = FactitiousForce::with_damping(damping).unwrap();
         let mut state_dot = [0.0];
         let out = ctl.control(&ControlInput { robot: &robot, q: &q, model: &model, w: &w, platform: &platform, arm: &arm, state: &[eta3r] }, &mut state_dot).unwrap();
         prop_assert!(out.u[2].abs() < 1e-9 * (1.0 + out.u.norm()), "u3 = {}", out.u[2]);
@@ -256,7 +263,7 @@ proptest! {
         let c_k = robot.reduced_rate(&q, &w).c_k;
         let e_dyn = DMatrix::from_column_slice(8, 1, e.as_slice());
         let residual = dense(&model.m_c) * DMatrix::from_column_slice(8, 1, (dw - dw_r).as_slice())
-            + (dense(&model.c_c) + c_k) * &e_dyn + kd * &e_dyn;
+            + (dense(&model.c_c) + c_k) * &e_dyn + k_d * &e_dyn;
         prop_assert!(residual.norm() < 1e-8 * (1.0 + force.norm()), "residual {residual}");
     }
 
