@@ -134,6 +134,8 @@ fn the_rival_controller_tracks_a_line_and_a_circle() {
         std::sync::Arc::new(mobman_dynamics::Arm5R::default()),
         std::sync::Arc::new(terrain),
     );
+    // The controller on the plant's own model, as before the plant was changed.
+    line.controller.model = line.plant.clone();
     rival(&mut line, 0.0);
     let samples = run(&line);
     let last = samples.last().unwrap();
