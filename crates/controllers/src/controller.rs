@@ -131,6 +131,8 @@ pub struct ControllerState {
     state: Vec<f64>,
     rate: Vec<f64>,
     last: Option<f64>,
+    /// The next state and rate, kept only when the call succeeds.
+    next: (Vec<f64>, Vec<f64>),
 }
 
 impl ControllerState {
@@ -192,6 +194,7 @@ impl<const N: usize, const W: usize> Controller<N, W> {
         self.laws.dynamic.initial_state(&mut state);
         ControllerState {
             rate: vec![0.0; state.len()],
+            next: (state.clone(), vec![0.0; state.len()]),
             state,
             last: None,
         }
@@ -309,7 +312,7 @@ impl<const N: usize, const W: usize> Controller<N, W> {
     ///
     /// # Errors
     /// Wrong lengths or non-finite entries of `q`, `q̇` or `t`, a `t` before the last call's,
-    /// and the law's own failures.
+    /// and the law's own failures; a failed call leaves the state as it was.
     pub fn step(
         &self,
         s: &mut ControllerState,
@@ -327,15 +330,19 @@ impl<const N: usize, const W: usize> Controller<N, W> {
             return Err(Error::TimeBackwards { t, last });
         }
         let (body, w) = self.reduced_coordinates(q, dq)?;
+        let (next, next_rate) = &mut s.next;
+        next.copy_from_slice(&s.state);
         if let Some(last) = s.last {
             let dt = t - last;
-            for (x, rate) in s.state.iter_mut().zip(&s.rate) {
+            for (x, rate) in next.iter_mut().zip(&s.rate) {
                 *x += dt * rate;
             }
         }
         let model = self.model.reduced(&body, &w);
         let reference = self.reference(t, self.piece(t), &body, &w, &model);
-        let command = self.command(&body, &w, &model, &reference, &s.state, &mut s.rate)?;
+        let command = self.command(&body, &w, &model, &reference, next, next_rate)?;
+        std::mem::swap(&mut s.state, next);
+        std::mem::swap(&mut s.rate, next_rate);
         s.last = Some(t);
         Ok(command)
     }

@@ -46,7 +46,10 @@ impl Command {
 /// numpy, anything else (a list, a tuple, other dtypes) as a sequence of floats.
 fn floats(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     if let Ok(array) = value.extract::<PyReadonlyArray1<f64>>() {
-        return Ok(array.as_slice()?.to_vec());
+        // A strided view (a column of a 2-D array, `a[::2]`) is copied element by element.
+        return Ok(array
+            .as_slice()
+            .map_or_else(|_| array.as_array().to_vec(), <[f64]>::to_vec));
     }
     value.extract::<Vec<f64>>().map_err(|_| {
         PyValueError::new_err(format!(

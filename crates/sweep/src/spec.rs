@@ -220,6 +220,9 @@ pub fn key_base(scenario: &Scenario) -> Value {
             .filter_map(|k| Some((k.to_string(), t.get(k)?.clone())))
             .collect();
         t.insert("controller_model".into(), Value::Table(plant));
+        // `[limits]` is left out when it sets nothing; its keys are new leaves of it.
+        t.entry("limits")
+            .or_insert_with(|| Value::Table(Table::new()));
     }
     base
 }

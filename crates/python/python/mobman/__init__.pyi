@@ -64,6 +64,48 @@ class RunResult:
     def to_pandas(self) -> Any:
         """The columns as a pandas DataFrame (needs pandas)."""
 
+class Command:
+    """What Controller.step commands, after the scenario's [limits]."""
+
+    @property
+    def u(self) -> npt.NDArray[np.float64]:
+        """Side torques (u1 left, u2 right) [N m], shape (2,)."""
+    @property
+    def tau(self) -> npt.NDArray[np.float64]:
+        """Joint torques [N m], shape (n,)."""
+    @property
+    def saturated(self) -> bool:
+        """Whether a limit clamped any command."""
+
+class Controller:
+    """The controller of a scenario (desired motions, laws, its own model, [limits]) at the
+    scenario's sensing.rate, stepped by the caller's loop; ValueError without a rate."""
+
+    def __init__(self, scenario: Scenario) -> None: ...
+    def step(
+        self,
+        t: float,
+        q: Union[Sequence[float], npt.NDArray[np.float64]],
+        qdot: Union[Sequence[float], npt.NDArray[np.float64]],
+    ) -> Command:
+        """One tick at time t [s] on the measured q = (x, y, θ, φ1, φ2, q1..qn) and its rates
+        (5 + n each; φ1, φ2 the mean wheel angle of each side). ValueError for wrong lengths,
+        NaN or a t before the last call's."""
+    def reset(self) -> None:
+        """Back to the initial state, as before the first call."""
+    @property
+    def state(self) -> dict[str, float]:
+        """The controller's state by trajectory.csv's names (eta3r; mu_hat, f_hat)."""
+    @property
+    def rate(self) -> float:
+        """The scenario's sensing.rate [Hz]."""
+    @property
+    def joints(self) -> int:
+        """The number of arm joints n."""
+    @property
+    def time(self) -> Optional[float]:
+        """The time of the last call [s]; None before the first."""
+
 def run(scenario: Scenario) -> RunResult:
     """Runs the scenario as `mobman run` does, without files and without the GIL; Ctrl-C
     stops it with KeyboardInterrupt."""
