@@ -134,3 +134,80 @@ impl Controller {
         )
     }
 }
+
+/// The scenario's plant for a controller outside mobman (yours, or `Controller`): its robot,
+/// initial state, solver and `[sensing]` noise. `advance(u, tau, t_next)` holds the torques
+/// from now to `t_next`, integrated as `mobman run` integrates the plant between two ticks, so
+/// a loop of `measure`, `Controller.step` and `advance` at the ticks `k / rate` gives
+/// `mobman.run`'s numbers bit for bit.
+#[pyclass(module = "mobman")]
+pub struct Plant {
+    inner: Box<dyn mobman_sim::PlantStep>,
+}
+
+/// `(q, qdot)` as two float64 arrays.
+type Coordinates<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>);
+
+#[pymethods]
+impl Plant {
+    /// The plant of `scenario` at its initial state; ValueError when a value is out of range.
+    #[new]
+    fn new(scenario: &Scenario) -> PyResult<Self> {
+        let inner = scenario.inner.plant().map_err(|e| value_error(&e))?;
+        Ok(Self { inner })
+    }
+
+    /// The exact generalized coordinates and rates `(q, qdot)`, 5 + n entries each.
+    fn coordinates<'py>(&self, py: Python<'py>) -> Coordinates<'py> {
+        let (q, dq) = self.inner.coordinates();
+        (PyArray1::from_vec(py, q), PyArray1::from_vec(py, dq))
+    }
+
+    /// What a controller measures now: `(q, qdot)` with the scenario's `[sensing]` noise of the
+    /// next tick (the exact state without noise).
+    fn measure<'py>(&self, py: Python<'py>) -> Coordinates<'py> {
+        let (q, dq) = self.inner.measure();
+        (PyArray1::from_vec(py, q), PyArray1::from_vec(py, dq))
+    }
+
+    /// Holds the side torques `u` (2) and the joint torques `tau` (n) [N m] from now to
+    /// `t_next` [s]. ValueError for wrong lengths or a `t_next` not after now; RuntimeError if
+    /// the plant diverges.
+    fn advance(
+        &mut self,
+        u: &Bound<'_, PyAny>,
+        tau: &Bound<'_, PyAny>,
+        t_next: f64,
+    ) -> PyResult<()> {
+        let u: [f64; 2] = floats("u", u)?.try_into().map_err(|u: Vec<f64>| {
+            PyValueError::new_err(format!("`u` has {} entries, expected 2 (u1, u2)", u.len()))
+        })?;
+        let tau = floats("tau", tau)?;
+        self.inner.advance(u, &tau, t_next).map_err(|e| match e {
+            mobman_sim::SimError::Diverged { .. } => {
+                pyo3::exceptions::PyRuntimeError::new_err(e.to_string())
+            }
+            other => value_error(&other),
+        })
+    }
+
+    /// The plant's time [s].
+    #[getter]
+    fn t(&self) -> f64 {
+        self.inner.t()
+    }
+
+    /// The number of arm joints n.
+    #[getter]
+    fn joints(&self) -> usize {
+        self.inner.joints()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Plant(joints={}, t={})",
+            self.inner.joints(),
+            self.inner.t()
+        )
+    }
+}

@@ -24,6 +24,7 @@ fn _mobman(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<run::RunResult>()?;
     m.add_class::<controller::Controller>()?;
     m.add_class::<controller::Command>()?;
+    m.add_class::<controller::Plant>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::inspect, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;

@@ -267,3 +267,48 @@ def test_the_external_loop_example_runs():
     # The Python plant and mobman.run's simulator agree to their tolerances.
     gap = float(last.split("at most ")[1].split(" m")[0])
     assert gap < 1e-5, last
+
+
+@pytest.mark.parametrize("dynamic", ["factitious-force", "adaptive-factitious-force"])
+def test_an_external_loop_on_the_scenarios_plant_equals_the_run_bit_for_bit(dynamic):
+    # Noisy measurements and limits that bind at the start: the loop measures, steps the
+    # controller and holds its command to the next tick, as a robot's driver would.
+    s = scenario(
+        duration=0.5,
+        dynamic=dynamic,
+        limits="side_torque = 60.0\njoint_torque = [200, 150, 60, 30, 5]",
+        **{
+            "sensing.position": 0.002,
+            "sensing.heading": 0.002,
+            "sensing.joints": 0.001,
+            "sensing.seed": 7,
+            "output.sample_period": 0.001,
+        },
+    )
+    columns = mobman.run(s).columns
+    controller, plant = mobman.Controller(s), mobman.Plant(s)
+    period = 1.0 / controller.rate
+    saturated = 0
+    for k in range(500):
+        t = k * period
+        q, qdot = plant.measure()
+        command = controller.step(t, q, qdot)
+        saturated += command.saturated
+        exact, _ = plant.coordinates()
+        assert exact[0] == columns["x"][k] and exact[5] == columns["q1"][k], k
+        assert command.u[1] == columns["u2"][k] and command.tau[0] == columns["tau1"][k], k
+        plant.advance(command.u, command.tau, min((k + 1) * period, 0.5))
+    assert 0 < saturated < 500
+    exact, _ = plant.coordinates()
+    assert exact[2] == columns["theta"][-1]
+    assert plant.t == 0.5
+
+
+def test_a_plant_refuses_bad_input():
+    plant = mobman.Plant(scenario())
+    with pytest.raises(ValueError, match="`u` has 3 entries"):
+        plant.advance([0.0, 0.0, 0.0], np.zeros(5), 0.001)
+    with pytest.raises(ValueError, match="tau"):
+        plant.advance([0.0, 0.0], np.zeros(4), 0.001)
+    with pytest.raises(ValueError, match="t_next"):
+        plant.advance([0.0, 0.0], np.zeros(5), 0.0)

@@ -148,6 +148,22 @@ impl WithRobot for Stepping<'_> {
     }
 }
 
+/// The visitor that builds the plant for an outside controller.
+pub(crate) struct Plant<'s>(pub(crate) &'s Scenario);
+
+impl WithRobot for Plant<'_> {
+    type Output = Box<dyn mobman_sim::PlantStep>;
+
+    fn with<const N: usize, const W: usize>(
+        self,
+        plant: Robot<N, W>,
+    ) -> Result<Box<dyn mobman_sim::PlantStep>, Error> {
+        let simulation = simulation(self.0, plant)?;
+        simulation.validate().map_err(setting)?;
+        Ok(Box::new(mobman_sim::PlantRun::new(simulation)))
+    }
+}
+
 /// `values` as a vector of the arm's `N` joints; an error names the key and both lengths.
 fn per_joint<const N: usize>(key: &str, values: &[f64]) -> Result<SVector<f64, N>, Error> {
     if values.len() == N {

@@ -199,6 +199,14 @@ impl Scenario {
         self.with_robot(build::Stepping(self))
     }
 
+    /// The scenario's plant for a controller outside it ([`mobman_sim::PlantStep`]): its robot,
+    /// initial state, solver and `[sensing]` noise, integrated from tick to tick under the
+    /// commands it is given as the sampled-data simulation does.
+    pub fn plant(&self) -> Result<Box<dyn mobman_sim::PlantStep>, Error> {
+        check::values(self)?;
+        self.with_robot(build::Plant(self))
+    }
+
     /// The number of arm joints (the 5R's five; a URDF arm's movable joints on its chain); an
     /// error keyed `arm.…` if the URDF file cannot be read or has no such chain.
     pub fn joints(&self) -> Result<usize, Error> {

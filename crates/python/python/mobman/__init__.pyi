@@ -106,6 +106,36 @@ class Controller:
     def time(self) -> Optional[float]:
         """The time of the last call [s]; None before the first."""
 
+class Plant:
+    """The scenario's plant for a controller outside mobman: advance(u, tau, t_next) holds the
+    torques to t_next as `mobman run` integrates the plant between two ticks, so a loop of
+    measure, Controller.step and advance at the ticks k / rate gives mobman.run's numbers bit
+    for bit."""
+
+    def __init__(self, scenario: Scenario) -> None: ...
+    def coordinates(
+        self,
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """The exact (q, qdot), 5 + n entries each."""
+    def measure(
+        self,
+    ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]:
+        """(q, qdot) with the scenario's [sensing] noise of the next tick."""
+    def advance(
+        self,
+        u: Union[Sequence[float], npt.NDArray[np.float64]],
+        tau: Union[Sequence[float], npt.NDArray[np.float64]],
+        t_next: float,
+    ) -> None:
+        """Holds u (2) and tau (n) [N m] from now to t_next [s]; ValueError for wrong lengths
+        or a t_next not after now, RuntimeError if the plant diverges."""
+    @property
+    def t(self) -> float:
+        """The plant's time [s]."""
+    @property
+    def joints(self) -> int:
+        """The number of arm joints n."""
+
 def run(scenario: Scenario) -> RunResult:
     """Runs the scenario as `mobman run` does, without files and without the GIL; Ctrl-C
     stops it with KeyboardInterrupt."""

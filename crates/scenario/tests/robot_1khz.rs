@@ -1,0 +1,94 @@
+//! The controller as a robot runs it (docs/studies.md, Inertia-shaped gains at 1 kHz, and
+//! torque limits): the shipped 1 kHz scenarios track, and limits that bind at the start leave
+//! the run converging.
+
+use std::path::PathBuf;
+
+use mobman_scenario::{LimitsSection, Scenario};
+use mobman_sim::Summary;
+
+fn load(name: &str) -> Scenario {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    Scenario::load(&root.join(name)).unwrap()
+}
+
+fn summary(s: &Scenario) -> Summary {
+    s.simulation().unwrap().run_summary().unwrap()
+}
+
+#[test]
+fn the_1khz_scenarios_track_as_well_as_the_paper_gains_at_20khz() {
+    // The RMS position error of each path with the paper's kd = 300 at 20 kHz and the same
+    // noise (docs/studies.md gives the commands): the 1 kHz runs must stay within 1.2x of it.
+    for (file, paper_20khz) in [
+        ("robot-1khz-circle.toml", 0.119),
+        ("robot-1khz-square.toml", 0.500),
+        ("ur5-1khz-circle.toml", 0.100),
+    ] {
+        let s = load(file);
+        assert_eq!(s.sensing.rate, Some(1000.0), "{file}");
+        let m = summary(&s).metrics;
+        assert!(
+            m.position.rms <= 1.2 * paper_20khz,
+            "{file}: rms {}",
+            m.position.rms
+        );
+        assert!(
+            m.joints.last <= 1e-3,
+            "{file}: final joint error {}",
+            m.joints.last
+        );
+    }
+}
+
+#[test]
+fn limits_that_bind_at_the_start_still_converge() {
+    // The steady circle needs about 22 N m on its outer side, so 20 N m binds for ever
+    // (docs/studies.md); 25 N m binds in the start transient only.
+    let mut limited = load("studies/circle-1khz-limits.toml");
+    limited.limits.side_torque = Some(25.0);
+    let mut unlimited = limited.clone();
+    unlimited.limits = LimitsSection::default();
+    let free = summary(&unlimited).metrics;
+
+    let sim = limited.simulation().unwrap();
+    let columns = sim.columns();
+    let at = |name: &str| columns.iter().position(|c| c == name).unwrap();
+    let joint_limits = match &limited.limits.joint_torque {
+        Some(mobman_scenario::JointTorque::Values(v)) => v.clone(),
+        other => panic!("{other:?}"),
+    };
+    let mut beyond = Vec::new();
+    let m = sim
+        .run_rows(&mut |row| {
+            for side in ["u1", "u2"] {
+                if row[at(side)].abs() > 25.0 {
+                    beyond.push((row[0], side.to_string()));
+                }
+            }
+            for (i, limit) in joint_limits.iter().enumerate() {
+                if row[at(&format!("tau{}", i + 1))].abs() > *limit {
+                    beyond.push((row[0], format!("tau{}", i + 1)));
+                }
+            }
+        })
+        .unwrap()
+        .metrics;
+    assert!(beyond.is_empty(), "beyond a limit: {beyond:?}");
+    assert!(
+        m.at_limit.iter().any(|&share| share > 0.0),
+        "no limit bound"
+    );
+    assert!(
+        m.position.last <= 2.0 * free.position.last,
+        "{} vs {}",
+        m.position.last,
+        free.position.last
+    );
+    assert!(
+        m.joints.last <= 2.0 * free.joints.last,
+        "{} vs {}",
+        m.joints.last,
+        free.joints.last
+    );
+}
