@@ -191,6 +191,14 @@ impl<const N: usize, const W: usize> DynamicController<N, W> for AdaptiveFactiti
         &["eta3r", "mu_hat", "f_hat"]
     }
 
+    /// The estimates clamped into their bounds: the projection of the continuous law keeps
+    /// them there, a rate held over a tick may not.
+    fn project_state(&self, state: &mut [f64]) {
+        for (i, [lo, hi]) in self.bounds.iter().enumerate() {
+            state[1 + i] = state[1 + i].clamp(*lo, *hi);
+        }
+    }
+
     fn initial_state(&self, state: &mut [f64]) {
         state[0] = 0.0;
         state[1..3].copy_from_slice(&self.initial);

@@ -337,6 +337,7 @@ impl<const N: usize, const W: usize> Controller<N, W> {
             for (x, rate) in next.iter_mut().zip(&s.rate) {
                 *x += dt * rate;
             }
+            self.laws.dynamic.project_state(next);
         }
         let model = self.model.reduced(&body, &w);
         let reference = self.reference(t, self.piece(t), &body, &w, &model);

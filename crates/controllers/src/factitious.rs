@@ -63,6 +63,13 @@ pub trait DynamicController<const N: usize, const W: usize>: Send + Sync {
     fn initial_state(&self, state: &mut [f64]) {
         state.fill(0.0);
     }
+
+    /// Brings a state that a sampled-data controller advanced by a held rate back into the
+    /// set the law keeps it in (a projection's bounds); a held rate can carry it past them
+    /// within one tick, where a continuous one cannot. Default: nothing to do.
+    fn project_state(&self, state: &mut [f64]) {
+        let _ = state;
+    }
 }
 
 /// The velocity-error gain `K_d` of the factitious-force law (docs/model.md, Controllers:

@@ -92,3 +92,32 @@ fn limits_that_bind_at_the_start_still_converge() {
         free.joints.last
     );
 }
+
+#[test]
+fn a_sampled_adaptive_controller_keeps_its_estimates_within_their_bounds() {
+    // γ = 0.1 at 1 kHz, 4.2 m and 1 rad off the path, the side torques clamped at first and
+    // no anti-windup: a rate held over one tick carries μ̂ past its upper bound (to 2.05 before
+    // the estimates were clamped after each tick).
+    let mut s = load("studies/adaptive-limits-1khz.toml");
+    s.duration = 5.0;
+    s.initial.pose = [3.0, -3.0, 1.0];
+    s.limits.side_torque = Some(23.0);
+    s.limits.anti_windup = mobman_scenario::AntiWindupKey::Off;
+    let sim = s.simulation().unwrap();
+    let columns = sim.columns();
+    let at = |name: &str| columns.iter().position(|c| c == name).unwrap();
+    let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
+    sim.run_rows(&mut |row| {
+        for name in ["mu_hat", "f_hat"] {
+            low = low.min(row[at(name)]);
+            high = high.max(row[at(name)]);
+        }
+    })
+    .unwrap();
+    assert!(
+        (0.0..=2.0).contains(&low) && (0.0..=2.0).contains(&high),
+        "{low}..{high}"
+    );
+    // The estimates do reach a bound: the clamp is what holds them.
+    assert!(low == 0.0 || high == 2.0, "{low}..{high}");
+}

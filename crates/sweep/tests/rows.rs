@@ -105,7 +105,7 @@ fn errors_chain_their_context_first() {
     assert_eq!(
         e.chain(),
         "run 0 (controller.kd = \"x\"): `controller.kd` = \"x\" is not allowed: invalid type: \
-         string \"x\", expected f64"
+         string \"x\", expected a number or an array of numbers (one per reduced velocity)"
     );
     let e = Sweep::parse(Path::new("/nonexistent"), "base = \"b.toml\"\n").unwrap_err();
     assert!(
