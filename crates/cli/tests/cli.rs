@@ -140,7 +140,9 @@ fn bad_scenario_values_name_the_file_the_key_and_what_is_allowed() {
         ("[solver]\nrtol = 2.0", &["solver.rtol"][..]),
         (
             "[solver]\nmethod = \"euler\"",
-            &["`solver.method` = \"euler\" is not allowed: it must be `bdf` or `rk4`"],
+            &[
+                "`solver.method` = \"euler\" is not allowed: it must be one of `bdf`, `dopri5`, `rk4`",
+            ],
         ),
         ("[output]\nsample_period = 0.0", &["output.sample_period"]),
         (

@@ -9,11 +9,14 @@
 //!   Newton iteration with a reused Jacobian and LU factorization, Jacobian refresh only when
 //!   Newton converges slowly, order selection from the differences, and dense output from the
 //!   interpolating polynomial.
+//! * [`Dopri5`]: the explicit Dormand–Prince 5(4) pair with error control, for non-stiff
+//!   problems; its warm restart costs one right-hand side, so it suits a plant integrated
+//!   between the ticks of a sampled-data controller.
 //! * [`Rk4`]: fixed-step classic Runge–Kutta, for comparisons (stable only below the
 //!   stiffness limit of `dt`).
 //!
 //! A system implements [`OdeSystem`] (one required method, `rhs(t, y, dy)` on slices; the
-//! Jacobian defaults to finite differences), or wraps a closure in [`FnSystem`]. Both methods
+//! Jacobian defaults to finite differences), or wraps a closure in [`FnSystem`]. The methods
 //! are [`Stepper`]s, in the manner of diffsol's `OdeSolverMethod`: the caller owns the loop,
 //! takes one accepted step at a time with [`Stepper::step`], reads the solution anywhere in
 //! the last step with [`Stepper::interpolate`], ends steps exactly at the times it must stop
@@ -68,6 +71,7 @@
 #![deny(missing_docs)]
 
 mod bdf;
+mod dopri;
 mod error;
 mod lu;
 mod ndf;
@@ -78,6 +82,7 @@ mod support;
 mod system;
 
 pub use bdf::Bdf;
+pub use dopri::{Dopri5, DormandPrince, EmbeddedRk, Tableau};
 pub use error::OdeError;
 pub use options::{BdfOptions, MIN_RTOL, Stats, Tolerances};
 pub use rk4::Rk4;

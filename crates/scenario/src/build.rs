@@ -284,6 +284,15 @@ fn simulation<const N: usize, const W: usize>(
     let initial = Initial::at_rest(q);
     let solver = match s.solver {
         SolverSection::Rk4 { step } => Solver::Rk4 { step },
+        SolverSection::Dopri5 {
+            rtol,
+            atol,
+            max_step,
+        } => Solver::Dopri5 {
+            rtol,
+            atol,
+            max_step,
+        },
         SolverSection::Bdf {
             rtol,
             atol,

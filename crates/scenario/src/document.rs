@@ -25,6 +25,7 @@ pub(crate) fn parse(text: &str) -> Result<Scenario, Error> {
         message: e.to_string(),
     })?;
     let defaults = toml::Table::try_from(Scenario::default()).expect("the default serializes");
+    sampled_data_default_solver(&mut doc);
     for (table, tag, optional) in TAGS {
         let Some(DeValue::Table(t)) = doc.get_mut().get_mut(table).map(Spanned::get_mut) else {
             continue;
@@ -39,6 +40,34 @@ pub(crate) fn parse(text: &str) -> Result<Scenario, Error> {
     }
     Scenario::deserialize(toml::de::Deserializer::from(doc.clone()))
         .map_err(|e| keyed(doc.get_ref(), text, &e))
+}
+
+/// With `[sensing] rate` and no `solver.method`, the method is `"dopri5"`: between two ticks
+/// the plant alone is not stiff, and the explicit pair restarts at a tick for one right-hand
+/// side (docs/performance.md, Sampled-data runs). Other keys of `[solver]` stay as written.
+fn sampled_data_default_solver(doc: &mut Spanned<DeTable<'_>>) {
+    let has_rate = matches!(
+        doc.get_ref().get("sensing").map(Spanned::get_ref),
+        Some(DeValue::Table(t)) if t.contains_key("rate")
+    );
+    if !has_rate {
+        return;
+    }
+    let root = doc.get_mut();
+    if !root.contains_key("solver") {
+        root.insert(
+            Spanned::new(0..0, "solver".into()),
+            Spanned::new(0..0, DeValue::Table(DeTable::new())),
+        );
+    }
+    if let Some(DeValue::Table(t)) = root.get_mut("solver").map(Spanned::get_mut) {
+        if !t.contains_key("method") {
+            t.insert(
+                Spanned::new(0..0, "method".into()),
+                Spanned::new(0..0, DeValue::String("dopri5".into())),
+            );
+        }
+    }
 }
 
 /// The deepest key whose key or value covers `span`: its dotted path in `path`, its value, and

@@ -121,3 +121,31 @@ fn a_sampled_adaptive_controller_keeps_its_estimates_within_their_bounds() {
     // The estimates do reach a bound: the clamp is what holds them.
     assert!(low == 0.0 || high == 2.0, "{low}..{high}");
 }
+
+#[test]
+fn a_sampled_data_scenario_defaults_to_the_explicit_pair() {
+    use mobman_scenario::SolverSection;
+    let method = |text: &str| match Scenario::parse(text).unwrap().solver {
+        SolverSection::Bdf { .. } => "bdf",
+        SolverSection::Dopri5 { .. } => "dopri5",
+        SolverSection::Rk4 { .. } => "rk4",
+    };
+    assert_eq!(method(""), "bdf");
+    assert_eq!(method("[sensing]\nrate = 1000.0\n"), "dopri5");
+    assert_eq!(
+        method("[sensing]\nrate = 1000.0\n[solver]\nrtol = 1e-8\n"),
+        "dopri5"
+    );
+    assert_eq!(
+        method("[sensing]\nrate = 1000.0\n[solver]\nmethod = \"bdf\"\n"),
+        "bdf"
+    );
+    assert_eq!(
+        method("[sensing]\nrate = 1e3\n[solver]\nmethod = \"rk4\"\n"),
+        "rk4"
+    );
+    // Written back, the choice is explicit and reads back the same.
+    let s = Scenario::parse("[sensing]\nrate = 1000.0\n").unwrap();
+    assert_eq!(Scenario::parse(&s.to_toml()).unwrap(), s);
+    assert!(s.to_toml().contains("method = \"dopri5\""));
+}

@@ -4,8 +4,8 @@
 mod common;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use mobman_controllers::Circle;
-use mobman_sim::Solver;
+use mobman_controllers::{Circle, Damping, FactitiousForce};
+use mobman_sim::{Noise, Sensing, Solver};
 
 fn paper_circle(c: &mut Criterion) {
     let sim = common::paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
@@ -28,5 +28,47 @@ fn paper_circle(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, paper_circle);
+/// The 60 s paper circle with a 1 kHz controller on `studies/circle-sampled.toml`'s noise, at
+/// the scalar kd = 20 (stable at 1 kHz) and at `kd_inertia = 20`, with the BDF (the default
+/// before) and Dormand–Prince 5(4) (the default for sampled-data control now).
+fn sampled_1khz_circle(c: &mut Criterion) {
+    let mut group = c.benchmark_group("sampled_1khz_circle");
+    group.sample_size(10);
+    for (gain, damping) in [
+        ("kd 20", Damping::Scalar(20.0)),
+        ("kd_inertia 20", Damping::Inertia(20.0)),
+    ] {
+        for (method, solver) in [
+            ("bdf", Solver::default()),
+            (
+                "dopri5",
+                Solver::Dopri5 {
+                    rtol: Solver::DEFAULT_RTOL,
+                    atol: Solver::DEFAULT_ATOL,
+                    max_step: Solver::DEFAULT_MAX_STEP,
+                },
+            ),
+        ] {
+            let mut sim = common::paper(Box::new(Circle::new(10.0, 0.1).unwrap()), solver);
+            sim.controller.laws.dynamic =
+                Box::new(FactitiousForce::with_damping(damping.clone()).unwrap());
+            sim.sensing = Some(Sensing {
+                rate: 1000.0,
+                noise: Noise {
+                    position: 0.002,
+                    heading: 0.002,
+                    joints: 0.001,
+                    velocities: 0.0,
+                },
+                seed: 1,
+            });
+            group.bench_function(format!("{gain}, {method}"), |b| {
+                b.iter(|| sim.run(|s| assert!(s.t.is_finite())).unwrap())
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, paper_circle, sampled_1khz_circle);
 criterion_main!(benches);

@@ -2,7 +2,7 @@
 //! the next under the command held in between, exactly as the sampled-data simulation does.
 
 use mobman_controllers::Command;
-use mobman_ode::{Bdf, OdeError, OdeSystem, Rk4, Stepper};
+use mobman_ode::{Bdf, Dopri5, OdeError, OdeSystem, Rk4, Stepper, Tolerances};
 use nalgebra::{SVector, Vector3};
 
 use crate::closed_loop::{ClosedLoop, LoopError};
@@ -27,6 +27,7 @@ impl<const N: usize, const W: usize> OdeSystem for Held<'_, N, W> {
 #[allow(clippy::large_enum_variant)]
 enum Method {
     Bdf(Bdf),
+    Dopri5(Dopri5),
     Rk4(Rk4),
 }
 
@@ -125,6 +126,7 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
     fn t(&self) -> f64 {
         match &self.method {
             Some(Method::Bdf(m)) => m.t(),
+            Some(Method::Dopri5(m)) => m.t(),
             Some(Method::Rk4(m)) => m.t(),
             None => 0.0,
         }
@@ -176,14 +178,31 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
         let result = match (&mut self.method, self.sim.solver) {
             (None, Solver::Bdf { .. }) => Bdf::new(&mut sys, t, &self.state, &options)
                 .map(|m| self.method = Some(Method::Bdf(m))),
+            (
+                None,
+                Solver::Dopri5 {
+                    rtol,
+                    atol,
+                    max_step,
+                },
+            ) => Dopri5::new(
+                &mut sys,
+                t,
+                &self.state,
+                Tolerances::new(rtol, atol),
+                max_step,
+            )
+            .map(|m| self.method = Some(Method::Dopri5(m))),
             (None, Solver::Rk4 { step }) => {
                 Rk4::new(t, &self.state, step).map(|m| self.method = Some(Method::Rk4(m)))
             }
             (Some(Method::Bdf(m)), _) => m.restart_warm(&mut sys, t, &self.state),
+            (Some(Method::Dopri5(m)), _) => m.restart_warm(&mut sys, t, &self.state),
             (Some(Method::Rk4(m)), _) => m.restart_warm(&mut sys, t, &self.state),
         }
         .and_then(|()| match &mut self.method {
             Some(Method::Bdf(m)) => step_to(m, &mut sys, t_next, &mut self.state),
+            Some(Method::Dopri5(m)) => step_to(m, &mut sys, t_next, &mut self.state),
             Some(Method::Rk4(m)) => step_to(m, &mut sys, t_next, &mut self.state),
             None => unreachable!("the method was made above"),
         });

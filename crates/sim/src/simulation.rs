@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use mobman_controllers::{Command, Controller, ControllerState};
 use mobman_dynamics::Robot;
-use mobman_ode::{Bdf, BdfOptions, OdeError, OdeSystem, Rk4, Stats, Stepper, Tolerances};
+use mobman_ode::{Bdf, BdfOptions, Dopri5, OdeError, OdeSystem, Rk4, Stats, Stepper, Tolerances};
 use nalgebra::SVector;
 
 use crate::Cancel;
@@ -20,6 +20,17 @@ use crate::sensing::Sensing;
 pub enum Solver {
     /// Variable-order BDF with error control (stiff-capable; the default).
     Bdf {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
+        /// Largest step \[s\].
+        max_step: f64,
+    },
+    /// The explicit Dormand–Prince 5(4) pair with error control, for the plant between the
+    /// ticks of a sampled-data controller (not stiff there; a warm restart costs one
+    /// right-hand side). In continuous control it is limited by the gains' stiffness like RK4.
+    Dopri5 {
         /// Relative tolerance.
         rtol: f64,
         /// Absolute tolerance.
@@ -314,6 +325,11 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
                 rtol,
                 atol,
                 max_step,
+            }
+            | Solver::Dopri5 {
+                rtol,
+                atol,
+                max_step,
             } => BdfOptions {
                 max_step,
                 // A looser Newton tolerance than SciPy's keeps the Jacobian longer: on the paper
@@ -425,6 +441,16 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         match self.solver {
             Solver::Bdf { .. } => {
                 let solver = Bdf::new(&mut sys, 0.0, y0, &self.options())
+                    .map_err(|e| solver_failure(&e, &sys))?;
+                self.drive(solver, &mut sys, &bounds, &times, cancel, on_point)
+            }
+            Solver::Dopri5 {
+                rtol,
+                atol,
+                max_step,
+            } => {
+                let tol = Tolerances::new(rtol, atol);
+                let solver = Dopri5::new(&mut sys, 0.0, y0, tol, max_step)
                     .map_err(|e| solver_failure(&e, &sys))?;
                 self.drive(solver, &mut sys, &bounds, &times, cancel, on_point)
             }
