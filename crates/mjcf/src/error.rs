@@ -1,0 +1,84 @@
+//! What keeps a scenario's robot out of MJCF.
+
+use std::fmt;
+
+use mobman_scenario::ScenarioError;
+
+/// Why a scenario cannot be written as MJCF.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum Error {
+    /// The scenario itself is invalid (its checks, as `mobman run` makes them).
+    Scenario(ScenarioError),
+    /// A valid scenario that MuJoCo cannot represent.
+    NotRepresentable {
+        /// The scenario file, if the scenario came from one.
+        file: Option<std::path::PathBuf>,
+        /// The scenario's dotted key.
+        key: &'static str,
+        /// Its value.
+        value: String,
+        /// What MuJoCo needs instead, and why.
+        reason: String,
+    },
+    /// A name of the arm's URDF is one the exporter gives its own elements.
+    NameClash {
+        /// The URDF element (`link "platform"`, say).
+        element: String,
+        /// The name.
+        name: String,
+    },
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Scenario(e) => write!(f, "{e}"),
+            Error::NotRepresentable {
+                file,
+                key,
+                value,
+                reason,
+            } => {
+                if let Some(file) = file {
+                    write!(f, "in scenario file {}: ", file.display())?;
+                }
+                write!(
+                    f,
+                    "`{key}` = {value} cannot be represented in MuJoCo: it must be {reason}"
+                )
+            }
+            Error::NameClash { element, name } => write!(
+                f,
+                "`arm.urdf`: {element} is named \"{name}\", a name the MJCF export gives the \
+                 platform, a wheel or the floor; rename it in the URDF"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+impl From<ScenarioError> for Error {
+    fn from(e: ScenarioError) -> Self {
+        Error::Scenario(e)
+    }
+}
+
+impl Error {
+    /// The same error naming the scenario file `path` (for a scenario error).
+    pub fn in_file(self, path: &std::path::Path) -> Self {
+        match self {
+            Error::Scenario(e) => Error::Scenario(e.in_file(path)),
+            Error::NotRepresentable {
+                key, value, reason, ..
+            } => Error::NotRepresentable {
+                file: Some(path.to_path_buf()),
+                key,
+                value,
+                reason,
+            },
+            other => other,
+        }
+    }
+}
