@@ -13,6 +13,7 @@ mod atomic;
 mod compare;
 mod figures;
 mod inspect;
+mod mjcf;
 mod plot;
 mod progress;
 mod report;
@@ -116,6 +117,14 @@ enum Command {
         #[arg(long)]
         state: PathBuf,
     },
+    /// Write the scenario's robot as MJCF XML for the MuJoCo physics engine (docs/contact.md).
+    Mjcf {
+        /// Scenario file (TOML); the built-in paper circle when absent.
+        scenario: Option<PathBuf>,
+        /// Output file [default: stdout].
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 /// Runs the command; `Ok(false)` when it finished but some run did not succeed.
@@ -165,6 +174,9 @@ fn run() -> anyhow::Result<bool> {
         Command::Compare { dirs, out, quiet } => compare::run(&dirs, &out, quiet).map(|()| true),
         Command::Inspect { scenario, state } => {
             inspect::run(scenario.as_deref(), &state).map(|()| true)
+        }
+        Command::Mjcf { scenario, out } => {
+            mjcf::run(scenario.as_deref(), out.as_deref()).map(|()| true)
         }
     }
 }

@@ -416,3 +416,43 @@ fn bad_controller_model_and_sensing_values_are_named() {
         assert_clean_error(&out, needles);
     }
 }
+
+#[test]
+fn mjcf_writes_the_robot_and_names_what_mujoco_cannot_represent() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ur5.xml");
+    let ur5 = scenarios().join("ur5-circle.toml");
+    let done = mobman(
+        &[
+            "mjcf",
+            ur5.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(done.status.success(), "{}", stderr(&done));
+    let written = std::fs::read_to_string(&out).unwrap();
+    let scenario = mobman_scenario::Scenario::load(&ur5).unwrap();
+    assert_eq!(written, mobman_mjcf::to_mjcf(&scenario).unwrap());
+    // Without --out, on stdout.
+    let done = mobman(&["mjcf"], dir.path());
+    assert!(done.status.success());
+    let xml = String::from_utf8(done.stdout).unwrap();
+    assert!(xml.starts_with("<!-- The robot of mobman scenario \"paper-circle\""));
+    assert!(xml.contains("<body name=\"gripper\""));
+
+    let patched = scenario_with(dir.path(), |text| {
+        text + "\n[[terrain.patch]]\nx = [1.0, 2.0]\ny = [-1.0, 1.0]\nlongitudinal_friction = 0.3\nlateral_friction = 0.2\nblend = 0.5\n"
+    });
+    let done = mobman(&["mjcf", patched.to_str().unwrap()], dir.path());
+    assert_eq!(done.status.code(), Some(2));
+    assert_clean_error(
+        &done,
+        &[
+            "edited.toml",
+            "`terrain.patch`",
+            "cannot be represented in MuJoCo",
+        ],
+    );
+}

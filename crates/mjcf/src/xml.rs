@@ -66,11 +66,8 @@ fn inertial(body: &Inertia) -> Option<String> {
     let shift = nalgebra::Matrix3::identity() * c.norm_squared() - c * c.transpose();
     let i = body.rotational - shift * body.mass;
     let i = (i + i.transpose()) / 2.0;
-    let pos = if c == Vector3::zeros() {
-        String::new()
-    } else {
-        format!(" pos=\"{}\"", v3(&c))
-    };
+    // MuJoCo requires `pos`, even at the origin.
+    let pos = format!(" pos=\"{}\"", v3(&c));
     let diagonal = i[(0, 1)] == 0.0 && i[(0, 2)] == 0.0 && i[(1, 2)] == 0.0;
     let inertia = if diagonal {
         format!(
