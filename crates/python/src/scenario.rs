@@ -104,6 +104,12 @@ impl Scenario {
         self.inner.to_toml()
     }
 
+    /// The robot as MJCF XML for MuJoCo (docs/contact.md), as `mobman mjcf` writes it; raises
+    /// ValueError naming a key that MuJoCo cannot represent (`terrain.patch`, say).
+    fn to_mjcf(&self) -> PyResult<String> {
+        mobman_mjcf::to_mjcf(&self.inner).map_err(|e| value_error(&e))
+    }
+
     /// The scenario's name (the CLI's default output directory is `out/<name>`).
     #[getter]
     fn name(&self) -> &str {

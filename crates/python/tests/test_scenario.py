@@ -141,3 +141,15 @@ def test_a_missing_file_raises_the_clis_message(cli, tmp_path, monkeypatch):
     with pytest.raises(ValueError) as error:
         mobman.Scenario.load("missing.toml")
     assert str(error.value) == message
+
+
+def test_to_mjcf_gives_the_clis_xml_and_names_what_mujoco_cannot_represent(cli):
+    done = cli("mjcf", SCENARIOS / "ur5-circle.toml")
+    assert done.returncode == 0, done.stderr
+    assert mobman.Scenario.load(SCENARIOS / "ur5-circle.toml").to_mjcf() == done.stdout
+    patched = mobman.Scenario.from_toml(
+        "[[terrain.patch]]\nx = [1.0, 2.0]\ny = [-1.0, 1.0]\n"
+        "longitudinal_friction = 0.3\nlateral_friction = 0.2\nblend = 0.5\n"
+    )
+    with pytest.raises(ValueError, match=r"^`terrain.patch` = \(1 patches\) cannot be represented"):
+        patched.to_mjcf()

@@ -28,6 +28,8 @@ class Scenario:
         """A copy with the dotted keys of sweep files set, e.g. {"controller.kd": 211.0}."""
     def to_toml(self) -> str:
         """The scenario as TOML, every key written."""
+    def to_mjcf(self) -> str:
+        """The robot as MJCF XML for MuJoCo (docs/contact.md); ValueError names a key MuJoCo cannot represent."""
     @property
     def name(self) -> str: ...
     @property
