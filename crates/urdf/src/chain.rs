@@ -109,10 +109,12 @@ impl Chain {
             file: file.to_path_buf(),
             message,
         };
-        if text.contains("<xacro:") || text.contains("${") {
-            return Err(not_urdf(
-                "it holds unexpanded xacro (`<xacro:` or `${`)".into(),
-            ));
+        if let Some(xacro) = crate::xacro::find(text) {
+            return Err(Error::Xacro {
+                file: file.to_path_buf(),
+                line: xacro.line,
+                found: xacro.found,
+            });
         }
         if !text.contains("<robot") {
             return Err(not_urdf("there is no <robot> element".into()));

@@ -15,13 +15,22 @@ pub enum Error {
         /// The operating system's reason.
         source: std::io::Error,
     },
-    /// The text is not a URDF robot (not XML, no `<robot>` root, unexpanded xacro, a missing
-    /// attribute, a number that does not parse).
+    /// The text is not a URDF robot (not XML, no `<robot>` root, a missing attribute, a number
+    /// that does not parse).
     NotUrdf {
         /// The file.
         file: PathBuf,
         /// What is wrong, from the parser or from our checks.
         message: String,
+    },
+    /// The document uses xacro: it must be expanded into a URDF first.
+    Xacro {
+        /// The file.
+        file: PathBuf,
+        /// The 1-based line of the first use.
+        line: usize,
+        /// What was found there, e.g. `element <xacro:include>`.
+        found: String,
     },
     /// An element of the robot is not allowed here.
     Invalid {
@@ -64,6 +73,11 @@ impl fmt::Display for Error {
             Error::NotUrdf { file, message } => write!(
                 f,
                 "in URDF file {}: not a URDF robot: {message} (a URDF file has one <robot> element of <link> and <joint> elements; expand xacro files first)",
+                file.display()
+            ),
+            Error::Xacro { file, line, found } => write!(
+                f,
+                "in URDF file {}: line {line}: unexpanded xacro: {found}; expand xacro files first (`xacro arm.urdf.xacro > arm.urdf`)",
                 file.display()
             ),
             Error::Invalid {

@@ -47,6 +47,7 @@ mod error;
 mod model;
 mod spatial;
 mod tree;
+mod xacro;
 
 pub use chain::{Chain, ChainJoint, ChainSpec, JointKind, MAX_JOINTS, pose};
 pub use error::Error;
