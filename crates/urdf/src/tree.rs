@@ -40,6 +40,48 @@ pub(crate) fn type_name(t: &JointType) -> &'static str {
     }
 }
 
+/// Why a link's finite mass (≥ 0) and inertia `[ixx, ixy, ixz, iyy, iyz, izz]` about its centre
+/// of mass are not a rigid body's, if they are not. A body's principal moments are
+/// `I1 = b + c`, `I2 = a + c`, `I3 = a + b` for its second moments `a, b, c ≥ 0` along the
+/// principal axes: each is ≥ 0 and at most the sum of the other two. Zero moments (a point
+/// mass) and equality (a thin rod or plate, as the 5R's links) are bodies too, so the checks
+/// allow a violation of 1e-5 of the moments' sum: a file's rounding (a thin rod turned by 10°,
+/// written to 6 decimals, has a smallest moment of −1.1e-6 of the sum), far below a wrong sign
+/// or a swapped entry.
+fn unphysical_inertia(mass: f64, numbers: &[f64; 6]) -> Option<String> {
+    let [ixx, ixy, ixz, iyy, iyz, izz] = *numbers;
+    if numbers.iter().all(|&v| v == 0.0) {
+        return None;
+    }
+    if mass == 0.0 {
+        return Some(format!(
+            "mass 0 with inertia {numbers:?} is not allowed: a massless link has zero inertia (give its <mass>, or zeros in <inertia>)"
+        ));
+    }
+    let matrix = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+    let mut moments: Vec<f64> = matrix.symmetric_eigenvalues().iter().copied().collect();
+    moments.sort_by(f64::total_cmp);
+    let tolerance = 1e-5 * moments.iter().map(|m| m.abs()).sum::<f64>();
+    let shown = moments
+        .iter()
+        .map(|m| format!("{m:.6e}"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    if moments[0] < -tolerance {
+        return Some(format!(
+            "inertia {numbers:?} is not allowed: its principal moments [{shown}] must be >= 0 (the inertia matrix positive semi-definite)"
+        ));
+    }
+    // With the moments sorted, the largest against the sum of the others is the one check.
+    if moments[0] + moments[1] < moments[2] - tolerance {
+        return Some(format!(
+            "inertia {numbers:?} is not allowed: its principal moments [{shown}] violate the triangle inequality: each must be at most the sum of the other two (here {:.6e} + {:.6e} < {:.6e})",
+            moments[0], moments[1], moments[2]
+        ));
+    }
+    None
+}
+
 impl<'r> Tree<'r> {
     pub(crate) fn new(robot: &'r urdf_rs::Robot, file: &'r Path) -> Result<Self, Error> {
         let invalid = |element: String, message: String| Error::invalid(file, element, message);
@@ -66,6 +108,12 @@ impl<'r> Tree<'r> {
                         "mass {} and inertia {numbers:?} are not allowed: the mass must be a finite number >= 0, the inertia and origin finite",
                         inertial.mass.value
                     ),
+                ));
+            }
+            if let Some(message) = unphysical_inertia(inertial.mass.value, &numbers) {
+                return Err(invalid(
+                    format!("link \"{}\" <inertial>", link.name),
+                    message,
                 ));
             }
         }

@@ -241,3 +241,53 @@ fn bad_numbers() {
     assert_contains(&error(&text, &tip("b")), &["not a URDF robot"]);
 }
 
+/// Link a with mass `mass` and inertia `[ixx, ixy, ixz, iyy, iyz, izz]` about its centre.
+fn with_inertia(mass: f64, i: [f64; 6]) -> String {
+    two_joints("fixed", "").replace(
+        r#"<link name="a"/>"#,
+        &format!(
+            r#"<link name="a"><inertial><mass value="{mass}"/><inertia ixx="{}" ixy="{}" ixz="{}" iyy="{}" iyz="{}" izz="{}"/></inertial></link>"#,
+            i[0], i[1], i[2], i[3], i[4], i[5]
+        ),
+    )
+}
+
+#[test]
+fn inertias_that_no_body_has() {
+    let cases: [(f64, [f64; 6], &str); 4] = [
+        // A negative principal moment.
+        (1.0, [-0.1, 0.0, 0.0, 0.2, 0.0, 0.2], "must be >= 0"),
+        // Positive diagonal, but the matrix is indefinite (moments 1.1, -0.9, 0.1).
+        (1.0, [0.1, 1.0, 0.0, 0.1, 0.0, 0.1], "must be >= 0"),
+        // Izz > Ixx + Iyy.
+        (1.0, [0.1, 0.0, 0.0, 0.1, 0.0, 0.3], "triangle inequality"),
+        // No mass, but an inertia.
+        (
+            0.0,
+            [0.1, 0.0, 0.0, 0.1, 0.0, 0.1],
+            "a massless link has zero inertia",
+        ),
+    ];
+    for (mass, inertia, why) in cases {
+        let e = error(&with_inertia(mass, inertia), &tip("b"));
+        assert_contains(&e, &["link \"a\" <inertial>", why]);
+    }
+}
+
+/// Thin rods (Ixx = Iyy + Izz, Izz = 0: the 5R's links) and point masses lie on the boundary
+/// and load, also when the file's rounding puts them a little outside.
+#[test]
+fn inertias_on_the_boundary_load() {
+    // A rod of moment 0.25 along (cos 10°, sin 10°, 0), I = 0.25 (1 − u uᵀ), written to 6
+    // decimals: its smallest principal moment is −5.6e-7.
+    let turned = [0.007538, -0.042753, 0.0, 0.242462, 0.0, 0.25];
+    for (mass, inertia) in [
+        (3.0, [0.0, 0.0, 0.0, 0.25, 0.0, 0.25]),
+        (2.0, [0.0; 6]),
+        (3.0, turned),
+    ] {
+        let text = with_inertia(mass, inertia);
+        let chain = Chain::parse(&text, Path::new(FILE), &tip("b"));
+        assert!(chain.is_ok(), "{inertia:?}: {}", chain.unwrap_err());
+    }
+}
