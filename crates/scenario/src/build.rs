@@ -164,8 +164,20 @@ impl WithRobot for Plant<'_> {
     }
 }
 
-/// `values` as a vector of the arm's `N` joints; an error names the key and both lengths.
-fn per_joint<const N: usize>(key: &str, values: &[f64]) -> Result<SVector<f64, N>, Error> {
+/// `values` as a vector of the arm's `N` joints; an error names the key and both lengths, or
+/// says that the key is required (`None`: not written, and the arm is not the 5R, whose
+/// defaults [`crate::document`] fills in).
+fn per_joint<const N: usize>(key: &str, values: Option<&[f64]>) -> Result<SVector<f64, N>, Error> {
+    let Some(values) = values else {
+        return Err(Error::Schema {
+            file: None,
+            key: key.into(),
+            value: None,
+            message: format!(
+                "required for this arm of {N} joints: an array of {N} numbers, one per joint (only the 5R's per-joint keys have defaults)"
+            ),
+        });
+    };
     if values.len() == N {
         return Ok(SVector::from_column_slice(values));
     }
@@ -188,10 +200,10 @@ fn simulation<const N: usize, const W: usize>(
     plant: Robot<N, W>,
 ) -> Result<Simulation<N, W>, Error> {
     let a = &s.arm_trajectory;
-    let offset = per_joint::<N>("arm_trajectory.offset", &a.offset)?;
-    let amplitude = per_joint::<N>("arm_trajectory.amplitude", &a.amplitude)?;
-    let frequency = per_joint::<N>("arm_trajectory.frequency", &a.frequency)?;
-    let arm_initial = per_joint::<N>("initial.arm", &s.initial.arm)?;
+    let offset = per_joint::<N>("arm_trajectory.offset", a.offset.as_deref())?;
+    let amplitude = per_joint::<N>("arm_trajectory.amplitude", a.amplitude.as_deref())?;
+    let frequency = per_joint::<N>("arm_trajectory.frequency", a.frequency.as_deref())?;
+    let arm_initial = per_joint::<N>("initial.arm", s.initial.arm.as_deref())?;
     // The controller never sees patches: without a model of its own it believes the ground.
     let model = match controller_robot::<N, W>(s)? {
         None if !s.terrain.patch.is_empty() => {
@@ -362,7 +374,9 @@ fn limits<const N: usize>(s: &Scenario) -> Result<ctl::Limits<N>, Error> {
     let l = &s.limits;
     let joint_torque = match &l.joint_torque {
         None => None,
-        Some(JointTorque::Values(values)) => Some(per_joint::<N>("limits.joint_torque", values)?),
+        Some(JointTorque::Values(values)) => {
+            Some(per_joint::<N>("limits.joint_torque", Some(values))?)
+        }
         Some(JointTorque::Urdf(_)) => {
             let not_urdf = || {
                 Error::invalid(

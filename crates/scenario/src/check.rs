@@ -45,11 +45,16 @@ fn plain_name(name: &str) -> Result<(), Error> {
 /// Checks every value these tables hold, naming the first bad key.
 pub(crate) fn values(s: &Scenario) -> Result<(), Error> {
     plain_name(&s.name)?;
-    finite_all("arm_trajectory.offset", &s.arm_trajectory.offset)?;
-    finite_all("arm_trajectory.amplitude", &s.arm_trajectory.amplitude)?;
-    finite_all("arm_trajectory.frequency", &s.arm_trajectory.frequency)?;
+    let a = &s.arm_trajectory;
+    // A key not written is checked when the simulation is built, against the arm.
+    fn written(values: &Option<Vec<f64>>) -> &[f64] {
+        values.as_deref().unwrap_or_default()
+    }
+    finite_all("arm_trajectory.offset", written(&a.offset))?;
+    finite_all("arm_trajectory.amplitude", written(&a.amplitude))?;
+    finite_all("arm_trajectory.frequency", written(&a.frequency))?;
     finite_all("initial.pose", &s.initial.pose)?;
-    finite_all("initial.arm", &s.initial.arm)?;
+    finite_all("initial.arm", written(&s.initial.arm))?;
     if let SolverSection::Bdf {
         rtol,
         atol,

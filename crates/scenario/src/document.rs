@@ -38,8 +38,15 @@ pub(crate) fn parse(text: &str) -> Result<Scenario, Error> {
             );
         }
     }
-    Scenario::deserialize(toml::de::Deserializer::from(doc.clone()))
-        .map_err(|e| keyed(doc.get_ref(), text, &e))
+    let mut scenario = Scenario::deserialize(toml::de::Deserializer::from(doc.clone()))
+        .map_err(|e| keyed(doc.get_ref(), text, &e))?;
+    // The per-joint keys have defaults for the 5R only: an arm from a URDF file must write them
+    // (the build says so, with the arm's joint count).
+    if scenario.arm.urdf.is_none() {
+        scenario.arm_trajectory.fill_five_r();
+        scenario.initial.fill_five_r();
+    }
+    Ok(scenario)
 }
 
 /// With `[sensing] rate` and no `solver.method`, the method is `"dopri5"`: between two ticks

@@ -88,8 +88,10 @@ pub struct Scenario {
     /// Desired platform motion.
     pub trajectory: Trajectory,
     /// Desired joint motion.
+    #[serde(default = "ArmTrajectory::unwritten")]
     pub arm_trajectory: ArmTrajectory,
     /// Initial state.
+    #[serde(default = "Initial::unwritten")]
     pub initial: Initial,
     /// Controller choice and gains.
     pub controller: Controller,

@@ -93,44 +93,90 @@ impl Default for Trajectory {
 
 /// `[arm_trajectory]`: `q_rd,i(t) = offset_i + amplitude_i sin(frequency_i t)`, one entry per
 /// arm joint (the arrays' length is checked against the arm when the simulation is built).
+/// `None`: not written. Only the 5R has defaults (its [`Default`], filled in when a file with the
+/// 5R leaves a key out); for an arm from a URDF file every key is required.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(deny_unknown_fields)]
 pub struct ArmTrajectory {
     /// Offsets \[rad\].
-    pub offset: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub offset: Option<Vec<f64>>,
     /// Amplitudes \[rad\].
-    pub amplitude: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude: Option<Vec<f64>>,
     /// Angular frequencies [rad/s].
-    pub frequency: Vec<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frequency: Option<Vec<f64>>,
 }
 
+impl ArmTrajectory {
+    /// No key written.
+    pub fn unwritten() -> Self {
+        Self {
+            offset: None,
+            amplitude: None,
+            frequency: None,
+        }
+    }
+
+    /// The 5R's values for the keys not written.
+    pub(crate) fn fill_five_r(&mut self) {
+        let five_r = Self::default();
+        self.offset = self.offset.take().or(five_r.offset);
+        self.amplitude = self.amplitude.take().or(five_r.amplitude);
+        self.frequency = self.frequency.take().or(five_r.frequency);
+    }
+}
+
+/// The 5R's: the paper's circle.
 impl Default for ArmTrajectory {
     fn default() -> Self {
         Self {
-            offset: vec![0.0, 0.5, 0.1, 0.1, 0.3],
-            amplitude: vec![3.0, 0.0, 0.0, 0.0, 0.0],
-            frequency: vec![0.5, 0.0, 0.0, 0.0, 0.0],
+            offset: Some(vec![0.0, 0.5, 0.1, 0.1, 0.3]),
+            amplitude: Some(vec![3.0, 0.0, 0.0, 0.0, 0.0]),
+            frequency: Some(vec![0.5, 0.0, 0.0, 0.0, 0.0]),
         }
     }
 }
 
 /// `[initial]`: the initial pose and joint angles; all velocities start at zero.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
+#[serde(deny_unknown_fields)]
 pub struct Initial {
     /// `(x, y, θ)` [m, m, rad].
-    #[serde(deserialize_with = "exact")]
+    #[serde(default = "Initial::default_pose", deserialize_with = "exact")]
     pub pose: [f64; 3],
     /// Joint angles \[rad\], one per arm joint (checked against the arm when the simulation
-    /// is built).
-    pub arm: Vec<f64>,
+    /// is built); `None`: not written, which only the 5R allows (as [`ArmTrajectory`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arm: Option<Vec<f64>>,
 }
 
+impl Initial {
+    fn default_pose() -> [f64; 3] {
+        [0.5, -0.5, 0.0]
+    }
+
+    /// The default pose, the joint angles not written.
+    pub fn unwritten() -> Self {
+        Self {
+            pose: Self::default_pose(),
+            arm: None,
+        }
+    }
+
+    /// The 5R's joint angles if they are not written.
+    pub(crate) fn fill_five_r(&mut self) {
+        self.arm = self.arm.take().or(Self::default().arm);
+    }
+}
+
+/// The 5R's: at the paper's initial pose, the arm straight.
 impl Default for Initial {
     fn default() -> Self {
         Self {
-            pose: [0.5, -0.5, 0.0],
-            arm: vec![0.0; 5],
+            pose: Self::default_pose(),
+            arm: Some(vec![0.0; 5]),
         }
     }
 }

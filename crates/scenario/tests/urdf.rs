@@ -180,6 +180,41 @@ fn per_joint_arrays_have_exactly_n_entries() {
     );
 }
 
+/// `text` without the lines that set `key`.
+fn without(text: &str, key: &str) -> String {
+    let set = format!("{key} = ");
+    text.lines()
+        .filter(|l| !l.starts_with(&set))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
+#[test]
+fn per_joint_keys_left_out_are_required_for_a_urdf_arm_and_the_5r_s_defaults_for_the_5r() {
+    // Not the 5R's default ([0, 0.5, 0.1, 0.1, 0.3]), which the user never wrote.
+    for key in ["offset", "amplitude", "frequency"] {
+        let e = error(&ur5_text(|t| without(&t, key)));
+        assert!(
+            e.contains(&format!(
+                "`arm_trajectory.{key}`: required for this arm of 6 joints"
+            )),
+            "{e}"
+        );
+        assert!(!e.contains("is not allowed"), "{e}");
+    }
+    assert_error(
+        &ur5_text(|t| without(&t, "arm")),
+        &["`initial.arm`: required for this arm of 6 joints"],
+    );
+    // The 5R without the keys takes its defaults, and writes them back.
+    let five_r = without(&Scenario::default().to_toml(), "offset");
+    let five_r = without(&without(&without(&five_r, "amplitude"), "frequency"), "arm");
+    let s = Scenario::parse(&five_r).unwrap();
+    assert_eq!(s, Scenario::default());
+    assert!(s.to_toml().contains("offset = [0.0, 0.5, 0.1, 0.1, 0.3]"));
+    s.validate().unwrap();
+}
+
 #[test]
 fn urdf_errors_name_the_key_the_file_and_the_element() {
     let missing = ur5_text(|t| t.replace("robots/ur5.urdf", "robots/ur6.urdf"));
