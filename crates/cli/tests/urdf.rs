@@ -111,6 +111,32 @@ fn a_bad_urdf_arm_is_bad_input() {
     }
 }
 
+/// A link whose inertia no rigid body has (Izz > Ixx + Iyy) is refused when the scenario is
+/// loaded, naming the link's <inertial> and the file; nothing runs.
+#[test]
+fn a_non_physical_inertia_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = copied(dir.path(), "ur5-circle.toml", short);
+    let urdf = dir.path().join("robots/ur5.urdf");
+    let text = std::fs::read_to_string(&urdf).unwrap();
+    std::fs::write(&urdf, text.replacen(r#"izz="0.0072""#, r#"izz="0.72""#, 1)).unwrap();
+    let out = mobman(
+        &["run", path.to_str().unwrap(), "--no-plots", "--out", "res"],
+        dir.path(),
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    let e = stderr(&out);
+    for needle in [
+        "`arm.urdf`",
+        "ur5.urdf",
+        "link \"base_link\" <inertial>",
+        "triangle inequality",
+    ] {
+        assert!(e.contains(needle), "missing {needle:?} in: {e}");
+    }
+    assert!(!dir.path().join("res/trajectory.csv").exists());
+}
+
 /// inspect on the UR5 at the states of the Pinocchio fixture (crates/urdf/tests/data): its
 /// full model's arm rows and its D are Pinocchio's; x-x carries the platform's m_t too.
 #[test]
