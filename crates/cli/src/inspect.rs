@@ -4,10 +4,11 @@
 use std::io::Write;
 use std::path::Path;
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use mobman_report::terms_at;
 use serde::Deserialize;
 use serde_json::Value;
+use serde_json::error::Category;
 
 use mobman_scenario::{Scenario, ScenarioError};
 
@@ -35,27 +36,67 @@ pub fn in_file(path: Option<&Path>) -> impl Fn(ScenarioError) -> ScenarioError {
     }
 }
 
+/// A state file: one state, or an array of them. Read straight from the text (not through a
+/// `serde_json::Value`, whose maps keep the last of two equal keys): serde's derive then refuses
+/// a key given twice (`"q"` twice) as a duplicate field.
+enum StateFile {
+    One(State),
+    Many(Vec<State>),
+}
+
+impl<'de> Deserialize<'de> for StateFile {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visitor;
+
+        impl<'de> serde::de::Visitor<'de> for Visitor {
+            type Value = StateFile;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an object {\"q\": [...], \"w\": [...]} or an array of them")
+            }
+
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<StateFile, A::Error> {
+                State::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(StateFile::One)
+            }
+
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(
+                self,
+                mut seq: A,
+            ) -> Result<StateFile, A::Error> {
+                let mut states = Vec::new();
+                loop {
+                    match seq.next_element::<State>() {
+                        Ok(Some(state)) => states.push(state),
+                        Ok(None) => return Ok(StateFile::Many(states)),
+                        Err(e) => {
+                            let i = states.len();
+                            return Err(serde::de::Error::custom(format!("state [{i}]: {e}")));
+                        }
+                    }
+                }
+            }
+        }
+
+        d.deserialize_any(Visitor)
+    }
+}
+
 /// The states of a state file: one object or an array of them (`true`).
 fn parse_states(text: &str) -> anyhow::Result<(Vec<State>, bool)> {
-    let value: Value = serde_json::from_str(text).context("not valid JSON")?;
-    let (items, many) = match value {
-        Value::Array(items) => (items, true),
-        one @ Value::Object(_) => (vec![one], false),
-        _ => bail!("expected an object {{\"q\": [...], \"w\": [...]}} or an array of them"),
-    };
-    let states = items
-        .into_iter()
-        .enumerate()
-        .map(|(i, item)| {
-            let state = serde_json::from_value(item);
-            if many {
-                state.with_context(|| format!("state [{i}]"))
-            } else {
-                Ok(state?)
-            }
-        })
-        .collect::<anyhow::Result<_>>()?;
-    Ok((states, many))
+    let file: StateFile = serde_json::from_str(text).map_err(|e| match e.classify() {
+        Category::Data => anyhow::Error::from(e),
+        Category::Syntax | Category::Eof | Category::Io => {
+            anyhow::Error::from(e).context("not valid JSON")
+        }
+    })?;
+    Ok(match file {
+        StateFile::One(state) => (vec![state], false),
+        StateFile::Many(states) => (states, true),
+    })
 }
 
 /// Runs `mobman inspect`.

@@ -310,10 +310,20 @@ fn inspect_rejects_bad_states() {
             &["state.json", "v"],
         ),
         ("not json", &["not valid JSON"]),
+        // serde_json's maps keep the last of two equal keys: refused, not taken silently.
+        (
+            r#"{"q": [0,0,0,0,0,0,0,0,0,0], "w": [0,0,0,0,0,0,0,0], "q": [1,1,1,1,1,1,1,1,1,1]}"#,
+            &["state.json", "duplicate field `q`"],
+        ),
+        (
+            r#"[{"q": [0,0,0,0,0,0,0,0,0,0], "w": [0,0,0,0,0,0,0,0]}, {"w": [0,0,0,0,0,0,0,0], "q": [0,0,0,0,0,0,0,0,0,0], "w": [0,0,0,0,0,0,0,0]}]"#,
+            &["state.json", "state [1]", "duplicate field `w`"],
+        ),
     ] {
         std::fs::write(&path, text).unwrap();
         let out = mobman(&["inspect", "--state", path.to_str().unwrap()], dir.path());
         assert_clean_error(&out, needles);
+        assert_eq!(out.status.code(), Some(2), "{needles:?}");
     }
 }
 
