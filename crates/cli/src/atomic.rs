@@ -151,6 +151,19 @@ impl Write for AtomicFile {
     }
 }
 
+/// Creates the output directory `dir` and its parents. A file already at `dir` is an error
+/// that says so (the operating system's own is "File exists").
+pub fn create_output_dir(dir: &Path) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        anyhow::bail!(
+            "cannot create output directory {}: it exists and is not a directory",
+            dir.display()
+        );
+    }
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("cannot create output directory {}", dir.display()))
+}
+
 /// Writes `path` atomically with the bytes that `write` produces.
 ///
 /// `write` gets a buffered writer on the temporary file; if it fails, the target is untouched.

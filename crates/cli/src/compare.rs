@@ -3,8 +3,9 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 
+use crate::atomic::create_output_dir;
 use crate::figures::{Rows, range_from, settled};
 use crate::plot::{self, LineChart, Panel, Panels, Series};
 use crate::rundir::RunDir;
@@ -103,8 +104,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
         .collect::<anyhow::Result<_>>()?;
     let names = names(&runs);
     let signals: Vec<Signals> = runs.iter().map(|(_, r)| Signals::of(&r.rows)).collect();
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("cannot create output directory {}", out.display()))?;
+    create_output_dir(out)?;
 
     // The desired paths once each: runs of one trajectory share theirs.
     let mut series: Vec<Series> = Vec::new();

@@ -8,6 +8,15 @@ macro_rules! say {
     }};
 }
 
+/// `n` of `noun` in a message: "1 run", "2 runs".
+fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
 mod animation;
 mod atomic;
 mod compare;

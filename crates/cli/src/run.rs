@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 
 use crate::animation;
-use crate::atomic::{AtomicFile, write_atomic};
+use crate::atomic::{AtomicFile, create_output_dir, write_atomic};
+use crate::count;
 use crate::figures::{self, Rows};
 use crate::inspect::{in_file, load_scenario};
 use crate::progress::Progress;
@@ -89,8 +90,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&scenario.name));
-    std::fs::create_dir_all(&dir)
-        .with_context(|| format!("cannot create output directory {}", dir.display()))?;
+    create_output_dir(&dir)?;
 
     let mut progress = Progress::new(opts.quiet);
     // trajectory.csv is written as the samples arrive, while the integration goes on; it is
@@ -102,7 +102,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     let duration = sim.duration();
     let result = sim.run_rows(&mut |row| {
         // The time is the first column.
-        progress.show(|| format!("simulating: t = {:7.2} s of {duration:.2} s", row[0]));
+        progress.show(|| format!("simulating: t = {:7.2} s of {duration} s", row[0]));
         if write_error.is_none() {
             write_error = writer.push(row).err();
         }
@@ -170,12 +170,11 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         let m = &summary.metrics;
         let s = &summary.stats;
         say!(
-            "{}: {:.1} s simulated in {:.1} ms ({} steps, {} right-hand sides)",
+            "{}: {duration} s simulated in {:.1} ms ({}, {})",
             scenario.name,
-            duration,
             summary.wall_s * 1e3,
-            s.steps,
-            s.rhs_evals
+            count(s.steps, "step"),
+            count(s.rhs_evals, "right-hand side")
         );
         say!(
             "  platform position error: rms {:.4} m, max {:.4} m, final {:.4} m",

@@ -21,9 +21,15 @@ impl RunDir {
     /// summary that is not JSON or of a run that diverged, a scenario that does not check, a
     /// cell that is not a number).
     pub fn load(dir: &Path) -> anyhow::Result<Self> {
-        if !dir.is_dir() {
+        if !dir.exists() {
             bail!(
                 "{} is not a run directory (no such directory)",
+                dir.display()
+            );
+        }
+        if !dir.is_dir() {
+            bail!(
+                "{} is not a run directory: it is not a directory (give the output directory of `mobman run`)",
                 dir.display()
             );
         }

@@ -496,7 +496,7 @@ fn a_shard_checks_its_own_runs() {
         String::from_utf8_lossy(&first.stderr)
     );
     assert!(
-        String::from_utf8_lossy(&first.stdout).contains("checking the 1 runs of shard 1/2"),
+        String::from_utf8_lossy(&first.stdout).contains("checking the 1 run of shard 1/2"),
         "{}",
         String::from_utf8_lossy(&first.stdout)
     );

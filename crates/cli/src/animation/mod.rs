@@ -156,7 +156,9 @@ pub fn animate(dir: &Path, quiet: bool) -> anyhow::Result<()> {
     write(dir, &run.scenario, &run.rows, None)
         .with_context(|| format!("run directory {}", dir.display()))?;
     if !quiet {
-        say!("{}", dir.join(FILE).display());
+        for file in FILES {
+            say!("{}", dir.join(file).display());
+        }
     }
     Ok(())
 }

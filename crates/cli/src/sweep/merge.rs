@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 
 use super::table::{self, Manifest, STATUSES};
-use crate::atomic::AtomicFile;
+use crate::atomic::{AtomicFile, create_output_dir};
+use crate::count;
 
 /// Joins the shard directories `dirs` into `out`; checks that they are all shards of one
 /// sweep, complete, that none is missing or given twice, and that `out` is none of them. Streams:
@@ -67,15 +68,16 @@ pub fn run(dirs: &[PathBuf], out: &Path, no_plots: bool) -> anyhow::Result<bool>
         .map(|i| dirs[i].as_path())
         .collect();
     let created = !out.exists();
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    create_output_dir(out)?;
     let merged = write(&order, first, out, no_plots);
     if merged.is_err() && created {
         let _ = std::fs::remove_dir_all(out);
     }
     let merged = merged?;
     say!(
-        "merged {n} shards, {} runs: {} ok, {} diverged, {} failed, into {}",
-        merged.runs,
+        "merged {}, {}: {} ok, {} diverged, {} failed, into {}",
+        count(n, "shard"),
+        count(merged.runs, "run"),
         merged.ok,
         merged.diverged,
         merged.failed,

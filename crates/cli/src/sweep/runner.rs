@@ -13,7 +13,8 @@ use mobman_report::metric_names;
 use mobman_sweep::{RunRow, Sweep};
 
 use super::table::{self, Manifest, Row};
-use crate::atomic::write_atomic;
+use crate::atomic::{create_output_dir, write_atomic};
+use crate::count;
 use crate::progress::{PERIOD, Progress};
 
 /// `K/N`: run only the runs `i` with `i % N == K − 1`.
@@ -207,8 +208,8 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     let keep = remaining.len() <= KEEP;
     if opts.shard.n > 1 && !opts.quiet {
         say!(
-            "checking the {} runs of shard {}/{} to do (each shard checks its own)",
-            remaining.len(),
+            "checking the {} of shard {}/{} to do (each shard checks its own)",
+            count(remaining.len(), "run"),
             opts.shard.k,
             opts.shard.n
         );
@@ -223,7 +224,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     )
     .with_context(|| format!("in sweep file {}", path.display()))?;
 
-    std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    create_output_dir(&dir)?;
     for row in &done {
         manifest.count(&row.status);
     }
@@ -293,7 +294,8 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     if !opts.quiet {
         let n = remaining.len();
         say!(
-            "{n} runs in {:.1} s ({:.1} runs/s), results in {}",
+            "{} in {:.1} s ({:.1} runs/s), results in {}",
+            count(n, "run"),
             start.elapsed().as_secs_f64(),
             n as f64 / start.elapsed().as_secs_f64().max(1e-9),
             results.display()
@@ -306,8 +308,8 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
 /// The final line: how many runs of the shard succeeded and failed.
 fn report(m: &Manifest, quiet: bool) {
     let line = format!(
-        "{} runs: {} ok, {} diverged, {} failed",
-        m.runs_in_shard(),
+        "{}: {} ok, {} diverged, {} failed",
+        count(m.runs_in_shard(), "run"),
         m.ok,
         m.diverged,
         m.failed

@@ -1,0 +1,86 @@
+//! The wording of what the commands print: counts in the singular for one, the simulated time
+//! with the digits it has, every file written named, and a file where a directory is expected
+//! called so.
+
+use std::path::Path;
+
+mod common;
+use common::{mobman, stderr};
+
+/// The paper circle for `duration` seconds in `dir/s.toml`.
+fn scenario(dir: &Path, duration: &str) {
+    let scenarios = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let text = std::fs::read_to_string(scenarios.join("paper-circle.toml")).unwrap();
+    let text = text.replace("duration = 60.0", &format!("duration = {duration}"));
+    std::fs::write(dir.join("s.toml"), text).unwrap();
+}
+
+fn stdout(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn a_file_where_a_directory_is_expected_is_called_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    scenario(d, "0.5");
+    let out = mobman(&["run", "s.toml", "--out", "res", "--quiet"], d);
+    assert!(out.status.success(), "{}", stderr(&out));
+    std::fs::write(d.join("taken"), "a file").unwrap();
+    let refused = [
+        vec!["animate", "res/summary.json"],
+        vec!["run", "s.toml", "--out", "taken", "--no-plots"],
+        vec!["compare", "res", "res", "--out", "taken"],
+    ];
+    for args in refused {
+        let out = mobman(&args, d);
+        let e = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {e}");
+        assert!(e.contains("is not a directory"), "{args:?}: {e}");
+        assert!(!e.contains("no such directory"), "{args:?}: {e}");
+        assert!(!e.contains("File exists"), "{args:?}: {e}");
+    }
+    assert_eq!(std::fs::read_to_string(d.join("taken")).unwrap(), "a file");
+}
+
+#[test]
+fn a_run_says_its_simulated_time_as_written_and_animate_names_both_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    scenario(d, "0.01");
+    let out = mobman(&["run", "s.toml", "--out", "res"], d);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stdout(&out).contains(": 0.01 s simulated in"),
+        "{}",
+        stdout(&out)
+    );
+    let out = mobman(&["animate", "res"], d);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let said = stdout(&out);
+    for file in ["animation.html", "animation.gif"] {
+        assert!(said.contains(&format!("res/{file}")), "{file}: {said}");
+    }
+}
+
+#[test]
+fn one_run_and_one_shard_are_singular() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    scenario(d, "0.05");
+    std::fs::write(
+        d.join("sweep.toml"),
+        "base = \"s.toml\"\n[grid]\n\"controller.kd\" = [300.0]\n",
+    )
+    .unwrap();
+    let out = mobman(&["sweep", "sweep.toml", "--out", "one", "--no-plots"], d);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let said = stdout(&out);
+    assert!(said.contains("1 run in "), "{said}");
+    assert!(said.contains("1 run: 1 ok"), "{said}");
+    assert!(!said.contains("1 runs"), "{said}");
+    let out = mobman(&["merge", "one", "--out", "merged", "--no-plots"], d);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let said = stdout(&out);
+    assert!(said.contains("merged 1 shard, 1 run: 1 ok"), "{said}");
+}
