@@ -234,7 +234,9 @@ pub(crate) fn document(scenario: &Scenario, contact: &Contact, chain: &Chain) ->
         (theta0 / 2.0).sin(),
     ];
     qpos.extend([0.0; 4]);
-    qpos.extend(&scenario.initial.arm);
+    // Validated: an arm that needs `initial.arm` has it (only the 5R may leave it out, and its
+    // default is filled in when the file is read).
+    qpos.extend(scenario.initial.arm.iter().flatten());
     writeln!(w, "  <keyframe>").unwrap();
     writeln!(
         w,

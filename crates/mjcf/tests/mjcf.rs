@@ -218,7 +218,7 @@ fn the_ur5_keeps_its_links_joints_and_effort_limits() {
     assert!((total_mass(&e) - expected).abs() < 1e-12);
     assert_eq!(names(&e, "site"), ["tool0"]);
     let key = numbers(&named(&e, "key")[0].attributes["qpos"]);
-    assert_eq!(key[11..], scenario.initial.arm[..]);
+    assert_eq!(key[11..], scenario.initial.arm.as_deref().unwrap()[..]);
 }
 
 fn refused(scenario: &Scenario) -> String {
