@@ -1,8 +1,9 @@
 """What the tests share: the `mobman` CLI built by cargo, and readers of its files.
 
 The CLI is the reference: each test runs it on the same input and compares its files with
-what the Python package returns. MOBMAN_BIN names the binary; by default it is the workspace's
-target/release/mobman, built with cargo if it is not there.
+what the Python package returns. MOBMAN_BIN names the binary; by default it is release/mobman
+in cargo's target directory (target/ unless CARGO_TARGET_DIR moves it), built with cargo if it
+is not there.
 """
 
 import csv
@@ -18,9 +19,27 @@ ROOT = Path(__file__).resolve().parents[3]
 SCENARIOS = ROOT / "scenarios"
 
 
+def target_dir():
+    """Cargo's target directory: ROOT/target unless CARGO_TARGET_DIR (or a cargo config) moves
+    it."""
+    try:
+        process = subprocess.run(
+            ["cargo", "metadata", "--format-version", "1", "--no-deps"],
+            cwd=ROOT,
+            capture_output=True,
+            check=True,
+        )
+    except (OSError, subprocess.CalledProcessError):
+        return ROOT / "target"
+    return Path(json.loads(process.stdout)["target_directory"])
+
+
 @pytest.fixture(scope="session")
 def mobman_bin():
-    path = Path(os.environ.get("MOBMAN_BIN", ROOT / "target" / "release" / "mobman"))
+    if "MOBMAN_BIN" in os.environ:
+        path = Path(os.environ["MOBMAN_BIN"])
+    else:
+        path = target_dir() / "release" / "mobman"
     if "MOBMAN_BIN" not in os.environ and not path.exists():
         subprocess.run(
             ["cargo", "build", "--release", "--quiet", "-p", "mobman-cli"],
