@@ -1,6 +1,6 @@
 //! Values between Python, TOML and JSON.
 
-use numpy::{PyArray1, PyArray2};
+use numpy::{PyArray1, PyArray2, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
@@ -21,7 +21,7 @@ pub fn value_error(err: &dyn std::error::Error) -> PyErr {
 }
 
 /// A Python value as the TOML value of a scenario key: bool, int, float, str, or a list or
-/// tuple of them. `key` names it in the error.
+/// tuple of them, or a 1-D numpy array. `key` names it in the error.
 pub fn to_toml(key: &str, value: &Bound<'_, PyAny>) -> PyResult<Toml> {
     if let Ok(b) = value.cast::<PyBool>() {
         return Ok(Toml::Boolean(b.is_true()));
@@ -42,12 +42,22 @@ pub fn to_toml(key: &str, value: &Bound<'_, PyAny>) -> PyResult<Toml> {
             .collect::<PyResult<_>>()?;
         return Ok(Toml::Array(items));
     }
+    // A 1-D numpy array as the list of its entries (numpy's own bool, int or float as Python's).
+    if let Ok(array) = value.cast::<PyUntypedArray>() {
+        if array.ndim() != 1 {
+            return Err(PyTypeError::new_err(format!(
+                "`{key}`: a numpy array must be 1-D, this one has shape {:?}",
+                array.shape()
+            )));
+        }
+        return to_toml(key, &value.call_method0("tolist")?);
+    }
     // numpy scalars and anything else that is a number.
     if let Ok(x) = value.extract::<f64>() {
         return Ok(Toml::Float(x));
     }
     Err(PyTypeError::new_err(format!(
-        "`{key}` = {}: a value must be a bool, int, float, str or a list of them",
+        "`{key}` = {}: a value must be a bool, int, float, str, a list of them or a 1-D numpy array",
         value.repr()?
     )))
 }

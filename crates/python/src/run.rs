@@ -121,8 +121,9 @@ pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
 
 /// Every model term of `mobman inspect` at the state `q` (x, y, θ, φ1, φ2 and the joints)
 /// and `w` (the reduced velocities, 3 + joints): a dict of float64 arrays, vectors 1-D and
-/// matrices 2-D, keyed as the CLI's JSON. Raises ValueError for states of the wrong size or
-/// with entries that are not finite.
+/// matrices 2-D, keyed as the CLI's JSON, computed without the GIL. Raises ValueError for
+/// states of the wrong size or with entries that are not finite, and naming the term for a
+/// state far out of the model's range where a term is not finite.
 #[pyfunction]
 pub fn inspect<'py>(
     py: Python<'py>,
@@ -130,7 +131,10 @@ pub fn inspect<'py>(
     q: Vec<f64>,
     w: Vec<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let terms = mobman_report::terms_at(&scenario.inner, &q, &w).map_err(|e| value_error(&e))?;
+    let inner = &scenario.inner;
+    let terms = py
+        .detach(|| mobman_report::terms_at(inner, &q, &w))
+        .map_err(|e| value_error(&e))?;
     let out = PyDict::new(py);
     if let Json::Object(map) = &terms {
         for (key, value) in map {

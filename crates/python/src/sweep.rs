@@ -7,9 +7,9 @@ use std::sync::atomic::AtomicUsize;
 use mobman_report::metric_names;
 use mobman_sim::Cancel;
 use mobman_sweep::{RunRow, Sweep};
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyString};
+use pyo3::types::{PyBool, PyDict, PyInt, PyList, PyString};
 
 use crate::convert::{toml_to_py, value_error};
 use crate::interrupt::interruptible;
@@ -18,27 +18,50 @@ use crate::interrupt::interruptible;
 /// directory.
 enum Source {
     File(PathBuf),
-    Text(String),
+    /// The text, and whether it could have been meant as a path (a single line).
+    Text(String, bool),
 }
 
 impl Source {
-    /// A `str` with a line break or a `=` is TOML text; any other `str` or path-like object is
-    /// a file.
+    /// A `str` naming an existing file is that file (`"kd=sweep.toml"` too); any other `str`
+    /// with a line break or a `=` is TOML text; any other `str` or path-like object is a file.
     fn of(value: &Bound<'_, PyAny>) -> PyResult<Self> {
         if let Ok(s) = value.cast::<PyString>() {
             let s: String = s.extract()?;
-            if s.contains('\n') || s.contains('=') {
-                return Ok(Source::Text(s));
+            if !Path::new(&s).is_file() && (s.contains('\n') || s.contains('=')) {
+                let one_line = !s.contains('\n');
+                return Ok(Source::Text(s, one_line));
             }
         }
         Ok(Source::File(value.extract()?))
     }
 }
 
+/// `jobs` as a number of threads: None (all cores) or an int ≥ 1, else ValueError naming it
+/// (TypeError for a value that is not an int).
+fn jobs_of(jobs: Option<&Bound<'_, PyAny>>) -> PyResult<Option<usize>> {
+    let Some(jobs) = jobs.filter(|j| !j.is_none()) else {
+        return Ok(None);
+    };
+    if !jobs.is_instance_of::<PyInt>() || jobs.is_instance_of::<PyBool>() {
+        return Err(PyTypeError::new_err(format!(
+            "`jobs` = {}: it must be an int ≥ 1 or None (all cores)",
+            jobs.repr()?
+        )));
+    }
+    match jobs.extract::<usize>() {
+        Ok(n) if n >= 1 => Ok(Some(n)),
+        _ => Err(PyValueError::new_err(format!(
+            "`jobs` = {} is not allowed: it must be an int ≥ 1 or None (all cores)",
+            jobs.repr()?
+        ))),
+    }
+}
+
 /// Runs every run of a sweep as `mobman sweep` does (the same rows as its results.csv, without
 /// files, resuming or shards), in a pool of `jobs` threads (all cores when None) and without
-/// the GIL. `path_or_toml` is a sweep file, or its TOML text with `base` relative to the
-/// current directory. Returns the rows, one dict per run in run order with results.csv's
+/// the GIL. `path_or_toml` is a sweep file (a `str` naming an existing file is always a
+/// file), or its TOML text with `base` relative to the current directory. Returns the rows, one dict per run in run order with results.csv's
 /// columns (the metrics None for a run that did not finish), or with `dataframe=True` a
 /// pandas DataFrame of them. A bad sweep file or run raises ValueError with the CLI's message.
 /// Ctrl-C stops the runs under way and skips the rest with KeyboardInterrupt, returning no
@@ -48,18 +71,30 @@ impl Source {
 pub fn sweep<'py>(
     py: Python<'py>,
     path_or_toml: &Bound<'py, PyAny>,
-    jobs: Option<usize>,
+    jobs: Option<&Bound<'py, PyAny>>,
     dataframe: bool,
 ) -> PyResult<Bound<'py, PyAny>> {
-    if jobs == Some(0) {
-        return Err(PyValueError::new_err("jobs must be at least 1"));
-    }
+    let jobs = jobs_of(jobs)?;
     let source = Source::of(path_or_toml)?;
-    let (sweep, file) = match &source {
-        Source::File(path) => (Sweep::load(path), Some(path.as_path())),
-        Source::Text(text) => (Sweep::parse(Path::new(""), text), None),
+    let sweep = match &source {
+        Source::File(path) => Sweep::load(path).map_err(|e| value_error(&e)),
+        Source::Text(text, one_line) => Sweep::parse(Path::new(""), text).map_err(|e| {
+            let error = value_error(&e);
+            if *one_line {
+                // Perhaps a path with a `=` in it, mistyped.
+                PyValueError::new_err(format!(
+                    "{text:?} is not a file, and as a sweep's TOML text: {}",
+                    error.value(path_or_toml.py())
+                ))
+            } else {
+                error
+            }
+        }),
+    }?;
+    let file = match &source {
+        Source::File(path) => Some(path.as_path()),
+        Source::Text(..) => None,
     };
-    let sweep = sweep.map_err(|e| value_error(&e))?;
     let rows = interruptible(py, |cancel| run_all(&sweep, jobs, file, cancel))??;
 
     let keys = sweep.keys();

@@ -88,6 +88,21 @@ def test_bad_keys_and_values_raise_naming_the_key(values, key):
     assert f"`{key}`" in str(error.value)
 
 
+def test_a_1d_numpy_array_is_taken_as_its_list():
+    np = pytest.importorskip("numpy")
+    base = mobman.Scenario.default()
+    masses = [1.5, 2.0, 0.5, 0.25]
+    expected = base.with_values({"arm.link_masses": tuple(masses)})
+    assert base.with_values({"arm.link_masses": np.array(masses)}) == expected
+    assert base.with_values({"arm.link_masses": np.array(masses, dtype=np.float32)}) == expected
+    # Integers of numpy's types are TOML integers, as Python's ints are.
+    assert base.with_values({"arm.link_masses": np.array([1, 2, 1, 2])}) == base.with_values(
+        {"arm.link_masses": [1, 2, 1, 2]}
+    )
+    with pytest.raises(TypeError, match="`arm.link_masses`.*1-D"):
+        base.with_values({"arm.link_masses": np.ones((2, 2))})
+
+
 def test_a_value_of_no_toml_type_raises_naming_the_key():
     with pytest.raises(TypeError, match="`controller.kd`"):
         mobman.Scenario.default().with_values({"controller.kd": object()})

@@ -108,6 +108,25 @@ def test_bad_sweeps_raise_the_clis_message(cli, tmp_path, monkeypatch, body, key
     assert f"`{key}`" in message
 
 
-def test_jobs_must_be_positive(tmp_path):
-    with pytest.raises(ValueError, match="jobs"):
-        mobman.sweep(setup(tmp_path, GRID), jobs=0)
+@pytest.mark.parametrize("jobs", [0, -1, -(2**70), 2**70])
+def test_jobs_must_be_positive(tmp_path, jobs):
+    with pytest.raises(ValueError, match="`jobs`"):
+        mobman.sweep(setup(tmp_path, GRID), jobs=jobs)
+
+
+@pytest.mark.parametrize("jobs", [1.5, "2", True])
+def test_jobs_must_be_an_int(tmp_path, jobs):
+    with pytest.raises(TypeError, match="`jobs`"):
+        mobman.sweep(setup(tmp_path, GRID), jobs=jobs)
+
+
+def test_a_str_naming_a_file_is_the_file_even_with_an_equals_sign(tmp_path, monkeypatch):
+    path = setup(tmp_path, '[grid]\n"controller.kd" = [100.0, 300.0]\n')
+    (tmp_path / "kd=sweep.toml").write_text(path.read_text())
+    monkeypatch.chdir(tmp_path)
+    rows = mobman.sweep("kd=sweep.toml", jobs=1)
+    assert [r["controller.kd"] for r in rows] == [100.0, 300.0]
+    assert [r["status"] for r in rows] == ["ok", "ok"]
+    # Not a file and not a sweep's TOML either: the message says both.
+    with pytest.raises(ValueError, match="is not a file, and as a sweep's TOML text"):
+        mobman.sweep("kd=no-such-sweep.toml")

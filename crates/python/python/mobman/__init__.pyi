@@ -6,7 +6,7 @@ from typing import Any, Literal, Mapping, Optional, Sequence, Union, overload
 import numpy as np
 import numpy.typing as npt
 
-_Value = Union[bool, int, float, str, Sequence["_Value"]]
+_Value = Union[bool, int, float, str, Sequence["_Value"], npt.NDArray[Any]]
 
 class Scenario:
     """A scenario: robot, terrain, desired motion, controllers, solver and sampling of one run.
@@ -25,7 +25,10 @@ class Scenario:
     def default() -> Scenario:
         """The built-in paper circle (scenarios/paper-circle.toml)."""
     def with_values(self, values: Mapping[str, _Value]) -> Scenario:
-        """A copy with the dotted keys of sweep files set, e.g. {"controller.kd": 211.0}."""
+        """A copy with the dotted keys of sweep files set, e.g. {"controller.kd": 211.0}.
+
+        Values are bool, int, float, str, lists or tuples of them, or 1-D numpy arrays.
+        """
     def to_toml(self) -> str:
         """The scenario as TOML, every key written."""
     def to_mjcf(self) -> str:
@@ -145,7 +148,11 @@ def run(scenario: Scenario) -> RunResult:
 def inspect(
     scenario: Scenario, q: Sequence[float], w: Sequence[float]
 ) -> dict[str, npt.NDArray[np.float64]]:
-    """The model terms of `mobman inspect` at one state: vectors 1-D, matrices 2-D."""
+    """The model terms of `mobman inspect` at one state: vectors 1-D, matrices 2-D.
+
+    Computed without the GIL. ValueError for a state of the wrong size or not finite, and for
+    a state where a term is not finite (far out of the model's range), naming the term.
+    """
 
 @overload
 def sweep(
@@ -159,4 +166,10 @@ def sweep(
     jobs: Optional[int] = None,
     *,
     dataframe: Literal[True],
-) -> Any: ...
+) -> Any:
+    """Every run of a sweep, as `mobman sweep`'s results.csv rows (a DataFrame with dataframe=True).
+
+    path_or_toml: a sweep file, or its TOML text. A str naming an existing file is always that
+    file ("kd=sweep.toml" too); another str with a line break or "=" is TOML text. jobs: an
+    int >= 1 (ValueError otherwise, naming jobs) or None for all cores.
+    """
