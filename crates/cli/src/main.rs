@@ -190,6 +190,18 @@ fn run() -> anyhow::Result<bool> {
     }
 }
 
+/// The exit status of an error: 1 when `inspect`'s terms at a valid state are not finite (the
+/// state is out of the model's range: the model, not the input, has no result), else 2.
+fn exit_status(err: &anyhow::Error) -> u8 {
+    let term = |e: &(dyn std::error::Error + 'static)| {
+        matches!(
+            e.downcast_ref::<mobman_report::Error>(),
+            Some(mobman_report::Error::TermNotFinite { .. })
+        )
+    };
+    if err.chain().any(term) { 1 } else { 2 }
+}
+
 /// The exit status, one rule (docs/cli.md): 0 success; 1 a result was recorded, but a run in
 /// it diverged or failed; 2 no result: bad input or usage (clap's own usage errors exit 2
 /// too), or output that cannot be written.
@@ -202,7 +214,7 @@ fn main() -> ExitCode {
         Ok(false) => ExitCode::from(1),
         Err(err) => {
             eprintln!("error: {err:#}");
-            ExitCode::from(2)
+            ExitCode::from(exit_status(&err))
         }
     }
 }

@@ -327,6 +327,37 @@ fn inspect_rejects_bad_states() {
     }
 }
 
+/// A valid state far out of the model's range: its terms overflow, which JSON would print as
+/// `null`s. An error naming the term (and the state's index in an array), nothing on stdout,
+/// exit status 1.
+#[test]
+fn inspect_refuses_terms_that_are_not_finite() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("state.json");
+    let huge = r#"{"q": [1e308,0,0,0,0,0,0,0,0,0], "w": [1e308,0,0,0,0,0,0,0]}"#;
+    let fine = r#"{"q": [0,0,0,0,0,0,0,0,0,0], "w": [0,0,0,0,0,0,0,0]}"#;
+    for (text, needles) in [
+        (
+            huge.to_string(),
+            &["state.json", "the term `", "is not finite"][..],
+        ),
+        (
+            format!("[{fine}, {huge}]"),
+            &["state.json", "state [1]", "the term `", "is not finite"],
+        ),
+    ] {
+        std::fs::write(&path, text).unwrap();
+        let out = mobman(&["inspect", "--state", path.to_str().unwrap()], dir.path());
+        assert_clean_error(&out, needles);
+        assert!(
+            out.stdout.is_empty(),
+            "{}",
+            String::from_utf8_lossy(&out.stdout)
+        );
+        assert_eq!(out.status.code(), Some(1), "{needles:?}");
+    }
+}
+
 #[test]
 fn a_controller_model_equal_to_the_plant_gives_the_nominal_run_bit_for_bit() {
     let dir = tempfile::tempdir().unwrap();

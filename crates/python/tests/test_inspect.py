@@ -57,3 +57,20 @@ def test_bad_states_raise_the_clis_message(cli, tmp_path, q, w, key):
         (tmp_path / "state.json").write_text(json.dumps({"q": q, "w": w}))
         message = cli_error(cli("inspect", "--state", "state.json"))
         assert message == "in state file state.json: " + str(error.value)
+
+
+@pytest.mark.parametrize("many", [False, True])
+def test_terms_that_are_not_finite_raise_naming_the_term(cli, tmp_path, many):
+    # A valid state far out of the model's range: JSON would hold nulls, and the arrays None.
+    q, w = [1e308] + [0.0] * 9, [1e308] + [0.0] * 7
+    with pytest.raises(ValueError) as error:
+        mobman.inspect(mobman.Scenario.default(), q, w)
+    message = str(error.value)
+    assert "the term `" in message and "is not finite" in message
+    state = {"q": q, "w": w}
+    (tmp_path / "state.json").write_text(json.dumps([state, state] if many else state))
+    process = cli("inspect", "--state", "state.json")
+    assert process.returncode == 1, process.stderr
+    assert process.stdout == ""
+    where = "in state file state.json: " + ("state [0]: " if many else "")
+    assert process.stderr == f"error: {where}{message}\n"

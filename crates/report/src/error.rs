@@ -28,6 +28,14 @@ pub enum Error {
         /// The entry.
         value: f64,
     },
+    /// A term at a state is not finite (the state is far out of the model's range): the
+    /// first such term in docs/cli.md's order.
+    TermNotFinite {
+        /// The term's key (`M`, `C_c`, ...).
+        term: &'static str,
+        /// The entry's index, `[i]` or `[i][j]`.
+        at: String,
+    },
     /// The scenario's robot cannot be built.
     Scenario(ScenarioError),
 }
@@ -53,6 +61,11 @@ impl fmt::Display for Error {
             Error::NotFinite { name, index, value } => {
                 write!(f, "`{name}[{index}]` = {value} is not a finite number")
             }
+            Error::TermNotFinite { term, at } => write!(
+                f,
+                "the term `{term}` is not finite at this state (`{term}{at}` is infinite or NaN): \
+                 the state is out of the model's range"
+            ),
             Error::Scenario(e) => e.fmt(f),
         }
     }
@@ -63,7 +76,7 @@ impl std::error::Error for Error {
         match self {
             // Transparent: the scenario error's own text and source.
             Error::Scenario(e) => e.source(),
-            Error::Length { .. } | Error::NotFinite { .. } => None,
+            Error::Length { .. } | Error::NotFinite { .. } | Error::TermNotFinite { .. } => None,
         }
     }
 }

@@ -50,6 +50,35 @@ pub fn terms<const N: usize, const W: usize>(
     })
 }
 
+/// The keys of [`terms`] in the order docs/cli.md gives them.
+const TERMS: [&str; 14] = [
+    "q", "w", "M", "C", "D", "F", "G", "G_dot", "B_e_star", "M_c", "C_c", "C_K", "D_c", "F_c",
+];
+
+/// Where `value` (a number, an array of numbers or of rows) holds a JSON `null`, the value
+/// that a non-finite number becomes: `[i]` or `[i][j]`, `""` for a bare number.
+fn non_finite_at(value: &Value) -> Option<String> {
+    match value {
+        Value::Null => Some(String::new()),
+        Value::Array(items) => items
+            .iter()
+            .enumerate()
+            .find_map(|(i, v)| non_finite_at(v).map(|at| format!("[{i}]{at}"))),
+        _ => None,
+    }
+}
+
+/// Refuses terms with an entry that is not finite (a state far out of the model's range,
+/// `q[0]` = 1e308 say), naming the first such term in docs/cli.md's order.
+fn check_terms(terms: Value) -> Result<Value, Error> {
+    for term in TERMS {
+        if let Some(at) = terms.get(term).and_then(non_finite_at) {
+            return Err(Error::TermNotFinite { term, at });
+        }
+    }
+    Ok(terms)
+}
+
 /// Checks that `values` has exactly `expected` finite entries.
 fn check(name: &'static str, values: &[f64], expected: usize, what: String) -> Result<(), Error> {
     if values.len() != expected {
@@ -68,7 +97,8 @@ fn check(name: &'static str, values: &[f64], expected: usize, what: String) -> R
 
 /// [`terms`] of the plant of `scenario` (its `[platform]`, `[arm]` and `[terrain]`) at `q`
 /// (x, y, θ, φ1, φ2 and the joints) and `w` (3 + joints entries), their sizes and values
-/// checked.
+/// checked, and the terms too: a term with an entry that is not finite (a state far out of the
+/// model's range) is [`Error::TermNotFinite`].
 pub fn terms_at(scenario: &Scenario, q: &[f64], w: &[f64]) -> Result<Value, Error> {
     scenario.with_robot(TermsAt { q, w })?
 }
@@ -90,7 +120,9 @@ impl WithRobot for TermsAt<'_> {
         Ok(
             check("q", q, N + 5, format!(" (x, y, θ, φ1, φ2 and {N} joints)"))
                 .and_then(|()| check("w", w, N + 3, String::new()))
-                .map(|()| terms(&robot, q, &SVector::<f64, W>::from_column_slice(w))),
+                .and_then(|()| {
+                    check_terms(terms(&robot, q, &SVector::<f64, W>::from_column_slice(w)))
+                }),
         )
     }
 }

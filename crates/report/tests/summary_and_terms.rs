@@ -67,3 +67,28 @@ fn terms_at_checks_sizes_and_values_and_equals_terms() {
     assert_eq!(e.to_string(), "`w[3]` = NaN is not a finite number");
     assert!(terms_at(&scenario, &q, &w[..7]).is_err());
 }
+
+/// A state far out of the model's range (q[0] = w[0] = 1e308): its terms overflow, and JSON
+/// would turn them into `null`s; refused naming the first such term.
+#[test]
+fn terms_at_refuses_terms_that_are_not_finite() {
+    let scenario = Scenario::default();
+    let mut q = vec![0.0; 10];
+    let mut w = vec![0.0; 8];
+    q[0] = 1e308;
+    w[0] = 1e308;
+    let robot = scenario.robot().unwrap();
+    let unchecked = terms(&robot, &q, &SVector::from_column_slice(&w));
+    assert!(unchecked.to_string().contains("null"), "{unchecked}");
+    let e = terms_at(&scenario, &q, &w).unwrap_err();
+    let Error::TermNotFinite { term, at } = &e else {
+        panic!("{e:?}");
+    };
+    assert!(unchecked[*term].to_string().contains("null"));
+    let message = e.to_string();
+    assert!(
+        message.contains(&format!("the term `{term}` is not finite")),
+        "{message}"
+    );
+    assert!(message.contains(&format!("`{term}{at}`")), "{message}");
+}
