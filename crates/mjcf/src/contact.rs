@@ -4,7 +4,7 @@ use mobman_scenario::Scenario;
 
 use crate::Error;
 
-/// The longest MuJoCo step \[s\]: the step of the first MuJoCo model of REX (issue 25), two
+/// The longest MuJoCo step \[s\]: the step at which a first MuJoCo model of REX ran this controller, two
 /// steps per tick of a 1 kHz controller.
 pub const MAX_TIMESTEP: f64 = 5e-4;
 
