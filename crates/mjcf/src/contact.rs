@@ -4,8 +4,8 @@ use mobman_scenario::Scenario;
 
 use crate::Error;
 
-/// The longest MuJoCo step \[s\]: the step at which a first MuJoCo model of REX ran this controller, two
-/// steps per tick of a 1 kHz controller.
+/// The longest MuJoCo step \[s\]: the step at which a first MuJoCo model of REX ran this
+/// controller, two steps per tick of a 1 kHz controller.
 pub const MAX_TIMESTEP: f64 = 5e-4;
 
 /// The contact's time constant \[s\] (`solref[0]`): ten steps of [`MAX_TIMESTEP`], four times
