@@ -20,11 +20,23 @@ struct State {
     w: Vec<f64>,
 }
 
-/// Loads the scenario (or the built-in default).
+/// Loads the scenario (or the built-in default). A sweep file (its keys `base`, `grid`,
+/// `random` are no scenario's) is named as one, with the command that runs it.
 pub fn load_scenario(path: Option<&Path>) -> anyhow::Result<Scenario> {
-    Ok(match path {
-        Some(path) => Scenario::load(path)?,
-        None => Scenario::default(),
+    let Some(path) = path else {
+        return Ok(Scenario::default());
+    };
+    Scenario::load(path).map_err(|e| {
+        if let Some(key @ ("base" | "grid" | "random")) = e.key() {
+            let hint = format!(
+                "{} is a sweep file (it has `{key}`), not a scenario: run it with `mobman sweep {}`",
+                path.display(),
+                path.display()
+            );
+            anyhow::Error::new(e).context(hint)
+        } else {
+            e.into()
+        }
     })
 }
 

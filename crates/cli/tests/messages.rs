@@ -78,9 +78,30 @@ fn one_run_and_one_shard_are_singular() {
     let said = stdout(&out);
     assert!(said.contains("1 run in "), "{said}");
     assert!(said.contains("1 run: 1 ok"), "{said}");
-    assert!(!said.contains("1 runs"), "{said}");
+    // Not "1 runs" (a rate such as "409.1 runs/s" may contain those characters).
+    assert!(said.lines().all(|l| !l.starts_with("1 runs")), "{said}");
     let out = mobman(&["merge", "one", "--out", "merged", "--no-plots"], d);
     assert!(out.status.success(), "{}", stderr(&out));
     let said = stdout(&out);
     assert!(said.contains("merged 1 shard, 1 run: 1 ok"), "{said}");
+}
+
+#[test]
+fn a_sweep_file_given_to_run_is_named_as_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    scenario(d, "0.5");
+    std::fs::write(
+        d.join("sweep.toml"),
+        "base = \"s.toml\"\n[grid]\n\"controller.kd\" = [200.0, 300.0]\n",
+    )
+    .unwrap();
+    let out = mobman(&["run", "sweep.toml", "--no-plots"], d);
+    let e = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("sweep.toml is a sweep file (it has `base`), not a scenario: run it with `mobman sweep sweep.toml`"),
+        "{e}"
+    );
+    assert!(!d.join("out").exists(), "nothing written");
 }
