@@ -51,7 +51,17 @@ impl AdaptiveFactitiousForce {
         gain: [f64; 2],
         bounds: [[f64; 2]; 2],
     ) -> Result<Self, Error> {
-        let law = FactitiousForce::new(kd)?;
+        Self::with_law(FactitiousForce::new(kd)?, terrain, gain, bounds)
+    }
+
+    /// [`Self::new`] on the factitious-force law `law`, whatever its gain
+    /// ([`FactitiousForce::with_damping`]).
+    pub fn with_law(
+        law: FactitiousForce,
+        terrain: Arc<dyn LinearInParameters<2>>,
+        gain: [f64; 2],
+        bounds: [[f64; 2]; 2],
+    ) -> Result<Self, Error> {
         const GAIN: [&str; 2] = ["adaptation_gain.0", "adaptation_gain.1"];
         const LOWER: [&str; 2] = ["estimate_bounds.0.0", "estimate_bounds.1.0"];
         const UPPER: [&str; 2] = ["estimate_bounds.0.1", "estimate_bounds.1.1"];
@@ -93,12 +103,6 @@ impl AdaptiveFactitiousForce {
             initial,
             leakage: 0.0,
         })
-    }
-
-    /// The law with another velocity-error gain ([`FactitiousForce::with_damping`]).
-    pub fn with_damping(mut self, damping: crate::Damping) -> Result<Self, Error> {
-        self.law = FactitiousForce::with_damping(damping)?;
-        Ok(self)
     }
 
     /// The σ-modification `θ̂̇ = Proj(−Γ (Y_cᵀ e + σ (θ̂ − θ̂(0))))` with `σ = leakage` (finite,

@@ -25,7 +25,10 @@ use crate::ndf::{
     Coefficients, DIFFERENCES, MAX_FACTOR, MAX_ORDER, MIN_FACTOR, NEWTON_MAXITER, Newton,
     NewtonBuffers, NewtonProblem, Rate, change_d, interpolate, solve_bdf_system,
 };
-use crate::support::{InitialStepScratch, all_finite, eval, rms_scaled_by, select_initial_step};
+use crate::support::{
+    InitialStepScratch, all_finite, check_before_stop, check_start, eval, rms_scaled_by,
+    select_initial_step,
+};
 use crate::{BdfOptions, OdeError, OdeSystem, Stats, Stepper};
 use nalgebra::DMatrix;
 
@@ -159,20 +162,7 @@ impl Bdf {
         t0: f64,
         y0: &[f64],
     ) -> Result<(), OdeError<S::Error>> {
-        assert_eq!(
-            y0.len(),
-            self.n,
-            "the state size is fixed when the solver is made"
-        );
-        if !t0.is_finite() {
-            return Err(OdeError::InvalidInterval {
-                t0,
-                t1: self.t_stop,
-            });
-        }
-        if !all_finite(y0) {
-            return Err(OdeError::NonFinite { t: t0 });
-        }
+        check_start(t0, y0, self.n, self.t_stop)?;
         self.t = t0;
         self.d.fill(0.0);
         self.d[..self.n].copy_from_slice(y0);
@@ -355,12 +345,7 @@ impl Stepper for Bdf {
     /// control gives up (typically a blow-up or an undeclared discontinuity).
     fn step<S: OdeSystem>(&mut self, sys: &mut S) -> Result<f64, OdeError<S::Error>> {
         let t = self.t;
-        if !(t < self.t_stop) {
-            return Err(OdeError::InvalidInterval {
-                t0: t,
-                t1: self.t_stop,
-            });
-        }
+        check_before_stop(t, self.t_stop)?;
         if self.first_step_pending {
             self.first_step(sys)?;
         }

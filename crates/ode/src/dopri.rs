@@ -3,7 +3,10 @@
 //! between two ticks of a sampled-data controller). The code is written for any FSAL pair
 //! ([`Tableau`]); Bogacki–Shampine 3(2) was measured and not kept (docs/performance.md).
 
-use crate::support::{InitialStepScratch, all_finite, eval, rms_scaled, select_initial_step};
+use crate::support::{
+    InitialStepScratch, all_finite, check_before_stop, check_start, eval, rms_scaled,
+    select_initial_step,
+};
 use crate::{OdeError, OdeSystem, Stats, Stepper, Tolerances};
 
 /// The coefficients of an embedded explicit Runge–Kutta pair whose last stage is evaluated at
@@ -167,20 +170,7 @@ impl<T: Tableau> EmbeddedRk<T> {
         y: &[f64],
         h: Option<f64>,
     ) -> Result<(), OdeError<S::Error>> {
-        assert_eq!(
-            y.len(),
-            self.y.len(),
-            "the state size is fixed when the stepper is made"
-        );
-        if !t.is_finite() {
-            return Err(OdeError::InvalidInterval {
-                t0: t,
-                t1: self.t_stop,
-            });
-        }
-        if !all_finite(y) {
-            return Err(OdeError::NonFinite { t });
-        }
+        check_start(t, y, self.y.len(), self.t_stop)?;
         self.t = t;
         self.h_last = 0.0;
         self.y.copy_from_slice(y);
@@ -276,12 +266,7 @@ impl<T: Tableau> Stepper for EmbeddedRk<T> {
     /// [`OdeError::StepSizeTooSmall`] when the error test cannot be met above `10 ε |t|`.
     fn step<S: OdeSystem>(&mut self, sys: &mut S) -> Result<f64, OdeError<S::Error>> {
         let t = self.t;
-        if !(t < self.t_stop) {
-            return Err(OdeError::InvalidInterval {
-                t0: t,
-                t1: self.t_stop,
-            });
-        }
+        check_before_stop(t, self.t_stop)?;
         let min_step = 10.0 * f64::EPSILON * t.abs();
         let mut h = self.h.min(self.max_step);
         let mut rejected = false;

@@ -1,7 +1,7 @@
 //! The fixed-step classic Runge–Kutta stepper [`Rk4`], for non-stiff problems and comparisons:
 //! on a stiff system its step is bounded by stability, not accuracy.
 
-use crate::support::{all_finite, eval};
+use crate::support::{all_finite, check_before_stop, check_start, eval};
 use crate::{OdeError, OdeSystem, Stats, Stepper};
 
 /// Classic fourth-order Runge–Kutta (Hairer, Nørsett & Wanner, *Solving ODEs I*, Table II.1.2,
@@ -61,20 +61,7 @@ impl Rk4 {
     }
 
     fn start<E>(&mut self, t: f64, y: &[f64]) -> Result<(), OdeError<E>> {
-        assert_eq!(
-            y.len(),
-            self.y.len(),
-            "the state size is fixed when the stepper is made"
-        );
-        if !t.is_finite() {
-            return Err(OdeError::InvalidInterval {
-                t0: t,
-                t1: self.t_stop,
-            });
-        }
-        if !all_finite(y) {
-            return Err(OdeError::NonFinite { t });
-        }
+        check_start(t, y, self.y.len(), self.t_stop)?;
         self.t = t;
         self.origin = t;
         self.grid_index = 0;
@@ -130,12 +117,7 @@ impl Stepper for Rk4 {
     /// [`OdeError::NonFinite`] with the start time of a step whose result is NaN or infinite.
     fn step<S: OdeSystem>(&mut self, sys: &mut S) -> Result<f64, OdeError<S::Error>> {
         let t = self.t;
-        if !(t < self.t_stop) {
-            return Err(OdeError::InvalidInterval {
-                t0: t,
-                t1: self.t_stop,
-            });
-        }
+        check_before_stop(t, self.t_stop)?;
         let grid_next = self.origin + (self.grid_index + 1) as f64 * self.dt;
         let t_next = grid_next.min(self.t_stop);
         let h = t_next - t;

@@ -26,6 +26,35 @@ pub(crate) fn all_finite(x: &[f64]) -> bool {
     x.iter().all(|x| x.is_finite())
 }
 
+/// Checks a (re)start at `(t, y)` of a stepper of state size `n` whose stop time is `t_stop`:
+/// a finite time and a finite state.
+///
+/// # Panics
+/// If `y.len()` is not `n`.
+pub(crate) fn check_start<E>(t: f64, y: &[f64], n: usize, t_stop: f64) -> Result<(), OdeError<E>> {
+    assert_eq!(
+        y.len(),
+        n,
+        "the state size is fixed when the stepper is made"
+    );
+    if !t.is_finite() {
+        return Err(OdeError::InvalidInterval { t0: t, t1: t_stop });
+    }
+    if !all_finite(y) {
+        return Err(OdeError::NonFinite { t });
+    }
+    Ok(())
+}
+
+/// A step may start at `t` only before the stop time.
+pub(crate) fn check_before_stop<E>(t: f64, t_stop: f64) -> Result<(), OdeError<E>> {
+    if t < t_stop {
+        Ok(())
+    } else {
+        Err(OdeError::InvalidInterval { t0: t, t1: t_stop })
+    }
+}
+
 /// Calls `sys.rhs`, counting the call and attaching `t` to an error.
 pub(crate) fn eval<S: OdeSystem>(
     sys: &mut S,

@@ -124,9 +124,7 @@ impl WithRobot for Simulate<'_> {
         self,
         plant: Robot<N, W>,
     ) -> Result<Box<dyn Run>, Error> {
-        let simulation = simulation(self.0, plant)?;
-        simulation.validate().map_err(setting)?;
-        Ok(Box::new(simulation))
+        Ok(Box::new(validated(self.0, plant)?))
     }
 }
 
@@ -140,8 +138,7 @@ impl WithRobot for Stepping<'_> {
         self,
         plant: Robot<N, W>,
     ) -> Result<Box<dyn ctl::StepController>, Error> {
-        let simulation = simulation(self.0, plant)?;
-        simulation.validate().map_err(setting)?;
+        let simulation = validated(self.0, plant)?;
         let rate = simulation.sensing.map_or(f64::NAN, |s| s.rate);
         let stepped = ctl::Stepped::new(simulation.controller, rate).map_err(keyed("sensing"))?;
         Ok(Box::new(stepped))
@@ -158,10 +155,20 @@ impl WithRobot for Plant<'_> {
         self,
         plant: Robot<N, W>,
     ) -> Result<Box<dyn mobman_sim::PlantStep>, Error> {
-        let simulation = simulation(self.0, plant)?;
-        simulation.validate().map_err(setting)?;
-        Ok(Box::new(mobman_sim::PlantRun::new(simulation)))
+        Ok(Box::new(mobman_sim::PlantRun::new(validated(
+            self.0, plant,
+        )?)))
     }
+}
+
+/// The simulation of `s` on `plant`, its settings checked: what every visitor builds on.
+fn validated<const N: usize, const W: usize>(
+    s: &Scenario,
+    plant: Robot<N, W>,
+) -> Result<Simulation<N, W>, Error> {
+    let simulation = simulation(s, plant)?;
+    simulation.validate().map_err(setting)?;
+    Ok(simulation)
 }
 
 /// `values` as a vector of the arm's `N` joints; an error names the key and both lengths, or
@@ -181,16 +188,22 @@ fn per_joint<const N: usize>(key: &str, values: Option<&[f64]>) -> Result<SVecto
     if values.len() == N {
         return Ok(SVector::from_column_slice(values));
     }
+    Err(wrong_length(
+        key,
+        values,
+        &format!("an array of {N} numbers (one per joint of the arm)"),
+    ))
+}
+
+/// The array `values` of `key` has the wrong length: what was written and what is `expected`.
+fn wrong_length(key: &str, values: &[f64], expected: &str) -> Error {
     let written: Vec<String> = values.iter().map(|v| Number(*v).to_string()).collect();
-    Err(Error::Schema {
+    Error::Schema {
         file: None,
         key: key.into(),
         value: Some(format!("[{}]", written.join(", "))),
-        message: format!(
-            "invalid length {}, expected an array of {N} numbers (one per joint of the arm)",
-            values.len()
-        ),
-    })
+        message: format!("invalid length {}, expected {expected}", values.len()),
+    }
 }
 
 /// The closed-loop simulation of a scenario whose other values [`crate::check`] has checked,
@@ -349,18 +362,12 @@ fn damping<const W: usize>(
         (_, Some(kappa)) => ctl::Damping::Inertia(kappa),
         (Some(Kd::Diagonal(values)), None) => {
             if values.len() != W {
-                let written: Vec<String> = values.iter().map(|v| Number(*v).to_string()).collect();
-                return Err(Error::Schema {
-                    file: None,
-                    key: "controller.kd".into(),
-                    value: Some(format!("[{}]", written.join(", "))),
-                    message: format!(
-                        "invalid length {}, expected a number or an array of {W} numbers (one per \
-                         reduced velocity: η1, η2, η3 and the arm's {} joints)",
-                        values.len(),
-                        W - 3
-                    ),
-                });
+                let expected = format!(
+                    "a number or an array of {W} numbers (one per reduced velocity: η1, η2, η3 \
+                     and the arm's {} joints)",
+                    W - 3
+                );
+                return Err(wrong_length("controller.kd", values, &expected));
             }
             ctl::Damping::Diagonal(values.clone())
         }
@@ -525,8 +532,10 @@ fn adaptive<const N: usize, const W: usize>(
 ) -> Result<Box<dyn ctl::DynamicController<N, W>>, Error> {
     let overrides = s.controller_model.as_ref().and_then(|o| o.terrain.as_ref());
     let terrain = overridden(&s.terrain.ground(), overrides, "terrain")?;
-    let controller = ctl::AdaptiveFactitiousForce::new(1.0, Arc::new(terrain), gain, bounds)
-        .and_then(|c| c.with_damping(damping))
+    let controller = ctl::FactitiousForce::with_damping(damping)
+        .and_then(|law| {
+            ctl::AdaptiveFactitiousForce::with_law(law, Arc::new(terrain), gain, bounds)
+        })
         .and_then(|c| c.with_leakage(leakage));
     controller
         .map(|c| Box::new(c) as Box<dyn ctl::DynamicController<N, W>>)

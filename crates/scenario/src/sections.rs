@@ -318,12 +318,8 @@ impl<'de> Deserialize<'de> for Kd {
                 Ok(Kd::Scalar(v as f64))
             }
 
-            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Kd, A::Error> {
-                let mut values = Vec::new();
-                while let Some(v) = seq.next_element::<f64>()? {
-                    values.push(v);
-                }
-                Ok(Kd::Diagonal(values))
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> Result<Kd, A::Error> {
+                numbers(seq).map(Kd::Diagonal)
             }
         }
 
@@ -550,13 +546,9 @@ impl<'de> Deserialize<'de> for JointTorque {
 
             fn visit_seq<A: serde::de::SeqAccess<'de>>(
                 self,
-                mut seq: A,
+                seq: A,
             ) -> Result<JointTorque, A::Error> {
-                let mut values = Vec::new();
-                while let Some(v) = seq.next_element::<f64>()? {
-                    values.push(v);
-                }
-                Ok(JointTorque::Values(values))
+                numbers(seq).map(JointTorque::Values)
             }
         }
 
@@ -606,6 +598,16 @@ pub struct ModelOverrides {
     /// Keys of `[terrain]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub terrain: Option<toml::Table>,
+}
+
+/// The numbers of an array, in the visitors of keys that take a number or an array, or a word
+/// or an array.
+fn numbers<'de, A: serde::de::SeqAccess<'de>>(mut seq: A) -> Result<Vec<f64>, A::Error> {
+    let mut values = Vec::new();
+    while let Some(v) = seq.next_element::<f64>()? {
+        values.push(v);
+    }
+    Ok(values)
 }
 
 /// An array of exactly `N` numbers: serde's arrays take the first `N` entries of a longer one and

@@ -72,9 +72,10 @@ pub trait PlantStep: Send + Sync {
 impl<const N: usize, const W: usize> PlantRun<N, W> {
     /// The plant of `sim` at its initial state.
     pub fn new(sim: Simulation<N, W>) -> Self {
-        let closed_loop = ClosedLoop::new(&sim.plant, &sim.controller, true);
-        let state = vec![0.0; closed_loop.layout().len()];
-        let mut run = Self {
+        // The sampled-data layout, z = (q, w): the controller holds its own state.
+        let mut state = sim.initial_state();
+        state.truncate(2 * N + 8);
+        Self {
             state,
             method: None,
             command: Command {
@@ -85,16 +86,7 @@ impl<const N: usize, const W: usize> PlantRun<N, W> {
             },
             ticks: 0,
             sim,
-        };
-        // The sampled-data layout: no controller state in z.
-        run.state = run.initial_state();
-        run
-    }
-
-    fn initial_state(&self) -> Vec<f64> {
-        let mut sim_state = self.sim.initial_state();
-        sim_state.truncate(2 * N + 8);
-        sim_state
+        }
     }
 
     fn closed_loop(&self) -> ClosedLoop<'_, N, W> {
