@@ -141,7 +141,7 @@ fn bad_scenario_values_name_the_file_the_key_and_what_is_allowed() {
         (
             "[solver]\nmethod = \"euler\"",
             &[
-                "`solver.method` = \"euler\" is not allowed: it must be one of `bdf`, `dopri5`, `rk4`",
+                "`solver.method` = \"euler\" is not allowed: it must be one of `bdf`, `dopri5`, `rk43`, `rk4`",
             ],
         ),
         ("[output]\nsample_period = 0.0", &["output.sample_period"]),

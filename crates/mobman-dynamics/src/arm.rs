@@ -40,6 +40,12 @@ pub trait Arm<const N: usize, const W: usize>: Debug + Send + Sync {
         dq: &SVector<f64, W>,
     ) -> ArmTerms<W>;
 
+    /// The mass matrix alone at body coordinates `q` (what a jump of the inputs meets).
+    /// Default: [`Arm::dynamics`] at rest.
+    fn mass_matrix(&self, heading: Heading, q: &SVector<f64, W>) -> SMatrix<f64, W, W> {
+        self.dynamics(0.0, heading, q, &SVector::zeros()).m
+    }
+
     /// The potential energy `V(q)`, zero at the height of the platform frame's origin.
     fn potential_energy(&self, gravity: f64, q: &SVector<f64, W>) -> f64;
 
@@ -137,6 +143,10 @@ impl Arm<5, 8> for Arm5R {
             (heading.sin, heading.cos),
         );
         ArmTerms { m, c, d }
+    }
+
+    fn mass_matrix(&self, _heading: Heading, q: &SVector<f64, 8>) -> SMatrix<f64, 8, 8> {
+        arm5r_model::mass_matrix(&self.params, q)
     }
 
     fn potential_energy(&self, gravity: f64, q: &SVector<f64, 8>) -> f64 {

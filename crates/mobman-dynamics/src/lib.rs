@@ -34,7 +34,7 @@ mod robot;
 
 pub use arm::{Arm, Arm5R, ArmTerms};
 pub use error::Error;
-pub use reduced::{Reduced, ReducedRate};
+pub use reduced::{Reduced, ReducedInertia, ReducedPlant, ReducedRate};
 pub use robot::{FullModel, Robot};
 
 /// The paper's robot: the 5R arm, 5 joints and 8 body coordinates.

@@ -28,6 +28,33 @@ pub struct Reduced<const W: usize> {
     pub dphi: Vector2<f64>,
 }
 
+/// What the plant's forward dynamics needs of the reduced model at `(q, w)`:
+/// `M_c* ẇ = Gᵀ B u_m + (0, u_r) − n`, with the bias `n = C_c* w + D_c* + F_c*` formed as a
+/// vector (no `C_c*` matrix), and the rates.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReducedPlant<const W: usize> {
+    /// `M_c*`, as [`Reduced::m_c`].
+    pub m_c: SMatrix<f64, W, W>,
+    /// `n = C_c* w + D_c* + F_c*`.
+    pub bias: SVector<f64, W>,
+    /// `Gᵀ B`, as [`Reduced::real_input`].
+    pub real_input: SMatrix<f64, W, 2>,
+    /// The body velocity, as [`Reduced::dq`].
+    pub dq: SVector<f64, W>,
+    /// The wheel rates, as [`Reduced::dphi`].
+    pub dphi: Vector2<f64>,
+}
+
+/// What a jump of the real inputs meets at body coordinates `q`: `M_c*` and `Gᵀ B`, the
+/// inertia and input map of [`Reduced`] without its velocity terms.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReducedInertia<const W: usize> {
+    /// `M_c* = Tᵀ M T`, as [`Reduced::m_c`].
+    pub m_c: SMatrix<f64, W, W>,
+    /// `Gᵀ B`, as [`Reduced::real_input`].
+    pub real_input: SMatrix<f64, W, 2>,
+}
+
 /// The rate of the reduced inertia at one state `(q, w)`, and the paper's correction matrix;
 /// sized at run time, for checks.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,6 +64,35 @@ pub struct ReducedRate {
     /// The correction `C_K = ½ (Ṁ_c* − C_c* − C_c*ᵀ)`, symmetric (erratum 3). With `Ṁ = C + Cᵀ`
     /// it vanishes identically, `Ṁ_c* = C_c* + C_c*ᵀ`: what is left is round-off.
     pub c_k: DMatrix<f64>,
+}
+
+/// `M_c* = Tᵀ M T` by blocks, from `M` over the body coordinates with the platform's pose
+/// block added (`m`), the kinematics `G` and the platform's mass matrix (its wheel block).
+fn reduce_inertia<const N: usize, const W: usize>(
+    m: &SMatrix<f64, W, W>,
+    g: &rex_model::Matrix5x3,
+    m_p: &rex_model::Matrix5,
+) -> SMatrix<f64, W, W> {
+    let (g_p, g_w) = (g.fixed_rows::<3>(0), g.fixed_rows::<2>(3));
+    let m_w = m_p.fixed_view::<2, 2>(3, 3);
+    let g_p_t = g_p.transpose();
+    let mut m_c = *m;
+    let g_t_m_pj = g_p_t * m.fixed_view::<3, N>(0, 3);
+    m_c.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(g_p_t * (m.fixed_view::<3, 3>(0, 0) * g_p) + g_w.transpose() * (m_w * g_w)));
+    m_c.fixed_view_mut::<3, N>(0, 3).copy_from(&g_t_m_pj);
+    m_c.fixed_view_mut::<N, 3>(3, 0)
+        .copy_from(&g_t_m_pj.transpose());
+    m_c
+}
+
+/// `Gᵀ B` with `B = [e4 e5]`: the wheel rows of `G`, transposed, over the reduced velocities.
+fn real_input<const W: usize>(g: &rex_model::Matrix5x3) -> SMatrix<f64, W, 2> {
+    let mut real_input = SMatrix::<f64, W, 2>::zeros();
+    real_input
+        .fixed_rows_mut::<3>(0)
+        .copy_from(&g.fixed_rows::<2>(3).transpose());
+    real_input
 }
 
 impl<const N: usize, const W: usize> Robot<N, W> {
@@ -71,15 +127,7 @@ impl<const N: usize, const W: usize> Robot<N, W> {
         let m_w = m_p.fixed_view::<2, 2>(3, 3);
         let g_p_t = g_p.transpose();
         let g_w_t = g_w.transpose();
-
-        // M_c* = Tᵀ M T.
-        let mut m_c = *m;
-        let g_t_m_pj = g_p_t * m.fixed_view::<3, N>(0, 3);
-        m_c.fixed_view_mut::<3, 3>(0, 0)
-            .copy_from(&(g_p_t * (m.fixed_view::<3, 3>(0, 0) * g_p) + g_w_t * (m_w * g_w)));
-        m_c.fixed_view_mut::<3, N>(0, 3).copy_from(&g_t_m_pj);
-        m_c.fixed_view_mut::<N, 3>(3, 0)
-            .copy_from(&g_t_m_pj.transpose());
+        let m_c = reduce_inertia::<N, W>(m, &terms.g, &m_p);
 
         // C_c* = Tᵀ (C T + M Ṫ), with Ṫ = blockdiag(Ġ, 0).
         let mut c_c = *c;
@@ -98,19 +146,71 @@ impl<const N: usize, const W: usize> Robot<N, W> {
         let mut f_c = SVector::<f64, W>::zeros();
         f_c.fixed_rows_mut::<3>(0)
             .copy_from(&(g_p_t * self.resistance(q, terms.heading, &dq)));
-        // Gᵀ B with B = [e4 e5]: the wheel rows of G.
-        let mut real_input = SMatrix::<f64, W, 2>::zeros();
-        real_input.fixed_rows_mut::<3>(0).copy_from(&g_w_t);
-
         Reduced {
             m_c,
             c_c,
             d_c,
             f_c,
             b_e_star: terms.g.transpose() * terms.b_e,
-            real_input,
+            real_input: real_input(&terms.g),
             dq,
             dphi,
+        }
+    }
+
+    /// [`Self::reduced`] for the plant alone: `M_c*` and the bias `C_c* w + D_c* + F_c*` as a
+    /// vector, `C_c* w = Tᵀ (C T w + M Ṫ w)` with `T w` the body velocity and `Ṫ w = (Ġ_p η, 0)`,
+    /// which skips forming `C_c*` and `B_e*`. The property tests compare it with
+    /// [`Self::reduced`].
+    pub fn reduced_plant(&self, q: &SVector<f64, W>, w: &SVector<f64, W>) -> ReducedPlant<W> {
+        let platform = self.platform();
+        let terms = platform.heading_terms(q[2]);
+        let g_p = terms.g.fixed_rows::<3>(0);
+        let g_w = terms.g.fixed_rows::<2>(3);
+        let eta = w.fixed_rows::<3>(0);
+        let mut dq = *w;
+        dq.fixed_rows_mut::<3>(0).copy_from(&(g_p * eta));
+        let dphi = g_w * eta;
+        // Ġ η = ∂G/∂θ η θ̇.
+        let g_dot_eta = terms.dg_dtheta * eta * dq[2];
+
+        let mut arm = self
+            .arm()
+            .dynamics(self.terrain().gravity(), terms.heading, q, &dq);
+        let m_p = platform.mass_matrix();
+        let mut m_pose = arm.m.fixed_view_mut::<3, 3>(0, 0);
+        m_pose += m_p.fixed_view::<3, 3>(0, 0);
+        // C T w + M Ṫ w + D over the body coordinates, then Tᵀ by blocks; the wheels add
+        // G_wᵀ M_w Ġ_w η.
+        let mut body = arm.c * dq + arm.d;
+        body += arm.m.fixed_columns::<3>(0) * g_dot_eta.fixed_rows::<3>(0);
+        let mut bias = body;
+        let resistance = self.resistance(q, terms.heading, &dq);
+        bias.fixed_rows_mut::<3>(0).copy_from(
+            &(g_p.transpose() * (body.fixed_rows::<3>(0) + resistance)
+                + g_w.transpose() * (m_p.fixed_view::<2, 2>(3, 3) * g_dot_eta.fixed_rows::<2>(3))),
+        );
+        ReducedPlant {
+            m_c: reduce_inertia::<N, W>(&arm.m, &terms.g, &m_p),
+            bias,
+            real_input: real_input(&terms.g),
+            dq,
+            dphi,
+        }
+    }
+
+    /// `M_c*` and `Gᵀ B` at body coordinates `q`, from the arm's mass matrix alone (no
+    /// velocity terms): what a sampled-data plant needs when its held command changes.
+    pub fn reduced_inertia(&self, q: &SVector<f64, W>) -> ReducedInertia<W> {
+        let platform = self.platform();
+        let terms = platform.heading_terms(q[2]);
+        let mut m = self.arm().mass_matrix(terms.heading, q);
+        let m_p = platform.mass_matrix();
+        let mut m_pose = m.fixed_view_mut::<3, 3>(0, 0);
+        m_pose += m_p.fixed_view::<3, 3>(0, 0);
+        ReducedInertia {
+            m_c: reduce_inertia::<N, W>(&m, &terms.g, &m_p),
+            real_input: real_input(&terms.g),
         }
     }
 

@@ -169,6 +169,35 @@ proptest! {
         prop_assert!(close(&[r.dq[0], r.dq[1], r.dq[2], r.dphi[0], r.dphi[1]], &dq.as_slice()[..5]));
     }
 
+    /// The plant's bias vector and the inertia alone against the same dense products:
+    /// `n = Tᵀ ((C T + M Ṫ) w + D) + F_c*`.
+    #[test]
+    fn the_plant_terms_match_dense_products(robot in any_robot(), (q, wheels, w) in common::state()) {
+        let p = robot.reduced_plant(&q, &w);
+        let dq = velocity(&robot, &q, &w);
+        let full = robot.full(&generalized(&q, wheels), dq.as_slice());
+        let t = robot.velocity_map(q[2]);
+        let mut t_dot = DMatrix::zeros(10, 8);
+        t_dot.view_mut((0, 0), (5, 3))
+            .copy_from(&robot.platform().kinematics_dot(q[2], p.dq[2]));
+        let w_dyn = DVector::from_column_slice(w.as_slice());
+        let mut f_c = t.transpose() * &full.f;
+        f_c.rows_mut(3, 5).fill(0.0);
+        let bias = t.transpose() * ((&full.c * &t + &full.m * &t_dot) * &w_dyn + &full.d) + f_c;
+        let close = |ours: &[f64], dense: &[f64]| {
+            let scale = 1.0 + max_abs(dense);
+            ours.iter().zip(dense).all(|(a, b)| (a - b).abs() <= 1e-12 * scale)
+        };
+        prop_assert!(close(p.bias.as_slice(), bias.as_slice()), "{} vs {bias}", p.bias);
+        let r = robot.reduced(&q, &w);
+        prop_assert!(close(p.m_c.as_slice(), r.m_c.as_slice()));
+        prop_assert_eq!(p.real_input, r.real_input);
+        prop_assert_eq!((p.dq, p.dphi), (r.dq, r.dphi));
+        let inertia = robot.reduced_inertia(&q);
+        prop_assert!(close(inertia.m_c.as_slice(), r.m_c.as_slice()));
+        prop_assert_eq!(inertia.real_input, r.real_input);
+    }
+
     #[test]
     fn terrain_resistance_dissipates(robot in common::robot(), (q, wheels, w) in common::state()) {
         let r = robot.reduced(&q, &w);

@@ -1,7 +1,7 @@
-//! An embedded explicit Runge–Kutta pair with error control, [`Dopri5`] (Dormand–Prince 5(4)),
+//! Embedded explicit Runge–Kutta pairs with error control, [`EmbeddedRk`] on a [`Pair`],
 //! for non-stiff problems and for pieces so short that a restart must cost nothing (the plant
-//! between two ticks of a sampled-data controller). The code is written for any FSAL pair
-//! ([`Tableau`]); Bogacki–Shampine 3(2) was measured and not kept (docs/performance.md).
+//! between two ticks of a sampled-data controller). The code is written for any FSAL pair;
+//! Bogacki–Shampine 3(2) was measured and not kept (docs/performance.md).
 
 use crate::support::{
     InitialStepScratch, all_finite, check_before_stop, check_start, eval, rms_scaled,
@@ -9,30 +9,36 @@ use crate::support::{
 };
 use crate::{OdeError, OdeSystem, Stats, Stepper, Tolerances};
 
-/// The coefficients of an embedded explicit Runge–Kutta pair whose last stage is evaluated at
-/// the new solution (FSAL: it is the next step's first stage, and the error estimate uses it).
-pub trait Tableau {
-    /// Stages, the FSAL one included.
-    const STAGES: usize;
-    /// The order of the solution kept (the higher of the pair; local extrapolation).
-    const ORDER: u32;
-    /// `c_2 .. c_s`.
-    const C: &'static [f64];
-    /// The rows `a_2 .. a_s` of the lower triangle; the last row is the solution's weights.
-    const A: &'static [&'static [f64]];
-    /// The kept minus the embedded solution's weights, stages 1 to s.
-    const E: &'static [f64];
+/// An embedded explicit Runge–Kutta pair whose last stage is evaluated at the new solution
+/// (FSAL: it is the next step's first stage, and the error estimate uses it).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pair {
+    /// Dormand–Prince 5(4) (Hairer, Nørsett & Wanner, *Solving ODEs I*, Table II.5.2; SciPy's
+    /// `RK45`): 7 stages, 6 new a step.
+    DormandPrince54,
+    /// The classic fourth-order Runge–Kutta method with a fifth, FSAL stage `f(t + h, y_new)`
+    /// and the third-order embedded solution `b̂ = (1/6, 1/3, 1/3, 0, 1/6)`, which takes that
+    /// stage in place of the fourth (order conditions in docs/model.md, Closed loop and
+    /// integration): 5 stages, 4 new a step.
+    Rk4Fsal43,
 }
 
-/// Dormand–Prince 5(4) (Hairer, Nørsett & Wanner, *Solving ODEs I*, Table II.5.2; SciPy's
-/// `RK45`): 7 stages, 6 new a step.
-pub struct DormandPrince;
+/// The coefficients of a [`Pair`].
+struct Tableau {
+    /// The order of the solution kept (the higher of the pair; local extrapolation).
+    order: u32,
+    /// `c_2 .. c_s`.
+    c: &'static [f64],
+    /// The rows `a_2 .. a_s` of the lower triangle; the last row is the solution's weights.
+    a: &'static [&'static [f64]],
+    /// The kept minus the embedded solution's weights, stages 1 to s.
+    e: &'static [f64],
+}
 
-impl Tableau for DormandPrince {
-    const STAGES: usize = 7;
-    const ORDER: u32 = 5;
-    const C: &'static [f64] = &[1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
-    const A: &'static [&'static [f64]] = &[
+const DORMAND_PRINCE_54: Tableau = Tableau {
+    order: 5,
+    c: &[1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0],
+    a: &[
         &[1.0 / 5.0],
         &[3.0 / 40.0, 9.0 / 40.0],
         &[44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0],
@@ -57,8 +63,8 @@ impl Tableau for DormandPrince {
             -2187.0 / 6784.0,
             11.0 / 84.0,
         ],
-    ];
-    const E: &'static [f64] = &[
+    ],
+    e: &[
         71.0 / 57600.0,
         0.0,
         -71.0 / 16695.0,
@@ -66,7 +72,28 @@ impl Tableau for DormandPrince {
         -17253.0 / 339200.0,
         22.0 / 525.0,
         -1.0 / 40.0,
-    ];
+    ],
+};
+
+const RK4_FSAL_43: Tableau = Tableau {
+    order: 4,
+    c: &[0.5, 0.5, 1.0, 1.0],
+    a: &[
+        &[0.5],
+        &[0.0, 0.5],
+        &[0.0, 0.0, 1.0],
+        &[1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0],
+    ],
+    e: &[0.0, 0.0, 0.0, 1.0 / 6.0, -1.0 / 6.0],
+};
+
+impl Pair {
+    fn tableau(self) -> &'static Tableau {
+        match self {
+            Pair::DormandPrince54 => &DORMAND_PRINCE_54,
+            Pair::Rk4Fsal43 => &RK4_FSAL_43,
+        }
+    }
 }
 
 /// Step-size control: safety factor and the bounds of the change per step.
@@ -84,7 +111,8 @@ const MAX_FACTOR: f64 = 10.0;
 /// slope: after a small jump of `f` (a new held command) that is all a one-step method needs.
 /// Explicit, so stable only for `h |λ|` of order 2-3: it suits non-stiff problems. Its buffers
 /// are allocated in [`new`](EmbeddedRk::new); stepping allocates nothing.
-pub struct EmbeddedRk<T: Tableau> {
+pub struct EmbeddedRk {
+    tableau: &'static Tableau,
     tol: Tolerances,
     max_step: f64,
     t: f64,
@@ -106,13 +134,9 @@ pub struct EmbeddedRk<T: Tableau> {
     error: Vec<f64>,
     scratch: InitialStepScratch,
     stats: Stats,
-    tableau: std::marker::PhantomData<T>,
 }
 
-/// Dormand–Prince 5(4) ([`DormandPrince`]).
-pub type Dopri5 = EmbeddedRk<DormandPrince>;
-
-impl<T: Tableau> EmbeddedRk<T> {
+impl EmbeddedRk {
     /// A stepper at `(t0, y0)` with tolerances `tol` and a largest step `max_step` (`> 0`,
     /// `f64::INFINITY` for none); evaluates `f(t0, y0)` and chooses the first step (two
     /// right-hand sides). No stop time is set.
@@ -125,6 +149,7 @@ impl<T: Tableau> EmbeddedRk<T> {
         sys: &mut S,
         t0: f64,
         y0: &[f64],
+        pair: Pair,
         tol: Tolerances,
         max_step: f64,
     ) -> Result<Self, OdeError<S::Error>> {
@@ -138,7 +163,9 @@ impl<T: Tableau> EmbeddedRk<T> {
         }
         let n = y0.len();
         let zeros = || vec![0.0; n];
+        let tableau = pair.tableau();
         let mut stepper = Self {
+            tableau,
             tol,
             max_step,
             t: t0,
@@ -149,13 +176,12 @@ impl<T: Tableau> EmbeddedRk<T> {
             y_prev: zeros(),
             f_prev: zeros(),
             h_last: 0.0,
-            k: (1..T::STAGES).map(|_| zeros()).collect(),
+            k: tableau.a.iter().map(|_| zeros()).collect(),
             y_new: zeros(),
             scale: zeros(),
             error: zeros(),
             scratch: InitialStepScratch::new(n),
             stats: Stats::default(),
-            tableau: std::marker::PhantomData,
         };
         stepper.start(sys, t0, y0, None)?;
         Ok(stepper)
@@ -184,7 +210,7 @@ impl<T: Tableau> EmbeddedRk<T> {
                 &self.f,
                 f64::INFINITY,
                 self.max_step,
-                T::ORDER - 1,
+                self.tableau.order - 1,
                 &self.tol,
                 &mut self.scratch,
                 &mut self.stats,
@@ -197,10 +223,11 @@ impl<T: Tableau> EmbeddedRk<T> {
     /// into the last stage; returns the error norm (infinite for a non-finite trial).
     fn attempt<S: OdeSystem>(&mut self, sys: &mut S, h: f64) -> Result<f64, OdeError<S::Error>> {
         let n = self.y.len();
-        for (stage, row) in T::A.iter().enumerate() {
+        let tableau = self.tableau;
+        for (stage, row) in tableau.a.iter().enumerate() {
             // Stage `stage + 2` from the slope at y (stage 1) and the stages before it.
             let (before, rest) = self.k.split_at_mut(stage);
-            let target = if stage + 1 == T::A.len() {
+            let target = if stage + 1 == tableau.a.len() {
                 &mut self.y_new
             } else {
                 &mut self.error
@@ -212,17 +239,17 @@ impl<T: Tableau> EmbeddedRk<T> {
                 }
                 target[i] = self.y[i] + h * sum;
             }
-            if stage + 1 == T::A.len() && !all_finite(&self.y_new) {
+            if stage + 1 == tableau.a.len() && !all_finite(&self.y_new) {
                 return Ok(f64::INFINITY);
             }
-            let point = if stage + 1 == T::A.len() {
+            let point = if stage + 1 == tableau.a.len() {
                 &self.y_new
             } else {
                 &self.error
             };
             eval(
                 sys,
-                self.t + T::C[stage] * h,
+                self.t + tableau.c[stage] * h,
                 point,
                 &mut rest[0],
                 &mut self.stats,
@@ -232,8 +259,8 @@ impl<T: Tableau> EmbeddedRk<T> {
             *s = self.tol.atol + self.tol.rtol * self.y[i].abs().max(self.y_new[i].abs());
         }
         for i in 0..n {
-            let mut sum = T::E[0] * self.f[i];
-            for (e, k) in T::E[1..].iter().zip(&self.k) {
+            let mut sum = tableau.e[0] * self.f[i];
+            for (e, k) in tableau.e[1..].iter().zip(&self.k) {
                 sum += e * k[i];
             }
             self.error[i] = h * sum;
@@ -242,7 +269,7 @@ impl<T: Tableau> EmbeddedRk<T> {
     }
 }
 
-impl<T: Tableau> Stepper for EmbeddedRk<T> {
+impl Stepper for EmbeddedRk {
     fn t(&self) -> f64 {
         self.t
     }
@@ -283,7 +310,8 @@ impl<T: Tableau> Stepper for EmbeddedRk<T> {
                 let factor = if error == 0.0 {
                     MAX_FACTOR
                 } else {
-                    (SAFETY * error.powf(-1.0 / f64::from(T::ORDER))).clamp(MIN_FACTOR, MAX_FACTOR)
+                    (SAFETY * error.powf(-1.0 / f64::from(self.tableau.order)))
+                        .clamp(MIN_FACTOR, MAX_FACTOR)
                 };
                 // No growth right after a rejection (Hairer's rule).
                 let factor = if rejected { factor.min(1.0) } else { factor };
@@ -305,7 +333,7 @@ impl<T: Tableau> Stepper for EmbeddedRk<T> {
             self.stats.rejected += 1;
             rejected = true;
             let factor = if error.is_finite() {
-                (SAFETY * error.powf(-1.0 / f64::from(T::ORDER))).max(MIN_FACTOR)
+                (SAFETY * error.powf(-1.0 / f64::from(self.tableau.order))).max(MIN_FACTOR)
             } else {
                 MIN_FACTOR
             };
@@ -346,7 +374,8 @@ impl<T: Tableau> Stepper for EmbeddedRk<T> {
     }
 
     /// Starts at `(t, y)` with the last step size: only the new slope is evaluated (one
-    /// right-hand side).
+    /// right-hand side), or, at the end of the last step, shifted from the old one when the
+    /// system can ([`OdeSystem::shift_slope`]; no right-hand side).
     fn restart_warm<S: OdeSystem>(
         &mut self,
         sys: &mut S,
@@ -354,6 +383,16 @@ impl<T: Tableau> Stepper for EmbeddedRk<T> {
         y: &[f64],
     ) -> Result<(), OdeError<S::Error>> {
         let h = self.h;
+        if t == self.t && y == self.y.as_slice() {
+            check_start(t, y, self.y.len(), self.t_stop)?;
+            self.h_last = 0.0;
+            if sys
+                .shift_slope(t, &self.y, &mut self.f)
+                .map_err(|source| OdeError::Rhs { t, source })?
+            {
+                return Ok(());
+            }
+        }
         self.start(sys, t, y, Some(h))
     }
 }
@@ -362,6 +401,8 @@ impl<T: Tableau> Stepper for EmbeddedRk<T> {
 mod tests {
     use super::*;
     use crate::FnSystem;
+
+    const PAIRS: [Pair; 2] = [Pair::DormandPrince54, Pair::Rk4Fsal43];
 
     fn decay() -> FnSystem<impl FnMut(f64, &[f64], &mut [f64])> {
         FnSystem(|_t: f64, y: &[f64], dy: &mut [f64]| {
@@ -373,10 +414,14 @@ mod tests {
     #[test]
     fn it_meets_its_tolerance_on_an_exact_solution() {
         // y1 = e^-t, y2 = e^-t − e^-2t from (1, 0).
-        for rtol in [1e-4, 1e-7, 1e-10] {
+        for (pair, rtol) in PAIRS
+            .into_iter()
+            .flat_map(|p| [(p, 1e-4), (p, 1e-7), (p, 1e-10)])
+        {
             let mut sys = decay();
             let tol = Tolerances::new(rtol, rtol * 1e-3);
-            let mut m = Dopri5::new(&mut sys, 0.0, &[1.0, 0.0], tol, f64::INFINITY).unwrap();
+            let mut m =
+                EmbeddedRk::new(&mut sys, 0.0, &[1.0, 0.0], pair, tol, f64::INFINITY).unwrap();
             m.set_stop_time(5.0);
             let mut worst = 0.0_f64;
             let mut y = [0.0; 2];
@@ -394,47 +439,138 @@ mod tests {
             let end = (m.state()[0] - exact[0])
                 .abs()
                 .max((m.state()[1] - exact[1]).abs());
-            assert!(end < 20.0 * rtol, "rtol {rtol}: end error {end:e}");
+            assert!(
+                end < 20.0 * rtol,
+                "{pair:?}, rtol {rtol}: end error {end:e}"
+            );
             assert!(
                 worst < 50.0 * rtol,
-                "rtol {rtol}: dense output error {worst:e}"
+                "{pair:?}, rtol {rtol}: dense output error {worst:e}"
             );
         }
     }
 
     #[test]
-    fn it_is_fifth_order_on_fixed_steps() {
+    fn each_pair_has_its_order_on_fixed_steps() {
         // With a loose tolerance and max_step as the step, halving the step divides the end
-        // error by about 2^5.
-        let error = |h: f64| {
-            let mut sys = decay();
-            let tol = Tolerances::new(0.5, 1.0);
-            let mut m = Dopri5::new(&mut sys, 0.0, &[1.0, 0.0], tol, h).unwrap();
-            m.h = h;
-            m.set_stop_time(1.0);
-            while m.t() < 1.0 {
-                m.step(&mut sys).unwrap();
-            }
-            (m.state()[0] - (-1.0f64).exp()).abs()
-        };
-        let ratio = error(0.1) / error(0.05);
-        assert!((25.0..40.0).contains(&ratio), "ratio {ratio}");
+        // error by about 2^p.
+        for (pair, expected) in [
+            (Pair::DormandPrince54, 25.0..40.0),
+            (Pair::Rk4Fsal43, 13.0..19.0),
+        ] {
+            let error = |h: f64| {
+                let mut sys = decay();
+                let tol = Tolerances::new(0.5, 1.0);
+                let mut m = EmbeddedRk::new(&mut sys, 0.0, &[1.0, 0.0], pair, tol, h).unwrap();
+                m.h = h;
+                m.set_stop_time(1.0);
+                while m.t() < 1.0 {
+                    m.step(&mut sys).unwrap();
+                }
+                (m.state()[0] - (-1.0f64).exp()).abs()
+            };
+            let ratio = error(0.1) / error(0.05);
+            assert!(expected.contains(&ratio), "{pair:?}: ratio {ratio}");
+        }
+    }
+
+    #[test]
+    fn the_embedded_estimate_has_the_lower_order() {
+        // One step of size h from y = 1 of y' = -y: the estimate is the local error of the
+        // embedded solution, O(h^5) for Dormand–Prince's fourth-order one and O(h^4) for
+        // RK4's third-order companion.
+        for (pair, expected) in [
+            (Pair::DormandPrince54, 28.0..36.0),
+            (Pair::Rk4Fsal43, 14.0..18.0),
+        ] {
+            let estimate = |h: f64| {
+                let mut sys = FnSystem(|_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = -y[0]);
+                let tol = Tolerances::new(0.5, 1.0);
+                let mut m = EmbeddedRk::new(&mut sys, 0.0, &[1.0], pair, tol, h).unwrap();
+                m.attempt(&mut sys, h).unwrap()
+            };
+            let ratio = estimate(0.1) / estimate(0.05);
+            assert!(expected.contains(&ratio), "{pair:?}: ratio {ratio}");
+        }
     }
 
     #[test]
     fn a_warm_restart_keeps_the_step_and_costs_one_slope() {
-        let mut sys = decay();
-        let tol = Tolerances::new(1e-8, 1e-11);
-        let mut m = Dopri5::new(&mut sys, 0.0, &[1.0, 0.0], tol, f64::INFINITY).unwrap();
-        m.set_stop_time(0.5);
-        while m.t() < 0.5 {
-            m.step(&mut sys).unwrap();
+        for pair in PAIRS {
+            let mut sys = decay();
+            let tol = Tolerances::new(1e-8, 1e-11);
+            let mut m =
+                EmbeddedRk::new(&mut sys, 0.0, &[1.0, 0.0], pair, tol, f64::INFINITY).unwrap();
+            m.set_stop_time(0.5);
+            while m.t() < 0.5 {
+                m.step(&mut sys).unwrap();
+            }
+            let (h, evals) = (m.h, m.stats().rhs_evals);
+            let y = m.state().to_vec();
+            m.restart_warm(&mut sys, 0.5, &y).unwrap();
+            assert_eq!((m.h, m.stats().rhs_evals), (h, evals + 1));
+            m.restart(&mut sys, 0.5, &y).unwrap();
+            assert_eq!(m.stats().rhs_evals, evals + 3);
         }
-        let (h, evals) = (m.h, m.stats().rhs_evals);
-        let y = m.state().to_vec();
-        m.restart_warm(&mut sys, 0.5, &y).unwrap();
-        assert_eq!((m.h, m.stats().rhs_evals), (h, evals + 1));
-        m.restart(&mut sys, 0.5, &y).unwrap();
-        assert_eq!(m.stats().rhs_evals, evals + 3);
+    }
+
+    /// y' = -y + u with a held input u that the driver changes: the jump of `f` is the
+    /// change of `u`, which the system adds to the old slope.
+    struct Held {
+        u: f64,
+        previous: Option<f64>,
+    }
+
+    impl OdeSystem for Held {
+        type Error = std::convert::Infallible;
+
+        fn rhs(&mut self, _t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), Self::Error> {
+            dy[0] = -y[0] + self.u;
+            Ok(())
+        }
+
+        fn shift_slope(&mut self, _t: f64, _y: &[f64], f: &mut [f64]) -> Result<bool, Self::Error> {
+            Ok(match self.previous.take() {
+                Some(u) => {
+                    f[0] += self.u - u;
+                    true
+                }
+                None => false,
+            })
+        }
+    }
+
+    #[test]
+    fn a_shifted_slope_costs_no_evaluation_and_takes_the_same_steps() {
+        for pair in PAIRS {
+            let run = |shift: bool| {
+                let mut sys = Held {
+                    u: 0.0,
+                    previous: None,
+                };
+                let tol = Tolerances::new(1e-8, 1e-11);
+                let mut m =
+                    EmbeddedRk::new(&mut sys, 0.0, &[1.0], pair, tol, f64::INFINITY).unwrap();
+                for tick in 1..=10 {
+                    let t = 0.1 * f64::from(tick);
+                    m.set_stop_time(t);
+                    while m.t() < t {
+                        m.step(&mut sys).unwrap();
+                    }
+                    sys.previous = shift.then_some(sys.u);
+                    sys.u = f64::from(tick).sin();
+                    let y = m.state().to_vec();
+                    m.restart_warm(&mut sys, t, &y).unwrap();
+                }
+                (m.state()[0], m.stats())
+            };
+            let ((shifted, with), (fresh, without)) = (run(true), run(false));
+            assert_eq!(with.steps, without.steps);
+            assert_eq!(with.rhs_evals + 10, without.rhs_evals);
+            assert!(
+                (shifted - fresh).abs() < 1e-15,
+                "{pair:?}: {shifted} vs {fresh}"
+            );
+        }
     }
 }

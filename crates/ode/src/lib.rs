@@ -9,9 +9,11 @@
 //!   Newton iteration with a reused Jacobian and LU factorization, Jacobian refresh only when
 //!   Newton converges slowly, order selection from the differences, and dense output from the
 //!   interpolating polynomial.
-//! * [`Dopri5`]: the explicit Dormand–Prince 5(4) pair with error control, for non-stiff
-//!   problems; its warm restart costs one right-hand side, so it suits a plant integrated
-//!   between the ticks of a sampled-data controller.
+//! * [`EmbeddedRk`]: explicit pairs with error control ([`Pair`]: Dormand–Prince 5(4), and
+//!   classic RK4 with an FSAL stage and a third-order estimate), for non-stiff problems; a
+//!   warm restart costs at most one right-hand side (none when the system can shift its old
+//!   slope, [`OdeSystem::shift_slope`]), so they suit a plant integrated between the ticks of
+//!   a sampled-data controller.
 //! * [`Rk4`]: fixed-step classic Runge–Kutta, for comparisons (stable only below the
 //!   stiffness limit of `dt`).
 //!
@@ -82,7 +84,7 @@ mod support;
 mod system;
 
 pub use bdf::Bdf;
-pub use dopri::{Dopri5, DormandPrince, EmbeddedRk, Tableau};
+pub use dopri::{EmbeddedRk, Pair};
 pub use error::OdeError;
 pub use options::{BdfOptions, MIN_RTOL, Stats, Tolerances};
 pub use rk4::Rk4;

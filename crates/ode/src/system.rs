@@ -50,6 +50,19 @@ pub trait OdeSystem {
     ) -> Result<(), Self::Error> {
         finite_difference_jacobian(self, t, y, f, jac)
     }
+
+    /// After the driver changed the system at `t` and restarts there warm
+    /// ([`Stepper::restart_warm`](crate::Stepper::restart_warm)): turns `f`, the old system's
+    /// slope at `(t, y)`, into the new one's in place, when the system knows the jump more
+    /// cheaply than a new evaluation (a held input that enters affinely, say). Returns whether
+    /// it did; the default does not, and the stepper evaluates `f(t, y)` afresh.
+    ///
+    /// # Errors
+    /// Whatever the model reports, as for [`rhs`](OdeSystem::rhs).
+    fn shift_slope(&mut self, t: f64, y: &[f64], f: &mut [f64]) -> Result<bool, Self::Error> {
+        let _ = (t, y, f);
+        Ok(false)
+    }
 }
 
 /// Forward-difference approximation of `∂f/∂y` at `(t, y)` given `f = f(t, y)`, into `jac`

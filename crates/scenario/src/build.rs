@@ -11,8 +11,8 @@ use mobman_controllers as ctl;
 use mobman_dynamics::{Arm5R, Robot};
 use mobman_ode::OdeError;
 use mobman_sim::{
-    Controllers, Initial, InvalidSetting, Noise, References, Run, Sensing, SimError, Simulation,
-    Solver,
+    Controllers, Initial, InvalidSetting, Noise, Pair, References, Run, Sensing, SimError,
+    Simulation, Solver,
 };
 use mobman_urdf::{Chain, ChainSpec, UrdfArm};
 use nalgebra::SVector;
@@ -313,7 +313,18 @@ fn simulation<const N: usize, const W: usize>(
             rtol,
             atol,
             max_step,
-        } => Solver::Dopri5 {
+        } => Solver::Explicit {
+            pair: Pair::DormandPrince54,
+            rtol,
+            atol,
+            max_step,
+        },
+        SolverSection::Rk43 {
+            rtol,
+            atol,
+            max_step,
+        } => Solver::Explicit {
+            pair: Pair::Rk4Fsal43,
             rtol,
             atol,
             max_step,

@@ -64,6 +64,11 @@ pub(crate) fn values(s: &Scenario) -> Result<(), Error> {
         rtol,
         atol,
         max_step,
+    }
+    | SolverSection::Rk43 {
+        rtol,
+        atol,
+        max_step,
     } = s.solver
     {
         let rtol_ok = (1e-13..1.0).contains(&rtol);

@@ -49,8 +49,8 @@ pub(crate) fn parse(text: &str) -> Result<Scenario, Error> {
     Ok(scenario)
 }
 
-/// With `[sensing] rate` and no `solver.method`, the method is `"dopri5"`: between two ticks
-/// the plant alone is not stiff, and the explicit pair restarts at a tick for one right-hand
+/// With `[sensing] rate` and no `solver.method`, the method is `"rk43"`: between two ticks
+/// the plant alone is not stiff, and the explicit pair restarts at a tick for no right-hand
 /// side (docs/performance.md, Sampled-data runs). Other keys of `[solver]` stay as written.
 fn sampled_data_default_solver(doc: &mut Spanned<DeTable<'_>>) {
     let has_rate = matches!(
@@ -71,7 +71,7 @@ fn sampled_data_default_solver(doc: &mut Spanned<DeTable<'_>>) {
         if !t.contains_key("method") {
             t.insert(
                 Spanned::new(0..0, "method".into()),
-                Spanned::new(0..0, DeValue::String("dopri5".into())),
+                Spanned::new(0..0, DeValue::String("rk43".into())),
             );
         }
     }

@@ -417,10 +417,24 @@ pub enum SolverSection {
         #[serde(default = "max_step")]
         max_step: f64,
     },
-    /// `method = "dopri5"`: explicit Dormand–Prince 5(4) with error control; the default with
-    /// `[sensing] rate` (the plant alone between two ticks is not stiff).
+    /// `method = "dopri5"`: explicit Dormand–Prince 5(4) with error control.
     #[serde(rename = "dopri5")]
     Dopri5 {
+        /// Relative tolerance, in [1e-13, 1).
+        #[serde(default = "rtol")]
+        rtol: f64,
+        /// Absolute tolerance, > 0.
+        #[serde(default = "atol")]
+        atol: f64,
+        /// Largest step \[s\], > 0.
+        #[serde(default = "max_step")]
+        max_step: f64,
+    },
+    /// `method = "rk43"`: classic RK4 with error control (a third-order embedded solution from
+    /// an FSAL stage); the default with `[sensing] rate` (the plant alone between two ticks is
+    /// not stiff).
+    #[serde(rename = "rk43")]
+    Rk43 {
         /// Relative tolerance, in [1e-13, 1).
         #[serde(default = "rtol")]
         rtol: f64,

@@ -114,8 +114,7 @@ fn an_unknown_kind_is_named_with_the_allowed_ones() {
         &edited("\nkind = \"circle\"", "\nkind = \"ellipse\""),
         &[kind],
     );
-    let method =
-        "`solver.method` = \"euler\" is not allowed: it must be one of `bdf`, `dopri5`, `rk4`";
+    let method = "`solver.method` = \"euler\" is not allowed: it must be one of `bdf`, `dopri5`, `rk43`, `rk4`";
     assert_error(
         &format!("{PAPER_CIRCLE}\n[solver]\nmethod = \"euler\"\n"),
         &[method],

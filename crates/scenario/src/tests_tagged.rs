@@ -143,7 +143,7 @@ fn unknown_keys_and_kinds_of_every_tagged_table_list_what_is_allowed() {
         ),
         (
             "[solver]\nmethod = \"euler\"",
-            "`solver.method` = \"euler\" is not allowed: it must be one of `bdf`, `dopri5`, `rk4`",
+            "`solver.method` = \"euler\" is not allowed: it must be one of `bdf`, `dopri5`, `rk43`, `rk4`",
         ),
     ];
     for (table, expected) in cases {

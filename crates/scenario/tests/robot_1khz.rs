@@ -128,12 +128,17 @@ fn a_sampled_data_scenario_defaults_to_the_explicit_pair() {
     let method = |text: &str| match Scenario::parse(text).unwrap().solver {
         SolverSection::Bdf { .. } => "bdf",
         SolverSection::Dopri5 { .. } => "dopri5",
+        SolverSection::Rk43 { .. } => "rk43",
         SolverSection::Rk4 { .. } => "rk4",
     };
     assert_eq!(method(""), "bdf");
-    assert_eq!(method("[sensing]\nrate = 1000.0\n"), "dopri5");
+    assert_eq!(method("[sensing]\nrate = 1000.0\n"), "rk43");
     assert_eq!(
         method("[sensing]\nrate = 1000.0\n[solver]\nrtol = 1e-8\n"),
+        "rk43"
+    );
+    assert_eq!(
+        method("[sensing]\nrate = 1000.0\n[solver]\nmethod = \"dopri5\"\n"),
         "dopri5"
     );
     assert_eq!(
@@ -147,5 +152,5 @@ fn a_sampled_data_scenario_defaults_to_the_explicit_pair() {
     // Written back, the choice is explicit and reads back the same.
     let s = Scenario::parse("[sensing]\nrate = 1000.0\n").unwrap();
     assert_eq!(Scenario::parse(&s.to_toml()).unwrap(), s);
-    assert!(s.to_toml().contains("method = \"dopri5\""));
+    assert!(s.to_toml().contains("method = \"rk43\""));
 }

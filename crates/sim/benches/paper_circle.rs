@@ -5,7 +5,7 @@ mod common;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mobman_controllers::{Circle, Damping, FactitiousForce};
-use mobman_sim::{Noise, Sensing, Solver};
+use mobman_sim::{Noise, Pair, Sensing, Solver};
 
 fn paper_circle(c: &mut Criterion) {
     let sim = common::paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
@@ -40,14 +40,8 @@ fn sampled_1khz_circle(c: &mut Criterion) {
     ] {
         for (method, solver) in [
             ("bdf", Solver::default()),
-            (
-                "dopri5",
-                Solver::Dopri5 {
-                    rtol: Solver::DEFAULT_RTOL,
-                    atol: Solver::DEFAULT_ATOL,
-                    max_step: Solver::DEFAULT_MAX_STEP,
-                },
-            ),
+            ("dopri5", explicit(Pair::DormandPrince54)),
+            ("rk43", explicit(Pair::Rk4Fsal43)),
         ] {
             let mut sim = common::paper(Box::new(Circle::new(10.0, 0.1).unwrap()), solver);
             sim.controller.laws.dynamic =
@@ -68,6 +62,16 @@ fn sampled_1khz_circle(c: &mut Criterion) {
         }
     }
     group.finish();
+}
+
+/// An explicit pair at the default tolerances.
+fn explicit(pair: Pair) -> Solver {
+    Solver::Explicit {
+        pair,
+        rtol: Solver::DEFAULT_RTOL,
+        atol: Solver::DEFAULT_ATOL,
+        max_step: Solver::DEFAULT_MAX_STEP,
+    }
 }
 
 criterion_group!(benches, paper_circle, sampled_1khz_circle);

@@ -2,7 +2,7 @@
 
 use mobman_controllers::{Command, Controller, Reference, Unicycle};
 use mobman_dynamics::{Reduced, Robot};
-use nalgebra::SVector;
+use nalgebra::{SMatrix, SVector, Vector2};
 use rex_model::Vector3;
 
 /// A state magnitude beyond which a run is taken to have diverged.
@@ -176,29 +176,51 @@ impl<'a, const N: usize, const W: usize> ClosedLoop<'a, N, W> {
     ) -> Result<(), LoopError> {
         let (q, w) = self.coordinates(z)?;
         let layout = self.layout;
-        let plant = self.plant.reduced(&q, &w);
         let (dq, rest) = dz.split_at_mut(layout.w());
         let (dw, state_dot) = rest.split_at_mut(W);
-        let command = match held {
-            Some(command) => *command,
-            None => {
-                let state = &z[layout.controller_start()..];
-                self.control(t, piece, &q, &w, &plant, state, state_dot)?.1
+        match held {
+            // The plant alone: its bias as a vector, without the controller's terms.
+            Some(command) => {
+                let plant = self.plant.reduced_plant(&q, &w);
+                rates(&plant.m_c, &plant.real_input, &plant.bias, command, dw)?;
+                body_rates(&plant.dq, &plant.dphi, dq);
             }
-        };
-        // docs/model.md, Closed loop and integration: the plant feels the real inputs only; the factitious u3 never acts.
-        let mut force = plant.real_input * command.u.fixed_rows::<2>(0);
-        force.fixed_rows_mut::<N>(3).copy_from(&command.tau);
-        force -= plant.c_c * w + plant.d_c + plant.f_c;
-        let acceleration = plant
+            None => {
+                let plant = self.plant.reduced(&q, &w);
+                let state = &z[layout.controller_start()..];
+                let command = self.control(t, piece, &q, &w, &plant, state, state_dot)?.1;
+                let bias = plant.c_c * w + plant.d_c + plant.f_c;
+                rates(&plant.m_c, &plant.real_input, &bias, &command, dw)?;
+                body_rates(&plant.dq, &plant.dphi, dq);
+            }
+        }
+        Ok(())
+    }
+
+    /// Turns `dz`, the rate of a held-command state `z` under command `old`, into its rate under
+    /// `new`: the plant is affine in its inputs, so only the accelerations change, by
+    /// `M_c*⁻¹ (Gᵀ B Δu, Δτ)`, with the reduced inertia alone (no velocity terms). The same as
+    /// [`Self::evaluate`] with `Some(new)` up to round-off, for about a fifth of its work.
+    pub fn shift_held(
+        &self,
+        z: &[f64],
+        old: &Command<N, W>,
+        new: &Command<N, W>,
+        dz: &mut [f64],
+    ) -> Result<(), LoopError> {
+        let (q, _) = self.coordinates(z)?;
+        let inertia = self.plant.reduced_inertia(&q);
+        let mut force = inertia.real_input * (new.u - old.u).fixed_rows::<2>(0);
+        force.fixed_rows_mut::<N>(3).copy_from(&(new.tau - old.tau));
+        let change = inertia
             .m_c
             .cholesky()
             .ok_or(LoopError::NotPositiveDefinite)?
             .solve(&force);
-        dq[..3].copy_from_slice(&plant.dq.as_slice()[..3]);
-        dq[3..5].copy_from_slice(plant.dphi.as_slice());
-        dq[5..].copy_from_slice(&plant.dq.as_slice()[3..]);
-        dw.copy_from_slice(acceleration.as_slice());
+        let start = self.layout.w() + W;
+        for (rate, delta) in dz[self.layout.w()..start].iter_mut().zip(change.iter()) {
+            *rate += delta;
+        }
         Ok(())
     }
 
@@ -286,4 +308,34 @@ impl<'a, const N: usize, const W: usize> ClosedLoop<'a, N, W> {
             .map_err(LoopError::Control)?;
         Ok((reference, command))
     }
+}
+
+/// The reduced accelerations `ẇ = M_c*⁻¹ (Gᵀ B u_m + (0, τ) − n)` into `dw`.
+/// docs/model.md, Closed loop and integration: the plant feels the real inputs only; the
+/// factitious u3 never acts.
+#[inline(always)]
+fn rates<const N: usize, const W: usize>(
+    m_c: &SMatrix<f64, W, W>,
+    real_input: &SMatrix<f64, W, 2>,
+    bias: &SVector<f64, W>,
+    command: &Command<N, W>,
+    dw: &mut [f64],
+) -> Result<(), LoopError> {
+    let mut force = real_input * command.u.fixed_rows::<2>(0);
+    force.fixed_rows_mut::<N>(3).copy_from(&command.tau);
+    force -= bias;
+    let acceleration = m_c
+        .cholesky()
+        .ok_or(LoopError::NotPositiveDefinite)?
+        .solve(&force);
+    dw.copy_from_slice(acceleration.as_slice());
+    Ok(())
+}
+
+/// The coordinates' rates `(ẋ, ẏ, θ̇, φ̇1, φ̇2, q̇1..q̇N)` into `dq`.
+#[inline(always)]
+fn body_rates<const W: usize>(body: &SVector<f64, W>, dphi: &Vector2<f64>, dq: &mut [f64]) {
+    dq[..3].copy_from_slice(&body.as_slice()[..3]);
+    dq[3..5].copy_from_slice(dphi.as_slice());
+    dq[5..].copy_from_slice(&body.as_slice()[3..]);
 }

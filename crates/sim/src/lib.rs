@@ -73,6 +73,7 @@ pub use closed_loop::{ClosedLoop, Layout, LoopError, Sample};
 pub use erased::Run;
 pub use metrics::{ErrorStats, Metrics};
 pub use mobman_controllers::{Controller, Controllers, References};
+pub use mobman_ode::Pair;
 pub use plant::{PlantRun, PlantStep};
 pub use rows::columns;
 pub use sensing::{Noise, Sensing, standard_normal};

@@ -2,16 +2,18 @@
 //! the next under the command held in between, exactly as the sampled-data simulation does.
 
 use mobman_controllers::Command;
-use mobman_ode::{Bdf, Dopri5, OdeError, OdeSystem, Rk4, Stepper, Tolerances};
+use mobman_ode::{Bdf, EmbeddedRk, OdeError, OdeSystem, Rk4, Stepper, Tolerances};
 use nalgebra::{SVector, Vector3};
 
 use crate::closed_loop::{ClosedLoop, LoopError};
 use crate::simulation::{Divergence, SimError, Simulation, Solver};
 
-/// The plant under a held command, as an ODE.
+/// The plant under a held command, as an ODE; `replaced` is the command held before it, for the
+/// warm restart's shift of the slope (as in the simulation).
 struct Held<'a, const N: usize, const W: usize> {
     closed_loop: ClosedLoop<'a, N, W>,
     command: &'a Command<N, W>,
+    replaced: Option<Command<N, W>>,
 }
 
 impl<const N: usize, const W: usize> OdeSystem for Held<'_, N, W> {
@@ -20,6 +22,14 @@ impl<const N: usize, const W: usize> OdeSystem for Held<'_, N, W> {
     fn rhs(&mut self, t: f64, y: &[f64], dy: &mut [f64]) -> Result<(), LoopError> {
         self.closed_loop.evaluate(t, y, 0, Some(self.command), dy)
     }
+
+    fn shift_slope(&mut self, _t: f64, y: &[f64], f: &mut [f64]) -> Result<bool, LoopError> {
+        let Some(old) = self.replaced.take() else {
+            return Ok(false);
+        };
+        self.closed_loop.shift_held(y, &old, self.command, f)?;
+        Ok(true)
+    }
 }
 
 /// The scenario's integration method, made at the first command (one per plant, never moved
@@ -27,7 +37,7 @@ impl<const N: usize, const W: usize> OdeSystem for Held<'_, N, W> {
 #[allow(clippy::large_enum_variant)]
 enum Method {
     Bdf(Bdf),
-    Dopri5(Dopri5),
+    Explicit(EmbeddedRk),
     Rk4(Rk4),
 }
 
@@ -118,7 +128,7 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
     fn t(&self) -> f64 {
         match &self.method {
             Some(Method::Bdf(m)) => m.t(),
-            Some(Method::Dopri5(m)) => m.t(),
+            Some(Method::Explicit(m)) => m.t(),
             Some(Method::Rk4(m)) => m.t(),
             None => 0.0,
         }
@@ -157,6 +167,7 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
                 allowed: "a finite time after the plant's current time",
             }));
         }
+        let replaced = self.method.as_ref().map(|_| self.command);
         self.command.u = Vector3::new(u[0], u[1], 0.0);
         self.command.tau = SVector::from_column_slice(tau);
         let t = self.t();
@@ -164,6 +175,7 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
         let mut sys = Held {
             closed_loop: ClosedLoop::new(&self.sim.plant, &self.sim.controller, true),
             command: &self.command,
+            replaced,
         };
         // As the simulation does: the method is made with the first command and restarted warm
         // at every later tick; no step crosses the next tick.
@@ -172,29 +184,31 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
                 .map(|m| self.method = Some(Method::Bdf(m))),
             (
                 None,
-                Solver::Dopri5 {
+                Solver::Explicit {
+                    pair,
                     rtol,
                     atol,
                     max_step,
                 },
-            ) => Dopri5::new(
+            ) => EmbeddedRk::new(
                 &mut sys,
                 t,
                 &self.state,
+                pair,
                 Tolerances::new(rtol, atol),
                 max_step,
             )
-            .map(|m| self.method = Some(Method::Dopri5(m))),
+            .map(|m| self.method = Some(Method::Explicit(m))),
             (None, Solver::Rk4 { step }) => {
                 Rk4::new(t, &self.state, step).map(|m| self.method = Some(Method::Rk4(m)))
             }
             (Some(Method::Bdf(m)), _) => m.restart_warm(&mut sys, t, &self.state),
-            (Some(Method::Dopri5(m)), _) => m.restart_warm(&mut sys, t, &self.state),
+            (Some(Method::Explicit(m)), _) => m.restart_warm(&mut sys, t, &self.state),
             (Some(Method::Rk4(m)), _) => m.restart_warm(&mut sys, t, &self.state),
         }
         .and_then(|()| match &mut self.method {
             Some(Method::Bdf(m)) => step_to(m, &mut sys, t_next, &mut self.state),
-            Some(Method::Dopri5(m)) => step_to(m, &mut sys, t_next, &mut self.state),
+            Some(Method::Explicit(m)) => step_to(m, &mut sys, t_next, &mut self.state),
             Some(Method::Rk4(m)) => step_to(m, &mut sys, t_next, &mut self.state),
             None => unreachable!("the method was made above"),
         });

@@ -7,7 +7,9 @@ use std::time::Instant;
 
 use mobman_controllers::{Command, Controller, ControllerState};
 use mobman_dynamics::Robot;
-use mobman_ode::{Bdf, BdfOptions, Dopri5, OdeError, OdeSystem, Rk4, Stats, Stepper, Tolerances};
+use mobman_ode::{
+    Bdf, BdfOptions, EmbeddedRk, OdeError, OdeSystem, Pair, Rk4, Stats, Stepper, Tolerances,
+};
 use nalgebra::SVector;
 
 use crate::Cancel;
@@ -27,10 +29,13 @@ pub enum Solver {
         /// Largest step \[s\].
         max_step: f64,
     },
-    /// The explicit Dormand–Prince 5(4) pair with error control, for the plant between the
-    /// ticks of a sampled-data controller (not stiff there; a warm restart costs one
-    /// right-hand side). In continuous control it is limited by the gains' stiffness like RK4.
-    Dopri5 {
+    /// An explicit pair with error control, for the plant between the ticks of a sampled-data
+    /// controller (not stiff there; a warm restart shifts the last slope by the change of the
+    /// held command and costs no right-hand side). In continuous control it is limited by the
+    /// gains' stiffness like RK4.
+    Explicit {
+        /// The pair: Dormand–Prince 5(4), or RK4 with a third-order estimate.
+        pair: Pair,
         /// Relative tolerance.
         rtol: f64,
         /// Absolute tolerance.
@@ -326,10 +331,11 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
                 atol,
                 max_step,
             }
-            | Solver::Dopri5 {
+            | Solver::Explicit {
                 rtol,
                 atol,
                 max_step,
+                ..
             } => BdfOptions {
                 max_step,
                 // A looser Newton tolerance than SciPy's keeps the Jacobian longer: on the paper
@@ -413,8 +419,12 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         let bounds = self.boundaries();
         // Round-off at the scale of the times; a run shorter than 1 s has a finer scale.
         let scale = self.duration.min(1.0);
+        // The boundaries are sorted and further apart than that round-off: the one just before
+        // or at `t` and the one after are the only candidates (a search, not a scan: a 60 s
+        // run at 1 kHz has 60,000 of them for 6001 samples).
         let near = |t: f64| {
-            bounds
+            let after = bounds.partition_point(|b| b.t < t);
+            bounds[after.saturating_sub(1)..bounds.len().min(after + 1)]
                 .iter()
                 .find(|b| (t - b.t).abs() <= 1e-9 * b.t.abs().max(scale))
         };
@@ -430,6 +440,7 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             layout: closed_loop.layout(),
             piece: 0,
             held: None,
+            replaced: None,
             controller: self.controller.initial_state(),
             last_finite: (0.0, initial.clone()),
             measured: Vec::with_capacity(initial.len()),
@@ -444,13 +455,14 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
                     .map_err(|e| solver_failure(&e, &sys))?;
                 self.drive(solver, &mut sys, &bounds, &times, cancel, on_point)
             }
-            Solver::Dopri5 {
+            Solver::Explicit {
+                pair,
                 rtol,
                 atol,
                 max_step,
             } => {
                 let tol = Tolerances::new(rtol, atol);
-                let solver = Dopri5::new(&mut sys, 0.0, y0, tol, max_step)
+                let solver = EmbeddedRk::new(&mut sys, 0.0, y0, pair, tol, max_step)
                     .map_err(|e| solver_failure(&e, &sys))?;
                 self.drive(solver, &mut sys, &bounds, &times, cancel, on_point)
             }
@@ -556,7 +568,7 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             .controller
             .step(&mut sys.controller, b.t, q, &sys.rates)
             .map_err(|e| diverged::<N>(b.t, z, Divergence::Loop(LoopError::Control(e))))?;
-        sys.held = Some(command);
+        sys.replaced = sys.held.replace(command);
         Ok(true)
     }
 
@@ -690,6 +702,9 @@ struct PieceSystem<'a, 'b, const N: usize, const W: usize> {
     piece: usize,
     /// The command held since the last tick (sampled-data control).
     held: Option<Command<N, W>>,
+    /// The command held before the last tick, until the stepper's warm restart has shifted its
+    /// slope by the change ([`OdeSystem::shift_slope`]).
+    replaced: Option<Command<N, W>>,
     /// The controller's own state (sampled-data control).
     controller: ControllerState,
     last_finite: (f64, Vec<f64>),
@@ -731,6 +746,16 @@ impl<const N: usize, const W: usize> OdeSystem for PieceSystem<'_, '_, N, W> {
         self.closed_loop
             .evaluate(t, y, self.piece, self.held.as_ref(), dy)?;
         Ok(())
+    }
+
+    fn shift_slope(&mut self, _t: f64, y: &[f64], f: &mut [f64]) -> Result<bool, LoopError> {
+        match (self.replaced.take(), &self.held) {
+            (Some(old), Some(new)) => {
+                self.closed_loop.shift_held(y, &old, new, f)?;
+                Ok(true)
+            }
+            _ => Ok(false),
+        }
     }
 }
 

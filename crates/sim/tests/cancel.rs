@@ -37,7 +37,7 @@ fn a_run_cancelled_from_its_sink_stops_at_the_next_step_with_the_same_samples_be
         // The step that produced the sample at 1.0 may still hand out its later samples; no
         // step is taken after it.
         let max_step = match solver {
-            Solver::Bdf { max_step, .. } | Solver::Dopri5 { max_step, .. } => max_step,
+            Solver::Bdf { max_step, .. } | Solver::Explicit { max_step, .. } => max_step,
             Solver::Rk4 { step } => step,
         };
         assert!((1.0..=1.0 + max_step).contains(&t), "{solver:?}: t = {t}");

@@ -311,3 +311,48 @@ fn the_rk4_step_does_not_depend_on_the_sample_period() {
     assert_eq!(at(&coarse, 0.03), at(&fine, 0.03));
     assert_eq!(at(&coarse, 0.1), at(&fine, 0.1));
 }
+
+#[test]
+fn a_held_command_shifted_equals_the_loop_evaluated_with_the_new_one() {
+    // The plant is affine in its inputs: the warm restart at a tick shifts the old slope by
+    // M_c*⁻¹ (Gᵀ B Δu, Δτ) instead of evaluating the loop again.
+    use mobman_controllers::Command;
+    use nalgebra::{SVector, Vector3};
+    let mut sim = paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
+    sim.sensing = Some(mobman_sim::Sensing {
+        rate: 1000.0,
+        noise: mobman_sim::Noise::default(),
+        seed: 1,
+    });
+    let closed_loop = sim.closed_loop();
+    let mut z = sim.initial_state();
+    for (i, v) in z.iter_mut().enumerate() {
+        *v += 0.1 * (i as f64).sin();
+    }
+    let command = |u: [f64; 3], tau: [f64; 5]| Command::<5, 8> {
+        u: Vector3::from(u),
+        tau: SVector::from(tau),
+        w_r: SVector::zeros(),
+        saturated: false,
+    };
+    let old = command([3.0, -2.0, 0.0], [1.0, 20.0, -5.0, 2.0, 0.5]);
+    let new = command([-7.0, 11.0, 0.0], [-3.0, 35.0, 4.0, -1.0, 0.2]);
+    let mut shifted = vec![0.0; z.len()];
+    closed_loop
+        .evaluate(0.0, &z, 0, Some(&old), &mut shifted)
+        .unwrap();
+    closed_loop
+        .shift_held(&z, &old, &new, &mut shifted)
+        .unwrap();
+    let mut fresh = vec![0.0; z.len()];
+    closed_loop
+        .evaluate(0.0, &z, 0, Some(&new), &mut fresh)
+        .unwrap();
+    for (a, b) in shifted.iter().zip(&fresh) {
+        assert!(
+            (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+            "{shifted:?} vs {fresh:?}"
+        );
+    }
+    assert_ne!(shifted, vec![0.0; z.len()]);
+}
