@@ -1,9 +1,9 @@
 //! The reduced model in auxiliary velocities (docs/model.md, Full and reduced model).
 
 use nalgebra::{DMatrix, SMatrix, SVector, Vector2};
-use rex_model::Matrix3;
+use rex_model::{HeadingTerms, Matrix3, Matrix5, Matrix5x3};
 
-use crate::Robot;
+use crate::{ArmTerms, Robot};
 
 /// The reduced model at one state `(q, w)`:
 /// `M_c* ẇ + C_c* w + D_c* + F_c* = (Gᵀ B u_m, u_r)`, with everything the controller needs.
@@ -33,12 +33,10 @@ pub struct Reduced<const W: usize> {
 /// vector (no `C_c*` matrix), and the rates.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReducedPlant<const W: usize> {
-    /// `M_c*`, as [`Reduced::m_c`].
-    pub m_c: SMatrix<f64, W, W>,
+    /// `M_c*` and `Gᵀ B`.
+    pub inertia: ReducedInertia<W>,
     /// `n = C_c* w + D_c* + F_c*`.
     pub bias: SVector<f64, W>,
-    /// `Gᵀ B`, as [`Reduced::real_input`].
-    pub real_input: SMatrix<f64, W, 2>,
     /// The body velocity, as [`Reduced::dq`].
     pub dq: SVector<f64, W>,
     /// The wheel rates, as [`Reduced::dphi`].
@@ -66,33 +64,43 @@ pub struct ReducedRate {
     pub c_k: DMatrix<f64>,
 }
 
-/// `M_c* = Tᵀ M T` by blocks, from `M` over the body coordinates with the platform's pose
-/// block added (`m`), the kinematics `G` and the platform's mass matrix (its wheel block).
-fn reduce_inertia<const N: usize, const W: usize>(
-    m: &SMatrix<f64, W, W>,
-    g: &rex_model::Matrix5x3,
-    m_p: &rex_model::Matrix5,
-) -> SMatrix<f64, W, W> {
-    let (g_p, g_w) = (g.fixed_rows::<3>(0), g.fixed_rows::<2>(3));
-    let m_w = m_p.fixed_view::<2, 2>(3, 3);
-    let g_p_t = g_p.transpose();
-    let mut m_c = *m;
-    let g_t_m_pj = g_p_t * m.fixed_view::<3, N>(0, 3);
-    m_c.fixed_view_mut::<3, 3>(0, 0)
-        .copy_from(&(g_p_t * (m.fixed_view::<3, 3>(0, 0) * g_p) + g_w.transpose() * (m_w * g_w)));
-    m_c.fixed_view_mut::<3, N>(0, 3).copy_from(&g_t_m_pj);
-    m_c.fixed_view_mut::<N, 3>(3, 0)
-        .copy_from(&g_t_m_pj.transpose());
-    m_c
+/// What `Robot::body_terms` gives.
+struct Body<const W: usize> {
+    terms: HeadingTerms,
+    dq: SVector<f64, W>,
+    dphi: Vector2<f64>,
+    arm: ArmTerms<W>,
+    m_p: Matrix5,
 }
 
-/// `Gᵀ B` with `B = [e4 e5]`: the wheel rows of `G`, transposed, over the reduced velocities.
-fn real_input<const W: usize>(g: &rex_model::Matrix5x3) -> SMatrix<f64, W, 2> {
-    let mut real_input = SMatrix::<f64, W, 2>::zeros();
-    real_input
-        .fixed_rows_mut::<3>(0)
-        .copy_from(&g.fixed_rows::<2>(3).transpose());
-    real_input
+/// Adds the platform's pose inertia (its x, y, θ block) to `M` over the body coordinates.
+fn add_pose_inertia<const W: usize>(m: &mut SMatrix<f64, W, W>, m_p: &Matrix5) {
+    let mut m_pose = m.fixed_view_mut::<3, 3>(0, 0);
+    m_pose += m_p.fixed_view::<3, 3>(0, 0);
+}
+
+impl<const W: usize> ReducedInertia<W> {
+    /// `M_c* = Tᵀ M T` by blocks, from `M` over the body coordinates with the platform's pose
+    /// block added (`m`), the kinematics `G` and the platform's mass matrix (its wheel block);
+    /// and `Gᵀ B` with `B = [e4 e5]`, the wheel rows of `G` transposed.
+    fn new<const N: usize>(m: &SMatrix<f64, W, W>, g: &Matrix5x3, m_p: &Matrix5) -> Self {
+        let (g_p, g_w) = (g.fixed_rows::<3>(0), g.fixed_rows::<2>(3));
+        let m_w = m_p.fixed_view::<2, 2>(3, 3);
+        let g_p_t = g_p.transpose();
+        let mut m_c = *m;
+        let g_t_m_pj = g_p_t * m.fixed_view::<3, N>(0, 3);
+        m_c.fixed_view_mut::<3, 3>(0, 0).copy_from(
+            &(g_p_t * (m.fixed_view::<3, 3>(0, 0) * g_p) + g_w.transpose() * (m_w * g_w)),
+        );
+        m_c.fixed_view_mut::<3, N>(0, 3).copy_from(&g_t_m_pj);
+        m_c.fixed_view_mut::<N, 3>(3, 0)
+            .copy_from(&g_t_m_pj.transpose());
+        let mut real_input = SMatrix::<f64, W, 2>::zeros();
+        real_input
+            .fixed_rows_mut::<3>(0)
+            .copy_from(&g_w.transpose());
+        Self { m_c, real_input }
+    }
 }
 
 impl<const N: usize, const W: usize> Robot<N, W> {
@@ -105,29 +113,23 @@ impl<const N: usize, const W: usize> Robot<N, W> {
     /// `G_wᵀ M_w G_w` and `G_wᵀ M_w Ġ_w` in the η block. [`Self::reduced_rate`] forms the
     /// dense products instead, and the property tests compare the two.
     pub fn reduced(&self, q: &SVector<f64, W>, w: &SVector<f64, W>) -> Reduced<W> {
-        let platform = self.platform();
-        let terms = platform.heading_terms(q[2]);
+        let Body {
+            terms,
+            dq,
+            dphi,
+            arm,
+            m_p,
+        } = self.body_terms(q, w);
         let g_p = terms.g.fixed_rows::<3>(0);
         let g_w = terms.g.fixed_rows::<2>(3);
-        let eta = w.fixed_rows::<3>(0);
-        let mut dq = *w;
-        dq.fixed_rows_mut::<3>(0).copy_from(&(g_p * eta));
-        let dphi = g_w * eta;
         let g_dot = terms.dg_dtheta * dq[2];
         let (g_dot_p, g_dot_w) = (g_dot.fixed_rows::<3>(0), g_dot.fixed_rows::<2>(3));
-
-        let mut arm = self
-            .arm()
-            .dynamics(self.terrain().gravity(), terms.heading, q, &dq);
-        let m_p = platform.mass_matrix();
-        let mut m_pose = arm.m.fixed_view_mut::<3, 3>(0, 0);
-        m_pose += m_p.fixed_view::<3, 3>(0, 0);
         let m = &arm.m;
         let c = &arm.c;
         let m_w = m_p.fixed_view::<2, 2>(3, 3);
         let g_p_t = g_p.transpose();
         let g_w_t = g_w.transpose();
-        let m_c = reduce_inertia::<N, W>(m, &terms.g, &m_p);
+        let inertia = ReducedInertia::new::<N>(m, &terms.g, &m_p);
 
         // C_c* = Tᵀ (C T + M Ṫ), with Ṫ = blockdiag(Ġ, 0).
         let mut c_c = *c;
@@ -147,12 +149,12 @@ impl<const N: usize, const W: usize> Robot<N, W> {
         f_c.fixed_rows_mut::<3>(0)
             .copy_from(&(g_p_t * self.resistance(q, terms.heading, &dq)));
         Reduced {
-            m_c,
+            m_c: inertia.m_c,
             c_c,
             d_c,
             f_c,
             b_e_star: terms.g.transpose() * terms.b_e,
-            real_input: real_input(&terms.g),
+            real_input: inertia.real_input,
             dq,
             dphi,
         }
@@ -163,23 +165,16 @@ impl<const N: usize, const W: usize> Robot<N, W> {
     /// which skips forming `C_c*` and `B_e*`. The property tests compare it with
     /// [`Self::reduced`].
     pub fn reduced_plant(&self, q: &SVector<f64, W>, w: &SVector<f64, W>) -> ReducedPlant<W> {
-        let platform = self.platform();
-        let terms = platform.heading_terms(q[2]);
-        let g_p = terms.g.fixed_rows::<3>(0);
-        let g_w = terms.g.fixed_rows::<2>(3);
-        let eta = w.fixed_rows::<3>(0);
-        let mut dq = *w;
-        dq.fixed_rows_mut::<3>(0).copy_from(&(g_p * eta));
-        let dphi = g_w * eta;
+        let Body {
+            terms,
+            dq,
+            dphi,
+            arm,
+            m_p,
+        } = self.body_terms(q, w);
+        let (g_p, g_w) = (terms.g.fixed_rows::<3>(0), terms.g.fixed_rows::<2>(3));
         // Ġ η = ∂G/∂θ η θ̇.
-        let g_dot_eta = terms.dg_dtheta * eta * dq[2];
-
-        let mut arm = self
-            .arm()
-            .dynamics(self.terrain().gravity(), terms.heading, q, &dq);
-        let m_p = platform.mass_matrix();
-        let mut m_pose = arm.m.fixed_view_mut::<3, 3>(0, 0);
-        m_pose += m_p.fixed_view::<3, 3>(0, 0);
+        let g_dot_eta = terms.dg_dtheta * w.fixed_rows::<3>(0) * dq[2];
         // C T w + M Ṫ w + D over the body coordinates, then Tᵀ by blocks; the wheels add
         // G_wᵀ M_w Ġ_w η.
         let mut body = arm.c * dq + arm.d;
@@ -191,9 +186,8 @@ impl<const N: usize, const W: usize> Robot<N, W> {
                 + g_w.transpose() * (m_p.fixed_view::<2, 2>(3, 3) * g_dot_eta.fixed_rows::<2>(3))),
         );
         ReducedPlant {
-            m_c: reduce_inertia::<N, W>(&arm.m, &terms.g, &m_p),
+            inertia: ReducedInertia::new::<N>(&arm.m, &terms.g, &m_p),
             bias,
-            real_input: real_input(&terms.g),
             dq,
             dphi,
         }
@@ -206,11 +200,32 @@ impl<const N: usize, const W: usize> Robot<N, W> {
         let terms = platform.heading_terms(q[2]);
         let mut m = self.arm().mass_matrix(terms.heading, q);
         let m_p = platform.mass_matrix();
-        let mut m_pose = m.fixed_view_mut::<3, 3>(0, 0);
-        m_pose += m_p.fixed_view::<3, 3>(0, 0);
-        ReducedInertia {
-            m_c: reduce_inertia::<N, W>(&m, &terms.g, &m_p),
-            real_input: real_input(&terms.g),
+        add_pose_inertia(&mut m, &m_p);
+        ReducedInertia::new::<N>(&m, &terms.g, &m_p)
+    }
+
+    /// What [`Self::reduced`] and [`Self::reduced_plant`] start from at `(q, w)`: the heading's
+    /// terms, the body and wheel rates `T w`, and the arm's terms at the body rate with the
+    /// platform's pose inertia added to `M`.
+    fn body_terms(&self, q: &SVector<f64, W>, w: &SVector<f64, W>) -> Body<W> {
+        let platform = self.platform();
+        let terms = platform.heading_terms(q[2]);
+        let eta = w.fixed_rows::<3>(0);
+        let mut dq = *w;
+        dq.fixed_rows_mut::<3>(0)
+            .copy_from(&(terms.g.fixed_rows::<3>(0) * eta));
+        let dphi = terms.g.fixed_rows::<2>(3) * eta;
+        let mut arm = self
+            .arm()
+            .dynamics(self.terrain().gravity(), terms.heading, q, &dq);
+        let m_p = platform.mass_matrix();
+        add_pose_inertia(&mut arm.m, &m_p);
+        Body {
+            terms,
+            dq,
+            dphi,
+            arm,
+            m_p,
         }
     }
 

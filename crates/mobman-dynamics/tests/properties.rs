@@ -190,8 +190,8 @@ proptest! {
         };
         prop_assert!(close(p.bias.as_slice(), bias.as_slice()), "{} vs {bias}", p.bias);
         let r = robot.reduced(&q, &w);
-        prop_assert!(close(p.m_c.as_slice(), r.m_c.as_slice()));
-        prop_assert_eq!(p.real_input, r.real_input);
+        prop_assert!(close(p.inertia.m_c.as_slice(), r.m_c.as_slice()));
+        prop_assert_eq!(p.inertia.real_input, r.real_input);
         prop_assert_eq!((p.dq, p.dphi), (r.dq, r.dphi));
         let inertia = robot.reduced_inertia(&q);
         prop_assert!(close(inertia.m_c.as_slice(), r.m_c.as_slice()));

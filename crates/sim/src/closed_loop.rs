@@ -182,7 +182,13 @@ impl<'a, const N: usize, const W: usize> ClosedLoop<'a, N, W> {
             // The plant alone: its bias as a vector, without the controller's terms.
             Some(command) => {
                 let plant = self.plant.reduced_plant(&q, &w);
-                rates(&plant.m_c, &plant.real_input, &plant.bias, command, dw)?;
+                rates(
+                    &plant.inertia.m_c,
+                    &plant.inertia.real_input,
+                    &plant.bias,
+                    command,
+                    dw,
+                )?;
                 body_rates(&plant.dq, &plant.dphi, dq);
             }
             None => {
