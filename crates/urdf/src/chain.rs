@@ -7,7 +7,7 @@ use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use urdf_rs::JointType;
 
 use crate::tree::{Tree, finite, type_name};
-use crate::{Error, Inertia};
+use crate::{Error, Inertia, LinkVisual};
 
 /// The most movable joints on a chain (the workspace's arms have 1 to 7).
 pub const MAX_JOINTS: usize = 7;
@@ -82,6 +82,8 @@ pub struct Chain {
     pub tip: Isometry3<f64>,
     /// The mass of every link of the URDF \[kg\].
     pub total_mass: f64,
+    /// Every link's `<visual>` elements, on the body each rides on.
+    pub visuals: Vec<LinkVisual>,
 }
 
 /// A pose from URDF `xyz` and `rpy` (roll about x, then pitch about y, then yaw about z, all
@@ -328,7 +330,9 @@ impl Tree<'_> {
                 }
             })
             .collect();
+        let visuals = self.visuals(&owner, &frame)?;
         Ok(Chain {
+            visuals,
             file: self.file.to_path_buf(),
             base_link: self.name(base).to_string(),
             tip_link: self.name(tip).to_string(),

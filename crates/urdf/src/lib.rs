@@ -6,7 +6,8 @@
 //! zero, ride on the chain link they hang from; base_link and whatever is fixed to it or above
 //! it ride on the platform. Every rejected input (unexpanded xacro, a floating joint on the
 //! chain, a mimic joint on it, a cycle, an unknown link) is an [`Error`] naming the file, the
-//! element and what is allowed.
+//! element and what is allowed. The links' `<visual>` elements come along, placed on the
+//! bodies they ride on ([`LinkVisual`]), for viewers; [`resolve_mesh`] finds a mesh's file.
 //!
 //! [`UrdfArm`] is the numeric model of a chain of `N` joints on the moving base, in the body
 //! coordinates `(x, y, θ, q1..qN)` (`W = N + 3`): the mass matrix by composite rigid bodies, the
@@ -47,9 +48,11 @@ mod error;
 mod model;
 mod spatial;
 mod tree;
+mod visual;
 mod xacro;
 
 pub use chain::{Chain, ChainJoint, ChainSpec, JointKind, MAX_JOINTS, pose};
 pub use error::Error;
 pub use model::UrdfArm;
 pub use spatial::Inertia;
+pub use visual::{Geometry, LinkVisual, resolve_mesh};
