@@ -29,6 +29,10 @@ pub struct Arm {
     pub tip_link: Option<String>,
     /// base_link's orientation in the platform frame, URDF roll-pitch-yaw \[rad\] (URDF).
     pub mount_rpy: [f64; 3],
+    /// Folders holding ROS packages, where the URDF's `package://NAME/...` meshes are looked
+    /// for (as `FOLDER/NAME/...`), before those of `ROS_PACKAGE_PATH` (URDF; for drawing
+    /// only). Relative paths are relative to the scenario file, like `urdf`.
+    pub package_dirs: Vec<String>,
 }
 
 impl Default for Arm {
@@ -43,6 +47,7 @@ impl Default for Arm {
             base_link: None,
             tip_link: None,
             mount_rpy: [0.0; 3],
+            package_dirs: Vec::new(),
         }
     }
 }
@@ -87,6 +92,8 @@ struct ArmKeys {
         skip_serializing_if = "Option::is_none"
     )]
     mount_rpy: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    package_dirs: Option<Vec<String>>,
 }
 
 impl Serialize for Arm {
@@ -99,6 +106,8 @@ impl Serialize for Arm {
                 base_link: self.base_link.clone(),
                 tip_link: self.tip_link.clone(),
                 mount_rpy: Some(self.mount_rpy),
+                // Not written when empty: a scenario without the key writes what it did before.
+                package_dirs: (!self.package_dirs.is_empty()).then(|| self.package_dirs.clone()),
                 ..ArmKeys::default()
             }
         } else {
@@ -127,7 +136,7 @@ impl<'de> Deserialize<'de> for Arm {
             ];
             if let Some(key) = five_r.into_iter().flatten().next() {
                 return Err(D::Error::custom(format!(
-                    "`{key}` is a key of the 5R arm and not allowed with `urdf`; with `urdf` the keys are `urdf`, `base_link`, `tip_link`, `mount`, `mount_rpy`"
+                    "`{key}` is a key of the 5R arm and not allowed with `urdf`; with `urdf` the keys are `urdf`, `base_link`, `tip_link`, `mount`, `mount_rpy`, `package_dirs`"
                 )));
             }
         } else {
@@ -135,6 +144,7 @@ impl<'de> Deserialize<'de> for Arm {
                 given("base_link", k.base_link.is_some()),
                 given("tip_link", k.tip_link.is_some()),
                 given("mount_rpy", k.mount_rpy.is_some()),
+                given("package_dirs", k.package_dirs.is_some()),
             ];
             if let Some(key) = chain.into_iter().flatten().next() {
                 return Err(D::Error::custom(format!(
@@ -151,6 +161,7 @@ impl<'de> Deserialize<'de> for Arm {
             base_link: k.base_link,
             tip_link: k.tip_link,
             mount_rpy: k.mount_rpy.unwrap_or(d.mount_rpy),
+            package_dirs: k.package_dirs.unwrap_or_default(),
         })
     }
 }

@@ -45,6 +45,16 @@ fn plain_name(name: &str) -> Result<(), Error> {
 /// Checks every value these tables hold, naming the first bad key.
 pub(crate) fn values(s: &Scenario) -> Result<(), Error> {
     plain_name(&s.name)?;
+    for (i, folder) in s.arm.package_dirs.iter().enumerate() {
+        if !std::path::Path::new(folder).is_dir() {
+            return Err(Error::invalid(
+                format!("arm.package_dirs.{i}"),
+                format!("\"{folder}\" (no such folder)"),
+                "folders holding ROS packages (`package://NAME/...` is looked up as \
+                 FOLDER/NAME/...), relative to the scenario file",
+            ));
+        }
+    }
     let a = &s.arm_trajectory;
     // A key not written is checked when the simulation is built, against the arm.
     fn written(values: &Option<Vec<f64>>) -> &[f64] {

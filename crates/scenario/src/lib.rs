@@ -150,6 +150,9 @@ impl Scenario {
         if let Some(urdf) = &mut self.arm.urdf {
             *urdf = resolve_path(urdf, dir);
         }
+        for folder in &mut self.arm.package_dirs {
+            *folder = resolve_path(folder, dir);
+        }
         if let Some(arm) = self.controller_model.as_mut().and_then(|o| o.arm.as_mut()) {
             resolve_in(arm, dir);
         }
@@ -262,10 +265,17 @@ fn resolve_path(path: &str, dir: &Path) -> String {
     clean.to_string_lossy().into_owned()
 }
 
-/// An `[arm]` table's `urdf` resolved against `dir`.
+/// An `[arm]` table's `urdf` and `package_dirs` resolved against `dir`.
 fn resolve_in(arm: &mut toml::Table, dir: &Path) {
     if let Some(toml::Value::String(urdf)) = arm.get_mut("urdf") {
         *urdf = resolve_path(urdf, dir);
+    }
+    if let Some(toml::Value::Array(folders)) = arm.get_mut("package_dirs") {
+        for folder in folders {
+            if let toml::Value::String(f) = folder {
+                *f = resolve_path(f, dir);
+            }
+        }
     }
 }
 

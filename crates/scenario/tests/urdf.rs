@@ -315,3 +315,47 @@ fn a_divergence_message_shows_all_of_q_for_the_arm_s_size() {
     assert_eq!(q.split(", ").count(), 11, "{message}");
     assert!(message.contains("solver.step"), "{message}");
 }
+
+/// `[arm] package_dirs`: folders relative to the scenario file, made absolute, written back
+/// only when given; a folder that is not there, or the key without `urdf`, is an error naming
+/// the key.
+#[test]
+fn package_dirs_are_resolved_against_the_scenario_file_and_checked() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("share")).unwrap();
+    let text = ur5_text(|t| t.replace("[arm]\n", "[arm]\npackage_dirs = [\"share\"]\n"));
+    let file = dir.path().join("s.toml");
+    std::fs::write(&file, &text).unwrap();
+    let s = Scenario::load(&file).unwrap();
+    assert_eq!(
+        s.arm.package_dirs,
+        [dir.path().join("share").to_string_lossy().into_owned()]
+    );
+    s.validate().unwrap();
+    assert_eq!(Scenario::parse(&s.to_toml()).unwrap(), s);
+    assert!(
+        !scenario("ur5-circle.toml")
+            .to_toml()
+            .contains("package_dirs")
+    );
+    let missing =
+        ur5_text(|t| t.replace("[arm]\n", "[arm]\npackage_dirs = [\"/nowhere/at/all\"]\n"));
+    assert_error(
+        &missing,
+        &[
+            "arm.package_dirs.0",
+            "/nowhere/at/all",
+            "no such folder",
+            "ROS packages",
+        ],
+    );
+    let not_strings = ur5_text(|t| t.replace("[arm]\n", "[arm]\npackage_dirs = [1]\n"));
+    assert_error(&not_strings, &["package_dirs"]);
+    let five_r = Scenario::default()
+        .to_toml()
+        .replace("[arm]\n", "[arm]\npackage_dirs = [\".\"]\n");
+    assert_error(
+        &five_r,
+        &["`package_dirs` is a key of an arm from a URDF file and needs `urdf`"],
+    );
+}
