@@ -81,6 +81,7 @@ fn five_r(arm: &mobman_scenario::Arm) -> Chain {
         ],
         tip: at(bx, 0.0, 0.0),
         total_mass: m1 + m2 + m3 + m4,
+        visuals: Vec::new(),
     }
 }
 

@@ -1,6 +1,8 @@
 //! `animation.gif`: the run seen from above, for READMEs and slides: the desired path, the
 //! travelled path up to the frame's time, the platform's outline with its wheels, and the arm's
-//! projection on the ground (its link frames' origins and the tool point, from the arm trait).
+//! projection on the ground (its link frames' origins and the tool point, from the arm trait);
+//! a URDF arm's visuals are drawn as their outlines from above (the convex hull of a shape's or
+//! a mesh's projected points), higher ones over lower ones, instead of their links' sticks.
 
 use std::path::Path;
 
@@ -9,6 +11,7 @@ use mobman_dynamics::Robot;
 use nalgebra::{SVector, Vector3};
 use plotters::prelude::*;
 
+use super::visuals::{self, Visuals};
 use crate::atomic::write_atomic_via_path;
 use crate::figures::Rows;
 use crate::plot::{FONT, register_embedded_font};
@@ -49,11 +52,75 @@ fn rectangle(pose: (f64, f64, f64), c: (f64, f64), h: (f64, f64)) -> Vec<(f64, f
         .collect()
 }
 
-/// Writes `dir/animation.gif` of the run of `robot` whose samples are `rows`.
+/// The convex hull of `points`, counter-clockwise (Andrew's monotone chain).
+fn hull(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    points.dedup();
+    if points.len() < 3 {
+        return points;
+    }
+    let turn = |o: (f64, f64), a: (f64, f64), b: (f64, f64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(2 * points.len());
+    for pass in [
+        &points[..],
+        &points.iter().rev().copied().collect::<Vec<_>>()[..],
+    ] {
+        let floor = out.len();
+        for &p in pass {
+            while out.len() >= floor + 2 && turn(out[out.len() - 2], out[out.len() - 1], p) <= 0.0 {
+                out.pop();
+            }
+            out.push(p);
+        }
+        out.pop();
+    }
+    out
+}
+
+/// Each visual's outline from above in the world at pose `pose` with the arm's link `frames`,
+/// with its colour and height (the mean z of its points), lowest first.
+fn outlines(
+    visuals: &Visuals,
+    pose: (f64, f64, f64),
+    frames: &[nalgebra::Isometry3<f64>],
+) -> Vec<(Vec<(f64, f64)>, RGBColor)> {
+    let mut out: Vec<(f64, Vec<(f64, f64)>, RGBColor)> = visuals
+        .parts
+        .iter()
+        .map(|part| {
+            let (points, radius) = visuals::outline(visuals, part);
+            let placed: Vec<_> = points.iter().map(|p| frames[part.link] * p).collect();
+            let height = placed.iter().map(|p| p.z).sum::<f64>() / placed.len().max(1) as f64;
+            let mut ground = Vec::new();
+            for p in &placed {
+                if radius > 0.0 {
+                    ground.extend((0..24).map(|k| {
+                        let a = std::f64::consts::TAU * f64::from(k) / 24.0;
+                        (p.x + radius * a.cos(), p.y + radius * a.sin())
+                    }));
+                } else {
+                    ground.push((p.x, p.y));
+                }
+            }
+            let ground = ground.into_iter().map(|p| world(pose, p)).collect();
+            let [r, g, b, _] = visuals::color(visuals, part).unwrap_or([0.53, 0.56, 0.59, 1.0]);
+            let byte = |v: f64| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+            (height, hull(ground), RGBColor(byte(r), byte(g), byte(b)))
+        })
+        .collect();
+    out.sort_by(|a, b| a.0.total_cmp(&b.0));
+    out.into_iter().map(|(_, h, c)| (h, c)).collect()
+}
+
+/// Writes `dir/animation.gif` of the run of `robot` whose samples are `rows`, a URDF arm with
+/// its `visuals` if it has them.
 pub fn write<const N: usize, const W: usize>(
     dir: &Path,
     name: &str,
     robot: &Robot<N, W>,
+    visuals: Option<&Visuals>,
     rows: &Rows,
 ) -> anyhow::Result<()> {
     register_embedded_font()?;
@@ -149,16 +216,37 @@ pub fn write<const N: usize, const W: usize>(
             // The arm's projection: its frames' origins and the tool point.
             let joints = SVector::<f64, N>::from_fn(|k, _| q[k][i]);
             let arm = robot.arm();
-            let mut points: Vec<Vector3<f64>> = arm
-                .link_frames(&joints)
-                .iter()
-                .map(|f| f.translation.vector)
-                .collect();
+            let frames = arm.link_frames(&joints);
+            let mut points: Vec<Vector3<f64>> =
+                frames.iter().map(|f| f.translation.vector).collect();
             points.push(arm.tool_point(&joints));
             let projected: Vec<(f64, f64)> =
                 points.iter().map(|v| world(pose, (v.x, v.y))).collect();
             let red = RGBColor(201, 42, 42).stroke_width(3);
-            chart.draw_series(std::iter::once(PathElement::new(projected.clone(), red)))?;
+            match visuals {
+                None => {
+                    chart.draw_series(std::iter::once(PathElement::new(projected.clone(), red)))?;
+                }
+                Some(v) => {
+                    // Sticks for the links without visuals, under the visuals' outlines.
+                    for k in (0..frames.len()).filter(|&k| v.parts.iter().all(|p| p.link != k)) {
+                        let stick = projected[k..k + 2].to_vec();
+                        chart.draw_series(std::iter::once(PathElement::new(stick, red)))?;
+                    }
+                    for (outline, colour) in outlines(v, pose, &frames) {
+                        chart.draw_series(std::iter::once(Polygon::new(
+                            outline.clone(),
+                            colour.mix(0.75).filled(),
+                        )))?;
+                        let mut closed = outline;
+                        closed.extend(closed.first().copied());
+                        chart.draw_series(std::iter::once(PathElement::new(
+                            closed,
+                            BLACK.mix(0.6),
+                        )))?;
+                    }
+                }
+            }
             if let Some(&tool) = projected.last() {
                 chart.draw_series(std::iter::once(Circle::new(
                     tool,
@@ -191,6 +279,15 @@ mod tests {
         assert_eq!(f.len(), FRAMES);
         assert_eq!((f[0], f[FRAMES - 1]), (0, 6000));
         assert!(f.windows(2).all(|w| w[0] < w[1]));
+    }
+
+    #[test]
+    fn the_hull_keeps_the_corners_only() {
+        let square = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)];
+        let mut points = square.to_vec();
+        points.extend([(0.5, 0.5), (0.5, 0.0), (0.2, 0.7), (1.0, 1.0)]);
+        assert_eq!(hull(points), square);
+        assert_eq!(hull(vec![(1.0, 2.0), (1.0, 2.0)]), [(1.0, 2.0)]);
     }
 
     #[test]

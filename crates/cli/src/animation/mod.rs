@@ -6,10 +6,12 @@
 //! The scene holds, per sample, the platform pose, the wheel angles, the arm's link frames and
 //! the tool point in the platform frame, all computed in Rust from the arm trait; the viewer
 //! places them and draws cylinders between consecutive frames plus each link's primitive
-//! visuals ([`Visual`]), for any number of joints.
+//! visuals ([`Visual`]), for any number of joints. A URDF arm's `<visual>` elements, meshes
+//! included, are drawn instead of the cylinders of their links ([`visuals`]).
 
 mod gif;
 mod scene;
+pub mod visuals;
 
 use std::path::Path;
 
@@ -34,8 +36,8 @@ const VIEWER: &str = include_str!("../../assets/viewer/dist/viewer.js");
 
 /// How the scenario's arm is drawn: the 5R's gripper box on its last frame, centred half its
 /// length along the last link (its far end is the tool point), and cylinders a little thinner
-/// than the box. An arm from a URDF file is drawn by its cylinders alone (its meshes are not
-/// read).
+/// than the box. An arm from a URDF file has cylinders here; its `<visual>` elements come from
+/// [`visuals::load`].
 pub fn drawing(scenario: &Scenario) -> ArmDrawing {
     if scenario.arm.urdf.is_some() {
         return ArmDrawing {
@@ -49,6 +51,7 @@ pub fn drawing(scenario: &Scenario) -> ArmDrawing {
             link: 4,
             shape: Shape::Box { size: [bx, by, bz] },
             origin: Origin::new([bx / 2.0, 0.0, 0.0], UnitQuaternion::identity()),
+            color: None,
         }],
         radius: (0.25 * by.min(bz)).clamp(0.005, 0.05),
     }
@@ -134,16 +137,19 @@ impl WithRobot for Animation<'_> {
             diverged_at,
         } = self;
         let write = || {
+            // Warnings go to stderr even with --quiet: the page shows less than the URDF says.
+            let visuals = visuals::load(scenario, &mut |w| eprintln!("warning: {w}"))?;
             let scene = scene::scene(
                 &scenario.name,
                 &robot,
                 &drawing(scenario),
+                visuals.as_ref(),
                 rows,
                 diverged_at,
             )?;
             let page = html(&scenario.name, &scene);
             write_atomic(&dir.join(FILE), |out| Ok(out.write_all(page.as_bytes())?))?;
-            gif::write(dir, &scenario.name, &robot, rows)
+            gif::write(dir, &scenario.name, &robot, visuals.as_ref(), rows)
         };
         Ok(write())
     }

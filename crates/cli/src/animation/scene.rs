@@ -9,6 +9,7 @@ use rex_model::PlatformParams;
 use serde::Serialize;
 use serde_json::{Value, json};
 
+use super::visuals::Visuals;
 use crate::figures::Rows;
 
 /// A primitive shape fixed to one link's frame, as URDF `<visual>` elements give them.
@@ -21,11 +22,13 @@ pub struct Visual {
     pub shape: Shape,
     /// The shape's pose in the link's frame.
     pub origin: Origin,
+    /// Linear RGBA in 0..=1 (a URDF material's); `None`: the viewer's default, or a mesh's own
+    /// colours.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub color: Option<[f64; 4]>,
 }
 
-/// A primitive shape, centred on its origin.
-// The 5R draws only a box; cylinders and spheres are for URDF arms' visuals.
-#[allow(dead_code)]
+/// A shape, centred on its origin (a mesh: in its file's frame).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(tag = "shape", rename_all = "lowercase")]
 pub enum Shape {
@@ -41,10 +44,24 @@ pub enum Shape {
         /// Length \[m\].
         length: f64,
     },
+    /// A cylinder along z with hemispherical ends.
+    Capsule {
+        /// Radius \[m\].
+        radius: f64,
+        /// Length of the cylindrical part \[m\].
+        length: f64,
+    },
     /// A sphere.
     Sphere {
         /// Radius \[m\].
         radius: f64,
+    },
+    /// A mesh of the scene's `visuals.meshes`, scaled along its x, y, z.
+    Mesh {
+        /// Index in `visuals.meshes`.
+        mesh: usize,
+        /// Scale factors.
+        scale: [f64; 3],
     },
 }
 
@@ -65,6 +82,15 @@ impl Origin {
             xyz,
             quat: [q.i, q.j, q.k, q.w],
         }
+    }
+
+    /// The pose as an isometry.
+    pub fn isometry(&self) -> nalgebra::Isometry3<f64> {
+        let [x, y, z, w] = self.quat;
+        nalgebra::Isometry3::from_parts(
+            Vector3::from(self.xyz).into(),
+            UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(w, x, y, z)),
+        )
     }
 }
 
@@ -121,12 +147,14 @@ pub fn corners(t: &[f64], theta_d: &[f64]) -> Vec<f64> {
 }
 
 /// The scene of scenario `name` run by `robot`, whose samples are `rows` (the columns of
-/// `trajectory.csv`), with the arm drawn as `drawing` says; a run that diverged at
-/// `diverged_at` has that time marked (at its last sample if the time is later).
+/// `trajectory.csv`), with the arm drawn as `drawing` says and, for a URDF arm, its `visuals`
+/// (the scene's `visuals` key, absent without them); a run that diverged at `diverged_at` has
+/// that time marked (at its last sample if the time is later).
 pub fn scene<const N: usize, const W: usize>(
     name: &str,
     robot: &Robot<N, W>,
     drawing: &ArmDrawing,
+    visuals: Option<&Visuals>,
     rows: &Rows,
     diverged_at: Option<f64>,
 ) -> anyhow::Result<Value> {
@@ -141,7 +169,8 @@ pub fn scene<const N: usize, const W: usize>(
         .collect::<anyhow::Result<_>>()?;
     let arm = robot.arm();
     let links = arm.link_frames(&SVector::zeros()).len();
-    for v in &drawing.visuals {
+    let parts = visuals.map(|v| v.parts.as_slice()).unwrap_or_default();
+    for v in drawing.visuals.iter().chain(parts) {
         if v.link >= links {
             bail!(
                 "a visual is on link {} but the arm has {links} link frames",
@@ -192,7 +221,7 @@ pub fn scene<const N: usize, const W: usize>(
         .collect();
     let p: &PlatformParams = robot.platform().params();
     let [tool_x, tool_y, tool_z] = tool;
-    Ok(json!({
+    let mut scene = json!({
         "version": 1,
         "name": name,
         "t": t,
@@ -236,7 +265,11 @@ pub fn scene<const N: usize, const W: usize>(
             "u2": shown_all(&column(rows, "u2")?),
         },
         "marks": marks,
-    }))
+    });
+    if let Some(visuals) = visuals {
+        scene["visuals"] = serde_json::to_value(visuals)?;
+    }
+    Ok(scene)
 }
 
 #[cfg(test)]

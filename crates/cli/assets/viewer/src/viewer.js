@@ -179,6 +179,7 @@ const armMaterial = new THREE.MeshStandardMaterial({ color: 0xc92a2a, roughness:
 const jointMaterial = new THREE.MeshStandardMaterial({ color: 0x343a40 });
 const radius = data.arm.radius;
 const rods = [];
+const joints = [];
 for (let k = 0; k < links; k++) {
   // Unit-height cylinder along y, scaled to the segment's length each frame.
   const rod = new THREE.Mesh(new THREE.CylinderGeometry(radius, radius, 1, 16), armMaterial);
@@ -186,32 +187,93 @@ for (let k = 0; k < links; k++) {
   rods.push(rod);
   const joint = new THREE.Mesh(new THREE.SphereGeometry(1.4 * radius, 16, 12), jointMaterial);
   frames[k].add(joint);
+  joints.push(joint);
 }
 const visualMaterial = new THREE.MeshStandardMaterial({ color: 0x868e96, roughness: 0.6 });
-for (const v of data.arm.visuals) {
-  let geometry;
+// A primitive shape's geometry (URDF's conventions: cylinders and capsules along z), or null.
+function primitive(v) {
+  let geometry = null;
   if (v.shape === 'box') {
     geometry = new THREE.BoxGeometry(v.size[0], v.size[1], v.size[2]);
   } else if (v.shape === 'cylinder') {
     // URDF cylinders run along z; three's along y.
     geometry = new THREE.CylinderGeometry(v.radius, v.radius, v.length, 24);
     geometry.rotateX(Math.PI / 2);
+  } else if (v.shape === 'capsule') {
+    geometry = new THREE.CapsuleGeometry(v.radius, v.length, 8, 24);
+    geometry.rotateX(Math.PI / 2);
   } else if (v.shape === 'sphere') {
     geometry = new THREE.SphereGeometry(v.radius, 24, 16);
   } else {
     console.warn('unknown visual shape ' + v.shape);
-    continue;
   }
+  return geometry;
+}
+for (const v of data.arm.visuals) {
+  const geometry = primitive(v);
+  if (!geometry) continue;
   const mesh = new THREE.Mesh(geometry, visualMaterial);
   mesh.position.fromArray(v.origin.xyz);
   mesh.quaternion.fromArray(v.origin.quat);
   frames[v.link].add(mesh);
+}
+// A URDF arm's visuals (data.visuals, absent for the 5R): shapes and embedded meshes drawn
+// instead of the rods and joints of their links.
+const drawnLinks = new Set();
+if (data.visuals) {
+  const bytes = (b64) => {
+    const text = atob(b64);
+    const out = new Uint8Array(text.length);
+    for (let k = 0; k < text.length; k++) out[k] = text.charCodeAt(k);
+    return out.buffer;
+  };
+  const geometries = data.visuals.meshes.map((m) => {
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(bytes(m.positions)), 3));
+    geometry.setAttribute('normal', new THREE.BufferAttribute(new Int8Array(bytes(m.normals)), 3, true));
+    const indices = m.wide ? new Uint32Array(bytes(m.indices)) : new Uint16Array(bytes(m.indices));
+    geometry.setIndex(new THREE.BufferAttribute(indices, 1));
+    m.groups.forEach(([start, count], k) => geometry.addGroup(3 * start, 3 * count, k));
+    geometry.computeBoundingSphere();
+    return geometry;
+  });
+  const material = (rgba) => {
+    if (!rgba) return visualMaterial;
+    const [r, g, b, a] = rgba;
+    return new THREE.MeshStandardMaterial({
+      color: new THREE.Color().setRGB(r, g, b, THREE.SRGBColorSpace),
+      roughness: 0.6,
+      transparent: a < 1,
+      opacity: a,
+      // Meshes from CAD files do not always wind their faces outwards.
+      side: THREE.DoubleSide,
+    });
+  };
+  for (const v of data.visuals.parts) {
+    let mesh;
+    if (v.shape === 'mesh') {
+      const groups = data.visuals.meshes[v.mesh].groups;
+      mesh = new THREE.Mesh(geometries[v.mesh], groups.map((g) => material(g[2] || v.color)));
+      mesh.scale.fromArray(v.scale);
+    } else {
+      const geometry = primitive(v);
+      if (!geometry) continue;
+      mesh = new THREE.Mesh(geometry, material(v.color));
+    }
+    mesh.position.fromArray(v.origin.xyz);
+    mesh.quaternion.fromArray(v.origin.quat);
+    frames[v.link].add(mesh);
+    drawnLinks.add(v.link);
+  }
+  for (const k of drawnLinks) joints[k].visible = false;
 }
 const tool = new THREE.Mesh(
   new THREE.SphereGeometry(1.6 * radius, 16, 12),
   new THREE.MeshStandardMaterial({ color: 0x2f9e44 }),
 );
 platform.add(tool);
+// With visuals the robot's own geometry shows its tool; the marker would hide it.
+tool.visible = !data.visuals;
 
 // ---- the state at a sample
 let index = 0;
@@ -239,7 +301,7 @@ function show(i) {
     to.copy(k + 1 < links ? frames[k + 1].position : tool.position);
     d.subVectors(to, from);
     const length = d.length();
-    rods[k].visible = length > 1e-9;
+    rods[k].visible = length > 1e-9 && !drawnLinks.has(k);
     if (rods[k].visible) {
       rods[k].position.addVectors(from, to).multiplyScalar(0.5);
       rods[k].quaternion.setFromUnitVectors(yAxis, d.divideScalar(length));
@@ -411,5 +473,13 @@ window.mobman = {
   /** The platform's pose [x, y, θ] in the world frame, from the scene graph. */
   platformPose() {
     return [platform.position.x, platform.position.y, platform.rotation.z];
+  },
+  /** Where the world point [x, y, z] is drawn: [x, y] in CSS pixels from the page's top left. */
+  project(point) {
+    const camera = cameraSelect.value === 'top' ? top : perspective;
+    camera.updateMatrixWorld();
+    const ndc = new THREE.Vector3().fromArray(point).project(camera);
+    const box = renderer.domElement.getBoundingClientRect();
+    return [box.left + ((ndc.x + 1) / 2) * box.width, box.top + ((1 - ndc.y) / 2) * box.height];
   },
 };
