@@ -7,11 +7,22 @@ use std::process::Command;
 use serde_json::Value;
 
 mod common;
-use common::{mobman, numbers, stderr};
+use common::{example_robot_data, mobman, numbers, stderr};
 
 /// `scenarios/<base>` with `duration` and `sample_period` replaced, written as `dir/<base>`
 /// (a URDF file named relative to `scenarios/` still found).
 fn scenario(dir: &Path, base: &str, duration: f64, sample_period: f64) -> PathBuf {
+    scenario_with(dir, base, duration, sample_period, "")
+}
+
+/// [`scenario`] with `arm_keys` added to its `[arm]`.
+fn scenario_with(
+    dir: &Path,
+    base: &str,
+    duration: f64,
+    sample_period: f64,
+    arm_keys: &str,
+) -> PathBuf {
     let scenarios = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
     let text = std::fs::read_to_string(scenarios.join(base))
         .unwrap()
@@ -20,6 +31,10 @@ fn scenario(dir: &Path, base: &str, duration: f64, sample_period: f64) -> PathBu
             "urdf = \"../",
             &format!("urdf = \"{}/../", scenarios.display()),
         );
+    // After the `[arm]` line (and its comment).
+    let arm = text.find("\n[arm]").unwrap() + 1;
+    let end = arm + text[arm..].find('\n').unwrap() + 1;
+    let text = format!("{}{arm_keys}{}", &text[..end], &text[end..]);
     let path = dir.join(base);
     let text = format!("{text}\n[output]\nsample_period = {sample_period:?}\n");
     std::fs::write(&path, text).unwrap();
@@ -246,7 +261,7 @@ fn browser_tools() -> Result<(PathBuf, PathBuf), String> {
 /// fails there; elsewhere it is skipped with a message.
 #[test]
 fn a_headless_browser_shows_the_run() {
-    let Some(report) = browser_check("paper-square.toml", 12.0) else {
+    let Some(report) = browser_check("paper-square.toml", 12.0, "") else {
         return;
     };
     assert_eq!(report["marks"], 1);
@@ -255,15 +270,32 @@ fn a_headless_browser_shows_the_run() {
 /// The same for an arm from a URDF file (the UR5 on the circle: six joints, no corner).
 #[test]
 fn a_headless_browser_shows_a_urdf_arm() {
-    let Some(report) = browser_check("ur5-circle.toml", 6.0) else {
+    let Some(report) = browser_check("ur5-circle.toml", 6.0, "") else {
         return;
     };
     assert_eq!(report["marks"], 0);
+    assert!(report["arm"].is_null());
 }
 
-/// Runs `scenarios/<base>` for `duration` and checks its page in the browser (check.mjs):
-/// no failure, ten samples checked; the report, or None when the browser test is skipped.
-fn browser_check(base: &str, duration: f64) -> Option<Value> {
+/// The UR5 drawn with its meshes (example-robot-data's COLLADA files, found through
+/// `package_dirs`): besides the checks above, the arm's pixels where the tool point projects.
+#[test]
+fn a_headless_browser_shows_a_ur5_with_its_meshes() {
+    let Some(data) = example_robot_data() else {
+        return;
+    };
+    let keys = format!("package_dirs = [{:?}]\n", data.display().to_string());
+    let Some(report) = browser_check("ur5-circle.toml", 6.0, &keys) else {
+        return;
+    };
+    let arm = &report["arm"];
+    assert_eq!(arm["drawn"], arm["of"], "{report}");
+}
+
+/// Runs `scenarios/<base>` (with `arm_keys` in its `[arm]`) for `duration` and checks its page
+/// in the browser (check.mjs): no failure, ten samples checked; the report, or None when the
+/// browser test is skipped.
+fn browser_check(base: &str, duration: f64, arm_keys: &str) -> Option<Value> {
     let (folder, chromium) = match browser_tools() {
         Ok(tools) => tools,
         Err(why) => {
@@ -276,10 +308,12 @@ fn browser_check(base: &str, duration: f64) -> Option<Value> {
         }
     };
     let dir = tempfile::tempdir().unwrap();
-    let res = run(dir.path(), &scenario(dir.path(), base, duration, 0.05));
+    let file = scenario_with(dir.path(), base, duration, 0.05, arm_keys);
+    let res = run(dir.path(), &file);
     let out = Command::new("node")
         .arg(folder.join("check.mjs"))
         .arg(&res)
+        .args(["--zoom", "8"])
         .env("CHROMIUM", chromium)
         .output()
         .unwrap();

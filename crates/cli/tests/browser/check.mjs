@@ -1,10 +1,12 @@
 // Opens a run's animation.html in headless Chromium and checks it against the run's
 // trajectory.csv:
-//   node check.mjs RUN_DIR [--screenshot FILE --at T]
+//   node check.mjs RUN_DIR [--screenshot FILE --at T --zoom STEPS]
 // Fails (exit 1) on any request that is not a file, any console error or page error, a blank
 // canvas, or an endEffector()/platformPose() that differs from the CSV's x_ee, y_ee, z_ee /
-// x, y, theta by more than 1e-9 at the sample times checked. Chromium: $CHROMIUM, else
-// /usr/bin/chromium.
+// x, y, theta by more than 1e-9 at the sample times checked; and, for an arm drawn with its
+// URDF visuals, unless the arm is drawn where the tool point projects (most pixels around it
+// neither the background nor the trails' colours). --zoom turns the mouse wheel STEPS times
+// towards the robot before the canvas is read. Chromium: $CHROMIUM, else /usr/bin/chromium.
 
 import { readFileSync } from 'node:fs';
 import { join, resolve } from 'node:path';
@@ -99,6 +101,13 @@ try {
   // Not blank: the drawn canvas has many colours, and not only the background.
   const at = option('--at');
   await page.evaluate(async (time) => window.mobman.seek(time), at === undefined ? t[Math.floor(t.length / 2)] - t[0] : Number(at));
+  const zoom = Number(option('--zoom') || 0);
+  if (zoom > 0) {
+    await page.mouse.move(500, 330);
+    for (let k = 0; k < zoom; k++) await page.mouse.wheel(0, -120);
+    // The follow camera's next frames take the zoom in.
+    await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
+  }
   const pixels = await page.evaluate(() => {
     const gl = document.querySelector('#view canvas');
     const c = document.createElement('canvas');
@@ -121,11 +130,41 @@ try {
     fail(`canvas looks blank: ${pixels.colours} colours, ${pixels.other} of ${pixels.total} pixels not background`);
   }
 
+  // With URDF visuals, the arm is drawn at its tool point: in the 9 × 9 pixels around where the
+  // tool point projects, most are neither the background nor a trail's colour (the tool
+  // marker is hidden then, the robot's own geometry shows the tool).
+  const arm = await page.evaluate(() => {
+    const data = JSON.parse(document.getElementById('mobman-data').textContent);
+    if (!data.visuals) return null;
+    const [x, y] = window.mobman.project(window.mobman.endEffector());
+    const gl = document.querySelector('#view canvas');
+    const box = gl.getBoundingClientRect();
+    const c = document.createElement('canvas');
+    c.width = gl.width;
+    c.height = gl.height;
+    const ctx = c.getContext('2d');
+    ctx.drawImage(gl, 0, 0);
+    const scale = gl.width / box.width;
+    const px = Math.round((x - box.left) * scale), py = Math.round((y - box.top) * scale);
+    const d = ctx.getImageData(px - 4, py - 4, 9, 9).data;
+    const background = [0xf4, 0xf5, 0xf7];
+    const trails = [[0x2c, 0x7b, 0xe5], [0xe8, 0x59, 0x0c], [0x2f, 0x9e, 0x44]];
+    const near = (k, rgb, by) => Math.abs(d[k] - rgb[0]) + Math.abs(d[k + 1] - rgb[1]) + Math.abs(d[k + 2] - rgb[2]) < by;
+    let drawn = 0;
+    for (let k = 0; k < d.length; k += 4) {
+      if (!near(k, background, 40) && !trails.some((c) => near(k, c, 60))) drawn += 1;
+    }
+    return { x: px, y: py, drawn, of: d.length / 4, centre: Array.from(d.slice(160, 163)) };
+  });
+  if (arm && !(arm.drawn >= 0.6 * arm.of)) {
+    fail(`the arm is not drawn at the tool point (pixel ${arm.x}, ${arm.y}): ${arm.drawn} of ${arm.of} pixels around it are`);
+  }
+
   const marks = await page.evaluate(() => document.querySelectorAll('#marks .mark').length);
   const shot = option('--screenshot');
   if (shot) await page.screenshot({ path: shot });
   console.log(
-    JSON.stringify({ marks, samples_checked: picks.length, worst_difference: worst, colours: pixels.colours, failures: failures.length }),
+    JSON.stringify({ marks, samples_checked: picks.length, worst_difference: worst, colours: pixels.colours, arm, failures: failures.length }),
   );
 } finally {
   await browser.close();

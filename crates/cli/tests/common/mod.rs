@@ -40,3 +40,20 @@ pub fn numbers(v: &Value) -> Vec<f64> {
         .map(|x| x.as_f64().unwrap())
         .collect()
 }
+
+/// The folder holding the package `example-robot-data` (its UR5 and Panda meshes), named by
+/// `MOBMAN_EXAMPLE_ROBOT_DATA` (with pip, the package's `cmeel.prefix/share`); `None`, with a
+/// message, when it is not there. `.ci/run` installs it and sets MOBMAN_MESH_TEST=required,
+/// so that a missing package fails there.
+pub fn example_robot_data() -> Option<std::path::PathBuf> {
+    let dir = std::env::var_os("MOBMAN_EXAMPLE_ROBOT_DATA")
+        .map(std::path::PathBuf::from)
+        .filter(|d| d.join("example-robot-data/robots").is_dir());
+    if dir.is_none() {
+        let required = std::env::var("MOBMAN_MESH_TEST").is_ok_and(|v| v == "required");
+        let why = "MOBMAN_EXAMPLE_ROBOT_DATA names no folder holding example-robot-data/robots";
+        assert!(!required, "{why} (MOBMAN_MESH_TEST=required)");
+        eprintln!("skipped: {why} (MOBMAN_MESH_TEST=required makes this fail)");
+    }
+    dir
+}
