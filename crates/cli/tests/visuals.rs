@@ -143,10 +143,10 @@ fn meshes_are_found_embedded_and_unreadable_ones_are_warnings() {
     assert_eq!(common::numbers(&parts[0]["scale"]), [2.0; 3]);
     assert_eq!(common::numbers(&parts[1]["color"]), [1.0, 0.5, 0.0, 1.0]);
     assert_eq!(parts[4]["shape"], "cylinder");
-    // The two STL files are one triangle each: 3 vertices of 12 bytes (16 in base64).
+    // The two STL files are one triangle each: 3 vertices of 3 int16 (18 bytes, 24 in base64).
     let meshes = scene["visuals"]["meshes"].as_array().unwrap();
     assert_eq!(meshes.len(), 2);
-    assert_eq!(meshes[0]["positions"].as_str().unwrap().len(), 48);
+    assert_eq!(meshes[0]["positions"].as_str().unwrap().len(), 24);
     assert_eq!(meshes[0]["groups"], serde_json::json!([[0, 1, null]]));
 
     // Without ROS_PACKAGE_PATH, `[arm] package_dirs` finds the forearm's package.

@@ -28,7 +28,8 @@ pub struct Visuals {
     pub parts: Vec<Visual>,
     /// The meshes, which [`Shape::Mesh`] parts index.
     pub meshes: Vec<Mesh>,
-    /// For the GIF, each mesh's vertices \[m\] (unscaled, in the mesh file's frame).
+    /// For the GIF, each mesh's vertices \[m\] (unscaled, in the mesh file's frame), one per
+    /// centimetre cell.
     #[serde(skip)]
     pub points: Vec<Vec<Point3<f64>>>,
 }
@@ -36,8 +37,13 @@ pub struct Visuals {
 /// A mesh as the viewer reads it: little-endian arrays in base64.
 #[derive(Debug, Serialize)]
 pub struct Mesh {
-    /// `f32` x, y, z per vertex.
+    /// `i16` x, y, z per vertex: the position is `centre + half * v / 32767` (a UR5 link's
+    /// vertices to a few micrometres, in half the bytes of `f32`).
     pub positions: String,
+    /// The centre of the box around the vertices \[m\].
+    pub centre: [f64; 3],
+    /// Half the box's longest side \[m\] (1 for a mesh of one point).
+    pub half: f64,
     /// `i8` x, y, z per vertex: the unit normal times 127.
     pub normals: String,
     /// Three indices per triangle: `u16` if `wide` is false, else `u32`.
@@ -71,25 +77,41 @@ fn base64(bytes: &[u8]) -> String {
 }
 
 impl Mesh {
+    /// The page's form of `mesh`: positions to `i16`, normals to `i8`, and the corners that are
+    /// then the same vertex (the same position, the same normal) shared, as COLLADA files that give
+    /// every corner its own normal (the Panda's) would otherwise triple the vertices.
     fn new(mesh: &TriMesh) -> Self {
-        let wide = mesh.positions.len() > usize::from(u16::MAX);
-        let positions: Vec<u8> = mesh
-            .positions
-            .iter()
-            .flatten()
-            .flat_map(|v| v.to_le_bytes())
-            .collect();
-        let normals: Vec<u8> = mesh
-            .normals
-            .iter()
-            .flatten()
-            .map(|v| (v * 127.0).round().clamp(-127.0, 127.0) as i8 as u8)
-            .collect();
+        let (lo, hi) = mesh.bounds().unwrap_or_default();
+        let centre: [f64; 3] = std::array::from_fn(|a| (f64::from(lo[a]) + f64::from(hi[a])) / 2.0);
+        let half = (0..3)
+            .map(|a| (f64::from(hi[a]) - f64::from(lo[a])) / 2.0)
+            .fold(0.0, f64::max);
+        let half = if half > 0.0 { half } else { 1.0 };
+        let mut shared: HashMap<([i16; 3], [i8; 3]), u32> = HashMap::new();
+        let (mut positions, mut normals) = (Vec::new(), Vec::new());
+        let mut index = Vec::with_capacity(mesh.positions.len());
+        for (p, n) in mesh.positions.iter().zip(&mesh.normals) {
+            let p: [i16; 3] = std::array::from_fn(|a| {
+                ((f64::from(p[a]) - centre[a]) / half * 32767.0)
+                    .round()
+                    .clamp(-32767.0, 32767.0) as i16
+            });
+            let n = n.map(|v| (v * 127.0).round().clamp(-127.0, 127.0) as i8);
+            let next = shared.len() as u32;
+            let i = *shared.entry((p, n)).or_insert_with(|| {
+                positions.extend(p.iter().flat_map(|v| v.to_le_bytes()));
+                normals.extend(n.map(|v| v as u8));
+                next
+            });
+            index.push(i);
+        }
+        let wide = shared.len() > usize::from(u16::MAX);
         let indices: Vec<u8> = mesh
             .triangles
             .iter()
             .flatten()
             .flat_map(|&i| {
+                let i = index[i as usize];
                 if wide {
                     i.to_le_bytes().to_vec()
                 } else {
@@ -99,6 +121,8 @@ impl Mesh {
             .collect();
         Mesh {
             positions: base64(&positions),
+            centre,
+            half,
             normals: base64(&normals),
             indices: base64(&indices),
             wide,
@@ -228,9 +252,12 @@ fn embed(
         return Err(Some(mesh));
     }
     visuals.meshes.push(encoded);
+    // The GIF's outlines need no more than a point per centimetre (a pixel there is several).
+    let mut cells = std::collections::HashSet::new();
     visuals.points.push(
         mesh.positions
             .iter()
+            .filter(|p| cells.insert(p.map(|v| (v * 100.0).round() as i64)))
             .map(|p| Point3::from(p.map(f64::from)))
             .collect(),
     );

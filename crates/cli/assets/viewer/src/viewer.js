@@ -4,7 +4,8 @@
 //
 // Everything the scene shows at a sample comes from the data of that sample: Rust computes the
 // geometry (platform pose, wheel angles, the arm's link frames, the tool point in the platform
-// frame); the viewer only places it, so `endEffector()` (read back from the scene graph) checks
+// frame; a URDF arm's visuals, its meshes read and embedded as base64 arrays); the viewer only
+// places it, so `endEffector()` (read back from the scene graph) checks
 // the placement against the run's x_ee, y_ee, z_ee.
 
 import * as THREE from 'three';
@@ -229,7 +230,11 @@ if (data.visuals) {
   };
   const geometries = data.visuals.meshes.map((m) => {
     const geometry = new THREE.BufferGeometry();
-    geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(bytes(m.positions)), 3));
+    // Positions come as int16 in the box around the mesh: centre + half * v / 32767.
+    const quantized = new Int16Array(bytes(m.positions));
+    const positions = new Float32Array(quantized.length);
+    for (let k = 0; k < quantized.length; k++) positions[k] = m.centre[k % 3] + (m.half * quantized[k]) / 32767;
+    geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
     geometry.setAttribute('normal', new THREE.BufferAttribute(new Int8Array(bytes(m.normals)), 3, true));
     const indices = m.wide ? new Uint32Array(bytes(m.indices)) : new Uint16Array(bytes(m.indices));
     geometry.setIndex(new THREE.BufferAttribute(indices, 1));
@@ -265,7 +270,8 @@ if (data.visuals) {
     frames[v.link].add(mesh);
     drawnLinks.add(v.link);
   }
-  for (const k of drawnLinks) joints[k].visible = false;
+  // The last frame is the tip's, on the last body: its joint ball would hang off the tool.
+  for (const k of [...drawnLinks, links - 1]) joints[k].visible = false;
 }
 const tool = new THREE.Mesh(
   new THREE.SphereGeometry(1.6 * radius, 16, 12),
@@ -301,7 +307,9 @@ function show(i) {
     to.copy(k + 1 < links ? frames[k + 1].position : tool.position);
     d.subVectors(to, from);
     const length = d.length();
-    rods[k].visible = length > 1e-9 && !drawnLinks.has(k);
+    // Frames are rounded to 1e-6 and the tool point is not: a rod shorter than 1e-5 m joins
+    // two places that are one (the tip frame and the tool point) and would be a flat disc.
+    rods[k].visible = length > 1e-5 && !drawnLinks.has(k);
     if (rods[k].visible) {
       rods[k].position.addVectors(from, to).multiplyScalar(0.5);
       rods[k].quaternion.setFromUnitVectors(yAxis, d.divideScalar(length));
