@@ -50,7 +50,7 @@ pub(crate) fn values(s: &Scenario) -> Result<(), Error> {
             return Err(Error::invalid(
                 format!("arm.package_dirs.{i}"),
                 format!("\"{folder}\" (no such folder)"),
-                "folders holding ROS packages (`package://NAME/...` is looked up as \
+                "a folder holding ROS packages (`package://NAME/...` is looked up as \
                  FOLDER/NAME/...), relative to the scenario file",
             ));
         }

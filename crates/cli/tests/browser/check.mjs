@@ -4,8 +4,8 @@
 // Fails (exit 1) on any request that is not a file, any console error or page error, a blank
 // canvas, or an endEffector()/platformPose() that differs from the CSV's x_ee, y_ee, z_ee /
 // x, y, theta by more than 1e-9 at the sample times checked; and, for an arm drawn with its
-// URDF visuals, unless the arm is drawn where the tool point projects (most pixels around it
-// neither the background nor the trails' colours). --zoom turns the mouse wheel STEPS times
+// URDF visuals, unless the arm is drawn where the tool point projects (a third of the pixels
+// around it neither the background, the trails' colours nor the sticks' red). --zoom turns the mouse wheel STEPS times
 // towards the robot before the canvas is read. Chromium: $CHROMIUM, else /usr/bin/chromium.
 
 import { readFileSync } from 'node:fs';
@@ -130,9 +130,11 @@ try {
     fail(`canvas looks blank: ${pixels.colours} colours, ${pixels.other} of ${pixels.total} pixels not background`);
   }
 
-  // With URDF visuals, the arm is drawn at its tool point: in the 9 × 9 pixels around where the
-  // tool point projects, most are neither the background nor a trail's colour (the tool
-  // marker is hidden then, the robot's own geometry shows the tool).
+  // With URDF visuals, the arm is drawn at its tool point: of the 9 × 9 pixels around where the
+  // tool point projects, at least a third are neither the background, a trail's colour nor the
+  // sticks' red (the tool marker is hidden then, the robot's own geometry shows the tool). A
+  // third, not all: the UR5's tool0 is on its flange's face, on the arm's outline from some
+  // views.
   const arm = await page.evaluate(() => {
     const data = JSON.parse(document.getElementById('mobman-data').textContent);
     if (!data.visuals) return null;
@@ -152,11 +154,13 @@ try {
     const near = (k, rgb, by) => Math.abs(d[k] - rgb[0]) + Math.abs(d[k + 1] - rgb[1]) + Math.abs(d[k + 2] - rgb[2]) < by;
     let drawn = 0;
     for (let k = 0; k < d.length; k += 4) {
-      if (!near(k, background, 40) && !trails.some((c) => near(k, c, 60))) drawn += 1;
+      // The sticks' red (lit, any shade) is not the visuals'.
+      const red = d[k] > d[k + 1] + 60 && d[k] > d[k + 2] + 60;
+      if (!near(k, background, 40) && !trails.some((c) => near(k, c, 60)) && !red) drawn += 1;
     }
     return { x: px, y: py, drawn, of: d.length / 4, centre: Array.from(d.slice(160, 163)) };
   });
-  if (arm && !(arm.drawn >= 0.6 * arm.of)) {
+  if (arm && !(3 * arm.drawn >= arm.of)) {
     fail(`the arm is not drawn at the tool point (pixel ${arm.x}, ${arm.y}): ${arm.drawn} of ${arm.of} pixels around it are`);
   }
 
