@@ -245,7 +245,8 @@ mod tests {
         // A folder that is the package itself.
         let found = resolve_mesh("package://pkg/meshes/a.stl", &urdf, &[share.join("pkg")]);
         assert_eq!(found.unwrap(), share.join("pkg/meshes/a.stl"));
-        let e = resolve_mesh("package://other/a.stl", &urdf, &[none.clone()]).unwrap_err();
+        let e =
+            resolve_mesh("package://other/a.stl", &urdf, std::slice::from_ref(&none)).unwrap_err();
         assert!(
             e.contains("package `other`") && e.contains(&none.display().to_string()),
             "{e}"

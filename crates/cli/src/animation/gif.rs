@@ -79,14 +79,17 @@ fn hull(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     out
 }
 
+/// A polygon on the ground, in world coordinates.
+type Outline = Vec<(f64, f64)>;
+
 /// Each visual's outline from above in the world at pose `pose` with the arm's link `frames`,
 /// with its colour and height (the mean z of its points), lowest first.
 fn outlines(
     visuals: &Visuals,
     pose: (f64, f64, f64),
     frames: &[nalgebra::Isometry3<f64>],
-) -> Vec<(Vec<(f64, f64)>, RGBColor)> {
-    let mut out: Vec<(f64, Vec<(f64, f64)>, RGBColor)> = visuals
+) -> Vec<(Outline, RGBColor)> {
+    let mut out: Vec<(f64, Outline, RGBColor)> = visuals
         .parts
         .iter()
         .map(|part| {
