@@ -53,8 +53,8 @@ pub struct Group {
     pub start: usize,
     /// Number of triangles.
     pub count: usize,
-    /// The file's colour, linear RGBA in 0..=1; `None` where the file gives none (STL, an OBJ
-    /// face without a material, a textured material).
+    /// The file's colour, RGBA in 0..=1 as written (sRGB, as three.js reads it); `None` where
+    /// the file gives none (STL, an OBJ face without a material, a textured material).
     pub color: Option<[f32; 4]>,
 }
 

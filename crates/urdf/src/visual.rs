@@ -22,8 +22,9 @@ pub struct LinkVisual {
     pub origin: Isometry3<f64>,
     /// The shape.
     pub geometry: Geometry,
-    /// Linear RGBA in 0..=1, from the `<material>`'s `<color>` or the robot-level material it
-    /// names; `None` without a colour (a mesh's own colours apply, else a default).
+    /// RGBA in 0..=1 (sRGB, as RViz shows it), from the `<material>`'s `<color>` or the
+    /// robot-level material it names; `None` without a colour (a mesh's own colours apply,
+    /// else a default).
     pub color: Option<[f64; 4]>,
 }
 

@@ -22,7 +22,7 @@ pub struct Visual {
     pub shape: Shape,
     /// The shape's pose in the link's frame.
     pub origin: Origin,
-    /// Linear RGBA in 0..=1 (a URDF material's); `None`: the viewer's default, or a mesh's own
+    /// RGBA in 0..=1, sRGB (a URDF material's); `None`: the viewer's default, or a mesh's own
     /// colours.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub color: Option<[f64; 4]>,
