@@ -52,6 +52,51 @@ pub enum Error {
         /// The value of `β · M_c* e3`.
         value: f64,
     },
+    /// A path or table has fewer samples than interpolation needs.
+    TooFewSamples {
+        /// Samples given.
+        got: usize,
+        /// Samples needed.
+        needed: usize,
+    },
+    /// A table's times (or a path's knots) do not increase strictly.
+    NotIncreasing {
+        /// The sample, from 0.
+        index: usize,
+        /// Its time.
+        value: f64,
+        /// The time of the sample before it.
+        previous: f64,
+    },
+    /// A sample holds NaN or an infinite number.
+    NotFiniteSample {
+        /// The sample, from 0.
+        index: usize,
+        /// The column, from 0 (the time's).
+        column: usize,
+    },
+    /// Two consecutive waypoints are the same point.
+    RepeatedPoint {
+        /// The second of the two, from 0.
+        index: usize,
+    },
+    /// The path's heading is undefined: its speed vanishes (a table without θ stops).
+    Stops {
+        /// Where \[s of the table, or m along the waypoints\].
+        at: f64,
+    },
+    /// The path turns by half a turn or more between two samples.
+    TurnsTooFast {
+        /// The piece, from 0 (between samples `piece` and `piece + 1`).
+        piece: usize,
+    },
+    /// The waypoints are too close together to speed up and slow down at the acceleration.
+    TooShort {
+        /// The path's length \[m\].
+        length: f64,
+        /// The length the ramps need \[m\].
+        needed: f64,
+    },
 }
 
 impl fmt::Display for Error {
@@ -91,6 +136,45 @@ impl fmt::Display for Error {
                 f,
                 "the factitious input cannot be held at zero: β·M_c*·e3 = {value:e} \
                  (the solvability condition of docs/model.md, Controllers: Factitious force)"
+            ),
+            Error::TooFewSamples { got, needed } => {
+                write!(f, "{got} samples: at least {needed} are needed")
+            }
+            Error::NotIncreasing {
+                index,
+                value,
+                previous,
+            } => write!(
+                f,
+                "time {value} of sample {index} does not come after {previous}: times must \
+                 increase strictly"
+            ),
+            Error::NotFiniteSample { index, column } => {
+                write!(
+                    f,
+                    "sample {index} has NaN or an infinite number in column {column}"
+                )
+            }
+            Error::RepeatedPoint { index } => write!(
+                f,
+                "point {index} repeats the point before it: consecutive points must differ"
+            ),
+            Error::Stops { at } => write!(
+                f,
+                "the path stops at {at} (its speed vanishes), where its heading is undefined: \
+                 give the heading θ as a fourth column"
+            ),
+            Error::TurnsTooFast { piece } => write!(
+                f,
+                "the path turns by half a turn or more between samples {piece} and {}: add \
+                 samples in between",
+                piece + 1
+            ),
+            Error::TooShort { length, needed } => write!(
+                f,
+                "the path is {length:.6} m long, but speeding up from rest and slowing down to \
+                 rest need {needed:.6} m at this speed and acceleration: lower the speed or \
+                 raise the acceleration"
             ),
         }
     }

@@ -38,7 +38,9 @@ mod artificial;
 mod controller;
 mod error;
 mod factitious;
+mod path;
 mod samson;
+mod spline;
 mod trajectory;
 
 pub use adaptive::{AdaptiveFactitiousForce, BOUNDARY_LAYER};
@@ -50,6 +52,7 @@ pub use controller::{
 };
 pub use error::Error;
 pub use factitious::{ControlInput, ControlOutput, Damping, DynamicController, FactitiousForce};
+pub use path::{SplinePath, TableArm};
 pub use samson::{KinematicController, KinematicReference, Samson, wrap_angle};
 pub use trajectory::{
     Circle, JointReference, JointTrajectory, Line, PlatformTrajectory, SineArm, Square, Unicycle,
