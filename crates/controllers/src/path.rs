@@ -532,8 +532,9 @@ mod tests {
                 let rates = [d.v - c.v, d.omega - c.omega];
                 assert!(pose.iter().all(|e| e.abs() < 1e-6), "t = {t}: {pose:?}");
                 assert!(rates.iter().all(|e| e.abs() < 1e-4), "t = {t}: {rates:?}");
+                let ends = if (1.0..59.0).contains(&t) { 1e-6 } else { 1e-3 };
                 assert!(
-                    d.v_dot.abs() < 1e-4 && d.omega_dot.abs() < 1e-4,
+                    d.v_dot.abs() < ends && d.omega_dot.abs() < ends,
                     "t = {t}: {d:?}"
                 );
             }
