@@ -45,6 +45,7 @@
 mod chain;
 mod error;
 mod model;
+mod payload;
 mod spatial;
 mod tree;
 mod xacro;
@@ -52,4 +53,5 @@ mod xacro;
 pub use chain::{Chain, ChainJoint, ChainSpec, JointKind, MAX_JOINTS, pose};
 pub use error::Error;
 pub use model::UrdfArm;
+pub use payload::{LoadedFiveR, Payload, five_r_chain};
 pub use spatial::Inertia;
