@@ -29,6 +29,20 @@ pub struct Arm {
     pub tip_link: Option<String>,
     /// base_link's orientation in the platform frame, URDF roll-pitch-yaw \[rad\] (URDF).
     pub mount_rpy: [f64; 3],
+    /// A point mass at the tip (either kind of arm); `None`: not written.
+    pub payload: Option<Payload>,
+}
+
+/// `[arm] payload = { mass, com }`: a point mass fixed in the tip link's frame, whose origin is
+/// the tool point (docs/model.md, Payloads).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Payload {
+    /// Its mass \[kg\], ≥ 0 (0 is no payload).
+    pub mass: f64,
+    /// Its position in the tip link's frame \[m\]; default the tool point.
+    #[serde(default, deserialize_with = "exact")]
+    pub com: [f64; 3],
 }
 
 impl Default for Arm {
@@ -43,6 +57,7 @@ impl Default for Arm {
             base_link: None,
             tip_link: None,
             mount_rpy: [0.0; 3],
+            payload: None,
         }
     }
 }
@@ -87,6 +102,8 @@ struct ArmKeys {
         skip_serializing_if = "Option::is_none"
     )]
     mount_rpy: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    payload: Option<Payload>,
 }
 
 impl Serialize for Arm {
@@ -99,6 +116,7 @@ impl Serialize for Arm {
                 base_link: self.base_link.clone(),
                 tip_link: self.tip_link.clone(),
                 mount_rpy: Some(self.mount_rpy),
+                payload: self.payload,
                 ..ArmKeys::default()
             }
         } else {
@@ -107,6 +125,7 @@ impl Serialize for Arm {
                 link_lengths: Some(self.link_lengths),
                 link_masses: Some(self.link_masses),
                 gripper_box: Some(self.gripper_box),
+                payload: self.payload,
                 ..ArmKeys::default()
             }
         };
@@ -127,7 +146,7 @@ impl<'de> Deserialize<'de> for Arm {
             ];
             if let Some(key) = five_r.into_iter().flatten().next() {
                 return Err(D::Error::custom(format!(
-                    "`{key}` is a key of the 5R arm and not allowed with `urdf`; with `urdf` the keys are `urdf`, `base_link`, `tip_link`, `mount`, `mount_rpy`"
+                    "`{key}` is a key of the 5R arm and not allowed with `urdf`; with `urdf` the keys are `urdf`, `base_link`, `tip_link`, `mount`, `mount_rpy`, `payload`"
                 )));
             }
         } else {
@@ -138,7 +157,7 @@ impl<'de> Deserialize<'de> for Arm {
             ];
             if let Some(key) = chain.into_iter().flatten().next() {
                 return Err(D::Error::custom(format!(
-                    "`{key}` is a key of an arm from a URDF file and needs `urdf`; the 5R's keys are `mount`, `link_lengths`, `link_masses`, `gripper_box`"
+                    "`{key}` is a key of an arm from a URDF file and needs `urdf`; the 5R's keys are `mount`, `link_lengths`, `link_masses`, `gripper_box`, `payload`"
                 )));
             }
         }
@@ -151,6 +170,7 @@ impl<'de> Deserialize<'de> for Arm {
             base_link: k.base_link,
             tip_link: k.tip_link,
             mount_rpy: k.mount_rpy.unwrap_or(d.mount_rpy),
+            payload: k.payload,
         })
     }
 }

@@ -14,7 +14,7 @@ use mobman_sim::{
     Controllers, Initial, InvalidSetting, Noise, References, Run, Sensing, SimError, Simulation,
     Solver,
 };
-use mobman_urdf::{Chain, ChainSpec, UrdfArm};
+use mobman_urdf::{Chain, ChainSpec, LoadedFiveR, Payload, UrdfArm};
 use nalgebra::SVector;
 use rex_model::{CoulombTerrain, PlatformParams, Terrain};
 
@@ -22,13 +22,15 @@ use crate::error::Number;
 use crate::sections::overridden;
 use crate::{
     AntiWindupKey, Arm, Dynamic, Error, JointTorque, Kd, Kinematic, Scenario, SolverSection,
-    Trajectory, WithRobot,
+    WithRobot,
 };
 
 /// The arm of an `[arm]` table, read and checked, its number of joints known only at run time.
 pub(crate) enum ArmModel {
     /// The paper's 5R.
     FiveR(Arm5R),
+    /// The 5R with a payload.
+    LoadedFiveR(Box<LoadedFiveR>),
     /// A chain from a URDF file (boxed: much larger than the 5R).
     Urdf(Box<Chain>),
 }
@@ -37,7 +39,7 @@ impl ArmModel {
     /// The number of joints.
     pub(crate) fn joints(&self) -> usize {
         match self {
-            ArmModel::FiveR(_) => 5,
+            ArmModel::FiveR(_) | ArmModel::LoadedFiveR(_) => 5,
             ArmModel::Urdf(chain) => chain.len(),
         }
     }
@@ -47,21 +49,22 @@ impl ArmModel {
         self,
         prefix: &str,
     ) -> Result<Arc<dyn mobman_dynamics::Arm<N, W>>, Error> {
+        // Only when N = 5 is the 5R an arm of N joints.
+        let five = |arm: Arc<dyn mobman_dynamics::Arm<5, 8>>| {
+            let any: Box<dyn Any> = Box::new(arm);
+            any.downcast::<Arc<dyn mobman_dynamics::Arm<N, W>>>()
+                .map(|arm| *arm)
+                .map_err(|_| {
+                    Error::invalid(
+                        format!("{prefix}arm"),
+                        "(the 5R arm, 5 joints)",
+                        &format!("an arm of {N} joints, as the plant's"),
+                    )
+                })
+        };
         match self {
-            ArmModel::FiveR(arm) => {
-                let any: Box<dyn Any> =
-                    Box::new(Arc::new(arm) as Arc<dyn mobman_dynamics::Arm<5, 8>>);
-                // Only when N = 5 is the 5R an arm of N joints.
-                any.downcast::<Arc<dyn mobman_dynamics::Arm<N, W>>>()
-                    .map(|arm| *arm)
-                    .map_err(|_| {
-                        Error::invalid(
-                            format!("{prefix}arm"),
-                            "(the 5R arm, 5 joints)",
-                            &format!("an arm of {N} joints, as the plant's"),
-                        )
-                    })
-            }
+            ArmModel::FiveR(arm) => five(Arc::new(arm)),
+            ArmModel::LoadedFiveR(arm) => five(Arc::new(*arm)),
             ArmModel::Urdf(chain) => {
                 let file = chain.file.clone();
                 let arm = UrdfArm::<N, W>::new(*chain).map_err(|source| Error::Urdf {
@@ -78,8 +81,13 @@ impl ArmModel {
 
 /// Reads the arm of `arm`; errors are keyed under `prefix`.
 pub(crate) fn arm_model(arm: &Arm, prefix: &str) -> Result<ArmModel, Error> {
+    let payload = payload(arm, prefix)?;
     let Some(urdf) = &arm.urdf else {
-        return five_r(arm, prefix).map(ArmModel::FiveR);
+        let five_r = five_r(arm, prefix)?;
+        return Ok(match payload {
+            Some(p) => ArmModel::LoadedFiveR(Box::new(LoadedFiveR::new(five_r, &p))),
+            None => ArmModel::FiveR(five_r),
+        });
     };
     let spec = ChainSpec {
         base_link: arm.base_link.clone(),
@@ -88,6 +96,10 @@ pub(crate) fn arm_model(arm: &Arm, prefix: &str) -> Result<ArmModel, Error> {
         mount_rpy: arm.mount_rpy,
     };
     Chain::load(Path::new(urdf), &spec)
+        .map(|chain| match payload {
+            Some(p) => chain.with_payload(&p),
+            None => chain,
+        })
         .map(|chain| ArmModel::Urdf(Box::new(chain)))
         .map_err(|source| Error::Urdf {
             file: None,
@@ -95,6 +107,33 @@ pub(crate) fn arm_model(arm: &Arm, prefix: &str) -> Result<ArmModel, Error> {
             urdf: urdf.into(),
             source: Box::new(source),
         })
+}
+
+/// The payload of `arm`, checked; `None` without one or with mass 0 (so that a payload of 0
+/// is no payload, bit for bit).
+fn payload(arm: &Arm, prefix: &str) -> Result<Option<Payload>, Error> {
+    let Some(p) = arm.payload else {
+        return Ok(None);
+    };
+    let key = format!("{prefix}arm.payload");
+    if !(p.mass.is_finite() && p.mass >= 0.0) {
+        return Err(Error::invalid(
+            format!("{key}.mass"),
+            Number(p.mass),
+            "a finite number ≥ 0 [kg]",
+        ));
+    }
+    if let Some((i, v)) = p.com.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        return Err(Error::invalid(
+            format!("{key}.com.{i}"),
+            Number(*v),
+            "a finite number [m]",
+        ));
+    }
+    Ok((p.mass > 0.0).then_some(Payload {
+        mass: p.mass,
+        com: p.com,
+    }))
 }
 
 /// Calls `visitor` with the plant of `s` (`[platform]`, `[arm]`, `[terrain]` with its patches)
@@ -174,7 +213,10 @@ fn validated<const N: usize, const W: usize>(
 /// `values` as a vector of the arm's `N` joints; an error names the key and both lengths, or
 /// says that the key is required (`None`: not written, and the arm is not the 5R, whose
 /// defaults [`crate::document`] fills in).
-fn per_joint<const N: usize>(key: &str, values: Option<&[f64]>) -> Result<SVector<f64, N>, Error> {
+pub(crate) fn per_joint<const N: usize>(
+    key: &str,
+    values: Option<&[f64]>,
+) -> Result<SVector<f64, N>, Error> {
     let Some(values) = values else {
         return Err(Error::Schema {
             file: None,
@@ -212,10 +254,6 @@ fn simulation<const N: usize, const W: usize>(
     s: &Scenario,
     plant: Robot<N, W>,
 ) -> Result<Simulation<N, W>, Error> {
-    let a = &s.arm_trajectory;
-    let offset = per_joint::<N>("arm_trajectory.offset", a.offset.as_deref())?;
-    let amplitude = per_joint::<N>("arm_trajectory.amplitude", a.amplitude.as_deref())?;
-    let frequency = per_joint::<N>("arm_trajectory.frequency", a.frequency.as_deref())?;
     let arm_initial = per_joint::<N>("initial.arm", s.initial.arm.as_deref())?;
     // The controller never sees patches: without a model of its own it believes the ground.
     let model = match controller_robot::<N, W>(s)? {
@@ -225,20 +263,8 @@ fn simulation<const N: usize, const W: usize>(
         model => model,
     };
     let believed = model.as_ref().unwrap_or(&plant);
-    let platform: Box<dyn ctl::PlatformTrajectory> = match s.trajectory {
-        Trajectory::Circle { radius, rate } => {
-            Box::new(ctl::Circle::new(radius, rate).map_err(keyed("trajectory"))?)
-        }
-        Trajectory::Square { side, speed } => {
-            Box::new(ctl::Square::new(side, speed).map_err(keyed("trajectory"))?)
-        }
-        Trajectory::Line { speed } => Box::new(ctl::Line::new(speed).map_err(keyed("trajectory"))?),
-    };
-    let joints = Box::new(ctl::SineArm::<N> {
-        offset,
-        amplitude,
-        frequency,
-    });
+    let platform = crate::references::platform(s)?;
+    let joints = crate::references::joints::<N>(s)?;
     let c = &s.controller;
     let Kinematic::Samson { k1, k2 } = c.kinematic;
     let samson = ctl::Samson::new(k1, k2, believed.platform().params().half_width)
@@ -445,7 +471,7 @@ pub(crate) fn setting(e: SimError) -> Error {
 }
 
 /// A controller library's error, keyed under `table`.
-fn keyed(table: &'static str) -> impl Fn(ctl::Error) -> Error {
+pub(crate) fn keyed(table: &'static str) -> impl Fn(ctl::Error) -> Error {
     move |e| match e {
         ctl::Error::InvalidParameter {
             name,

@@ -4,7 +4,7 @@
 //! controller rate) included.
 
 use crate::error::Number;
-use crate::{Error, Scenario, SensingSection, SolverSection};
+use crate::{ArmTrajectory, Error, Scenario, SensingSection, SolverSection};
 
 fn check(key: &str, value: f64, ok: bool, allowed: &str) -> Result<(), Error> {
     if value.is_finite() && ok {
@@ -45,14 +45,20 @@ fn plain_name(name: &str) -> Result<(), Error> {
 /// Checks every value these tables hold, naming the first bad key.
 pub(crate) fn values(s: &Scenario) -> Result<(), Error> {
     plain_name(&s.name)?;
-    let a = &s.arm_trajectory;
     // A key not written is checked when the simulation is built, against the arm.
     fn written(values: &Option<Vec<f64>>) -> &[f64] {
         values.as_deref().unwrap_or_default()
     }
-    finite_all("arm_trajectory.offset", written(&a.offset))?;
-    finite_all("arm_trajectory.amplitude", written(&a.amplitude))?;
-    finite_all("arm_trajectory.frequency", written(&a.frequency))?;
+    if let ArmTrajectory::Sine {
+        offset,
+        amplitude,
+        frequency,
+    } = &s.arm_trajectory
+    {
+        finite_all("arm_trajectory.offset", written(offset))?;
+        finite_all("arm_trajectory.amplitude", written(amplitude))?;
+        finite_all("arm_trajectory.frequency", written(frequency))?;
+    }
     finite_all("initial.pose", &s.initial.pose)?;
     finite_all("initial.arm", written(&s.initial.arm))?;
     if let SolverSection::Bdf {

@@ -11,8 +11,9 @@ use crate::{Error, Scenario};
 
 /// The tags of the tagged tables: `(table, tag, whether it may be left out)`. A tag that is left
 /// out takes the default scenario's kind, so `[solver] rtol = 1e-8` is still BDF.
-const TAGS: [(&str, &str, bool); 4] = [
+const TAGS: [(&str, &str, bool); 5] = [
     ("trajectory", "kind", false),
+    ("arm_trajectory", "kind", true),
     ("controller", "kinematic", true),
     ("controller", "dynamic", true),
     ("solver", "method", true),

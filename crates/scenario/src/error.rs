@@ -58,6 +58,20 @@ pub enum Error {
         /// What is wrong with it (boxed: it is large and rare).
         source: Box<mobman_urdf::Error>,
     },
+    /// The CSV file of a table (`trajectory.file`, `arm_trajectory.file`) cannot be read or
+    /// is not a table of its kind.
+    Table {
+        /// The scenario file, if the text came from one.
+        file: Option<PathBuf>,
+        /// Dotted key, `trajectory.file` or `arm_trajectory.file`.
+        key: String,
+        /// The CSV file as resolved.
+        table: PathBuf,
+        /// The line of the CSV file, from 1, if the error is on one.
+        line: Option<u64>,
+        /// What is wrong and what is allowed.
+        message: String,
+    },
 }
 
 impl Error {
@@ -68,7 +82,8 @@ impl Error {
             Error::Syntax { file, .. }
             | Error::Schema { file, .. }
             | Error::Invalid { file, .. }
-            | Error::Urdf { file, .. } => {
+            | Error::Urdf { file, .. }
+            | Error::Table { file, .. } => {
                 *file = Some(path.to_path_buf());
             }
         }
@@ -78,9 +93,10 @@ impl Error {
     /// The dotted key the error is about, if any.
     pub fn key(&self) -> Option<&str> {
         match self {
-            Error::Schema { key, .. } | Error::Invalid { key, .. } | Error::Urdf { key, .. } => {
-                Some(key)
-            }
+            Error::Schema { key, .. }
+            | Error::Invalid { key, .. }
+            | Error::Urdf { key, .. }
+            | Error::Table { key, .. } => Some(key),
             Error::Read { .. } | Error::Syntax { .. } => None,
         }
     }
@@ -119,7 +135,8 @@ impl fmt::Display for Error {
             Error::Syntax { file, .. }
             | Error::Schema { file, .. }
             | Error::Invalid { file, .. }
-            | Error::Urdf { file, .. } => file,
+            | Error::Urdf { file, .. }
+            | Error::Table { file, .. } => file,
         };
         if let Some(file) = file {
             write!(f, "in scenario file {}: ", file.display())?;
@@ -141,6 +158,19 @@ impl fmt::Display for Error {
                 ..
             } => write!(f, "`{key}` = {value} is not allowed: it must be {allowed}"),
             Error::Urdf { key, source, .. } => write!(f, "`{key}`: {source}"),
+            Error::Table {
+                key,
+                table,
+                line,
+                message,
+                ..
+            } => {
+                write!(f, "`{key}`: table {}", table.display())?;
+                if let Some(line) = line {
+                    write!(f, ", line {line}")?;
+                }
+                write!(f, ": {message}")
+            }
         }
     }
 }

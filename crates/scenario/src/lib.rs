@@ -44,7 +44,9 @@ mod build;
 mod check;
 mod document;
 mod error;
+mod references;
 mod sections;
+mod table;
 
 use std::path::Path;
 
@@ -57,7 +59,7 @@ pub use error::Error;
 pub use mobman_urdf;
 pub use sections::{
     AntiWindupKey, Arm, ArmTrajectory, Controller, Dynamic, Initial, JointTorque, Kd, Kinematic,
-    LimitsSection, ModelOverrides, Output, SensingSection, SolverSection, TerrainSection,
+    LimitsSection, ModelOverrides, Output, Payload, SensingSection, SolverSection, TerrainSection,
     Trajectory, UrdfWord,
 };
 
@@ -150,8 +152,14 @@ impl Scenario {
         if let Some(urdf) = &mut self.arm.urdf {
             *urdf = resolve_path(urdf, dir);
         }
+        if let Trajectory::Table { file } = &mut self.trajectory {
+            *file = resolve_path(file, dir);
+        }
+        if let ArmTrajectory::Table { file } = &mut self.arm_trajectory {
+            *file = resolve_path(file, dir);
+        }
         if let Some(arm) = self.controller_model.as_mut().and_then(|o| o.arm.as_mut()) {
-            resolve_in(arm, dir);
+            resolve_in(arm, "urdf", dir);
         }
     }
 
@@ -221,7 +229,9 @@ impl Scenario {
         self.arm.urdf.as_ref()?;
         Some(build::arm_model(&self.arm, "").map(|arm| match arm {
             build::ArmModel::Urdf(chain) => *chain,
-            build::ArmModel::FiveR(_) => unreachable!("an [arm] with urdf is a chain"),
+            build::ArmModel::FiveR(_) | build::ArmModel::LoadedFiveR(_) => {
+                unreachable!("an [arm] with urdf is a chain")
+            }
         }))
     }
 
@@ -262,10 +272,11 @@ fn resolve_path(path: &str, dir: &Path) -> String {
     clean.to_string_lossy().into_owned()
 }
 
-/// An `[arm]` table's `urdf` resolved against `dir`.
-fn resolve_in(arm: &mut toml::Table, dir: &Path) {
-    if let Some(toml::Value::String(urdf)) = arm.get_mut("urdf") {
-        *urdf = resolve_path(urdf, dir);
+/// The file named by `key` of a table (`[arm] urdf`, a table path's `file`) resolved against
+/// `dir`.
+fn resolve_in(table: &mut toml::Table, key: &str, dir: &Path) {
+    if let Some(toml::Value::String(file)) = table.get_mut(key) {
+        *file = resolve_path(file, dir);
     }
 }
 
@@ -274,13 +285,18 @@ fn resolve_in(arm: &mut toml::Table, dir: &Path) {
 /// keeps the table and reads it again elsewhere (a sweep's base).
 pub fn resolve_table_paths(table: &mut toml::Table, dir: &Path) {
     if let Some(toml::Value::Table(arm)) = table.get_mut("arm") {
-        resolve_in(arm, dir);
+        resolve_in(arm, "urdf", dir);
+    }
+    for section in ["trajectory", "arm_trajectory"] {
+        if let Some(toml::Value::Table(t)) = table.get_mut(section) {
+            resolve_in(t, "file", dir);
+        }
     }
     let model = table
         .get_mut("controller_model")
         .and_then(|m| m.as_table_mut());
     if let Some(toml::Value::Table(arm)) = model.and_then(|m| m.get_mut("arm")) {
-        resolve_in(arm, dir);
+        resolve_in(arm, "urdf", dir);
     }
 }
 

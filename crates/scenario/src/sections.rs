@@ -1,7 +1,7 @@
 //! The tables of a scenario file as serde types (docs/cli.md, Scenario files). The kinds are tagged enums, so the
 //! names and keys a table allows are written once, here, and serde's errors list them.
 
-pub use crate::arm::Arm;
+pub use crate::arm::{Arm, Payload};
 use mobman_sim::Solver;
 use serde::de::Error as _;
 use serde::{Deserialize, Deserializer, Serialize};
@@ -80,6 +80,55 @@ pub enum Trajectory {
         /// V [m/s].
         speed: f64,
     },
+    /// `kind = "waypoints"`: a smooth path through `points` at `speed` (docs/model.md,
+    /// Controllers: Paths and tables).
+    #[serde(rename = "waypoints")]
+    Waypoints {
+        /// `[[x, y], ...]` \[m\], at least three, consecutive ones distinct.
+        #[serde(deserialize_with = "points")]
+        points: Vec<[f64; 2]>,
+        /// V [m/s], > 0.
+        speed: f64,
+        /// Whether the path starts at rest (and speeds up to V).
+        #[serde(default = "yes")]
+        start_at_rest: bool,
+        /// Whether the path ends at rest at the last point (and stays there).
+        #[serde(default = "yes")]
+        end_at_rest: bool,
+        /// The peak acceleration of speeding up and slowing down [m/s²], > 0.
+        #[serde(default = "acceleration")]
+        acceleration: f64,
+    },
+    /// `kind = "table"`: a CSV file with the columns `t, x, y` and optionally `theta`.
+    #[serde(rename = "table")]
+    Table {
+        /// The CSV file; relative paths are relative to the scenario file, like `[arm] urdf`.
+        file: String,
+    },
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn acceleration() -> f64 {
+    0.5
+}
+
+/// `trajectory.points`: an array of `[x, y]` pairs, each of exactly two numbers.
+fn points<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<[f64; 2]>, D::Error> {
+    let rows = Vec::<Vec<f64>>::deserialize(d)?;
+    rows.iter()
+        .enumerate()
+        .map(|(i, row)| {
+            <[f64; 2]>::try_from(row.as_slice()).map_err(|_| {
+                D::Error::custom(format!(
+                    "point {i} has {} numbers, expected [x, y]",
+                    row.len()
+                ))
+            })
+        })
+        .collect()
 }
 
 impl Default for Trajectory {
@@ -91,47 +140,71 @@ impl Default for Trajectory {
     }
 }
 
-/// `[arm_trajectory]`: `q_rd,i(t) = offset_i + amplitude_i sin(frequency_i t)`, one entry per
-/// arm joint (the arrays' length is checked against the arm when the simulation is built).
-/// `None`: not written. Only the 5R has defaults (its [`Default`], filled in when a file with the
-/// 5R leaves a key out); for an arm from a URDF file every key is required.
+/// `[arm_trajectory]`: the desired joint motion, by `kind` (default `"sine"`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ArmTrajectory {
-    /// Offsets \[rad\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub offset: Option<Vec<f64>>,
-    /// Amplitudes \[rad\].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub amplitude: Option<Vec<f64>>,
-    /// Angular frequencies [rad/s].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub frequency: Option<Vec<f64>>,
+#[serde(tag = "kind", deny_unknown_fields)]
+pub enum ArmTrajectory {
+    /// `kind = "sine"`: `q_rd,i(t) = offset_i + amplitude_i sin(frequency_i t)`, one entry per
+    /// arm joint (the arrays' length is checked against the arm when the simulation is built).
+    /// `None`: not written. Only the 5R has defaults (its [`Default`], filled in when a file
+    /// with the 5R leaves a key out); for an arm from a URDF file every key is required.
+    #[serde(rename = "sine")]
+    Sine {
+        /// Offsets \[rad\].
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        offset: Option<Vec<f64>>,
+        /// Amplitudes \[rad\].
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        amplitude: Option<Vec<f64>>,
+        /// Angular frequencies [rad/s].
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        frequency: Option<Vec<f64>>,
+    },
+    /// `kind = "table"`: a CSV file with the columns `t, q1..qn`.
+    #[serde(rename = "table")]
+    Table {
+        /// The CSV file; relative paths are relative to the scenario file.
+        file: String,
+    },
 }
 
 impl ArmTrajectory {
-    /// No key written.
+    /// The sine with no key written.
     pub fn unwritten() -> Self {
-        Self {
+        ArmTrajectory::Sine {
             offset: None,
             amplitude: None,
             frequency: None,
         }
     }
 
-    /// The 5R's values for the keys not written.
+    /// The 5R's values for the sine's keys not written.
     pub(crate) fn fill_five_r(&mut self) {
-        let five_r = Self::default();
-        self.offset = self.offset.take().or(five_r.offset);
-        self.amplitude = self.amplitude.take().or(five_r.amplitude);
-        self.frequency = self.frequency.take().or(five_r.frequency);
+        let (
+            ArmTrajectory::Sine {
+                offset,
+                amplitude,
+                frequency,
+            },
+            ArmTrajectory::Sine {
+                offset: o,
+                amplitude: a,
+                frequency: f,
+            },
+        ) = (self, Self::default())
+        else {
+            return;
+        };
+        *offset = offset.take().or(o);
+        *amplitude = amplitude.take().or(a);
+        *frequency = frequency.take().or(f);
     }
 }
 
 /// The 5R's: the paper's circle.
 impl Default for ArmTrajectory {
     fn default() -> Self {
-        Self {
+        ArmTrajectory::Sine {
             offset: Some(vec![0.0, 0.5, 0.1, 0.1, 0.3]),
             amplitude: Some(vec![3.0, 0.0, 0.0, 0.0, 0.0]),
             frequency: Some(vec![0.5, 0.0, 0.0, 0.0, 0.0]),
@@ -683,17 +756,24 @@ where
     let mut base =
         toml::Table::try_from(section).map_err(|e| schema(prefix.clone(), None, e.to_string()))?;
     for (key, value) in overrides {
-        if !base.contains_key(key) {
-            let message = format!("unknown key, expected a key of [{table}]");
-            return Err(schema(format!("{prefix}.{key}"), None, message));
-        }
         // One key at a time, so that an error names it.
         let mut one = base.clone();
         one.insert(key.clone(), value.clone());
-        T::deserialize(toml::Value::Table(one)).map_err(|e| {
+        let read = T::deserialize(toml::Value::Table(one)).map_err(|e| {
             let message = e.message().to_string();
             schema(format!("{prefix}.{key}"), Some(value.to_string()), message)
-        })?;
+        });
+        // A key of the table is one that the value written back still has (an optional key
+        // such as `payload` is absent from a table that does not set it).
+        let known = read
+            .as_ref()
+            .ok()
+            .and_then(|t| toml::Table::try_from(t).ok());
+        if !base.contains_key(key) && !known.is_some_and(|t| t.contains_key(key)) {
+            let message = format!("unknown key, expected a key of [{table}]");
+            return Err(schema(format!("{prefix}.{key}"), None, message));
+        }
+        read?;
         base.insert(key.clone(), value.clone());
     }
     T::deserialize(toml::Value::Table(base)).map_err(|e| schema(prefix, None, e.to_string()))
