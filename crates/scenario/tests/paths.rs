@@ -57,32 +57,52 @@ fn a_table_of_the_paper_circle_at_10_hz_reproduces_the_circle_run() {
         .zip(&b)
         .map(|(a, b)| (a[x] - b[x]).hypot(a[y] - b[y]))
         .fold(0.0, f64::max);
-    assert!(worst < 1e-3, "the table's run is {worst} m off the circle's");
+    assert!(
+        worst < 1e-3,
+        "the table's run is {worst} m off the circle's"
+    );
     assert!(worst > 0.0, "the two runs are the same run");
 }
 
 #[test]
 fn the_figure_eight_is_tracked() {
-    let (_, _, metrics) = rows(scenario("figure-eight.toml"), 60.0);
-    // From 0.71 m off the start, at rest again at the origin after about 43 s.
+    let (_, _, metrics) = rows(scenario("figure-eight.toml"), 80.0);
+    // From 0.71 m off the start, at rest again at the origin after about 65 s.
     assert!(metrics.position.max > 0.7, "{:?}", metrics.position);
-    assert!(metrics.position.last < 1e-3, "{:?}", metrics.position);
+    // At rest Samson's law no longer turns the platform to remove a lateral error: what is
+    // left when the path stops stays (4.5 mm).
+    assert!(metrics.position.last < 1e-2, "{:?}", metrics.position);
     assert!(metrics.heading.last.abs() < 1e-2, "{:?}", metrics.heading);
-    assert!(metrics.max_factitious < 1e-12, "u3 = {}", metrics.max_factitious);
+    assert!(
+        metrics.max_factitious < 1e-12,
+        "u3 = {}",
+        metrics.max_factitious
+    );
 }
 
 #[test]
 fn a_payload_of_zero_is_no_payload_bit_for_bit() {
     for (name, payload) in [
-        ("paper-circle.toml", "[arm]\npayload = { mass = 0.0, com = [0.1, 0.0, 0.0] }\n"),
-        ("ur5-circle.toml", "payload = { mass = 0.0, com = [0.0, 0.0, 0.05] }\n"),
+        (
+            "paper-circle.toml",
+            "payload = { mass = 0.0, com = [0.1, 0.0, 0.0] }",
+        ),
+        (
+            "ur5-circle.toml",
+            "payload = { mass = 0.0, com = [0.0, 0.0, 0.05] }",
+        ),
     ] {
         let text = std::fs::read_to_string(repo().join("scenarios").join(name)).unwrap();
-        let loaded = if name.starts_with("ur5") {
-            text.replace("[arm] ", &format!("[arm]\n{payload}#"))
-        } else {
-            format!("{text}\n{payload}")
-        };
+        // The payload as the first key of [arm].
+        let mut loaded = String::new();
+        for line in text.lines() {
+            loaded += line;
+            loaded += "\n";
+            if line.starts_with("[arm]") {
+                loaded += payload;
+                loaded += "\n";
+            }
+        }
         let (plain, zero) = (in_scenarios(&text).unwrap(), in_scenarios(&loaded).unwrap());
         assert!(zero.arm.payload.is_some(), "{name}: {loaded}");
         let (_, a, _) = rows(plain, 3.0);
@@ -99,12 +119,18 @@ struct GravityGap {
 impl WithRobot for GravityGap {
     type Output = SVector<f64, 8>;
 
-    fn with<const N: usize, const W: usize>(self, robot: Robot<N, W>) -> Result<Self::Output, Error> {
+    fn with<const N: usize, const W: usize>(
+        self,
+        robot: Robot<N, W>,
+    ) -> Result<Self::Output, Error> {
         let mut q = SVector::<f64, W>::zeros();
         for (i, v) in self.q_r.iter().enumerate().take(N) {
             q[3 + i] = *v;
         }
-        let d = robot.arm().dynamics(9.81, rex_model::Heading::new(0.0), &q, &SVector::zeros()).d;
+        let d = robot
+            .arm()
+            .dynamics(9.81, rex_model::Heading::new(0.0), &q, &SVector::zeros())
+            .d;
         Ok(SVector::from_fn(|i, _| if i < W { d[i] } else { 0.0 }))
     }
 }
@@ -121,16 +147,20 @@ fn a_payload_the_controller_does_not_know_gives_the_offset_of_its_weight() {
     let s = with("payload = { mass = 1.0, com = [0.0, 0.0, 0.0] }");
     let (columns, rows, _) = rows(s.clone(), 30.0);
     let last = rows.last().unwrap();
-    let offset: Vec<f64> = (1..=5).map(|i| last[column(&columns, &format!("e_q{i}"))]).collect();
+    let offset: Vec<f64> = (1..=5)
+        .map(|i| last[column(&columns, &format!("e_q{i}"))])
+        .collect();
     // Expected: K_d s = −ΔD_r at rest, s = Λ e_q: e_q = −ΔD_r / (kd λ), ΔD_r the payload's
-    // weight on the joints at the reference q_r (the platform's slow turn adds under 1 %).
-    let q_r = [last[column(&columns, "q1")], 0.5, 0.1, 0.1, 0.3];
+    // weight on the joints where they are (the platform's slow turn adds under 1 %).
+    let q_r: [f64; 5] = std::array::from_fn(|i| last[column(&columns, &format!("q{}", i + 1))]);
     let plant = s.with_robot(GravityGap { q_r }).unwrap();
     let believed = with("").with_robot(GravityGap { q_r }).unwrap();
     for i in 0..5 {
         let expected = -(plant[3 + i] - believed[3 + i]) / 300.0;
+        // Within 2 %, and 1e-3 rad for the joints the payload's weight does not load (the
+        // platform's turn and the arm's swing couple into them).
         assert!(
-            (offset[i] - expected).abs() <= 0.02 * expected.abs().max(1e-3),
+            (offset[i] - expected).abs() <= 0.02 * expected.abs() + 1e-3,
             "joint {}: e_q = {} vs −ΔD/(kd λ) = {expected}",
             i + 1,
             offset[i]
@@ -155,10 +185,17 @@ fn csv(name: &str, text: &str) -> String {
 fn bad_tables_are_named_with_file_line_and_what_is_allowed() {
     let table = |file: &str| format!("[trajectory]\nkind = \"table\"\nfile = {file:?}\n");
     let cases = [
-        (table("no-such.csv"), vec!["`trajectory.file`", "no-such.csv", "cannot be read"]),
+        (
+            table("no-such.csv"),
+            vec!["`trajectory.file`", "no-such.csv", "cannot be read"],
+        ),
         (
             table(&csv("header.csv", "time,x,y\n0,0,0\n")),
-            vec!["line 1", "the header is `time, x, y`", "`t, x, y` or `t, x, y, theta`"],
+            vec![
+                "line 1",
+                "the header is `time, x, y`",
+                "`t, x, y` or `t, x, y, theta`",
+            ],
         ),
         (
             table(&csv("few.csv", "t,x,y\n0,0,0\n1,1,0\n")),
@@ -199,16 +236,26 @@ fn bad_tables_are_named_with_file_line_and_what_is_allowed() {
 
 #[test]
 fn bad_waypoints_and_payloads_are_named() {
-    let path = |rest: &str| {
-        format!("[trajectory]\nkind = \"waypoints\"\nspeed = 1.0\n{rest}\n")
-    };
+    let path = |rest: &str| format!("[trajectory]\nkind = \"waypoints\"\nspeed = 1.0\n{rest}\n");
     let cases = [
-        (path("points = [[0, 0], [1, 0]]"), vec!["`trajectory.points`", "2 points: at least 3"]),
-        (path("points = [[0, 0], [1, 0], [1, 0]]"), vec!["`trajectory.points.2`", "repeats"]),
-        (path("points = [[0, 0], [1, 0, 3], [2, 0]]"), vec!["`trajectory.points`", "point 1 has 3 numbers"]),
+        (
+            path("points = [[0, 0], [1, 0]]"),
+            vec!["`trajectory.points`", "2 points: at least 3"],
+        ),
+        (
+            path("points = [[0, 0], [1, 0], [1, 0]]"),
+            vec!["`trajectory.points.2`", "repeats"],
+        ),
+        (
+            path("points = [[0, 0], [1, 0, 3], [2, 0]]"),
+            vec!["`trajectory.points`", "point 1 has 3 numbers"],
+        ),
         (
             path("points = [[0, 0], [1, 1], [2, 0]]\nend_at_rest = false"),
-            vec!["`trajectory.end_at_rest` = false", "before the duration 60 s"],
+            vec![
+                "`trajectory.end_at_rest` = false",
+                "before the duration 60 s",
+            ],
         ),
         (
             path("points = [[0, 0], [0.5, 0.1], [1, 0]]"),
@@ -228,7 +275,7 @@ fn bad_waypoints_and_payloads_are_named() {
         ),
         (
             "[arm]\npayload = { mass = 1, weight = 2 }\n".into(),
-            vec!["`arm.payload`", "unknown field `weight`"],
+            vec!["`arm.payload.weight`", "unknown key, expected `mass` or `com`"],
         ),
         (
             "[controller_model.arm]\npayload = { mass = -2 }\n".into(),
@@ -259,5 +306,8 @@ fn new_keys_survive_to_toml_and_the_speed_is_a_number_key() {
     let mobman_scenario::Trajectory::Table { file } = &ur5.trajectory else {
         panic!("a table path");
     };
-    assert!(Path::new(file).is_absolute() && Path::new(file).exists(), "{file}");
+    assert!(
+        Path::new(file).is_absolute() && Path::new(file).exists(),
+        "{file}"
+    );
 }

@@ -1,11 +1,12 @@
 //! The UR5, the Kinova Jaco 2 (three continuous joints) and the Panda on the planar base against Pinocchio's own URDF parser and algorithms
 //! (`crba`, `computeCoriolisMatrix`, `computeGeneralizedGravity`), from the fixtures that
-//! `benches-baseline/pinocchio_urdf.py` writes: every term within 1e-9.
+//! `benches-baseline/pinocchio_urdf.py` writes, and the UR5 with a payload from
+//! `benches-baseline/pinocchio_payload.py`: every term within 1e-9.
 
 use std::path::{Path, PathBuf};
 
 use mobman_dynamics::Arm;
-use mobman_urdf::{Chain, ChainSpec, UrdfArm};
+use mobman_urdf::{Chain, ChainSpec, Payload, UrdfArm};
 use nalgebra::{SMatrix, SVector};
 use rex_model::Heading;
 use serde_json::Value;
@@ -40,7 +41,14 @@ fn check<const N: usize, const W: usize>(robot: &str) {
         mount: three(&f["mount"]),
         mount_rpy: three(&f["mount_rpy"]),
     };
-    let chain = Chain::load(&root().join(f["urdf"].as_str().unwrap()), &spec).unwrap();
+    let mut chain = Chain::load(&root().join(f["urdf"].as_str().unwrap()), &spec).unwrap();
+    if let Some(p) = f.get("payload") {
+        let payload = Payload {
+            mass: p["mass"].as_f64().unwrap(),
+            com: three(&p["com"]),
+        };
+        chain = chain.with_payload(&payload);
+    }
     let names: Vec<&str> = chain.joints.iter().map(|j| j.name.as_str()).collect();
     let expected: Vec<&str> = f["joints"]
         .as_array()
@@ -76,6 +84,13 @@ fn check<const N: usize, const W: usize>(robot: &str) {
 #[test]
 fn ur5_matches_pinocchio() {
     check::<6, 9>("ur5");
+}
+
+/// A 2 kg point mass at tool0, written into the URDF for Pinocchio and given to mobman as
+/// `Chain::with_payload` (`benches-baseline/pinocchio_payload.py`).
+#[test]
+fn ur5_with_a_payload_matches_pinocchio() {
+    check::<6, 9>("ur5-payload");
 }
 
 #[test]
