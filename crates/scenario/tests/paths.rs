@@ -171,7 +171,7 @@ fn a_payload_the_controller_does_not_know_gives_the_offset_of_its_weight() {
 
 fn error(text: &str) -> String {
     let e = in_scenarios(text).and_then(|s| s.validate().map(|_| s));
-    e.err().expect("an error").to_string()
+    e.expect_err("an error").to_string()
 }
 
 /// A CSV file in the temporary directory.
@@ -275,7 +275,10 @@ fn bad_waypoints_and_payloads_are_named() {
         ),
         (
             "[arm]\npayload = { mass = 1, weight = 2 }\n".into(),
-            vec!["`arm.payload.weight`", "unknown key, expected `mass` or `com`"],
+            vec![
+                "`arm.payload.weight`",
+                "unknown key, expected `mass` or `com`",
+            ],
         ),
         (
             "[controller_model.arm]\npayload = { mass = -2 }\n".into(),
