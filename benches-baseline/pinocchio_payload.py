@@ -13,14 +13,12 @@ else (the planar base, the mount, the random states) is that of `pinocchio_urdf.
 """
 
 import json
-import math
 import pathlib
 import tempfile
 
-import numpy as np
 import pinocchio as pin
 
-from pinocchio_urdf import ROBOTS, chain_joints, configuration, model_on_base
+from pinocchio_urdf import ROBOTS, chain_joints, model_on_base, sample_states
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 PAYLOAD = {"mass": 2.0, "com": [0.03, -0.02, 0.05]}
@@ -44,18 +42,7 @@ def main():
     model = model_on_base(pathlib.Path(f.name), robot["mount"], robot["mount_rpy"])
     chain = chain_joints(text, robot["base_link"], robot["tip_link"])
     assert list(model.names[4:]) == chain, list(model.names)
-    data = model.createData()
-    rng = np.random.default_rng(7)
-    states = []
-    for _ in range(8):
-        coords = np.concatenate([rng.uniform(-5, 5, 2), rng.uniform(-math.pi, math.pi, model.nv - 2)])
-        dq = rng.uniform(-1.5, 1.5, model.nv)
-        q = configuration(model, coords)
-        m = pin.crba(model, data, q)
-        m = np.triu(m) + np.triu(m, 1).T
-        c = pin.computeCoriolisMatrix(model, data, q, dq)
-        g = pin.computeGeneralizedGravity(model, data, q)
-        states.append({"q": coords.tolist(), "dq": dq.tolist(), "m": m.tolist(), "c": c.tolist(), "d": g.tolist()})
+    states = sample_states(model, 7, 8)
     fixture = {
         "generated_by": "benches-baseline/pinocchio_payload.py",
         "pinocchio": pin.__version__,

@@ -98,6 +98,31 @@ def configuration(model, coords):
     return q
 
 
+def sample_states(model, seed, count):
+    """M (mirrored from crba), C and g at `count` random states from `seed`."""
+    data = model.createData()
+    rng = np.random.default_rng(seed)
+    states = []
+    for _ in range(count):
+        coords = np.concatenate([rng.uniform(-5, 5, 2), rng.uniform(-math.pi, math.pi, model.nv - 2)])
+        dq = rng.uniform(-1.5, 1.5, model.nv)
+        q = configuration(model, coords)
+        m = pin.crba(model, data, q)
+        m = np.triu(m) + np.triu(m, 1).T
+        c = pin.computeCoriolisMatrix(model, data, q, dq)
+        g = pin.computeGeneralizedGravity(model, data, q)
+        states.append(
+            {
+                "q": coords.tolist(),
+                "dq": dq.tolist(),
+                "m": m.tolist(),
+                "c": c.tolist(),
+                "d": g.tolist(),
+            }
+        )
+    return states
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--states", type=int, default=8)
@@ -116,26 +141,7 @@ def main():
         model = pin.buildReducedModel(full, lock, pin.neutral(full)) if lock else full
         names = list(model.names[1:])
         assert names == ["base_x", "base_y", "base_theta"] + chain, names
-        data = model.createData()
-        rng = np.random.default_rng(args.seed)
-        states = []
-        for _ in range(args.states):
-            coords = np.concatenate([rng.uniform(-5, 5, 2), rng.uniform(-math.pi, math.pi, model.nv - 2)])
-            dq = rng.uniform(-1.5, 1.5, model.nv)
-            q = configuration(model, coords)
-            m = pin.crba(model, data, q)
-            m = np.triu(m) + np.triu(m, 1).T
-            c = pin.computeCoriolisMatrix(model, data, q, dq)
-            g = pin.computeGeneralizedGravity(model, data, q)
-            states.append(
-                {
-                    "q": coords.tolist(),
-                    "dq": dq.tolist(),
-                    "m": m.tolist(),
-                    "c": c.tolist(),
-                    "d": g.tolist(),
-                }
-            )
+        states = sample_states(model, args.seed, args.states)
         fixture = {
             "generated_by": "benches-baseline/pinocchio_urdf.py",
             "pinocchio": pin.__version__,

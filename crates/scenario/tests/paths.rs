@@ -169,6 +169,16 @@ fn a_payload_the_controller_does_not_know_gives_the_offset_of_its_weight() {
     assert!(offset[1].abs() > 0.03, "joint 2 sags: {offset:?}");
 }
 
+/// Each text's error holds each of its needles.
+fn assert_named(cases: &[(String, Vec<&str>)]) {
+    for (text, needles) in cases {
+        let message = error(text);
+        for needle in needles {
+            assert!(message.contains(needle), "{needle:?} in {message}");
+        }
+    }
+}
+
 fn error(text: &str) -> String {
     let e = in_scenarios(text).and_then(|s| s.validate().map(|_| s));
     e.expect_err("an error").to_string()
@@ -226,12 +236,7 @@ fn bad_tables_are_named_with_file_line_and_what_is_allowed() {
             vec!["`arm_trajectory.file`", "`t, q1, q2, q3, q4, q5`"],
         ),
     ];
-    for (text, needles) in cases {
-        let message = error(&text);
-        for needle in needles {
-            assert!(message.contains(needle), "{needle:?} in {message}");
-        }
-    }
+    assert_named(&cases);
 }
 
 #[test]
@@ -289,12 +294,7 @@ fn bad_waypoints_and_payloads_are_named() {
             vec!["`controller_model.arm.weight`", "unknown key"],
         ),
     ];
-    for (text, needles) in cases {
-        let message = error(&text);
-        for needle in needles {
-            assert!(message.contains(needle), "{needle:?} in {message}");
-        }
-    }
+    assert_named(&cases);
 }
 
 #[test]
