@@ -172,8 +172,8 @@ impl fmt::Display for Error {
             ),
             Error::TooShort { length, needed } => write!(
                 f,
-                "the path is {length:.6} m long, but speeding up from rest and slowing down to \
-                 rest need {needed:.6} m at this speed and acceleration: lower the speed or \
+                "the path is {length:.3} m long, but speeding up from rest and slowing down to \
+                 rest need {needed:.3} m at this speed and acceleration: lower the speed or \
                  raise the acceleration"
             ),
         }

@@ -36,8 +36,9 @@ fn apply(a: &M2, v: [f64; 2]) -> [f64; 2] {
     ]
 }
 
-fn sub(a: &M2, b: &M2) -> M2 {
-    std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] - b[i][j]))
+/// `a + s b`.
+fn add_scaled(a: &M2, s: f64, b: &M2) -> M2 {
+    std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] + s * b[i][j]))
 }
 
 fn inverse(a: &M2) -> M2 {
@@ -122,18 +123,8 @@ impl QuinticSpline {
                 let (start, end, base) = linear(h, [values[i], values[i + 1]], false);
                 // Interior: the left piece's end minus the right piece's start is zero.
                 let sign = if i > 0 { -1.0 } else { 1.0 };
-                let scaled = |m: M2| m.map(|row| row.map(|x| sign * x));
-                b[i] = [
-                    [
-                        b[i][0][0] + sign * start[0][0],
-                        b[i][0][1] + sign * start[0][1],
-                    ],
-                    [
-                        b[i][1][0] + sign * start[1][0],
-                        b[i][1][1] + sign * start[1][1],
-                    ],
-                ];
-                c[i] = scaled(end);
+                b[i] = add_scaled(&b[i], sign, &start);
+                c[i] = add_scaled(&[[0.0; 2]; 2], sign, &end);
                 r[i] = [r[i][0] - sign * base[0], r[i][1] - sign * base[1]];
             }
         }
@@ -144,7 +135,7 @@ impl QuinticSpline {
             let (pivot, rhs) = if i == 0 {
                 (b[0], r[0])
             } else {
-                let p = sub(&b[i], &mul(&a[i], &cp[i - 1]));
+                let p = add_scaled(&b[i], -1.0, &mul(&a[i], &cp[i - 1]));
                 let ar = apply(&a[i], rp[i - 1]);
                 (p, [r[i][0] - ar[0], r[i][1] - ar[1]])
             };

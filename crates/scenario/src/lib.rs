@@ -12,7 +12,7 @@
 //! from the types themselves:
 //!
 //! ```text
-//! in scenario file my.toml: `trajectory.kind` = "ellipse" is not allowed: it must be one of `circle`, `square`, `line`
+//! in scenario file my.toml: `trajectory.kind` = "ellipse" is not allowed: it must be one of `circle`, `square`, `line`, `waypoints`, `table`
 //! in scenario file my.toml: `trajectory.side`: unknown key for kind = "circle", expected `radius` or `rate`
 //! in scenario file my.toml: `controller.kd` = "high" is not allowed: invalid type: string "high", expected a number or an array of numbers (one per reduced velocity)
 //! in scenario file my.toml: `platform.mass` = -42 is not allowed: it must be a finite number > 0

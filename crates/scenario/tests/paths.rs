@@ -314,3 +314,44 @@ fn new_keys_survive_to_toml_and_the_speed_is_a_number_key() {
         "{file}"
     );
 }
+
+/// A scenario file of `scenarios/` with `more` appended.
+fn with_more(name: &str, more: &str) -> Scenario {
+    let text = std::fs::read_to_string(repo().join("scenarios").join(name)).unwrap();
+    in_scenarios(&format!("{text}\n{more}")).unwrap()
+}
+
+#[test]
+fn the_adaptive_controller_still_tracks_with_a_payload_it_does_not_know() {
+    let name = "studies/payload-unknown.toml";
+    let adaptive = with_more(
+        name,
+        "[controller]\ndynamic = \"adaptive-factitious-force\"\n",
+    );
+    let (_, _, fixed) = rows(scenario(name), 60.0);
+    let (columns, rows, tracked) = rows(adaptive, 60.0);
+    // The unknown kilogram loads the wheels: the fixed friction feed-forward falls short and
+    // the platform ends 0.10 m off; the estimates take the load for friction and track.
+    assert!(fixed.position.last > 0.08, "{:?}", fixed.position);
+    assert!(tracked.position.last < 0.02, "{:?}", tracked.position);
+    let last = rows.last().unwrap();
+    let ratio = last[column(&columns, "f_hat")] / 0.5;
+    assert!((ratio - 59.52 / 58.52).abs() < 2e-3, "f̂ / f = {ratio}");
+}
+
+#[test]
+fn a_urdf_arm_s_controller_believes_its_own_payload() {
+    let unknown = with_more(
+        "ur5-table.toml",
+        "[controller_model.arm]\npayload = { mass = 0.0 }\n",
+    );
+    let (_, _, known) = rows(scenario("ur5-table.toml"), 5.0);
+    let (_, _, wrong) = rows(unknown, 5.0);
+    assert!(known.joints.last < 1e-3, "{:?}", known.joints);
+    assert!(
+        wrong.joints.last > 10.0 * known.joints.last,
+        "{:?} vs {:?}",
+        wrong.joints,
+        known.joints
+    );
+}
