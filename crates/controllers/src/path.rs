@@ -102,25 +102,24 @@ const SUBDIVISION: usize = 16;
 
 /// The curve `(x(u), y(u))` again, fitted through [`SUBDIVISION`] samples per piece at their
 /// arc lengths (Gauss–Legendre between samples): a spline in the arc length `s`, so that
-/// `|p'(s)|` is 1 to the fit's accuracy (within 1e-3 on smooth waypoints, a few 1e-3 near
-/// the natural ends), through the same knots.
+/// `|p'(s)|` is 1 to the fit's accuracy (1e-6 on the figure eight of `scenarios/`), still
+/// through the knots (the waypoints), which are among the samples.
 fn by_arc_length(
     x: &QuinticSpline,
     y: &QuinticSpline,
 ) -> Result<(QuinticSpline, QuinticSpline), Error> {
     let knots = x.knots();
     let pieces = knots.len() - 1;
+    let count = pieces * SUBDIVISION + 1;
+    // Sample k: the j-th of piece i (the last one the end of the last piece).
     let at = |k: usize| {
-        let (i, j) = (k / SUBDIVISION, k % SUBDIVISION);
-        let i = i.min(pieces - 1);
-        let j = if k == pieces * SUBDIVISION {
-            SUBDIVISION
+        let (i, j) = if k + 1 == count {
+            (pieces - 1, SUBDIVISION)
         } else {
-            j
+            (k / SUBDIVISION, k % SUBDIVISION)
         };
         knots[i] + (knots[i + 1] - knots[i]) * j as f64 / SUBDIVISION as f64
     };
-    let count = pieces * SUBDIVISION + 1;
     let mut arc = vec![0.0; count];
     for k in 1..count {
         let (a, h) = (at(k - 1), at(k) - at(k - 1));
@@ -245,9 +244,9 @@ impl SplinePath {
         })
     }
 
-    /// The times for which the path is defined: a table's first and last time; from 0 for
-    /// waypoints, to the end of the last point when it is not reached at rest (a path at rest
-    /// stays there).
+    /// The times for which the path is defined: a table's first and last time; for waypoints
+    /// from 0 to the time the last point is reached, or for ever when it is reached at rest (the
+    /// path then stays there).
     pub fn span(&self) -> (f64, f64) {
         match self.timing {
             Timing::Clock => {

@@ -355,3 +355,27 @@ fn a_urdf_arm_s_controller_believes_its_own_payload() {
         known.joints
     );
 }
+
+#[test]
+fn a_table_with_a_heading_column_drives_that_heading() {
+    // The paper circle at 10 Hz with θ_d = Ωt written out (wrapped, as a recorder would).
+    let mut text = String::from("t,x,y,theta\n");
+    for k in 0..=200 {
+        let t = k as f64 / 10.0;
+        let (s, c) = (0.1 * t).sin_cos();
+        let theta = (0.1 * t + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        text += &format!("{t},{},{},{theta}\n", 10.0 * s, 10.0 * (1.0 - c));
+    }
+    let file = csv("heading.csv", &text);
+    let circle = Scenario::parse(mobman_scenario::PAPER_CIRCLE).unwrap();
+    let mut table = circle.clone();
+    table.trajectory = mobman_scenario::Trajectory::Table { file };
+    let (columns, a, _) = rows(circle, 20.0);
+    let (_, b, _) = rows(table, 20.0);
+    for name in ["x", "y", "theta"] {
+        let k = column(&columns, name);
+        let worst = a.iter().zip(&b).map(|(a, b)| (a[k] - b[k]).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-3, "{name}: {worst}");
+    }
+}
