@@ -195,7 +195,14 @@ impl SplinePath {
         } else {
             f64::INFINITY
         };
-        let heading = Heading::Tangent(tangent_headings(&x, &y)?);
+        // A piece of the re-fitted spline is a sixteenth of one between two waypoints.
+        let heading = tangent_headings(&x, &y).map_err(|e| match e {
+            Error::TurnsTooFast { piece } => Error::TurnsTooFast {
+                piece: piece / SUBDIVISION,
+            },
+            other => other,
+        })?;
+        let heading = Heading::Tangent(heading);
         Ok(Self {
             x,
             y,

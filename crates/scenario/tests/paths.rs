@@ -375,7 +375,11 @@ fn a_table_with_a_heading_column_drives_that_heading() {
     let (_, b, _) = rows(table, 20.0);
     for name in ["x", "y", "theta"] {
         let k = column(&columns, name);
-        let worst = a.iter().zip(&b).map(|(a, b)| (a[k] - b[k]).abs()).fold(0.0, f64::max);
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(a, b)| (a[k] - b[k]).abs())
+            .fold(0.0, f64::max);
         assert!(worst < 1e-3, "{name}: {worst}");
     }
 }
