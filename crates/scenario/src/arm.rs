@@ -33,6 +33,20 @@ pub struct Arm {
     /// for (as `FOLDER/NAME/...`), before those of `ROS_PACKAGE_PATH` (URDF; for drawing
     /// only). Relative paths are relative to the scenario file, like `urdf`.
     pub package_dirs: Vec<String>,
+    /// A point mass at the tip (either kind of arm); `None`: not written.
+    pub payload: Option<Payload>,
+}
+
+/// `[arm] payload = { mass, com }`: a point mass fixed in the tip link's frame, whose origin is
+/// the tool point (docs/model.md, Payloads).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Payload {
+    /// Its mass \[kg\], ≥ 0 (0 is no payload).
+    pub mass: f64,
+    /// Its position in the tip link's frame \[m\]; default the tool point.
+    #[serde(default, deserialize_with = "exact")]
+    pub com: [f64; 3],
 }
 
 impl Default for Arm {
@@ -48,6 +62,7 @@ impl Default for Arm {
             tip_link: None,
             mount_rpy: [0.0; 3],
             package_dirs: Vec::new(),
+            payload: None,
         }
     }
 }
@@ -94,6 +109,7 @@ struct ArmKeys {
     mount_rpy: Option<[f64; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     package_dirs: Option<Vec<String>>,
+    payload: Option<Payload>,
 }
 
 impl Serialize for Arm {
@@ -108,6 +124,7 @@ impl Serialize for Arm {
                 mount_rpy: Some(self.mount_rpy),
                 // Not written when empty: a scenario without the key writes what it did before.
                 package_dirs: (!self.package_dirs.is_empty()).then(|| self.package_dirs.clone()),
+                payload: self.payload,
                 ..ArmKeys::default()
             }
         } else {
@@ -116,6 +133,7 @@ impl Serialize for Arm {
                 link_lengths: Some(self.link_lengths),
                 link_masses: Some(self.link_masses),
                 gripper_box: Some(self.gripper_box),
+                payload: self.payload,
                 ..ArmKeys::default()
             }
         };
@@ -136,7 +154,7 @@ impl<'de> Deserialize<'de> for Arm {
             ];
             if let Some(key) = five_r.into_iter().flatten().next() {
                 return Err(D::Error::custom(format!(
-                    "`{key}` is a key of the 5R arm and not allowed with `urdf`; with `urdf` the keys are `urdf`, `base_link`, `tip_link`, `mount`, `mount_rpy`, `package_dirs`"
+                    "`{key}` is a key of the 5R arm and not allowed with `urdf`; with `urdf` the keys are `urdf`, `base_link`, `tip_link`, `mount`, `mount_rpy`, `package_dirs`, `payload`"
                 )));
             }
         } else {
@@ -148,7 +166,7 @@ impl<'de> Deserialize<'de> for Arm {
             ];
             if let Some(key) = chain.into_iter().flatten().next() {
                 return Err(D::Error::custom(format!(
-                    "`{key}` is a key of an arm from a URDF file and needs `urdf`; the 5R's keys are `mount`, `link_lengths`, `link_masses`, `gripper_box`"
+                    "`{key}` is a key of an arm from a URDF file and needs `urdf`; the 5R's keys are `mount`, `link_lengths`, `link_masses`, `gripper_box`, `payload`"
                 )));
             }
         }
@@ -162,6 +180,7 @@ impl<'de> Deserialize<'de> for Arm {
             tip_link: k.tip_link,
             mount_rpy: k.mount_rpy.unwrap_or(d.mount_rpy),
             package_dirs: k.package_dirs.unwrap_or_default(),
+            payload: k.payload,
         })
     }
 }

@@ -12,7 +12,7 @@
 //! from the types themselves:
 //!
 //! ```text
-//! in scenario file my.toml: `trajectory.kind` = "ellipse" is not allowed: it must be one of `circle`, `square`, `line`
+//! in scenario file my.toml: `trajectory.kind` = "ellipse" is not allowed: it must be one of `circle`, `square`, `line`, `waypoints`, `table`
 //! in scenario file my.toml: `trajectory.side`: unknown key for kind = "circle", expected `radius` or `rate`
 //! in scenario file my.toml: `controller.kd` = "high" is not allowed: invalid type: string "high", expected a number or an array of numbers (one per reduced velocity)
 //! in scenario file my.toml: `platform.mass` = -42 is not allowed: it must be a finite number > 0
@@ -44,7 +44,9 @@ mod build;
 mod check;
 mod document;
 mod error;
+mod references;
 mod sections;
+mod table;
 
 use std::path::Path;
 
@@ -57,7 +59,7 @@ pub use error::Error;
 pub use mobman_urdf;
 pub use sections::{
     AntiWindupKey, Arm, ArmTrajectory, Controller, Dynamic, Initial, JointTorque, Kd, Kinematic,
-    LimitsSection, ModelOverrides, Output, SensingSection, SolverSection, TerrainSection,
+    LimitsSection, ModelOverrides, Output, Payload, SensingSection, SolverSection, TerrainSection,
     Trajectory, UrdfWord,
 };
 
@@ -153,8 +155,14 @@ impl Scenario {
         for folder in &mut self.arm.package_dirs {
             *folder = resolve_path(folder, dir);
         }
+        if let Trajectory::Table { file } = &mut self.trajectory {
+            *file = resolve_path(file, dir);
+        }
+        if let ArmTrajectory::Table { file } = &mut self.arm_trajectory {
+            *file = resolve_path(file, dir);
+        }
         if let Some(arm) = self.controller_model.as_mut().and_then(|o| o.arm.as_mut()) {
-            resolve_in(arm, dir);
+            resolve_arm(arm, dir);
         }
     }
 
@@ -224,7 +232,9 @@ impl Scenario {
         self.arm.urdf.as_ref()?;
         Some(build::arm_model(&self.arm, "").map(|arm| match arm {
             build::ArmModel::Urdf(chain) => *chain,
-            build::ArmModel::FiveR(_) => unreachable!("an [arm] with urdf is a chain"),
+            build::ArmModel::FiveR(_) | build::ArmModel::LoadedFiveR(_) => {
+                unreachable!("an [arm] with urdf is a chain")
+            }
         }))
     }
 
@@ -265,11 +275,17 @@ fn resolve_path(path: &str, dir: &Path) -> String {
     clean.to_string_lossy().into_owned()
 }
 
-/// An `[arm]` table's `urdf` and `package_dirs` resolved against `dir`.
-fn resolve_in(arm: &mut toml::Table, dir: &Path) {
-    if let Some(toml::Value::String(urdf)) = arm.get_mut("urdf") {
-        *urdf = resolve_path(urdf, dir);
+/// The file named by `key` of a table (`[arm] urdf`, a table path's `file`) resolved against
+/// `dir`.
+fn resolve_in(table: &mut toml::Table, key: &str, dir: &Path) {
+    if let Some(toml::Value::String(file)) = table.get_mut(key) {
+        *file = resolve_path(file, dir);
     }
+}
+
+/// An `[arm]` table's `urdf` and `package_dirs` resolved against `dir`.
+fn resolve_arm(arm: &mut toml::Table, dir: &Path) {
+    resolve_in(arm, "urdf", dir);
     if let Some(toml::Value::Array(folders)) = arm.get_mut("package_dirs") {
         for folder in folders {
             if let toml::Value::String(f) = folder {
@@ -284,13 +300,18 @@ fn resolve_in(arm: &mut toml::Table, dir: &Path) {
 /// keeps the table and reads it again elsewhere (a sweep's base).
 pub fn resolve_table_paths(table: &mut toml::Table, dir: &Path) {
     if let Some(toml::Value::Table(arm)) = table.get_mut("arm") {
-        resolve_in(arm, dir);
+        resolve_arm(arm, dir);
+    }
+    for section in ["trajectory", "arm_trajectory"] {
+        if let Some(toml::Value::Table(t)) = table.get_mut(section) {
+            resolve_in(t, "file", dir);
+        }
     }
     let model = table
         .get_mut("controller_model")
         .and_then(|m| m.as_table_mut());
     if let Some(toml::Value::Table(arm)) = model.and_then(|m| m.get_mut("arm")) {
-        resolve_in(arm, dir);
+        resolve_arm(arm, dir);
     }
 }
 

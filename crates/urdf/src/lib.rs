@@ -46,6 +46,7 @@
 mod chain;
 mod error;
 mod model;
+mod payload;
 mod spatial;
 mod tree;
 mod visual;
@@ -54,5 +55,6 @@ mod xacro;
 pub use chain::{Chain, ChainJoint, ChainSpec, JointKind, MAX_JOINTS, pose};
 pub use error::Error;
 pub use model::UrdfArm;
+pub use payload::{LoadedFiveR, Payload, five_r_chain};
 pub use spatial::Inertia;
 pub use visual::{Geometry, LinkVisual, resolve_mesh};
