@@ -88,6 +88,8 @@ pub fn five_r_chain(p: &ArmParams) -> Chain {
         tip_link: "gripper tip".into(),
         mount: Isometry3::from(Translation3::from(mount)),
         platform_body: Inertia::ZERO,
+        // The 5R is drawn as its stick figure, not from visuals.
+        visuals: Vec::new(),
         joints: vec![
             joint(1, mount, Vector3::z_axis(), rod(m1, l1, Vector3::z())),
             joint(
