@@ -25,7 +25,6 @@ mod inspect;
 mod mjcf;
 mod plot;
 mod progress;
-mod report;
 mod run;
 mod rundir;
 mod sweep;

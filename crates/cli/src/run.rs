@@ -11,8 +11,7 @@ use crate::count;
 use crate::figures::{self, Rows};
 use crate::inspect::{in_file, load_scenario};
 use crate::progress::Progress;
-use crate::report::push_csv_numbers;
-use mobman_report::{is_bad_input, scenario_summary_json};
+use mobman_report::{is_bad_input, push_csv_numbers, scenario_summary_json, write_summary};
 use mobman_scenario::Scenario;
 use mobman_sim::SimError;
 
@@ -63,9 +62,7 @@ impl TrajectoryWriter {
 }
 
 fn write_json(path: &Path, value: &serde_json::Value) -> anyhow::Result<()> {
-    write_atomic(path, |out| {
-        Ok(serde_json::to_writer_pretty(&mut *out, value)?)
-    })
+    write_atomic(path, |out| Ok(write_summary(out, value)?))
 }
 
 /// Removes the files `names` that an earlier run left in `dir` and this run does not write,

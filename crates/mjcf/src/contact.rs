@@ -23,12 +23,18 @@ pub struct Contact {
     pub sliding: f64,
     /// MuJoCo's torsional friction: 0 (point contacts, as mobman's; MuJoCo raises it to 1e-5).
     pub torsional: f64,
-    /// MuJoCo's rolling friction \[m\], μ r: a rolling resistance force μ N at the contact is
-    /// the torque μ N r about the wheel's axle (`terrain.longitudinal_friction`).
+    /// MuJoCo's rolling friction: 0. mobman's rolling resistance is the wheels' joint friction
+    /// instead ([`Contact::wheel_friction`]): MuJoCo's rolling friction shares the elliptic cone
+    /// with sliding, and a rolling wheel keeps it at its bound, which leaves the wheel a
+    /// longitudinal creep in proportion to its speed (0.29 m/s at 1.08 m/s, measured; docs/contact.md).
     pub rolling: f64,
-    /// Contact dimensionality: 6 (normal, two sliding, torsional and two rolling directions),
-    /// the only one with rolling friction.
+    /// Contact dimensionality: 3 (normal and two sliding directions): the friction circle of
+    /// Coulomb's law, without torsion or rolling.
     pub condim: u8,
+    /// The rolling resistance of each wheel as the Coulomb friction of its hinge
+    /// (`frictionloss`) \[N m\], front and rear: μ N r with mobman's static normal load N of
+    /// that wheel, the torque of mobman's `F_xi = μ N_i s(v_xi)` about the axle.
+    pub wheel_friction: (f64, f64),
     /// `solref`: (time constant \[s\], damping ratio) of the contact's spring-damper.
     pub solref: [f64; 2],
     /// `solimp`: MuJoCo's default impedance (0.9 to 0.95 over the first millimetre).
@@ -64,6 +70,9 @@ impl Contact {
             });
         }
         let r = scenario.platform.wheel_radius;
+        let mass = scenario.with_robot(TotalMass)?;
+        let (n_front, n_rear) = t.ground().normal_loads(&scenario.platform, mass);
+        let mu = t.longitudinal_friction;
         let timestep = match scenario.sensing.rate {
             Some(rate) => {
                 let tick = 1.0 / rate;
@@ -77,12 +86,27 @@ impl Contact {
             gravity: t.gravity,
             sliding: t.lateral_friction,
             torsional: 0.0,
-            rolling: t.longitudinal_friction * r,
-            condim: 6,
+            rolling: 0.0,
+            condim: 3,
+            wheel_friction: (mu * n_front * r, mu * n_rear * r),
             solref: [TIME_CONSTANT, 1.0],
             solimp: [0.9, 0.95, 0.001, 0.5, 2.0],
             timestep,
         })
+    }
+}
+
+/// The robot's total mass, platform and arm, as mobman's model has it.
+struct TotalMass;
+
+impl mobman_scenario::WithRobot for TotalMass {
+    type Output = f64;
+
+    fn with<const N: usize, const W: usize>(
+        self,
+        robot: mobman_dynamics::Robot<N, W>,
+    ) -> Result<f64, mobman_scenario::Error> {
+        Ok(robot.total_mass())
     }
 }
 
@@ -105,10 +129,13 @@ mod tests {
     }
 
     #[test]
-    fn rolling_friction_is_mu_r() {
+    fn rolling_resistance_is_mu_n_r_on_each_wheel_hinge() {
         let s = Scenario::default();
         let c = Contact::of(&s).unwrap();
-        assert_eq!(c.rolling, 0.1 * 0.127);
-        assert_eq!(c.sliding, 0.5);
+        assert_eq!((c.rolling, c.sliding, c.condim), (0.0, 0.5, 3));
+        // REX + 5R: 58.52 kg on four equally loaded wheels (a_f = a_r).
+        let n = 58.52 * 9.81 / 4.0;
+        assert!((c.wheel_friction.0 - 0.1 * n * 0.127).abs() < 1e-12);
+        assert_eq!(c.wheel_friction.0, c.wheel_friction.1);
     }
 }

@@ -190,9 +190,15 @@ pub(crate) fn document(scenario: &Scenario, contact: &Contact, chain: &Chain) ->
             n(yw)
         )
         .unwrap();
+        let friction = if front {
+            contact.wheel_friction.0
+        } else {
+            contact.wheel_friction.1
+        };
         writeln!(
             w,
-            "        <joint name=\"{wheel}\" type=\"hinge\" axis=\"0 1 0\"/>"
+            "        <joint name=\"{wheel}\" type=\"hinge\" axis=\"0 1 0\" frictionloss=\"{}\"/>",
+            n(friction)
         )
         .unwrap();
         writeln!(

@@ -156,15 +156,29 @@ fn the_5r_on_rex_has_its_bodies_joints_and_motors() {
     let mut qpos = vec![0.5, -0.5, 0.127, 1.0, 0.0, 0.0, 0.0];
     qpos.extend([0.0; 9]);
     assert_eq!(numbers(key), qpos);
-    // Friction: sliding f, no torsion, rolling μ r, on the floor and on every wheel.
+    // Friction: sliding f, no torsion and no rolling friction in the contact (condim 3), on
+    // the floor and on every wheel; the rolling resistance μ N r on each wheel's hinge, N the
+    // static load of 58.52 kg on four equally loaded wheels.
     let surfaces: Vec<_> = named(&e, "geom")
         .into_iter()
         .filter(|g| g.attributes.get("contype").map(String::as_str) == Some("1"))
         .collect();
     assert_eq!(surfaces.len(), 5);
     for g in surfaces {
-        assert_eq!(numbers(&g.attributes["friction"]), [0.5, 0.0, 0.1 * 0.127]);
-        assert_eq!(g.attributes["condim"], "6");
+        assert_eq!(numbers(&g.attributes["friction"]), [0.5, 0.0, 0.0]);
+        assert_eq!(g.attributes["condim"], "3");
+    }
+    let wheels: Vec<_> = named(&e, "joint")
+        .into_iter()
+        .filter(|j| j.attributes["name"].starts_with("wheel_"))
+        .collect();
+    assert_eq!(wheels.len(), 4);
+    for j in wheels {
+        let loss = numbers(&j.attributes["frictionloss"])[0];
+        assert!(
+            (loss - 0.1 * 58.52 * 9.81 / 4.0 * 0.127).abs() < 1e-12,
+            "{loss}"
+        );
     }
 }
 

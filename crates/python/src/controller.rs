@@ -30,6 +30,17 @@ pub struct Command {
     saturated: bool,
 }
 
+impl Command {
+    /// The command of a controller's step.
+    pub(crate) fn new(py: Python<'_>, out: mobman_controllers::StepOutput) -> Self {
+        Self {
+            u: PyArray1::from_slice(py, &out.u).unbind(),
+            tau: PyArray1::from_vec(py, out.tau).unbind(),
+            saturated: out.saturated,
+        }
+    }
+}
+
 #[pymethods]
 impl Command {
     fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
@@ -44,7 +55,7 @@ impl Command {
 
 /// `value` as a float64 vector: a 1-D numpy array of float64 is read without a copy through
 /// numpy, anything else (a list, a tuple, other dtypes) as a sequence of floats.
-fn floats(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+pub(crate) fn floats(name: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     if let Ok(array) = value.extract::<PyReadonlyArray1<f64>>() {
         // A strided view (a column of a 2-D array, `a[::2]`) is copied element by element.
         return Ok(array
@@ -84,11 +95,7 @@ impl Controller {
     ) -> PyResult<Command> {
         let (q, qdot) = (floats("q", q)?, floats("qdot", qdot)?);
         let out = self.inner.step(t, &q, &qdot).map_err(|e| value_error(&e))?;
-        Ok(Command {
-            u: PyArray1::from_slice(py, &out.u).unbind(),
-            tau: PyArray1::from_vec(py, out.tau).unbind(),
-            saturated: out.saturated,
-        })
+        Ok(Command::new(py, out))
     }
 
     /// Back to the initial state, as before the first call.

@@ -10,6 +10,7 @@
 
 mod controller;
 mod convert;
+mod external;
 mod interrupt;
 mod run;
 mod scenario;
@@ -25,6 +26,7 @@ fn _mobman(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<controller::Controller>()?;
     m.add_class::<controller::Command>()?;
     m.add_class::<controller::Plant>()?;
+    m.add_class::<external::ExternalRun>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::inspect, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;

@@ -95,28 +95,41 @@ pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
         )));
     }
     let summary = mobman_report::scenario_summary_json(&inner, &result);
-    let dict = |key: &str| -> PyResult<Py<PyDict>> {
-        match summary.get(key) {
-            Some(v) => Ok(json_to_py(py, v)?.cast_into::<PyDict>()?.unbind()),
-            None => Ok(PyDict::new(py).unbind()),
+    RunResult::new(py, &summary, columns, data)
+}
+
+impl RunResult {
+    /// The result of a run from its `summary.json` and its `trajectory.csv` columns `names`
+    /// with their values `data` (one vector per column).
+    pub fn new(
+        py: Python<'_>,
+        summary: &Json,
+        names: Vec<String>,
+        data: Vec<Vec<f64>>,
+    ) -> PyResult<Self> {
+        let dict = |key: &str| -> PyResult<Py<PyDict>> {
+            match summary.get(key) {
+                Some(v) => Ok(json_to_py(py, v)?.cast_into::<PyDict>()?.unbind()),
+                None => Ok(PyDict::new(py).unbind()),
+            }
+        };
+        let table = PyDict::new(py);
+        for (name, values) in names.into_iter().zip(data) {
+            table.set_item(name, PyArray1::from_vec(py, values))?;
         }
-    };
-    let table = PyDict::new(py);
-    for (name, values) in columns.into_iter().zip(data) {
-        table.set_item(name, PyArray1::from_vec(py, values))?;
+        Ok(RunResult {
+            status: summary["status"].as_str().unwrap_or("diverged").to_string(),
+            message: summary
+                .get("message")
+                .and_then(Json::as_str)
+                .map(String::from),
+            metrics: dict("metrics")?,
+            solver: dict("solver")?,
+            controller_state: dict("controller_state_final")?,
+            joint_limits: dict("joint_limits")?,
+            columns: table.unbind(),
+        })
     }
-    Ok(RunResult {
-        status: summary["status"].as_str().unwrap_or("diverged").to_string(),
-        message: summary
-            .get("message")
-            .and_then(Json::as_str)
-            .map(String::from),
-        metrics: dict("metrics")?,
-        solver: dict("solver")?,
-        controller_state: dict("controller_state_final")?,
-        joint_limits: dict("joint_limits")?,
-        columns: table.unbind(),
-    })
 }
 
 /// Every model term of `mobman inspect` at the state `q` (x, y, θ, φ1, φ2 and the joints)

@@ -1,6 +1,7 @@
 //! What mobman reports, computed once for the command-line tool and the Python package: a
-//! run's `summary.json` (its status, metrics and solver statistics, [`summary_json`]) and the
-//! model's terms at a state (`mobman inspect`, [`terms_at`]).
+//! run's `summary.json` (its status, metrics and solver statistics, [`summary_json`]), its
+//! files' text ([`write_trajectory`], [`write_summary`]) and the model's terms at a state
+//! (`mobman inspect`, [`terms_at`]).
 //!
 //! The metrics are named once, in a fixed order ([`metric_fields`]): the same names are the
 //! keys of `summary.json`'s `metrics`, the columns of a sweep's `results.csv` and the keys of
@@ -29,10 +30,12 @@
 #![deny(missing_docs)]
 
 mod error;
+mod files;
 mod inspect;
 mod summary;
 
 pub use error::Error;
+pub use files::{push_csv_numbers, write_summary, write_trajectory};
 pub use inspect::{terms, terms_at};
 pub use summary::{
     actuator_limits_json, controller_state_json, is_bad_input, joint_limits_json, metric_fields,

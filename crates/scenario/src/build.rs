@@ -161,6 +161,23 @@ impl WithRobot for Plant<'_> {
     }
 }
 
+/// The visitor that builds the controller, sensing and report for an outside plant, with its
+/// extra columns.
+pub(crate) struct External<'s>(pub(crate) &'s Scenario, pub(crate) Vec<String>);
+
+impl WithRobot for External<'_> {
+    type Output = Box<dyn mobman_sim::ExternalStep>;
+
+    fn with<const N: usize, const W: usize>(
+        self,
+        plant: Robot<N, W>,
+    ) -> Result<Box<dyn mobman_sim::ExternalStep>, Error> {
+        let run =
+            mobman_sim::ExternalRun::new(validated(self.0, plant)?, self.1).map_err(setting)?;
+        Ok(Box::new(run))
+    }
+}
+
 /// The simulation of `s` on `plant`, its settings checked: what every visitor builds on.
 fn validated<const N: usize, const W: usize>(
     s: &Scenario,

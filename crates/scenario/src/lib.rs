@@ -209,6 +209,22 @@ impl Scenario {
         self.with_robot(build::Plant(self))
     }
 
+    /// The scenario's controller, sensing noise and sampling for a plant that something else
+    /// integrates ([`mobman_sim::ExternalStep`]), its rows with the columns `extra` after
+    /// mobman's; it needs `sensing.rate`, the rate at which that plant calls the controller.
+    pub fn external(&self, extra: Vec<String>) -> Result<Box<dyn mobman_sim::ExternalStep>, Error> {
+        check::values(self)?;
+        if self.sensing.rate.is_none() {
+            return Err(Error::invalid(
+                "sensing.rate",
+                "(not given)",
+                "a controller rate [Hz]: an outside plant calls the controller at its ticks and \
+                 holds the commands in between",
+            ));
+        }
+        self.with_robot(build::External(self, extra))
+    }
+
     /// The number of arm joints (the 5R's five; a URDF arm's movable joints on its chain); an
     /// error keyed `arm.…` if the URDF file cannot be read or has no such chain.
     pub fn joints(&self) -> Result<usize, Error> {

@@ -15,7 +15,8 @@
 //!
 //! [`Run`] drives a simulation of any arm size through one object-safe interface, a sample as
 //! a row of the named [`columns`] of `trajectory.csv`: what a command line, a sweep or a
-//! binding needs.
+//! binding needs. [`ExternalRun`] is the same controller, sensing and report for a plant that
+//! something else integrates (MuJoCo, from the Python package's `mobman.contact`).
 //!
 //! ```
 //! use mobman_controllers::{Circle, FactitiousForce, Limits, Samson, SineArm, SlotineLi};
@@ -62,6 +63,7 @@
 mod cancel;
 mod closed_loop;
 mod erased;
+mod external;
 mod metrics;
 mod plant;
 mod rows;
@@ -71,6 +73,7 @@ mod simulation;
 pub use cancel::Cancel;
 pub use closed_loop::{ClosedLoop, Layout, LoopError, Sample};
 pub use erased::Run;
+pub use external::{ExternalRun, ExternalStep, SLIP_COLUMNS};
 pub use metrics::{ErrorStats, Metrics};
 pub use mobman_controllers::{Controller, Controllers, References};
 pub use plant::{PlantRun, PlantStep};

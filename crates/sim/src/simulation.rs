@@ -97,6 +97,8 @@ pub enum Divergence {
     Loop(LoopError),
     /// The integrator gave up.
     Solver(OdeError<LoopError>),
+    /// A plant outside mobman failed ([`crate::ExternalRun`]): what it reported.
+    Plant(String),
 }
 
 /// The cause without its time, which [`SimError::Diverged`] states once, and advice that a
@@ -123,6 +125,7 @@ impl std::fmt::Display for Divergence {
                 "the budget of {steps} step attempts (`BdfOptions::max_steps`) ran out"
             ),
             Divergence::Solver(e) => write!(f, "{e}"),
+            Divergence::Plant(message) => write!(f, "the plant: {message}"),
         }
     }
 }

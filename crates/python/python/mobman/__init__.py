@@ -10,6 +10,26 @@ and runs the scenario. See docs/python.md.
 ('ok', 1.0)
 """
 
-from ._mobman import Command, Controller, Plant, RunResult, Scenario, inspect, run, sweep
+from ._mobman import (
+    Command,
+    Controller,
+    ExternalRun,
+    Plant,
+    RunResult,
+    Scenario,
+    inspect,
+    run,
+    sweep,
+)
 
-__all__ = ["Command", "Controller", "Plant", "RunResult", "Scenario", "inspect", "run", "sweep"]
+__all__ = [
+    "Command",
+    "Controller",
+    "ExternalRun",
+    "Plant",
+    "RunResult",
+    "Scenario",
+    "inspect",
+    "run",
+    "sweep",
+]

@@ -1,5 +1,9 @@
-//! Numbers as CSV text, for `trajectory.csv` (the numbers themselves are named in
-//! `mobman-report`).
+//! A run's files as text: `trajectory.csv`'s lines and `summary.json`, written the same way by
+//! the command-line tool and the Python package.
+
+use std::io::{self, Write};
+
+use serde_json::Value;
 
 /// Appends numbers as one CSV line to `line`: the shortest text that reads back to the same
 /// `f64` (NaN for non-finite values). The line is built in memory and written once, not two
@@ -18,6 +22,33 @@ pub fn push_csv_numbers(line: &mut Vec<u8>, values: &[f64]) {
         line.extend_from_slice(text.as_bytes());
     }
     line.push(b'\n');
+}
+
+/// `trajectory.csv`: the header `columns`, then one line per row ([`push_csv_numbers`]).
+///
+/// # Errors
+/// The writer's.
+pub fn write_trajectory<'r>(
+    out: &mut dyn Write,
+    columns: &[String],
+    rows: impl IntoIterator<Item = &'r [f64]>,
+) -> io::Result<()> {
+    writeln!(out, "{}", columns.join(","))?;
+    let mut line = Vec::with_capacity(1024);
+    for row in rows {
+        line.clear();
+        push_csv_numbers(&mut line, row);
+        out.write_all(&line)?;
+    }
+    Ok(())
+}
+
+/// `summary.json`: the summary ([`crate::scenario_summary_json`]) as pretty-printed JSON.
+///
+/// # Errors
+/// The writer's.
+pub fn write_summary(out: &mut dyn Write, summary: &Value) -> io::Result<()> {
+    serde_json::to_writer_pretty(out, summary).map_err(io::Error::other)
 }
 
 #[cfg(test)]
@@ -59,5 +90,14 @@ mod tests {
         let mut empty = Vec::new();
         push_csv_numbers(&mut empty, &[]);
         assert_eq!(empty, b"\n");
+    }
+
+    #[test]
+    fn a_trajectory_is_its_header_and_its_rows() {
+        let mut out = Vec::new();
+        let columns = ["t".to_string(), "x".to_string()];
+        let rows: [&[f64]; 2] = [&[0.0, 0.5], &[0.01, f64::NAN]];
+        write_trajectory(&mut out, &columns, rows).unwrap();
+        assert_eq!(String::from_utf8(out).unwrap(), "t,x\n0,0.5\n0.01,NaN\n");
     }
 }

@@ -1,0 +1,179 @@
+//! `mobman.ExternalRun`: the scenario's controller, sensing and report for a plant that Python
+//! steps (MuJoCo in `mobman.contact`), its files written by mobman-report as the CLI's.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use mobman_sim::ExternalStep;
+use numpy::PyArray1;
+use pyo3::exceptions::PyOSError;
+use pyo3::prelude::*;
+use serde_json::json;
+
+use crate::controller::{Command, floats};
+use crate::convert::value_error;
+use crate::run::RunResult;
+use crate::scenario::Scenario;
+
+/// A run of a scenario's controller on a plant outside mobman. At every tick `k / rate` call
+/// `tick(t, q, qdot)` with the plant's exact state (the scenario's `[sensing]` noise is added
+/// here, as `mobman run` adds it) and hold the command it returns; at every time of
+/// `sample_times` call `sample(t, q, qdot, extra)` (after the tick at the same time). `finish`
+/// gives the RunResult and writes trajectory.csv and summary.json as `mobman run` does.
+#[pyclass(module = "mobman")]
+pub struct ExternalRun {
+    inner: Box<dyn ExternalStep>,
+    scenario: mobman_scenario::Scenario,
+    columns: Vec<String>,
+    /// The rows so far, one after another.
+    rows: Vec<f64>,
+}
+
+/// Writes `path` through a buffer; an error names the file.
+fn write_file(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> PyResult<()> {
+    let fail =
+        |e: std::io::Error| PyOSError::new_err(format!("cannot write {}: {e}", path.display()));
+    let mut out = BufWriter::new(File::create(path).map_err(fail)?);
+    write(&mut out).map_err(fail)?;
+    out.flush().map_err(fail)
+}
+
+#[pymethods]
+impl ExternalRun {
+    /// The run of `scenario` with the columns `extra` after mobman's and the slips; ValueError
+    /// without `sensing.rate` or for a value the scenario's checks refuse.
+    #[new]
+    fn new(scenario: &Scenario, extra: Vec<String>) -> PyResult<Self> {
+        let inner = scenario
+            .inner
+            .external(extra)
+            .map_err(|e| value_error(&e))?;
+        Ok(Self {
+            columns: inner.columns(),
+            inner,
+            scenario: scenario.inner.clone(),
+            rows: Vec::new(),
+        })
+    }
+
+    /// One tick at `t` on the exact `q`, `qdot` (5 + n each): the command to hold, or None once
+    /// the run has failed (a state the controller cannot take ends it as diverged).
+    fn tick(
+        &mut self,
+        py: Python<'_>,
+        t: f64,
+        q: &Bound<'_, PyAny>,
+        qdot: &Bound<'_, PyAny>,
+    ) -> PyResult<Option<Command>> {
+        let (q, qdot) = (floats("q", q)?, floats("qdot", qdot)?);
+        let out = self.inner.tick(t, &q, &qdot).map_err(|e| value_error(&e))?;
+        Ok(out.map(|out| Command::new(py, out)))
+    }
+
+    /// The sample at `t` of the exact `q`, `qdot` and the extra columns' values; False once the
+    /// run has failed.
+    fn sample(
+        &mut self,
+        t: f64,
+        q: &Bound<'_, PyAny>,
+        qdot: &Bound<'_, PyAny>,
+        extra: &Bound<'_, PyAny>,
+    ) -> PyResult<bool> {
+        let (q, qdot, extra) = (
+            floats("q", q)?,
+            floats("qdot", qdot)?,
+            floats("extra", extra)?,
+        );
+        let row = self
+            .inner
+            .sample(t, &q, &qdot, &extra)
+            .map_err(|e| value_error(&e))?;
+        Ok(row.map(|row| self.rows.extend_from_slice(&row)).is_some())
+    }
+
+    /// Ends the run at `t` as diverged: the plant failed, `message` says how, at `q`.
+    fn fail(&mut self, t: f64, message: String, q: Vec<f64>) {
+        self.inner.fail(t, message, &q);
+    }
+
+    /// Whether the run has failed.
+    #[getter]
+    fn failed(&self) -> bool {
+        self.inner.failure().is_some()
+    }
+
+    /// The columns of a row: trajectory.csv's, slip1, slip2, then the extra ones.
+    #[getter]
+    fn columns(&self) -> Vec<String> {
+        self.columns.clone()
+    }
+
+    /// The controller's rate [Hz].
+    #[getter]
+    fn rate(&self) -> f64 {
+        self.inner.rate()
+    }
+
+    /// The times of the samples [s], as `mobman run`'s.
+    #[getter]
+    fn sample_times<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.inner.sample_times())
+    }
+
+    /// The result, summary.json with `plant` = {engine, version, timestep} and `steps` plant
+    /// steps as the solver's; with `out`, trajectory.csv (of a run that finished) and
+    /// summary.json are written there as `mobman run` writes them.
+    #[pyo3(signature = (steps, engine, version, timestep, out=None))]
+    fn finish(
+        &self,
+        py: Python<'_>,
+        steps: usize,
+        engine: String,
+        version: String,
+        timestep: f64,
+        out: Option<PathBuf>,
+    ) -> PyResult<RunResult> {
+        let result = self.inner.finish(steps);
+        let mut summary = mobman_report::scenario_summary_json(&self.scenario, &result);
+        summary["plant"] = json!({"engine": engine, "version": version, "timestep": timestep});
+        let width = self.columns.len();
+        if let Some(dir) = out {
+            let fail = |e: std::io::Error| {
+                PyOSError::new_err(format!("cannot create {}: {e}", dir.display()))
+            };
+            std::fs::create_dir_all(&dir).map_err(fail)?;
+            let trajectory = dir.join("trajectory.csv");
+            if result.is_ok() {
+                write_file(&trajectory, |w| {
+                    mobman_report::write_trajectory(w, &self.columns, self.rows.chunks(width))
+                })?;
+            } else if trajectory.exists() {
+                // An earlier run's trajectory must not pass for this one's.
+                std::fs::remove_file(&trajectory).map_err(|e| {
+                    PyOSError::new_err(format!("cannot remove {}: {e}", trajectory.display()))
+                })?;
+            }
+            write_file(&dir.join("summary.json"), |w| {
+                mobman_report::write_summary(w, &summary)
+            })?;
+        }
+        let samples = self.rows.len() / width.max(1);
+        let data = (0..width)
+            .map(|c| (0..samples).map(|k| self.rows[k * width + c]).collect())
+            .collect();
+        RunResult::new(py, &summary, self.columns.clone(), data)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "ExternalRun(joints={}, rate={}, samples={})",
+            self.inner.joints(),
+            self.inner.rate(),
+            self.rows.len() / self.columns.len().max(1)
+        )
+    }
+}

@@ -1,0 +1,317 @@
+//! The scenario's controller on a plant outside mobman (a contact-physics engine such as
+//! MuJoCo): its ticks on that plant's state with the scenario's sensing noise, and its samples
+//! as the rows of `trajectory.csv` and the run's metrics, computed as the simulation computes
+//! its own.
+
+use std::time::Instant;
+
+use mobman_controllers::{Command, ControllerState, StepOutput};
+use mobman_ode::Stats;
+use nalgebra::SVector;
+
+use crate::closed_loop::{ClosedLoop, LoopError};
+use crate::metrics::Metrics;
+use crate::simulation::{Divergence, SimError, Simulation};
+use crate::{InvalidSetting, columns};
+
+/// The columns an outside plant adds to `trajectory.csv` before its own: each side's
+/// longitudinal slip `r φ̇_i − (v ∓ c ω)` \[m/s\], which mobman's model holds at zero
+/// (`A q̇_m = 0`).
+pub const SLIP_COLUMNS: [&str; 2] = ["slip1", "slip2"];
+
+/// A simulation's controller, sensing and report for a plant that something else integrates.
+/// The caller steps its plant and calls [`ExternalStep::tick`] at every controller tick and
+/// [`ExternalStep::sample`] at every sample time (a tick first where both fall together, as in
+/// the simulation, whose sample at a tick shows the new command).
+pub struct ExternalRun<const N: usize, const W: usize> {
+    sim: Simulation<N, W>,
+    state: ControllerState,
+    held: Option<Command<N, W>>,
+    /// Ticks so far: the next tick's noise stream.
+    ticks: u64,
+    metrics: Metrics,
+    extra: Vec<String>,
+    failure: Option<SimError>,
+    start: Instant,
+}
+
+/// An [`ExternalRun`] of any arm size.
+pub trait ExternalStep: Send + Sync {
+    /// The number of arm joints n.
+    fn joints(&self) -> usize;
+
+    /// The row's columns: `trajectory.csv`'s, then [`SLIP_COLUMNS`], then the caller's own.
+    fn columns(&self) -> Vec<String>;
+
+    /// The controller's rate \[Hz\].
+    fn rate(&self) -> f64;
+
+    /// The simulated time \[s\].
+    fn duration(&self) -> f64;
+
+    /// The times of the samples, as the simulation's.
+    fn sample_times(&self) -> Vec<f64>;
+
+    /// One controller tick at `t` on the plant's exact `q` and `q̇` (5 + n entries each), measured
+    /// with the scenario's noise of this tick: the command to hold until the next tick. `None`
+    /// once the run has failed ([`ExternalStep::failure`]: a state the controller cannot take,
+    /// NaN say, ends the run as a divergence).
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] for a `q` or `q̇` of the wrong length.
+    fn tick(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<Option<StepOutput>, SimError>;
+
+    /// The sample at `t` of the exact `q`, `q̇` and the caller's `extra` values (one per extra
+    /// column) as a row of [`ExternalStep::columns`], taken into the metrics; `None` once the
+    /// run has failed.
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] for inputs of the wrong length or a sample before the first tick.
+    fn sample(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        dq: &[f64],
+        extra: &[f64],
+    ) -> Result<Option<Vec<f64>>, SimError>;
+
+    /// Ends the run at `t` with a failure of the plant itself (`message` says what).
+    fn fail(&mut self, t: f64, message: String, q: &[f64]);
+
+    /// The first failure, if any.
+    fn failure(&self) -> Option<&SimError>;
+
+    /// The summary of the run so far (or its failure): the metrics of the samples, the
+    /// controller's state, `steps` plant steps as the solver's statistics.
+    fn finish(&self, steps: usize) -> Result<crate::Summary, SimError>;
+}
+
+impl<const N: usize, const W: usize> ExternalRun<N, W> {
+    /// The controller, sensing and sampling of `sim`, with the caller's `extra` columns; `sim`
+    /// must have `sensing` (a rate).
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] naming `sensing.rate` without sensing.
+    pub fn new(sim: Simulation<N, W>, extra: Vec<String>) -> Result<Self, SimError> {
+        if sim.sensing.is_none() {
+            return Err(SimError::Invalid(InvalidSetting {
+                name: "sensing.rate",
+                value: f64::NAN,
+                allowed: "given: an outside plant is driven at the controller's ticks",
+            }));
+        }
+        Ok(Self {
+            state: sim.controller.initial_state(),
+            metrics: Metrics::new(N).with_limits(&sim.controller.limits),
+            sim,
+            held: None,
+            ticks: 0,
+            extra,
+            failure: None,
+            start: Instant::now(),
+        })
+    }
+
+    /// `z = (q, w)` of the exact state: `w` by least squares from `q̇`, as the controller
+    /// finds it.
+    fn reduced(&self, q: &[f64], dq: &[f64]) -> Result<Vec<f64>, mobman_controllers::Error> {
+        let (_, w) = self.sim.controller.reduced_coordinates(q, dq)?;
+        let mut z = q.to_vec();
+        z.extend_from_slice(w.as_slice());
+        Ok(z)
+    }
+
+    fn diverged(&self, t: f64, q: &[f64], cause: Divergence) -> SimError {
+        SimError::Diverged {
+            t,
+            cause,
+            state: q.to_vec(),
+            coordinates: 5 + N,
+        }
+    }
+
+    /// The measured `(q, q̇)` of tick `k`: the noise of `Sensing::measure` on `(q, w)`; the
+    /// rates are the exact ones with the part the model explains, `G(θ) η`, replaced by the
+    /// measured `G(θ̃) η̃`, so that what the model cannot explain (slip) stays in them.
+    fn measure(&self, z: &[f64], dq: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let sensing = self.sim.sensing.as_ref().expect("checked in new");
+        let layout = crate::Layout {
+            joints: N,
+            controller: 0,
+        };
+        let mut measured = Vec::with_capacity(z.len());
+        sensing.measure(z, layout, self.ticks, &mut measured);
+        let w = SVector::<f64, W>::from_column_slice(&z[N + 5..]);
+        let w_m = SVector::<f64, W>::from_column_slice(&measured[N + 5..]);
+        let (mut model, mut model_m) = (vec![0.0; N + 5], vec![0.0; N + 5]);
+        self.sim.plant.velocity_into(z[2], &w, &mut model);
+        self.sim
+            .plant
+            .velocity_into(measured[2], &w_m, &mut model_m);
+        let rates = dq
+            .iter()
+            .zip(model.iter().zip(&model_m))
+            .map(|(&d, (&m, &m_m))| d - m + m_m)
+            .collect();
+        measured.truncate(N + 5);
+        (measured, rates)
+    }
+
+    fn try_tick(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<StepOutput, SimError> {
+        let control = |e| Divergence::Loop(LoopError::Control(e));
+        let z = self
+            .reduced(q, dq)
+            .map_err(|e| self.diverged(t, q, control(e)))?;
+        let (q_m, dq_m) = self.measure(&z, dq);
+        let command = self
+            .sim
+            .controller
+            .step(&mut self.state, t, &q_m, &dq_m)
+            .map_err(|e| self.diverged(t, q, control(e)))?;
+        self.held = Some(command);
+        self.ticks += 1;
+        Ok(StepOutput {
+            u: [command.u[0], command.u[1]],
+            tau: command.tau.as_slice().to_vec(),
+            saturated: command.saturated,
+        })
+    }
+
+    /// Bad input of the caller's: lengths, a sample before the first tick.
+    fn check(&self, q: &[f64], dq: &[f64], extra: Option<&[f64]>) -> Result<(), SimError> {
+        let wrong = |name, len: usize, allowed| {
+            SimError::Invalid(InvalidSetting {
+                name,
+                value: len as f64,
+                allowed,
+            })
+        };
+        if q.len() != N + 5 {
+            return Err(wrong("q", q.len(), "5 + n entries"));
+        }
+        if dq.len() != N + 5 {
+            return Err(wrong("qdot", dq.len(), "5 + n entries"));
+        }
+        if let Some(extra) = extra {
+            if extra.len() != self.extra.len() {
+                return Err(wrong("extra", extra.len(), "one value per extra column"));
+            }
+            if self.held.is_none() && self.failure.is_none() {
+                return Err(wrong("t", 0, "a sample after the first tick"));
+            }
+        }
+        Ok(())
+    }
+
+    fn try_sample(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        dq: &[f64],
+        extra: &[f64],
+    ) -> Result<Vec<f64>, SimError> {
+        let control = |e| Divergence::Loop(LoopError::Control(e));
+        let z = self
+            .reduced(q, dq)
+            .map_err(|e| self.diverged(t, q, control(e)))?;
+        let command = self.held.as_ref().expect("checked: a tick came first");
+        let closed_loop = ClosedLoop::new(&self.sim.plant, &self.sim.controller, true);
+        let piece = self.sim.controller.piece(t);
+        let sample = closed_loop
+            .sample(t, &z, piece, Some((command, self.state.state())))
+            .map_err(|e| self.diverged(t, q, Divergence::Loop(e)))?;
+        self.metrics.add(&sample);
+        let mut row = Vec::new();
+        sample.write_row(&self.sim.plant.tool_point(&sample.q), &mut row);
+        // Each side's slip: −(A q̇_m)_i, the constraint mobman's model holds at zero.
+        let a = self.sim.plant.platform().constraint(q[2]);
+        let dq_m = nalgebra::Vector5::from_column_slice(&dq[..5]);
+        row.extend((-(a * dq_m)).iter());
+        row.extend_from_slice(extra);
+        Ok(row)
+    }
+}
+
+impl<const N: usize, const W: usize> ExternalStep for ExternalRun<N, W> {
+    fn joints(&self) -> usize {
+        N
+    }
+
+    fn columns(&self) -> Vec<String> {
+        let mut c = columns(N, self.sim.controller.state_names());
+        c.extend(SLIP_COLUMNS.map(String::from));
+        c.extend(self.extra.iter().cloned());
+        c
+    }
+
+    fn rate(&self) -> f64 {
+        self.sim.sensing.map_or(f64::NAN, |s| s.rate)
+    }
+
+    fn duration(&self) -> f64 {
+        self.sim.duration
+    }
+
+    fn sample_times(&self) -> Vec<f64> {
+        self.sim.sample_times()
+    }
+
+    fn tick(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<Option<StepOutput>, SimError> {
+        self.check(q, dq, None)?;
+        if self.failure.is_some() {
+            return Ok(None);
+        }
+        Ok(self
+            .try_tick(t, q, dq)
+            .map_err(|e| self.failure = Some(e))
+            .ok())
+    }
+
+    fn sample(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        dq: &[f64],
+        extra: &[f64],
+    ) -> Result<Option<Vec<f64>>, SimError> {
+        self.check(q, dq, Some(extra))?;
+        if self.failure.is_some() {
+            return Ok(None);
+        }
+        Ok(self
+            .try_sample(t, q, dq, extra)
+            .map_err(|e| self.failure = Some(e))
+            .ok())
+    }
+
+    fn fail(&mut self, t: f64, message: String, q: &[f64]) {
+        if self.failure.is_none() {
+            self.failure = Some(self.diverged(t, q, Divergence::Plant(message)));
+        }
+    }
+
+    fn failure(&self) -> Option<&SimError> {
+        self.failure.as_ref()
+    }
+
+    fn finish(&self, steps: usize) -> Result<crate::Summary, SimError> {
+        if let Some(e) = &self.failure {
+            return Err(e.clone());
+        }
+        let names = self.sim.controller.state_names();
+        Ok(crate::Summary {
+            stats: Stats {
+                steps,
+                ..Stats::default()
+            },
+            pieces: 1,
+            wall_s: self.start.elapsed().as_secs_f64(),
+            metrics: self.metrics.clone(),
+            controller_state: names
+                .iter()
+                .copied()
+                .zip(self.state.state().iter().copied())
+                .collect(),
+        })
+    }
+}
