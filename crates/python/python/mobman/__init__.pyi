@@ -141,6 +141,53 @@ class Plant:
     def joints(self) -> int:
         """The number of arm joints n."""
 
+class ExternalRun:
+    """The scenario's controller, [sensing] noise and report for a plant that Python steps
+    (mobman.contact's MuJoCo): tick at k / rate, sample at sample_times, finish for the
+    RunResult and mobman run's files. ValueError without sensing.rate."""
+
+    def __init__(self, scenario: Scenario, extra: Sequence[str]) -> None: ...
+    def tick(
+        self,
+        t: float,
+        q: Union[Sequence[float], npt.NDArray[np.float64]],
+        qdot: Union[Sequence[float], npt.NDArray[np.float64]],
+    ) -> Optional[Command]:
+        """One tick on the plant's exact q, qdot (noise added here): the command to hold, or
+        None once the run has failed. ValueError for wrong lengths."""
+    def sample(
+        self,
+        t: float,
+        q: Union[Sequence[float], npt.NDArray[np.float64]],
+        qdot: Union[Sequence[float], npt.NDArray[np.float64]],
+        extra: Union[Sequence[float], npt.NDArray[np.float64]],
+    ) -> bool:
+        """The sample at t (after the tick at t) with the extra columns' values; False once the
+        run has failed. ValueError for wrong lengths or a sample before the first tick."""
+    def fail(self, t: float, message: str, q: Sequence[float]) -> None:
+        """Ends the run as diverged at t: the plant failed, as message says."""
+    def finish(
+        self,
+        steps: int,
+        engine: str,
+        version: str,
+        timestep: float,
+        out: Union[str, PathLike[str], None] = None,
+    ) -> RunResult:
+        """The RunResult; summary.json gets plant = {engine, version, timestep}; with out,
+        trajectory.csv (of a finished run) and summary.json are written there."""
+    @property
+    def failed(self) -> bool: ...
+    @property
+    def columns(self) -> list[str]:
+        """trajectory.csv's columns, slip1, slip2, then the extra ones."""
+    @property
+    def rate(self) -> float:
+        """The controller's rate [Hz]."""
+    @property
+    def sample_times(self) -> npt.NDArray[np.float64]:
+        """The sample times [s], as mobman run's."""
+
 def run(scenario: Scenario) -> RunResult:
     """Runs the scenario as `mobman run` does, without files and without the GIL; Ctrl-C
     stops it with KeyboardInterrupt."""

@@ -50,13 +50,13 @@ def _import_mujoco() -> Any:
     return mujoco
 
 
-def _steps(name: str, value: float, dt: float) -> int:
-    """``value`` as a whole number of MuJoCo steps of ``dt``; ValueError naming ``name``."""
+def _steps(what: str, value: float, dt: float) -> int:
+    """``value`` as a whole number of MuJoCo steps of ``dt``; ValueError saying ``what`` it is."""
     steps = round(value / dt)
     if steps < 1 or abs(steps * dt - value) > 1e-9 * max(value, 1.0):
         raise ValueError(
-            f"`{name}` = {value:g} s is not a whole number of MuJoCo steps of {dt:g} s: "
-            "give a `timestep` that divides it"
+            f"{what} = {value:g} s is not a whole number of MuJoCo steps of `timestep` = "
+            f"{dt:g} s: give a `timestep` that divides it"
         )
     return steps
 
@@ -160,10 +160,10 @@ def run(
     robot = _Robot(mujoco, scenario.to_mjcf(), timestep)
     dt = robot.model.opt.timestep
     period = 1.0 / recorder.rate
-    per_tick = _steps("timestep", period, dt)
+    per_tick = _steps("the tick 1 / `sensing.rate`", period, dt)
     times = recorder.sample_times
-    sample_steps = [_steps("output.sample_period", t, dt) if t > 0 else 0 for t in times]
-    total = _steps("duration", scenario.duration, dt)
+    sample_steps = [_steps("a sample time (`output.sample_period`)", t, dt) if t > 0 else 0 for t in times]
+    total = _steps("`duration`", scenario.duration, dt)
 
     next_sample, steps = 0, 0
     for i in range(total + 1):
