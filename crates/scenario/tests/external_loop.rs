@@ -62,3 +62,95 @@ fn the_scenarios_controller_and_plant_in_a_loop_give_the_runs_numbers() {
         );
     }
 }
+
+/// `Scenario::external` (what `mobman.contact` drives MuJoCo with) on the scenario's own plant:
+/// its noise, its commands, its rows and its metrics are the simulation's, to round-off (it
+/// finds `w` by least squares from `q̇`, where the simulation has `w` itself).
+#[test]
+fn an_external_run_on_mobmans_own_plant_gives_the_runs_rows_and_metrics() {
+    for dynamic in ["factitious-force", "adaptive-factitious-force"] {
+        let text = format!(
+            "duration = 0.5\n[controller]\ndynamic = \"{dynamic}\"\nkd_inertia = 20.0\n\
+             [limits]\nside_torque = 30.0\njoint_torque = [100, 100, 30, 10, 2]\n\
+             [sensing]\nrate = 1000.0\nposition = 0.002\nheading = 0.002\njoints = 0.001\n\
+             velocities = 0.01\nseed = 3\n[output]\nsample_period = 0.005\n"
+        );
+        let scenario = Scenario::parse(&text).unwrap();
+        let sim = scenario.simulation().unwrap();
+        let mut rows = Vec::new();
+        let summary = sim.run_rows(&mut |row| rows.push(row.to_vec())).unwrap();
+
+        let mut external = scenario.external(vec!["extra".into()]).unwrap();
+        let mut columns = sim.columns();
+        columns.extend(["slip1", "slip2", "extra"].map(String::from));
+        assert_eq!(external.columns(), columns);
+        let mut plant = scenario.plant().unwrap();
+        let period = 1.0 / external.rate();
+        let times = external.sample_times();
+        let mut ours = Vec::new();
+        for k in 0..500u64 {
+            let t = k as f64 * period;
+            let (q, dq) = plant.coordinates();
+            let command = external.tick(t, &q, &dq).unwrap().unwrap();
+            if k % 5 == 0 {
+                let row = external.sample(times[ours.len()], &q, &dq, &[7.0]);
+                ours.push(row.unwrap().unwrap());
+            }
+            plant
+                .advance(command.u, &command.tau, (k + 1) as f64 * period)
+                .unwrap();
+        }
+        let (q, dq) = plant.coordinates();
+        ours.push(external.sample(0.5, &q, &dq, &[7.0]).unwrap().unwrap());
+        assert_eq!(ours.len(), rows.len());
+        for (k, (ours, theirs)) in ours.iter().zip(&rows).enumerate() {
+            for (i, (a, b)) in ours.iter().zip(theirs).enumerate() {
+                assert!(
+                    (a - b).abs() <= 1e-8 * (1.0 + b.abs()),
+                    "{dynamic}: row {k}, {}: {a} against {b}",
+                    columns[i]
+                );
+            }
+            // No slip on mobman's plant; the extra column as given.
+            let tail = &ours[ours.len() - 3..];
+            assert!(tail[0].abs() < 1e-12 && tail[1].abs() < 1e-12, "{tail:?}");
+            assert_eq!(tail[2], 7.0);
+        }
+        let mine = external.finish(500).unwrap();
+        let m = (&mine.metrics, &summary.metrics);
+        assert!((m.0.position.rms - m.1.position.rms).abs() < 1e-9);
+        assert!((m.0.joints.last - m.1.joints.last).abs() < 1e-9);
+        assert_eq!(m.0.max_side_torque, m.1.max_side_torque);
+        assert_eq!(mine.stats.steps, 500);
+        assert_eq!(
+            mine.controller_state
+                .iter()
+                .map(|s| s.0)
+                .collect::<Vec<_>>(),
+            summary
+                .controller_state
+                .iter()
+                .map(|s| s.0)
+                .collect::<Vec<_>>()
+        );
+    }
+}
+
+#[test]
+fn an_external_run_needs_a_rate_and_says_what_is_wrong_with_its_input() {
+    let error = Scenario::default().external(Vec::new()).err().unwrap();
+    assert!(error.to_string().contains("sensing.rate"), "{error}");
+    let scenario = Scenario::parse("[sensing]\nrate = 1000.0\n").unwrap();
+    let mut external = scenario.external(Vec::new()).unwrap();
+    let q = [0.5, -0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let error = external.tick(0.0, &q[..9], &q).unwrap_err().to_string();
+    assert!(error.contains("`q` = 9"), "{error}");
+    let error = external.sample(0.0, &q, &q, &[]).unwrap_err().to_string();
+    assert!(error.contains("first tick"), "{error}");
+    // A state the controller cannot take (NaN) ends the run as diverged, not as bad input.
+    let mut nan = q;
+    nan[0] = f64::NAN;
+    assert!(external.tick(0.0, &nan, &q).unwrap().is_none());
+    let failure = external.finish(0).unwrap_err().to_string();
+    assert!(failure.contains("diverged at t = 0"), "{failure}");
+}

@@ -19,7 +19,7 @@ import argparse
 import math
 import os
 import sys
-from typing import Any, Optional, Union
+from typing import Any, Literal, Optional, Union
 
 import numpy as np
 
@@ -86,6 +86,9 @@ class _Robot:
         self.arm_v = np.array([j.dofadr[0] for j in arm], dtype=int)
         self.wheel_ctrl = np.array([m.actuator(w).id for w in WHEELS])
         self.arm_ctrl = np.array([m.actuator(j.name).id for j in arm], dtype=int)
+        # The half track c and the wheel radius r, for the ground speed of each side.
+        self.half_width = abs(m.body("wheel_fl").pos[1])
+        self.radius = m.geom("wheel_fl").size[0]
         self.theta = 0.0  # the heading, unwrapped from one reading to the next
         self.force = np.zeros(6)
         self.bad = 0
@@ -109,6 +112,16 @@ class _Robot:
              qvel[self.arm_v])
         )
         return q, dq
+
+    def ground_rates(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
+        """``dq`` with φ̇1, φ̇2 the rates at which the wheels would turn without slip,
+        ``(v ∓ c ω) / r``: what a controller measures when it takes the sides' speeds from the
+        platform's motion (odometry fused with an IMU, say) instead of the wheel encoders."""
+        dq = dq.copy()
+        v = dq[0] * math.cos(q[2]) + dq[1] * math.sin(q[2])
+        dq[3] = (v - self.half_width * dq[2]) / self.radius
+        dq[4] = (v + self.half_width * dq[2]) / self.radius
+        return dq
 
     def normal_loads(self) -> np.ndarray:
         """Each wheel's normal contact force [N]."""
@@ -143,18 +156,24 @@ def run(
     scenario: Scenario,
     out: Union[str, "os.PathLike[str]", None] = None,
     timestep: Optional[float] = None,
+    wheel_rates: Literal["encoders", "ground"] = "encoders",
 ) -> RunResult:
     """Runs the scenario's controller on MuJoCo's plant (docs/contact.md).
 
     The controller runs at ``sensing.rate`` (required: ValueError naming it otherwise) on
     MuJoCo's state with the scenario's noise, its torques held between ticks. ``timestep``
     [s] replaces the MJCF's (the largest ≤ 0.5 ms dividing the tick); it must divide the tick
-    and the sample period. With ``out``, trajectory.csv and summary.json are written there as
+    and the sample period. ``wheel_rates``: what the controller is given as φ̇1, φ̇2, the mean
+    wheel rate of each side ("encoders", as a robot's encoders read them, slip included) or
+    the rate without slip from the platform's motion, ``(v ∓ c ω) / r`` ("ground"); the
+    trajectory's columns and slips are MuJoCo's own either way. With ``out``, trajectory.csv and summary.json are written there as
     ``mobman run`` writes them (``mobman compare`` and ``mobman animate`` read them). A run
     that blows up is a result with status "diverged", as with ``mobman.run``. A scenario MuJoCo
     cannot represent raises ValueError naming the key; without MuJoCo, ModuleNotFoundError
     says how to install it.
     """
+    if wheel_rates not in ("encoders", "ground"):
+        raise ValueError(f'`wheel_rates` = {wheel_rates!r}: it must be "encoders" or "ground"')
     mujoco = _import_mujoco()
     recorder = ExternalRun(scenario, LOAD_COLUMNS)  # checks the scenario and sensing.rate
     robot = _Robot(mujoco, scenario.to_mjcf(), timestep)
@@ -169,6 +188,8 @@ def run(
     for i in range(total + 1):
         if i % per_tick == 0 and i < total:
             q, dq = robot.state()
+            if wheel_rates == "ground":
+                dq = robot.ground_rates(q, dq)
             command = recorder.tick((i // per_tick) * period, q, dq)
             if command is None:
                 break
@@ -198,11 +219,17 @@ def main(argv: Optional[list[str]] = None) -> int:
     parser.add_argument("scenario", help="a scenario file (TOML) with sensing.rate")
     parser.add_argument("--out", help="output directory (default: out/<scenario name>-mujoco)")
     parser.add_argument("--timestep", type=float, help="MuJoCo's step [s] (default: the MJCF's)")
+    parser.add_argument(
+        "--wheel-rates",
+        choices=("encoders", "ground"),
+        default="encoders",
+        help="the controller's φ̇1, φ̇2: the wheels' (default) or the platform's ground speed's",
+    )
     args = parser.parse_args(argv)
     try:
         scenario = Scenario.load(args.scenario)
         out = args.out or os.path.join("out", f"{scenario.name}-mujoco")
-        result = run(scenario, out=out, timestep=args.timestep)
+        result = run(scenario, out=out, timestep=args.timestep, wheel_rates=args.wheel_rates)
     except (ValueError, ModuleNotFoundError, OSError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
