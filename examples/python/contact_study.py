@@ -237,7 +237,7 @@ def main():
         # Run from `out`, so that the legends name the directories relative to it.
         dirs = [f"{name}/adaptive/mobman", f"{name}/adaptive/mujoco", f"{name}/adaptive-diagonal/mujoco-ground"]
         subprocess.run(
-            [args.mobman, "compare", *dirs, "--out", f"{name}/compare", "--quiet"], cwd=out, check=False
+            [args.mobman, "compare", *dirs, "--out", f"{name}/compare", "--quiet"], cwd=out, check=True
         )
     study = {
         "runs": results,
