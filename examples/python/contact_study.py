@@ -21,16 +21,19 @@ the same command gives the same numbers.
 
 import argparse
 import json
-import tomllib
 import os
 import shutil
 import subprocess
 from pathlib import Path
 
-import numpy as np
-
 import mobman
 import mobman.contact
+import numpy as np
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python < 3.11
+    import tomli as tomllib
 
 ROOT = Path(__file__).resolve().parents[2]
 STUDIES = ROOT / "scenarios" / "studies"
@@ -103,9 +106,7 @@ def on_mobman(binary, scenario, directory):
     directory.mkdir(parents=True, exist_ok=True)
     file = directory / "scenario.toml"
     file.write_text(scenario.to_toml())
-    subprocess.run(
-        [binary, "run", file, "--out", directory, "--no-plots", "--quiet"], check=False
-    )
+    subprocess.run([binary, "run", file, "--out", directory, "--no-plots", "--quiet"], check=False)
     return read_run(directory)
 
 
@@ -134,7 +135,9 @@ def row(summary, columns):
     }
     settled = columns["t"] >= SETTLED
     if "slip1" in columns:
-        out["slip_mean_abs"] = [float(np.mean(np.abs(columns[c][settled]))) for c in ("slip1", "slip2")]
+        out["slip_mean_abs"] = [
+            float(np.mean(np.abs(columns[c][settled]))) for c in ("slip1", "slip2")
+        ]
         loads = np.array([columns[f"normal_load{i}"][settled] for i in range(1, 5)])
         out["load_min"] = float(loads.min())
         out["load_max"] = float(loads.max())
@@ -180,7 +183,11 @@ def loop_gain():
     m_c = mobman.inspect(scenario, q, np.zeros(8))["M_c"]
     r, m_k = 0.127, 2.38
     wheels = (2.0 / r) ** 2 * 2.0 * (0.5 * m_k * r * r)
-    return {"M_c_eta1": float(m_c[0, 0]), "wheels_alone": wheels, "ratio": float(m_c[0, 0] / wheels)}
+    return {
+        "M_c_eta1": float(m_c[0, 0]),
+        "wheels_alone": wheels,
+        "ratio": float(m_c[0, 0] / wheels),
+    }
 
 
 def fmt(value, digits=3):
@@ -189,9 +196,12 @@ def fmt(value, digits=3):
 
 def table(results):
     lines = [
-        "| scenario | controller | plant | position RMS / final [m] | heading RMS / final [rad] "
-        "| joint RMS / final [rad] | peak |u| / |τ| [N m] | mean |slip| left, right [m/s] "
-        "| μ̂, f̂ final |",
+        (
+            "| scenario | controller | plant | position RMS / final [m] "
+            "| heading RMS / final [rad] "
+            "| joint RMS / final [rad] | peak |u| / |τ| [N m] | mean |slip| left, right [m/s] "
+            "| μ̂, f̂ final |"
+        ),
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
     ]
     for key, r in results.items():
@@ -199,10 +209,15 @@ def table(results):
         if r["status"] != "ok":
             lines.append(f"| {scenario} | {controller} | {plant} | {r['status']}: {r['message']} |")
             continue
-        slip = ", ".join(fmt(s, 2) for s in r["slip_mean_abs"]) if "slip_mean_abs" in r else "0 (no slip)"
+        slip = (
+            ", ".join(fmt(s, 2) for s in r["slip_mean_abs"])
+            if "slip_mean_abs" in r
+            else "0 (no slip)"
+        )
         est = f"{r['mu_hat']:.3f}, {r['f_hat']:.3f}" if "mu_hat" in r else ""
         lines.append(
-            f"| {scenario} | {controller} | {plant} | {fmt(r['position_rms'])} / {fmt(r['position_final'])} "
+            f"| {scenario} | {controller} | {plant} "
+            f"| {fmt(r['position_rms'])} / {fmt(r['position_final'])} "
             f"| {fmt(r['heading_rms'])} / {fmt(r['heading_final'])} | {fmt(r['joint_rms'])} / "
             f"{fmt(r['joint_final'])} | {r['side_torque_max']:.1f} / {r['joint_torque_max']:.1f} "
             f"| {slip} | {est} |"
@@ -221,11 +236,19 @@ def main():
     args.mobman = str(Path(args.mobman).resolve())
     results = {}
     for name, path in SCENARIOS.items():
-        controllers = ("factitious", "adaptive", "rival", "factitious-diagonal", "adaptive-diagonal")
+        controllers = (
+            "factitious",
+            "adaptive",
+            "rival",
+            "factitious-diagonal",
+            "adaptive-diagonal",
+        )
         for controller in controllers:
             scenario = variant(path, controller)
             base = out / name / controller
-            results[f"{name}/{controller}/mobman"] = row(*on_mobman(args.mobman, scenario, base / "mobman"))
+            results[f"{name}/{controller}/mobman"] = row(
+                *on_mobman(args.mobman, scenario, base / "mobman")
+            )
             results[f"{name}/{controller}/mujoco"] = row(*on_mujoco(scenario, base / "mujoco"))
             if controller != "rival":
                 results[f"{name}/{controller}/mujoco-ground"] = row(
@@ -235,9 +258,15 @@ def main():
         # The figures: the adaptive controller on mobman's plant, on MuJoCo, and on MuJoCo with
         # the diagonal K_d and the sides' speeds from the platform's motion.
         # Run from `out`, so that the legends name the directories relative to it.
-        dirs = [f"{name}/adaptive/mobman", f"{name}/adaptive/mujoco", f"{name}/adaptive-diagonal/mujoco-ground"]
+        dirs = [
+            f"{name}/adaptive/mobman",
+            f"{name}/adaptive/mujoco",
+            f"{name}/adaptive-diagonal/mujoco-ground",
+        ]
         subprocess.run(
-            [args.mobman, "compare", *dirs, "--out", f"{name}/compare", "--quiet"], cwd=out, check=True
+            [args.mobman, "compare", *dirs, "--out", f"{name}/compare", "--quiet"],
+            cwd=out,
+            check=True,
         )
     study = {
         "runs": results,

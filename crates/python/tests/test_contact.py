@@ -8,11 +8,10 @@ import json
 import subprocess
 import sys
 
-import numpy as np
-import pytest
-
 import mobman
 import mobman.contact
+import numpy as np
+import pytest
 from conftest import ROOT, SCENARIOS
 
 
@@ -104,7 +103,9 @@ def test_without_a_rate_or_with_a_step_that_does_not_divide_the_tick_it_says_whi
     pytest.importorskip("mujoco")
     with pytest.raises(ValueError, match="sensing.rate"):
         mobman.contact.run(mobman.Scenario.default())
-    with pytest.raises(ValueError, match=r"the tick 1 / `sensing.rate` = 0.001 s .* `timestep` = 0.0003 s"):
+    with pytest.raises(
+        ValueError, match=r"the tick 1 / `sensing.rate` = 0.001 s .* `timestep` = 0.0003 s"
+    ):
         mobman.contact.run(circle(duration=0.1), timestep=3e-4)
     with pytest.raises(ValueError, match="timestep"):
         mobman.contact.run(circle(duration=0.1), timestep=-1.0)
@@ -114,8 +115,13 @@ def test_a_run_that_blows_up_is_a_diverged_result(tmp_path):
     pytest.importorskip("mujoco")
     # kd_inertia T = 20 at 1 kHz: ten times the zero-order hold's bound.
     result = mobman.contact.run(
-        circle(duration=2.0).with_values({"controller.kd_inertia": 20000.0, "limits.side_torque": 1e9,
-                                          "limits.joint_torque": [1e9] * 5}),
+        circle(duration=2.0).with_values(
+            {
+                "controller.kd_inertia": 20000.0,
+                "limits.side_torque": 1e9,
+                "limits.joint_torque": [1e9] * 5,
+            }
+        ),
         out=tmp_path,
     )
     assert result.status == "diverged"
@@ -128,12 +134,16 @@ def test_the_command_line_writes_the_directory_and_refuses_bad_input(tmp_path):
     pytest.importorskip("mujoco")
     scenario = tmp_path / "short.toml"
     scenario.write_text(circle(duration=0.2).to_toml())
-    run = lambda *args: subprocess.run(  # noqa: E731
-        [sys.executable, "-m", "mobman.contact", *map(str, args)],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
+
+    def run(*args):
+        return subprocess.run(
+            [sys.executable, "-m", "mobman.contact", *map(str, args)],
+            capture_output=True,
+            text=True,
+            cwd=ROOT,
+            check=False,
+        )
+
     process = run(scenario, "--out", tmp_path / "out")
     assert process.returncode == 0, process.stderr
     assert "position error" in process.stdout

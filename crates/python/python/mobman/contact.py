@@ -25,11 +25,12 @@ import numpy as np
 
 from ._mobman import ExternalRun, RunResult, Scenario
 
-__all__ = ["INSTALL", "WHEELS", "run", "main"]
+__all__ = ["INSTALL", "WHEELS", "main", "run"]
 
 #: How to install MuJoCo, the optional extra the co-simulation needs.
 INSTALL = (
-    'pip install "mobman[mujoco]" (from a checkout of mobman: pip install "./crates/python[mujoco]")'
+    'pip install "mobman[mujoco]" (from a checkout of mobman: '
+    'pip install "./crates/python[mujoco]")'
 )
 
 #: The wheels' bodies, joints, geoms and motors in the MJCF (docs/contact.md), in the order of
@@ -68,15 +69,16 @@ class _Robot:
         self.mujoco = mujoco
         self.model = mujoco.MjModel.from_xml_string(xml)
         if timestep is not None:
-            if not (isinstance(timestep, (int, float)) and math.isfinite(timestep) and timestep > 0):
+            if not (
+                isinstance(timestep, (int, float)) and math.isfinite(timestep) and timestep > 0
+            ):
                 raise ValueError(f"`timestep` = {timestep!r}: it must be a finite number > 0 [s]")
             self.model.opt.timestep = float(timestep)
         self.data = mujoco.MjData(self.model)
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("initial").id)
         mujoco.mj_forward(self.model, self.data)
         m = self.model
-        joint = lambda name: m.joint(name)  # noqa: E731
-        wheels = [joint(w) for w in WHEELS]
+        wheels = [m.joint(w) for w in WHEELS]
         self.wheel_q = np.array([w.qposadr[0] for w in wheels])
         self.wheel_v = np.array([w.dofadr[0] for w in wheels])
         self.wheel_geoms = {m.geom(w).id: i for i, w in enumerate(WHEELS)}
@@ -92,6 +94,7 @@ class _Robot:
         self.theta = 0.0  # the heading, unwrapped from one reading to the next
         self.force = np.zeros(6)
         self.bad = 0
+        self.warnings: list[str] = []  # MuJoCo's warnings during the run (see run)
 
     def state(self) -> tuple[np.ndarray, np.ndarray]:
         """mobman's (q, q̇): x, y, θ, φ1, φ2, the joints, and their rates."""
@@ -104,12 +107,16 @@ class _Robot:
         yaw_rate = rotation[2] @ qvel[3:6]
         wq, wv = qpos[self.wheel_q], qvel[self.wheel_v]
         q = np.concatenate(
-            ([qpos[0], qpos[1], self.theta, 0.5 * (wq[0] + wq[2]), 0.5 * (wq[1] + wq[3])],
-             qpos[self.arm_q])
+            (
+                [qpos[0], qpos[1], self.theta, 0.5 * (wq[0] + wq[2]), 0.5 * (wq[1] + wq[3])],
+                qpos[self.arm_q],
+            )
         )
         dq = np.concatenate(
-            ([qvel[0], qvel[1], yaw_rate, 0.5 * (wv[0] + wv[2]), 0.5 * (wv[1] + wv[3])],
-             qvel[self.arm_v])
+            (
+                [qvel[0], qvel[1], yaw_rate, 0.5 * (wv[0] + wv[2]), 0.5 * (wv[1] + wv[3])],
+                qvel[self.arm_v],
+            )
         )
         return q, dq
 
@@ -146,7 +153,11 @@ class _Robot:
         warning = self.data.warning[self.mujoco.mjtWarning.mjWARN_BADQACC].number
         if warning > self.bad:
             # MuJoCo resets the state after a bad acceleration: the run is over.
-            return "MuJoCo's accelerations became NaN or infinite (it reset its state): the closed loop blows up"
+            said = f" (MuJoCo: {self.warnings[-1].strip()})" if self.warnings else ""
+            return (
+                "MuJoCo's accelerations became NaN or infinite, and it reset its state: the "
+                f"closed loop blows up{said}"
+            )
         if not (np.isfinite(self.data.qpos).all() and np.isfinite(self.data.qvel).all()):
             return "MuJoCo's state became NaN or infinite: the closed loop blows up"
         return None
@@ -166,23 +177,43 @@ def run(
     and the sample period. ``wheel_rates``: what the controller is given as φ̇1, φ̇2, the mean
     wheel rate of each side ("encoders", as a robot's encoders read them, slip included) or
     the rate without slip from the platform's motion, ``(v ∓ c ω) / r`` ("ground"); the
-    trajectory's columns and slips are MuJoCo's own either way. With ``out``, trajectory.csv and summary.json are written there as
-    ``mobman run`` writes them (``mobman compare`` and ``mobman animate`` read them). A run
-    that blows up is a result with status "diverged", as with ``mobman.run``. A scenario MuJoCo
-    cannot represent raises ValueError naming the key; without MuJoCo, ModuleNotFoundError
-    says how to install it.
+    trajectory's columns and slips are MuJoCo's own either way. With ``out``, trajectory.csv and
+    summary.json are written there as ``mobman run`` writes them (``mobman compare`` and
+    ``mobman animate`` read them). A run that blows up is a result with status "diverged", as
+    with ``mobman.run``. A scenario MuJoCo cannot represent raises ValueError naming the key;
+    without MuJoCo, ModuleNotFoundError says how to install it.
     """
     if wheel_rates not in ("encoders", "ground"):
         raise ValueError(f'`wheel_rates` = {wheel_rates!r}: it must be "encoders" or "ground"')
     mujoco = _import_mujoco()
     recorder = ExternalRun(scenario, LOAD_COLUMNS)  # checks the scenario and sensing.rate
     robot = _Robot(mujoco, scenario.to_mjcf(), timestep)
+    # MuJoCo's warnings go into the run's message, not to stderr and MUJOCO_LOG.TXT.
+    previous = mujoco.get_mju_user_warning()
+    mujoco.set_mju_user_warning(robot.warnings.append)
+    try:
+        return _run(recorder, robot, scenario.duration, wheel_rates, out, mujoco.__version__)
+    finally:
+        mujoco.set_mju_user_warning(previous)
+
+
+def _run(
+    recorder: ExternalRun,
+    robot: _Robot,
+    duration: float,
+    wheel_rates: str,
+    out: Union[str, "os.PathLike[str]", None],
+    version: str,
+) -> RunResult:
+    """The stepping loop of ``run``."""
     dt = robot.model.opt.timestep
     period = 1.0 / recorder.rate
     per_tick = _steps("the tick 1 / `sensing.rate`", period, dt)
     times = recorder.sample_times
-    sample_steps = [_steps("a sample time (`output.sample_period`)", t, dt) if t > 0 else 0 for t in times]
-    total = _steps("`duration`", scenario.duration, dt)
+    sample_steps = [
+        _steps("a sample time (`output.sample_period`)", t, dt) if t > 0 else 0 for t in times
+    ]
+    total = _steps("`duration`", duration, dt)
 
     next_sample, steps = 0, 0
     for i in range(total + 1):
@@ -191,6 +222,7 @@ def run(
             if wheel_rates == "ground":
                 dq = robot.ground_rates(q, dq)
             command = recorder.tick((i // per_tick) * period, q, dq)
+            last = q  # MuJoCo resets its state when it fails: the message shows the last tick's
             if command is None:
                 break
             robot.command(command.u, command.tau)
@@ -204,13 +236,14 @@ def run(
         problem = robot.step()
         steps += 1
         if problem is not None:
-            recorder.fail((i + 1) * dt, problem, np.nan_to_num(robot.state()[0]).tolist())
+            recorder.fail((i + 1) * dt, problem, last.tolist())
             break
-    return recorder.finish(steps, "mujoco", mujoco.__version__, dt, os.fspath(out) if out else None)
+    return recorder.finish(steps, "mujoco", version, dt, os.fspath(out) if out else None)
 
 
 def main(argv: Optional[list[str]] = None) -> int:
-    """``python -m mobman.contact SCENARIO [--out DIR] [--timestep S]``: exit 0 when the run
+    """``python -m mobman.contact SCENARIO [--out DIR] [--timestep S] [--wheel-rates R]``: exit 0
+    when the run
     finished, 1 when it diverged, 2 for bad input (the message after ``error:``)."""
     parser = argparse.ArgumentParser(
         prog="python -m mobman.contact",
