@@ -98,6 +98,6 @@ mod tests {
         let columns = ["t".to_string(), "x".to_string()];
         let rows: [&[f64]; 2] = [&[0.0, 0.5], &[0.01, f64::NAN]];
         write_trajectory(&mut out, &columns, rows).unwrap();
-        assert_eq!(String::from_utf8(out).unwrap(), "t,x\n0,0.5\n0.01,NaN\n");
+        assert_eq!(String::from_utf8(out).unwrap(), "t,x\n0.0,0.5\n0.01,NaN\n");
     }
 }
