@@ -9,7 +9,10 @@
 //!
 //! A signal (Ctrl-C, `kill`) ends the process without running destructors, so every temporary
 //! file is registered while it exists, and [`remove_temp_files_on_signal`] installs a handler
-//! that removes them before the process exits.
+//! that removes them before the process exits. SIGKILL (or a crash) runs no handler: each
+//! writer holds an exclusive `flock` on its temporary file, which the kernel releases with the
+//! process, so that [`remove_stale_temp_files`] can tell the files of a dead writer from those
+//! of a live one.
 
 use std::fs::File;
 use std::io::{self, BufWriter, Write};
@@ -189,8 +192,75 @@ pub fn write_atomic_via_path(path: &Path, write: impl FnOnce(&Path) -> Result<()
     persist(tmp, path)
 }
 
+/// The number of random letters and digits in a temporary file's name.
+const RANDOM_LEN: usize = 6;
+
+/// Whether `file` is the name [`create_temp`] gives a temporary file of the target `name`:
+/// `.<name>.`, [`RANDOM_LEN`] ASCII letters or digits, and the target's extension if it has one.
+fn is_temp_name(file: &str, name: &str) -> bool {
+    let ext = Path::new(name)
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    let random = file
+        .strip_prefix('.')
+        .and_then(|f| f.strip_prefix(name))
+        .and_then(|f| f.strip_prefix('.'))
+        .and_then(|f| f.strip_suffix(ext.as_str()));
+    random.is_some_and(|r| r.len() == RANDOM_LEN && r.bytes().all(|b| b.is_ascii_alphanumeric()))
+}
+
+/// Removes from `dir` the temporary files of the targets `names` that a writer killed by
+/// SIGKILL or a crash left there: only files named as [`create_temp`] names them, and only those
+/// that no live process holds locked (a concurrent writer's file stays). A file that cannot be
+/// removed gets a warning; the caller goes on.
+pub fn remove_stale_temp_files(dir: &Path, names: &[String]) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.filter_map(io::Result::ok) {
+        let file = entry.file_name();
+        let file = file.to_string_lossy();
+        if !names.iter().any(|name| is_temp_name(&file, name)) {
+            continue;
+        }
+        let path = entry.path();
+        if !unlocked(&path) {
+            continue;
+        }
+        if let Err(e) = std::fs::remove_file(&path) {
+            if e.kind() != io::ErrorKind::NotFound {
+                eprintln!("warning: cannot remove {}: {e}", path.display());
+            }
+        }
+    }
+}
+
+/// Locks `file` exclusively without waiting, for as long as the handle lives; whether it could.
+#[cfg(unix)]
+fn try_lock(file: &File) -> bool {
+    use rustix::fs::{FlockOperation, flock};
+    flock(file, FlockOperation::NonBlockingLockExclusive).is_ok()
+}
+
+/// Whether the file at `path` is held by no writer: it can be locked (on a platform without
+/// `flock`, whether it can be opened).
+fn unlocked(path: &Path) -> bool {
+    let Ok(file) = File::open(path) else {
+        return false;
+    };
+    #[cfg(unix)]
+    return try_lock(&file);
+    #[cfg(not(unix))]
+    {
+        drop(file);
+        true
+    }
+}
+
 /// A new, empty `.<name>.XXXXXX[.<ext>]` beside `path`, with the permissions of a plain new file
-/// (tempfile's own default, 0600, would make results unreadable to a group sharing them).
+/// (tempfile's own default, 0600, would make results unreadable to a group sharing them), locked
+/// while it exists (see [`remove_stale_temp_files`]).
 fn create_temp(path: &Path) -> Result<Temp> {
     let name = path
         .file_name()
@@ -202,7 +272,7 @@ fn create_temp(path: &Path) -> Result<Temp> {
         .unwrap_or_default();
     let prefix = format!(".{name}.");
     let mut builder = tempfile::Builder::new();
-    builder.prefix(&prefix).suffix(&ext);
+    builder.prefix(&prefix).suffix(&ext).rand_bytes(RANDOM_LEN);
     #[cfg(unix)]
     builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
     let dir = parent_dir(path);
@@ -212,6 +282,9 @@ fn create_temp(path: &Path) -> Result<Temp> {
     let file = builder
         .tempfile_in(dir)
         .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
+    // Best effort: on a file system without locks the file is only not told from a dead one.
+    #[cfg(unix)]
+    try_lock(file.as_file());
     pending.push(file.path().to_path_buf());
     Ok(Temp { file: Some(file) })
 }
@@ -391,6 +464,55 @@ mod tests {
         file.commit().unwrap();
         assert_eq!(registered(dir.path()), 0);
         assert_eq!(entries(dir.path()), ["a.csv"]);
+    }
+
+    #[test]
+    fn temporary_names_are_recognised_by_their_target() {
+        let dir = tempfile::tempdir().unwrap();
+        let temp = create_temp(&dir.path().join("trajectory.csv")).unwrap();
+        let made = temp
+            .path()
+            .file_name()
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        drop(temp);
+        assert!(is_temp_name(&made, "trajectory.csv"), "{made}");
+        for name in [".trajectory.csv.aB3xY9.csv", ".animation.html.000000.html"] {
+            assert!(
+                is_temp_name(name, "trajectory.csv") || is_temp_name(name, "animation.html"),
+                "{name}"
+            );
+        }
+        for other in [
+            "trajectory.csv",
+            ".trajectory.csv.aB3xY9",
+            ".trajectory.csv.aB3xY.csv",
+            ".trajectory.csv.aB3x-9.csv",
+            ".trajectory.csv.aB3xY9.csv.bak",
+            ".summary.json.aB3xY9.json",
+        ] {
+            assert!(!is_temp_name(other, "trajectory.csv"), "{other}");
+        }
+    }
+
+    #[test]
+    fn stale_temporary_files_are_removed_and_live_ones_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let stale = d.join(".trajectory.csv.Zq81xK.csv");
+        fs::write(&stale, b"rows of a killed run").unwrap();
+        let live = AtomicFile::create(&d.join("summary.json")).unwrap();
+        let others = [".other.csv.Zq81xK.csv", "notes.txt", ".trajectory.csv.keep"];
+        for other in others {
+            fs::write(d.join(other), b"x").unwrap();
+        }
+        let names = ["trajectory.csv", "summary.json", "other.txt"].map(String::from);
+        remove_stale_temp_files(d, &names);
+        assert!(!stale.exists());
+        assert_eq!(entries(d).len(), others.len() + 1, "{:?}", entries(d));
+        live.commit().unwrap();
+        assert!(d.join("summary.json").exists());
     }
 
     #[test]

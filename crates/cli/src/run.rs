@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 
 use crate::animation;
-use crate::atomic::{AtomicFile, create_output_dir, write_atomic};
+use crate::atomic::{AtomicFile, create_output_dir, remove_stale_temp_files, write_atomic};
 use crate::count;
 use crate::figures::{self, Rows};
 use crate::inspect::{in_file, load_scenario};
@@ -82,6 +82,21 @@ fn remove_stale(dir: &Path, names: impl IntoIterator<Item = String>) {
     }
 }
 
+/// The samples, in a run directory.
+const TRAJECTORY: &str = "trajectory.csv";
+/// The status, scenario and metrics, in a run directory.
+const SUMMARY: &str = "summary.json";
+
+/// The names of every file a run may write into its directory.
+fn output_names() -> Vec<String> {
+    [TRAJECTORY, SUMMARY]
+        .into_iter()
+        .chain(animation::FILES)
+        .map(String::from)
+        .chain(figures::file_names())
+        .collect()
+}
+
 /// Runs `mobman run`; returns whether the simulation finished.
 pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     let scenario: Scenario = load_scenario(opts.scenario)?;
@@ -91,11 +106,12 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&scenario.name));
     create_output_dir(&dir)?;
+    remove_stale_temp_files(&dir, &output_names());
 
     let mut progress = Progress::new(opts.quiet);
     // trajectory.csv is written as the samples arrive, while the integration goes on; it is
     // renamed into place only if the run finishes.
-    let trajectory_path = dir.join("trajectory.csv");
+    let trajectory_path = dir.join(TRAJECTORY);
     let keep = (!opts.no_plots).then(|| sim.sample_times().len());
     let mut writer = TrajectoryWriter::create(&trajectory_path, sim.columns(), keep)?;
     let mut write_error = None;
@@ -131,17 +147,14 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
                 &dir,
                 figures::file_names()
                     .chain(stale_animation.map(|f| f.to_string()))
-                    .chain(["trajectory.csv".into()]),
+                    .chain([TRAJECTORY.into()]),
             );
             if let Some((samples, t)) = &animated {
                 animation::write(&dir, &scenario, samples, Some(*t))?;
             }
-            write_json(&dir.join("summary.json"), &report)?;
+            write_json(&dir.join(SUMMARY), &report)?;
             eprintln!("error: scenario {}: {err}", scenario.name);
-            eprintln!(
-                "  (summary written to {})",
-                dir.join("summary.json").display()
-            );
+            eprintln!("  (summary written to {})", dir.join(SUMMARY).display());
             return Ok(false);
         }
     };
@@ -157,7 +170,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         );
     }
     file.commit()?;
-    write_json(&dir.join("summary.json"), &report)?;
+    write_json(&dir.join(SUMMARY), &report)?;
     if let Some(samples) = samples {
         // An earlier run's figure that this one does not draw (the estimates) must not stay.
         remove_stale(&dir, figures::file_names());

@@ -287,3 +287,85 @@ fn a_signal_during_a_run_leaves_no_temporary_file() {
         assert_eq!(names(&res), Vec::<String>::new(), "{signal}");
     }
 }
+
+/// SIGKILL runs no handler: the temporary trajectory stays, and the next run into the same
+/// directory removes it (its own kind of file only).
+#[cfg(unix)]
+#[test]
+fn a_run_removes_the_temporary_files_a_killed_run_left() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let long = scenario(d, "long.toml", |t| {
+        t.replace("duration = 60.0", "duration = 90000.0")
+    });
+    let res = d.join("res");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .args([
+            "run",
+            long.to_str().unwrap(),
+            "--no-plots",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&res)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let hidden = |res: &Path| -> Vec<String> {
+        std::fs::read_dir(res)
+            .map(|entries| {
+                entries
+                    .filter_map(Result::ok)
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .filter(|name| name.starts_with('.'))
+                    .collect()
+            })
+            .unwrap_or_default()
+    };
+    let start = Instant::now();
+    while hidden(&res).is_empty() {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "no temporary file"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let left = hidden(&res);
+    assert_eq!(left.len(), 1, "{left:?}");
+    assert!(left[0].starts_with(".trajectory.csv."), "{left:?}");
+    // Not of mobman's kind: they stay.
+    for other in [".notes.txt.ab12CD.txt", ".trajectory.csv.bak"] {
+        std::fs::write(res.join(other), "mine").unwrap();
+    }
+
+    let short = scenario(d, "short.toml", |t| {
+        t.replace("duration = 60.0", "duration = 0.05")
+    });
+    let out = mobman(
+        &[
+            "run",
+            short.to_str().unwrap(),
+            "--no-plots",
+            "--quiet",
+            "--out",
+            "res",
+        ],
+        d,
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(
+        names(&res),
+        [
+            ".notes.txt.ab12CD.txt",
+            ".trajectory.csv.bak",
+            "summary.json",
+            "trajectory.csv"
+        ]
+    );
+}
