@@ -26,8 +26,8 @@ use crate::ndf::{
     NewtonBuffers, NewtonProblem, Rate, change_d, interpolate, solve_bdf_system,
 };
 use crate::support::{
-    InitialStepScratch, all_finite, check_before_stop, check_start, eval, rms_scaled_by,
-    select_initial_step,
+    InitialStepScratch, all_finite, check_before_stop, check_start, check_step, eval,
+    rms_scaled_by, select_initial_step, step_floor,
 };
 use crate::{BdfOptions, OdeError, OdeSystem, Stats, Stepper};
 use nalgebra::DMatrix;
@@ -351,10 +351,10 @@ impl Stepper for Bdf {
         }
         self.adapt();
         let n = self.n;
-        let min_step = self.opts.min_step_at(t);
+        let min_step = step_floor(t, self.t_stop, self.opts.min_step);
         if self.h_abs > self.opts.max_step {
             self.rescale(self.opts.max_step / self.h_abs);
-        } else if self.h_abs < min_step {
+        } else if self.h_abs < min_step && self.h_abs > 0.0 {
             self.rescale(min_step / self.h_abs);
         }
         let order = self.order;
@@ -362,13 +362,8 @@ impl Stepper for Bdf {
         let mut current_jac = false;
         let mut last_failure_non_finite = false;
         loop {
-            if self.h_abs < min_step {
-                return Err(if last_failure_non_finite {
-                    OdeError::NonFinite { t }
-                } else {
-                    OdeError::StepSizeTooSmall { t, h: self.h_abs }
-                });
-            }
+            // A NaN step size (from an overflowing first-step estimate, say) is caught here too.
+            check_step(t, self.h_abs, min_step, last_failure_non_finite)?;
             let attempts = self.stats.steps + self.stats.rejected - self.attempts_base;
             if attempts >= self.opts.max_steps {
                 return Err(OdeError::TooManySteps { t, steps: attempts });

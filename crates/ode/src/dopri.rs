@@ -4,8 +4,8 @@
 //! ([`Tableau`]); Bogacki–Shampine 3(2) was measured and not kept (docs/performance.md).
 
 use crate::support::{
-    InitialStepScratch, all_finite, check_before_stop, check_start, eval, rms_scaled,
-    select_initial_step,
+    InitialStepScratch, all_finite, check_before_stop, check_start, check_step, eval, rms_scaled,
+    select_initial_step, step_floor,
 };
 use crate::{OdeError, OdeSystem, Stats, Stepper, Tolerances};
 
@@ -263,21 +263,22 @@ impl<T: Tableau> Stepper for EmbeddedRk<T> {
     ///
     /// # Errors
     /// [`OdeError::InvalidInterval`] at or after the stop time; [`OdeError::Rhs`];
-    /// [`OdeError::StepSizeTooSmall`] when the error test cannot be met above `10 ε |t|`.
+    /// [`OdeError::StepSizeTooSmall`] when the error test cannot be met above
+    /// `10 ε max(|t|, |t_stop|)`, [`OdeError::NonFinite`] when NaN or infinite values made the
+    /// step shrink below it.
     fn step<S: OdeSystem>(&mut self, sys: &mut S) -> Result<f64, OdeError<S::Error>> {
         let t = self.t;
         check_before_stop(t, self.t_stop)?;
-        let min_step = 10.0 * f64::EPSILON * t.abs();
+        let min_step = step_floor(t, self.t_stop, 0.0);
         let mut h = self.h.min(self.max_step);
         let mut rejected = false;
+        let mut non_finite = false;
         loop {
             let to_stop = self.t_stop - t;
             // A step that would leave a sliver before the stop ends there instead.
             let last = h >= to_stop || h > 0.99 * to_stop;
             let h_try = if last { to_stop } else { h };
-            if h_try < min_step {
-                return Err(OdeError::StepSizeTooSmall { t, h: h_try });
-            }
+            check_step(t, h_try, min_step, non_finite)?;
             let error = self.attempt(sys, h_try)?;
             if error <= 1.0 {
                 let factor = if error == 0.0 {
@@ -304,10 +305,11 @@ impl<T: Tableau> Stepper for EmbeddedRk<T> {
             }
             self.stats.rejected += 1;
             rejected = true;
-            let factor = if error.is_finite() {
-                (SAFETY * error.powf(-1.0 / f64::from(T::ORDER))).max(MIN_FACTOR)
-            } else {
+            non_finite = !error.is_finite();
+            let factor = if non_finite {
                 MIN_FACTOR
+            } else {
+                (SAFETY * error.powf(-1.0 / f64::from(T::ORDER))).max(MIN_FACTOR)
             };
             h = h_try * factor;
         }

@@ -74,8 +74,9 @@ pub struct BdfOptions {
     /// Largest step, `> 0`; `f64::INFINITY` for no limit.
     pub max_step: f64,
     /// Absolute floor of the step size, `≥ 0`. The effective floor is the larger of this and
-    /// `10 ε |t|`; a step that must shrink below it fails with
-    /// [`OdeError::StepSizeTooSmall`].
+    /// `10 ε max(|t|, |t_stop|)` (the stop time when one is set); a step that must shrink below
+    /// it fails with [`OdeError::StepSizeTooSmall`] (or [`OdeError::NonFinite`] when NaN or
+    /// infinite values made it shrink).
     pub min_step: f64,
     /// Budget of step attempts (accepted plus rejected) between two calls of
     /// [`Bdf::new`](crate::Bdf::new), [`Bdf::restart`](crate::Stepper::restart) or
@@ -142,13 +143,6 @@ impl BdfOptions {
             return Err(invalid("max_steps", 0.0, "at least one step"));
         }
         Ok(())
-    }
-
-    /// Step-size floor at time `t`.
-    pub(crate) fn min_step_at(&self, t: f64) -> f64 {
-        (10.0 * f64::EPSILON * t.abs())
-            .max(self.min_step)
-            .max(f64::MIN_POSITIVE)
     }
 }
 

@@ -55,6 +55,40 @@ pub(crate) fn check_before_stop<E>(t: f64, t_stop: f64) -> Result<(), OdeError<E
     }
 }
 
+/// The step-size floor of an adaptive stepper at `t` on its way to `t_stop`: `10 ε` of the larger
+/// of `|t|` and a finite `|t_stop|`, and at least `min_step`. Below it a step no longer changes
+/// the last digits of the stop time: more than 10¹⁴ of them would be needed to get there, so the
+/// step size has collapsed (near t = 0, `10 ε |t|` alone would let it shrink without bound).
+pub(crate) fn step_floor(t: f64, t_stop: f64, min_step: f64) -> f64 {
+    let scale = if t_stop.is_finite() {
+        t.abs().max(t_stop.abs())
+    } else {
+        t.abs()
+    };
+    (10.0 * f64::EPSILON * scale)
+        .max(min_step)
+        .max(f64::MIN_POSITIVE)
+}
+
+/// Checks a trial step size `h` at `t` against the floor `floor`: [`OdeError::NonFinite`] if
+/// `h` is not a number (it came from NaN or infinite intermediate values) or if the step had to
+/// shrink because of such values (`non_finite`), [`OdeError::StepSizeTooSmall`] if it is below
+/// the floor for another reason.
+pub(crate) fn check_step<E>(
+    t: f64,
+    h: f64,
+    floor: f64,
+    non_finite: bool,
+) -> Result<(), OdeError<E>> {
+    if h >= floor {
+        Ok(())
+    } else if h.is_nan() || non_finite {
+        Err(OdeError::NonFinite { t })
+    } else {
+        Err(OdeError::StepSizeTooSmall { t, h })
+    }
+}
+
 /// Calls `sys.rhs`, counting the call and attaching `t` to an error.
 pub(crate) fn eval<S: OdeSystem>(
     sys: &mut S,
@@ -142,6 +176,29 @@ mod tests {
         assert!((rms_scaled(&x, &s) - (13.0f64 / 2.0).sqrt()).abs() < 1e-15);
         assert_eq!(rms_scaled_by(&x, 2.0, &s), rms_scaled(&[6.0, 8.0], &s));
         assert_eq!(rms_scaled(&[], &[]), 0.0);
+    }
+
+    #[test]
+    fn the_floor_follows_the_stop_time_and_a_nan_step_is_no_step() {
+        let eps10 = 10.0 * f64::EPSILON;
+        assert_eq!(step_floor(0.0, 2.0, 0.0), 2.0 * eps10);
+        assert_eq!(step_floor(4.0, 2.0, 0.0), 4.0 * eps10);
+        assert_eq!(step_floor(0.0, f64::INFINITY, 0.0), f64::MIN_POSITIVE);
+        assert_eq!(step_floor(0.0, 1.0, 1e-3), 1e-3);
+        let floor = step_floor(0.0, 1.0, 0.0);
+        assert_eq!(check_step::<()>(0.0, 1e-3, floor, false), Ok(()));
+        assert_eq!(
+            check_step::<()>(0.5, 0.0, floor, false),
+            Err(OdeError::StepSizeTooSmall { t: 0.5, h: 0.0 })
+        );
+        assert_eq!(
+            check_step::<()>(0.5, f64::NAN, floor, false),
+            Err(OdeError::NonFinite { t: 0.5 })
+        );
+        assert_eq!(
+            check_step::<()>(0.5, 1e-300, floor, true),
+            Err(OdeError::NonFinite { t: 0.5 })
+        );
     }
 
     #[test]

@@ -319,3 +319,45 @@ proptest! {
         }
     }
 }
+
+/// Steps until the stop time `t1` or an error; panics after `budget` steps (a stepper that
+/// neither moves on nor fails would otherwise run forever).
+fn step_to<M: mobman_ode::Stepper, S: OdeSystem>(
+    stepper: &mut M,
+    sys: &mut S,
+    t1: f64,
+    budget: usize,
+) -> Result<f64, OdeError<S::Error>> {
+    stepper.set_stop_time(t1);
+    for _ in 0..budget {
+        let t = stepper.step(sys)?;
+        if t >= t1 {
+            return Ok(t);
+        }
+    }
+    panic!("no end after {budget} steps, at t = {}", stepper.t());
+}
+
+/// A runaway gain: `y' = −10³⁰⁰ y` (a controller's `kd = 1e300`). The first-step estimate
+/// overflows to a zero or NaN step; each stepper reports that at once, at t = 0, instead of
+/// stepping in place forever.
+#[test]
+fn a_runaway_rate_is_reported_at_once_by_every_stepper() {
+    use mobman_ode::{Bdf, Dopri5, FnSystem, Rk4};
+    let runaway = || FnSystem(|_t: f64, y: &[f64], dy: &mut [f64]| dy[0] = -1e300 * y[0]);
+    let (y0, tol) = ([1.0], Tolerances::new(1e-7, 1e-9));
+    let collapsed =
+        |name: &str, result: Result<f64, OdeError<std::convert::Infallible>>| match result {
+            Err(OdeError::StepSizeTooSmall { t, .. } | OdeError::NonFinite { t }) => {
+                assert_eq!(t, 0.0, "{name}")
+            }
+            other => panic!("{name}: expected a collapse at t = 0, got {other:?}"),
+        };
+    let mut sys = runaway();
+    let mut bdf = Bdf::new(&mut sys, 0.0, &y0, &opts()).unwrap();
+    collapsed("bdf", step_to(&mut bdf, &mut sys, 1.0, 1000));
+    let mut dopri = Dopri5::new(&mut sys, 0.0, &y0, tol, 0.5).unwrap();
+    collapsed("dopri5", step_to(&mut dopri, &mut sys, 1.0, 1000));
+    let mut rk4 = Rk4::new::<std::convert::Infallible>(0.0, &y0, 1e-3).unwrap();
+    collapsed("rk4", step_to(&mut rk4, &mut sys, 1.0, 1000));
+}

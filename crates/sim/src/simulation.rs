@@ -113,10 +113,10 @@ impl std::fmt::Display for Divergence {
             ),
             Divergence::Solver(OdeError::StepSizeTooSmall { h, .. }) => write!(
                 f,
-                "the BDF step size collapsed to {h:e} s: the solution changes faster than a \
-                 double can follow (a blow-up in the making, or a kink of the model that no \
-                 boundary declares); if the state below is still sound, loosen `solver.rtol` \
-                 and `solver.atol`"
+                "the step size collapsed to {h:e} s: the solution changes faster than a \
+                 double can follow (a blow-up in the making, gains far too high, or a kink of \
+                 the model that no boundary declares); if the state below is still sound, \
+                 loosen `solver.rtol` and `solver.atol`"
             ),
             Divergence::Solver(OdeError::TooManySteps { steps, .. }) => write!(
                 f,
