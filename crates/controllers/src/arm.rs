@@ -2,7 +2,7 @@
 
 use nalgebra::SVector;
 
-use crate::{Error, JointReference, positive};
+use crate::{Error, JointReference, gain};
 
 /// What the arm's reference gives the dynamic controller.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -35,10 +35,10 @@ pub struct SlotineLi {
 }
 
 impl SlotineLi {
-    /// `lambda > 0`.
+    /// `lambda` in [`crate::GAIN_RANGE`].
     pub fn new(lambda: f64) -> Result<Self, Error> {
         Ok(Self {
-            lambda: positive("lambda", lambda)?,
+            lambda: gain("lambda", lambda)?,
         })
     }
 }

@@ -28,7 +28,7 @@ use rex_model::{Heading, Vector3, Vector5};
 
 use crate::{
     ControlInput, ControlOutput, DynamicController, Error, KinematicController, KinematicReference,
-    Samson, Unicycle, finite, positive,
+    Samson, Unicycle, finite, gain,
 };
 
 /// Samson's law applied to the point `x0` ahead of the centre of mass.
@@ -70,9 +70,9 @@ pub struct ArtificialConstraint {
 }
 
 impl ArtificialConstraint {
-    /// Gain `kd > 0` (`K_d = kd I`) and the assumed centre-of-rotation offset `x0` (finite).
+    /// Gain `kd` in [`crate::GAIN_RANGE`] (`K_d = kd I`) and the assumed centre-of-rotation offset `x0` (finite).
     pub fn new(kd: f64, x0: f64) -> Result<Self, Error> {
-        positive("kd", kd)?;
+        gain("kd", kd)?;
         finite("x0", x0)?;
         Ok(Self { kd, x0 })
     }

@@ -4,7 +4,7 @@ use mobman_dynamics::{Reduced, Robot};
 use nalgebra::{SMatrix, SVector};
 use rex_model::Vector3;
 
-use crate::{ArmReference, Error, KinematicReference, positive};
+use crate::{ArmReference, Error, KinematicReference, gain};
 
 /// Everything a dynamic controller sees at one instant, for an arm of `N` joints and
 /// `W = N + 3` reduced velocities.
@@ -86,10 +86,10 @@ pub enum Damping {
 }
 
 impl Damping {
-    /// Checks the gains: finite and > 0.
+    /// Checks the gains: each within [`crate::GAIN_RANGE`].
     fn checked(self) -> Result<Self, Error> {
         match &self {
-            Damping::Scalar(kd) => positive("kd", *kd).map(|_| self),
+            Damping::Scalar(kd) => gain("kd", *kd).map(|_| self),
             Damping::Diagonal(kd) => {
                 if kd.is_empty() {
                     return Err(Error::InvalidParameter {
@@ -99,11 +99,11 @@ impl Damping {
                     });
                 }
                 for &v in kd {
-                    positive("kd", v)?;
+                    gain("kd", v)?;
                 }
                 Ok(self)
             }
-            Damping::Inertia(kappa) => positive("kd_inertia", *kappa).map(|_| self),
+            Damping::Inertia(kappa) => gain("kd_inertia", *kappa).map(|_| self),
         }
     }
 

@@ -68,6 +68,25 @@ fn finite(name: &'static str, value: f64) -> Result<f64, Error> {
     }
 }
 
+/// The range of every feedback gain (`k1`, `k2`, `kd`, `kd_inertia`, `lambda`), in SI units:
+/// twelve orders of magnitude around the paper's 1 and 300, as for the platform's parameters.
+/// Beyond 1e6 the closed loop is faster than any drive (and than a double-precision
+/// integration can follow in reasonable time).
+pub const GAIN_RANGE: std::ops::RangeInclusive<f64> = 1e-6..=1e6;
+
+/// Checks that a gain is within [`GAIN_RANGE`].
+fn gain(name: &'static str, value: f64) -> Result<f64, Error> {
+    if GAIN_RANGE.contains(&value) {
+        Ok(value)
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            allowed: "a number in [1e-6, 1e6]",
+        })
+    }
+}
+
 /// Checks that a parameter is finite and > 0.
 fn positive(name: &'static str, value: f64) -> Result<f64, Error> {
     if value.is_finite() && value > 0.0 {

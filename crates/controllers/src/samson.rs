@@ -2,7 +2,7 @@
 
 use std::f64::consts::{PI, TAU};
 
-use crate::{Error, Unicycle, positive};
+use crate::{Error, Unicycle, gain, positive};
 
 /// The reference auxiliary velocities a kinematic controller asks of the dynamic one.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -36,12 +36,12 @@ pub struct Samson {
 }
 
 impl Samson {
-    /// Gains `k1, k2 > 0`; `half_width` is the platform's `c`, which splits `(v_r, ω_r)` into
+    /// Gains `k1, k2` in [`crate::GAIN_RANGE`]; `half_width` is the platform's `c`, which splits `(v_r, ω_r)` into
     /// side velocities.
     pub fn new(k1: f64, k2: f64, half_width: f64) -> Result<Self, Error> {
         Ok(Self {
-            k1: positive("k1", k1)?,
-            k2: positive("k2", k2)?,
+            k1: gain("k1", k1)?,
+            k2: gain("k2", k2)?,
             half_width: positive("half_width", half_width)?,
         })
     }

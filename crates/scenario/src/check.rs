@@ -4,7 +4,7 @@
 //! controller rate) included.
 
 use crate::error::Number;
-use crate::{Error, Scenario, SensingSection, SolverSection};
+use crate::{Error, Output, Scenario, SensingSection, SolverSection};
 
 fn check(key: &str, value: f64, ok: bool, allowed: &str) -> Result<(), Error> {
     if value.is_finite() && ok {
@@ -70,6 +70,11 @@ pub(crate) fn values(s: &Scenario) -> Result<(), Error> {
         check("solver.rtol", rtol, rtol_ok, "a number in [1e-13, 1)")?;
         positive("solver.atol", atol)?;
         positive("solver.max_step", max_step)?;
+    }
+    let frames = s.output.animation_frames;
+    if !Output::ANIMATION_FRAMES.contains(&frames) {
+        let allowed = "an integer in [2, 100000]";
+        return Err(Error::invalid("output.animation_frames", frames, allowed));
     }
     sensing(&s.sensing)
 }

@@ -568,18 +568,30 @@ pub enum AntiWindupKey {
     Off,
 }
 
-/// `[output]`: sampling of the written trajectory.
+/// `[output]`: sampling of the written trajectory, and how many of its samples the animation
+/// and the plots show.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Output {
     /// Samples are written at every multiple of this period \[s\].
     pub sample_period: f64,
+    /// At most this many samples, evenly spread over the run, are drawn in `animation.html` and
+    /// the plots; in [`Output::ANIMATION_FRAMES`].
+    pub animation_frames: u64,
+}
+
+impl Output {
+    /// The allowed range of [`Output::animation_frames`]: 100,000 frames make a page of about
+    /// 60 MB.
+    pub const ANIMATION_FRAMES: std::ops::RangeInclusive<u64> = 2..=100_000;
 }
 
 impl Default for Output {
     fn default() -> Self {
         Self {
             sample_period: 0.01,
+            // A 200 s run at the default sample period is drawn whole; a page of about 12 MB.
+            animation_frames: 20_000,
         }
     }
 }

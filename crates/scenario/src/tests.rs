@@ -261,7 +261,7 @@ fn arrays_of_the_wrong_length_are_named_too_long_and_too_short() {
 
 #[test]
 fn bad_values_are_named_with_what_is_allowed() {
-    let cases: [(&str, &str, &[&str]); 7] = [
+    let cases: [(&str, &str, &[&str]); 10] = [
         (
             "mass = 42.0",
             "mass = -42.0",
@@ -277,7 +277,22 @@ fn bad_values_are_named_with_what_is_allowed() {
             "link_masses = [3.0, 2.0, 0.0, 1.0]",
             &["arm.link_masses.2", "> 0"],
         ),
-        ("kd = 300.0", "kd = 0.0", &["`controller.kd` = 0", "> 0"]),
+        (
+            "kd = 300.0",
+            "kd = 0.0",
+            &["`controller.kd` = 0", "[1e-6, 1e6]"],
+        ),
+        (
+            "kd = 300.0",
+            "kd = 1e300",
+            &["`controller.kd`", "[1e-6, 1e6]"],
+        ),
+        ("k1 = 1.0", "k1 = 1e7", &["`controller.k1`", "[1e-6, 1e6]"]),
+        (
+            "lambda = 1.0",
+            "lambda = 1e300",
+            &["`controller.lambda`", "[1e-6, 1e6]"],
+        ),
         ("rate = 0.1", "rate = 0.0", &["trajectory.rate", "≠ 0"]),
         (
             "duration = 60.0",
@@ -293,13 +308,17 @@ fn bad_values_are_named_with_what_is_allowed() {
     for (from, to, needles) in cases {
         assert_error(&edited(from, to), needles);
     }
-    let extra: [(&str, &[&str]); 6] = [
+    let extra: [(&str, &[&str]); 7] = [
         ("[solver]\nrtol = 2.0", &["solver.rtol", "[1e-13, 1)"]),
         (
             "[solver]\nmethod = \"rk4\"\nstep = 0.0",
             &["`solver.step` = 0", "> 0"],
         ),
         ("[output]\nsample_period = 0.0", &["output.sample_period"]),
+        (
+            "[output]\nanimation_frames = 1",
+            &["`output.animation_frames` = 1", "an integer in [2, 100000]"],
+        ),
         ("[sensing]\nposition = 0.01", &["sensing", "rate"]),
         (
             "[controller_model.terrain]\nlateral_frction = 0.3",

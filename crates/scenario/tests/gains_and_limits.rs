@@ -29,7 +29,7 @@ fn a_gain_is_kd_or_kd_inertia_never_both() {
     );
     assert_error(
         "[controller]\nkd_inertia = -1.0\n",
-        &["`controller.kd_inertia` = -1", "a finite number > 0"],
+        &["`controller.kd_inertia` = -1", "a number in [1e-6, 1e6]"],
     );
     assert_error(
         "[controller]\nkd = [300.0, 300.0]\n",
@@ -41,7 +41,16 @@ fn a_gain_is_kd_or_kd_inertia_never_both() {
     );
     assert_error(
         "[controller]\nkd = [300.0, 300.0, 300.0, 300.0, 300.0, 300.0, 300.0, 0.0]\n",
-        &["`controller.kd` = 0", "a finite number > 0"],
+        &["`controller.kd` = 0", "a number in [1e-6, 1e6]"],
+    );
+    // Runaway gains are bad input, not a run that hangs or diverges.
+    assert_error(
+        "[controller]\nkd = [300.0, 300.0, 300.0, 300.0, 300.0, 300.0, 300.0, 1e14]\n",
+        &["`controller.kd` = 1", "a number in [1e-6, 1e6]"],
+    );
+    assert_error(
+        "[controller]\nkd_inertia = 1e7\n",
+        &["`controller.kd_inertia` = 1", "a number in [1e-6, 1e6]"],
     );
     for key in ["kd_inertia = 50.0", "kd = [1, 2, 3, 4, 5, 6, 7]"] {
         let text = format!("[controller]\ndynamic = \"artificial-constraint\"\n{key}\n");
