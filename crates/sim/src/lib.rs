@@ -62,6 +62,7 @@
 mod cancel;
 mod closed_loop;
 mod erased;
+mod grid;
 mod metrics;
 mod plant;
 mod rows;
@@ -71,6 +72,7 @@ mod simulation;
 pub use cancel::Cancel;
 pub use closed_loop::{ClosedLoop, Layout, LoopError, Sample};
 pub use erased::Run;
+pub use grid::METRICS_PERIOD;
 pub use metrics::{ErrorStats, Metrics};
 pub use mobman_controllers::{Controller, Controllers, References};
 pub use plant::{PlantRun, PlantStep};

@@ -1,4 +1,5 @@
-//! How well a run tracked: errors and effort over its samples.
+//! How well a run tracked: errors and effort over its metric times
+//! ([`crate::Simulation::metric_times`]: the samples, or a 0.01 s grid when the output is coarser).
 
 use crate::Sample;
 

@@ -12,6 +12,7 @@ use nalgebra::SVector;
 
 use crate::Cancel;
 use crate::closed_loop::{BLOW_UP_ADVICE, ClosedLoop, Layout, LoopError, Sample};
+use crate::grid::{METRICS_PERIOD, Points, Use, grid};
 use crate::metrics::Metrics;
 use crate::sensing::Sensing;
 
@@ -229,7 +230,7 @@ pub struct Summary {
     pub pieces: usize,
     /// Wall time of the integration \[s\].
     pub wall_s: f64,
-    /// Tracking metrics over the samples.
+    /// Tracking metrics over the metric times ([`Simulation::metric_times`]).
     pub metrics: Metrics,
     /// The dynamic controller's own state at the last sample, by the names it declares (an
     /// adaptive controller's final estimates).
@@ -351,17 +352,24 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
     /// 0.8999999999999999, for a period of 0.1), and the duration last, also where the period
     /// does not divide it.
     pub fn sample_times(&self) -> Vec<f64> {
-        let (duration, period) = (self.duration, self.sample_period);
-        let n = (duration / period * (1.0 + 1e-12)).floor() as usize;
-        let at = decimal_multiples(period);
-        let mut times: Vec<f64> = (0..=n).map(at).collect();
-        match times.last_mut() {
-            Some(last) if n > 0 && (duration - *last).abs() <= 1e-12 * duration => {
-                *last = duration;
-            }
-            _ => times.push(duration),
+        grid(self.duration, self.sample_period)
+    }
+
+    /// The times at which the metrics of [`Summary::metrics`] are taken: the sample times when
+    /// `sample_period` is at most [`METRICS_PERIOD`], else the multiples of that period (and the
+    /// duration), so that coarser output leaves the metrics as they are. A run of more than
+    /// 1e7 such periods has 1e7 + 1 evenly spaced times.
+    pub fn metric_times(&self) -> Vec<f64> {
+        grid(self.duration, self.metrics_period())
+    }
+
+    /// The period of [`Self::metric_times`].
+    fn metrics_period(&self) -> f64 {
+        if self.sample_period <= METRICS_PERIOD {
+            self.sample_period
+        } else {
+            METRICS_PERIOD.max(self.duration / MAX_SAMPLES)
         }
-        times
     }
 
     /// Runs the simulation, handing every sample to `sink` in time order. Integration restarts
@@ -383,11 +391,15 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         let mut metrics = Metrics::new(N).with_limits(&self.controller.limits);
         let mut failure = None;
         let mut last_state = Vec::new();
-        let integrated = self.integrate(cancel, |point| match point.evaluate(&closed_loop) {
+        let integrated = self.integrate(cancel, |point, used| match point.evaluate(&closed_loop) {
             Ok(sample) => {
-                metrics.add(&sample);
-                last_state.clone_from(&sample.controller_state);
-                sink(&sample);
+                if used.metric {
+                    metrics.add(&sample);
+                }
+                if used.sample {
+                    last_state.clone_from(&sample.controller_state);
+                    sink(&sample);
+                }
                 ControlFlow::Continue(())
             }
             Err(e) => {
@@ -401,12 +413,12 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
     }
 
     /// Integrates the loop with one solver for the whole run, handing the state at every sample
-    /// time to `on_point` in time order until it breaks. Gives the solver's work and the number
+    /// and metric time (and what it is for) to `on_point` in time order until it breaks. Gives the solver's work and the number
     /// of pieces it integrated as smooth.
     fn integrate(
         &self,
         cancel: &Cancel,
-        on_point: impl FnMut(SamplePoint<'_, N, W>) -> ControlFlow<()>,
+        on_point: impl FnMut(SamplePoint<'_, N, W>, Use) -> ControlFlow<()>,
     ) -> Result<(Stats, usize), SimError> {
         self.validate()?;
         let closed_loop = self.closed_loop();
@@ -419,11 +431,13 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
                 .find(|b| (t - b.t).abs() <= 1e-9 * b.t.abs().max(scale))
         };
         // A sample within round-off of a boundary is taken exactly there, on the new piece.
-        let times: Vec<f64> = self
-            .sample_times()
-            .into_iter()
-            .map(|t| near(t).map_or(t, |b| b.t))
-            .collect();
+        let snapped = |times: Vec<f64>| -> Vec<f64> {
+            times
+                .into_iter()
+                .map(|t| near(t).map_or(t, |b| b.t))
+                .collect()
+        };
+        let mut points = Points::new(snapped(self.sample_times()), snapped(self.metric_times()));
         let initial = self.initial_state();
         let mut sys = PieceSystem {
             closed_loop: &closed_loop,
@@ -442,7 +456,7 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             Solver::Bdf { .. } => {
                 let solver = Bdf::new(&mut sys, 0.0, y0, &self.options())
                     .map_err(|e| solver_failure(&e, &sys))?;
-                self.drive(solver, &mut sys, &bounds, &times, cancel, on_point)
+                self.drive(solver, &mut sys, &bounds, &mut points, cancel, on_point)
             }
             Solver::Dopri5 {
                 rtol,
@@ -452,14 +466,14 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
                 let tol = Tolerances::new(rtol, atol);
                 let solver = Dopri5::new(&mut sys, 0.0, y0, tol, max_step)
                     .map_err(|e| solver_failure(&e, &sys))?;
-                self.drive(solver, &mut sys, &bounds, &times, cancel, on_point)
+                self.drive(solver, &mut sys, &bounds, &mut points, cancel, on_point)
             }
             Solver::Rk4 { step } => {
                 // Samples come from the steps' continuous extension, as with BDF: steps that
                 // ended at the samples would shrink the step to the sample period and make
                 // the integration depend on the output.
                 let solver = Rk4::new(0.0, y0, step).map_err(|e| solver_failure(&e, &sys))?;
-                self.drive(solver, &mut sys, &bounds, &times, cancel, on_point)
+                self.drive(solver, &mut sys, &bounds, &mut points, cancel, on_point)
             }
         }
     }
@@ -483,11 +497,10 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         mut solver: M,
         sys: &mut PieceSystem<'_, '_, N, W>,
         bounds: &[Boundary],
-        times: &[f64],
+        points: &mut Points,
         cancel: &Cancel,
-        mut on_point: impl FnMut(SamplePoint<'_, N, W>) -> ControlFlow<()>,
+        mut on_point: impl FnMut(SamplePoint<'_, N, W>, Use) -> ControlFlow<()>,
     ) -> Result<(Stats, usize), SimError> {
-        let mut next_sample = 0;
         let mut restarts = 0;
         let mut y = vec![0.0; sys.layout.len()];
         let mut z = y.clone();
@@ -507,9 +520,8 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
                 restarts += usize::from(restarted.map_err(|e| solver_failure(&e, sys))?);
             }
             // The samples at a boundary belong to the new piece.
-            while let Some(&t) = times.get(next_sample).filter(|&&t| t <= b.t) {
-                next_sample += 1;
-                if on_point(sys.point(t, &z)).is_break() {
+            while let Some((t, used)) = points.next_if(|t| t <= b.t) {
+                if on_point(sys.point(t, &z), used).is_break() {
                     return Ok((solver.stats(), restarts + 1));
                 }
             }
@@ -522,13 +534,11 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
                     return Err(SimError::Cancelled { t: solver.t() });
                 }
                 let t = solver.step(sys).map_err(|e| solver_failure(&e, sys))?;
-                while let Some(&t_sample) = times
-                    .get(next_sample)
-                    .filter(|&&t_sample| t_sample <= t && t_sample < next.t)
+                while let Some((t_sample, used)) =
+                    points.next_if(|t_sample| t_sample <= t && t_sample < next.t)
                 {
-                    next_sample += 1;
                     solver.interpolate(t_sample, &mut y);
-                    if on_point(sys.point(t_sample, &y)).is_break() {
+                    if on_point(sys.point(t_sample, &y), used).is_break() {
                         return Ok((solver.stats(), restarts + 1));
                     }
                 }
@@ -626,32 +636,6 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             });
         }
         bounds
-    }
-}
-
-/// `k ↦ k · period`, as the double nearest the decimal `k · period` has at the period's
-/// precision (the decimals of its shortest representation): with the period `P / 10^d` for
-/// integers `P`, `d`, the integer `k P` divided by `10^d` is correctly rounded while both are
-/// exact doubles. Otherwise (a period such as 1/3, or `k P` beyond 2^53) the product itself.
-fn decimal_multiples(period: f64) -> impl Fn(usize) -> f64 {
-    const EXACT: f64 = 9_007_199_254_740_992.0; // 2^53
-    // Shortest representation, as `<digits>[.<digits>]e<exponent>`.
-    let text = format!("{period:e}");
-    let (mantissa, exponent) = text.split_once('e').expect("`{:e}` writes an exponent");
-    let exponent: i32 = exponent.parse().expect("an integer exponent");
-    let fraction = mantissa.split_once('.').map_or(0, |(_, f)| f.len());
-    let decimals = (i32::try_from(fraction).unwrap_or(i32::MAX) - exponent).max(0);
-    // 10^d is exact up to 10^22.
-    let scale: f64 = format!("1e{decimals}").parse().unwrap_or(f64::INFINITY);
-    let units = (period * scale).round();
-    let exact = decimals <= 22 && units < EXACT;
-    move |k| {
-        let k_units = k as f64 * units;
-        if exact && k_units < EXACT {
-            k_units / scale
-        } else {
-            k as f64 * period
-        }
     }
 }
 

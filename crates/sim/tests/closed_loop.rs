@@ -311,3 +311,30 @@ fn the_rk4_step_does_not_depend_on_the_sample_period() {
     assert_eq!(at(&coarse, 0.03), at(&fine, 0.03));
     assert_eq!(at(&coarse, 0.1), at(&fine, 0.1));
 }
+
+/// The metrics are taken on a grid that coarser output does not change: the samples when the
+/// period is at most 0.01 s, else the 0.01 s grid. A run written every 0.5 s (or 0.013 s, not a
+/// multiple) has the metrics of the run written every 0.01 s, bit for bit; a finer output
+/// refines them.
+#[test]
+fn coarser_output_leaves_the_metrics_as_they_are() {
+    let mut sim = paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
+    sim.duration = 3.0;
+    let mut metrics = |period: f64| {
+        sim.sample_period = period;
+        let mut samples = 0;
+        let summary = sim.run(|_| samples += 1).unwrap();
+        (summary.metrics, summary.controller_state, samples)
+    };
+    let (fine, state, n) = metrics(0.01);
+    assert_eq!(n, 301);
+    for period in [0.5, 0.013, 2.5] {
+        let (coarse, coarse_state, _) = metrics(period);
+        assert_eq!(coarse, fine, "sample period {period}");
+        assert_eq!(coarse_state, state, "sample period {period}");
+    }
+    let (finer, _, n) = metrics(0.005);
+    assert_eq!(n, 601);
+    assert_ne!(finer, fine);
+    assert!(finer.max_side_torque >= fine.max_side_torque);
+}
