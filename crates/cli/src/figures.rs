@@ -39,6 +39,11 @@ impl Rows {
         self.len() == 0
     }
 
+    /// The names of the columns.
+    pub fn columns(&self) -> &[String] {
+        &self.columns
+    }
+
     /// The position of column `name`.
     pub fn index(&self, name: &str) -> Option<usize> {
         self.columns.iter().position(|c| c == name)

@@ -21,6 +21,7 @@ mod animation;
 mod atomic;
 mod compare;
 mod figures;
+mod frames;
 mod inspect;
 mod mjcf;
 mod plot;

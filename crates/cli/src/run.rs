@@ -8,7 +8,8 @@ use anyhow::Context;
 use crate::animation;
 use crate::atomic::{AtomicFile, create_output_dir, remove_stale_temp_files, write_atomic};
 use crate::count;
-use crate::figures::{self, Rows};
+use crate::figures;
+use crate::frames::Thinning;
 use crate::inspect::{in_file, load_scenario};
 use crate::progress::Progress;
 use crate::report::push_csv_numbers;
@@ -28,26 +29,30 @@ pub struct RunOptions<'a> {
     pub quiet: bool,
 }
 
-/// `trajectory.csv` being written, a row per sample as the samples arrive; the samples are kept
-/// for the plots if there are to be plots.
+/// `trajectory.csv` being written, a row per sample as the samples arrive; the samples to draw
+/// are kept for the plots and the animation if there are to be plots.
 struct TrajectoryWriter {
     file: AtomicFile,
     line: Vec<u8>,
-    /// `None` without plots: 6,000 samples take 2 MB.
-    samples: Option<Rows>,
+    /// `None` without plots; at most `[output] animation_frames` samples (20,000 take 7 MB).
+    samples: Option<Thinning>,
 }
 
 impl TrajectoryWriter {
-    /// Starts a temporary `path` with the header `columns`; keeps the samples if `keep` is the
-    /// number expected.
-    fn create(path: &Path, columns: Vec<String>, keep: Option<usize>) -> anyhow::Result<Self> {
+    /// Starts a temporary `path` with the header `columns`; keeps the samples to draw if `keep`
+    /// is the number expected and the number to draw.
+    fn create(
+        path: &Path,
+        columns: Vec<String>,
+        keep: Option<(usize, usize)>,
+    ) -> anyhow::Result<Self> {
         let mut file = AtomicFile::create(path)?;
         writeln!(file, "{}", columns.join(","))
             .with_context(|| format!("cannot write {}", path.display()))?;
         Ok(Self {
             file,
             line: Vec::with_capacity(1024),
-            samples: keep.map(|n| Rows::new(columns, n)),
+            samples: keep.map(|(total, frames)| Thinning::new(columns, total, frames)),
         })
     }
 
@@ -112,7 +117,8 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     // trajectory.csv is written as the samples arrive, while the integration goes on; it is
     // renamed into place only if the run finishes.
     let trajectory_path = dir.join(TRAJECTORY);
-    let keep = (!opts.no_plots).then(|| sim.sample_times().len());
+    let keep =
+        (!opts.no_plots).then(|| (sim.sample_times().len(), animation::frame_count(&scenario)));
     let mut writer = TrajectoryWriter::create(&trajectory_path, sim.columns(), keep)?;
     let mut write_error = None;
     let duration = sim.duration();
@@ -140,7 +146,8 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
             };
             let TrajectoryWriter { samples, .. } = writer;
             let animated = samples
-                .filter(|s| !s.is_empty() && write_error.is_none())
+                .map(Thinning::finish)
+                .filter(|s| !s.rows.is_empty() && write_error.is_none())
                 .zip(diverged_at);
             let stale_animation = animation::FILES.iter().filter(|_| animated.is_none());
             remove_stale(
@@ -172,12 +179,13 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     file.commit()?;
     write_json(&dir.join(SUMMARY), &report)?;
     if let Some(samples) = samples {
+        let drawn = samples.finish();
         // An earlier run's figure that this one does not draw (the estimates) must not stay.
         remove_stale(&dir, figures::file_names());
         // The plant's terrain; the simulation was built from it, so it is valid.
         let terrain = scenario.terrain.plant().context("the scenario's terrain")?;
-        figures::write_all(&dir, &scenario.name, &samples, &terrain)?;
-        animation::write(&dir, &scenario, &samples, None)?;
+        figures::write_all(&dir, &scenario.name, &drawn.rows, &terrain)?;
+        animation::write(&dir, &scenario, &drawn, None)?;
     }
     if !opts.quiet {
         let m = &summary.metrics;

@@ -123,6 +123,43 @@ fn the_scene_holds_the_runs_samples() {
     assert!((marks[0]["t"].as_f64().unwrap() - 10.0).abs() < 0.05 + 1e-9);
 }
 
+/// A run of more samples than `[output] animation_frames` draws that many, evenly spread from the
+/// first sample to the last, each a sample of the trajectory; the corners are found on every
+/// sample (a coarse frame spacing would see the circle's turn as jumps); the plots and the GIF
+/// are drawn from the same frames, and `mobman animate` thins the same way.
+#[test]
+fn the_animation_draws_at_most_its_frame_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = scenario(dir.path(), "paper-square.toml", 30.0, 0.01);
+    let text = std::fs::read_to_string(&path).unwrap();
+    std::fs::write(&path, format!("{text}animation_frames = 7\n")).unwrap();
+    let res = run(dir.path(), &path);
+    let csv = trajectory(&res);
+    let t = column(&csv, "t");
+    assert_eq!(t.len(), 3001);
+    let s = scene(&res);
+    let frames = numbers(&s["t"]);
+    assert_eq!(frames, [0.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0]);
+    assert_eq!(numbers(&s["platform_path"]["x"]).len(), 7);
+    assert_eq!(numbers(&s["arm"]["frames"]).len(), 7 * 5 * 7);
+    // The corners at 10, 20 and 30 s (the square of side 10 m at 1 m/s; the last sample is on
+    // the new side), found on every sample.
+    let marks: Vec<f64> = s["marks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["t"].as_f64().unwrap())
+        .collect();
+    assert_eq!(marks.len(), 3, "{marks:?}");
+    for (mark, corner) in marks.iter().zip([10.0, 20.0, 30.0]) {
+        assert!((mark - corner).abs() < 0.011, "{marks:?}");
+    }
+    let page = std::fs::read(res.join("animation.html")).unwrap();
+    let out = mobman(&["animate", "res", "--quiet"], dir.path());
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(std::fs::read(res.join("animation.html")).unwrap(), page);
+}
+
 /// `mobman animate` rebuilds the very page `mobman run` wrote, from the run's files alone.
 #[test]
 fn animate_rebuilds_the_page_bit_for_bit() {
@@ -261,9 +298,30 @@ fn a_headless_browser_shows_a_urdf_arm() {
     assert_eq!(report["marks"], 0);
 }
 
+/// A long run: 100,001 samples drawn as 100,000 frames, the most `[output] animation_frames`
+/// allows (the viewer once spread such arrays into `Math.min(...)`, and the page stayed blank).
+/// About a minute of software WebGL on a 55 MB page: `cargo test -- --ignored` runs it.
+#[test]
+#[ignore = "about a minute: a 55 MB page in headless Chromium; run with --ignored"]
+fn a_headless_browser_shows_a_long_run() {
+    let Some(report) = browser_check_with("paper-circle.toml", 1000.0, 100_000) else {
+        return;
+    };
+    assert_eq!(
+        (report["frames"].as_u64(), report["samples"].as_u64()),
+        (Some(100_000), Some(100_001))
+    );
+}
+
 /// Runs `scenarios/<base>` for `duration` and checks its page in the browser (check.mjs):
 /// no failure, ten samples checked; the report, or None when the browser test is skipped.
 fn browser_check(base: &str, duration: f64) -> Option<Value> {
+    browser_check_with(base, duration, 0)
+}
+
+/// [`browser_check`] at a sample period of 0.01 s drawn with `frames` frames, unless `frames` is 0
+/// (then a period of 0.05 s and the default frame count).
+fn browser_check_with(base: &str, duration: f64, frames: u64) -> Option<Value> {
     let (folder, chromium) = match browser_tools() {
         Ok(tools) => tools,
         Err(why) => {
@@ -276,7 +334,14 @@ fn browser_check(base: &str, duration: f64) -> Option<Value> {
         }
     };
     let dir = tempfile::tempdir().unwrap();
-    let res = run(dir.path(), &scenario(dir.path(), base, duration, 0.05));
+    let res = if frames == 0 {
+        run(dir.path(), &scenario(dir.path(), base, duration, 0.05))
+    } else {
+        let path = scenario(dir.path(), base, duration, 0.01);
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::write(&path, format!("{text}animation_frames = {frames}\n")).unwrap();
+        run(dir.path(), &path)
+    };
     let out = Command::new("node")
         .arg(folder.join("check.mjs"))
         .arg(&res)

@@ -11,6 +11,7 @@ use plotters::prelude::*;
 
 use crate::atomic::write_atomic_via_path;
 use crate::figures::Rows;
+use crate::frames::spread;
 use crate::plot::{FONT, register_embedded_font};
 
 /// The file name in a run directory.
@@ -30,7 +31,7 @@ pub fn frame_samples(n: usize) -> Vec<usize> {
         1 => vec![0],
         _ => {
             let frames = FRAMES.min(n);
-            (0..frames).map(|k| k * (n - 1) / (frames - 1)).collect()
+            (0..frames).map(|k| spread(k, n, frames)).collect()
         }
     }
 }

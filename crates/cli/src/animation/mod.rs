@@ -3,7 +3,8 @@
 //! `assets/viewer/build.sh` and committed, so the Rust build needs no Node) and the run's scene
 //! are inlined into `assets/viewer/template.html`.
 //!
-//! The scene holds, per sample, the platform pose, the wheel angles, the arm's link frames and
+//! The scene holds, per frame (at most `[output] animation_frames` samples, evenly spread: a long
+//! run's page stays small), the platform pose, the wheel angles, the arm's link frames and
 //! the tool point in the platform frame, all computed in Rust from the arm trait; the viewer
 //! places them and draws cylinders between consecutive frames plus each link's primitive
 //! visuals ([`Visual`]), for any number of joints.
@@ -11,15 +12,17 @@
 mod gif;
 mod scene;
 
+use std::io::{self, Write};
 use std::path::Path;
 
 use anyhow::Context;
 use mobman_dynamics::Robot;
 use mobman_scenario::{Scenario, ScenarioError, WithRobot};
 use nalgebra::UnitQuaternion;
+use serde::Serialize;
 
 use crate::atomic::write_atomic;
-use crate::figures::Rows;
+use crate::frames::{Drawn, Thinning};
 use crate::rundir::RunDir;
 pub use scene::{ArmDrawing, Origin, Shape, Visual};
 
@@ -69,45 +72,68 @@ fn escape_html(text: &str) -> String {
     out
 }
 
-/// The page for scenario `title` showing `scene`.
-pub fn html(title: &str, scene: &serde_json::Value) -> String {
-    // Inside <script>, "</script" would end the element: '<' can only occur in the JSON's
-    // strings, where \u003c means the same.
-    let data = scene.to_string().replace('<', "\\u003c");
-    // One pass over the template: a placeholder's text inside the data is not replaced again.
-    let mut out = String::with_capacity(TEMPLATE.len() + VIEWER.len() + data.len());
-    let mut rest = TEMPLATE;
-    while let Some(start) = rest.find("__") {
-        out.push_str(&rest[..start]);
-        let after = &rest[start..];
-        let (value, len) = if after.starts_with("__TITLE__") {
-            (escape_html(title), "__TITLE__".len())
-        } else if after.starts_with("__DATA__") {
-            (data.clone(), "__DATA__".len())
-        } else if after.starts_with("__VIEWER__") {
-            (VIEWER.to_string(), "__VIEWER__".len())
-        } else {
-            ("__".to_string(), 2)
-        };
-        out.push_str(&value);
-        rest = &after[len..];
+/// A writer that passes JSON on with every `<` written as `\u003c`, which means the same in a
+/// JSON string (the only place a `<` can be): inside `<script>`, "</script" would end the
+/// element.
+struct ScriptSafe<W>(W);
+
+impl<W: Write> Write for ScriptSafe<W> {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let mut rest = buf;
+        while let Some(i) = rest.iter().position(|&b| b == b'<') {
+            self.0.write_all(&rest[..i])?;
+            self.0.write_all(b"\\u003c")?;
+            rest = &rest[i + 1..];
+        }
+        self.0.write_all(rest)?;
+        Ok(buf.len())
     }
-    out.push_str(rest);
-    out
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.0.flush()
+    }
 }
 
-/// Writes `dir/animation.html` and `dir/animation.gif` of `scenario` from its samples `rows`,
-/// of a run that diverged at `diverged_at` if it did (the time is marked on the slider).
+/// Writes the page for scenario `title` showing `scene` to `out`, the scene serialized
+/// straight into it.
+pub fn write_page(out: &mut dyn Write, title: &str, scene: &impl Serialize) -> anyhow::Result<()> {
+    // One pass over the template: a placeholder's text inside the data is not replaced again.
+    let mut rest = TEMPLATE;
+    while let Some(start) = rest.find("__") {
+        out.write_all(&rest.as_bytes()[..start])?;
+        let after = &rest[start..];
+        let len = if after.starts_with("__TITLE__") {
+            out.write_all(escape_html(title).as_bytes())?;
+            "__TITLE__".len()
+        } else if after.starts_with("__DATA__") {
+            serde_json::to_writer(ScriptSafe(&mut *out), scene)?;
+            "__DATA__".len()
+        } else if after.starts_with("__VIEWER__") {
+            out.write_all(VIEWER.as_bytes())?;
+            "__VIEWER__".len()
+        } else {
+            out.write_all(b"__")?;
+            2
+        };
+        rest = &after[len..];
+    }
+    out.write_all(rest.as_bytes())?;
+    Ok(())
+}
+
+/// Writes `dir/animation.html` and `dir/animation.gif` of `scenario` from its drawn samples
+/// `drawn`, of a run that diverged at `diverged_at` if it did (the time is marked on the
+/// slider).
 pub fn write(
     dir: &Path,
     scenario: &Scenario,
-    rows: &Rows,
+    drawn: &Drawn,
     diverged_at: Option<f64>,
 ) -> anyhow::Result<()> {
     scenario.with_robot(Animation {
         dir,
         scenario,
-        rows,
+        drawn,
         diverged_at,
     })?
 }
@@ -116,7 +142,7 @@ pub fn write(
 struct Animation<'a> {
     dir: &'a Path,
     scenario: &'a Scenario,
-    rows: &'a Rows,
+    drawn: &'a Drawn,
     diverged_at: Option<f64>,
 }
 
@@ -130,30 +156,33 @@ impl WithRobot for Animation<'_> {
         let Animation {
             dir,
             scenario,
-            rows,
+            drawn,
             diverged_at,
         } = self;
         let write = || {
-            let scene = scene::scene(
-                &scenario.name,
-                &robot,
-                &drawing(scenario),
-                rows,
-                diverged_at,
-            )?;
-            let page = html(&scenario.name, &scene);
-            write_atomic(&dir.join(FILE), |out| Ok(out.write_all(page.as_bytes())?))?;
-            gif::write(dir, &scenario.name, &robot, rows)
+            let drawing = drawing(scenario);
+            let scene = scene::scene(&scenario.name, &robot, &drawing, drawn, diverged_at)?;
+            write_atomic(&dir.join(FILE), |out| {
+                write_page(out, &scenario.name, &scene)
+            })?;
+            gif::write(dir, &scenario.name, &robot, &drawn.rows)
         };
         Ok(write())
     }
+}
+
+/// The number of samples the scenario's animation and plots draw at most
+/// (`[output] animation_frames`, checked when the scenario was read).
+pub fn frame_count(scenario: &Scenario) -> usize {
+    usize::try_from(scenario.output.animation_frames).unwrap_or(usize::MAX)
 }
 
 /// `mobman animate DIR`: rebuilds `DIR/animation.html` and `animation.gif` from the run's `summary.json` (its
 /// scenario) and `trajectory.csv`.
 pub fn animate(dir: &Path, quiet: bool) -> anyhow::Result<()> {
     let run = RunDir::load(dir)?;
-    write(dir, &run.scenario, &run.rows, None)
+    let drawn = Thinning::of(&run.rows, frame_count(&run.scenario));
+    write(dir, &run.scenario, &drawn, None)
         .with_context(|| format!("run directory {}", dir.display()))?;
     if !quiet {
         for file in FILES {
@@ -170,7 +199,9 @@ mod tests {
     #[test]
     fn the_page_inlines_data_that_cannot_end_its_script() {
         let scene = serde_json::json!({"name": "</script><b>", "x": [1.0]});
-        let page = html("a<b & \"c\"", &scene);
+        let mut page = Vec::new();
+        write_page(&mut page, "a<b & \"c\"", &scene).unwrap();
+        let page = String::from_utf8(page).unwrap();
         assert!(page.contains("<title>mobman: a&lt;b &amp; &quot;c&quot;</title>"));
         let data_start = page.find("id=\"mobman-data\"").unwrap();
         let data = &page[data_start..];

@@ -1,15 +1,15 @@
-//! The scene of `animation.html` as JSON: what the viewer draws at every sample, computed here
-//! from the run's samples and the robot, so that the viewer needs no model of its own.
+//! The scene of `animation.html` as JSON: what the viewer draws at every frame (a drawn sample,
+//! [`crate::frames`]), computed here from the run's samples and the robot, so that the viewer
+//! needs no model of its own.
 
 use anyhow::{Context, bail};
-use mobman_controllers::wrap_angle;
 use mobman_dynamics::Robot;
 use nalgebra::{SVector, UnitQuaternion, Vector3};
 use rex_model::PlatformParams;
 use serde::Serialize;
-use serde_json::{Value, json};
 
 use crate::figures::Rows;
+use crate::frames::Drawn;
 
 /// A primitive shape fixed to one link's frame, as URDF `<visual>` elements give them.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -111,25 +111,94 @@ fn column(rows: &Rows, name: &str) -> anyhow::Result<Vec<f64>> {
     Ok(values)
 }
 
-/// The times at which the desired heading jumps by more than 0.2 rad from one sample to the
-/// next (the square's corners): a smooth path turns far less between two samples.
-pub fn corners(t: &[f64], theta_d: &[f64]) -> Vec<f64> {
-    (1..theta_d.len())
-        .filter(|&i| wrap_angle(theta_d[i] - theta_d[i - 1]).abs() > 0.2)
-        .map(|i| t[i])
-        .collect()
+/// A planar path: positions and headings, one per frame.
+#[derive(Serialize)]
+struct Path2 {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    theta: Vec<f64>,
 }
 
-/// The scene of scenario `name` run by `robot`, whose samples are `rows` (the columns of
-/// `trajectory.csv`), with the arm drawn as `drawing` says; a run that diverged at
+/// A path in space, one point per frame.
+#[derive(Serialize)]
+struct Path3 {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+}
+
+/// The platform's size, as the viewer draws it \[m\].
+#[derive(Serialize)]
+struct PlatformSize {
+    wheel_radius: f64,
+    half_width: f64,
+    front_axle_distance: f64,
+    rear_axle_distance: f64,
+}
+
+/// The wheel angles, one per frame \[rad\].
+#[derive(Serialize)]
+struct Wheels {
+    phi1: Vec<f64>,
+    phi2: Vec<f64>,
+}
+
+/// The arm at every frame: `links` frames of 7 numbers each (position, quaternion `[x, y, z,
+/// w]`) per frame, in the platform frame; the tool point; how it is drawn.
+#[derive(Serialize)]
+struct ArmScene<'a> {
+    links: usize,
+    frames: Vec<f64>,
+    tool: Path3,
+    visuals: &'a [Visual],
+    radius: f64,
+}
+
+/// The numbers the overlay prints, one per frame.
+#[derive(Serialize)]
+struct Overlay {
+    position_error: Vec<f64>,
+    heading_error: Vec<f64>,
+    joint_error: Vec<f64>,
+    u1: Vec<f64>,
+    u2: Vec<f64>,
+}
+
+/// A time marked on the slider.
+#[derive(Serialize)]
+struct Mark {
+    t: f64,
+    label: String,
+}
+
+/// What the viewer draws, written straight into the page as JSON.
+#[derive(Serialize)]
+pub struct Scene<'a> {
+    version: u32,
+    name: &'a str,
+    /// The time of every frame.
+    t: Vec<f64>,
+    platform: PlatformSize,
+    platform_path: Path2,
+    wheels: Wheels,
+    desired: Path2,
+    tool_path: Path3,
+    arm: ArmScene<'a>,
+    overlay: Overlay,
+    marks: Vec<Mark>,
+}
+
+/// The scene of scenario `name` run by `robot`, whose drawn samples are `drawn` (the columns
+/// of `trajectory.csv`), with the arm drawn as `drawing` says; a run that diverged at
 /// `diverged_at` has that time marked (at its last sample if the time is later).
-pub fn scene<const N: usize, const W: usize>(
-    name: &str,
+pub fn scene<'a, const N: usize, const W: usize>(
+    name: &'a str,
     robot: &Robot<N, W>,
-    drawing: &ArmDrawing,
-    rows: &Rows,
+    drawing: &'a ArmDrawing,
+    drawn: &Drawn,
     diverged_at: Option<f64>,
-) -> anyhow::Result<Value> {
+) -> anyhow::Result<Scene<'a>> {
+    let rows = &drawn.rows;
     let t = column(rows, "t")?;
     let n = t.len();
     let joints: Vec<usize> = (1..=N)
@@ -175,81 +244,89 @@ pub fn scene<const N: usize, const W: usize>(
     let joint_error: Vec<f64> = (0..n)
         .map(|i| shown(e_q.iter().map(|e| e[i] * e[i]).sum::<f64>().sqrt()))
         .collect();
-    let theta_d = column(rows, "theta_d")?;
     let last = t.last().copied().unwrap_or(0.0);
-    let marks: Vec<Value> = corners(&t, &theta_d)
-        .into_iter()
-        .map(|t| json!({"t": t, "label": "corner"}))
-        .chain(diverged_at.map(|t_d| {
-            // The slider ends at the last sample; a later divergence is marked there.
-            let label = if t_d > last {
-                format!("diverged at t = {t_d} s, after this sample")
-            } else {
-                "diverged".to_string()
-            };
-            json!({"t": t_d.min(last), "label": label})
-        }))
-        .collect();
+    let corners = drawn.corners.iter().map(|&t| Mark {
+        t,
+        label: "corner".into(),
+    });
+    let divergence = diverged_at.map(|t_d| {
+        // The slider ends at the last sample; a later divergence is marked there.
+        let label = if t_d > last {
+            format!("diverged at t = {t_d} s, after this sample")
+        } else {
+            "diverged".to_string()
+        };
+        Mark {
+            t: t_d.min(last),
+            label,
+        }
+    });
     let p: &PlatformParams = robot.platform().params();
     let [tool_x, tool_y, tool_z] = tool;
-    Ok(json!({
-        "version": 1,
-        "name": name,
-        "t": t,
-        "platform": {
-            "wheel_radius": p.wheel_radius,
-            "half_width": p.half_width,
-            "front_axle_distance": p.front_axle_distance,
-            "rear_axle_distance": p.rear_axle_distance,
+    let path = |x: &str, y: &str, theta: &str, round: fn(&[f64]) -> Vec<f64>| {
+        anyhow::Ok(Path2 {
+            x: round(&column(rows, x)?),
+            y: round(&column(rows, y)?),
+            theta: round(&column(rows, theta)?),
+        })
+    };
+    Ok(Scene {
+        version: 1,
+        name,
+        platform: PlatformSize {
+            wheel_radius: p.wheel_radius,
+            half_width: p.half_width,
+            front_axle_distance: p.front_axle_distance,
+            rear_axle_distance: p.rear_axle_distance,
         },
-        "platform_path": {
-            "x": column(rows, "x")?,
-            "y": column(rows, "y")?,
-            "theta": column(rows, "theta")?,
+        platform_path: path("x", "y", "theta", <[f64]>::to_vec)?,
+        wheels: Wheels {
+            phi1: visual_all(&column(rows, "phi1")?),
+            phi2: visual_all(&column(rows, "phi2")?),
         },
-        "wheels": {
-            "phi1": visual_all(&column(rows, "phi1")?),
-            "phi2": visual_all(&column(rows, "phi2")?),
+        desired: path("x_d", "y_d", "theta_d", visual_all)?,
+        tool_path: Path3 {
+            x: visual_all(&column(rows, "x_ee")?),
+            y: visual_all(&column(rows, "y_ee")?),
+            z: visual_all(&column(rows, "z_ee")?),
         },
-        "desired": {
-            "x": visual_all(&column(rows, "x_d")?),
-            "y": visual_all(&column(rows, "y_d")?),
-            "theta": visual_all(&theta_d),
+        arm: ArmScene {
+            links,
+            frames,
+            tool: Path3 {
+                x: tool_x,
+                y: tool_y,
+                z: tool_z,
+            },
+            visuals: &drawing.visuals,
+            radius: drawing.radius,
         },
-        "tool_path": {
-            "x": visual_all(&column(rows, "x_ee")?),
-            "y": visual_all(&column(rows, "y_ee")?),
-            "z": visual_all(&column(rows, "z_ee")?),
+        overlay: Overlay {
+            position_error,
+            heading_error: shown_all(&column(rows, "theta_e")?),
+            joint_error,
+            u1: shown_all(&column(rows, "u1")?),
+            u2: shown_all(&column(rows, "u2")?),
         },
-        "arm": {
-            "links": links,
-            "frames": frames,
-            "tool": {"x": tool_x, "y": tool_y, "z": tool_z},
-            "visuals": drawing.visuals,
-            "radius": drawing.radius,
-        },
-        "overlay": {
-            "position_error": position_error,
-            "heading_error": shown_all(&column(rows, "theta_e")?),
-            "joint_error": joint_error,
-            "u1": shown_all(&column(rows, "u1")?),
-            "u2": shown_all(&column(rows, "u2")?),
-        },
-        "marks": marks,
-    }))
+        marks: corners.chain(divergence).collect(),
+        t,
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::frames::is_corner;
     use std::f64::consts::FRAC_PI_2;
 
     #[test]
     fn corners_are_heading_jumps_not_smooth_turns() {
-        let t: Vec<f64> = (0..6).map(f64::from).collect();
         // A smooth turn through ±π (no jump), then a quarter turn left at t = 4.
         let theta = [3.0, 3.1, -3.1, -3.05, -3.05 + FRAC_PI_2, -1.45];
-        assert_eq!(corners(&t, &theta), vec![4.0]);
+        let corners: Vec<usize> = (1..theta.len())
+            .filter(|&i| is_corner(theta[i - 1], theta[i]))
+            .collect();
+        assert_eq!(corners, [4]);
     }
 
     #[test]

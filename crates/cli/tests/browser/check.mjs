@@ -1,5 +1,5 @@
 // Opens a run's animation.html in headless Chromium and checks it against the run's
-// trajectory.csv:
+// trajectory.csv (the rows at the page's frame times):
 //   node check.mjs RUN_DIR [--screenshot FILE --at T]
 // Fails (exit 1) on any request that is not a file, any console error or page error, a blank
 // canvas, or an endEffector()/platformPose() that differs from the CSV's x_ee, y_ee, z_ee /
@@ -25,7 +25,20 @@ if (!dir) {
 // trajectory.csv: a header and rows of numbers.
 const lines = readFileSync(join(dir, 'trajectory.csv'), 'utf8').trim().split('\n');
 const header = lines[0].split(',');
-const rows = lines.slice(1).map((l) => l.split(',').map(Number));
+const allRows = lines.slice(1).map((l) => l.split(',').map(Number));
+
+// The page draws at most `[output] animation_frames` of the samples: its frames are rows of the
+// CSV, picked by their times (exact: the times are the same doubles).
+const html = readFileSync(join(dir, 'animation.html'), 'utf8');
+const open = '<script id="mobman-data" type="application/json">';
+const start = html.indexOf(open) + open.length;
+const frameTimes = JSON.parse(html.slice(start, html.indexOf('</script>', start))).t;
+const byTime = new Map(allRows.map((r) => [r[0], r]));
+const rows = frameTimes.map((time) => byTime.get(time));
+if (rows.some((r) => r === undefined)) {
+  console.error('FAIL a frame of the page is at no sample time of trajectory.csv');
+  process.exit(1);
+}
 const col = (name) => {
   const k = header.indexOf(name);
   if (k < 0) throw new Error(`trajectory.csv has no column ${name}`);
@@ -125,7 +138,7 @@ try {
   const shot = option('--screenshot');
   if (shot) await page.screenshot({ path: shot });
   console.log(
-    JSON.stringify({ marks, samples_checked: picks.length, worst_difference: worst, colours: pixels.colours, failures: failures.length }),
+    JSON.stringify({ marks, frames: t.length, samples: allRows.length, samples_checked: picks.length, worst_difference: worst, colours: pixels.colours, failures: failures.length }),
   );
 } finally {
   await browser.close();

@@ -41,10 +41,19 @@ scene.add(sun);
 const extent = (() => {
   const xs = data.platform_path.x.concat(data.desired.x);
   const ys = data.platform_path.y.concat(data.desired.y);
-  const finite = (v) => v.filter((a) => Number.isFinite(a));
-  const fx = finite(xs), fy = finite(ys);
-  const lo = (v) => (v.length ? Math.min(...v) : 0), hi = (v) => (v.length ? Math.max(...v) : 0);
-  return { x0: lo(fx) - 2, x1: hi(fx) + 2, y0: lo(fy) - 2, y1: hi(fy) + 2 };
+  // A loop, not Math.min(...v): spreading a long array into a call overflows the stack.
+  const range = (v) => {
+    let lo = Infinity, hi = -Infinity;
+    for (const a of v) {
+      if (Number.isFinite(a)) {
+        lo = Math.min(lo, a);
+        hi = Math.max(hi, a);
+      }
+    }
+    return lo <= hi ? [lo, hi] : [0, 0];
+  };
+  const [x0, x1] = range(xs), [y0, y1] = range(ys);
+  return { x0: x0 - 2, x1: x1 + 2, y0: y0 - 2, y1: y1 + 2 };
 })();
 const centre = new THREE.Vector3((extent.x0 + extent.x1) / 2, (extent.y0 + extent.y1) / 2, 0);
 const span = Math.max(extent.x1 - extent.x0, extent.y1 - extent.y0, 4);
