@@ -2,7 +2,10 @@
 //! ten times a second, cleared at the end, and nothing at all when stderr is not a terminal.
 
 use std::io::IsTerminal;
+use std::sync::mpsc;
 use std::time::{Duration, Instant};
+
+use mobman_sim::Cancel;
 
 /// How often the line may be redrawn.
 pub const PERIOD: Duration = Duration::from_millis(100);
@@ -42,4 +45,42 @@ impl Progress {
             eprint!("\r{:70}\r", "");
         }
     }
+}
+
+/// How long a single run goes on before its progress line appears: a run of a few seconds
+/// prints only its summary.
+pub const SHOW_AFTER: Duration = Duration::from_secs(2);
+
+/// Runs `run`, which simulates `duration` seconds with `cancel` as its flag, and meanwhile shows
+/// on a terminal (unless `quiet`), once it has taken [`SHOW_AFTER`], the solver's time read
+/// from `cancel` and the time taken: a thread redraws it, so that it moves between two samples
+/// too (a stiff run's slow steps, say).
+pub fn while_running<T>(quiet: bool, duration: f64, cancel: &Cancel, run: impl FnOnce() -> T) -> T {
+    let mut progress = Progress::new(quiet);
+    if !progress.enabled() {
+        return run();
+    }
+    let start = Instant::now();
+    let (done, finished) = mpsc::channel::<()>();
+    std::thread::scope(|scope| {
+        scope.spawn(move || {
+            // Wakes at every period, and at once when `run` is over (the sender dropped).
+            while let Err(mpsc::RecvTimeoutError::Timeout) = finished.recv_timeout(PERIOD) {
+                let elapsed = start.elapsed();
+                if elapsed >= SHOW_AFTER {
+                    progress.show(|| {
+                        format!(
+                            "simulating: t = {:.6} s of {duration} s ({:.0} s)",
+                            cancel.solver_time(),
+                            elapsed.as_secs_f64()
+                        )
+                    });
+                }
+            }
+            progress.finish();
+        });
+        let result = run();
+        drop(done);
+        result
+    })
 }

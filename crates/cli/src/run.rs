@@ -11,11 +11,11 @@ use crate::count;
 use crate::figures;
 use crate::frames::Thinning;
 use crate::inspect::{in_file, load_scenario};
-use crate::progress::Progress;
+use crate::progress;
 use crate::report::push_csv_numbers;
 use mobman_report::{is_bad_input, scenario_summary_json};
 use mobman_scenario::Scenario;
-use mobman_sim::SimError;
+use mobman_sim::{Cancel, SimError};
 
 /// Options of `mobman run`.
 pub struct RunOptions<'a> {
@@ -113,7 +113,6 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     create_output_dir(&dir)?;
     remove_stale_temp_files(&dir, &output_names());
 
-    let mut progress = Progress::new(opts.quiet);
     // trajectory.csv is written as the samples arrive, while the integration goes on; it is
     // renamed into place only if the run finishes.
     let trajectory_path = dir.join(TRAJECTORY);
@@ -122,14 +121,14 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     let mut writer = TrajectoryWriter::create(&trajectory_path, sim.columns(), keep)?;
     let mut write_error = None;
     let duration = sim.duration();
-    let result = sim.run_rows(&mut |row| {
-        // The time is the first column.
-        progress.show(|| format!("simulating: t = {:7.2} s of {duration} s", row[0]));
-        if write_error.is_none() {
-            write_error = writer.push(row).err();
-        }
+    let cancel = Cancel::new();
+    let result = progress::while_running(opts.quiet, duration, &cancel, || {
+        sim.run_rows_cancellable(&cancel, &mut |row| {
+            if write_error.is_none() {
+                write_error = writer.push(row).err();
+            }
+        })
     });
-    progress.finish();
     let report = scenario_summary_json(&scenario, &result);
     let summary = match result {
         Ok(summary) => summary,

@@ -481,7 +481,8 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
     /// The stepping loop: from boundary to boundary (stop times), the samples after each step
     /// (dense output, linear in their number), a restart at each jump of the references, and at each controller tick the new
     /// held command and a warm restart ([`Stepper::restart_warm`]); `cancel` is read before
-    /// every step (one relaxed load, nothing next to a step).
+    /// every step and given the solver's time after it (a relaxed load and store, nothing next
+    /// to a step).
     ///
     /// At a tick only `f` jumps, by the change of the held command (with noise, by the noise
     /// times the gains), while the state is continuous. Measured with BDF on a 2 s copy of
@@ -534,6 +535,7 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
                     return Err(SimError::Cancelled { t: solver.t() });
                 }
                 let t = solver.step(sys).map_err(|e| solver_failure(&e, sys))?;
+                cancel.report(t);
                 while let Some((t_sample, used)) =
                     points.next_if(|t_sample| t_sample <= t && t_sample < next.t)
                 {

@@ -93,3 +93,24 @@ fn a_flag_set_from_another_thread_ends_a_long_run_behind_the_run_trait() {
         start.elapsed()
     );
 }
+
+/// The flag carries the solver's time, stored after every step: a progress line can show how
+/// far a run got between two samples. It is at or past every sample handed out (a sample comes
+/// from a step's continuous extension) and at the duration when the run ends.
+#[test]
+fn the_flag_carries_the_solver_time() {
+    for solver in [Solver::default(), Solver::Rk4 { step: 5e-5 }] {
+        let sim = circle(0.5, solver);
+        let cancel = Cancel::new();
+        assert_eq!(cancel.solver_time(), 0.0);
+        let mut behind = Vec::new();
+        sim.run_cancellable(&cancel, |s| {
+            if cancel.solver_time() < s.t {
+                behind.push(s.t);
+            }
+        })
+        .unwrap();
+        assert!(behind.is_empty(), "{solver:?}: {behind:?}");
+        assert_eq!(cancel.solver_time(), 0.5, "{solver:?}");
+    }
+}
