@@ -14,6 +14,19 @@ fn scenario(dir: &Path, file: &str, edit: impl Fn(String) -> String) -> PathBuf 
     path
 }
 
+/// `mobman run SCENARIO --out res --quiet --no-plots` in `dir`.
+fn run_without_plots(dir: &Path, scenario: &Path) -> std::process::Output {
+    let args = [
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        "res",
+        "--quiet",
+        "--no-plots",
+    ];
+    mobman(&args, dir)
+}
+
 /// Every file and directory under `dir`, relative to it, sorted.
 fn tree(dir: &Path) -> Vec<String> {
     fn walk(root: &Path, dir: &Path, out: &mut Vec<String>) {
@@ -133,17 +146,7 @@ fn the_trajectory_ends_at_the_duration_with_decimal_times() {
             t.replace("duration = 60.0", "duration = 1.0")
         )
     });
-    let out = mobman(
-        &[
-            "run",
-            path.to_str().unwrap(),
-            "--out",
-            "res",
-            "--quiet",
-            "--no-plots",
-        ],
-        dir.path(),
-    );
+    let out = run_without_plots(dir.path(), &path);
     assert!(out.status.success(), "{}", stderr(&out));
     let csv = std::fs::read_to_string(dir.path().join("res/trajectory.csv")).unwrap();
     let times: Vec<&str> = csv
@@ -229,13 +232,59 @@ fn a_run_leaves_no_stale_outputs_of_an_earlier_run() {
     assert_eq!(names(&d.join("res")), ["notes.txt", "summary.json"]);
 }
 
+/// `mobman run` of `scenario` into `res` in the background, without plots or output.
+#[cfg(unix)]
+fn spawn_run(scenario: &Path, res: &Path) -> std::process::Child {
+    use std::process::{Command, Stdio};
+    Command::new(env!("CARGO_BIN_EXE_mobman"))
+        .args([
+            "run",
+            scenario.to_str().unwrap(),
+            "--no-plots",
+            "--quiet",
+            "--out",
+        ])
+        .arg(res)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap()
+}
+
+/// The hidden (temporary) files in `res`; none if it does not exist.
+#[cfg(unix)]
+fn hidden(res: &Path) -> Vec<String> {
+    std::fs::read_dir(res)
+        .map(|entries| {
+            entries
+                .filter_map(Result::ok)
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|name| name.starts_with('.'))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// Waits (at most a minute) until a temporary file appears in `res`.
+#[cfg(unix)]
+fn wait_for_temporary_file(res: &Path) {
+    let start = std::time::Instant::now();
+    while hidden(res).is_empty() {
+        assert!(
+            start.elapsed() < std::time::Duration::from_secs(60),
+            "no temporary file"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
 /// SIGTERM or SIGINT while the trajectory is being written: the temporary file is removed and
 /// the exit status is 128 + the signal (143, 130).
 #[cfg(unix)]
 #[test]
 fn a_signal_during_a_run_leaves_no_temporary_file() {
-    use std::process::{Command, Stdio};
-    use std::time::{Duration, Instant};
+    use std::process::Command;
+    use std::time::Duration;
 
     let dir = tempfile::tempdir().unwrap();
     // Far longer than the test waits: about 1e7 samples.
@@ -244,37 +293,8 @@ fn a_signal_during_a_run_leaves_no_temporary_file() {
     });
     for (signal, code) in [("TERM", 143), ("INT", 130)] {
         let res = dir.path().join(signal);
-        let mut child = Command::new(env!("CARGO_BIN_EXE_mobman"))
-            .args([
-                "run",
-                path.to_str().unwrap(),
-                "--no-plots",
-                "--quiet",
-                "--out",
-            ])
-            .arg(&res)
-            .stdout(Stdio::null())
-            .stderr(Stdio::null())
-            .spawn()
-            .unwrap();
-        let hidden = |res: &Path| {
-            std::fs::read_dir(res)
-                .map(|entries| {
-                    entries
-                        .filter_map(Result::ok)
-                        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
-                        .count()
-                })
-                .unwrap_or(0)
-        };
-        let start = Instant::now();
-        while hidden(&res) == 0 {
-            assert!(
-                start.elapsed() < Duration::from_secs(60),
-                "no temporary file"
-            );
-            std::thread::sleep(Duration::from_millis(20));
-        }
+        let mut child = spawn_run(&path, &res);
+        wait_for_temporary_file(&res);
         // Some rows written into it.
         std::thread::sleep(Duration::from_millis(200));
         let killed = Command::new("kill")
@@ -293,47 +313,14 @@ fn a_signal_during_a_run_leaves_no_temporary_file() {
 #[cfg(unix)]
 #[test]
 fn a_run_removes_the_temporary_files_a_killed_run_left() {
-    use std::process::{Command, Stdio};
-    use std::time::{Duration, Instant};
-
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let long = scenario(d, "long.toml", |t| {
         t.replace("duration = 60.0", "duration = 90000.0")
     });
     let res = d.join("res");
-    let mut child = Command::new(env!("CARGO_BIN_EXE_mobman"))
-        .args([
-            "run",
-            long.to_str().unwrap(),
-            "--no-plots",
-            "--quiet",
-            "--out",
-        ])
-        .arg(&res)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let hidden = |res: &Path| -> Vec<String> {
-        std::fs::read_dir(res)
-            .map(|entries| {
-                entries
-                    .filter_map(Result::ok)
-                    .map(|e| e.file_name().to_string_lossy().into_owned())
-                    .filter(|name| name.starts_with('.'))
-                    .collect()
-            })
-            .unwrap_or_default()
-    };
-    let start = Instant::now();
-    while hidden(&res).is_empty() {
-        assert!(
-            start.elapsed() < Duration::from_secs(60),
-            "no temporary file"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    let mut child = spawn_run(&long, &res);
+    wait_for_temporary_file(&res);
     child.kill().unwrap();
     child.wait().unwrap();
     let left = hidden(&res);
@@ -347,17 +334,7 @@ fn a_run_removes_the_temporary_files_a_killed_run_left() {
     let short = scenario(d, "short.toml", |t| {
         t.replace("duration = 60.0", "duration = 0.05")
     });
-    let out = mobman(
-        &[
-            "run",
-            short.to_str().unwrap(),
-            "--no-plots",
-            "--quiet",
-            "--out",
-            "res",
-        ],
-        d,
-    );
+    let out = run_without_plots(d, &short);
     assert!(out.status.success(), "{}", stderr(&out));
     assert_eq!(
         names(&res),
