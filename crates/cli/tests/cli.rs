@@ -32,7 +32,7 @@ fn assert_clean_error(out: &Output, needles: &[&str]) {
 #[test]
 fn bad_scenario_values_name_the_file_the_key_and_what_is_allowed() {
     let dir = tempfile::tempdir().unwrap();
-    let cases: [(&str, &str, &[&str]); 14] = [
+    let cases: [(&str, &str, &[&str]); 15] = [
         (
             "mass = 42.0",
             "mass = -42.0",
@@ -106,7 +106,12 @@ fn bad_scenario_values_name_the_file_the_key_and_what_is_allowed() {
                 "invalid length 7, expected an array of 5 numbers",
             ],
         ),
-        ("kd = 300.0", "kd = 0.0", &["controller.kd", "> 0"]),
+        ("kd = 300.0", "kd = 0.0", &["controller.kd", "[1e-6, 1e6]"]),
+        (
+            "kd = 300.0",
+            "kd = 1e300",
+            &["`controller.kd`", "[1e-6, 1e6]"],
+        ),
         ("rate = 0.1", "rate = 0.0", &["trajectory.rate", "≠ 0"]),
         (
             "k1 = 1.0",
