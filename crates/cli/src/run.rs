@@ -6,14 +6,15 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 
 use crate::animation;
-use crate::atomic::{AtomicFile, create_output_dir, write_atomic};
+use crate::atomic::{AtomicFile, create_output_dir, remove_stale_temp_files, write_atomic};
 use crate::count;
-use crate::figures::{self, Rows};
+use crate::figures;
+use crate::frames::Thinning;
 use crate::inspect::{in_file, load_scenario};
-use crate::progress::Progress;
+use crate::progress;
 use mobman_report::{is_bad_input, push_csv_numbers, scenario_summary_json, write_summary};
 use mobman_scenario::Scenario;
-use mobman_sim::SimError;
+use mobman_sim::{Cancel, SimError};
 
 /// Options of `mobman run`.
 pub struct RunOptions<'a> {
@@ -27,26 +28,30 @@ pub struct RunOptions<'a> {
     pub quiet: bool,
 }
 
-/// `trajectory.csv` being written, a row per sample as the samples arrive; the samples are kept
-/// for the plots if there are to be plots.
+/// `trajectory.csv` being written, a row per sample as the samples arrive; the samples to draw
+/// are kept for the plots and the animation if there are to be plots.
 struct TrajectoryWriter {
     file: AtomicFile,
     line: Vec<u8>,
-    /// `None` without plots: 6,000 samples take 2 MB.
-    samples: Option<Rows>,
+    /// `None` without plots; at most `[output] animation_frames` samples (20,000 take 7 MB).
+    samples: Option<Thinning>,
 }
 
 impl TrajectoryWriter {
-    /// Starts a temporary `path` with the header `columns`; keeps the samples if `keep` is the
-    /// number expected.
-    fn create(path: &Path, columns: Vec<String>, keep: Option<usize>) -> anyhow::Result<Self> {
+    /// Starts a temporary `path` with the header `columns`; keeps the samples to draw if `keep`
+    /// is the number expected and the number to draw.
+    fn create(
+        path: &Path,
+        columns: Vec<String>,
+        keep: Option<(usize, usize)>,
+    ) -> anyhow::Result<Self> {
         let mut file = AtomicFile::create(path)?;
         writeln!(file, "{}", columns.join(","))
             .with_context(|| format!("cannot write {}", path.display()))?;
         Ok(Self {
             file,
             line: Vec::with_capacity(1024),
-            samples: keep.map(|n| Rows::new(columns, n)),
+            samples: keep.map(|(total, frames)| Thinning::new(columns, total, frames)),
         })
     }
 
@@ -79,6 +84,21 @@ fn remove_stale(dir: &Path, names: impl IntoIterator<Item = String>) {
     }
 }
 
+/// The samples, in a run directory.
+const TRAJECTORY: &str = "trajectory.csv";
+/// The status, scenario and metrics, in a run directory.
+const SUMMARY: &str = "summary.json";
+
+/// The names of every file a run may write into its directory.
+fn output_names() -> Vec<String> {
+    [TRAJECTORY, SUMMARY]
+        .into_iter()
+        .chain(animation::FILES)
+        .map(String::from)
+        .chain(figures::file_names())
+        .collect()
+}
+
 /// Runs `mobman run`; returns whether the simulation finished.
 pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     let scenario: Scenario = load_scenario(opts.scenario)?;
@@ -88,23 +108,24 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&scenario.name));
     create_output_dir(&dir)?;
+    remove_stale_temp_files(&dir, &output_names());
 
-    let mut progress = Progress::new(opts.quiet);
     // trajectory.csv is written as the samples arrive, while the integration goes on; it is
     // renamed into place only if the run finishes.
-    let trajectory_path = dir.join("trajectory.csv");
-    let keep = (!opts.no_plots).then(|| sim.sample_times().len());
+    let trajectory_path = dir.join(TRAJECTORY);
+    let keep =
+        (!opts.no_plots).then(|| (sim.sample_times().len(), animation::frame_count(&scenario)));
     let mut writer = TrajectoryWriter::create(&trajectory_path, sim.columns(), keep)?;
     let mut write_error = None;
     let duration = sim.duration();
-    let result = sim.run_rows(&mut |row| {
-        // The time is the first column.
-        progress.show(|| format!("simulating: t = {:7.2} s of {duration} s", row[0]));
-        if write_error.is_none() {
-            write_error = writer.push(row).err();
-        }
+    let cancel = Cancel::new();
+    let result = progress::while_running(opts.quiet, duration, &cancel, || {
+        sim.run_rows_cancellable(&cancel, &mut |row| {
+            if write_error.is_none() {
+                write_error = writer.push(row).err();
+            }
+        })
     });
-    progress.finish();
     let report = scenario_summary_json(&scenario, &result);
     let summary = match result {
         Ok(summary) => summary,
@@ -121,24 +142,22 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
             };
             let TrajectoryWriter { samples, .. } = writer;
             let animated = samples
-                .filter(|s| !s.is_empty() && write_error.is_none())
+                .map(Thinning::finish)
+                .filter(|s| !s.rows.is_empty() && write_error.is_none())
                 .zip(diverged_at);
             let stale_animation = animation::FILES.iter().filter(|_| animated.is_none());
             remove_stale(
                 &dir,
                 figures::file_names()
                     .chain(stale_animation.map(|f| f.to_string()))
-                    .chain(["trajectory.csv".into()]),
+                    .chain([TRAJECTORY.into()]),
             );
             if let Some((samples, t)) = &animated {
                 animation::write(&dir, &scenario, samples, Some(*t))?;
             }
-            write_json(&dir.join("summary.json"), &report)?;
+            write_json(&dir.join(SUMMARY), &report)?;
             eprintln!("error: scenario {}: {err}", scenario.name);
-            eprintln!(
-                "  (summary written to {})",
-                dir.join("summary.json").display()
-            );
+            eprintln!("  (summary written to {})", dir.join(SUMMARY).display());
             return Ok(false);
         }
     };
@@ -154,14 +173,15 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         );
     }
     file.commit()?;
-    write_json(&dir.join("summary.json"), &report)?;
+    write_json(&dir.join(SUMMARY), &report)?;
     if let Some(samples) = samples {
+        let drawn = samples.finish();
         // An earlier run's figure that this one does not draw (the estimates) must not stay.
         remove_stale(&dir, figures::file_names());
         // The plant's terrain; the simulation was built from it, so it is valid.
         let terrain = scenario.terrain.plant().context("the scenario's terrain")?;
-        figures::write_all(&dir, &scenario.name, &samples, &terrain)?;
-        animation::write(&dir, &scenario, &samples, None)?;
+        figures::write_all(&dir, &scenario.name, &drawn.rows, &terrain)?;
+        animation::write(&dir, &scenario, &drawn, None)?;
     }
     if !opts.quiet {
         let m = &summary.metrics;
