@@ -78,11 +78,6 @@ impl<const N: usize, const W: usize> Sample<N, W> {
     }
 }
 
-/// What a blow-up of the closed loop usually means, for the messages of [`LoopError::BlowUp`]
-/// and of a state that became NaN.
-pub(crate) const BLOW_UP_ADVICE: &str = "(unstable gains or initial state; with `solver.method = \
-     \"rk4\"`, a `solver.step` above its stability limit, about 1e-4 s for the paper's gains)";
-
 /// Why the loop cannot be evaluated at a state.
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
@@ -107,8 +102,7 @@ impl std::fmt::Display for LoopError {
             LoopError::Control(e) => write!(f, "controller: {e}"),
             LoopError::BlowUp { magnitude } => write!(
                 f,
-                "the state grew to {magnitude:e}, beyond {BLOW_UP:e}: the closed loop blows up \
-                 {BLOW_UP_ADVICE}"
+                "the state grew to {magnitude:.3e}, beyond {BLOW_UP:e}: the closed loop blows up"
             ),
         }
     }

@@ -76,4 +76,6 @@ pub use mobman_controllers::{Controller, Controllers, References};
 pub use plant::{PlantRun, PlantStep};
 pub use rows::columns;
 pub use sensing::{Noise, Sensing, standard_normal};
-pub use simulation::{Divergence, Initial, InvalidSetting, SimError, Simulation, Solver, Summary};
+pub use simulation::{
+    Advice, Divergence, Initial, InvalidSetting, SimError, Simulation, Solver, Summary,
+};

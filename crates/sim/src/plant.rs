@@ -99,6 +99,7 @@ impl<const N: usize, const W: usize> PlantRun<N, W> {
             cause: Divergence::Solver(e.clone()),
             state: self.state.clone(),
             coordinates: 5 + N,
+            advice: self.sim.advice(),
         }
     }
 

@@ -11,7 +11,7 @@ use mobman_ode::{Bdf, BdfOptions, Dopri5, OdeError, OdeSystem, Rk4, Stats, Stepp
 use nalgebra::SVector;
 
 use crate::Cancel;
-use crate::closed_loop::{BLOW_UP_ADVICE, ClosedLoop, Layout, LoopError, Sample};
+use crate::closed_loop::{ClosedLoop, Layout, LoopError, Sample};
 use crate::metrics::Metrics;
 use crate::sensing::Sensing;
 
@@ -109,7 +109,7 @@ impl std::fmt::Display for Divergence {
             }
             Divergence::Solver(OdeError::NonFinite { .. }) => write!(
                 f,
-                "the state became NaN or infinite: the closed loop blows up {BLOW_UP_ADVICE}"
+                "the state became NaN or infinite: the closed loop blows up"
             ),
             Divergence::Solver(OdeError::StepSizeTooSmall { h, .. }) => write!(
                 f,
@@ -125,6 +125,72 @@ impl std::fmt::Display for Divergence {
             Divergence::Solver(e) => write!(f, "{e}"),
         }
     }
+}
+
+impl Divergence {
+    /// Whether the closed loop blew up (as opposed to a controller's or the solver's failure
+    /// on a finite state): then the stability limits of the run's setup are what to check.
+    fn blows_up(&self) -> bool {
+        matches!(
+            self,
+            Divergence::Loop(LoopError::BlowUp { .. })
+                | Divergence::Solver(
+                    OdeError::NonFinite { .. }
+                        | OdeError::Rhs {
+                            source: LoopError::BlowUp { .. },
+                            ..
+                        }
+                )
+        )
+    }
+}
+
+/// The stability limits that apply to a run's setup, which the message of a blow-up names:
+/// the sampled-data bound of a controller rate (docs/model.md, The gain K_d) and the step of
+/// RK4; neither for a continuous controller with an adaptive solver.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Advice {
+    /// `sensing.rate` \[Hz\] of a sampled-data controller.
+    pub rate: Option<f64>,
+    /// The run integrates with [`Solver::Rk4`], whose `solver.step` has a stability limit.
+    pub rk4: bool,
+}
+
+impl std::fmt::Display for Advice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some(rate) = self.rate {
+            // The 5R's lightest inertia, docs/model.md: λ_min(M_c*) = 0.0142 kg m².
+            write!(
+                f,
+                "the controller holds each command for T = 1 / `sensing.rate` = {} s, which \
+                 is stable only if kd T / λ_min(M_c*) < 2 with `controller.kd` (the paper's 5R \
+                 has λ_min(M_c*) = 0.0142 kg m²: kd < {} at this rate) and κ T < 2 with \
+                 `controller.kd_inertia` = κ (docs/model.md, The gain K_d): lower the gain or \
+                 raise `sensing.rate`; else unstable gains or initial state",
+                significant(1.0 / rate),
+                significant(2.0 * 0.0142 * rate),
+            )?;
+        } else {
+            write!(f, "unstable gains or initial state")?;
+        }
+        if self.rk4 {
+            write!(
+                f,
+                "; or a `solver.step` above RK4's stability limit (about 1e-4 s for the paper's \
+                 gains in continuous control)"
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// `v` rounded to four significant digits, for a message (0.001, 28.4, 0.3333).
+fn significant(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let scale = 10f64.powi(3 - v.abs().log10().floor() as i32);
+    (v * scale).round() / scale
 }
 
 /// Why a run stopped.
@@ -146,6 +212,8 @@ pub enum SimError {
         /// How many entries of `state` are the generalized coordinates `q`: 5 + the number of
         /// joints (10 for the 5R). The message shows those.
         coordinates: usize,
+        /// What the message advises when the loop blew up.
+        advice: Advice,
     },
     /// The run was stopped through its [`Cancel`] flag at time `t`.
     Cancelled {
@@ -165,23 +233,34 @@ impl std::fmt::Display for SimError {
                 cause,
                 state,
                 coordinates,
+                advice,
             } => {
                 let q: Vec<String> = state
                     .iter()
                     .take(*coordinates)
                     .map(|v| format!("{v:.4}"))
                     .collect();
-                write!(
-                    f,
-                    "diverged at t = {t:.6} s: {cause} (q = [{}])",
-                    q.join(", ")
-                )
+                write!(f, "diverged at t = {t:.6} s: {cause}")?;
+                if cause.blows_up() {
+                    write!(f, " ({advice})")?;
+                }
+                write!(f, " (q = [{}])", q.join(", "))
             }
         }
     }
 }
 
 impl std::error::Error for SimError {}
+
+impl SimError {
+    /// The same error, with the advice of a divergence set to `advice`.
+    pub(crate) fn advised(mut self, to: Advice) -> Self {
+        if let SimError::Diverged { advice, .. } = &mut self {
+            *advice = to;
+        }
+        self
+    }
+}
 
 /// Most samples a run writes (`trajectory.csv` takes about 1 kB a sample).
 const MAX_SAMPLES: f64 = 1e7;
@@ -398,6 +477,15 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         let names = self.controller.state_names();
         let controller_state = names.iter().copied().zip(last_state).collect();
         finish(integrated, failure, metrics, controller_state, start)
+            .map_err(|e| e.advised(self.advice()))
+    }
+
+    /// The stability limits of this run's setup, for the message of a blow-up.
+    pub fn advice(&self) -> Advice {
+        Advice {
+            rate: self.sensing.as_ref().map(|s| s.rate),
+            rk4: matches!(self.solver, Solver::Rk4 { .. }),
+        }
     }
 
     /// Integrates the loop with one solver for the whole run, handing the state at every sample
@@ -772,5 +860,6 @@ fn diverged<const N: usize>(t: f64, z: &[f64], cause: Divergence) -> SimError {
         cause,
         state: z.to_vec(),
         coordinates: 5 + N,
+        advice: Advice::default(),
     }
 }

@@ -6,7 +6,7 @@ mod common;
 use common::paper;
 use mobman_controllers::{Circle, Square};
 use mobman_ode::OdeError;
-use mobman_sim::{Divergence, Sample, SimError, Solver};
+use mobman_sim::{Advice, Divergence, Sample, SimError, Solver};
 
 fn run(sim: &common::Paper) -> Vec<Sample<5, 8>> {
     let mut samples = Vec::new();
@@ -245,6 +245,10 @@ fn divergence_messages_differ_by_cause_and_do_not_repeat_the_time() {
                 cause,
                 state: vec![0.0; 19],
                 coordinates: 10,
+                advice: Advice {
+                    rate: None,
+                    rk4: true,
+                },
             }
             .to_string()
         })

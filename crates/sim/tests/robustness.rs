@@ -110,6 +110,32 @@ fn a_sampled_controller_below_the_stiffness_limit_diverges_and_says_so() {
     });
     let err = sim.run(|_| {}).unwrap_err().to_string();
     assert!(err.contains("diverged at t ="), "{err}");
+    // The BDF's advice is the sampled-data bound at this rate, not RK4's step.
+    assert!(matches!(sim.solver, Solver::Bdf { .. }));
+    for bound in [
+        "T = 1 / `sensing.rate` = 0.001 s",
+        "kd T / λ_min(M_c*) < 2",
+        "kd < 28.4 ",
+    ] {
+        assert!(err.contains(bound), "{bound}: {err}");
+    }
+    assert!(
+        err.contains("κ T < 2 with `controller.kd_inertia`"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("rk4") && !err.contains("solver.step"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_blow_up_gives_rk4_step_advice_only_with_rk4() {
+    let mut sim = circle(5.0);
+    sim.solver = Solver::Rk4 { step: 2e-3 };
+    let err = sim.run(|_| {}).unwrap_err().to_string();
+    assert!(err.contains("a `solver.step` above RK4's"), "{err}");
+    assert!(!err.contains("sensing.rate"), "{err}");
 }
 
 fn rival(sim: &mut Simulation<5, 8>, x0: f64) {
