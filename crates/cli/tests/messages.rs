@@ -105,3 +105,64 @@ fn a_sweep_file_given_to_run_is_named_as_one() {
     );
     assert!(!d.join("out").exists(), "nothing written");
 }
+
+#[test]
+fn long_values_are_cut_and_numbers_short() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    scenario(d, "0.5");
+    let text = std::fs::read_to_string(d.join("s.toml")).unwrap();
+    let ones = vec!["1.0"; 100_000].join(", ");
+    let cases = [
+        (
+            text.replace("[3.0, 2.0, 1.0, 1.0]", &format!("[{ones}]")),
+            "`arm.link_masses` = [1.0, 1.0, ",
+            "…] (100000 entries) is not allowed: invalid length 100000",
+        ),
+        (
+            text.replace(
+                "duration = 0.5",
+                &format!("duration = 1{}.0", "0".repeat(300)),
+            ),
+            "`duration` = 1e300 is not allowed",
+            "1e7 samples",
+        ),
+        (
+            text.replace("kd = 300.0", &format!("kd = \"{}\"", "h".repeat(100_000))),
+            "`controller.kd` = \"hhhh",
+            "… (100000 characters)\", expected a number",
+        ),
+        (
+            text.replace("duration = 0.5", &format!("duration = 0.5\nx = [{ones}] y")),
+            "TOML parse error at line",
+            "(500010 characters)",
+        ),
+    ];
+    for (i, (text, start, end)) in cases.iter().enumerate() {
+        std::fs::write(d.join("long.toml"), text).unwrap();
+        let out = mobman(&["run", "long.toml", "--no-plots"], d);
+        let e = stderr(&out);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{i}: {}",
+            &e[..e.len().min(500)]
+        );
+        assert!(e.len() < 600, "{i}: {} bytes: {}", e.len(), &e[..500]);
+        assert!(e.contains(start) && e.contains(end), "{i}: {e}");
+    }
+    // A sweep's grid value and the values of a run are cut the same way.
+    std::fs::write(
+        d.join("sweep.toml"),
+        format!(
+            "base = \"s.toml\"\n[grid]\n\"controller.kd\" = \"{}\"\n",
+            "x".repeat(10_000)
+        ),
+    )
+    .unwrap();
+    let out = mobman(&["sweep", "sweep.toml", "--no-plots"], d);
+    let e = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{}", &e[..e.len().min(500)]);
+    assert!(e.len() < 400, "{} bytes", e.len());
+    assert!(e.contains("(10002 characters) is not allowed"), "{e}");
+}

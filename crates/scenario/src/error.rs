@@ -110,6 +110,125 @@ impl fmt::Display for Number {
     }
 }
 
+/// The longest value, key or quoted name a message shows whole \[characters\].
+const SHOWN: usize = 80;
+
+/// A value as written in a scenario or sweep file, cut for a message when it is long: a number
+/// in short form (`1e300`, not 301 digits), an array's first entries and its length, a
+/// string's first characters and its length. A short value is shown as written.
+///
+/// ```
+/// use mobman_scenario::abridged;
+/// let ones = format!("[{}]", vec!["1.0"; 1000].join(", "));
+/// let shown = format!("[{}, …] (1000 entries)", vec!["1.0"; 15].join(", "));
+/// assert_eq!(abridged(&ones), shown);
+/// assert_eq!(abridged(&format!("1{}.0", "0".repeat(300))), "1e300");
+/// assert_eq!(abridged("[0.5, 1.0]"), "[0.5, 1.0]");
+/// ```
+pub fn abridged(value: &str) -> String {
+    let value = value.trim();
+    let chars = value.chars().count();
+    if chars <= SHOWN {
+        return value.to_string();
+    }
+    if let Ok(v) = value.replace('_', "").parse::<f64>() {
+        return Number(v).to_string();
+    }
+    if value.starts_with('[') && value.ends_with(']') {
+        let entries = entries(&value[1..value.len() - 1]);
+        let mut shown = String::from("[");
+        for entry in &entries {
+            let entry = abridged(entry);
+            if shown.chars().count() + entry.chars().count() > SHOWN - 2 {
+                break;
+            }
+            shown.push_str(&entry);
+            shown.push_str(", ");
+        }
+        return format!("{shown}…] ({} entries)", entries.len());
+    }
+    let head: String = value.chars().take(SHOWN / 2).collect();
+    match value.chars().next() {
+        Some(quote @ ('"' | '\'')) => format!("{head}…{quote} ({chars} characters)"),
+        _ => format!("{head}… ({chars} characters)"),
+    }
+}
+
+/// The top-level entries of an array's text without its brackets: split at the commas outside
+/// nested arrays, inline tables and strings (comments of a multi-line array are not read).
+fn entries(inner: &str) -> Vec<&str> {
+    let (mut depth, mut quote, mut start) = (0usize, None, 0);
+    let mut entries = Vec::new();
+    for (i, c) in inner.char_indices() {
+        match (quote, c) {
+            (Some(q), _) if c == q => quote = None,
+            (Some(_), _) => {}
+            (None, '"' | '\'') => quote = Some(c),
+            (None, '[' | '{') => depth += 1,
+            (None, ']' | '}') => depth = depth.saturating_sub(1),
+            (None, ',') if depth == 0 => {
+                entries.push(inner[start..i].trim());
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    let last = inner[start..].trim();
+    if !last.is_empty() {
+        entries.push(last);
+    }
+    entries
+}
+
+/// `text` with each quoted name longer than [`SHOWN`] cut (serde's messages quote the value:
+/// `invalid type: string "…"`), and a key cut the same way.
+fn abridged_quotes(text: &str) -> String {
+    let mut out = String::with_capacity(text.len().min(4 * SHOWN));
+    let mut rest = text;
+    while let Some(open) = rest.find(['"', '`']) {
+        let quote = &rest[open..open + 1];
+        out.push_str(&rest[..=open]);
+        rest = &rest[open + 1..];
+        let Some(close) = rest.find(quote) else { break };
+        let inner = &rest[..close];
+        if inner.chars().count() > SHOWN {
+            let head: String = inner.chars().take(SHOWN / 2).collect();
+            out.push_str(&format!("{head}… ({} characters)", inner.chars().count()));
+        } else {
+            out.push_str(inner);
+        }
+        out.push_str(quote);
+        rest = &rest[close + 1..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// A message of several lines (toml's, which quotes the line of the error) with each long line
+/// cut, and the caret line under a cut line left out: the message's first line gives the column.
+pub fn abridged_lines(text: &str) -> String {
+    let mut out = Vec::new();
+    let mut cut = false;
+    for line in text.lines() {
+        let chars = line.chars().count();
+        let caret = line.trim_start().starts_with('|')
+            && line
+                .chars()
+                .all(|c| c.is_whitespace() || matches!(c, '|' | '^'));
+        if caret && cut {
+            continue;
+        }
+        cut = chars > 2 * SHOWN;
+        if cut {
+            let head: String = line.chars().take(SHOWN).collect();
+            out.push(format!("{head}… ({chars} characters)"));
+        } else {
+            out.push(line.to_string());
+        }
+    }
+    out.join("\n")
+}
+
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let file = match self {
@@ -126,20 +245,36 @@ impl fmt::Display for Error {
         }
         match self {
             Error::Read { .. } => Ok(()),
-            Error::Syntax { message, .. } => write!(f, "{message}"),
+            Error::Syntax { message, .. } => write!(f, "{}", abridged_lines(message)),
             Error::Schema {
                 key,
                 value: Some(value),
                 message,
                 ..
-            } => write!(f, "`{key}` = {value} is not allowed: {message}"),
-            Error::Schema { key, message, .. } => write!(f, "`{key}`: {message}"),
+            } => write!(
+                f,
+                "{} = {} is not allowed: {}",
+                abridged_quotes(&format!("`{key}`")),
+                abridged(value),
+                abridged_quotes(message)
+            ),
+            Error::Schema { key, message, .. } => write!(
+                f,
+                "{}: {}",
+                abridged_quotes(&format!("`{key}`")),
+                abridged_quotes(message)
+            ),
             Error::Invalid {
                 key,
                 value,
                 allowed,
                 ..
-            } => write!(f, "`{key}` = {value} is not allowed: it must be {allowed}"),
+            } => write!(
+                f,
+                "{} = {} is not allowed: it must be {allowed}",
+                abridged_quotes(&format!("`{key}`")),
+                abridged(value)
+            ),
             Error::Urdf { key, source, .. } => write!(f, "`{key}`: {source}"),
         }
     }

@@ -53,7 +53,7 @@ use mobman_sim::Run;
 use rex_model::PlatformParams;
 use serde::{Deserialize, Serialize};
 
-pub use error::Error;
+pub use error::{Error, abridged, abridged_lines};
 pub use mobman_urdf;
 pub use sections::{
     AntiWindupKey, Arm, ArmTrajectory, Controller, Dynamic, Initial, JointTorque, Kd, Kinematic,

@@ -6,7 +6,7 @@
 use std::fmt;
 use std::path::PathBuf;
 
-use mobman_scenario::ScenarioError;
+use mobman_scenario::{ScenarioError, abridged, abridged_lines};
 
 /// What can be wrong with a sweep or a swept key.
 #[derive(Debug)]
@@ -145,19 +145,21 @@ impl fmt::Display for Error {
                 write!(f, "cannot read sweep file {}", path.display())
             }
             Error::InFile { path, .. } => write!(f, "in sweep file {}", path.display()),
-            Error::Syntax(e) => e.fmt(f),
+            Error::Syntax(e) => write!(f, "{}", abridged_lines(&e.to_string())),
             Error::ReadBase { path, .. } => {
                 write!(f, "cannot read base scenario {}", path.display())
             }
             Error::Base(_) => write!(f, "base scenario"),
             Error::Grid { key, value, hint } => write!(
                 f,
-                "[grid] `{key}` = {value} is not allowed: it must be a non-empty array{hint}"
+                "[grid] `{key}` = {} is not allowed: it must be a non-empty array{hint}",
+                abridged(value)
             ),
             Error::Draw { key, value, hint } => write!(
                 f,
-                "[random] `{key}` = {value} is not allowed: it must be {{ min = a, max = b }} \
-                 with finite a < b, or {{ mean = m, std = s }} with finite m and s ≥ 0{hint}"
+                "[random] `{key}` = {} is not allowed: it must be {{ min = a, max = b }} \
+                 with finite a < b, or {{ mean = m, std = s }} with finite m and s ≥ 0{hint}",
+                abridged(value)
             ),
             Error::Count(count) => write!(
                 f,

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use mobman_scenario::Scenario;
+use mobman_scenario::{Scenario, abridged};
 use mobman_sim::{Run, standard_normal};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
@@ -397,7 +397,7 @@ impl Sweep {
                 .keys()
                 .iter()
                 .zip(self.values(index))
-                .map(|(k, v)| format!("{k} = {v}"))
+                .map(|(k, v)| format!("{k} = {}", abridged(&v.to_string())))
                 .collect();
             Error::Run {
                 index,
