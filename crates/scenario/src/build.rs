@@ -81,6 +81,9 @@ pub(crate) fn arm_model(arm: &Arm, prefix: &str) -> Result<ArmModel, Error> {
     let Some(urdf) = &arm.urdf else {
         return five_r(arm, prefix).map(ArmModel::FiveR);
     };
+    // The mount is the scenario's, not the URDF file's: its errors are keyed here.
+    crate::check::finite_all(&format!("{prefix}arm.mount"), &arm.mount)?;
+    crate::check::finite_all(&format!("{prefix}arm.mount_rpy"), &arm.mount_rpy)?;
     let spec = ChainSpec {
         base_link: arm.base_link.clone(),
         tip_link: arm.tip_link.clone(),

@@ -18,7 +18,8 @@ fn positive(key: &str, value: f64) -> Result<(), Error> {
     check(key, value, value > 0.0, "a finite number > 0")
 }
 
-fn finite_all(key: &str, values: &[f64]) -> Result<(), Error> {
+/// Each entry of `values` finite, an error keyed `key.i`.
+pub(crate) fn finite_all(key: &str, values: &[f64]) -> Result<(), Error> {
     for (i, &v) in values.iter().enumerate() {
         check(&format!("{key}.{i}"), v, true, "a finite number")?;
     }

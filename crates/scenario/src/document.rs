@@ -143,7 +143,7 @@ fn within<'a, 'i>(
 
 /// The name between the first pair of backticks after `prefix`, as serde writes
 /// "unknown field `x`, expected ...".
-fn quoted<'m>(message: &'m str, prefix: &str) -> Option<(&'m str, &'m str)> {
+pub(crate) fn quoted<'m>(message: &'m str, prefix: &str) -> Option<(&'m str, &'m str)> {
     let rest = message.strip_prefix(prefix)?.strip_prefix('`')?;
     let (name, rest) = rest.split_once('`')?;
     Some((name, rest.trim_start_matches(", ")))

@@ -683,16 +683,25 @@ where
     let mut base =
         toml::Table::try_from(section).map_err(|e| schema(prefix.clone(), None, e.to_string()))?;
     for (key, value) in overrides {
-        if !base.contains_key(key) {
-            let message = format!("unknown key, expected a key of [{table}]");
-            return Err(schema(format!("{prefix}.{key}"), None, message));
+        if table == "terrain" && key == "patch" {
+            let message = "the controller believes the ground alone (a `[[terrain.patch]]` is \
+                           the plant's only): set the ground's keys here";
+            return Err(schema(format!("{prefix}.{key}"), None, message.into()));
         }
-        // One key at a time, so that an error names it.
+        // One key at a time, so that an error names it; the type's own list of keys names
+        // what is allowed (the serialized section leaves out keys that are not set).
         let mut one = base.clone();
         one.insert(key.clone(), value.clone());
         T::deserialize(toml::Value::Table(one)).map_err(|e| {
             let message = e.message().to_string();
-            schema(format!("{prefix}.{key}"), Some(value.to_string()), message)
+            match crate::document::quoted(&message, "unknown field ") {
+                Some((_, expected)) => schema(
+                    format!("{prefix}.{key}"),
+                    None,
+                    format!("unknown key, {expected} (a key of [{table}])"),
+                ),
+                None => schema(format!("{prefix}.{key}"), Some(value.to_string()), message),
+            }
         })?;
         base.insert(key.clone(), value.clone());
     }

@@ -303,7 +303,10 @@ fn bad_values_are_named_with_what_is_allowed() {
         ("[sensing]\nposition = 0.01", &["sensing", "rate"]),
         (
             "[controller_model.terrain]\nlateral_frction = 0.3",
-            &["`controller_model.terrain.lateral_frction`: unknown key"],
+            &[
+                "`controller_model.terrain.lateral_frction`: unknown key, expected one of \
+                 `gravity`, `longitudinal_friction`",
+            ],
         ),
         (
             "[controller_model.platform]\nmass = -1.0",

@@ -135,7 +135,7 @@ fn bad_patches_are_named() {
     // The controller never sees patches: its model has none to override.
     assert_error(
         "[controller_model.terrain]\npatch = []\n",
-        &["`controller_model.terrain.patch`: unknown key"],
+        &["`controller_model.terrain.patch`: the controller believes the ground alone"],
     );
 }
 

@@ -263,7 +263,10 @@ fn the_controller_s_model_may_move_the_mount_but_must_keep_the_size() {
         ur5_text(|t| format!("{t}\n[controller_model.arm]\nlink_masses = [3.0, 2.0, 1.0, 1.0]\n"));
     assert_error(
         &five_r,
-        &["`controller_model.arm.link_masses`", "unknown key"],
+        &[
+            "`controller_model.arm.link_masses`",
+            "not allowed with `urdf`; with `urdf` the keys are `urdf`, `base_link`",
+        ],
     );
     let panda = repo().join("robots/panda.urdf");
     let other = ur5_text(|t| {
@@ -314,4 +317,38 @@ fn a_divergence_message_shows_all_of_q_for_the_arm_s_size() {
     let q = q.split(']').next().unwrap();
     assert_eq!(q.split(", ").count(), 11, "{message}");
     assert!(message.contains("solver.step"), "{message}");
+}
+
+/// The mount is a key of the scenario, not of the URDF file; `[controller_model.arm]` of a URDF
+/// arm lists the keys of `[arm]` as the 5R's does, and takes a key its base does not write.
+#[test]
+fn mount_and_controller_model_arm_errors_name_the_scenario_key() {
+    let text = std::fs::read_to_string(repo().join("scenarios/ur5-circle.toml")).unwrap();
+    let load = |text: &str| {
+        let file = repo().join("scenarios/mount-test.toml");
+        Scenario::parse(text)
+            .map_err(|e| e.in_file(&file).to_string())
+            .and_then(|mut s| {
+                s.resolve_paths(&repo().join("scenarios"));
+                s.simulation().map(|_| ()).map_err(|e| e.to_string())
+            })
+    };
+    let nan = text.replace("mount_rpy = [0.0, 0.0, 0.0]", "mount_rpy = [0.0, nan, 0.0]");
+    let e = load(&nan).unwrap_err();
+    assert!(
+        e.contains("`arm.mount_rpy.1` = NaN is not allowed: it must be a finite number"),
+        "{e}"
+    );
+    assert!(!e.contains("arm.urdf"), "{e}");
+    let e = load(&format!("{text}\n[controller_model.arm]\nfoo = 1\n")).unwrap_err();
+    assert!(
+        e.contains("`controller_model.arm.foo`: unknown key, expected one of `mount`"),
+        "{e}"
+    );
+    assert!(e.contains("`mount_rpy`"), "{e}");
+    let rootless = text.replace("base_link = \"base_link\"\n", "");
+    load(&format!(
+        "{rootless}\n[controller_model.arm]\nbase_link = \"base_link\"\n"
+    ))
+    .unwrap();
 }
