@@ -19,6 +19,7 @@ fn count(n: usize, noun: &str) -> String {
 
 mod animation;
 mod atomic;
+mod check;
 mod compare;
 mod figures;
 mod inspect;
@@ -60,6 +61,15 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
+    },
+    /// Check a scenario's values without running it (exit 0 valid, 2 not); nothing is written.
+    Check {
+        /// Scenario file (TOML).
+        scenario: PathBuf,
+        /// Print the scenario on stdout with every default filled in (TOML that reads back
+        /// the same).
+        #[arg(long)]
+        print: bool,
     },
     /// Rebuild animation.html and animation.gif in a run directory from its summary.json and
     /// trajectory.csv.
@@ -179,6 +189,7 @@ fn run() -> anyhow::Result<bool> {
             out,
             no_plots,
         } => sweep::merge(&dirs, &out, no_plots),
+        Command::Check { scenario, print } => check::run(&scenario, print).map(|()| true),
         Command::Animate { dir, quiet } => animation::animate(&dir, quiet).map(|()| true),
         Command::Compare { dirs, out, quiet } => compare::run(&dirs, &out, quiet).map(|()| true),
         Command::Inspect { scenario, state } => {

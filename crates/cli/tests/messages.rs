@@ -166,3 +166,54 @@ fn long_values_are_cut_and_numbers_short() {
     assert!(e.len() < 400, "{} bytes", e.len());
     assert!(e.contains("(10002 characters) is not allowed"), "{e}");
 }
+
+#[test]
+fn check_validates_without_running_and_prints_every_default() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    scenario(d, "0.5");
+    std::fs::write(
+        d.join("short.toml"),
+        "[trajectory]\nkind = \"square\"\nside = 2.0\nspeed = 0.5\n",
+    )
+    .unwrap();
+    let out = mobman(&["check", "s.toml"], d);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(
+        stdout(&out),
+        "s.toml: a valid scenario (paper-circle, an arm of 5 joints, 0.5 s)\n"
+    );
+    let out = mobman(&["check", "short.toml", "--print"], d);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let printed = stdout(&out);
+    for key in [
+        "side = 2.0",
+        "[platform]",
+        "mass = 42.0",
+        "method = \"bdf\"",
+        "kd = 300.0",
+    ] {
+        assert!(printed.contains(key), "{key}: {printed}");
+    }
+    // What it prints is the same scenario.
+    std::fs::write(d.join("printed.toml"), &printed).unwrap();
+    let again = mobman(&["check", "printed.toml", "--print"], d);
+    assert_eq!(stdout(&again), printed);
+    let bad = std::fs::read_to_string(d.join("s.toml"))
+        .unwrap()
+        .replace("mass = 42.0", "mass = -1.0");
+    std::fs::write(d.join("bad.toml"), bad).unwrap();
+    let out = mobman(&["check", "bad.toml"], d);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("`platform.mass` = -1 is not allowed"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(stdout(&out).is_empty());
+    assert_eq!(
+        common::names(d),
+        ["bad.toml", "printed.toml", "s.toml", "short.toml"],
+        "nothing written"
+    );
+}
