@@ -537,3 +537,51 @@ fn grid_keys_of_one_value_are_no_axes() {
         assert!(svg.contains(&format!("\n{value}\n")), "{value}");
     }
 }
+
+/// A run whose fault is a drawn value (a normal draw of a mass below 0) or a combination of
+/// values (a swept `duration` that gives the base's controller rate more than 1e8 ticks) is
+/// recorded as failed with the reason, and the others go on; a log-normal draw stays positive.
+#[test]
+fn a_drawn_or_combined_bad_value_fails_its_run_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let draws = "[random]\ncount = 8\nseed = 1\n\"platform.mass\" = { mean = 1.0, std = 2.0 }\n\
+                 \"arm.link_masses.3\" = { median = 1.0, log_std = 3.0 }\n[grid]\n\"duration\" = [0.05]\n";
+    setup(d, draws);
+    let out = sweep(d, "drawn", &["--no-plots"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let rows = results_without_wall(&d.join("drawn"));
+    let failed: Vec<&String> = rows.iter().filter(|r| r.contains(",failed,")).collect();
+    assert!(!failed.is_empty() && failed.len() < 8, "{rows:?}");
+    for row in &failed {
+        assert!(row.contains("`platform.mass` = -"), "{row}");
+    }
+    assert!(rows.iter().any(|r| r.contains(",ok,")), "{rows:?}");
+    assert!(
+        !rows.iter().any(|r| r.contains("link_masses.3` =")),
+        "{rows:?}"
+    );
+
+    let base = std::fs::read_to_string(d.join("base.toml")).unwrap();
+    std::fs::write(
+        d.join("base.toml"),
+        format!("{base}\n[sensing]\nrate = 1e6\n"),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("sweep.toml"),
+        "base = \"base.toml\"\n[grid]\n\"duration\" = [0.01, 1000.0]\n",
+    )
+    .unwrap();
+    let out = sweep(d, "ticks", &["--no-plots"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let rows = results_without_wall(&d.join("ticks"));
+    assert!(rows[1].contains(",ok,"), "{}", rows[1]);
+    assert!(
+        rows[2].contains(",failed,") && rows[2].contains("`sensing.rate` = 1000000 is not allowed"),
+        "{}",
+        rows[2]
+    );
+}

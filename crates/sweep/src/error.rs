@@ -158,7 +158,8 @@ impl fmt::Display for Error {
             Error::Draw { key, value, hint } => write!(
                 f,
                 "[random] `{key}` = {} is not allowed: it must be {{ min = a, max = b }} \
-                 with finite a < b, or {{ mean = m, std = s }} with finite m and s ≥ 0{hint}",
+                 with finite a < b, {{ mean = m, std = s }} with finite m and s ≥ 0, or \
+                 {{ median = m, log_std = s }} (log-normal) with finite m > 0 and s ≥ 0{hint}",
                 abridged(value)
             ),
             Error::Count(count) => write!(

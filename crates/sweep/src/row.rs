@@ -150,18 +150,31 @@ impl Sweep {
 
     /// Builds and checks the simulations of the runs `indices`, in parallel in the current
     /// rayon pool, counting each in `checked`; keeps them for [`Sweep::run_each`] if `keep`
-    /// (about 1.2 kB each), else each is built again when it runs. The first bad run is the
-    /// error.
+    /// (about 1.2 kB each), else each is built again when it runs. The first run with a bad
+    /// value written in `[grid]` is the error; a run whose fault is a drawn value or a
+    /// combination of values (an error keyed by a key that is not a `[grid]` key: a negative
+    /// drawn mass, a swept `duration` that gives the base's `sensing.rate` too many ticks) is
+    /// not: it is built again when it runs, and its row says `failed` with the reason.
     pub fn check(
         &self,
         indices: &[usize],
         keep: bool,
         checked: &AtomicUsize,
     ) -> Result<Vec<Option<Box<dyn Run>>>, Error> {
+        let grid_keys = &self.keys()[..self.grid_dims()];
         indices
             .par_iter()
             .map(|&i| {
-                let sim = self.simulation(i).map(|sim| keep.then_some(sim));
+                let sim = match self.simulation(i) {
+                    Ok(sim) => Ok(keep.then_some(sim)),
+                    Err(e)
+                        if e.key()
+                            .is_some_and(|k| grid_keys.iter().any(|g| within(k, g))) =>
+                    {
+                        Err(e)
+                    }
+                    Err(_) => Ok(None),
+                };
                 checked.fetch_add(1, Ordering::Relaxed);
                 sim
             })
@@ -200,4 +213,11 @@ impl Sweep {
                     .map_or(Ok(()), &row)
             })
     }
+}
+
+/// Whether the dotted `key` is `swept` or one of its entries (`arm.link_masses.2` of
+/// `arm.link_masses`).
+fn within(key: &str, swept: &str) -> bool {
+    key.strip_prefix(swept)
+        .is_some_and(|rest| rest.is_empty() || rest.starts_with('.'))
 }

@@ -30,6 +30,14 @@ pub enum Draw {
         /// The standard deviation.
         std: f64,
     },
+    /// Log-normal, `median · exp(log_std · z)` with `z` standard normal: positive, for a key
+    /// that must be (a mass, a friction coefficient).
+    LogNormal {
+        /// The median, > 0.
+        median: f64,
+        /// The standard deviation of the value's logarithm, ≥ 0.
+        log_std: f64,
+    },
 }
 
 /// A sweep file's own tables; the swept keys are checked against the base scenario.
@@ -63,6 +71,8 @@ struct DrawKeys {
     max: Option<f64>,
     mean: Option<f64>,
     std: Option<f64>,
+    median: Option<f64>,
+    log_std: Option<f64>,
 }
 
 /// A loaded and checked sweep file.
@@ -101,13 +111,27 @@ fn parse_draw(key: &str, v: &Value) -> Result<Draw, Error> {
             max: Some(max),
             mean: None,
             std: None,
+            median: None,
+            log_std: None,
         }) if min.is_finite() && max.is_finite() && min < max => Ok(Draw::Uniform { min, max }),
         Some(DrawKeys {
             min: None,
             max: None,
             mean: Some(mean),
             std: Some(std),
+            median: None,
+            log_std: None,
         }) if mean.is_finite() && std.is_finite() && std >= 0.0 => Ok(Draw::Normal { mean, std }),
+        Some(DrawKeys {
+            min: None,
+            max: None,
+            mean: None,
+            std: None,
+            median: Some(median),
+            log_std: Some(log_std),
+        }) if median.is_finite() && median > 0.0 && log_std.is_finite() && log_std >= 0.0 => {
+            Ok(Draw::LogNormal { median, log_std })
+        }
         _ => Err(Error::Draw {
             key: key.to_string(),
             value: v.to_string(),
@@ -368,6 +392,9 @@ impl Sweep {
             let x = match *draw {
                 Draw::Uniform { min, max } => min + (max - min) * rng.random::<f64>(),
                 Draw::Normal { mean, std } => mean + std * standard_normal(&mut rng),
+                Draw::LogNormal { median, log_std } => {
+                    median * (log_std * standard_normal(&mut rng)).exp()
+                }
             };
             values.push(Value::Float(x));
         }
