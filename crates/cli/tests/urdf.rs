@@ -370,3 +370,48 @@ fn a_sweep_over_a_urdf_arm_finds_the_file_relative_to_its_base_scenario() {
         "{results}"
     );
 }
+
+/// A relative `urdf` resolves as the operating system does: through a symlinked scenario folder,
+/// `../robots/ur5.urdf` is next to the folder the link points to. A URDF file swept in a sweep
+/// file is relative to the sweep file, as the base's own is to the base file.
+#[cfg(unix)]
+#[test]
+fn relative_urdf_paths_resolve_like_the_os_and_against_the_file_they_are_written_in() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let real = d.join("project");
+    copied(&real, "ur5-circle.toml", short);
+    std::os::unix::fs::symlink(real.join("scenarios"), d.join("linked")).unwrap();
+    let out = mobman(&["check", "linked/ur5-circle.toml"], d);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+
+    // The sweep file sits in another folder than its base, and names the URDF relative to itself.
+    std::fs::create_dir_all(d.join("sweeps/robots")).unwrap();
+    std::fs::copy(
+        repo().join("robots/ur5.urdf"),
+        d.join("sweeps/robots/mine.urdf"),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("sweeps/sweep.toml"),
+        "base = \"../project/scenarios/ur5-circle.toml\"\n[grid]\n\"arm.urdf\" = [\"robots/mine.urdf\"]\n\"duration\" = [0.05]\n",
+    )
+    .unwrap();
+    let out = mobman(
+        &[
+            "sweep",
+            "sweeps/sweep.toml",
+            "--no-plots",
+            "--quiet",
+            "--out",
+            "res",
+        ],
+        d,
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let results = std::fs::read_to_string(d.join("res/results.csv")).unwrap();
+    assert!(
+        results.contains("robots/mine.urdf,") && results.contains(",ok,"),
+        "{results}"
+    );
+}

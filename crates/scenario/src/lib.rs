@@ -244,22 +244,27 @@ impl Scenario {
     }
 }
 
-/// `path` absolute, relative to `dir` if it is relative, `..` and `.` removed by the text alone
-/// (no file system look-up: a missing file is reported when the arm is built).
-fn resolve_path(path: &str, dir: &Path) -> String {
+/// `path` absolute, relative to `dir` if it is relative: its folder resolved by the file system
+/// (symlinks followed, `..` and `.` removed), the file's name as written; a path whose folder
+/// does not exist is made absolute only (the missing file is reported when the arm is built).
+pub fn resolve_path(path: &str, dir: &Path) -> String {
+    // As the operating system resolves it: `..` after a symlinked folder is the parent of the
+    // folder it links to, so the existing folders are resolved by the file system, not by
+    // text (the file's own name is kept: a linked URDF file stays where it was named).
+    let dir = if dir.as_os_str().is_empty() {
+        Path::new(".")
+    } else {
+        dir
+    };
     let joined = dir.join(path);
-    let absolute = std::path::absolute(&joined).unwrap_or(joined);
-    let mut clean = std::path::PathBuf::new();
-    for part in absolute.components() {
-        match part {
-            std::path::Component::ParentDir if clean.parent().is_some() => {
-                clean.pop();
-            }
-            std::path::Component::CurDir => {}
-            other => clean.push(other),
-        }
-    }
-    clean.to_string_lossy().into_owned()
+    let real = match (joined.parent(), joined.file_name()) {
+        (Some(parent), Some(name)) => std::fs::canonicalize(parent).map(|p| p.join(name)),
+        _ => std::fs::canonicalize(&joined),
+    };
+    real.or_else(|_| std::path::absolute(&joined))
+        .unwrap_or(joined)
+        .to_string_lossy()
+        .into_owned()
 }
 
 /// An `[arm]` table's `urdf` resolved against `dir`.

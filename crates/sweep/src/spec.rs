@@ -84,6 +84,9 @@ pub struct Sweep {
     base: Value,
     /// Grid keys (alphabetical) and their values; the last key varies fastest.
     grid: Vec<(String, Vec<Value>)>,
+    /// The sweep file's folder: a swept `arm.urdf` is relative to it, as the base's own is to
+    /// the base file's.
+    dir: PathBuf,
     /// Draws per grid point (1 without `[random]`).
     count: usize,
     /// Seed of the random streams.
@@ -336,6 +339,7 @@ impl Sweep {
             written,
             base: key_base(&scenario),
             grid,
+            dir: dir.to_path_buf(),
             count,
             seed,
             random,
@@ -406,6 +410,14 @@ impl Sweep {
     pub fn scenario(&self, index: usize) -> Result<Scenario, Error> {
         let keys = self.keys();
         let values = keys.iter().map(String::as_str).zip(self.values(index));
+        // A URDF file named in the sweep file is relative to it.
+        let values = values.map(|(key, value)| match value {
+            Value::String(path) if matches!(key, "arm.urdf" | "controller_model.arm.urdf") => {
+                let resolved = mobman_scenario::resolve_path(&path, &self.dir);
+                (key, Value::String(resolved))
+            }
+            other => (key, other),
+        });
         Ok(with_values(&self.written, &self.base, values)?.1)
     }
 
@@ -631,6 +643,7 @@ mod tests {
             written: Table::new(),
             base: base(),
             grid,
+            dir: PathBuf::new(),
             count,
             seed: 3,
             random,
