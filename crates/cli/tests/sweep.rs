@@ -585,3 +585,44 @@ fn a_drawn_or_combined_bad_value_fails_its_run_only() {
         rows[2]
     );
 }
+
+/// A corrupt row in the middle of `results.partial.csv` is dropped and said so; the finished
+/// rows after it are kept as they were (wall time included), and only its run is done again.
+#[test]
+fn resume_keeps_the_rows_after_a_corrupt_one() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(dir.path(), GRID);
+    assert!(sweep(dir.path(), "full", &["--no-plots"]).status.success());
+    let full = dir.path().join("full");
+    let text = std::fs::read_to_string(full.join("results.csv")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let cut = dir.path().join("cut");
+    std::fs::create_dir(&cut).unwrap();
+    let corrupt = lines[2].replace(",ok,", ",okk,");
+    assert_ne!(corrupt, lines[2]);
+    let partial = format!(
+        "{}\n{}\n{corrupt}\n{}\n",
+        lines[0],
+        lines[1],
+        lines[3..6].join("\n")
+    );
+    std::fs::write(cut.join("results.partial.csv"), partial).unwrap();
+    let manifest = std::fs::read_to_string(full.join("sweep.json")).unwrap();
+    let manifest = manifest.replace("\"complete\": true", "\"complete\": false");
+    std::fs::write(cut.join("sweep.json"), manifest).unwrap();
+    let out = sweep(dir.path(), "cut", &["--resume", "--no-plots"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("1 row not valid (line 3), dropped; its run is done again"),
+        "{stderr}"
+    );
+    assert_eq!(results_without_wall(&cut), results_without_wall(&full));
+    let resumed = std::fs::read_to_string(cut.join("results.csv")).unwrap();
+    for kept in [1, 3, 4, 5] {
+        assert!(
+            resumed.lines().any(|l| l == lines[kept]),
+            "{kept}: {resumed}"
+        );
+    }
+}

@@ -185,7 +185,26 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
             return Ok(old.ok == old.runs_in_shard());
         }
         match std::fs::read(&partial) {
-            Ok(bytes) => (valid_bytes, done) = table::finished_rows(&bytes, &header, &mine)?,
+            Ok(bytes) => {
+                let found = table::finished_rows(&bytes, &header, &mine)?;
+                // Said also with --quiet: finished results are being dropped.
+                if !found.dropped.is_empty() {
+                    let lines: Vec<String> = found.dropped.iter().map(u64::to_string).collect();
+                    eprintln!(
+                        "warning: {}: {} not valid (line {}), dropped; {} done again, the other \
+                         finished rows kept",
+                        partial.display(),
+                        count(found.dropped.len(), "row"),
+                        lines.join(", "),
+                        if found.dropped.len() == 1 {
+                            "its run is"
+                        } else {
+                            "their runs are"
+                        },
+                    );
+                }
+                (valid_bytes, done) = (found.end, found.rows);
+            }
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
             Err(e) => return Err(e).with_context(|| format!("cannot read {}", partial.display())),
         }
@@ -275,15 +294,15 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     let bytes =
         std::fs::read(&partial).with_context(|| format!("cannot read {}", partial.display()))?;
     let rows = table::finished_rows(&bytes, &header, &mine)?;
-    if rows.1.len() != mine.len() {
+    if rows.rows.len() != mine.len() {
         bail!(
             "{} holds {} of the {} runs of the shard",
             partial.display(),
-            rows.1.len(),
+            rows.rows.len(),
             mine.len()
         );
     }
-    write_atomic(&results, |out| table::write_ordered(&bytes, rows, out))?;
+    write_atomic(&results, |out| table::write_ordered(&bytes, &rows, out))?;
     manifest.complete = true;
     manifest.write(&dir)?;
     std::fs::remove_file(&partial)

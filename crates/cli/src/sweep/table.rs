@@ -117,16 +117,17 @@ pub struct Row {
     pub span: Range<usize>,
 }
 
-/// The finished rows of a partial results file: `(bytes that hold the header and complete,
-/// valid rows, those rows in file order)`. Rows are appended as runs finish, so they may come
-/// in any order. A row counts only when it ends with a line break, has every column, an index
-/// among `expected` (sorted) not seen before, and a known status: a row cut short by a crash
-/// is never taken for a finished one, and the scan stops at the first row that does not count.
+/// The finished rows of a partial results file, rows are appended as runs finish, so they may
+/// come in any order. A row counts only when it ends with a line break, has every column, an
+/// index among `expected` (sorted) not seen before, and a known status. The scan stops at a row
+/// cut short by a crash (no line break, or a character cut in two), which is never taken for a
+/// finished one; a complete row that does not count (a corrupt line) is skipped, its run done
+/// again, and the rows after it are kept.
 pub fn finished_rows(
     bytes: &[u8],
     header: &[String],
     expected: &[usize],
-) -> anyhow::Result<(usize, Vec<Row>)> {
+) -> anyhow::Result<Finished> {
     let mut rows = reader(bytes);
     let mut record = csv::StringRecord::new();
     // A record counts once the line break after it has been read.
@@ -134,8 +135,9 @@ pub fn finished_rows(
         let end = rows.position().byte() as usize;
         (end > 0 && bytes[end - 1] == b'\n').then_some(end)
     };
+    let mut finished = Finished::default();
     if !rows.read_record(&mut record).unwrap_or(false) || complete(&rows).is_none() {
-        return Ok((0, Vec::new()));
+        return Ok(finished);
     }
     if record.iter().ne(header.iter().map(String::as_str)) {
         bail!("the partial results were written by a different sweep (their header differs)");
@@ -144,32 +146,46 @@ pub fn finished_rows(
         .iter()
         .position(|c| c == "status")
         .context("no status column")?;
-    let mut valid = complete(&rows).unwrap_or(0);
+    finished.end = complete(&rows).unwrap_or(0);
+    finished.header = finished.end;
     let mut seen = vec![false; expected.len()];
-    let mut done = Vec::new();
     // Invalid UTF-8 (a character cut in two) is a row cut short too.
-    while rows.read_record(&mut record).unwrap_or(false) && record.len() == header.len() {
+    while rows.read_record(&mut record).unwrap_or(false) {
+        let line = record.position().map_or(0, csv::Position::line);
         let Some(end) = complete(&rows) else { break };
-        let status = &record[status_column];
+        let start = std::mem::replace(&mut finished.end, end);
         let slot = record[0]
             .parse::<usize>()
             .ok()
             .and_then(|run| Some((run, expected.binary_search(&run).ok()?)));
-        let Some((run, slot)) = slot.filter(|&(_, slot)| !seen[slot]) else {
-            break;
-        };
-        if !STATUSES.contains(&status) {
-            break;
+        let status = record.get(status_column).unwrap_or_default();
+        match slot.filter(|&(_, slot)| !seen[slot]) {
+            Some((run, slot)) if record.len() == header.len() && STATUSES.contains(&status) => {
+                seen[slot] = true;
+                finished.rows.push(Row {
+                    run,
+                    status: status.to_string(),
+                    span: start..end,
+                });
+            }
+            _ => finished.dropped.push(line),
         }
-        seen[slot] = true;
-        done.push(Row {
-            run,
-            status: status.to_string(),
-            span: valid..end,
-        });
-        valid = end;
     }
-    Ok((valid, done))
+    Ok(finished)
+}
+
+/// What [`finished_rows`] found in a partial results file.
+#[derive(Debug, Default)]
+pub struct Finished {
+    /// Where the header line ends.
+    pub header: usize,
+    /// Where the complete lines end (the header's and the rows', counted or not): what a run
+    /// that continues the file keeps.
+    pub end: usize,
+    /// The finished rows, in file order.
+    pub rows: Vec<Row>,
+    /// The lines (from 1, the header's) of the complete rows that did not count.
+    pub dropped: Vec<u64>,
 }
 
 /// The statuses of a row.
@@ -177,15 +193,11 @@ pub const STATUSES: [&str; 3] = ["ok", "diverged", "failed"];
 
 /// Writes the header and the finished rows of a partial results file `bytes`, as
 /// [`finished_rows`] found them, ordered by run index, each byte for byte as it is in `bytes`.
-pub fn write_ordered(
-    bytes: &[u8],
-    (valid, mut rows): (usize, Vec<Row>),
-    out: &mut dyn Write,
-) -> anyhow::Result<()> {
-    let header_end = rows.first().map_or(valid, |r| r.span.start);
+pub fn write_ordered(bytes: &[u8], found: &Finished, out: &mut dyn Write) -> anyhow::Result<()> {
+    let mut rows: Vec<&Row> = found.rows.iter().collect();
     rows.sort_unstable_by_key(|r| r.run);
-    out.write_all(&bytes[..header_end])?;
-    for row in &rows {
+    out.write_all(&bytes[..found.header])?;
+    for row in rows {
         out.write_all(&bytes[row.span.clone()])?;
     }
     Ok(())
@@ -243,9 +255,9 @@ mod tests {
         }
         assert_eq!(records.len(), messages.len() + 1);
         // And as finished rows of a partial file.
-        let (valid, done) = finished_rows(&bytes, &header(), &[0, 1, 2, 3, 4, 5]).unwrap();
-        assert_eq!(valid, bytes.len());
-        assert_eq!(done.len(), messages.len());
+        let found = finished_rows(&bytes, &header(), &[0, 1, 2, 3, 4, 5]).unwrap();
+        assert_eq!(found.end, bytes.len());
+        assert_eq!(found.rows.len(), messages.len());
     }
 
     #[test]
@@ -258,7 +270,8 @@ mod tests {
         let second_end = full.len() - "4,5,ok,,0.25,0.3\n".len();
         // Cut anywhere inside the third row, or inside the second one's quoted message.
         for cut in (second_end..full.len()).chain([second_end - 5]) {
-            let (valid, done) = finished_rows(&full[..cut], &header(), &[0, 2, 4]).unwrap();
+            let found = finished_rows(&full[..cut], &header(), &[0, 2, 4]).unwrap();
+            let (valid, done) = (found.end, found.rows);
             let expected = if cut >= second_end { 2 } else { 1 };
             assert_eq!(done.len(), expected, "cut at {cut}");
             assert_eq!((done[0].run, done[0].status.as_str()), (0, "ok"));
@@ -267,31 +280,24 @@ mod tests {
                 assert_eq!(valid, second_end);
             }
         }
-        let (valid, done) = finished_rows(&full, &header(), &[0, 2, 4]).unwrap();
-        assert_eq!((valid, done.len()), (full.len(), 3));
-        // A complete-looking row with a wrong index stops the scan too.
-        let wrong = rows(&[
-            ["0", "1", "ok", "", "0.5", "0.1"],
-            ["3", "3", "ok", "", "0.5", "0.1"],
-        ]);
-        assert_eq!(
-            finished_rows(&wrong, &header(), &[0, 2]).unwrap().1.len(),
-            1
-        );
-        // So does an index seen before, or an unknown status.
-        for (second, status) in [("0", "ok"), ("2", "okk")] {
+        let found = finished_rows(&full, &header(), &[0, 2, 4]).unwrap();
+        assert_eq!((found.end, found.rows.len()), (full.len(), 3));
+        // A complete row with a wrong index, an index seen before or an unknown status is
+        // dropped, and the rows after it are kept.
+        for (second, status) in [("3", "ok"), ("0", "ok"), ("2", "okk")] {
             let bad = rows(&[
                 ["0", "1", "ok", "", "0.5", "0.1"],
                 [second, "3", status, "", "0.5", "0.1"],
+                ["4", "5", "ok", "", "0.25", "0.3"],
             ]);
-            assert_eq!(
-                finished_rows(&bad, &header(), &[0, 2]).unwrap().1.len(),
-                1,
-                "{second} {status}"
-            );
+            let found = finished_rows(&bad, &header(), &[0, 2, 4]).unwrap();
+            let runs: Vec<usize> = found.rows.iter().map(|r| r.run).collect();
+            assert_eq!(runs, [0, 4], "{second} {status}");
+            assert_eq!(found.dropped, [3], "{second} {status}");
+            assert_eq!(found.end, bad.len());
         }
         assert!(finished_rows(b"other\n", &header(), &[0]).is_err());
-        assert_eq!(finished_rows(b"run,k,sta", &header(), &[0]).unwrap().0, 0);
+        assert_eq!(finished_rows(b"run,k,sta", &header(), &[0]).unwrap().end, 0);
     }
 
     /// Rows appended as runs finish come in any order; they are written back ordered by run
@@ -306,24 +312,25 @@ mod tests {
         ];
         let shuffled = rows(&[ordered[2], ordered[0], ordered[3], ordered[1]]);
         let expected = [0, 2, 4, 6, 8];
-        let (valid, done) = finished_rows(&shuffled, &header(), &expected).unwrap();
-        assert_eq!(valid, shuffled.len());
-        let runs: Vec<usize> = done.iter().map(|r| r.run).collect();
+        let found = finished_rows(&shuffled, &header(), &expected).unwrap();
+        assert_eq!(found.end, shuffled.len());
+        let runs: Vec<usize> = found.rows.iter().map(|r| r.run).collect();
         assert_eq!(runs, [4, 0, 6, 2]);
         let mut out = Vec::new();
-        write_ordered(&shuffled, (valid, done), &mut out).unwrap();
+        write_ordered(&shuffled, &found, &mut out).unwrap();
         assert_eq!(out, rows(&ordered));
         // A cut row at the end is left out.
         let cut = &shuffled[..shuffled.len() - 3];
         let found = finished_rows(cut, &header(), &expected).unwrap();
-        assert_eq!(found.1.len(), 3);
+        assert_eq!(found.rows.len(), 3);
         let mut out = Vec::new();
-        write_ordered(cut, found, &mut out).unwrap();
+        write_ordered(cut, &found, &mut out).unwrap();
         assert_eq!(out, rows(&[ordered[0], ordered[2], ordered[3]]));
         // No rows: the header alone.
         let header_only = rows(&[]);
         let mut out = Vec::new();
-        write_ordered(&header_only, (header_only.len(), Vec::new()), &mut out).unwrap();
+        let found = finished_rows(&header_only, &header(), &expected).unwrap();
+        write_ordered(&header_only, &found, &mut out).unwrap();
         assert_eq!(out, header_only);
     }
 }
