@@ -63,9 +63,33 @@ impl RunDir {
         scenario
             .validate()
             .with_context(|| format!("{}: `scenario`", summary_path.display()))?;
-        let rows = read_trajectory(&dir.join("trajectory.csv"))?;
+        let trajectory = dir.join("trajectory.csv");
+        let rows = read_trajectory(&trajectory)?;
+        complete(&trajectory, &rows, &scenario, &summary_path)?;
         Ok(Self { scenario, rows })
     }
+}
+
+/// A `trajectory.csv` of a run that finished starts at 0, ends at its scenario's duration and
+/// has a row at every multiple of `output.sample_period`: a file cut short (copied in part, a
+/// disk that filled up) is named as such, not drawn as the whole run.
+fn complete(path: &Path, rows: &Rows, scenario: &Scenario, summary: &Path) -> anyhow::Result<()> {
+    let duration = scenario.duration;
+    let t = rows.signal("t");
+    let (first, last) = (t.first().copied(), t.last().copied());
+    let ends = last.is_some_and(|last| (last - duration).abs() <= 1e-9 * duration.max(1.0));
+    // As the simulation's sample times: k · period up to the duration (and the duration).
+    let samples = (duration / scenario.output.sample_period * (1.0 + 1e-12)).floor() + 1.0;
+    if first == Some(0.0) && ends && rows.len() as f64 >= samples {
+        return Ok(());
+    }
+    bail!(
+        "{} is cut short: its {} end at t = {} s, but the run of {} lasted {duration} s",
+        path.display(),
+        crate::count(rows.len(), "row"),
+        last.map_or("(none)".into(), |t| t.to_string()),
+        summary.display(),
+    )
 }
 
 /// Reads `trajectory.csv` into rows.

@@ -217,3 +217,37 @@ fn check_validates_without_running_and_prints_every_default() {
         "nothing written"
     );
 }
+
+#[test]
+fn animate_and_compare_refuse_a_trajectory_cut_short() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    scenario(d, "0.5");
+    let out = mobman(
+        &["run", "s.toml", "--out", "res", "--no-plots", "--quiet"],
+        d,
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let csv = std::fs::read_to_string(d.join("res/trajectory.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 52);
+    // The last rows missing, or rows missing in the middle.
+    for kept in [
+        lines[..40].join("\n"),
+        [&lines[..20], &lines[30..]].concat().join("\n"),
+    ] {
+        std::fs::write(d.join("res/trajectory.csv"), format!("{kept}\n")).unwrap();
+        for args in [
+            vec!["animate", "res"],
+            vec!["compare", "res", "res", "--out", "cmp"],
+        ] {
+            let out = mobman(&args, d);
+            let e = stderr(&out);
+            assert_eq!(out.status.code(), Some(2), "{args:?}: {e}");
+            assert!(
+                e.contains("res/trajectory.csv is cut short: its "),
+                "{args:?}: {e}"
+            );
+        }
+    }
+}
