@@ -626,3 +626,69 @@ fn resume_keeps_the_rows_after_a_corrupt_one() {
         );
     }
 }
+
+/// `merge --out` and `sweep --out` refuse a directory that holds a run or another sweep, and
+/// leave it as it was; merging the same sweep again into its merged directory is allowed.
+#[test]
+fn merge_and_sweep_refuse_a_directory_of_another_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup(
+        d,
+        "[grid]\n\"controller.kd\" = [100.0, 300.0]\n\"duration\" = [0.05]\n",
+    );
+    for k in ["1/2", "2/2"] {
+        let out = sweep(d, &format!("s{}", &k[..1]), &["--shard", k, "--no-plots"]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let merge = |out: &str| mobman(&["merge", "s1", "s2", "--out", out, "--no-plots"], d);
+    assert!(merge("merged").status.success());
+    assert!(merge("merged").status.success(), "the same sweep again");
+    // Another sweep, and a run.
+    std::fs::write(
+        d.join("sweep.toml"),
+        "base = \"base.toml\"\n[grid]\n\"controller.kd\" = [200.0]\n\"duration\" = [0.05]\n",
+    )
+    .unwrap();
+    assert!(sweep(d, "other", &["--no-plots"]).status.success());
+    let base = std::fs::read_to_string(d.join("base.toml")).unwrap();
+    std::fs::write(
+        d.join("base.toml"),
+        base.replace("duration = 4.0", "duration = 0.05"),
+    )
+    .unwrap();
+    let run = mobman(
+        &["run", "base.toml", "--out", "run", "--no-plots", "--quiet"],
+        d,
+    );
+    assert!(run.status.success());
+    for (target, holds) in [("other", "holds another sweep"), ("run", "holds a run")] {
+        let before = names(&d.join(target));
+        let results = std::fs::read(d.join(target).join(if target == "run" {
+            "summary.json"
+        } else {
+            "results.csv"
+        }))
+        .unwrap();
+        let out = merge(target);
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{e}");
+        assert!(e.contains(holds), "{e}");
+        assert_eq!(names(&d.join(target)), before);
+        let after = std::fs::read(d.join(target).join(if target == "run" {
+            "summary.json"
+        } else {
+            "results.csv"
+        }))
+        .unwrap();
+        assert_eq!(after, results);
+    }
+    let out = sweep(d, "run", &["--no-plots"]);
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{e}");
+    assert!(e.contains("holds a run"), "{e}");
+}

@@ -67,6 +67,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, no_plots: bool) -> anyhow::Result<bool>
         .flatten()
         .map(|i| dirs[i].as_path())
         .collect();
+    Manifest::refuse_foreign(out, &first.fingerprint)?;
     let created = !out.exists();
     create_output_dir(out)?;
     let merged = write(&order, first, out, no_plots);

@@ -214,6 +214,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
             dir.display()
         );
     }
+    Manifest::refuse_foreign(&dir, &manifest.fingerprint)?;
     let mut finished: Vec<usize> = done.iter().map(|r| r.run).collect();
     finished.sort_unstable();
     let remaining: Vec<usize> = mine

@@ -50,6 +50,29 @@ impl Manifest {
         serde_json::from_str(&text).with_context(|| format!("in {}", path.display()))
     }
 
+    /// Refuses an output directory `dir` that holds a run (`summary.json`) or another sweep (a
+    /// `sweep.json` with another fingerprint than `fingerprint`): writing there would mix the
+    /// files of two results. A directory of the same sweep may be written again.
+    pub fn refuse_foreign(dir: &Path, fingerprint: &str) -> anyhow::Result<()> {
+        if dir.join("summary.json").exists() {
+            bail!(
+                "{} holds a run (its summary.json): writing a sweep there would mix their \
+                 files; choose another --out",
+                dir.display()
+            );
+        }
+        if dir.join("sweep.json").exists()
+            && Manifest::read(dir).map_or(true, |m| m.fingerprint != fingerprint)
+        {
+            bail!(
+                "{} holds another sweep (its sweep.json is of a different sweep file, base or \
+                 draws): writing there would mix their files; choose another --out",
+                dir.display()
+            );
+        }
+        Ok(())
+    }
+
     /// Writes `dir/sweep.json` atomically.
     pub fn write(&self, dir: &Path) -> anyhow::Result<()> {
         write_atomic(&dir.join("sweep.json"), |out| {
