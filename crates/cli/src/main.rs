@@ -108,6 +108,10 @@ enum Command {
         /// Continue an interrupted sweep in the output directory.
         #[arg(long)]
         resume: bool,
+        /// When stderr is not a terminal (a cluster's log), a line saying how far the checks
+        /// and the runs are every SECONDS; 0: never.
+        #[arg(long, value_name = "SECONDS", default_value_t = 20.0)]
+        heartbeat: f64,
         /// Do not write PNG/SVG plots.
         #[arg(long)]
         no_plots: bool,
@@ -166,11 +170,15 @@ fn run() -> anyhow::Result<bool> {
             jobs,
             shard,
             resume,
+            heartbeat,
             no_plots,
             quiet,
         } => {
             if jobs == Some(0) {
                 anyhow::bail!("--jobs must be at least 1");
+            }
+            if !(heartbeat.is_finite() && heartbeat >= 0.0) {
+                anyhow::bail!("--heartbeat {heartbeat} is not allowed: it must be seconds ≥ 0");
             }
             sweep::run(
                 &sweep,
@@ -181,6 +189,8 @@ fn run() -> anyhow::Result<bool> {
                     resume,
                     no_plots,
                     quiet,
+                    heartbeat: (heartbeat > 0.0)
+                        .then(|| std::time::Duration::from_secs_f64(heartbeat)),
                 },
             )
         }

@@ -692,3 +692,38 @@ fn merge_and_sweep_refuse_a_directory_of_another_result() {
     assert_eq!(out.status.code(), Some(2), "{e}");
     assert!(e.contains("holds a run"), "{e}");
 }
+
+/// With stderr not a terminal (a cluster's log), a sweep says how far it is every
+/// `--heartbeat` seconds, while it checks and while it runs; `--quiet` says nothing.
+#[test]
+fn a_sweep_in_a_log_has_a_heartbeat() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup(
+        d,
+        "[grid]\n\"controller.kd\" = [100.0, 200.0, 300.0, 400.0]\n\"duration\" = [1.0]\n",
+    );
+    let args = [
+        "sweep",
+        "sweep.toml",
+        "--no-plots",
+        "--jobs",
+        "1",
+        "--heartbeat",
+        "0.05",
+    ];
+    let out = mobman(&[&args[..], &["--out", "beat"]].concat(), d);
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{e}");
+    assert!(
+        e.lines()
+            .any(|l| l.starts_with("runs ") && l.contains("/4  ")),
+        "{e}"
+    );
+    let out = mobman(&[&args[..], &["--out", "quiet", "--quiet"]].concat(), d);
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

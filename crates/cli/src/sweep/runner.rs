@@ -54,6 +54,9 @@ pub struct Options {
     pub resume: bool,
     /// Skip the plots.
     pub no_plots: bool,
+    /// When stderr is not a terminal, a line saying how far the sweep is every this often;
+    /// `None`: never.
+    pub heartbeat: Option<Duration>,
     /// Print nothing but errors.
     pub quiet: bool,
 }
@@ -102,29 +105,41 @@ fn append_rows(
 }
 
 /// Progress (`label` and how many of `total` are done, rate and remaining time) while `work`
-/// runs.
+/// runs: a line redrawn on a terminal, or else (a cluster's log) one line every `heartbeat`
+/// (`None` with `--quiet`).
 fn with_progress<T>(
     mut progress: Progress,
+    heartbeat: Option<Duration>,
     label: &str,
     total: usize,
     done: &AtomicUsize,
     work: impl FnOnce() -> T,
 ) -> T {
-    if !progress.enabled() {
+    let heartbeat = heartbeat.filter(|_| !progress.enabled());
+    if !progress.enabled() && heartbeat.is_none() {
         return work();
     }
     let finished = AtomicBool::new(false);
     let start = Instant::now();
     std::thread::scope(|scope| {
         scope.spawn(|| {
+            let mut beat = Instant::now();
+            let line = || {
+                let n = done.load(Ordering::Relaxed);
+                let rate = n as f64 / start.elapsed().as_secs_f64().max(1e-9);
+                let eta = (total - n.min(total)) as f64 / rate.max(1e-9);
+                format!("{label} {n}/{total}  {rate:.1}/s  ETA {eta:.0} s")
+            };
             while !finished.load(Ordering::Relaxed) {
                 std::thread::sleep(PERIOD);
-                progress.show(|| {
-                    let n = done.load(Ordering::Relaxed);
-                    let rate = n as f64 / start.elapsed().as_secs_f64().max(1e-9);
-                    let eta = (total - n.min(total)) as f64 / rate.max(1e-9);
-                    format!("{label} {n}/{total}  {rate:.1}/s  ETA {eta:.0} s")
-                });
+                match heartbeat {
+                    Some(every) if beat.elapsed() >= every => {
+                        beat = Instant::now();
+                        eprintln!("{}", line());
+                    }
+                    Some(_) => {}
+                    None => progress.show(line),
+                }
             }
             progress.finish();
         });
@@ -237,6 +252,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     let checked = AtomicUsize::new(0);
     let built = with_progress(
         Progress::new(opts.quiet),
+        opts.heartbeat.filter(|_| !opts.quiet),
         "checked",
         remaining.len(),
         &checked,
@@ -266,6 +282,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     let start = Instant::now();
     with_progress(
         Progress::new(opts.quiet),
+        opts.heartbeat.filter(|_| !opts.quiet),
         "runs",
         mine.len(),
         &counter,
