@@ -701,7 +701,7 @@ fn a_sweep_in_a_log_has_a_heartbeat() {
     let d = dir.path();
     setup(
         d,
-        "[grid]\n\"controller.kd\" = [100.0, 200.0, 300.0, 400.0]\n\"duration\" = [4.0]\n",
+        "[grid]\n\"controller.kd\" = [100.0, 200.0, 300.0, 400.0]\n\"duration\" = [30.0]\n",
     );
     let args = [
         "sweep",
