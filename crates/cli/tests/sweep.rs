@@ -727,3 +727,28 @@ fn a_sweep_in_a_log_has_a_heartbeat() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// `sweep.png`/`.svg` of a string key shows the names as categories; runs that diverged are
+/// dots at 0, also two next to each other (not a line between them).
+#[test]
+fn sweep_plots_draw_names_as_categories_and_failed_runs_as_dots() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup(
+        d,
+        "[grid]\n\"controller.dynamic\" = [\"factitious-force\", \"artificial-constraint\"]\n\"duration\" = [0.5]\n",
+    );
+    assert!(sweep(d, "names", &[]).status.success());
+    let svg = std::fs::read_to_string(d.join("names/sweep.svg")).unwrap();
+    for name in ["factitious-force", "artificial-constraint"] {
+        assert!(svg.lines().any(|l| l.trim() == name), "{name}");
+    }
+    setup(
+        d,
+        "[grid]\n\"solver.method\" = [\"rk4\"]\n\"solver.step\" = [5e-5, 1e-4, 0.002, 0.004]\n\"duration\" = [0.5]\n",
+    );
+    let out = sweep(d, "dots", &[]);
+    assert_eq!(out.status.code(), Some(1));
+    let svg = std::fs::read_to_string(d.join("dots/sweep.svg")).unwrap();
+    assert!(svg.matches("<circle").count() >= 2, "{svg}");
+}

@@ -27,6 +27,12 @@ impl KeyAxis {
         levels(self.values.iter().copied()).len() > 1
     }
 
+    /// Whether the key's values are names (`controller.dynamic`), not numbers: categories, each
+    /// at its index.
+    fn categorical(&self) -> bool {
+        self.texts.iter().any(|t| t.parse::<f64>().is_err())
+    }
+
     /// The key's distinct values in increasing order, and their texts: a heat map's cells.
     fn cells(&self) -> (Vec<f64>, Vec<String>) {
         let values = levels(self.values.iter().copied());
@@ -167,12 +173,19 @@ pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
 
 /// The metric against the one swept key.
 fn line(dir: &Path, key: &str, axis: &KeyAxis, metric: &[f64]) -> anyhow::Result<()> {
-    // Runs that diverged or failed are marked, not dropped: a dot at 0 each (isolated
-    // points of a series are drawn as dots), where the line has its gap.
-    let failed_at_zero: Vec<f64> = metric
+    if axis.categorical() {
+        return categories(dir, key, axis, metric);
+    }
+    // Runs that diverged or failed are marked, not dropped: a dot at 0 each, where the line
+    // has its gap. A point of its own (a gap after each) is drawn as a dot, also next to
+    // another failed run.
+    let (failed_x, failed_at_zero): (Vec<f64>, Vec<f64>) = axis
+        .values
         .iter()
-        .map(|e| if e.is_finite() { f64::NAN } else { 0.0 })
-        .collect();
+        .zip(metric)
+        .filter(|(_, e)| !e.is_finite())
+        .flat_map(|(&x, _)| [(x, 0.0), (f64::NAN, f64::NAN)])
+        .unzip();
     let any_failed = metric.iter().any(|e| !e.is_finite());
     let title = if any_failed {
         format!("{METRIC_LABEL} against {key} (failed runs at 0)")
@@ -189,7 +202,7 @@ fn line(dir: &Path, key: &str, axis: &KeyAxis, metric: &[f64]) -> anyhow::Result
         series[0].label = "finished";
         series.push(Series {
             label: "diverged or failed",
-            x: &axis.values,
+            x: &failed_x,
             y: &failed_at_zero,
             dashed: false,
         });
@@ -203,6 +216,31 @@ fn line(dir: &Path, key: &str, axis: &KeyAxis, metric: &[f64]) -> anyhow::Result
         log_y: false,
     };
     plot::line_chart(dir, "sweep", &chart)
+}
+
+/// The metric for each value of a string key (`controller.dynamic`): a row of cells labelled
+/// with the names, not a continuous axis; a run that diverged or failed is a grey cell.
+fn categories(dir: &Path, key: &str, axis: &KeyAxis, metric: &[f64]) -> anyhow::Result<()> {
+    let (names, texts) = axis.cells();
+    let row: Vec<f64> = names
+        .iter()
+        .map(|name| {
+            let runs = axis.values.iter().zip(metric).filter(|(v, _)| *v == name);
+            let (sum, n) = runs.fold((0.0, 0usize), |(s, n), (_, e)| (s + e, n + 1));
+            if n == 0 { f64::NAN } else { sum / n as f64 }
+        })
+        .collect();
+    let title = format!("{METRIC_LABEL} for each {key}");
+    let map = Heatmap {
+        title: &title,
+        x_label: key,
+        y_label: "",
+        xs: &texts,
+        ys: &[String::new()],
+        values: &[row],
+        colorbar_label: METRIC_LABEL,
+    };
+    plot::heatmap(dir, "sweep", &map)
 }
 
 /// The metric over the two swept keys, a cell per pair of values labelled as written.
