@@ -62,22 +62,32 @@ fn results_do_not_depend_on_the_number_of_threads() {
     );
 }
 
-#[test]
-fn an_interrupted_sweep_resumes_without_redoing_finished_runs() {
-    let dir = tempfile::tempdir().unwrap();
-    setup(dir.path(), GRID);
-    assert!(sweep(dir.path(), "full", &["--no-plots"]).status.success());
-    let full = dir.path().join("full");
-    // Simulate a crash: five finished rows, then half a row, and an incomplete manifest.
+/// The sweep `GRID` run whole into `dir/full`, and `dir/cut` as a crash would leave it: the
+/// partial results `partial` makes of the full results' lines, an incomplete manifest. Gives
+/// both directories and the full `results.csv`.
+fn crashed(dir: &Path, partial: impl Fn(&[&str]) -> String) -> (PathBuf, String, PathBuf) {
+    setup(dir, GRID);
+    assert!(sweep(dir, "full", &["--no-plots"]).status.success());
+    let full = dir.join("full");
     let text = std::fs::read_to_string(full.join("results.csv")).unwrap();
-    let lines: Vec<&str> = text.lines().collect();
-    let cut = dir.path().join("cut");
+    let cut = dir.join("cut");
     std::fs::create_dir(&cut).unwrap();
-    let partial = format!("{}\n{}", lines[..6].join("\n"), &lines[6][..20]);
-    std::fs::write(cut.join("results.partial.csv"), partial).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    std::fs::write(cut.join("results.partial.csv"), partial(&lines)).unwrap();
     let manifest = std::fs::read_to_string(full.join("sweep.json")).unwrap();
     let manifest = manifest.replace("\"complete\": true", "\"complete\": false");
     std::fs::write(cut.join("sweep.json"), manifest).unwrap();
+    (full, text, cut)
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_without_redoing_finished_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    // Simulate a crash: five finished rows, then half a row, and an incomplete manifest.
+    let (full, text, cut) = crashed(dir.path(), |lines| {
+        format!("{}\n{}", lines[..6].join("\n"), &lines[6][..20])
+    });
+    let lines: Vec<&str> = text.lines().collect();
     // Without --resume the directory is protected.
     let refused = sweep(dir.path(), "cut", &[]);
     assert!(!refused.status.success());
@@ -171,12 +181,17 @@ fn a_diverging_run_is_recorded_and_the_others_go_on() {
         stderr.contains("2 runs: 1 ok, 1 diverged, 0 failed"),
         "{stderr}"
     );
-    let rows = results_without_wall(&dir.path().join("res"));
+    ok_then(&dir.path().join("res"), "diverged", "diverged at t =");
+}
+
+/// The first run of the sweep in `dir` is ok, the second has `status` and says `message`.
+fn ok_then(dir: &Path, status: &str, message: &str) {
+    let rows = results_without_wall(dir);
     assert!(rows[1].contains(",ok,"), "{}", rows[1]);
+    let second = &rows[2];
     assert!(
-        rows[2].contains(",diverged,") && rows[2].contains("diverged at t ="),
-        "{}",
-        rows[2]
+        second.contains(&format!(",{status},")) && second.contains(message),
+        "{second}"
     );
 }
 
@@ -577,12 +592,10 @@ fn a_drawn_or_combined_bad_value_fails_its_run_only() {
     let out = sweep(d, "ticks", &["--no-plots"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
-    let rows = results_without_wall(&d.join("ticks"));
-    assert!(rows[1].contains(",ok,"), "{}", rows[1]);
-    assert!(
-        rows[2].contains(",failed,") && rows[2].contains("`sensing.rate` = 1000000 is not allowed"),
-        "{}",
-        rows[2]
+    ok_then(
+        &d.join("ticks"),
+        "failed",
+        "`sensing.rate` = 1000000 is not allowed",
     );
 }
 
@@ -591,25 +604,17 @@ fn a_drawn_or_combined_bad_value_fails_its_run_only() {
 #[test]
 fn resume_keeps_the_rows_after_a_corrupt_one() {
     let dir = tempfile::tempdir().unwrap();
-    setup(dir.path(), GRID);
-    assert!(sweep(dir.path(), "full", &["--no-plots"]).status.success());
-    let full = dir.path().join("full");
-    let text = std::fs::read_to_string(full.join("results.csv")).unwrap();
+    let (full, text, cut) = crashed(dir.path(), |lines| {
+        let corrupt = lines[2].replace(",ok,", ",okk,");
+        assert_ne!(corrupt, lines[2]);
+        format!(
+            "{}\n{}\n{corrupt}\n{}\n",
+            lines[0],
+            lines[1],
+            lines[3..6].join("\n")
+        )
+    });
     let lines: Vec<&str> = text.lines().collect();
-    let cut = dir.path().join("cut");
-    std::fs::create_dir(&cut).unwrap();
-    let corrupt = lines[2].replace(",ok,", ",okk,");
-    assert_ne!(corrupt, lines[2]);
-    let partial = format!(
-        "{}\n{}\n{corrupt}\n{}\n",
-        lines[0],
-        lines[1],
-        lines[3..6].join("\n")
-    );
-    std::fs::write(cut.join("results.partial.csv"), partial).unwrap();
-    let manifest = std::fs::read_to_string(full.join("sweep.json")).unwrap();
-    let manifest = manifest.replace("\"complete\": true", "\"complete\": false");
-    std::fs::write(cut.join("sweep.json"), manifest).unwrap();
     let out = sweep(dir.path(), "cut", &["--resume", "--no-plots"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
