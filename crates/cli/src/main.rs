@@ -19,6 +19,7 @@ fn count(n: usize, noun: &str) -> String {
 
 mod animation;
 mod atomic;
+mod check;
 mod compare;
 mod figures;
 mod frames;
@@ -61,6 +62,15 @@ enum Command {
         #[arg(long)]
         quiet: bool,
     },
+    /// Check a scenario's values without running it (exit 0 valid, 2 not); nothing is written.
+    Check {
+        /// Scenario file (TOML).
+        scenario: PathBuf,
+        /// Print the scenario on stdout with every default filled in (TOML that reads back
+        /// the same).
+        #[arg(long)]
+        print: bool,
+    },
     /// Rebuild animation.html and animation.gif in a run directory from its summary.json and
     /// trajectory.csv.
     Animate {
@@ -98,6 +108,10 @@ enum Command {
         /// Continue an interrupted sweep in the output directory.
         #[arg(long)]
         resume: bool,
+        /// When stderr is not a terminal (a cluster's log), a line saying how far the checks
+        /// and the runs are every SECONDS; 0: never.
+        #[arg(long, value_name = "SECONDS", default_value_t = 20.0)]
+        heartbeat: f64,
         /// Do not write PNG/SVG plots.
         #[arg(long)]
         no_plots: bool,
@@ -156,11 +170,15 @@ fn run() -> anyhow::Result<bool> {
             jobs,
             shard,
             resume,
+            heartbeat,
             no_plots,
             quiet,
         } => {
             if jobs == Some(0) {
                 anyhow::bail!("--jobs must be at least 1");
+            }
+            if !(heartbeat.is_finite() && heartbeat >= 0.0) {
+                anyhow::bail!("--heartbeat {heartbeat} is not allowed: it must be seconds ≥ 0");
             }
             sweep::run(
                 &sweep,
@@ -171,6 +189,8 @@ fn run() -> anyhow::Result<bool> {
                     resume,
                     no_plots,
                     quiet,
+                    heartbeat: (heartbeat > 0.0)
+                        .then(|| std::time::Duration::from_secs_f64(heartbeat)),
                 },
             )
         }
@@ -179,6 +199,7 @@ fn run() -> anyhow::Result<bool> {
             out,
             no_plots,
         } => sweep::merge(&dirs, &out, no_plots),
+        Command::Check { scenario, print } => check::run(&scenario, print).map(|()| true),
         Command::Animate { dir, quiet } => animation::animate(&dir, quiet).map(|()| true),
         Command::Compare { dirs, out, quiet } => compare::run(&dirs, &out, quiet).map(|()| true),
         Command::Inspect { scenario, state } => {

@@ -105,3 +105,149 @@ fn a_sweep_file_given_to_run_is_named_as_one() {
     );
     assert!(!d.join("out").exists(), "nothing written");
 }
+
+#[test]
+fn long_values_are_cut_and_numbers_short() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    scenario(d, "0.5");
+    let text = std::fs::read_to_string(d.join("s.toml")).unwrap();
+    let ones = vec!["1.0"; 100_000].join(", ");
+    let cases = [
+        (
+            text.replace("[3.0, 2.0, 1.0, 1.0]", &format!("[{ones}]")),
+            "`arm.link_masses` = [1.0, 1.0, ",
+            "…] (100000 entries) is not allowed: invalid length 100000",
+        ),
+        (
+            text.replace(
+                "duration = 0.5",
+                &format!("duration = 1{}.0", "0".repeat(300)),
+            ),
+            "`duration` = 1e300 is not allowed",
+            "1e7 samples",
+        ),
+        (
+            text.replace("kd = 300.0", &format!("kd = \"{}\"", "h".repeat(100_000))),
+            "`controller.kd` = \"hhhh",
+            "… (100000 characters)\", expected a number",
+        ),
+        (
+            text.replace("duration = 0.5", &format!("duration = 0.5\nx = [{ones}] y")),
+            "TOML parse error at line",
+            "(500010 characters)",
+        ),
+    ];
+    for (i, (text, start, end)) in cases.iter().enumerate() {
+        std::fs::write(d.join("long.toml"), text).unwrap();
+        let out = mobman(&["run", "long.toml", "--no-plots"], d);
+        let e = stderr(&out);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{i}: {}",
+            &e[..e.len().min(500)]
+        );
+        assert!(e.len() < 600, "{i}: {} bytes: {}", e.len(), &e[..500]);
+        assert!(e.contains(start) && e.contains(end), "{i}: {e}");
+    }
+    // A sweep's grid value and the values of a run are cut the same way.
+    std::fs::write(
+        d.join("sweep.toml"),
+        format!(
+            "base = \"s.toml\"\n[grid]\n\"controller.kd\" = \"{}\"\n",
+            "x".repeat(10_000)
+        ),
+    )
+    .unwrap();
+    let out = mobman(&["sweep", "sweep.toml", "--no-plots"], d);
+    let e = stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{}", &e[..e.len().min(500)]);
+    assert!(e.len() < 400, "{} bytes", e.len());
+    assert!(e.contains("(10002 characters) is not allowed"), "{e}");
+}
+
+#[test]
+fn check_validates_without_running_and_prints_every_default() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    scenario(d, "0.5");
+    std::fs::write(
+        d.join("short.toml"),
+        "[trajectory]\nkind = \"square\"\nside = 2.0\nspeed = 0.5\n",
+    )
+    .unwrap();
+    let out = mobman(&["check", "s.toml"], d);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    assert_eq!(
+        stdout(&out),
+        "s.toml: a valid scenario (paper-circle, an arm of 5 joints, 0.5 s)\n"
+    );
+    let out = mobman(&["check", "short.toml", "--print"], d);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    let printed = stdout(&out);
+    for key in [
+        "side = 2.0",
+        "[platform]",
+        "mass = 42.0",
+        "method = \"bdf\"",
+        "kd = 300.0",
+    ] {
+        assert!(printed.contains(key), "{key}: {printed}");
+    }
+    // What it prints is the same scenario.
+    std::fs::write(d.join("printed.toml"), &printed).unwrap();
+    let again = mobman(&["check", "printed.toml", "--print"], d);
+    assert_eq!(stdout(&again), printed);
+    let bad = std::fs::read_to_string(d.join("s.toml"))
+        .unwrap()
+        .replace("mass = 42.0", "mass = -1.0");
+    std::fs::write(d.join("bad.toml"), bad).unwrap();
+    let out = mobman(&["check", "bad.toml"], d);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr(&out).contains("`platform.mass` = -1 is not allowed"),
+        "{}",
+        stderr(&out)
+    );
+    assert!(stdout(&out).is_empty());
+    assert_eq!(
+        common::names(d),
+        ["bad.toml", "printed.toml", "s.toml", "short.toml"],
+        "nothing written"
+    );
+}
+
+#[test]
+fn animate_and_compare_refuse_a_trajectory_cut_short() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    scenario(d, "0.5");
+    let out = mobman(
+        &["run", "s.toml", "--out", "res", "--no-plots", "--quiet"],
+        d,
+    );
+    assert!(out.status.success(), "{}", stderr(&out));
+    let csv = std::fs::read_to_string(d.join("res/trajectory.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 52);
+    // The last rows missing, or rows missing in the middle.
+    for kept in [
+        lines[..40].join("\n"),
+        [&lines[..20], &lines[30..]].concat().join("\n"),
+    ] {
+        std::fs::write(d.join("res/trajectory.csv"), format!("{kept}\n")).unwrap();
+        for args in [
+            vec!["animate", "res"],
+            vec!["compare", "res", "res", "--out", "cmp"],
+        ] {
+            let out = mobman(&args, d);
+            let e = stderr(&out);
+            assert_eq!(out.status.code(), Some(2), "{args:?}: {e}");
+            assert!(
+                e.contains("res/trajectory.csv is cut short: its "),
+                "{args:?}: {e}"
+            );
+        }
+    }
+}

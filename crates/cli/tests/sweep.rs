@@ -62,22 +62,32 @@ fn results_do_not_depend_on_the_number_of_threads() {
     );
 }
 
-#[test]
-fn an_interrupted_sweep_resumes_without_redoing_finished_runs() {
-    let dir = tempfile::tempdir().unwrap();
-    setup(dir.path(), GRID);
-    assert!(sweep(dir.path(), "full", &["--no-plots"]).status.success());
-    let full = dir.path().join("full");
-    // Simulate a crash: five finished rows, then half a row, and an incomplete manifest.
+/// The sweep `GRID` run whole into `dir/full`, and `dir/cut` as a crash would leave it: the
+/// partial results `partial` makes of the full results' lines, an incomplete manifest. Gives
+/// both directories and the full `results.csv`.
+fn crashed(dir: &Path, partial: impl Fn(&[&str]) -> String) -> (PathBuf, String, PathBuf) {
+    setup(dir, GRID);
+    assert!(sweep(dir, "full", &["--no-plots"]).status.success());
+    let full = dir.join("full");
     let text = std::fs::read_to_string(full.join("results.csv")).unwrap();
-    let lines: Vec<&str> = text.lines().collect();
-    let cut = dir.path().join("cut");
+    let cut = dir.join("cut");
     std::fs::create_dir(&cut).unwrap();
-    let partial = format!("{}\n{}", lines[..6].join("\n"), &lines[6][..20]);
-    std::fs::write(cut.join("results.partial.csv"), partial).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    std::fs::write(cut.join("results.partial.csv"), partial(&lines)).unwrap();
     let manifest = std::fs::read_to_string(full.join("sweep.json")).unwrap();
     let manifest = manifest.replace("\"complete\": true", "\"complete\": false");
     std::fs::write(cut.join("sweep.json"), manifest).unwrap();
+    (full, text, cut)
+}
+
+#[test]
+fn an_interrupted_sweep_resumes_without_redoing_finished_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    // Simulate a crash: five finished rows, then half a row, and an incomplete manifest.
+    let (full, text, cut) = crashed(dir.path(), |lines| {
+        format!("{}\n{}", lines[..6].join("\n"), &lines[6][..20])
+    });
+    let lines: Vec<&str> = text.lines().collect();
     // Without --resume the directory is protected.
     let refused = sweep(dir.path(), "cut", &[]);
     assert!(!refused.status.success());
@@ -171,12 +181,17 @@ fn a_diverging_run_is_recorded_and_the_others_go_on() {
         stderr.contains("2 runs: 1 ok, 1 diverged, 0 failed"),
         "{stderr}"
     );
-    let rows = results_without_wall(&dir.path().join("res"));
+    ok_then(&dir.path().join("res"), "diverged", "diverged at t =");
+}
+
+/// The first run of the sweep in `dir` is ok, the second has `status` and says `message`.
+fn ok_then(dir: &Path, status: &str, message: &str) {
+    let rows = results_without_wall(dir);
     assert!(rows[1].contains(",ok,"), "{}", rows[1]);
+    let second = &rows[2];
     assert!(
-        rows[2].contains(",diverged,") && rows[2].contains("diverged at t ="),
-        "{}",
-        rows[2]
+        second.contains(&format!(",{status},")) && second.contains(message),
+        "{second}"
     );
 }
 
@@ -536,4 +551,209 @@ fn grid_keys_of_one_value_are_no_axes() {
     for value in ["100.0", "300.0", "0.5", "1.0"] {
         assert!(svg.contains(&format!("\n{value}\n")), "{value}");
     }
+}
+
+/// A run whose fault is a drawn value (a normal draw of a mass below 0) or a combination of
+/// values (a swept `duration` that gives the base's controller rate more than 1e8 ticks) is
+/// recorded as failed with the reason, and the others go on; a log-normal draw stays positive.
+#[test]
+fn a_drawn_or_combined_bad_value_fails_its_run_only() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let draws = "[random]\ncount = 8\nseed = 1\n\"platform.mass\" = { mean = 1.0, std = 2.0 }\n\
+                 \"arm.link_masses.3\" = { median = 1.0, log_std = 3.0 }\n[grid]\n\"duration\" = [0.05]\n";
+    setup(d, draws);
+    let out = sweep(d, "drawn", &["--no-plots"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    let rows = results_without_wall(&d.join("drawn"));
+    let failed: Vec<&String> = rows.iter().filter(|r| r.contains(",failed,")).collect();
+    assert!(!failed.is_empty() && failed.len() < 8, "{rows:?}");
+    for row in &failed {
+        assert!(row.contains("`platform.mass` = -"), "{row}");
+    }
+    assert!(rows.iter().any(|r| r.contains(",ok,")), "{rows:?}");
+    assert!(
+        !rows.iter().any(|r| r.contains("link_masses.3` =")),
+        "{rows:?}"
+    );
+
+    let base = std::fs::read_to_string(d.join("base.toml")).unwrap();
+    std::fs::write(
+        d.join("base.toml"),
+        format!("{base}\n[sensing]\nrate = 1e6\n"),
+    )
+    .unwrap();
+    std::fs::write(
+        d.join("sweep.toml"),
+        "base = \"base.toml\"\n[grid]\n\"duration\" = [0.01, 1000.0]\n",
+    )
+    .unwrap();
+    let out = sweep(d, "ticks", &["--no-plots"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    ok_then(
+        &d.join("ticks"),
+        "failed",
+        "`sensing.rate` = 1000000 is not allowed",
+    );
+}
+
+/// A corrupt row in the middle of `results.partial.csv` is dropped and said so; the finished
+/// rows after it are kept as they were (wall time included), and only its run is done again.
+#[test]
+fn resume_keeps_the_rows_after_a_corrupt_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let (full, text, cut) = crashed(dir.path(), |lines| {
+        let corrupt = lines[2].replace(",ok,", ",okk,");
+        assert_ne!(corrupt, lines[2]);
+        format!(
+            "{}\n{}\n{corrupt}\n{}\n",
+            lines[0],
+            lines[1],
+            lines[3..6].join("\n")
+        )
+    });
+    let lines: Vec<&str> = text.lines().collect();
+    let out = sweep(dir.path(), "cut", &["--resume", "--no-plots"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("1 row not valid (line 3), dropped; its run is done again"),
+        "{stderr}"
+    );
+    assert_eq!(results_without_wall(&cut), results_without_wall(&full));
+    let resumed = std::fs::read_to_string(cut.join("results.csv")).unwrap();
+    for kept in [1, 3, 4, 5] {
+        assert!(
+            resumed.lines().any(|l| l == lines[kept]),
+            "{kept}: {resumed}"
+        );
+    }
+}
+
+/// `merge --out` and `sweep --out` refuse a directory that holds a run or another sweep, and
+/// leave it as it was; merging the same sweep again into its merged directory is allowed.
+#[test]
+fn merge_and_sweep_refuse_a_directory_of_another_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup(
+        d,
+        "[grid]\n\"controller.kd\" = [100.0, 300.0]\n\"duration\" = [0.05]\n",
+    );
+    for k in ["1/2", "2/2"] {
+        let out = sweep(d, &format!("s{}", &k[..1]), &["--shard", k, "--no-plots"]);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let merge = |out: &str| mobman(&["merge", "s1", "s2", "--out", out, "--no-plots"], d);
+    assert!(merge("merged").status.success());
+    assert!(merge("merged").status.success(), "the same sweep again");
+    // Another sweep, and a run.
+    std::fs::write(
+        d.join("sweep.toml"),
+        "base = \"base.toml\"\n[grid]\n\"controller.kd\" = [200.0]\n\"duration\" = [0.05]\n",
+    )
+    .unwrap();
+    assert!(sweep(d, "other", &["--no-plots"]).status.success());
+    let base = std::fs::read_to_string(d.join("base.toml")).unwrap();
+    std::fs::write(
+        d.join("base.toml"),
+        base.replace("duration = 4.0", "duration = 0.05"),
+    )
+    .unwrap();
+    let run = mobman(
+        &["run", "base.toml", "--out", "run", "--no-plots", "--quiet"],
+        d,
+    );
+    assert!(run.status.success());
+    for (target, holds) in [("other", "holds another sweep"), ("run", "holds a run")] {
+        let before = names(&d.join(target));
+        let results = std::fs::read(d.join(target).join(if target == "run" {
+            "summary.json"
+        } else {
+            "results.csv"
+        }))
+        .unwrap();
+        let out = merge(target);
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{e}");
+        assert!(e.contains(holds), "{e}");
+        assert_eq!(names(&d.join(target)), before);
+        let after = std::fs::read(d.join(target).join(if target == "run" {
+            "summary.json"
+        } else {
+            "results.csv"
+        }))
+        .unwrap();
+        assert_eq!(after, results);
+    }
+    let out = sweep(d, "run", &["--no-plots"]);
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{e}");
+    assert!(e.contains("holds a run"), "{e}");
+}
+
+/// With stderr not a terminal (a cluster's log), a sweep says how far it is every
+/// `--heartbeat` seconds, while it checks and while it runs; `--quiet` says nothing.
+#[test]
+fn a_sweep_in_a_log_has_a_heartbeat() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup(
+        d,
+        "[grid]\n\"controller.kd\" = [100.0, 200.0, 300.0, 400.0]\n\"duration\" = [30.0]\n",
+    );
+    let args = [
+        "sweep",
+        "sweep.toml",
+        "--no-plots",
+        "--jobs",
+        "1",
+        "--heartbeat",
+        "0.05",
+    ];
+    let out = mobman(&[&args[..], &["--out", "beat"]].concat(), d);
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{e}");
+    assert!(
+        e.lines()
+            .any(|l| l.starts_with("runs ") && l.contains("/4  ")),
+        "{e}"
+    );
+    let out = mobman(&[&args[..], &["--out", "quiet", "--quiet"]].concat(), d);
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// `sweep.png`/`.svg` of a string key shows the names as categories; runs that diverged are
+/// dots at 0, also two next to each other (not a line between them).
+#[test]
+fn sweep_plots_draw_names_as_categories_and_failed_runs_as_dots() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    setup(
+        d,
+        "[grid]\n\"controller.dynamic\" = [\"factitious-force\", \"artificial-constraint\"]\n\"duration\" = [0.5]\n",
+    );
+    assert!(sweep(d, "names", &[]).status.success());
+    let svg = std::fs::read_to_string(d.join("names/sweep.svg")).unwrap();
+    for name in ["factitious-force", "artificial-constraint"] {
+        assert!(svg.lines().any(|l| l.trim() == name), "{name}");
+    }
+    setup(
+        d,
+        "[grid]\n\"solver.method\" = [\"rk4\"]\n\"solver.step\" = [5e-5, 1e-4, 0.002, 0.004]\n\"duration\" = [0.5]\n",
+    );
+    let out = sweep(d, "dots", &[]);
+    assert_eq!(out.status.code(), Some(1));
+    let svg = std::fs::read_to_string(d.join("dots/sweep.svg")).unwrap();
+    assert!(svg.matches("<circle").count() >= 2, "{svg}");
 }

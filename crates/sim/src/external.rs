@@ -127,6 +127,8 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
             cause,
             state: q.to_vec(),
             coordinates: 5 + N,
+            // The outside plant's stability is its own: no advice from mobman's bounds.
+            advice: crate::simulation::Advice::default(),
         }
     }
 

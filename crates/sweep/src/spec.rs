@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use mobman_scenario::Scenario;
+use mobman_scenario::{Scenario, abridged};
 use mobman_sim::{Run, standard_normal};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
@@ -29,6 +29,14 @@ pub enum Draw {
         mean: f64,
         /// The standard deviation.
         std: f64,
+    },
+    /// Log-normal, `median · exp(log_std · z)` with `z` standard normal: positive, for a key
+    /// that must be (a mass, a friction coefficient).
+    LogNormal {
+        /// The median, > 0.
+        median: f64,
+        /// The standard deviation of the value's logarithm, ≥ 0.
+        log_std: f64,
     },
 }
 
@@ -63,6 +71,8 @@ struct DrawKeys {
     max: Option<f64>,
     mean: Option<f64>,
     std: Option<f64>,
+    median: Option<f64>,
+    log_std: Option<f64>,
 }
 
 /// A loaded and checked sweep file.
@@ -74,6 +84,9 @@ pub struct Sweep {
     base: Value,
     /// Grid keys (alphabetical) and their values; the last key varies fastest.
     grid: Vec<(String, Vec<Value>)>,
+    /// The sweep file's folder: a swept `arm.urdf` is relative to it, as the base's own is to
+    /// the base file's.
+    dir: PathBuf,
     /// Draws per grid point (1 without `[random]`).
     count: usize,
     /// Seed of the random streams.
@@ -101,13 +114,27 @@ fn parse_draw(key: &str, v: &Value) -> Result<Draw, Error> {
             max: Some(max),
             mean: None,
             std: None,
+            median: None,
+            log_std: None,
         }) if min.is_finite() && max.is_finite() && min < max => Ok(Draw::Uniform { min, max }),
         Some(DrawKeys {
             min: None,
             max: None,
             mean: Some(mean),
             std: Some(std),
+            median: None,
+            log_std: None,
         }) if mean.is_finite() && std.is_finite() && std >= 0.0 => Ok(Draw::Normal { mean, std }),
+        Some(DrawKeys {
+            min: None,
+            max: None,
+            mean: None,
+            std: None,
+            median: Some(median),
+            log_std: Some(log_std),
+        }) if median.is_finite() && median > 0.0 && log_std.is_finite() && log_std >= 0.0 => {
+            Ok(Draw::LogNormal { median, log_std })
+        }
         _ => Err(Error::Draw {
             key: key.to_string(),
             value: v.to_string(),
@@ -312,6 +339,7 @@ impl Sweep {
             written,
             base: key_base(&scenario),
             grid,
+            dir: dir.to_path_buf(),
             count,
             seed,
             random,
@@ -368,6 +396,9 @@ impl Sweep {
             let x = match *draw {
                 Draw::Uniform { min, max } => min + (max - min) * rng.random::<f64>(),
                 Draw::Normal { mean, std } => mean + std * standard_normal(&mut rng),
+                Draw::LogNormal { median, log_std } => {
+                    median * (log_std * standard_normal(&mut rng)).exp()
+                }
             };
             values.push(Value::Float(x));
         }
@@ -379,6 +410,14 @@ impl Sweep {
     pub fn scenario(&self, index: usize) -> Result<Scenario, Error> {
         let keys = self.keys();
         let values = keys.iter().map(String::as_str).zip(self.values(index));
+        // A URDF file named in the sweep file is relative to it.
+        let values = values.map(|(key, value)| match value {
+            Value::String(path) if matches!(key, "arm.urdf" | "controller_model.arm.urdf") => {
+                let resolved = mobman_scenario::resolve_path(&path, &self.dir);
+                (key, Value::String(resolved))
+            }
+            other => (key, other),
+        });
         Ok(with_values(&self.written, &self.base, values)?.1)
     }
 
@@ -397,7 +436,7 @@ impl Sweep {
                 .keys()
                 .iter()
                 .zip(self.values(index))
-                .map(|(k, v)| format!("{k} = {v}"))
+                .map(|(k, v)| format!("{k} = {}", abridged(&v.to_string())))
                 .collect();
             Error::Run {
                 index,
@@ -604,6 +643,7 @@ mod tests {
             written: Table::new(),
             base: base(),
             grid,
+            dir: PathBuf::new(),
             count,
             seed: 3,
             random,

@@ -54,6 +54,9 @@ pub struct Options {
     pub resume: bool,
     /// Skip the plots.
     pub no_plots: bool,
+    /// When stderr is not a terminal, a line saying how far the sweep is every this often;
+    /// `None`: never.
+    pub heartbeat: Option<Duration>,
     /// Print nothing but errors.
     pub quiet: bool,
 }
@@ -102,29 +105,41 @@ fn append_rows(
 }
 
 /// Progress (`label` and how many of `total` are done, rate and remaining time) while `work`
-/// runs.
+/// runs: a line redrawn on a terminal, or else (a cluster's log) one line every `heartbeat`
+/// (`None` with `--quiet`).
 fn with_progress<T>(
     mut progress: Progress,
+    heartbeat: Option<Duration>,
     label: &str,
     total: usize,
     done: &AtomicUsize,
     work: impl FnOnce() -> T,
 ) -> T {
-    if !progress.enabled() {
+    let heartbeat = heartbeat.filter(|_| !progress.enabled());
+    if !progress.enabled() && heartbeat.is_none() {
         return work();
     }
     let finished = AtomicBool::new(false);
     let start = Instant::now();
     std::thread::scope(|scope| {
         scope.spawn(|| {
+            let mut beat = Instant::now();
+            let line = || {
+                let n = done.load(Ordering::Relaxed);
+                let rate = n as f64 / start.elapsed().as_secs_f64().max(1e-9);
+                let eta = (total - n.min(total)) as f64 / rate.max(1e-9);
+                format!("{label} {n}/{total}  {rate:.1}/s  ETA {eta:.0} s")
+            };
             while !finished.load(Ordering::Relaxed) {
                 std::thread::sleep(PERIOD);
-                progress.show(|| {
-                    let n = done.load(Ordering::Relaxed);
-                    let rate = n as f64 / start.elapsed().as_secs_f64().max(1e-9);
-                    let eta = (total - n.min(total)) as f64 / rate.max(1e-9);
-                    format!("{label} {n}/{total}  {rate:.1}/s  ETA {eta:.0} s")
-                });
+                match heartbeat {
+                    Some(every) if beat.elapsed() >= every => {
+                        beat = Instant::now();
+                        eprintln!("{}", line());
+                    }
+                    Some(_) => {}
+                    None => progress.show(line),
+                }
             }
             progress.finish();
         });
@@ -185,7 +200,26 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
             return Ok(old.ok == old.runs_in_shard());
         }
         match std::fs::read(&partial) {
-            Ok(bytes) => (valid_bytes, done) = table::finished_rows(&bytes, &header, &mine)?,
+            Ok(bytes) => {
+                let found = table::finished_rows(&bytes, &header, &mine)?;
+                // Said also with --quiet: finished results are being dropped.
+                if !found.dropped.is_empty() {
+                    let lines: Vec<String> = found.dropped.iter().map(u64::to_string).collect();
+                    eprintln!(
+                        "warning: {}: {} not valid (line {}), dropped; {} done again, the other \
+                         finished rows kept",
+                        partial.display(),
+                        count(found.dropped.len(), "row"),
+                        lines.join(", "),
+                        if found.dropped.len() == 1 {
+                            "its run is"
+                        } else {
+                            "their runs are"
+                        },
+                    );
+                }
+                (valid_bytes, done) = (found.end, found.rows);
+            }
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
             Err(e) => return Err(e).with_context(|| format!("cannot read {}", partial.display())),
         }
@@ -195,6 +229,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
             dir.display()
         );
     }
+    Manifest::refuse_foreign(&dir, &manifest.fingerprint)?;
     let mut finished: Vec<usize> = done.iter().map(|r| r.run).collect();
     finished.sort_unstable();
     let remaining: Vec<usize> = mine
@@ -217,6 +252,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     let checked = AtomicUsize::new(0);
     let built = with_progress(
         Progress::new(opts.quiet),
+        opts.heartbeat.filter(|_| !opts.quiet),
         "checked",
         remaining.len(),
         &checked,
@@ -246,6 +282,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     let start = Instant::now();
     with_progress(
         Progress::new(opts.quiet),
+        opts.heartbeat.filter(|_| !opts.quiet),
         "runs",
         mine.len(),
         &counter,
@@ -275,15 +312,15 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     let bytes =
         std::fs::read(&partial).with_context(|| format!("cannot read {}", partial.display()))?;
     let rows = table::finished_rows(&bytes, &header, &mine)?;
-    if rows.1.len() != mine.len() {
+    if rows.rows.len() != mine.len() {
         bail!(
             "{} holds {} of the {} runs of the shard",
             partial.display(),
-            rows.1.len(),
+            rows.rows.len(),
             mine.len()
         );
     }
-    write_atomic(&results, |out| table::write_ordered(&bytes, rows, out))?;
+    write_atomic(&results, |out| table::write_ordered(&bytes, &rows, out))?;
     manifest.complete = true;
     manifest.write(&dir)?;
     std::fs::remove_file(&partial)
