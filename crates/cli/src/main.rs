@@ -17,16 +17,11 @@ fn count(n: usize, noun: &str) -> String {
     }
 }
 
-mod animation;
-mod atomic;
 mod check;
-mod compare;
-mod figures;
-mod frames;
 mod inspect;
 mod mjcf;
-mod plot;
 mod progress;
+mod redraw;
 mod run;
 mod rundir;
 mod sweep;
@@ -200,8 +195,8 @@ fn run() -> anyhow::Result<bool> {
             no_plots,
         } => sweep::merge(&dirs, &out, no_plots),
         Command::Check { scenario, print } => check::run(&scenario, print).map(|()| true),
-        Command::Animate { dir, quiet } => animation::animate(&dir, quiet).map(|()| true),
-        Command::Compare { dirs, out, quiet } => compare::run(&dirs, &out, quiet).map(|()| true),
+        Command::Animate { dir, quiet } => redraw::animate(&dir, quiet).map(|()| true),
+        Command::Compare { dirs, out, quiet } => redraw::compare(&dirs, &out, quiet).map(|()| true),
         Command::Inspect { scenario, state } => {
             inspect::run(scenario.as_deref(), &state).map(|()| true)
         }
@@ -227,7 +222,7 @@ fn exit_status(err: &anyhow::Error) -> u8 {
 /// it diverged or failed; 2 no result: bad input or usage (clap's own usage errors exit 2
 /// too), or output that cannot be written.
 fn main() -> ExitCode {
-    if let Err(err) = atomic::remove_temp_files_on_signal() {
+    if let Err(err) = mobman_draw::atomic::remove_temp_files_on_signal() {
         eprintln!("warning: {err:#}");
     }
     match run() {

@@ -5,13 +5,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 
-use crate::animation;
-use crate::atomic::{AtomicFile, create_output_dir, remove_stale_temp_files, write_atomic};
 use crate::count;
-use crate::figures;
-use crate::frames::Thinning;
 use crate::inspect::{in_file, load_scenario};
 use crate::progress;
+use mobman_draw::atomic::{AtomicFile, create_output_dir, remove_stale_temp_files, write_atomic};
+use mobman_draw::{Thinning, animation, figures};
 use mobman_report::{is_bad_input, push_csv_numbers, scenario_summary_json, write_summary};
 use mobman_scenario::Scenario;
 use mobman_sim::{Cancel, SimError};

@@ -4,9 +4,8 @@
 use std::path::Path;
 
 use anyhow::{Context, bail};
+use mobman_draw::Rows;
 use mobman_scenario::Scenario;
-
-use crate::figures::Rows;
 
 /// The scenario and samples of a run that finished.
 pub struct RunDir {

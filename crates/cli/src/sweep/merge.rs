@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 
 use super::table::{self, Manifest, STATUSES};
-use crate::atomic::{AtomicFile, create_output_dir};
 use crate::count;
+use mobman_draw::atomic::{AtomicFile, create_output_dir};
 
 /// Joins the shard directories `dirs` into `out`; checks that they are all shards of one
 /// sweep, complete, that none is missing or given twice, and that `out` is none of them. Streams:
@@ -152,7 +152,7 @@ fn write(dirs: &[&Path], first: &Manifest, out: &Path, no_plots: bool) -> anyhow
     merged.complete = true;
     merged.write(out)?;
     if !no_plots {
-        super::plots::write_all(out, &merged)?;
+        super::figures::write_all(out, &merged)?;
     }
     Ok(merged)
 }

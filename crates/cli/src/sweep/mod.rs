@@ -1,7 +1,7 @@
 //! Parameter sweeps: `mobman sweep` and `mobman merge` (see `docs/cli.md`).
 
+mod figures;
 mod merge;
-mod plots;
 mod runner;
 mod table;
 

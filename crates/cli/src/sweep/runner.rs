@@ -13,9 +13,9 @@ use mobman_report::metric_names;
 use mobman_sweep::{RunRow, Sweep};
 
 use super::table::{self, Manifest, Row};
-use crate::atomic::{create_output_dir, write_atomic};
 use crate::count;
 use crate::progress::{PERIOD, Progress};
+use mobman_draw::atomic::{create_output_dir, write_atomic};
 
 /// `K/N`: run only the runs `i` with `i % N == K − 1`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -326,7 +326,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     std::fs::remove_file(&partial)
         .with_context(|| format!("cannot remove {}", partial.display()))?;
     if !opts.no_plots {
-        super::plots::write_all(&dir, &manifest)?;
+        super::figures::write_all(&dir, &manifest)?;
     }
     if !opts.quiet {
         let n = remaining.len();

@@ -10,7 +10,7 @@ use std::path::Path;
 use anyhow::{Context, bail};
 use serde::{Deserialize, Serialize};
 
-use crate::atomic::write_atomic;
+use mobman_draw::atomic::write_atomic;
 
 /// `sweep.json`: the identity and the state of one sweep directory.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

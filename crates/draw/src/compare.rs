@@ -1,14 +1,10 @@
-//! `mobman compare DIR1 DIR2 ...`: two or more runs overlaid (paths, errors, torques), each
-//! named by its scenario in the legends.
+//! Two or more runs overlaid (paths, errors, torques), each named in the legends
+//! (`mobman compare`).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use anyhow::bail;
-
-use crate::atomic::create_output_dir;
 use crate::figures::{Rows, range_from, settled};
 use crate::plot::{self, LineChart, Panel, Panels, Series};
-use crate::rundir::RunDir;
 
 /// What is compared of one run.
 struct Signals {
@@ -59,25 +55,6 @@ fn line<'a>(label: &'a str, x: &'a [f64], y: &'a [f64], dashed: bool) -> Series<
     }
 }
 
-/// The legend names: the scenarios' names, with the directory where two runs share one.
-fn names(runs: &[(PathBuf, RunDir)]) -> Vec<String> {
-    runs.iter()
-        .map(|(dir, run)| {
-            let name = &run.scenario.name;
-            let shared = runs
-                .iter()
-                .filter(|(_, r)| r.scenario.name == *name)
-                .count()
-                > 1;
-            if shared {
-                format!("{name} ({})", dir.display())
-            } else {
-                name.clone()
-            }
-        })
-        .collect()
-}
-
 /// A figure's title: what it shows and the runs' names joined by "vs" while that fits the
 /// line (80 characters; a title character is ~11 px of the 1000 px figure), else the number of
 /// runs, which the legend names.
@@ -90,21 +67,12 @@ fn title(what: &str, names: &[String]) -> String {
     }
 }
 
-/// Runs `mobman compare`: reads every run directory in `dirs`, writes the overlays into `out`.
-pub fn run(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
-    if dirs.len() < 2 {
-        bail!(
-            "compare needs at least two run directories, got {}",
-            dirs.len()
-        );
-    }
-    let runs: Vec<(PathBuf, RunDir)> = dirs
-        .iter()
-        .map(|d| Ok((d.clone(), RunDir::load(d)?)))
-        .collect::<anyhow::Result<_>>()?;
-    let names = names(&runs);
-    let signals: Vec<Signals> = runs.iter().map(|(_, r)| Signals::of(&r.rows)).collect();
-    create_output_dir(out)?;
+/// Writes the overlays of `runs` (each its legend name and its rows, those of
+/// `trajectory.csv`) into the directory `out`: `compare_path`, `compare_position_error`,
+/// `compare_joint_error` and `compare_torques`, each as PNG and SVG.
+pub fn write_all(out: &Path, runs: &[(&str, &Rows)]) -> anyhow::Result<()> {
+    let names: Vec<String> = runs.iter().map(|(name, _)| name.to_string()).collect();
+    let signals: Vec<Signals> = runs.iter().map(|(_, rows)| Signals::of(rows)).collect();
 
     // The desired paths once each: runs of one trajectory share theirs.
     let mut series: Vec<Series> = Vec::new();
@@ -197,11 +165,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
                 panel("|τ| [N·m]", |s| &s.tau, false),
             ],
         },
-    )?;
-    if !quiet {
-        say!("compared {} runs; figures in {}", runs.len(), out.display());
-    }
-    Ok(())
+    )
 }
 
 #[cfg(test)]

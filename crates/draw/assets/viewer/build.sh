@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Rebuilds dist/viewer.js, the bundle that crates/cli inlines into animation.html (the Rust
+# Rebuilds dist/viewer.js, the bundle that crates/draw (mobman-draw) inlines into animation.html (the Rust
 # build needs no Node). Run after changing src/viewer.js or the three version in package.json:
-#   cd crates/cli/assets/viewer && ./build.sh
+#   cd crates/draw/assets/viewer && ./build.sh
 set -euo pipefail
 cd "$(dirname "$0")"
 npm ci --no-audit --no-fund

@@ -1,14 +1,23 @@
-//! Figures of a sweep: the RMS position error against the swept keys.
+//! Figures of a sweep: the RMS position error against the swept keys (`mobman sweep`,
+//! `mobman merge`).
 
 use std::path::Path;
 
-use anyhow::{Context, bail};
-
-use super::table::{self, Manifest};
 use crate::plot::{self, Heatmap, LineChart, Scatter, Series};
 
-/// The metric the figures show.
-const METRIC: &str = "position_error_rms";
+/// The results of a sweep, as its figures show them: the rows of its `results.csv`.
+pub struct Results<'a> {
+    /// The keys of the grid, in column order.
+    pub grid_keys: &'a [String],
+    /// The keys drawn at random, in column order after the grid's.
+    pub random_keys: &'a [String],
+    /// Per key (grid keys first), each run's value as `results.csv` writes it.
+    pub values: Vec<Vec<String>>,
+    /// Each run's RMS position error; NaN for a run that did not finish.
+    pub metric: Vec<f64>,
+}
+
+/// The label of the metric the figures show.
 const METRIC_LABEL: &str = "RMS position error [m]";
 
 /// One swept key as a plot axis: its label and its value in each run. Numbers spanning more
@@ -94,46 +103,6 @@ fn key_axis(key: &str, texts: Vec<String>) -> KeyAxis {
     }
 }
 
-/// The swept keys as axes, and the metric of each run (NaN if the run did not finish).
-fn read(dir: &Path, keys: &[String]) -> anyhow::Result<(Vec<KeyAxis>, Vec<f64>)> {
-    let mut rows = table::results(dir)?;
-    let header = rows.next().context("empty results")??;
-    let key_columns: Vec<usize> = keys
-        .iter()
-        .map(|k| table::column(&header, k))
-        .collect::<anyhow::Result<_>>()?;
-    let (status, metric) = (
-        table::column(&header, "status")?,
-        table::column(&header, METRIC)?,
-    );
-    let mut texts: Vec<Vec<String>> = vec![Vec::new(); keys.len()];
-    let mut metrics = Vec::new();
-    for row in rows {
-        let f = row?;
-        if f.len() != header.len() {
-            bail!(
-                "{}: a row of {} columns",
-                dir.join("results.csv").display(),
-                f.len()
-            );
-        }
-        for (t, &c) in texts.iter_mut().zip(&key_columns) {
-            t.push(f[c].to_string());
-        }
-        metrics.push(if &f[status] == "ok" {
-            f[metric].parse().unwrap_or(f64::NAN)
-        } else {
-            f64::NAN
-        });
-    }
-    let axes = keys
-        .iter()
-        .zip(texts)
-        .map(|(k, t)| key_axis(k, t))
-        .collect();
-    Ok((axes, metrics))
-}
-
 /// Sorted distinct finite values.
 fn levels(values: impl Iterator<Item = f64>) -> Vec<f64> {
     let mut v: Vec<f64> = values.filter(|x| x.is_finite()).collect();
@@ -145,28 +114,44 @@ fn levels(values: impl Iterator<Item = f64>) -> Vec<f64> {
 /// Writes the sweep's figures into `dir`: a line for a grid of one key, a heat map for a grid
 /// of two (mean over the random draws of each cell), and a scatter against every key otherwise.
 /// A grid key of one value fixes it for every run and is no axis.
-pub fn write_all(dir: &Path, m: &Manifest) -> anyhow::Result<()> {
-    let keys = m.keys();
-    let (axes, metric) = read(dir, &keys)?;
-    let grid: Vec<usize> = (0..m.grid_keys.len())
+pub fn write_all(dir: &Path, results: &Results) -> anyhow::Result<()> {
+    let keys: Vec<String> = results
+        .grid_keys
+        .iter()
+        .chain(results.random_keys)
+        .cloned()
+        .collect();
+    let axes: Vec<KeyAxis> = keys
+        .iter()
+        .zip(&results.values)
+        .map(|(k, t)| key_axis(k, t.clone()))
+        .collect();
+    let metric = &results.metric;
+    let grid: Vec<usize> = (0..results.grid_keys.len())
         .filter(|&i| axes[i].varies())
         .collect();
-    let random = !m.random_keys.is_empty();
+    let random = !results.random_keys.is_empty();
     if let [k] = grid[..]
         && !random
     {
-        line(dir, &keys[k], &axes[k], &metric)?;
+        line(dir, &keys[k], &axes[k], metric)?;
     }
     if let [y, x] = grid[..] {
-        heatmap(dir, m, (&keys[x], &axes[x]), (&keys[y], &axes[y]), &metric)?;
+        heatmap(
+            dir,
+            random,
+            (&keys[x], &axes[x]),
+            (&keys[y], &axes[y]),
+            metric,
+        )?;
     }
     if grid.len() > 2 || random {
         let varying: Vec<usize> = grid
             .iter()
             .copied()
-            .chain(m.grid_keys.len()..keys.len())
+            .chain(results.grid_keys.len()..keys.len())
             .collect();
-        scatters(dir, &keys, &axes, &grid, &varying, &metric)?;
+        scatters(dir, &keys, &axes, &grid, &varying, metric)?;
     }
     Ok(())
 }
@@ -246,7 +231,7 @@ fn categories(dir: &Path, key: &str, axis: &KeyAxis, metric: &[f64]) -> anyhow::
 /// The metric over the two swept keys, a cell per pair of values labelled as written.
 fn heatmap(
     dir: &Path,
-    m: &Manifest,
+    random: bool,
     (x_key, x): (&str, &KeyAxis),
     (y_key, y): (&str, &KeyAxis),
     metric: &[f64],
@@ -285,7 +270,7 @@ fn heatmap(
         .collect();
     // With random keys, each cell averages its draws: say over how many.
     let draws = sum.iter().flatten().map(|c| c.1).max().unwrap_or(0);
-    let title = if m.random_keys.is_empty() {
+    let title = if !random {
         format!("RMS position error over {x_key} × {y_key}")
     } else {
         format!("RMS position error over {x_key} × {y_key}, mean over {draws} draws")

@@ -12,21 +12,19 @@
 
 mod gif;
 mod scene;
-pub mod visuals;
+mod visuals;
 
 use std::io::{self, Write};
 use std::path::Path;
 
-use anyhow::Context;
 use mobman_dynamics::Robot;
 use mobman_scenario::{Scenario, ScenarioError, WithRobot};
 use nalgebra::UnitQuaternion;
 use serde::Serialize;
 
 use crate::atomic::write_atomic;
-use crate::frames::{Drawn, Thinning};
-use crate::rundir::RunDir;
-pub use scene::{ArmDrawing, Origin, Shape, Visual};
+use crate::frames::Drawn;
+use scene::{ArmDrawing, Origin, Shape, Visual};
 
 /// The file name of the animation in a run directory.
 pub const FILE: &str = "animation.html";
@@ -41,7 +39,7 @@ const VIEWER: &str = include_str!("../../assets/viewer/dist/viewer.js");
 /// length along the last link (its far end is the tool point), and cylinders a little thinner
 /// than the box. An arm from a URDF file has cylinders here; its `<visual>` elements come from
 /// [`visuals::load`].
-pub fn drawing(scenario: &Scenario) -> ArmDrawing {
+fn drawing(scenario: &Scenario) -> ArmDrawing {
     if scenario.arm.urdf.is_some() {
         return ArmDrawing {
             visuals: Vec::new(),
@@ -99,7 +97,7 @@ impl<W: Write> Write for ScriptSafe<W> {
 
 /// Writes the page for scenario `title` showing `scene` to `out`, the scene serialized
 /// straight into it.
-pub fn write_page(out: &mut dyn Write, title: &str, scene: &impl Serialize) -> anyhow::Result<()> {
+fn write_page(out: &mut dyn Write, title: &str, scene: &impl Serialize) -> anyhow::Result<()> {
     // One pass over the template: a placeholder's text inside the data is not replaced again.
     let mut rest = TEMPLATE;
     while let Some(start) = rest.find("__") {
@@ -187,21 +185,6 @@ impl WithRobot for Animation<'_> {
 /// (`[output] animation_frames`, checked when the scenario was read).
 pub fn frame_count(scenario: &Scenario) -> usize {
     usize::try_from(scenario.output.animation_frames).unwrap_or(usize::MAX)
-}
-
-/// `mobman animate DIR`: rebuilds `DIR/animation.html` and `animation.gif` from the run's `summary.json` (its
-/// scenario) and `trajectory.csv`.
-pub fn animate(dir: &Path, quiet: bool) -> anyhow::Result<()> {
-    let run = RunDir::load(dir)?;
-    let drawn = Thinning::of(&run.rows, frame_count(&run.scenario));
-    write(dir, &run.scenario, &drawn, None)
-        .with_context(|| format!("run directory {}", dir.display()))?;
-    if !quiet {
-        for file in FILES {
-            say!("{}", dir.join(file).display());
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]

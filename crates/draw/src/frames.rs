@@ -8,13 +8,13 @@ use crate::figures::Rows;
 
 /// The index of frame `k` of `frames` spread evenly over `n` samples, the first and the last
 /// included (`n ≥ frames ≥ 2`).
-pub fn spread(k: usize, n: usize, frames: usize) -> usize {
+pub(crate) fn spread(k: usize, n: usize, frames: usize) -> usize {
     k * (n - 1) / (frames - 1)
 }
 
 /// Whether the desired heading jumps from `before` to `after` between two consecutive samples
 /// (a corner of the square): a smooth path turns far less than 0.2 rad between two samples.
-pub fn is_corner(before: f64, after: f64) -> bool {
+pub(crate) fn is_corner(before: f64, after: f64) -> bool {
     wrap_angle(after - before).abs() > 0.2
 }
 

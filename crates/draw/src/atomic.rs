@@ -185,7 +185,10 @@ pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 ///
 /// `write` gets the temporary path, which ends in the target's extension (some libraries pick
 /// the format from it), and must overwrite the file there in place (not replace it by another).
-pub fn write_atomic_via_path(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+pub(crate) fn write_atomic_via_path(
+    path: &Path,
+    write: impl FnOnce(&Path) -> Result<()>,
+) -> Result<()> {
     let tmp = create_temp(path)?;
     write(tmp.path()).with_context(|| format!("cannot write {}", path.display()))?;
     // Our handle is on the same file the library wrote, so it can sync it.

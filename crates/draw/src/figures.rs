@@ -90,7 +90,7 @@ fn dashed<'a>(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Series<'a> {
 }
 
 /// The figures [`write_all`] writes, each as `<stem>.png` and `<stem>.svg`.
-pub const STEMS: [&str; 8] = [
+const STEMS: [&str; 8] = [
     "path",
     "joint_angles",
     "joint_errors",
@@ -103,7 +103,7 @@ pub const STEMS: [&str; 8] = [
 
 /// The figure [`write_all`] adds for a controller that estimates the terrain (the columns
 /// `mu_hat`, `f_hat` of `dynamic = "adaptive-factitious-force"`).
-pub const ESTIMATES: &str = "terrain_estimates";
+const ESTIMATES: &str = "terrain_estimates";
 
 /// The names of the files [`write_all`] may write.
 pub fn file_names() -> impl Iterator<Item = String> {
@@ -116,7 +116,7 @@ pub fn file_names() -> impl Iterator<Item = String> {
 /// The start of the run's samples that set the torque plots' y range: the first 1 % of the
 /// run (at least its first sample) is left out, where the controller answers the initial error
 /// with a spike that would flatten everything after it.
-pub fn settled(t: &[f64]) -> usize {
+pub(crate) fn settled(t: &[f64]) -> usize {
     let (Some(first), Some(last)) = (t.first(), t.last()) else {
         return 0;
     };
@@ -126,7 +126,7 @@ pub fn settled(t: &[f64]) -> usize {
 
 /// The y range of `signals` set by their samples from index `from` on, and whether an earlier
 /// sample lies beyond it.
-pub fn range_from(from: usize, signals: &[&[f64]]) -> (Range<f64>, bool) {
+pub(crate) fn range_from(from: usize, signals: &[&[f64]]) -> (Range<f64>, bool) {
     let later = signals.iter().flat_map(|s| s.iter().skip(from)).copied();
     let (lo, hi) = later
         .filter(|v| v.is_finite())

@@ -1,0 +1,71 @@
+//! `mobman animate DIR` and `mobman compare DIR1 DIR2 ...`: finished runs drawn again from
+//! their directories (the scenario in `summary.json`, the samples in `trajectory.csv`). The
+//! compare figures overlay the runs (paths, errors, torques), each named by its scenario.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use mobman_draw::atomic::create_output_dir;
+use mobman_draw::{Thinning, animation};
+
+use crate::rundir::RunDir;
+
+/// Rebuilds `DIR/animation.html` and `animation.gif` from the run's `summary.json` (its
+/// scenario) and `trajectory.csv`.
+pub fn animate(dir: &Path, quiet: bool) -> anyhow::Result<()> {
+    let run = RunDir::load(dir)?;
+    let drawn = Thinning::of(&run.rows, animation::frame_count(&run.scenario));
+    animation::write(dir, &run.scenario, &drawn, None)
+        .with_context(|| format!("run directory {}", dir.display()))?;
+    if !quiet {
+        for file in animation::FILES {
+            say!("{}", dir.join(file).display());
+        }
+    }
+    Ok(())
+}
+
+/// The legend names: the scenarios' names, with the directory where two runs share one.
+fn names(runs: &[(PathBuf, RunDir)]) -> Vec<String> {
+    runs.iter()
+        .map(|(dir, run)| {
+            let name = &run.scenario.name;
+            let shared = runs
+                .iter()
+                .filter(|(_, r)| r.scenario.name == *name)
+                .count()
+                > 1;
+            if shared {
+                format!("{name} ({})", dir.display())
+            } else {
+                name.clone()
+            }
+        })
+        .collect()
+}
+
+/// `mobman compare`: reads every run directory in `dirs`, writes the overlays into `out`.
+pub fn compare(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
+    if dirs.len() < 2 {
+        bail!(
+            "compare needs at least two run directories, got {}",
+            dirs.len()
+        );
+    }
+    let runs: Vec<(PathBuf, RunDir)> = dirs
+        .iter()
+        .map(|d| Ok((d.clone(), RunDir::load(d)?)))
+        .collect::<anyhow::Result<_>>()?;
+    let names = names(&runs);
+    create_output_dir(out)?;
+    let named: Vec<(&str, &mobman_draw::Rows)> = names
+        .iter()
+        .zip(&runs)
+        .map(|(name, (_, run))| (name.as_str(), &run.rows))
+        .collect();
+    mobman_draw::compare::write_all(out, &named)?;
+    if !quiet {
+        say!("compared {} runs; figures in {}", runs.len(), out.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,44 @@
+//! What mobman draws of a run, for every front end (the `mobman` CLI, and the Python package
+//! in time): the figures of one run (the paper's Figs. 5-8 and the signals behind them), the 3D
+//! animation page `animation.html` and the top-view `animation.gif`, the overlays of two or
+//! more runs, and the figures of a sweep. Every file is written atomically ([`atomic`]).
+//!
+//! A run's samples are [`Rows`] of named columns, those of `trajectory.csv`; a long run's are
+//! thinned as they arrive ([`Thinning`]) to what is drawn ([`Drawn`]). Then
+//! [`figures::write_all`] writes the figures, [`animation::write`] the page and the GIF (from
+//! the run's [`Scenario`](mobman_scenario::Scenario), whose robot it builds),
+//! [`compare::write_all`] the overlays and [`sweep::write_all`] a sweep's figures.
+//!
+//! ```
+//! use mobman_draw::{Rows, Thinning, figures};
+//! use rex_model::PatchedTerrain;
+//!
+//! // Three samples of a 5R arm's run, all zero but the time.
+//! let columns = mobman_sim::columns(5, &["eta3r"]);
+//! let mut rows = Rows::new(columns.clone(), 3);
+//! for t in [0.0, 0.5, 1.0] {
+//!     let mut row = vec![0.0; columns.len()];
+//!     row[0] = t;
+//!     rows.push(&row);
+//! }
+//! let drawn = Thinning::of(&rows, 2);
+//! assert_eq!(drawn.rows.signal("t"), [0.0, 1.0]);
+//!
+//! let dir = tempfile::tempdir()?;
+//! let terrain = PatchedTerrain::new(Default::default(), Vec::new())?;
+//! figures::write_all(dir.path(), "example", &rows, &terrain)?;
+//! assert!(dir.path().join("path.png").exists() && dir.path().join("torques.svg").exists());
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+#![deny(missing_docs)]
+
+pub mod animation;
+pub mod atomic;
+pub mod compare;
+pub mod figures;
+mod frames;
+mod plot;
+pub mod sweep;
+
+pub use figures::Rows;
+pub use frames::{Drawn, Thinning};
