@@ -1,4 +1,6 @@
-//! Crash-safe file output, for every file the CLI writes.
+//! Crash-safe file output, for every file mobman writes: the figures, pages and GIFs of this
+//! crate, and a front end's own files (the CLI's CSV and JSON), so that one registry of
+//! temporary files serves the signal handler.
 //!
 //! The new content goes to a [`tempfile::NamedTempFile`] in the target's directory, is synced to
 //! disk and renamed over the target, and then the directory is synced. A rename within one

@@ -13,12 +13,11 @@
 //! use mobman_draw::{Rows, Thinning, figures};
 //! use rex_model::PatchedTerrain;
 //!
-//! // Three samples of a 5R arm's run, all zero but the time.
+//! // Three samples of a 5R arm's run (the columns of `trajectory.csv`), made up.
 //! let columns = mobman_sim::columns(5, &["eta3r"]);
 //! let mut rows = Rows::new(columns.clone(), 3);
 //! for t in [0.0, 0.5, 1.0] {
-//!     let mut row = vec![0.0; columns.len()];
-//!     row[0] = t;
+//!     let row: Vec<f64> = (0..columns.len()).map(|i| t * (i + 1) as f64).collect();
 //!     rows.push(&row);
 //! }
 //! let drawn = Thinning::of(&rows, 2);

@@ -6,7 +6,7 @@
 //! data), and a fixed ten-colour palette (matplotlib's tab10). Non-finite values are skipped (a
 //! line breaks there); empty or constant data still gives a readable, if empty, figure.
 //!
-//! Text uses DejaVu Sans, embedded in the binary (`assets/`), so no system fonts are needed.
+//! Text uses DejaVu Sans, embedded in the library (`assets/`), so no system fonts are needed.
 
 mod axis;
 mod colormap;
