@@ -216,9 +216,10 @@ fn is_temp_name(file: &str, name: &str) -> bool {
 }
 
 /// Removes from `dir` the temporary files of the targets `names` that a writer killed by
-/// SIGKILL or a crash left there: only files named as [`create_temp`] names them, and only those
-/// that no live process holds locked (a concurrent writer's file stays). A file that cannot be
-/// removed gets a warning; the caller goes on.
+/// SIGKILL or a crash left there: only files named as this module names them (`.<name>.`, six
+/// random letters or digits, the target's extension), and only those that no live process
+/// holds locked (a concurrent writer's file stays). A file that cannot be removed gets a
+/// warning; the caller goes on.
 pub fn remove_stale_temp_files(dir: &Path, names: &[String]) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;

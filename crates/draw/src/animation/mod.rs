@@ -7,8 +7,8 @@
 //! run's page stays small), the platform pose, the wheel angles, the arm's link frames and
 //! the tool point in the platform frame, all computed in Rust from the arm trait; the viewer
 //! places them and draws cylinders between consecutive frames plus each link's primitive
-//! visuals ([`Visual`]), for any number of joints. A URDF arm's `<visual>` elements, meshes
-//! included, are drawn instead of the cylinders of their links ([`visuals`]).
+//! visuals (boxes, cylinders, capsules, spheres), for any number of joints. A URDF arm's `<visual>` elements, meshes
+//! included, are drawn instead of the cylinders of their links.
 
 mod gif;
 mod scene;
