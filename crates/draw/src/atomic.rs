@@ -1,4 +1,6 @@
-//! Crash-safe file output, for every file the CLI writes.
+//! Crash-safe file output, for every file mobman writes: the figures, pages and GIFs of this
+//! crate, and a front end's own files (the CLI's CSV and JSON), so that one registry of
+//! temporary files serves the signal handler.
 //!
 //! The new content goes to a [`tempfile::NamedTempFile`] in the target's directory, is synced to
 //! disk and renamed over the target, and then the directory is synced. A rename within one
@@ -185,7 +187,10 @@ pub fn write_bytes_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
 ///
 /// `write` gets the temporary path, which ends in the target's extension (some libraries pick
 /// the format from it), and must overwrite the file there in place (not replace it by another).
-pub fn write_atomic_via_path(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+pub(crate) fn write_atomic_via_path(
+    path: &Path,
+    write: impl FnOnce(&Path) -> Result<()>,
+) -> Result<()> {
     let tmp = create_temp(path)?;
     write(tmp.path()).with_context(|| format!("cannot write {}", path.display()))?;
     // Our handle is on the same file the library wrote, so it can sync it.
@@ -211,9 +216,10 @@ fn is_temp_name(file: &str, name: &str) -> bool {
 }
 
 /// Removes from `dir` the temporary files of the targets `names` that a writer killed by
-/// SIGKILL or a crash left there: only files named as [`create_temp`] names them, and only those
-/// that no live process holds locked (a concurrent writer's file stays). A file that cannot be
-/// removed gets a warning; the caller goes on.
+/// SIGKILL or a crash left there: only files named as this module names them (`.<name>.`, six
+/// random letters or digits, the target's extension), and only those that no live process
+/// holds locked (a concurrent writer's file stays). A file that cannot be removed gets a
+/// warning; the caller goes on.
 pub fn remove_stale_temp_files(dir: &Path, names: &[String]) {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return;
