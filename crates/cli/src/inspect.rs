@@ -10,7 +10,7 @@ use serde::Deserialize;
 use serde_json::Value;
 use serde_json::error::Category;
 
-use mobman_scenario::{Scenario, ScenarioError};
+use crate::scenario::{in_file, load_scenario};
 
 /// One state as given in the file.
 #[derive(Deserialize)]
@@ -18,34 +18,6 @@ use mobman_scenario::{Scenario, ScenarioError};
 struct State {
     q: Vec<f64>,
     w: Vec<f64>,
-}
-
-/// Loads the scenario (or the built-in default). A sweep file (its keys `base`, `grid`,
-/// `random` are no scenario's) is named as one, with the command that runs it.
-pub fn load_scenario(path: Option<&Path>) -> anyhow::Result<Scenario> {
-    let Some(path) = path else {
-        return Ok(Scenario::default());
-    };
-    Scenario::load(path).map_err(|e| {
-        if let Some(key @ ("base" | "grid" | "random")) = e.key() {
-            let hint = format!(
-                "{} is a sweep file (it has `{key}`), not a scenario: run it with `mobman sweep {}`",
-                path.display(),
-                path.display()
-            );
-            anyhow::Error::new(e).context(hint)
-        } else {
-            e.into()
-        }
-    })
-}
-
-/// An error of the scenario's values, naming the file it came from (if any).
-pub fn in_file(path: Option<&Path>) -> impl Fn(ScenarioError) -> ScenarioError {
-    move |e| match path {
-        Some(path) => e.in_file(path),
-        None => e,
-    }
 }
 
 /// A state file: one state, or an array of them. Read straight from the text (not through a

@@ -29,6 +29,7 @@ mod plot;
 mod progress;
 mod run;
 mod rundir;
+mod scenario;
 mod sweep;
 
 use std::path::PathBuf;

@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::Context;
 
 use crate::atomic::write_bytes_atomic;
-use crate::inspect::load_scenario;
+use crate::scenario::load_scenario;
 
 /// Runs `mobman mjcf`: the XML on stdout, or into `out`.
 pub fn run(path: Option<&Path>, out: Option<&Path>) -> anyhow::Result<()> {

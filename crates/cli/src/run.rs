@@ -10,8 +10,8 @@ use crate::atomic::{AtomicFile, create_output_dir, remove_stale_temp_files, writ
 use crate::count;
 use crate::figures;
 use crate::frames::Thinning;
-use crate::inspect::{in_file, load_scenario};
 use crate::progress;
+use crate::scenario::{in_file, load_scenario};
 use mobman_report::{is_bad_input, push_csv_numbers, scenario_summary_json, write_summary};
 use mobman_scenario::Scenario;
 use mobman_sim::{Cancel, SimError};
@@ -102,7 +102,8 @@ fn output_names() -> Vec<String> {
 /// Runs `mobman run`; returns whether the simulation finished.
 pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     let scenario: Scenario = load_scenario(opts.scenario)?;
-    let sim = scenario.simulation().map_err(in_file(opts.scenario))?;
+    let built = scenario.build().map_err(in_file(opts.scenario))?;
+    let sim = built.run();
     let dir = opts
         .out
         .clone()
@@ -126,7 +127,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
             }
         })
     });
-    let report = scenario_summary_json(&scenario, &result);
+    let report = scenario_summary_json(&scenario, built.chain(), &result);
     let summary = match result {
         Ok(summary) => summary,
         // The scenario's checks refuse these before the run; bad input all the same.

@@ -25,6 +25,8 @@ use crate::scenario::Scenario;
 pub struct ExternalRun {
     inner: Box<dyn ExternalStep>,
     scenario: mobman_scenario::Scenario,
+    /// The arm's URDF chain, for summary.json's `joint_limits`.
+    chain: Option<mobman_scenario::mobman_urdf::Chain>,
     columns: Vec<String>,
     /// The rows so far, one after another.
     rows: Vec<f64>,
@@ -56,6 +58,7 @@ impl ExternalRun {
             columns: inner.columns(),
             inner,
             scenario: scenario.inner.clone(),
+            chain: scenario.built.chain().cloned(),
             rows: Vec::new(),
         })
     }
@@ -138,7 +141,8 @@ impl ExternalRun {
         out: Option<PathBuf>,
     ) -> PyResult<RunResult> {
         let result = self.inner.finish(steps);
-        let mut summary = mobman_report::scenario_summary_json(&self.scenario, &result);
+        let mut summary =
+            mobman_report::scenario_summary_json(&self.scenario, self.chain.as_ref(), &result);
         summary["plant"] = json!({"engine": engine, "version": version, "timestep": timestep});
         let width = self.columns.len();
         if let Some(dir) = out {

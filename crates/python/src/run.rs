@@ -63,22 +63,18 @@ impl RunResult {
 /// KeyboardInterrupt (on Python's main thread, which alone handles signals).
 #[pyfunction]
 pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
-    let inner = scenario.inner.clone();
+    let inner = &scenario.inner;
+    let built = &scenario.built;
+    let sim = built.run();
     // The columns are allocated here, not on the run's thread: glibc gives a new thread an
     // arena of its own, where every run's large columns would be fresh pages (+7 % on a 600 s
     // run, measured).
-    let (sim, columns, mut data) = py
-        .detach(|| {
-            let sim = inner.simulation()?;
-            let columns = sim.columns();
-            let samples = sim.sample_times().len();
-            let data: Vec<Vec<f64>> = columns
-                .iter()
-                .map(|_| Vec::with_capacity(samples))
-                .collect();
-            Ok((sim, columns, data))
-        })
-        .map_err(|e: mobman_scenario::ScenarioError| value_error(&e))?;
+    let columns = built.columns();
+    let samples = sim.sample_times().len();
+    let mut data: Vec<Vec<f64>> = columns
+        .iter()
+        .map(|_| Vec::with_capacity(samples))
+        .collect();
     let result = interruptible(py, |cancel| {
         sim.run_rows_cancellable(cancel, &mut |row| {
             for (column, &v) in data.iter_mut().zip(row) {
@@ -94,7 +90,7 @@ pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
             inner.name
         )));
     }
-    let summary = mobman_report::scenario_summary_json(&inner, &result);
+    let summary = mobman_report::scenario_summary_json(inner, built.chain(), &result);
     RunResult::new(py, &summary, columns, data)
 }
 

@@ -1,8 +1,9 @@
 //! `mobman.Scenario`: a scenario file, as written and as read.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 
-use mobman_scenario::{PAPER_CIRCLE, Scenario as Inner, ScenarioError};
+use mobman_scenario::{Built, PAPER_CIRCLE, Scenario as Inner, ScenarioError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use toml::Table;
@@ -19,6 +20,9 @@ pub struct Scenario {
     pub written: Table,
     /// The scenario read from it, every default filled in.
     pub inner: Inner,
+    /// Its simulation and robot, built once when the scenario is made (which checks it) and
+    /// run by every `mobman.run` of it.
+    pub built: Arc<Built>,
 }
 
 /// Equal when they describe the same run, however they were written.
@@ -45,8 +49,12 @@ impl Scenario {
             .unwrap_or(std::path::Path::new(""));
         inner.resolve_paths(dir);
         mobman_scenario::resolve_table_paths(&mut written, dir);
-        inner.validate().map_err(|e| value_error(&in_file(e)))?;
-        Ok(Self { written, inner })
+        let built = inner.build().map_err(|e| value_error(&in_file(e)))?;
+        Ok(Self {
+            written,
+            inner,
+            built: Arc::new(built),
+        })
     }
 }
 
@@ -95,8 +103,12 @@ impl Scenario {
             pairs.iter().map(|(k, v)| (k.as_str(), v.clone())),
         )
         .map_err(|e| value_error(&e))?;
-        inner.validate().map_err(|e| value_error(&e))?;
-        Ok(Self { written, inner })
+        let built = inner.build().map_err(|e| value_error(&e))?;
+        Ok(Self {
+            written,
+            inner,
+            built: Arc::new(built),
+        })
     }
 
     /// The scenario as TOML, every key written; `Scenario.from_toml` reads it back equal.
@@ -122,20 +134,18 @@ impl Scenario {
         self.inner.duration
     }
 
-    /// The number of arm joints; ValueError if the arm's URDF file cannot be read.
+    /// The number of arm joints.
     #[getter]
-    fn joints(&self) -> PyResult<usize> {
-        self.inner.joints().map_err(|e| value_error(&e))
+    fn joints(&self) -> usize {
+        self.built.joints()
     }
 
     fn __repr__(&self) -> String {
-        let joints = self
-            .inner
-            .joints()
-            .map_or_else(|_| "?".to_string(), |n| n.to_string());
         format!(
-            "Scenario(name={:?}, duration={}, joints={joints})",
-            self.inner.name, self.inner.duration,
+            "Scenario(name={:?}, duration={}, joints={})",
+            self.inner.name,
+            self.inner.duration,
+            self.built.joints(),
         )
     }
 }

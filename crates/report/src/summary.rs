@@ -156,11 +156,16 @@ pub fn joint_limits_json(chain: &Chain, m: &Metrics) -> Value {
 }
 
 /// [`summary_json`] of a run of `scenario`, with `joint_limits` ([`joint_limits_json`]) when
-/// the arm comes from a URDF file and the run finished.
-pub fn scenario_summary_json(scenario: &Scenario, result: &Result<Summary, SimError>) -> Value {
+/// the arm comes from a URDF file (its `chain`, [`mobman_scenario::Built::chain`]) and the run
+/// finished.
+pub fn scenario_summary_json(
+    scenario: &Scenario,
+    chain: Option<&Chain>,
+    result: &Result<Summary, SimError>,
+) -> Value {
     let mut summary = summary_json(scenario, result);
-    if let (Ok(run), Some(Ok(chain))) = (result, scenario.urdf_chain()) {
-        summary["joint_limits"] = joint_limits_json(&chain, &run.metrics);
+    if let (Ok(run), Some(chain)) = (result, chain) {
+        summary["joint_limits"] = joint_limits_json(chain, &run.metrics);
     }
     summary
 }

@@ -2,17 +2,16 @@
 //! simulation. The libraries check the ranges of what they build; their errors come back keyed
 //! by the scenario's dotted keys.
 
-use std::any::Any;
 use std::path::Path;
 use std::sync::Arc;
 
 use arm5r_model::ArmParams;
 use mobman_controllers as ctl;
-use mobman_dynamics::{Arm5R, Robot};
+use mobman_dynamics::{Arm5R, Robot, Robot5R};
 use mobman_ode::OdeError;
 use mobman_sim::{
-    Controllers, Initial, InvalidSetting, Noise, Pair, References, Run, Sensing, SimError,
-    Simulation, Solver,
+    Controllers, Initial, InvalidSetting, Noise, Pair, References, Sensing, SimError, Simulation,
+    Solver,
 };
 use mobman_urdf::{Chain, ChainSpec, LoadedFiveR, Payload, UrdfArm};
 use nalgebra::SVector;
@@ -21,7 +20,7 @@ use rex_model::{CoulombTerrain, PlatformParams, Terrain};
 use crate::error::Number;
 use crate::sections::overridden;
 use crate::{
-    AntiWindupKey, Arm, Dynamic, Error, JointTorque, Kd, Kinematic, Scenario, SolverSection,
+    AntiWindupKey, Arm, Built, Dynamic, Error, JointTorque, Kd, Kinematic, Scenario, SolverSection,
     WithRobot,
 };
 
@@ -43,39 +42,73 @@ impl ArmModel {
             ArmModel::Urdf(chain) => chain.len(),
         }
     }
+}
 
-    /// The arm as the model of `N` joints; an error keyed `{prefix}arm` if it has another size.
-    fn typed<const N: usize, const W: usize>(
+/// Types an arm read at run time as the arm of `N` joints, errors keyed under the prefix.
+/// Chosen where the size dispatch makes `N` a literal ([`dispatch`]): the 5R is an arm of
+/// `N` joints only when `N` is 5.
+type Typing<const N: usize, const W: usize> =
+    fn(ArmModel, &str) -> Result<Arc<dyn mobman_dynamics::Arm<N, W>>, Error>;
+
+/// A URDF arm as the arm of `N` joints; the 5R (whose size is not `N`) is an error keyed
+/// `{prefix}arm`.
+fn urdf_arm<const N: usize, const W: usize>(
+    arm: ArmModel,
+    prefix: &str,
+) -> Result<Arc<dyn mobman_dynamics::Arm<N, W>>, Error> {
+    let ArmModel::Urdf(chain) = arm else {
+        return Err(Error::invalid(
+            format!("{prefix}arm"),
+            "(the 5R arm, 5 joints)",
+            &format!("an arm of {N} joints, as the plant's"),
+        ));
+    };
+    let file = chain.file.clone();
+    let arm = UrdfArm::<N, W>::new(*chain).map_err(|source| Error::Urdf {
+        file: None,
+        key: format!("{prefix}arm.urdf"),
+        urdf: file,
+        source: Box::new(source),
+    })?;
+    Ok(Arc::new(arm))
+}
+
+/// Any arm as the arm of 5 joints: the 5R itself, or a URDF arm ([`urdf_arm`]).
+fn five_joint_arm(
+    arm: ArmModel,
+    prefix: &str,
+) -> Result<Arc<dyn mobman_dynamics::Arm<5, 8>>, Error> {
+    match arm {
+        ArmModel::FiveR(arm) => Ok(Arc::new(arm)),
+        ArmModel::LoadedFiveR(arm) => Ok(Arc::new(*arm)),
+        urdf @ ArmModel::Urdf(_) => urdf_arm::<5, 8>(urdf, prefix),
+    }
+}
+
+/// A scenario's plant typed by its arm's number of joints `N` (`W = N + 3`).
+pub(crate) struct Plant<const N: usize, const W: usize> {
+    /// The robot of `[platform]`, `[arm]` and `[terrain]` with its patches.
+    pub(crate) robot: Robot<N, W>,
+    /// The arm's URDF chain (`None` for the 5R), as read once.
+    pub(crate) chain: Option<Chain>,
+    /// How another arm (the controller's model of it) is typed at this size.
+    typing: Typing<N, W>,
+}
+
+/// What is built on a scenario's plant, whatever its arm's size ([`dispatch`]).
+pub(crate) trait Build: Sized {
+    /// What is built.
+    type Output;
+
+    /// Builds on the plant.
+    fn build<const N: usize, const W: usize>(
         self,
-        prefix: &str,
-    ) -> Result<Arc<dyn mobman_dynamics::Arm<N, W>>, Error> {
-        // Only when N = 5 is the 5R an arm of N joints.
-        let five = |arm: Arc<dyn mobman_dynamics::Arm<5, 8>>| {
-            let any: Box<dyn Any> = Box::new(arm);
-            any.downcast::<Arc<dyn mobman_dynamics::Arm<N, W>>>()
-                .map(|arm| *arm)
-                .map_err(|_| {
-                    Error::invalid(
-                        format!("{prefix}arm"),
-                        "(the 5R arm, 5 joints)",
-                        &format!("an arm of {N} joints, as the plant's"),
-                    )
-                })
-        };
-        match self {
-            ArmModel::FiveR(arm) => five(Arc::new(arm)),
-            ArmModel::LoadedFiveR(arm) => five(Arc::new(*arm)),
-            ArmModel::Urdf(chain) => {
-                let file = chain.file.clone();
-                let arm = UrdfArm::<N, W>::new(*chain).map_err(|source| Error::Urdf {
-                    file: None,
-                    key: format!("{prefix}arm.urdf"),
-                    urdf: file,
-                    source: Box::new(source),
-                })?;
-                Ok(Arc::new(arm))
-            }
-        }
+        plant: Plant<N, W>,
+    ) -> Result<Self::Output, Error>;
+
+    /// [`Build::build`] for an arm of 5 joints, where the plant has the 5-joint types.
+    fn build_five(self, plant: Plant<5, 8>) -> Result<Self::Output, Error> {
+        self.build(plant)
     }
 }
 
@@ -139,46 +172,74 @@ fn payload(arm: &Arm, prefix: &str) -> Result<Option<Payload>, Error> {
     }))
 }
 
-/// Calls `visitor` with the plant of `s` (`[platform]`, `[arm]`, `[terrain]` with its patches)
-/// typed by its number of joints: the one place where the run-time size becomes the const `N`
-/// (1 to 7).
-pub(crate) fn with_robot<V: WithRobot>(s: &Scenario, visitor: V) -> Result<V::Output, Error> {
+/// Builds `b` on the plant of `s` (`[platform]`, `[arm]`, `[terrain]` with its patches) typed
+/// by its number of joints: the one place where the run-time size becomes the const `N` (1 to
+/// 7), by a match that calls the generic [`Build::build`].
+pub(crate) fn dispatch<B: Build>(s: &Scenario, b: B) -> Result<B::Output, Error> {
     let arm = arm_model(&s.arm, "")?;
-    let ground = s.terrain.ground();
+    let chain = match &arm {
+        ArmModel::Urdf(chain) => Some(Chain::clone(chain)),
+        ArmModel::FiveR(_) | ArmModel::LoadedFiveR(_) => None,
+    };
     macro_rules! sizes {
         ($($n:literal => $w:literal),*) => {
             match arm.joints() {
-                $($n => visitor.with(with_patches(robot::<$n, $w>(&s.platform, arm, &ground, "")?, s)?),)*
+                5 => b.build_five(plant(s, arm, chain, five_joint_arm)?),
+                $($n => b.build(plant::<$n, $w>(s, arm, chain, urdf_arm::<$n, $w>)?),)*
                 n => unreachable!("mobman-urdf gives 1 to {} joints, not {n}", mobman_urdf::MAX_JOINTS),
             }
         };
     }
-    sizes!(1 => 4, 2 => 5, 3 => 6, 4 => 7, 5 => 8, 6 => 9, 7 => 10)
+    sizes!(1 => 4, 2 => 5, 3 => 6, 4 => 7, 6 => 9, 7 => 10)
 }
 
-/// The visitor that builds the simulation.
-pub(crate) struct Simulate<'s>(pub(crate) &'s Scenario);
+/// The plant of `s` with the arm `arm` typed by `typing`.
+fn plant<const N: usize, const W: usize>(
+    s: &Scenario,
+    arm: ArmModel,
+    chain: Option<Chain>,
+    typing: Typing<N, W>,
+) -> Result<Plant<N, W>, Error> {
+    let robot = robot(&s.platform, arm, typing, &s.terrain.ground(), "")?;
+    Ok(Plant {
+        robot: with_patches(robot, s)?,
+        chain,
+        typing,
+    })
+}
 
-impl WithRobot for Simulate<'_> {
-    type Output = Box<dyn Run>;
+/// A [`WithRobot`] visitor as a build on the plant's robot alone.
+pub(crate) struct Visit<V>(pub(crate) V);
 
-    fn with<const N: usize, const W: usize>(
-        self,
-        plant: Robot<N, W>,
-    ) -> Result<Box<dyn Run>, Error> {
-        Ok(Box::new(validated(self.0, plant)?))
+impl<V: WithRobot> Build for Visit<V> {
+    type Output = V::Output;
+
+    fn build<const N: usize, const W: usize>(self, plant: Plant<N, W>) -> Result<V::Output, Error> {
+        self.0.with(plant.robot)
     }
 }
 
-/// The visitor that builds the stepped controller.
+/// The build of [`Scenario::build`].
+pub(crate) struct Simulate<'s>(pub(crate) &'s Scenario);
+
+impl Build for Simulate<'_> {
+    type Output = Built;
+
+    fn build<const N: usize, const W: usize>(self, plant: Plant<N, W>) -> Result<Built, Error> {
+        let chain = plant.chain.clone();
+        Ok(Built::new(Box::new(validated(self.0, plant)?), chain))
+    }
+}
+
+/// The build of [`Scenario::controller`]: the stepped controller.
 pub(crate) struct Stepping<'s>(pub(crate) &'s Scenario);
 
-impl WithRobot for Stepping<'_> {
+impl Build for Stepping<'_> {
     type Output = Box<dyn ctl::StepController>;
 
-    fn with<const N: usize, const W: usize>(
+    fn build<const N: usize, const W: usize>(
         self,
-        plant: Robot<N, W>,
+        plant: Plant<N, W>,
     ) -> Result<Box<dyn ctl::StepController>, Error> {
         let simulation = validated(self.0, plant)?;
         let rate = simulation.sensing.map_or(f64::NAN, |s| s.rate);
@@ -187,15 +248,15 @@ impl WithRobot for Stepping<'_> {
     }
 }
 
-/// The visitor that builds the plant for an outside controller.
-pub(crate) struct Plant<'s>(pub(crate) &'s Scenario);
+/// The build of [`Scenario::plant`]: the plant for an outside controller.
+pub(crate) struct Outside<'s>(pub(crate) &'s Scenario);
 
-impl WithRobot for Plant<'_> {
+impl Build for Outside<'_> {
     type Output = Box<dyn mobman_sim::PlantStep>;
 
-    fn with<const N: usize, const W: usize>(
+    fn build<const N: usize, const W: usize>(
         self,
-        plant: Robot<N, W>,
+        plant: Plant<N, W>,
     ) -> Result<Box<dyn mobman_sim::PlantStep>, Error> {
         Ok(Box::new(mobman_sim::PlantRun::new(validated(
             self.0, plant,
@@ -203,16 +264,16 @@ impl WithRobot for Plant<'_> {
     }
 }
 
-/// The visitor that builds the controller, sensing and report for an outside plant, with its
-/// extra columns.
+/// The build of [`Scenario::external`]: the controller, sensing and report for an outside
+/// plant, with its extra columns.
 pub(crate) struct External<'s>(pub(crate) &'s Scenario, pub(crate) Vec<String>);
 
-impl WithRobot for External<'_> {
+impl Build for External<'_> {
     type Output = Box<dyn mobman_sim::ExternalStep>;
 
-    fn with<const N: usize, const W: usize>(
+    fn build<const N: usize, const W: usize>(
         self,
-        plant: Robot<N, W>,
+        plant: Plant<N, W>,
     ) -> Result<Box<dyn mobman_sim::ExternalStep>, Error> {
         let run =
             mobman_sim::ExternalRun::new(validated(self.0, plant)?, self.1).map_err(setting)?;
@@ -220,10 +281,40 @@ impl WithRobot for External<'_> {
     }
 }
 
+/// The build of [`Scenario::plant_joints`].
+pub(crate) struct Joints;
+
+impl Build for Joints {
+    type Output = usize;
+
+    fn build<const N: usize, const W: usize>(self, _: Plant<N, W>) -> Result<usize, Error> {
+        Ok(N)
+    }
+}
+
+/// The build of [`Scenario::robot`]: the plant of a 5-joint arm.
+pub(crate) struct FiveJoints;
+
+impl Build for FiveJoints {
+    type Output = Robot5R;
+
+    fn build<const N: usize, const W: usize>(self, _: Plant<N, W>) -> Result<Robot5R, Error> {
+        Err(Error::invalid(
+            "arm",
+            format!("(an arm of {N} joints)"),
+            "an arm of 5 joints for this call; use Scenario::with_robot",
+        ))
+    }
+
+    fn build_five(self, plant: Plant<5, 8>) -> Result<Robot5R, Error> {
+        Ok(plant.robot)
+    }
+}
+
 /// The simulation of `s` on `plant`, its settings checked: what every visitor builds on.
 fn validated<const N: usize, const W: usize>(
     s: &Scenario,
-    plant: Robot<N, W>,
+    plant: Plant<N, W>,
 ) -> Result<Simulation<N, W>, Error> {
     let simulation = simulation(s, plant)?;
     simulation.validate().map_err(setting)?;
@@ -272,11 +363,15 @@ fn wrong_length(key: &str, values: &[f64], expected: &str) -> Error {
 /// on its plant.
 fn simulation<const N: usize, const W: usize>(
     s: &Scenario,
-    plant: Robot<N, W>,
+    Plant {
+        robot: plant,
+        chain,
+        typing,
+    }: Plant<N, W>,
 ) -> Result<Simulation<N, W>, Error> {
     let arm_initial = per_joint::<N>("initial.arm", s.initial.arm.as_deref())?;
     // The controller never sees patches: without a model of its own it believes the ground.
-    let model = match controller_robot::<N, W>(s)? {
+    let model = match controller_robot(s, typing)? {
         None if !s.terrain.patch.is_empty() => {
             Some(plant.with_terrain(Arc::new(s.terrain.ground())))
         }
@@ -348,7 +443,7 @@ fn simulation<const N: usize, const W: usize>(
         arm: Box::new(ctl::SlotineLi::new(c.lambda).map_err(keyed("controller"))?),
         dynamic,
     };
-    let limits = limits::<N>(s)?;
+    let limits = limits::<N>(s, chain.as_ref())?;
     let mut q = SVector::<f64, W>::zeros();
     q.fixed_rows_mut::<3>(0).copy_from_slice(&s.initial.pose);
     q.fixed_rows_mut::<N>(3).copy_from(&arm_initial);
@@ -433,8 +528,9 @@ fn damping<const W: usize>(
     })
 }
 
-/// The actuator limits of `[limits]`, `joint_torque = "urdf"` read from the arm's URDF file.
-fn limits<const N: usize>(s: &Scenario) -> Result<ctl::Limits<N>, Error> {
+/// The actuator limits of `[limits]`, `joint_torque = "urdf"` taken from the arm's URDF
+/// `chain`.
+fn limits<const N: usize>(s: &Scenario, chain: Option<&Chain>) -> Result<ctl::Limits<N>, Error> {
     let l = &s.limits;
     let joint_torque = match &l.joint_torque {
         None => None,
@@ -450,7 +546,7 @@ fn limits<const N: usize>(s: &Scenario) -> Result<ctl::Limits<N>, Error> {
                      arm from a URDF file)",
                 )
             };
-            let chain = s.urdf_chain().ok_or_else(not_urdf)??;
+            let chain = chain.ok_or_else(not_urdf)?;
             let mut efforts = SVector::<f64, N>::zeros();
             for (limit, joint) in efforts.iter_mut().zip(&chain.joints) {
                 *limit = joint.effort.ok_or_else(|| {
@@ -536,10 +632,12 @@ fn five_r(arm: &Arm, prefix: &str) -> Result<Arm5R, Error> {
     })
 }
 
-/// A robot from its three descriptions; errors are keyed under `prefix` (`""` for the plant).
-pub(crate) fn robot<const N: usize, const W: usize>(
+/// A robot from its three descriptions, its arm typed by `typing`; errors are keyed under
+/// `prefix` (`""` for the plant).
+fn robot<const N: usize, const W: usize>(
     platform: &PlatformParams,
     arm: ArmModel,
+    typing: Typing<N, W>,
     terrain: &CoulombTerrain,
     prefix: &str,
 ) -> Result<Robot<N, W>, Error> {
@@ -557,15 +655,16 @@ pub(crate) fn robot<const N: usize, const W: usize>(
     };
     let platform = rex_model::Platform::new(platform.clone()).map_err(|e| keyed("platform", &e))?;
     terrain.validate().map_err(|e| keyed("terrain", &e))?;
-    let arm = arm.typed::<N, W>(prefix)?;
+    let arm = typing(arm, prefix)?;
     Ok(Robot::new(platform, arm, Arc::new(terrain.clone())))
 }
 
 /// The controller's model of the robot: the plant's description with the overrides of
 /// `[controller_model]`; `None` without that table (the controller then uses the plant). Its
-/// arm must have the plant's `N` joints.
+/// arm must have the plant's `N` joints (`typing` is the plant's).
 fn controller_robot<const N: usize, const W: usize>(
     s: &Scenario,
+    typing: Typing<N, W>,
 ) -> Result<Option<Robot<N, W>>, Error> {
     let Some(o) = &s.controller_model else {
         return Ok(None);
@@ -574,7 +673,14 @@ fn controller_robot<const N: usize, const W: usize>(
     let platform = overridden(&s.platform, o.platform.as_ref(), "platform")?;
     let arm = overridden(&s.arm, o.arm.as_ref(), "arm")?;
     let terrain = overridden(&s.terrain.ground(), o.terrain.as_ref(), "terrain")?;
-    robot(&platform, arm_model(&arm, prefix)?, &terrain, prefix).map(Some)
+    robot(
+        &platform,
+        arm_model(&arm, prefix)?,
+        typing,
+        &terrain,
+        prefix,
+    )
+    .map(Some)
 }
 
 /// The adaptive factitious force on the controller's terrain (`[controller_model.terrain]`

@@ -1,6 +1,7 @@
 //! Scenario files of mobman (docs/cli.md, Scenario files): a TOML description of the robot, the terrain, the desired
 //! motion, the controllers, the solver and the sampling, read into a [`Scenario`] and turned
-//! into a closed-loop simulation, behind [`mobman_sim::Run`] whatever the arm's size.
+//! into a closed-loop simulation, behind [`mobman_sim::Run`] whatever the arm's size, with the
+//! view of its robot that reports and drawings need ([`Built`]).
 //!
 //! Every table may be left out and takes the paper circle's values ([`Scenario::default`] is
 //! `scenarios/paper-circle.toml`). Kinds are tagged enums: `[trajectory] kind`
@@ -23,13 +24,15 @@
 //!
 //! let mut scenario = Scenario::default(); // the paper circle
 //! scenario.duration = 1.0;
-//! let simulation = scenario.simulation()?;
-//! let columns = simulation.columns();
+//! let built = scenario.build()?;
+//! let layout = built.layout();
 //! let mut last = Vec::new();
-//! let summary = simulation
+//! let summary = built
+//!     .run()
 //!     .run_rows(&mut |row| last = row.to_vec())
 //!     .expect("the paper circle does not diverge");
-//! assert_eq!(last[columns.iter().position(|c| c == "t").unwrap()], 1.0);
+//! assert_eq!(last[layout.t()], 1.0);
+//! assert_eq!(built.tool_point(&last[layout.q(1)..=layout.q(5)]).len(), 3);
 //! assert!(summary.metrics.position.rms < 1.0);
 //!
 //! let text = scenario.to_toml();
@@ -41,6 +44,7 @@
 
 mod arm;
 mod build;
+mod built;
 mod check;
 mod document;
 mod error;
@@ -55,6 +59,7 @@ use mobman_sim::Run;
 use rex_model::PlatformParams;
 use serde::{Deserialize, Serialize};
 
+pub use built::Built;
 pub use error::{Error, abridged, abridged_lines};
 pub use mobman_urdf;
 pub use sections::{
@@ -183,17 +188,22 @@ impl Scenario {
         toml::to_string(self).expect("a scenario is a TOML table")
     }
 
-    /// Checks every value; the same checks as [`Scenario::simulation`], which builds as it
+    /// Checks every value; the same checks as [`Scenario::build`], which builds as it
     /// checks.
     pub fn validate(&self) -> Result<(), Error> {
-        self.simulation().map(drop)
+        self.build().map(drop)
     }
 
-    /// The closed-loop simulation this scenario describes, its values checked as it is built;
-    /// an error names the first bad key.
-    pub fn simulation(&self) -> Result<Box<dyn Run>, Error> {
+    /// The closed-loop simulation this scenario describes with the view of its robot, its
+    /// values checked as it is built; an error names the first bad key.
+    pub fn build(&self) -> Result<Built, Error> {
         check::values(self)?;
-        self.with_robot(build::Simulate(self))
+        build::dispatch(self, build::Simulate(self))
+    }
+
+    /// The simulation of [`Scenario::build`] alone.
+    pub fn simulation(&self) -> Result<Box<dyn Run>, Error> {
+        self.build().map(Built::into_run)
     }
 
     /// The scenario's controller as a value that a robot's loop steps
@@ -209,7 +219,7 @@ impl Scenario {
                  from one tick to the next at that rate",
             ));
         }
-        self.with_robot(build::Stepping(self))
+        build::dispatch(self, build::Stepping(self))
     }
 
     /// The scenario's plant for a controller outside it ([`mobman_sim::PlantStep`]): its robot,
@@ -217,7 +227,7 @@ impl Scenario {
     /// commands it is given as the sampled-data simulation does.
     pub fn plant(&self) -> Result<Box<dyn mobman_sim::PlantStep>, Error> {
         check::values(self)?;
-        self.with_robot(build::Plant(self))
+        build::dispatch(self, build::Outside(self))
     }
 
     /// The scenario's controller, sensing noise and sampling for a plant that something else
@@ -233,7 +243,7 @@ impl Scenario {
                  holds the commands in between",
             ));
         }
-        self.with_robot(build::External(self, extra))
+        build::dispatch(self, build::External(self, extra))
     }
 
     /// The number of arm joints (the 5R's five; a URDF arm's movable joints on its chain); an
@@ -257,19 +267,19 @@ impl Scenario {
     /// The number of arm joints of the plant, built and checked (an error says what is wrong
     /// with `[platform]`, `[arm]` or `[terrain]`).
     pub fn plant_joints(&self) -> Result<usize, Error> {
-        self.with_robot(Joints)
+        build::dispatch(self, build::Joints)
     }
 
     /// The plant of a scenario with a 5-joint arm (the 5R, or a URDF chain of 5 joints); for
     /// any size use [`Scenario::with_robot`].
     pub fn robot(&self) -> Result<Robot5R, Error> {
-        self.with_robot(FiveJoints)?
+        build::dispatch(self, build::FiveJoints)
     }
 
     /// Calls `visitor` with the plant (the robot of `[platform]`, `[arm]` and `[terrain]`),
     /// typed by its arm's number of joints.
     pub fn with_robot<V: WithRobot>(&self, visitor: V) -> Result<V::Output, Error> {
-        build::with_robot(self, visitor)
+        build::dispatch(self, build::Visit(visitor))
     }
 }
 
@@ -348,38 +358,6 @@ pub trait WithRobot {
         self,
         robot: Robot<N, W>,
     ) -> Result<Self::Output, Error>;
-}
-
-/// The visitor of [`Scenario::plant_joints`].
-struct Joints;
-
-impl WithRobot for Joints {
-    type Output = usize;
-
-    fn with<const N: usize, const W: usize>(self, _: Robot<N, W>) -> Result<usize, Error> {
-        Ok(N)
-    }
-}
-
-/// The visitor of [`Scenario::robot`].
-struct FiveJoints;
-
-impl WithRobot for FiveJoints {
-    type Output = Result<Robot5R, Error>;
-
-    fn with<const N: usize, const W: usize>(
-        self,
-        robot: Robot<N, W>,
-    ) -> Result<Self::Output, Error> {
-        let any: Box<dyn std::any::Any> = Box::new(robot);
-        Ok(any.downcast::<Robot5R>().map(|r| *r).map_err(|_| {
-            Error::invalid(
-                "arm",
-                format!("(an arm of {N} joints)"),
-                "an arm of 5 joints for this call; use Scenario::with_robot",
-            )
-        }))
-    }
 }
 
 #[cfg(test)]

@@ -1,16 +1,31 @@
 //! A simulation of any arm size behind one object-safe interface.
 
-use crate::{Cancel, SimError, Simulation, Summary, columns};
+use nalgebra::{Isometry3, SVector, Vector3};
+
+use crate::{Cancel, Columns, SimError, Simulation, Summary};
 
 /// A simulation driven without knowing its arm's size: what a command line, a sweep or a
 /// language binding needs. Samples come as rows of numbers in the order of
-/// [`Run::columns`] (the columns of `trajectory.csv`).
+/// [`Run::layout`] (the columns of `trajectory.csv`). It also gives the plant's arm at a
+/// configuration (its link frames and tool point), for whoever draws a run.
 pub trait Run: Send + Sync {
     /// The number of arm joints.
     fn joints(&self) -> usize;
 
-    /// The names of a sample row's entries ([`columns`]).
-    fn columns(&self) -> Vec<String>;
+    /// Where each signal sits in a sample row.
+    fn layout(&self) -> Columns;
+
+    /// The names of a sample row's entries ([`Columns::names`]).
+    fn columns(&self) -> Vec<String> {
+        self.layout().names()
+    }
+
+    /// The plant arm's link frames in the platform frame at the joint coordinates `joints`
+    /// ([`mobman_dynamics::Arm::link_frames`]), `joints` holding [`Run::joints`] numbers.
+    fn link_frames(&self, joints: &[f64]) -> Vec<Isometry3<f64>>;
+
+    /// The plant arm's tool point in the platform frame at the joint coordinates `joints`.
+    fn tool_point(&self, joints: &[f64]) -> Vector3<f64>;
 
     /// Simulated time \[s\].
     fn duration(&self) -> f64;
@@ -45,8 +60,20 @@ impl<const N: usize, const W: usize> Run for Simulation<N, W> {
         N
     }
 
-    fn columns(&self) -> Vec<String> {
-        columns(N, self.controller.state_names())
+    fn layout(&self) -> Columns {
+        Columns::new(N, self.controller.state_names())
+    }
+
+    fn link_frames(&self, joints: &[f64]) -> Vec<Isometry3<f64>> {
+        self.plant
+            .arm()
+            .link_frames(&SVector::from_column_slice(joints))
+    }
+
+    fn tool_point(&self, joints: &[f64]) -> Vector3<f64> {
+        self.plant
+            .arm()
+            .tool_point(&SVector::from_column_slice(joints))
     }
 
     fn duration(&self) -> f64 {
@@ -62,7 +89,7 @@ impl<const N: usize, const W: usize> Run for Simulation<N, W> {
         cancel: &Cancel,
         sink: &mut dyn FnMut(&[f64]),
     ) -> Result<Summary, SimError> {
-        let mut row = Vec::with_capacity(self.columns().len());
+        let mut row = Vec::with_capacity(self.layout().len());
         self.run_cancellable(cancel, |sample| {
             sample.write_row(&self.plant.tool_point(&sample.q), &mut row);
             sink(&row);

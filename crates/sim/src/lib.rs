@@ -14,7 +14,7 @@
 //! another thread stops a run early ([`Simulation::run_cancellable`]).
 //!
 //! [`Run`] drives a simulation of any arm size through one object-safe interface, a sample as
-//! a row of the named [`columns`] of `trajectory.csv`: what a command line, a sweep or a
+//! a row of the named [`Columns`] of `trajectory.csv`: what a command line, a sweep or a
 //! binding needs. [`ExternalRun`] is the same controller, sensing and report for a plant that
 //! something else integrates (MuJoCo, from the Python package's `mobman.contact`).
 //!
@@ -80,7 +80,7 @@ pub use metrics::{ErrorStats, Metrics};
 pub use mobman_controllers::{Controller, Controllers, References};
 pub use mobman_ode::Pair;
 pub use plant::{PlantRun, PlantStep};
-pub use rows::columns;
+pub use rows::{Columns, columns};
 pub use sensing::{Noise, Sensing, standard_normal};
 pub use simulation::{
     Advice, Divergence, Initial, InvalidSetting, SimError, Simulation, Solver, Summary,

@@ -1,0 +1,62 @@
+//! A scenario built: its simulation and the view of its robot that a report or a drawing needs.
+
+use mobman_sim::{Columns, Run};
+use mobman_urdf::Chain;
+use nalgebra::{Isometry3, Vector3};
+
+/// What [`crate::Scenario::build`] gives: the run, ready to go, and what its consumers need to
+/// know of the robot (the size of its arm, the layout of a sample row, the URDF chain with its
+/// names, limits and visuals, the arm's frames at a configuration), so that none of them
+/// builds the robot again or reads its URDF file a second time.
+pub struct Built {
+    run: Box<dyn Run>,
+    chain: Option<Chain>,
+}
+
+impl Built {
+    /// The run `run` of an arm whose URDF chain is `chain` (`None` for the 5R).
+    pub(crate) fn new(run: Box<dyn Run>, chain: Option<Chain>) -> Self {
+        Self { run, chain }
+    }
+
+    /// The simulation.
+    pub fn run(&self) -> &dyn Run {
+        self.run.as_ref()
+    }
+
+    /// The simulation alone (what a sweep keeps).
+    pub fn into_run(self) -> Box<dyn Run> {
+        self.run
+    }
+
+    /// The number of arm joints.
+    pub fn joints(&self) -> usize {
+        self.run.joints()
+    }
+
+    /// Where each signal sits in a sample row.
+    pub fn layout(&self) -> Columns {
+        self.run.layout()
+    }
+
+    /// The names of a sample row's entries, the header of `trajectory.csv`.
+    pub fn columns(&self) -> Vec<String> {
+        self.run.columns()
+    }
+
+    /// The chain of a URDF arm (`[arm] urdf`): joint names, kinds, limits and the links'
+    /// visuals; `None` for the 5R.
+    pub fn chain(&self) -> Option<&Chain> {
+        self.chain.as_ref()
+    }
+
+    /// The arm's link frames in the platform frame at the joint coordinates `joints`.
+    pub fn link_frames(&self, joints: &[f64]) -> Vec<Isometry3<f64>> {
+        self.run.link_frames(joints)
+    }
+
+    /// The arm's tool point in the platform frame at the joint coordinates `joints`.
+    pub fn tool_point(&self, joints: &[f64]) -> Vector3<f64> {
+        self.run.tool_point(joints)
+    }
+}
