@@ -12,7 +12,7 @@ use crate::figures;
 use crate::frames::Thinning;
 use crate::progress;
 use crate::scenario::{in_file, load_scenario};
-use mobman_report::{is_bad_input, push_csv_numbers, scenario_summary_json, write_summary};
+use mobman_report::{JointLimits, RunSummary, is_bad_input, push_csv_numbers, write_summary};
 use mobman_scenario::Scenario;
 use mobman_sim::{Cancel, SimError};
 
@@ -66,8 +66,8 @@ impl TrajectoryWriter {
     }
 }
 
-fn write_json(path: &Path, value: &serde_json::Value) -> anyhow::Result<()> {
-    write_atomic(path, |out| Ok(write_summary(out, value)?))
+fn write_json(path: &Path, summary: &RunSummary) -> anyhow::Result<()> {
+    write_atomic(path, |out| Ok(write_summary(out, summary)?))
 }
 
 /// Removes the files `names` that an earlier run left in `dir` and this run does not write,
@@ -127,7 +127,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
             }
         })
     });
-    let report = scenario_summary_json(&scenario, built.chain(), &result);
+    let report = RunSummary::new(&scenario, built.chain(), &result);
     let summary = match result {
         Ok(summary) => summary,
         // The scenario's checks refuse these before the run; bad input all the same.
@@ -216,7 +216,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
             m.max_joint_torque,
             m.max_factitious
         );
-        if let Some(limits) = report.get("joint_limits") {
+        if let Some(limits) = &report.joint_limits {
             say!("  URDF limits:             {}", limits_line(limits));
         }
         say!("  results in {}", dir.display());
@@ -226,18 +226,14 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
 
 /// One line on the URDF limits of summary.json's `joint_limits`: which joints left their
 /// position range, which exceeded their effort.
-fn limits_line(limits: &serde_json::Value) -> String {
-    let names = |flag: &str| -> Vec<String> {
-        limits["joints"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .filter(|j| j[flag].as_bool() == Some(true))
-            .filter_map(|j| j["name"].as_str().map(str::to_string))
-            .collect()
-    };
-    let part = |flag: &str, good: &str, bad: &str| {
-        let names = names(flag);
+fn limits_line(limits: &JointLimits) -> String {
+    let part = |flag: fn(&mobman_report::JointLimit) -> bool, good: &str, bad: &str| {
+        let names: Vec<&str> = limits
+            .joints
+            .iter()
+            .filter(|j| flag(j))
+            .map(|j| j.name.as_str())
+            .collect();
         if names.is_empty() {
             good.to_string()
         } else {
@@ -247,12 +243,12 @@ fn limits_line(limits: &serde_json::Value) -> String {
     format!(
         "{}; {}",
         part(
-            "left_position_limits",
+            |j| j.left_position_limits,
             "positions within",
             "positions LEFT the limits"
         ),
         part(
-            "exceeds_effort_limit",
+            |j| j.exceeds_effort_limit,
             "torques within effort",
             "torques EXCEED effort"
         )

@@ -4,7 +4,9 @@
 use std::path::Path;
 
 use anyhow::{Context, bail};
+use mobman_report::{RunSummary, Status};
 use mobman_scenario::Scenario;
+use serde_json::error::Category;
 
 use crate::figures::Rows;
 
@@ -41,41 +43,49 @@ impl RunDir {
                 dir.display()
             )
         })?;
-        let summary: serde_json::Value = serde_json::from_str(&text)
-            .with_context(|| format!("{} is not valid JSON", summary_path.display()))?;
-        match summary.get("status").and_then(|s| s.as_str()) {
-            Some("ok") => {}
-            Some("diverged") => bail!(
+        let summary: RunSummary = serde_json::from_str(&text).map_err(|e| {
+            let what = match e.classify() {
+                Category::Data => "is not the summary.json of `mobman run`",
+                Category::Syntax | Category::Eof | Category::Io => "is not valid JSON",
+            };
+            anyhow::Error::from(e).context(format!("{} {what}", summary_path.display()))
+        })?;
+        if summary.status == Status::Diverged {
+            bail!(
                 "{}: the run diverged and left no trajectory",
                 summary_path.display()
-            ),
-            other => bail!(
-                "{}: `status` is {}; it must be \"ok\"",
-                summary_path.display(),
-                other.map_or("missing".into(), |s| format!("\"{s}\""))
-            ),
+            );
         }
-        let scenario_json = summary
-            .get("scenario")
-            .with_context(|| format!("{}: no `scenario`", summary_path.display()))?;
-        let scenario: Scenario = serde_json::from_value(scenario_json.clone())
-            .with_context(|| format!("{}: `scenario` is not a scenario", summary_path.display()))?;
-        scenario
-            .validate()
+        let scenario = summary.scenario;
+        let built = scenario
+            .build()
             .with_context(|| format!("{}: `scenario`", summary_path.display()))?;
         let trajectory = dir.join("trajectory.csv");
         let rows = read_trajectory(&trajectory)?;
-        complete(&trajectory, &rows, &scenario, &summary_path)?;
+        complete(
+            &trajectory,
+            &rows,
+            &scenario,
+            built.layout().t(),
+            &summary_path,
+        )?;
         Ok(Self { scenario, rows })
     }
 }
 
 /// A `trajectory.csv` of a run that finished starts at 0, ends at its scenario's duration and
 /// has a row at every multiple of `output.sample_period`: a file cut short (copied in part, a
-/// disk that filled up) is named as such, not drawn as the whole run.
-fn complete(path: &Path, rows: &Rows, scenario: &Scenario, summary: &Path) -> anyhow::Result<()> {
+/// disk that filled up) is named as such, not drawn as the whole run. The time is the entry
+/// `t` of each row.
+fn complete(
+    path: &Path,
+    rows: &Rows,
+    scenario: &Scenario,
+    t: usize,
+    summary: &Path,
+) -> anyhow::Result<()> {
     let duration = scenario.duration;
-    let t = rows.signal("t");
+    let t: Vec<f64> = rows.iter().map(|row| row[t]).collect();
     let (first, last) = (t.first().copied(), t.last().copied());
     let ends = last.is_some_and(|last| (last - duration).abs() <= 1e-9 * duration.max(1.0));
     // As the simulation's sample times: k · period up to the duration (and the duration).

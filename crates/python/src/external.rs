@@ -5,11 +5,11 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+use mobman_report::{OutsidePlant, RunSummary};
 use mobman_sim::ExternalStep;
 use numpy::PyArray1;
 use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
-use serde_json::json;
 
 use crate::controller::{Command, floats};
 use crate::convert::value_error;
@@ -141,9 +141,12 @@ impl ExternalRun {
         out: Option<PathBuf>,
     ) -> PyResult<RunResult> {
         let result = self.inner.finish(steps);
-        let mut summary =
-            mobman_report::scenario_summary_json(&self.scenario, self.chain.as_ref(), &result);
-        summary["plant"] = json!({"engine": engine, "version": version, "timestep": timestep});
+        let mut summary = RunSummary::new(&self.scenario, self.chain.as_ref(), &result);
+        summary.plant = Some(OutsidePlant {
+            engine,
+            timestep,
+            version,
+        });
         let width = self.columns.len();
         if let Some(dir) = out {
             let fail = |e: std::io::Error| {

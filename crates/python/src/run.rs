@@ -1,8 +1,10 @@
 //! `mobman.run` and its result, and `mobman.inspect`.
 
+use mobman_report::RunSummary;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use serde::Serialize;
 use serde_json::Value as Json;
 
 use crate::convert::{json_to_array, json_to_py, value_error};
@@ -90,7 +92,7 @@ pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
             inner.name
         )));
     }
-    let summary = mobman_report::scenario_summary_json(inner, built.chain(), &result);
+    let summary = RunSummary::new(inner, built.chain(), &result);
     RunResult::new(py, &summary, columns, data)
 }
 
@@ -99,30 +101,29 @@ impl RunResult {
     /// with their values `data` (one vector per column).
     pub fn new(
         py: Python<'_>,
-        summary: &Json,
+        summary: &RunSummary,
         names: Vec<String>,
         data: Vec<Vec<f64>>,
     ) -> PyResult<Self> {
-        let dict = |key: &str| -> PyResult<Py<PyDict>> {
-            match summary.get(key) {
-                Some(v) => Ok(json_to_py(py, v)?.cast_into::<PyDict>()?.unbind()),
-                None => Ok(PyDict::new(py).unbind()),
-            }
-        };
+        // A part that the run does not have is an empty dict.
+        fn dict<T: Serialize>(py: Python<'_>, part: Option<&T>) -> PyResult<Py<PyDict>> {
+            let Some(part) = part else {
+                return Ok(PyDict::new(py).unbind());
+            };
+            let json = serde_json::to_value(part).map_err(|e| value_error(&e))?;
+            Ok(json_to_py(py, &json)?.cast_into::<PyDict>()?.unbind())
+        }
         let table = PyDict::new(py);
         for (name, values) in names.into_iter().zip(data) {
             table.set_item(name, PyArray1::from_vec(py, values))?;
         }
         Ok(RunResult {
-            status: summary["status"].as_str().unwrap_or("diverged").to_string(),
-            message: summary
-                .get("message")
-                .and_then(Json::as_str)
-                .map(String::from),
-            metrics: dict("metrics")?,
-            solver: dict("solver")?,
-            controller_state: dict("controller_state_final")?,
-            joint_limits: dict("joint_limits")?,
+            status: summary.status.as_str().to_string(),
+            message: summary.message.clone(),
+            metrics: dict(py, summary.metrics.as_ref())?,
+            solver: dict(py, summary.solver.as_ref())?,
+            controller_state: dict(py, summary.controller_state_final.as_ref())?,
+            joint_limits: dict(py, summary.joint_limits.as_ref())?,
             columns: table.unbind(),
         })
     }

@@ -3,7 +3,7 @@
 
 use std::io::{self, Write};
 
-use serde_json::Value;
+use crate::RunSummary;
 
 /// Appends numbers as one CSV line to `line`: the shortest text that reads back to the same
 /// `f64` (NaN for non-finite values). The line is built in memory and written once, not two
@@ -43,11 +43,11 @@ pub fn write_trajectory<'r>(
     Ok(())
 }
 
-/// `summary.json`: the summary ([`crate::scenario_summary_json`]) as pretty-printed JSON.
+/// `summary.json`: the summary as pretty-printed JSON.
 ///
 /// # Errors
 /// The writer's.
-pub fn write_summary(out: &mut dyn Write, summary: &Value) -> io::Result<()> {
+pub fn write_summary(out: &mut dyn Write, summary: &RunSummary) -> io::Result<()> {
     serde_json::to_writer_pretty(out, summary).map_err(io::Error::other)
 }
 

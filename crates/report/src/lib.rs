@@ -1,5 +1,5 @@
 //! What mobman reports, computed once for the command-line tool and the Python package: a
-//! run's `summary.json` (its status, metrics and solver statistics, [`summary_json`]), its
+//! run's `summary.json` (its status, metrics and solver statistics, [`RunSummary`]), its
 //! files' text ([`write_trajectory`], [`write_summary`]) and the model's terms at a state
 //! (`mobman inspect`, [`terms_at`]).
 //!
@@ -8,17 +8,22 @@
 //! the Python package's `metrics`.
 //!
 //! ```
-//! use mobman_report::{metric_names, summary_json, terms_at};
+//! use mobman_report::{RunSummary, Status, metric_names, terms_at};
 //! use mobman_scenario::Scenario;
 //!
 //! let mut scenario = Scenario::default(); // the paper circle
 //! scenario.duration = 0.5;
-//! let result = scenario.simulation()?.run_summary();
-//! let summary = summary_json(&scenario, &result);
-//! assert_eq!(summary["status"], "ok");
-//! for name in metric_names(scenario.joints()?) {
-//!     assert!(summary["metrics"][&name].is_number(), "{name}");
+//! let built = scenario.build()?;
+//! let result = built.run().run_summary();
+//! let summary = RunSummary::new(&scenario, built.chain(), &result);
+//! assert_eq!(summary.status, Status::Ok);
+//! let metrics = summary.metrics.as_ref().unwrap();
+//! for name in metric_names(built.joints()) {
+//!     assert!(metrics[&name].is_finite(), "{name}");
 //! }
+//! let mut json = Vec::new();
+//! mobman_report::write_summary(&mut json, &summary)?;
+//! assert_eq!(serde_json::from_slice::<RunSummary>(&json)?, summary);
 //!
 //! let q = [0.0; 10];
 //! let w = [0.0; 8];
@@ -38,6 +43,6 @@ pub use error::Error;
 pub use files::{push_csv_numbers, write_summary, write_trajectory};
 pub use inspect::{terms, terms_at};
 pub use summary::{
-    actuator_limits_json, controller_state_json, is_bad_input, joint_limits_json, metric_fields,
-    metric_names, metrics_json, scenario_summary_json, solver_json, summary_json,
+    ActuatorLimit, JointLimit, JointLimits, Numbers, OutsidePlant, RunSummary, SolverStats, Status,
+    is_bad_input, metric_fields, metric_names,
 };

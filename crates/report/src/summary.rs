@@ -1,10 +1,12 @@
-//! The numbers of a run, named once for `summary.json`, sweep tables and Python.
+//! `summary.json` as one typed value, and the numbers of a run named once for it, sweep tables
+//! and Python.
+
+use std::collections::BTreeMap;
 
 use mobman_scenario::Scenario;
 use mobman_scenario::mobman_urdf::Chain;
 use mobman_sim::{Metrics, SimError, Summary};
-use serde::Serialize;
-use serde_json::{Map, Value, json};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// The metrics as `(name, value)` pairs, in a fixed order.
 pub fn metric_fields(m: &Metrics) -> Vec<(String, f64)> {
@@ -36,55 +38,228 @@ pub fn metric_names(joints: usize) -> Vec<String> {
         .collect()
 }
 
-/// Solver statistics of a run as JSON.
-pub fn solver_json(summary: &Summary) -> Value {
-    let s = &summary.stats;
-    json!({
-        "steps": s.steps,
-        "rejected_steps": s.rejected,
-        "rhs_evaluations": s.rhs_evals,
-        "jacobian_evaluations": s.jacobian_evals,
-        "lu_decompositions": s.lu_decompositions,
-        "restarts": summary.pieces - 1,
-        "wall_time_s": summary.wall_s,
-    })
+/// Numbers by name (the metrics, the controller's final state): a number that is not finite
+/// is written `null` and read back as NaN.
+pub type Numbers = BTreeMap<String, f64>;
+
+/// `summary.json` of a run: written by serializing it ([`crate::write_summary`]), read back
+/// by deserializing it. Its fields are declared in alphabetical order, the order of the
+/// file's keys (it was written from `serde_json` maps, which sort them). The parts of a
+/// finished run are `None` for a run that diverged, and its `message` is `None` for one that
+/// finished.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// The actuators with a limit (`[limits]`) by column name (`u1`, `u2`, `tau1`..); `None`
+    /// without limits.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub actuator_limits: Option<BTreeMap<String, ActuatorLimit>>,
+    /// The dynamic controller's own state at the end of the run by name (`eta3r`; an adaptive
+    /// controller's final estimates `mu_hat`, `f_hat`).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "numbers"
+    )]
+    pub controller_state_final: Option<Numbers>,
+    /// A URDF arm's joints against their URDF limits.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_limits: Option<JointLimits>,
+    /// Why the run did not finish.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub message: Option<String>,
+    /// The tracking metrics by [`metric_fields`]' names.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "numbers"
+    )]
+    pub metrics: Option<Numbers>,
+    /// The plant outside mobman that integrated the run (Python's `ExternalRun`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plant: Option<OutsidePlant>,
+    /// The scenario that ran, every key written.
+    #[serde(serialize_with = "sorted")]
+    pub scenario: Scenario,
+    /// The solver's work.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solver: Option<SolverStats>,
+    /// How the run ended.
+    pub status: Status,
 }
 
-/// The metrics as a JSON object.
-pub fn metrics_json(m: &Metrics) -> Value {
-    let map: Map<String, Value> = metric_fields(m)
-        .into_iter()
-        .map(|(k, v)| (k, json!(v)))
-        .collect();
-    Value::Object(map)
+/// How a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// It finished.
+    Ok,
+    /// The integration diverged or failed.
+    Diverged,
 }
 
-/// The dynamic controller's own state at the end of the run by name (`eta3r`; an adaptive
-/// controller's final estimates `mu_hat`, `f_hat`).
-pub fn controller_state_json(summary: &Summary) -> Value {
-    let map: Map<String, Value> = summary
-        .controller_state
-        .iter()
-        .map(|&(k, v)| (k.to_string(), json!(v)))
-        .collect();
-    Value::Object(map)
+impl Status {
+    /// `ok` or `diverged`, as in `summary.json`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Diverged => "diverged",
+        }
+    }
 }
 
-/// The actuators with a limit (`[limits]`), by column name (`u1`, `u2`, `tau1`..): the limit and
-/// the share of the samples at which the applied command is at it; `None` without limits.
-pub fn actuator_limits_json(m: &Metrics) -> Option<Value> {
+/// One actuator's limit and the share of the samples at which the applied command is at it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ActuatorLimit {
+    /// The limit \[N·m\].
+    #[serde(deserialize_with = "number")]
+    pub limit: f64,
+    /// The share of the samples at the limit, from 0 to 1.
+    #[serde(deserialize_with = "number")]
+    pub time_at_limit: f64,
+}
+
+/// Whether a run of a URDF arm is feasible on the real arm, joint by joint; the verdicts hold
+/// for all joints.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JointLimits {
+    /// Each joint on the chain, in order.
+    pub joints: Vec<JointLimit>,
+    /// No joint's peak `|τ|` exceeds its effort limit.
+    pub within_effort_limits: bool,
+    /// No joint left its position range.
+    pub within_position_limits: bool,
+}
+
+/// One joint's sampled range against its URDF position limits and its peak `|τ|` against its
+/// effort limit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JointLimit {
+    /// The URDF effort limit; `None` if the URDF gives none.
+    pub effort_limit: Option<f64>,
+    /// The peak `|τ|` exceeds the effort limit.
+    pub exceeds_effort_limit: bool,
+    /// The sampled range leaves `[lower, upper]`.
+    pub left_position_limits: bool,
+    /// The lower position limit; `None` for a continuous joint or one without limits.
+    pub lower: Option<f64>,
+    /// The URDF joint's name.
+    pub name: String,
+    /// The peak `|τ|` over the samples \[N·m\].
+    #[serde(deserialize_with = "number")]
+    pub peak_abs_torque: f64,
+    /// The largest sampled position.
+    #[serde(deserialize_with = "number")]
+    pub position_max: f64,
+    /// The smallest sampled position.
+    #[serde(deserialize_with = "number")]
+    pub position_min: f64,
+    /// The upper position limit; `None` as for `lower`.
+    pub upper: Option<f64>,
+}
+
+/// The plant outside mobman that integrated a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct OutsidePlant {
+    /// Its name (`mujoco`).
+    pub engine: String,
+    /// Its time step \[s\].
+    #[serde(deserialize_with = "number")]
+    pub timestep: f64,
+    /// Its version.
+    pub version: String,
+}
+
+/// The solver's work over a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SolverStats {
+    /// Jacobian evaluations.
+    pub jacobian_evaluations: usize,
+    /// LU decompositions.
+    pub lu_decompositions: usize,
+    /// Rejected steps.
+    pub rejected_steps: usize,
+    /// Restarts at discontinuities.
+    pub restarts: usize,
+    /// Right-hand side evaluations.
+    pub rhs_evaluations: usize,
+    /// Accepted steps.
+    pub steps: usize,
+    /// Wall time of the integration \[s\].
+    #[serde(deserialize_with = "number")]
+    pub wall_time_s: f64,
+}
+
+impl SolverStats {
+    /// The solver statistics of a run.
+    pub fn new(summary: &Summary) -> Self {
+        let s = &summary.stats;
+        Self {
+            jacobian_evaluations: s.jacobian_evals,
+            lu_decompositions: s.lu_decompositions,
+            rejected_steps: s.rejected,
+            restarts: summary.pieces - 1,
+            rhs_evaluations: s.rhs_evals,
+            steps: s.steps,
+            wall_time_s: summary.wall_s,
+        }
+    }
+}
+
+/// The metrics by name.
+fn metrics(m: &Metrics) -> Numbers {
+    metric_fields(m).into_iter().collect()
+}
+
+/// The actuators with a limit (`[limits]`), by column name; `None` without limits.
+fn actuator_limits(m: &Metrics) -> Option<BTreeMap<String, ActuatorLimit>> {
     let joints = m.limits.len().saturating_sub(2);
     let names = ["u1".to_string(), "u2".to_string()]
         .into_iter()
         .chain((1..=joints).map(|i| format!("tau{i}")));
-    let map: Map<String, Value> = names
+    let map: BTreeMap<String, ActuatorLimit> = names
         .zip(m.limits.iter().zip(&m.at_limit))
         .filter_map(|(name, (limit, share))| {
             let limit = (*limit)?;
-            Some((name, json!({"limit": limit, "time_at_limit": share})))
+            let time_at_limit = *share;
+            Some((
+                name,
+                ActuatorLimit {
+                    limit,
+                    time_at_limit,
+                },
+            ))
         })
         .collect();
-    (!map.is_empty()).then_some(Value::Object(map))
+    (!map.is_empty()).then_some(map)
+}
+
+impl JointLimits {
+    /// The joints of `chain` against the sampled ranges and peak torques of `m`.
+    pub fn new(chain: &Chain, m: &Metrics) -> Self {
+        let joints: Vec<JointLimit> = chain
+            .joints
+            .iter()
+            .zip(m.joint_range.iter().zip(&m.joint_torque_max))
+            .map(|(joint, (&[low, high], &peak))| JointLimit {
+                effort_limit: joint.effort,
+                exceeds_effort_limit: joint.effort.is_some_and(|effort| peak > effort),
+                left_position_limits: joint
+                    .limits
+                    .is_some_and(|(lower, upper)| low < lower || high > upper),
+                lower: joint.limits.map(|l| l.0),
+                name: joint.name.clone(),
+                peak_abs_torque: peak,
+                position_max: high,
+                position_min: low,
+                upper: joint.limits.map(|l| l.1),
+            })
+            .collect();
+        Self {
+            within_effort_limits: !joints.iter().any(|j| j.exceeds_effort_limit),
+            within_position_limits: !joints.iter().any(|j| j.left_position_limits),
+            joints,
+        }
+    }
 }
 
 /// Whether a run's error is bad input (a value the scenario's checks refuse before the run)
@@ -93,79 +268,70 @@ pub fn is_bad_input(err: &SimError) -> bool {
     matches!(err, SimError::Invalid(_) | SimError::Options(_))
 }
 
-/// `summary.json` of a run of `scenario`: `status` "ok" with `solver` and `metrics`, or
-/// "diverged" with the error's `message` (a result too, not an error). Bad input
-/// ([`is_bad_input`]) is the caller's to refuse first; it would read "diverged" here.
-pub fn summary_json(scenario: &impl Serialize, result: &Result<Summary, SimError>) -> Value {
-    // A scenario always serializes (every key is a plain TOML value).
-    let scenario = serde_json::to_value(scenario).unwrap_or(Value::Null);
-    match result {
-        Ok(summary) => {
-            let mut json = json!({
-                "status": "ok",
-                "scenario": scenario,
-                "solver": solver_json(summary),
-                "metrics": metrics_json(&summary.metrics),
-                "controller_state_final": controller_state_json(summary),
-            });
-            if let Some(limits) = actuator_limits_json(&summary.metrics) {
-                json["actuator_limits"] = limits;
-            }
-            json
+impl RunSummary {
+    /// The summary of a run of `scenario`: status "ok" with the solver's work, the metrics
+    /// and the controller's final state (and `joint_limits` when the arm comes from a URDF
+    /// file, its `chain`, [`mobman_scenario::Built::chain`]), or "diverged" with the error's
+    /// `message` (a result too, not an error). Bad input ([`is_bad_input`]) is the caller's
+    /// to refuse first; it would read "diverged" here.
+    pub fn new(
+        scenario: &Scenario,
+        chain: Option<&Chain>,
+        result: &Result<Summary, SimError>,
+    ) -> Self {
+        let diverged = Self {
+            actuator_limits: None,
+            controller_state_final: None,
+            joint_limits: None,
+            message: None,
+            metrics: None,
+            plant: None,
+            scenario: scenario.clone(),
+            solver: None,
+            status: Status::Diverged,
+        };
+        match result {
+            Ok(run) => Self {
+                actuator_limits: actuator_limits(&run.metrics),
+                controller_state_final: Some(
+                    run.controller_state
+                        .iter()
+                        .map(|&(k, v)| (k.to_string(), v))
+                        .collect(),
+                ),
+                joint_limits: chain.map(|chain| JointLimits::new(chain, &run.metrics)),
+                metrics: Some(metrics(&run.metrics)),
+                solver: Some(SolverStats::new(run)),
+                status: Status::Ok,
+                ..diverged
+            },
+            Err(err) => Self {
+                message: Some(err.to_string()),
+                ..diverged
+            },
         }
-        Err(err) => json!({"status": "diverged", "message": err.to_string(), "scenario": scenario}),
     }
 }
 
-/// Whether a run of a URDF arm is feasible on the real arm, joint by joint: the sampled range of
-/// each joint against its URDF position limits (`lower`, `upper`; `null` for a continuous joint
-/// or one without limits) and its peak `|τ|` against its effort limit (`null` if the URDF gives
-/// none). The verdicts `within_position_limits` and `within_effort_limits` hold for all joints.
-pub fn joint_limits_json(chain: &Chain, m: &Metrics) -> Value {
-    let mut all_positions = true;
-    let mut all_efforts = true;
-    let joints: Vec<Value> = chain
-        .joints
-        .iter()
-        .zip(m.joint_range.iter().zip(&m.joint_torque_max))
-        .map(|(joint, (&[low, high], &peak))| {
-            let left = joint
-                .limits
-                .is_some_and(|(lower, upper)| low < lower || high > upper);
-            let exceeds = joint.effort.is_some_and(|effort| peak > effort);
-            all_positions &= !left;
-            all_efforts &= !exceeds;
-            json!({
-                "name": joint.name,
-                "position_min": low,
-                "position_max": high,
-                "lower": joint.limits.map(|l| l.0),
-                "upper": joint.limits.map(|l| l.1),
-                "left_position_limits": left,
-                "peak_abs_torque": peak,
-                "effort_limit": joint.effort,
-                "exceeds_effort_limit": exceeds,
-            })
-        })
-        .collect();
-    json!({
-        "within_position_limits": all_positions,
-        "within_effort_limits": all_efforts,
-        "joints": joints,
-    })
+/// The scenario with every table's keys in alphabetical order, as `summary.json` has always
+/// written it (through a `serde_json` map) and as the rest of [`RunSummary`] is declared.
+fn sorted<S: Serializer>(scenario: &Scenario, out: S) -> Result<S::Ok, S::Error> {
+    serde_json::to_value(scenario)
+        .map_err(serde::ser::Error::custom)?
+        .serialize(out)
 }
 
-/// [`summary_json`] of a run of `scenario`, with `joint_limits` ([`joint_limits_json`]) when
-/// the arm comes from a URDF file (its `chain`, [`mobman_scenario::Built::chain`]) and the run
-/// finished.
-pub fn scenario_summary_json(
-    scenario: &Scenario,
-    chain: Option<&Chain>,
-    result: &Result<Summary, SimError>,
-) -> Value {
-    let mut summary = summary_json(scenario, result);
-    if let (Ok(run), Some(chain)) = (result, chain) {
-        summary["joint_limits"] = joint_limits_json(chain, &run.metrics);
-    }
-    summary
+/// A number, or NaN for the `null` that a number which is not finite is written as.
+fn number<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// [`Numbers`], `null`s read as NaN.
+fn numbers<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Numbers>, D::Error> {
+    let numbers = Option::<BTreeMap<String, Option<f64>>>::deserialize(d)?;
+    Ok(numbers.map(|n| {
+        n.into_iter()
+            .map(|(k, v)| (k, v.unwrap_or(f64::NAN)))
+            .collect()
+    }))
 }

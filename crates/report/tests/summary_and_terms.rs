@@ -1,6 +1,6 @@
 //! summary.json's shape for finished and diverged runs, and the checks of `terms_at`.
 
-use mobman_report::{Error, metric_names, summary_json, terms, terms_at};
+use mobman_report::{Error, RunSummary, Status, metric_names, terms, terms_at};
 use mobman_scenario::Scenario;
 use nalgebra::SVector;
 
@@ -10,26 +10,29 @@ fn a_finished_run_has_every_metric_by_name_and_a_diverged_one_a_message() {
         duration: 0.5,
         ..Scenario::default()
     };
-    let summary = summary_json(&scenario, &scenario.simulation().unwrap().run_summary());
-    assert_eq!(summary["status"], "ok");
-    let metrics = summary["metrics"].as_object().unwrap();
-    let mut names = metric_names(scenario.joints().unwrap());
-    assert_eq!(names.len(), 12 + scenario.joints().unwrap() + 3);
+    let built = scenario.build().unwrap();
+    let summary = RunSummary::new(&scenario, built.chain(), &built.run().run_summary());
+    assert_eq!(summary.status, Status::Ok);
+    let metrics = summary.metrics.unwrap();
+    let mut names = metric_names(built.joints());
+    assert_eq!(names.len(), 12 + built.joints() + 3);
     names.sort();
     assert_eq!(metrics.keys().cloned().collect::<Vec<_>>(), names);
-    assert!(summary["solver"]["steps"].as_u64().unwrap() > 0);
+    assert!(summary.solver.unwrap().steps > 0);
 
     // RK4 with a step 40 times too long for the paper's gains.
     let diverging =
         Scenario::parse("duration = 0.5\n[solver]\nmethod = \"rk4\"\nstep = 0.002\n").unwrap();
     let result = diverging.simulation().unwrap().run_summary();
-    let summary = summary_json(&diverging, &result);
-    assert_eq!(summary["status"], "diverged");
-    assert_eq!(
-        summary["message"].as_str(),
-        Some(result.unwrap_err().to_string().as_str())
-    );
-    assert!(summary.get("metrics").is_none());
+    let summary = RunSummary::new(&diverging, None, &result);
+    assert_eq!(summary.status, Status::Diverged);
+    assert_eq!(summary.message, Some(result.unwrap_err().to_string()));
+    assert!(summary.metrics.is_none());
+    let mut json = Vec::new();
+    mobman_report::write_summary(&mut json, &summary).unwrap();
+    let json = String::from_utf8(json).unwrap();
+    assert!(json.starts_with("{\n  \"message\": "), "{json}");
+    assert!(json.ends_with("\n  \"status\": \"diverged\"\n}"), "{json}");
 }
 
 #[test]

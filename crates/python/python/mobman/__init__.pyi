@@ -40,7 +40,7 @@ class Scenario:
         """Simulated time [s]."""
     @property
     def joints(self) -> int:
-        """The number of arm joints; ValueError if the arm's URDF file cannot be read."""
+        """The number of arm joints."""
     def __eq__(self, other: object) -> bool: ...
 
 class RunResult:
