@@ -24,6 +24,7 @@ mod progress;
 mod redraw;
 mod run;
 mod rundir;
+mod scenario;
 mod sweep;
 
 use std::path::PathBuf;

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::Context;
 
-use crate::inspect::load_scenario;
+use crate::scenario::load_scenario;
 use mobman_draw::atomic::write_bytes_atomic;
 
 /// Runs `mobman mjcf`: the XML on stdout, or into `out`.

@@ -6,11 +6,11 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 
 use crate::count;
-use crate::inspect::{in_file, load_scenario};
 use crate::progress;
+use crate::scenario::{in_file, load_scenario};
 use mobman_draw::atomic::{AtomicFile, create_output_dir, remove_stale_temp_files, write_atomic};
 use mobman_draw::{Thinning, animation, figures};
-use mobman_report::{is_bad_input, push_csv_numbers, scenario_summary_json, write_summary};
+use mobman_report::{JointLimits, RunSummary, is_bad_input, push_csv_numbers, write_summary};
 use mobman_scenario::Scenario;
 use mobman_sim::{Cancel, SimError};
 
@@ -64,8 +64,8 @@ impl TrajectoryWriter {
     }
 }
 
-fn write_json(path: &Path, value: &serde_json::Value) -> anyhow::Result<()> {
-    write_atomic(path, |out| Ok(write_summary(out, value)?))
+fn write_json(path: &Path, summary: &RunSummary) -> anyhow::Result<()> {
+    write_atomic(path, |out| Ok(write_summary(out, summary)?))
 }
 
 /// Removes the files `names` that an earlier run left in `dir` and this run does not write,
@@ -100,7 +100,8 @@ fn output_names() -> Vec<String> {
 /// Runs `mobman run`; returns whether the simulation finished.
 pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     let scenario: Scenario = load_scenario(opts.scenario)?;
-    let sim = scenario.simulation().map_err(in_file(opts.scenario))?;
+    let built = scenario.build().map_err(in_file(opts.scenario))?;
+    let sim = built.run();
     let dir = opts
         .out
         .clone()
@@ -124,7 +125,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
             }
         })
     });
-    let report = scenario_summary_json(&scenario, &result);
+    let report = RunSummary::new(&scenario, built.chain(), &result);
     let summary = match result {
         Ok(summary) => summary,
         // The scenario's checks refuse these before the run; bad input all the same.
@@ -213,7 +214,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
             m.max_joint_torque,
             m.max_factitious
         );
-        if let Some(limits) = report.get("joint_limits") {
+        if let Some(limits) = &report.joint_limits {
             say!("  URDF limits:             {}", limits_line(limits));
         }
         say!("  results in {}", dir.display());
@@ -223,18 +224,14 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
 
 /// One line on the URDF limits of summary.json's `joint_limits`: which joints left their
 /// position range, which exceeded their effort.
-fn limits_line(limits: &serde_json::Value) -> String {
-    let names = |flag: &str| -> Vec<String> {
-        limits["joints"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .filter(|j| j[flag].as_bool() == Some(true))
-            .filter_map(|j| j["name"].as_str().map(str::to_string))
-            .collect()
-    };
-    let part = |flag: &str, good: &str, bad: &str| {
-        let names = names(flag);
+fn limits_line(limits: &JointLimits) -> String {
+    let part = |flag: fn(&mobman_report::JointLimit) -> bool, good: &str, bad: &str| {
+        let names: Vec<&str> = limits
+            .joints
+            .iter()
+            .filter(|j| flag(j))
+            .map(|j| j.name.as_str())
+            .collect();
         if names.is_empty() {
             good.to_string()
         } else {
@@ -244,12 +241,12 @@ fn limits_line(limits: &serde_json::Value) -> String {
     format!(
         "{}; {}",
         part(
-            "left_position_limits",
+            |j| j.left_position_limits,
             "positions within",
             "positions LEFT the limits"
         ),
         part(
-            "exceeds_effort_limit",
+            |j| j.exceeds_effort_limit,
             "torques within effort",
             "torques EXCEED effort"
         )
