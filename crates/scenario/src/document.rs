@@ -1,11 +1,21 @@
-//! From TOML text to a [`Scenario`]: the default kinds filled in, then serde, and serde's error
-//! turned into one that names the dotted key, from the place in the text toml points at.
+//! From TOML text to a [`Scenario`]: the kinds left out filled in, then serde over the TOML
+//! values with a typed error ([`Fault`]) and the exact key path of serde_path_to_error, the
+//! value shown as written in the text at that key.
+//!
+//! The tagged tables (`[trajectory] kind`, `[solver] method`, `[controller] kinematic` and
+//! `dynamic`, ...) are read tag first ([`tagged`]): [`ValueDe`] hands a table's listed keys out
+//! before the others, so the tag's value picks the kind before any other key is read, and each
+//! key is then read once, by the kind's own keys (`deny_unknown_fields`), with its path.
 
-use std::ops::Range;
+use std::fmt::Display;
+use std::marker::PhantomData;
 
-use serde::Deserialize;
-use toml::Spanned;
+use serde::de::value::{MapDeserializer, SeqDeserializer};
+use serde::de::{self, DeserializeSeed, IntoDeserializer, MapAccess, Visitor};
+use serde::{Deserialize, Deserializer};
+use serde_path_to_error::Segment;
 use toml::de::{DeTable, DeValue};
+use toml::{Spanned, Table, Value};
 
 use crate::{Error, Scenario};
 
@@ -21,26 +31,25 @@ const TAGS: [(&str, &str, bool); 5] = [
 
 /// Parses and deserializes `text` (no value checks: those are [`Scenario::simulation`]'s).
 pub(crate) fn parse(text: &str) -> Result<Scenario, Error> {
-    let mut doc = DeTable::parse(text).map_err(|e| Error::Syntax {
+    let doc = DeTable::parse(text).map_err(|e| Error::Syntax {
         file: None,
         message: e.to_string(),
     })?;
-    let defaults = toml::Table::try_from(Scenario::default()).expect("the default serializes");
-    sampled_data_default_solver(&mut doc);
-    for (table, tag, optional) in TAGS {
-        let Some(DeValue::Table(t)) = doc.get_mut().get_mut(table).map(Spanned::get_mut) else {
-            continue;
-        };
-        if optional && !t.contains_key(tag) {
-            let value = defaults[table][tag].as_str().expect("tags are strings");
-            t.insert(
-                Spanned::new(0..0, tag.into()),
-                Spanned::new(0..0, DeValue::String(value.to_string().into())),
-            );
+    let mut table = Table::deserialize(toml::de::Deserializer::from(doc.clone()))
+        .expect("a TOML document is a table");
+    sampled_data_default_solver(&mut table);
+    let defaults = Table::try_from(Scenario::default()).expect("the default serializes");
+    for (name, tag, optional) in TAGS {
+        if let Some(Value::Table(t)) = table.get_mut(name) {
+            if optional && !t.contains_key(tag) {
+                t.insert(tag.into(), defaults[name][tag].clone());
+            }
         }
     }
-    let mut scenario = Scenario::deserialize(toml::de::Deserializer::from(doc.clone()))
-        .map_err(|e| keyed(doc.get_ref(), text, &e))?;
+    let mut scenario = read::<Scenario>(Value::Table(table.clone())).map_err(|(path, fault)| {
+        let value = written(doc.get_ref(), text, &path);
+        keyed(path, value, fault, &kinds(&table))
+    })?;
     // The per-joint keys have defaults for the 5R only: an arm from a URDF file must write them
     // (the build says so, with the arm's joint count).
     if scenario.arm.urdf.is_none() {
@@ -53,132 +62,109 @@ pub(crate) fn parse(text: &str) -> Result<Scenario, Error> {
 /// With `[sensing] rate` and no `solver.method`, the method is `"rk43"`: between two ticks
 /// the plant alone is not stiff, and the explicit pair restarts at a tick for no right-hand
 /// side (docs/performance.md, Sampled-data runs). Other keys of `[solver]` stay as written.
-fn sampled_data_default_solver(doc: &mut Spanned<DeTable<'_>>) {
-    let has_rate = matches!(
-        doc.get_ref().get("sensing").map(Spanned::get_ref),
-        Some(DeValue::Table(t)) if t.contains_key("rate")
-    );
+fn sampled_data_default_solver(table: &mut Table) {
+    let has_rate = matches!(table.get("sensing"), Some(Value::Table(t)) if t.contains_key("rate"));
     if !has_rate {
         return;
     }
-    let root = doc.get_mut();
-    if !root.contains_key("solver") {
-        root.insert(
-            Spanned::new(0..0, "solver".into()),
-            Spanned::new(0..0, DeValue::Table(DeTable::new())),
-        );
-    }
-    if let Some(DeValue::Table(t)) = root.get_mut("solver").map(Spanned::get_mut) {
-        if !t.contains_key("method") {
-            t.insert(
-                Spanned::new(0..0, "method".into()),
-                Spanned::new(0..0, DeValue::String("rk43".into())),
-            );
-        }
+    let solver = table
+        .entry("solver")
+        .or_insert_with(|| Value::Table(Table::new()));
+    if let Value::Table(t) = solver {
+        t.entry("method").or_insert_with(|| "rk43".into());
     }
 }
 
-/// The deepest key whose key or value covers `span`: its dotted path in `path`, its value, and
-/// whether toml pointed at the key itself (an unknown key) rather than into its value.
-fn locate<'a, 'i>(
-    table: &'a DeTable<'i>,
-    span: &Range<usize>,
-    path: &mut Vec<String>,
-) -> Option<(&'a Spanned<DeValue<'i>>, bool)> {
-    for (key, value) in table {
-        if covers(key.span(), span) {
-            path.push(key.get_ref().to_string());
-            return Some((value, true));
-        }
-        path.push(key.get_ref().to_string());
-        // A `[table]`'s span is its header only: look at its keys first.
-        if let DeValue::Table(t) = value.get_ref() {
-            if let Some(found) = locate(t, span, path) {
-                return Some(found);
-            }
-        }
-        // An array of tables (`[[terrain.patch]]`): each table's span is its header only too.
-        if let DeValue::Array(a) = value.get_ref() {
-            for (i, item) in a.iter().enumerate() {
-                if let DeValue::Table(t) = item.get_ref() {
-                    path.push(i.to_string());
-                    if let Some(found) = locate(t, span, path) {
-                        return Some(found);
-                    }
-                    if covers(item.span(), span) {
-                        return Some((item, false));
-                    }
-                    path.pop();
-                }
-            }
-        }
-        if covers(value.span(), span) {
-            return Some(within(value, span, path));
-        }
-        path.pop();
+/// `T` from `value`, or the key path (entries of arrays by their index) and what is wrong there.
+pub(crate) fn read<T: de::DeserializeOwned>(value: Value) -> Result<T, (Vec<String>, Fault)> {
+    serde_path_to_error::deserialize(ValueDe::new(value)).map_err(|e| {
+        let path = e.path().iter().filter_map(|segment| match segment {
+            Segment::Seq { index } => Some(index.to_string()),
+            Segment::Map { key } => Some(key.clone()),
+            Segment::Enum { .. } | Segment::Unknown => None,
+        });
+        (path.collect(), e.into_inner())
+    })
+}
+
+/// The written kinds of each tagged table, `("controller", "kinematic = \"samson\"")`.
+fn kinds(table: &Table) -> Vec<(&'static str, String)> {
+    let tag = |(name, tag, _): &(&'static str, &str, bool)| {
+        let value = table.get(*name)?.get(*tag)?.as_str()?;
+        Some((*name, format!("{tag} = \"{value}\"")))
+    };
+    TAGS.iter().filter_map(tag).collect()
+}
+
+/// The text of the value at `path` as written, unless it is a table.
+fn written<'t>(doc: &DeTable<'_>, text: &'t str, path: &[String]) -> Option<&'t str> {
+    let (first, rest) = path.split_first()?;
+    let mut value: &Spanned<DeValue<'_>> = doc.get(first.as_str())?;
+    for part in rest {
+        value = match value.get_ref() {
+            DeValue::Table(t) => t.get(part.as_str())?,
+            DeValue::Array(a) => a.get(part.parse::<usize>().ok()?)?,
+            _ => return None,
+        };
     }
-    None
-}
-
-fn covers(outer: Range<usize>, inner: &Range<usize>) -> bool {
-    outer != (0..0) && outer.start <= inner.start && inner.end <= outer.end
-}
-
-fn within<'a, 'i>(
-    value: &'a Spanned<DeValue<'i>>,
-    span: &Range<usize>,
-    path: &mut Vec<String>,
-) -> (&'a Spanned<DeValue<'i>>, bool) {
     match value.get_ref() {
-        DeValue::Table(t) => locate(t, span, path).unwrap_or((value, false)),
-        DeValue::Array(a) => match a.iter().position(|v| covers(v.span(), span)) {
-            Some(i) => {
-                path.push(i.to_string());
-                within(&a[i], span, path)
-            }
-            None => (value, false),
-        },
-        _ => (value, false),
+        DeValue::Table(_) => None,
+        _ => text.get(value.span()),
     }
 }
 
-/// The name between the first pair of backticks after `prefix`, as serde writes
-/// "unknown field `x`, expected ...".
-pub(crate) fn quoted<'m>(message: &'m str, prefix: &str) -> Option<(&'m str, &'m str)> {
-    let rest = message.strip_prefix(prefix)?.strip_prefix('`')?;
-    let (name, rest) = rest.split_once('`')?;
-    Some((name, rest.trim_start_matches(", ")))
-}
-
-/// toml's error, keyed. Inside a tagged table serde has buffered the keys and toml can only point
-/// at the table; there the key comes from serde's message where it names it (unknown and
-/// missing keys, unknown kinds), and from [`culprit`] where it does not (a wrong value).
-fn keyed(doc: &DeTable<'_>, text: &str, e: &toml::de::Error) -> Error {
-    let message = e.message().to_string();
-    let mut path = Vec::new();
-    let found = e.span().and_then(|span| locate(doc, &span, &mut path));
-    // A table toml pointed into, as opposed to a key or a value.
-    let table = match found {
-        Some((v, false)) => v.get_ref().as_table(),
-        _ => None,
+/// The scenario error of `fault` at `path`, whose value is written `value`; `kinds` are the
+/// written kinds of the tagged tables (an unknown or missing key of one is named with its kind).
+pub(crate) fn keyed(
+    mut path: Vec<String>,
+    value: Option<&str>,
+    fault: Fault,
+    kinds: &[(&str, String)],
+) -> Error {
+    // The kinds of the table holding the key at fault.
+    let of_kind = |table: &[String]| {
+        let kinds: Vec<&str> = match table {
+            [name] => kinds
+                .iter()
+                .filter(|(t, _)| t == name)
+                .map(|(_, k)| k.as_str())
+                .collect(),
+            _ => Vec::new(),
+        };
+        if kinds.is_empty() {
+            String::new()
+        } else {
+            format!(" for {}", kinds.join(", "))
+        }
     };
-    let tags: Vec<String> = match table {
-        Some(t) => TAGS
-            .iter()
-            .filter(|(name, _, _)| path.len() == 1 && path[0] == *name)
-            .filter_map(|(_, tag, _)| {
-                let v = t.get(*tag)?.get_ref().as_str()?;
-                Some(format!("{tag} = \"{v}\""))
-            })
-            .collect(),
-        None => Vec::new(),
+    let (value, message) = match fault {
+        Fault::UnknownKey { key, mut allowed } => {
+            if path.last() != Some(&key) {
+                path.push(key);
+            }
+            // `[controller]` holds the keys of two kinds and of the arm reference.
+            if path.len() == 2 && path[0] == "controller" {
+                allowed.extend(crate::sections::CONTROLLER_KEYS);
+                allowed.sort_unstable();
+            }
+            let kind = of_kind(&path[..path.len() - 1]);
+            (
+                None,
+                format!("unknown key{kind}, expected {}", one_of(&allowed)),
+            )
+        }
+        Fault::Missing(key) => {
+            let kind = of_kind(&path);
+            path.push(key.into());
+            (Some("(missing)".into()), format!("it must be given{kind}"))
+        }
+        Fault::UnknownName { name, allowed } => (
+            Some(format!("\"{name}\"")),
+            format!("it must be {}", one_of(allowed)),
+        ),
+        Fault::Other(message) => (value.map(str::to_string), message),
     };
-    let of_kind = if tags.is_empty() {
-        String::new()
-    } else {
-        format!(" for {}", tags.join(", "))
-    };
-    let schema = |path: Vec<String>, value: Option<String>, message: String| Error::Schema {
+    Error::Schema {
         file: None,
         key: if path.is_empty() {
             "(top level)".into()
@@ -187,93 +173,309 @@ fn keyed(doc: &DeTable<'_>, text: &str, e: &toml::de::Error) -> Error {
         },
         value,
         message,
-    };
-    if let Some((field, expected)) = quoted(&message, "unknown field ") {
-        if table.is_some() {
-            path.push(field.to_string());
-        }
-        return schema(path, None, format!("unknown key{of_kind}, {expected}"));
     }
-    if let Some((field, _)) = quoted(&message, "missing field ") {
-        path.push(field.to_string());
-        return schema(
-            path,
-            Some("(missing)".into()),
-            format!("it must be given{of_kind}"),
-        );
-    }
-    if let Some((variant, expected)) = quoted(&message, "unknown variant ") {
-        // In a buffered table the key is the one holding that name.
-        if let Some(t) = table {
-            if let Some((key, _)) = t
-                .iter()
-                .find(|(_, v)| v.get_ref().as_str() == Some(variant))
-            {
-                path.push(key.get_ref().to_string());
-            }
-        }
-        let allowed = expected.strip_prefix("expected ").unwrap_or(expected);
-        return schema(
-            path,
-            Some(format!("\"{variant}\"")),
-            format!("it must be {allowed}"),
-        );
-    }
-    if let (Some(t), [name]) = (table, path.as_slice()) {
-        if let Some(key) = culprit(doc, name, &message) {
-            let value = t.get(key.as_str()).and_then(|v| text.get(v.span()));
-            let value = value.map(str::to_string);
-            return schema(vec![name.clone(), key], value, message);
-        }
-    }
-    let value = match found {
-        Some((v, false)) if table.is_none() => text.get(v.span()).map(str::to_string),
-        _ => None,
-    };
-    schema(path, value, message)
 }
 
-/// The key of the tagged table `name` whose value gives the error `message`. serde reads a
-/// tagged table whole before it looks at its keys, so toml can only point at the table, and
-/// serde's message names no key. Each key is read again alone, with the table's tags (a tag
-/// alone, with the default scenario's other tags), the rest of the scenario at its defaults:
-/// serde checks a key's value as it reads it, before it looks for missing keys, so a key that
-/// alone gives the same message is the one (of two keys with the same fault, the first).
-fn culprit(doc: &DeTable<'_>, name: &str, message: &str) -> Option<String> {
-    let tags: Vec<&str> = TAGS
-        .iter()
-        .filter(|(table, _, _)| *table == name)
-        .map(|(_, tag, _)| *tag)
-        .collect();
-    if tags.is_empty() {
-        return None;
+/// Names as serde lists them: "`a`", "`a` or `b`", "one of `a`, `b`, `c`".
+fn one_of(names: &[&str]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+    match quoted.as_slice() {
+        [] => "nothing".into(),
+        [one] => one.clone(),
+        [a, b] => format!("{a} or {b}"),
+        all => format!("one of {}", all.join(", ")),
     }
-    // The document as written, its left-out tags filled in (as `parse` did).
-    let doc = Spanned::new(0..0, doc.clone());
-    let whole = toml::Table::deserialize(toml::de::Deserializer::from(doc)).ok()?;
-    let table = whole.get(name)?.as_table()?;
-    let defaults = toml::Table::try_from(Scenario::default()).ok()?;
-    let pick = |from: &toml::Table| -> toml::Table {
-        let tagged = from.iter().filter(|(k, _)| tags.contains(&k.as_str()));
-        tagged.map(|(k, v)| (k.clone(), v.clone())).collect()
-    };
-    let (written_tags, default_tags) = (pick(table), pick(defaults.get(name)?.as_table()?));
-    let is_tag = |k: &String| tags.contains(&k.as_str());
-    let mut keys = table
-        .keys()
-        .filter(|k| is_tag(k))
-        .chain(table.keys().filter(|k| !is_tag(k)));
-    keys.find(|key| {
-        let mut alone = if is_tag(key) {
-            default_tags.clone()
-        } else {
-            written_tags.clone()
+}
+
+/// What serde found wrong, before it is keyed: unknown keys and names and missing keys are
+/// typed (with what is allowed, from the schema's types), so that no message text is read.
+#[derive(Debug, thiserror::Error)]
+pub(crate) enum Fault {
+    /// A key the table does not have; `allowed` are its keys.
+    #[error("unknown key `{key}`")]
+    UnknownKey {
+        key: String,
+        allowed: Vec<&'static str>,
+    },
+    /// A key that must be given.
+    #[error("missing key `{0}`")]
+    Missing(&'static str),
+    /// A name (a kind, a word) that is not one of `allowed`.
+    #[error("unknown name `{name}`")]
+    UnknownName {
+        name: String,
+        allowed: &'static [&'static str],
+    },
+    /// Any other fault, in serde's words (a wrong type or length names what is expected).
+    #[error("{0}")]
+    Other(String),
+}
+
+impl de::Error for Fault {
+    fn custom<T: Display>(message: T) -> Self {
+        Fault::Other(message.to_string())
+    }
+
+    fn unknown_field(key: &str, allowed: &'static [&'static str]) -> Self {
+        Fault::UnknownKey {
+            key: key.into(),
+            allowed: allowed.to_vec(),
+        }
+    }
+
+    fn missing_field(key: &'static str) -> Self {
+        Fault::Missing(key)
+    }
+
+    fn unknown_variant(name: &str, allowed: &'static [&'static str]) -> Self {
+        Fault::UnknownName {
+            name: name.into(),
+            allowed,
+        }
+    }
+}
+
+/// A TOML value as a serde deserializer whose error is `E` (a [`Fault`] for a scenario file,
+/// the caller's for a table read again, [`tagged`]). A struct's listed fields come first, in
+/// the order listed, then its other keys; an array or a table must be read to its end.
+pub(crate) struct ValueDe<E>(Value, PhantomData<E>);
+
+impl<E> ValueDe<E> {
+    pub(crate) fn new(value: Value) -> Self {
+        Self(value, PhantomData)
+    }
+}
+
+impl<'de, E: de::Error> IntoDeserializer<'de, E> for ValueDe<E> {
+    type Deserializer = Self;
+
+    fn into_deserializer(self) -> Self {
+        self
+    }
+}
+
+impl<'de, E: de::Error> Deserializer<'de> for ValueDe<E> {
+    type Error = E;
+
+    fn deserialize_any<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, E> {
+        match self.0 {
+            Value::String(s) => visitor.visit_string(s),
+            Value::Integer(i) => visitor.visit_i64(i),
+            Value::Float(x) => visitor.visit_f64(x),
+            Value::Boolean(b) => visitor.visit_bool(b),
+            Value::Datetime(d) => visitor.visit_string(d.to_string()),
+            Value::Array(a) => {
+                let mut seq = SeqDeserializer::new(a.into_iter().map(ValueDe::new));
+                let out = visitor.visit_seq(&mut seq)?;
+                seq.end()?;
+                Ok(out)
+            }
+            Value::Table(t) => self::visit_map(t.into_iter().collect(), visitor),
+        }
+    }
+
+    fn deserialize_option<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, E> {
+        visitor.visit_some(self)
+    }
+
+    fn deserialize_newtype_struct<V: Visitor<'de>>(
+        self,
+        _: &'static str,
+        visitor: V,
+    ) -> Result<V::Value, E> {
+        visitor.visit_newtype_struct(self)
+    }
+
+    fn deserialize_enum<V: Visitor<'de>>(
+        self,
+        _: &'static str,
+        _: &'static [&'static str],
+        visitor: V,
+    ) -> Result<V::Value, E> {
+        match self.0 {
+            Value::String(s) => visitor.visit_enum(s.into_deserializer()),
+            other => ValueDe::new(other).deserialize_any(visitor),
+        }
+    }
+
+    fn deserialize_struct<V: Visitor<'de>>(
+        self,
+        _: &'static str,
+        fields: &'static [&'static str],
+        visitor: V,
+    ) -> Result<V::Value, E> {
+        let Value::Table(t) = self.0 else {
+            return self.deserialize_any(visitor);
         };
-        alone.insert((*key).clone(), table[*key].clone());
-        let probe = toml::Table::from_iter([(name.to_string(), toml::Value::Table(alone))]);
-        matches!(Scenario::deserialize(probe), Err(e) if e.message() == message)
-    })
-    .cloned()
+        let mut entries: Vec<(String, Value)> = t.into_iter().collect();
+        entries.sort_by_key(|(k, _)| fields.iter().position(|f| f == k).unwrap_or(fields.len()));
+        visit_map(entries, visitor)
+    }
+
+    serde::forward_to_deserialize_any! {
+        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf
+        unit unit_struct seq tuple tuple_struct map identifier ignored_any
+    }
+}
+
+fn visit_map<'de, E: de::Error, V: Visitor<'de>>(
+    entries: Vec<(String, Value)>,
+    visitor: V,
+) -> Result<V::Value, E> {
+    let mut map = MapDeserializer::new(entries.into_iter().map(|(k, v)| (k, ValueDe::new(v))));
+    let out = visitor.visit_map(&mut map)?;
+    map.end()?;
+    Ok(out)
+}
+
+/// A tagged table read tag first: `Kinds`, the table's enum read externally tagged, takes the
+/// tag's value for its variant and the table's other keys for the variant's. The tag must be
+/// the table's first key, as [`ValueDe`] hands it out; from another deserializer (summary.json
+/// read back) a table whose tag is not first is read whole and handed out again in that order.
+pub(crate) fn tagged<'de, D, Kinds>(d: D, tag: &'static [&'static str]) -> Result<Kinds, D::Error>
+where
+    D: Deserializer<'de>,
+    Kinds: Deserialize<'de>,
+{
+    d.deserialize_struct("tagged table", tag, TagFirst(tag, false, PhantomData))
+}
+
+/// The visitor of [`tagged`]: the tag, whether the table is handed out again, the kinds.
+struct TagFirst<Kinds>(&'static [&'static str], bool, PhantomData<Kinds>);
+
+impl<'de, Kinds: Deserialize<'de>> Visitor<'de> for TagFirst<Kinds> {
+    type Value = Kinds;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "a table with `{}`", self.0[0])
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Kinds, A::Error> {
+        let TagFirst(tag, again, _) = self;
+        match map.next_key::<String>()? {
+            Some(key) if key == tag[0] => Kinds::deserialize(Variant(map)),
+            Some(key) if !again => replay(key, map, tag, TagFirst(tag, true, PhantomData)),
+            _ => Err(de::Error::missing_field(tag[0])),
+        }
+    }
+}
+
+/// `first` (whose value is next) and the rest of `map` read into a table and handed out again
+/// by [`ValueDe`], the keys of `fields` first.
+pub(crate) fn replay<'de, A: MapAccess<'de>, V: Visitor<'de>>(
+    first: String,
+    mut map: A,
+    fields: &'static [&'static str],
+    visitor: V,
+) -> Result<V::Value, A::Error> {
+    let mut table = Table::new();
+    table.insert(first, map.next_value()?);
+    while let Some((key, value)) = map.next_entry::<String, Value>()? {
+        table.insert(key, value);
+    }
+    ValueDe::new(Value::Table(table)).deserialize_struct("table", fields, visitor)
+}
+
+/// The rest of a tagged table whose tag was just read, as an externally tagged enum: the tag's
+/// value names the variant (read through `map`, so that its path is the tag's), the other keys
+/// are the variant's.
+struct Variant<A>(A);
+
+impl<'de, A: MapAccess<'de>> Deserializer<'de> for Variant<A> {
+    type Error = A::Error;
+
+    fn deserialize_any<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, A::Error> {
+        visitor.visit_enum(self)
+    }
+
+    serde::forward_to_deserialize_any! {
+        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf
+        option unit unit_struct newtype_struct seq tuple tuple_struct map struct enum
+        identifier ignored_any
+    }
+}
+
+impl<'de, A: MapAccess<'de>> de::EnumAccess<'de> for Variant<A> {
+    type Error = A::Error;
+    type Variant = Self;
+
+    fn variant_seed<S: DeserializeSeed<'de>>(
+        mut self,
+        seed: S,
+    ) -> Result<(S::Value, Self), A::Error> {
+        Ok((self.0.next_value_seed(seed)?, self))
+    }
+}
+
+impl<'de, A: MapAccess<'de>> de::VariantAccess<'de> for Variant<A> {
+    type Error = A::Error;
+
+    fn unit_variant(self) -> Result<(), A::Error> {
+        Err(de::Error::custom("a kind of a tagged table has keys"))
+    }
+
+    fn newtype_variant_seed<S: DeserializeSeed<'de>>(self, _: S) -> Result<S::Value, A::Error> {
+        Err(de::Error::custom("a kind of a tagged table has keys"))
+    }
+
+    fn tuple_variant<V: Visitor<'de>>(self, _: usize, _: V) -> Result<V::Value, A::Error> {
+        Err(de::Error::custom("a kind of a tagged table has keys"))
+    }
+
+    fn struct_variant<V: Visitor<'de>>(
+        self,
+        _: &'static [&'static str],
+        visitor: V,
+    ) -> Result<V::Value, A::Error> {
+        visitor.visit_map(self.0)
+    }
+}
+
+/// The keys of a map up to the first that is not in `only` (every key when `only` is empty),
+/// which stays pending for the next part of the table: the parts of `[controller]`.
+pub(crate) struct Part<A> {
+    map: A,
+    pending: Option<String>,
+    /// The keys of this part.
+    pub(crate) only: &'static [&'static str],
+}
+
+impl<A> Part<A> {
+    /// The keys of `map`, whose key `pending` was read (its value not).
+    pub(crate) fn new(map: A, pending: Option<String>, only: &'static [&'static str]) -> Self {
+        Self { map, pending, only }
+    }
+
+    /// Whether `key` is the pending key; if it is, its value is next.
+    pub(crate) fn take_pending(&mut self, key: &str) -> bool {
+        self.pending.take_if(|k| k == key).is_some()
+    }
+}
+
+impl<'de, A: MapAccess<'de>> MapAccess<'de> for Part<A> {
+    type Error = A::Error;
+
+    fn next_key_seed<K: DeserializeSeed<'de>>(
+        &mut self,
+        seed: K,
+    ) -> Result<Option<K::Value>, A::Error> {
+        let Some(key) = self
+            .pending
+            .take()
+            .map_or_else(|| self.map.next_key(), |k| Ok(Some(k)))?
+        else {
+            return Ok(None);
+        };
+        if !self.only.is_empty() && !self.only.contains(&key.as_str()) {
+            self.pending = Some(key);
+            return Ok(None);
+        }
+        seed.deserialize(key.into_deserializer()).map(Some)
+    }
+
+    fn next_value_seed<V: DeserializeSeed<'de>>(&mut self, seed: V) -> Result<V::Value, A::Error> {
+        self.map.next_value_seed(seed)
+    }
 }
 
 #[cfg(test)]
@@ -344,5 +546,17 @@ mod tests {
             assert!(e.contains(expected), "{text:?}: {e}");
         }
         assert!(error("a = [").contains("line 1"));
+    }
+
+    /// A table read back from another deserializer (summary.json's scenario) need not have its
+    /// tags first.
+    #[test]
+    fn a_tagged_table_reads_whatever_the_order_of_its_keys() {
+        let text = "[trajectory]\nkind = \"table\"\nfile = \"a.csv\"\n\
+                    [controller]\ndynamic = \"artificial-constraint\"\nx0 = 0.3\n";
+        let s = parse(text).unwrap();
+        // serde_json's maps are sorted: `file` before `kind`, `dynamic` before `kinematic`.
+        let json = serde_json::to_value(&s).unwrap();
+        assert_eq!(serde_json::from_value::<Scenario>(json).unwrap(), s);
     }
 }

@@ -3,8 +3,48 @@
 
 pub use crate::arm::{Arm, Payload};
 use mobman_sim::Solver;
-use serde::de::Error as _;
+use serde::de::value::MapAccessDeserializer;
+use serde::de::{self, Error as _, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer, Serialize};
+
+use crate::document::{Part, replay};
+
+/// A tagged table's enum (docs/cli.md, Scenario files): `Serialize` writes the tag's value
+/// (`kind = "circle"`) before the kind's keys; `Deserialize` reads the tag first and then the
+/// kind's own keys, each with its path ([`crate::document::tagged`]), through a twin of the
+/// enum that serde reads externally tagged, with `deny_unknown_fields`.
+macro_rules! tagged {
+    (
+        $tag:literal,
+        $(#[$meta:meta])*
+        pub enum $name:ident {
+            $(
+                $(#[$vmeta:meta])*
+                $variant:ident { $( $(#[$fmeta:meta])* $field:ident : $ty:ty ),* $(,)? }
+            ),* $(,)?
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Serialize)]
+        #[serde(tag = $tag)]
+        pub enum $name {
+            $( $(#[$vmeta])* $variant { $( $(#[$fmeta])* $field: $ty ),* } ),*
+        }
+
+        impl<'de> Deserialize<'de> for $name {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                #[derive(Deserialize)]
+                #[serde(deny_unknown_fields)]
+                enum Kinds {
+                    $( $(#[$vmeta])* $variant { $( $(#[$fmeta])* $field: $ty ),* } ),*
+                }
+                Ok(match crate::document::tagged(d, &[$tag])? {
+                    $( Kinds::$variant { $($field),* } => $name::$variant { $($field),* } ),*
+                })
+            }
+        }
+    };
+}
 
 /// `[terrain]`: the keys of [`rex_model::CoulombTerrain`] for the ground, and `[[terrain.patch]]`
 /// rectangles of other friction ([`rex_model::Patch`]) that only the plant drives on.
@@ -54,9 +94,10 @@ impl Default for TerrainSection {
     }
 }
 
+tagged! {
+"kind",
 /// `[trajectory]`: the desired platform motion, by `kind`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Trajectory {
     /// `kind = "circle"`: radius R \[m\] > 0, angular rate Ω [rad/s] ≠ 0.
     #[serde(rename = "circle")]
@@ -106,6 +147,7 @@ pub enum Trajectory {
         file: String,
     },
 }
+}
 
 fn yes() -> bool {
     true
@@ -140,9 +182,10 @@ impl Default for Trajectory {
     }
 }
 
+tagged! {
+"kind",
 /// `[arm_trajectory]`: the desired joint motion, by `kind` (default `"sine"`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum ArmTrajectory {
     /// `kind = "sine"`: `q_rd,i(t) = offset_i + amplitude_i sin(frequency_i t)`, one entry per
     /// arm joint (the arrays' length is checked against the arm when the simulation is built).
@@ -166,6 +209,7 @@ pub enum ArmTrajectory {
         /// The CSV file; relative paths are relative to the scenario file.
         file: String,
     },
+}
 }
 
 impl ArmTrajectory {
@@ -257,8 +301,9 @@ impl Default for Initial {
 /// `[controller]`: one table holding the kinematic controller's keys (tag `kinematic`), the
 /// dynamic controller's (tag `dynamic`) and the arm reference's `lambda`.
 ///
-/// serde's `deny_unknown_fields` does not combine with two flattened parts, so each part is read
-/// from the whole table ignoring the other's keys, and a key that no part wrote back is unknown.
+/// Its keys are read part by part in the order of [`CONTROLLER_KEYS`]: the kinematic controller
+/// (tag first), `lambda`, then the dynamic controller, which takes the remaining keys (so a key
+/// of neither is an unknown key of the dynamic controller's kind).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Controller {
     /// The platform-level controller.
@@ -271,9 +316,10 @@ pub struct Controller {
     pub lambda: f64,
 }
 
+tagged! {
+"kinematic",
 /// `[controller] kinematic`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kinematic")]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Kinematic {
     /// Samson's unicycle controller (docs/model.md, Controllers: Samson).
     #[serde(rename = "samson")]
@@ -286,10 +332,12 @@ pub enum Kinematic {
         k2: f64,
     },
 }
+}
 
+tagged! {
+"dynamic",
 /// `[controller] dynamic`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "dynamic")]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Dynamic {
     /// The paper's controller with the factitious force (docs/model.md, Controllers: Factitious force).
     #[serde(rename = "factitious-force")]
@@ -335,6 +383,7 @@ pub enum Dynamic {
         #[serde(default)]
         leakage: f64,
     },
+}
 }
 
 /// The default adaptation gains `(γ_μ, γ_f)` (docs/adaptive.md, Gains).
@@ -439,43 +488,58 @@ impl Default for Controller {
     }
 }
 
-/// The part of `[controller]` that belongs to neither controller.
-#[derive(Deserialize)]
-struct ArmReference {
-    #[serde(default = "one")]
-    lambda: f64,
-}
+/// `[controller]`'s keys other than those of the dynamic controller's kind, in the order they
+/// are read: the kinematic controller's tag and keys, the arm reference's, the dynamic
+/// controller's tag (its kind's keys follow).
+pub(crate) const CONTROLLER_KEYS: &[&str] = &["kinematic", "k1", "k2", "lambda", "dynamic"];
 
 impl<'de> Deserialize<'de> for Controller {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let table = toml::Table::deserialize(d)?;
-        let whole = toml::Value::Table(table.clone());
-        // toml's message without its "in `key`" context: the caller names the key.
-        let part = |e: toml::de::Error| D::Error::custom(e.message());
-        let controller = Controller {
-            kinematic: Kinematic::deserialize(whole.clone()).map_err(part)?,
-            dynamic: Dynamic::deserialize(whole.clone())
-                .map_err(part)?
-                .with_default_gain()
-                .map_err(D::Error::custom)?,
-            lambda: ArmReference::deserialize(whole).map_err(part)?.lambda,
-        };
-        let known = toml::Table::try_from(&controller).map_err(D::Error::custom)?;
-        if let Some(key) = table.keys().find(|k| !known.contains_key(*k)) {
-            let expected: Vec<String> = known.keys().map(|k| format!("`{k}`")).collect();
-            // serde's own wording, so that the message reads like the other tables'.
-            return Err(D::Error::custom(format!(
-                "unknown field `{key}`, expected one of {}",
-                expected.join(", ")
-            )));
-        }
-        Ok(controller)
+        d.deserialize_struct("controller", CONTROLLER_KEYS, ControllerVisitor(false))
     }
 }
 
+/// The visitor of `[controller]`; whether the table is handed out again, in order
+/// ([`crate::document::replay`]).
+struct ControllerVisitor(bool);
+
+impl<'de> Visitor<'de> for ControllerVisitor {
+    type Value = Controller;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "a table")
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Controller, A::Error> {
+        let first = map.next_key::<String>()?;
+        if let Some(key) = first
+            .as_ref()
+            .filter(|k| !self.0 && *k != CONTROLLER_KEYS[0])
+        {
+            return replay(key.clone(), map, CONTROLLER_KEYS, ControllerVisitor(true));
+        }
+        let mut part = Part::new(map, first, &CONTROLLER_KEYS[..3]);
+        let kinematic = Kinematic::deserialize(MapAccessDeserializer::new(&mut part))?;
+        let lambda = match part.take_pending("lambda") {
+            true => part.next_value()?,
+            false => one(),
+        };
+        part.only = &[];
+        let dynamic = Dynamic::deserialize(MapAccessDeserializer::new(&mut part))?
+            .with_default_gain()
+            .map_err(de::Error::custom)?;
+        Ok(Controller {
+            kinematic,
+            dynamic,
+            lambda,
+        })
+    }
+}
+
+tagged! {
+"method",
 /// `[solver]`: the integration method, by `method`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "method", deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum SolverSection {
     /// `method = "bdf"`: adaptive, stiff-capable.
     #[serde(rename = "bdf")]
@@ -525,6 +589,7 @@ pub enum SolverSection {
         #[serde(default = "step")]
         step: f64,
     },
+}
 }
 
 fn rtol() -> f64 {
@@ -767,42 +832,53 @@ pub(crate) fn overridden<T>(
     table: &str,
 ) -> Result<T, crate::Error>
 where
-    T: Clone + Serialize + serde::de::DeserializeOwned,
+    T: Clone + Serialize + de::DeserializeOwned,
 {
     let Some(overrides) = overrides else {
         return Ok(section.clone());
     };
-    let prefix = format!("controller_model.{table}");
-    let schema = |key: String, value: Option<String>, message: String| crate::Error::Schema {
-        file: None,
-        key,
-        value,
-        message,
-    };
-    let mut base =
-        toml::Table::try_from(section).map_err(|e| schema(prefix.clone(), None, e.to_string()))?;
+    let mut base = toml::Table::try_from(section).expect("a section is a TOML table");
+    let mut read = section.clone();
     for (key, value) in overrides {
         if table == "terrain" && key == "patch" {
             let message = "the controller believes the ground alone (a `[[terrain.patch]]` is \
                            the plant's only): set the ground's keys here";
-            return Err(schema(format!("{prefix}.{key}"), None, message.into()));
+            return Err(crate::Error::Schema {
+                file: None,
+                key: format!("controller_model.{table}.{key}"),
+                value: None,
+                message: message.into(),
+            });
         }
-        // One key at a time, so that an error names it; the type's own list of keys names
-        // what is allowed (the serialized section leaves out keys that are not set).
-        let mut one = base.clone();
-        one.insert(key.clone(), value.clone());
-        T::deserialize(toml::Value::Table(one)).map_err(|e| {
-            let message = e.message().to_string();
-            match crate::document::quoted(&message, "unknown field ") {
-                Some((_, expected)) => schema(
-                    format!("{prefix}.{key}"),
-                    None,
-                    format!("unknown key, {expected} (a key of [{table}])"),
-                ),
-                None => schema(format!("{prefix}.{key}"), Some(value.to_string()), message),
-            }
-        })?;
+        // One key at a time, so that a fault of the table as a whole (a key of the other kind
+        // of arm) is named by the key that made it.
         base.insert(key.clone(), value.clone());
+        read =
+            crate::document::read(toml::Value::Table(base.clone())).map_err(|(path, fault)| {
+                let path = if path.is_empty() {
+                    vec![key.clone()]
+                } else {
+                    path
+                };
+                let value = path[1..].iter().try_fold(&overrides[key], |v, p| match v {
+                    toml::Value::Array(a) => a.get(p.parse::<usize>().ok()?),
+                    _ => v.get(p.as_str()),
+                });
+                // An unknown key of the table itself is one of [table]'s.
+                let unknown =
+                    path.len() == 1 && matches!(fault, crate::document::Fault::UnknownKey { .. });
+                let at = ["controller_model", table].map(String::from);
+                let mut e = crate::document::keyed(
+                    at.into_iter().chain(path).collect(),
+                    value.map(|v| v.to_string()).as_deref(),
+                    fault,
+                    &[],
+                );
+                if let (true, crate::Error::Schema { message, .. }) = (unknown, &mut e) {
+                    message.push_str(&format!(" (a key of [{table}])"));
+                }
+                e
+            })?;
     }
-    T::deserialize(toml::Value::Table(base)).map_err(|e| schema(prefix, None, e.to_string()))
+    Ok(read)
 }

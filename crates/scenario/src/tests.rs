@@ -145,7 +145,7 @@ fn an_unknown_key_inside_a_kind_is_named_with_the_kind_s_keys() {
         &edited("k1 = 1.0", "k1 = 1.0\nk3 = 2.0"),
         &[
             "`controller.k3`: unknown key for kinematic = \"samson\", dynamic = \"factitious-force\"",
-            "expected one of `dynamic`, `k1`, `k2`, `kd`, `kinematic`, `lambda`",
+            "expected one of `dynamic`, `k1`, `k2`, `kd`, `kd_inertia`, `kinematic`, `lambda`",
         ],
     );
     assert_error(

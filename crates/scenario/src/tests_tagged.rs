@@ -46,7 +46,7 @@ fn a_value_of_the_wrong_type_in_a_tagged_table_is_named_by_its_key() {
         ),
         (
             "[controller]\ndynamic = \"adaptive-factitious-force\"\nadaptation_gain = [0.1, \"x\"]",
-            format!("`controller.adaptation_gain` = [0.1, \"x\"] {f64}"),
+            format!("`controller.adaptation_gain.1` = \"x\" {f64}"),
         ),
         (
             "[controller]\ndynamic = \"adaptive-factitious-force\"\nestimate_bounds = [[0.0, 1.0]]",
@@ -126,7 +126,8 @@ fn unknown_keys_and_kinds_of_every_tagged_table_list_what_is_allowed() {
             "[controller]\ndynamic = \"adaptive-factitious-force\"\ngamma = 0.1",
             "`controller.gamma`: unknown key for kinematic = \"samson\", dynamic = \
              \"adaptive-factitious-force\", expected one of `adaptation_gain`, `dynamic`, \
-             `estimate_bounds`, `k1`, `k2`, `kd`, `kinematic`, `lambda`, `leakage`",
+             `estimate_bounds`, `k1`, `k2`, `kd`, `kd_inertia`, `kinematic`, `lambda`, \
+             `leakage`",
         ),
         (
             "[controller]\ndynamic = \"pid\"",
