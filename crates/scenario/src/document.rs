@@ -1,6 +1,5 @@
 //! From TOML text to a [`Scenario`]: the kinds left out filled in, then serde over the TOML
-//! values with a typed error ([`Fault`]) and the exact key path of serde_path_to_error, the
-//! value shown as written in the text at that key.
+//! values with a typed error ([`Fault`]) and the exact key path of serde_path_to_error.
 //!
 //! The tagged tables (`[trajectory] kind`, `[solver] method`, `[controller] kinematic` and
 //! `dynamic`, ...) are read tag first ([`tagged`]): [`ValueDe`] hands a table's listed keys out
@@ -10,12 +9,11 @@
 use std::fmt::Display;
 use std::marker::PhantomData;
 
-use serde::de::value::{MapDeserializer, SeqDeserializer};
+use serde::de::value::{MapAccessDeserializer, MapDeserializer, SeqDeserializer};
 use serde::de::{self, DeserializeSeed, IntoDeserializer, MapAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 use serde_path_to_error::Segment;
-use toml::de::{DeTable, DeValue};
-use toml::{Spanned, Table, Value};
+use toml::{Table, Value};
 
 use crate::{Error, Scenario};
 
@@ -31,12 +29,10 @@ const TAGS: [(&str, &str, bool); 5] = [
 
 /// Parses and deserializes `text` (no value checks: those are [`Scenario::simulation`]'s).
 pub(crate) fn parse(text: &str) -> Result<Scenario, Error> {
-    let doc = DeTable::parse(text).map_err(|e| Error::Syntax {
+    let mut table: Table = text.parse().map_err(|e: toml::de::Error| Error::Syntax {
         file: None,
         message: e.to_string(),
     })?;
-    let mut table = Table::deserialize(toml::de::Deserializer::from(doc.clone()))
-        .expect("a TOML document is a table");
     sampled_data_default_solver(&mut table);
     let defaults = Table::try_from(Scenario::default()).expect("the default serializes");
     for (name, tag, optional) in TAGS {
@@ -46,10 +42,8 @@ pub(crate) fn parse(text: &str) -> Result<Scenario, Error> {
             }
         }
     }
-    let mut scenario = read::<Scenario>(Value::Table(table.clone())).map_err(|(path, fault)| {
-        let value = written(doc.get_ref(), text, &path);
-        keyed(path, value, fault, &kinds(&table))
-    })?;
+    let mut scenario = read::<Scenario>(Value::Table(table.clone()))
+        .map_err(|(path, fault)| keyed(path, fault, &table))?;
     // The per-joint keys have defaults for the 5R only: an arm from a URDF file must write them
     // (the build says so, with the arm's joint count).
     if scenario.arm.urdf.is_none() {
@@ -87,54 +81,29 @@ pub(crate) fn read<T: de::DeserializeOwned>(value: Value) -> Result<T, (Vec<Stri
     })
 }
 
-/// The written kinds of each tagged table, `("controller", "kinematic = \"samson\"")`.
-fn kinds(table: &Table) -> Vec<(&'static str, String)> {
-    let tag = |(name, tag, _): &(&'static str, &str, bool)| {
-        let value = table.get(*name)?.get(*tag)?.as_str()?;
-        Some((*name, format!("{tag} = \"{value}\"")))
-    };
-    TAGS.iter().filter_map(tag).collect()
-}
-
-/// The text of the value at `path` as written, unless it is a table.
-fn written<'t>(doc: &DeTable<'_>, text: &'t str, path: &[String]) -> Option<&'t str> {
+/// The value at `path` (entries of arrays by their index) in `table`.
+pub(crate) fn at<'a>(table: &'a Table, path: &[String]) -> Option<&'a Value> {
     let (first, rest) = path.split_first()?;
-    let mut value: &Spanned<DeValue<'_>> = doc.get(first.as_str())?;
-    for part in rest {
-        value = match value.get_ref() {
-            DeValue::Table(t) => t.get(part.as_str())?,
-            DeValue::Array(a) => a.get(part.parse::<usize>().ok()?)?,
-            _ => return None,
-        };
-    }
-    match value.get_ref() {
-        DeValue::Table(_) => None,
-        _ => text.get(value.span()),
-    }
+    rest.iter().try_fold(table.get(first)?, |v, part| match v {
+        Value::Array(a) => a.get(part.parse::<usize>().ok()?),
+        _ => v.get(part.as_str()),
+    })
 }
 
-/// The scenario error of `fault` at `path`, whose value is written `value`; `kinds` are the
-/// written kinds of the tagged tables (an unknown or missing key of one is named with its kind).
-pub(crate) fn keyed(
-    mut path: Vec<String>,
-    value: Option<&str>,
-    fault: Fault,
-    kinds: &[(&str, String)],
-) -> Error {
-    // The kinds of the table holding the key at fault.
+/// The scenario error of `fault` at `path` in `doc`: the value there, and an unknown or missing
+/// key of a tagged table named with the table's kinds.
+pub(crate) fn keyed(mut path: Vec<String>, fault: Fault, doc: &Table) -> Error {
     let of_kind = |table: &[String]| {
-        let kinds: Vec<&str> = match table {
-            [name] => kinds
-                .iter()
-                .filter(|(t, _)| t == name)
-                .map(|(_, k)| k.as_str())
-                .collect(),
-            _ => Vec::new(),
-        };
-        if kinds.is_empty() {
-            String::new()
-        } else {
-            format!(" for {}", kinds.join(", "))
+        let tags = TAGS.iter().filter(|(name, ..)| table == [*name]);
+        let tags: Vec<String> = tags
+            .filter_map(|(name, tag, _)| {
+                let value = doc.get(*name)?.get(*tag)?.as_str()?;
+                Some(format!("{tag} = \"{value}\""))
+            })
+            .collect();
+        match tags.is_empty() {
+            true => String::new(),
+            false => format!(" for {}", tags.join(", ")),
         }
     };
     let (value, message) = match fault {
@@ -162,7 +131,10 @@ pub(crate) fn keyed(
             Some(format!("\"{name}\"")),
             format!("it must be {}", one_of(allowed)),
         ),
-        Fault::Other(message) => (value.map(str::to_string), message),
+        Fault::Other(message) => {
+            let value = at(doc, &path).filter(|v| !v.is_table());
+            (value.map(Value::to_string), message)
+        }
     };
     Error::Schema {
         file: None,
@@ -278,14 +250,6 @@ impl<'de, E: de::Error> Deserializer<'de> for ValueDe<E> {
         visitor.visit_some(self)
     }
 
-    fn deserialize_newtype_struct<V: Visitor<'de>>(
-        self,
-        _: &'static str,
-        visitor: V,
-    ) -> Result<V::Value, E> {
-        visitor.visit_newtype_struct(self)
-    }
-
     fn deserialize_enum<V: Visitor<'de>>(
         self,
         _: &'static str,
@@ -314,7 +278,7 @@ impl<'de, E: de::Error> Deserializer<'de> for ValueDe<E> {
 
     serde::forward_to_deserialize_any! {
         bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf
-        unit unit_struct seq tuple tuple_struct map identifier ignored_any
+        unit unit_struct newtype_struct seq tuple tuple_struct map identifier ignored_any
     }
 }
 
@@ -353,7 +317,9 @@ impl<'de, Kinds: Deserialize<'de>> Visitor<'de> for TagFirst<Kinds> {
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Kinds, A::Error> {
         let TagFirst(tag, again, _) = self;
         match map.next_key::<String>()? {
-            Some(key) if key == tag[0] => Kinds::deserialize(Variant(map)),
+            Some(key) if key == tag[0] => {
+                Kinds::deserialize(MapAccessDeserializer::new(AsVariant(map, false)))
+            }
             Some(key) if !again => replay(key, map, tag, TagFirst(tag, true, PhantomData)),
             _ => Err(de::Error::missing_field(tag[0])),
         }
@@ -376,80 +342,38 @@ pub(crate) fn replay<'de, A: MapAccess<'de>, V: Visitor<'de>>(
     ValueDe::new(Value::Table(table)).deserialize_struct("table", fields, visitor)
 }
 
-/// The rest of a tagged table whose tag was just read, as an externally tagged enum: the tag's
-/// value names the variant (read through `map`, so that its path is the tag's), the other keys
-/// are the variant's.
-struct Variant<A>(A);
+/// A tagged table whose tag was just read as serde reads an externally tagged enum, a table of
+/// one key: the tag's value (read through the table, so that its path is the tag's), whose
+/// value is the table's other keys.
+struct AsVariant<A>(A, bool);
 
-impl<'de, A: MapAccess<'de>> Deserializer<'de> for Variant<A> {
+impl<'de, A: MapAccess<'de>> MapAccess<'de> for AsVariant<A> {
     type Error = A::Error;
 
-    fn deserialize_any<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, A::Error> {
-        visitor.visit_enum(self)
+    fn next_key_seed<K: DeserializeSeed<'de>>(
+        &mut self,
+        seed: K,
+    ) -> Result<Option<K::Value>, A::Error> {
+        if std::mem::replace(&mut self.1, true) {
+            return Ok(None);
+        }
+        self.0.next_value_seed(seed).map(Some)
     }
 
-    serde::forward_to_deserialize_any! {
-        bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf
-        option unit unit_struct newtype_struct seq tuple tuple_struct map struct enum
-        identifier ignored_any
-    }
-}
-
-impl<'de, A: MapAccess<'de>> de::EnumAccess<'de> for Variant<A> {
-    type Error = A::Error;
-    type Variant = Self;
-
-    fn variant_seed<S: DeserializeSeed<'de>>(
-        mut self,
-        seed: S,
-    ) -> Result<(S::Value, Self), A::Error> {
-        Ok((self.0.next_value_seed(seed)?, self))
-    }
-}
-
-impl<'de, A: MapAccess<'de>> de::VariantAccess<'de> for Variant<A> {
-    type Error = A::Error;
-
-    fn unit_variant(self) -> Result<(), A::Error> {
-        Err(de::Error::custom("a kind of a tagged table has keys"))
-    }
-
-    fn newtype_variant_seed<S: DeserializeSeed<'de>>(self, _: S) -> Result<S::Value, A::Error> {
-        Err(de::Error::custom("a kind of a tagged table has keys"))
-    }
-
-    fn tuple_variant<V: Visitor<'de>>(self, _: usize, _: V) -> Result<V::Value, A::Error> {
-        Err(de::Error::custom("a kind of a tagged table has keys"))
-    }
-
-    fn struct_variant<V: Visitor<'de>>(
-        self,
-        _: &'static [&'static str],
-        visitor: V,
-    ) -> Result<V::Value, A::Error> {
-        visitor.visit_map(self.0)
+    fn next_value_seed<V: DeserializeSeed<'de>>(&mut self, seed: V) -> Result<V::Value, A::Error> {
+        seed.deserialize(MapAccessDeserializer::new(&mut self.0))
     }
 }
 
 /// The keys of a map up to the first that is not in `only` (every key when `only` is empty),
 /// which stays pending for the next part of the table: the parts of `[controller]`.
 pub(crate) struct Part<A> {
-    map: A,
-    pending: Option<String>,
+    /// The table.
+    pub(crate) map: A,
+    /// A key read whose value is not.
+    pub(crate) pending: Option<String>,
     /// The keys of this part.
     pub(crate) only: &'static [&'static str],
-}
-
-impl<A> Part<A> {
-    /// The keys of `map`, whose key `pending` was read (its value not).
-    pub(crate) fn new(map: A, pending: Option<String>, only: &'static [&'static str]) -> Self {
-        Self { map, pending, only }
-    }
-
-    /// Whether `key` is the pending key; if it is, its value is next.
-    pub(crate) fn take_pending(&mut self, key: &str) -> bool {
-        self.pending.take_if(|k| k == key).is_some()
-    }
 }
 
 impl<'de, A: MapAccess<'de>> MapAccess<'de> for Part<A> {

@@ -29,7 +29,7 @@ pub enum Error {
         file: Option<PathBuf>,
         /// Dotted key, e.g. `trajectory.kind` or `arm.link_masses`.
         key: String,
-        /// The value as written, if there is one.
+        /// The value as TOML writes it, if there is one.
         value: Option<String>,
         /// What is wrong and what is allowed (the list of allowed names or keys comes from the
         /// schema's types).

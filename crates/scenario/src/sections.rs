@@ -518,11 +518,15 @@ impl<'de> Visitor<'de> for ControllerVisitor {
         {
             return replay(key.clone(), map, CONTROLLER_KEYS, ControllerVisitor(true));
         }
-        let mut part = Part::new(map, first, &CONTROLLER_KEYS[..3]);
+        let mut part = Part {
+            map,
+            pending: first,
+            only: &CONTROLLER_KEYS[..3],
+        };
         let kinematic = Kinematic::deserialize(MapAccessDeserializer::new(&mut part))?;
-        let lambda = match part.take_pending("lambda") {
-            true => part.next_value()?,
-            false => one(),
+        let lambda = match part.pending.take_if(|k| k == "lambda") {
+            Some(_) => part.next_value()?,
+            None => one(),
         };
         part.only = &[];
         let dynamic = Dynamic::deserialize(MapAccessDeserializer::new(&mut part))?
@@ -860,20 +864,14 @@ where
                 } else {
                     path
                 };
-                let value = path[1..].iter().try_fold(&overrides[key], |v, p| match v {
-                    toml::Value::Array(a) => a.get(p.parse::<usize>().ok()?),
-                    _ => v.get(p.as_str()),
-                });
                 // An unknown key of the table itself is one of [table]'s.
                 let unknown =
                     path.len() == 1 && matches!(fault, crate::document::Fault::UnknownKey { .. });
+                let doc = toml::Table::from_iter([(table.to_string(), overrides.clone().into())]);
+                let doc = toml::Table::from_iter([("controller_model".into(), doc.into())]);
                 let at = ["controller_model", table].map(String::from);
-                let mut e = crate::document::keyed(
-                    at.into_iter().chain(path).collect(),
-                    value.map(|v| v.to_string()).as_deref(),
-                    fault,
-                    &[],
-                );
+                let mut e =
+                    crate::document::keyed(at.into_iter().chain(path).collect(), fault, &doc);
                 if let (true, crate::Error::Schema { message, .. }) = (unknown, &mut e) {
                     message.push_str(&format!(" (a key of [{table}])"));
                 }
