@@ -107,16 +107,13 @@ pub(crate) fn keyed(mut path: Vec<String>, fault: Fault, doc: &Table) -> Error {
         }
     };
     let (value, message) = match fault {
-        Fault::UnknownKey { key, mut allowed } => {
-            if path.last() != Some(&key) {
-                path.push(key);
-            }
+        Fault::UnknownKey { mut allowed, .. } => {
             // `[controller]` holds the keys of two kinds and of the arm reference.
             if path.len() == 2 && path[0] == "controller" {
                 allowed.extend(crate::sections::CONTROLLER_KEYS);
                 allowed.sort_unstable();
             }
-            let kind = of_kind(&path[..path.len() - 1]);
+            let kind = of_kind(&path[..path.len().saturating_sub(1)]);
             (
                 None,
                 format!("unknown key{kind}, expected {}", one_of(&allowed)),
@@ -242,7 +239,7 @@ impl<'de, E: de::Error> Deserializer<'de> for ValueDe<E> {
                 seq.end()?;
                 Ok(out)
             }
-            Value::Table(t) => self::visit_map(t.into_iter().collect(), visitor),
+            Value::Table(t) => visit_map(t.into_iter().collect(), visitor),
         }
     }
 
@@ -383,12 +380,14 @@ impl<'de, A: MapAccess<'de>> MapAccess<'de> for Part<A> {
         &mut self,
         seed: K,
     ) -> Result<Option<K::Value>, A::Error> {
-        let Some(key) = self
-            .pending
-            .take()
-            .map_or_else(|| self.map.next_key(), |k| Ok(Some(k)))?
-        else {
-            return Ok(None);
+        let key = match self.pending.take() {
+            Some(key) => key,
+            // Through the table's own key, so that an unknown key's path is exact.
+            None if self.only.is_empty() => return self.map.next_key_seed(seed),
+            None => match self.map.next_key()? {
+                Some(key) => key,
+                None => return Ok(None),
+            },
         };
         if !self.only.is_empty() && !self.only.contains(&key.as_str()) {
             self.pending = Some(key);
@@ -463,6 +462,11 @@ mod tests {
             (
                 "[sensing]\nseed = -1\n",
                 "`sensing.seed` = -1 is not allowed",
+            ),
+            // A key named like its table is a key of the table.
+            (
+                "[controller]\ncontroller = 1\n",
+                "`controller.controller`: unknown key for kinematic = \"samson\"",
             ),
         ];
         for (text, expected) in cases {
