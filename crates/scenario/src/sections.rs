@@ -301,9 +301,9 @@ impl Default for Initial {
 /// `[controller]`: one table holding the kinematic controller's keys (tag `kinematic`), the
 /// dynamic controller's (tag `dynamic`) and the arm reference's `lambda`.
 ///
-/// Its keys are read part by part in the order of [`CONTROLLER_KEYS`]: the kinematic controller
-/// (tag first), `lambda`, then the dynamic controller, which takes the remaining keys (so a key
-/// of neither is an unknown key of the dynamic controller's kind).
+/// Its keys are read part by part: the kinematic controller (tag first), `lambda`, then the
+/// dynamic controller (tag first), which takes the remaining keys (so a key of neither is an
+/// unknown key of the dynamic controller's kind).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Controller {
     /// The platform-level controller.
