@@ -151,3 +151,15 @@ fn unknown_keys_and_kinds_of_every_tagged_table_list_what_is_allowed() {
         assert_error(&with(table), &[expected]);
     }
 }
+
+/// `[controller]` hands the kinematic controller the keys it lists for it, before the others.
+#[test]
+fn the_kinematic_controller_s_keys_are_those_the_controller_reads_first() {
+    let written = toml::Table::try_from(Kinematic::Samson { k1: 1.0, k2: 1.0 }).unwrap();
+    for key in written.keys() {
+        assert!(
+            crate::sections::CONTROLLER_KEYS[..3].contains(&key.as_str()),
+            "{key}"
+        );
+    }
+}
