@@ -101,13 +101,16 @@ impl Lu {
                 }
             }
         }
-        for j in 0..n {
-            for i in 0..n {
-                let a_ij = a[j * n + i];
-                self.lower[j * n + i] = if i > j { a_ij } else { 0.0 };
-                self.upper[j * n + i] = if i < j { a_ij } else { 0.0 };
-            }
-            self.diagonal[j] = a[j * n + j];
+        let columns = a
+            .chunks_exact(n.max(1))
+            .zip(self.lower.chunks_exact_mut(n.max(1)))
+            .zip(self.upper.chunks_exact_mut(n.max(1)));
+        for (j, ((a_j, lower_j), upper_j)) in columns.enumerate() {
+            lower_j[..=j].fill(0.0);
+            lower_j[j + 1..].copy_from_slice(&a_j[j + 1..]);
+            upper_j[..j].copy_from_slice(&a_j[..j]);
+            upper_j[j..].fill(0.0);
+            self.diagonal[j] = a_j[j];
         }
         true
     }
@@ -123,21 +126,39 @@ impl Lu {
         }
         // Only the rows below (above) the diagonal of a column of L (U) are read: subtracting
         // the zeros elsewhere, as the fixed-size version did, changes no finite result but the
-        // sign of a zero.
-        for (j, column) in self.lower.chunks_exact(n).enumerate() {
-            let (done, rest) = x.split_at_mut(j + 1);
-            let x_j = done[j];
-            for (x_i, l_ij) in rest.iter_mut().zip(&column[j + 1..]) {
-                *x_i -= l_ij * x_j;
+        // sign of a zero. The columns are taken two at a time, so that each `x_i` is loaded and
+        // stored once for both; its subtractions keep their order, so the result is the same
+        // bit for bit as one column at a time.
+        let x = &mut x[..n];
+        let mut j = 0;
+        while j + 1 < n {
+            let (l_a, l_b) = (&self.lower[j * n..], &self.lower[(j + 1) * n..]);
+            let x_a = x[j];
+            x[j + 1] -= l_a[j + 1] * x_a;
+            let x_b = x[j + 1];
+            let (x_rest, l_a, l_b) = (&mut x[j + 2..], &l_a[j + 2..n], &l_b[j + 2..n]);
+            for i in 0..x_rest.len() {
+                x_rest[i] = x_rest[i] - l_a[i] * x_a - l_b[i] * x_b;
             }
+            j += 2;
         }
-        for (j, column) in self.upper.chunks_exact(n).enumerate().rev() {
-            let (rest, done) = x.split_at_mut(j);
-            done[0] /= self.diagonal[j];
-            let x_j = done[0];
-            for (x_i, u_ij) in rest.iter_mut().zip(&column[..j]) {
-                *x_i -= u_ij * x_j;
+        let mut j = n;
+        while j >= 2 {
+            let (a, b) = (j - 1, j - 2);
+            let (u_a, u_b) = (&self.upper[a * n..], &self.upper[b * n..]);
+            x[a] /= self.diagonal[a];
+            let x_a = x[a];
+            x[b] -= u_a[b] * x_a;
+            x[b] /= self.diagonal[b];
+            let x_b = x[b];
+            let (x_rest, u_a, u_b) = (&mut x[..b], &u_a[..b], &u_b[..b]);
+            for i in 0..b {
+                x_rest[i] = x_rest[i] - u_a[i] * x_a - u_b[i] * x_b;
             }
+            j -= 2;
+        }
+        if j == 1 {
+            x[0] /= self.diagonal[0];
         }
     }
 }
@@ -161,6 +182,24 @@ mod tests {
         x
     }
 
+    /// The substitutions one column at a time, as before they were paired.
+    fn solve_by_columns(lu: &Lu, b: &[f64]) -> Vec<f64> {
+        let n = lu.n;
+        let mut x: Vec<f64> = lu.perm.iter().map(|&p| b[p]).collect();
+        for j in 0..n {
+            for i in j + 1..n {
+                x[i] -= lu.lower[j * n + i] * x[j];
+            }
+        }
+        for j in (0..n).rev() {
+            x[j] /= lu.diagonal[j];
+            for i in 0..j {
+                x[i] -= lu.upper[j * n + i] * x[j];
+            }
+        }
+        x
+    }
+
     proptest! {
         #[test]
         fn solves_like_nalgebra(
@@ -180,6 +219,22 @@ mod tests {
                 }
                 (None, None) => {}
                 (ours, theirs) => prop_assert!(false, "{:?} vs {:?}", ours.is_some(), theirs),
+            }
+        }
+
+        #[test]
+        fn paired_substitutions_are_bit_identical(
+            n in 0..9usize,
+            entries in prop::collection::vec(-10.0..10.0f64, 81),
+            rhs in prop::collection::vec(-10.0..10.0f64, 9),
+        ) {
+            let a = DMatrix::from_column_slice(n, n, &entries[..n * n]);
+            if let Some(lu) = lu_of(&a) {
+                let b = DVector::from_column_slice(&rhs[..n]);
+                let x = solve(&lu, &b);
+                let expected = solve_by_columns(&lu, b.as_slice());
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                prop_assert_eq!(bits(x.as_slice()), bits(&expected));
             }
         }
     }
