@@ -93,16 +93,20 @@ impl ArmParams {
     }
 }
 
-/// M, C, D of the arm on the moving base at one state.
+/// M, C, D of an arm on the moving base at one state, over its `W` body coordinates
+/// `(x, y, θ, q1, …)`: eight for this crate's 5R. Other arms (a `mobman-dynamics` arm from a
+/// URDF, say) use the same type with their own `W`, so that an assembled model takes this
+/// crate's terms as they are, without a copy.
 #[derive(Clone, Debug, PartialEq)]
-pub struct ArmTerms {
-    /// The mass matrix `M_arm(q)`: symmetric, positive semidefinite.
-    pub m: Matrix8,
+pub struct ArmTerms<const W: usize = 8> {
+    /// The mass matrix `M_arm(q)`: symmetric, positive semidefinite (the base's x, y, θ carry
+    /// the arm's whole mass and inertia about the platform's z axis).
+    pub m: nalgebra::SMatrix<f64, W, W>,
     /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of the first kind, so that
     /// `Ṁ − 2C` is skew-symmetric (docs/model.md, Full and reduced model).
-    pub c: Matrix8,
-    /// The gravity vector `D(q) = ∂V/∂q`; only the q_r entries can be non-zero.
-    pub d: Vector8,
+    pub c: nalgebra::SMatrix<f64, W, W>,
+    /// The gravity vector `D(q) = ∂V/∂q`; only the joint entries can be non-zero.
+    pub d: nalgebra::SVector<f64, W>,
 }
 
 /// The arm's mass matrix `M_arm(q)` (docs/model.md, Full and reduced model). It depends on θ and q1..q5 only.
@@ -119,6 +123,9 @@ pub fn dynamics(p: &ArmParams, gravity: f64, q: &Vector8, dq: &Vector8) -> ArmTe
 
 /// [`dynamics`] for a caller that has the sine and cosine of the base heading already (a
 /// platform model needs them too): `sin_cos_theta` must be `q[2].sin_cos()`.
+///
+/// Inlined, so that the generated code writes its terms where the caller keeps them.
+#[inline]
 pub fn dynamics_with_heading(
     p: &ArmParams,
     gravity: f64,

@@ -3,24 +3,11 @@
 use std::fmt::Debug;
 
 use arm5r_model::ArmParams;
+pub use arm5r_model::ArmTerms;
 use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
 use rex_model::Heading;
 
 use crate::Error;
-
-/// M, C, D of an arm on the moving base, over the body coordinates `(x, y, θ, q1..qn)`
-/// (`W = n + 3` of them).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ArmTerms<const W: usize> {
-    /// The mass matrix: symmetric, positive semidefinite (the base's x, y, θ carry the arm's
-    /// whole mass and inertia about the platform's z axis).
-    pub m: SMatrix<f64, W, W>,
-    /// The Coriolis matrix from the Christoffel symbols of the first kind, so `Ṁ − 2C` is
-    /// skew-symmetric (docs/model.md, Full and reduced model).
-    pub c: SMatrix<f64, W, W>,
-    /// The gravity vector `D = ∂V/∂q`.
-    pub d: SVector<f64, W>,
-}
 
 /// A serial arm of `N` joints on the moving base, `W = N + 3`: what the assembled model needs of
 /// it. The wheel angles are the platform's business; the arm sees only the body coordinates
@@ -135,14 +122,7 @@ impl Arm<5, 8> for Arm5R {
         q: &SVector<f64, 8>,
         dq: &SVector<f64, 8>,
     ) -> ArmTerms<8> {
-        let arm5r_model::ArmTerms { m, c, d } = arm5r_model::dynamics_with_heading(
-            &self.params,
-            gravity,
-            q,
-            dq,
-            (heading.sin, heading.cos),
-        );
-        ArmTerms { m, c, d }
+        arm5r_model::dynamics_with_heading(&self.params, gravity, q, dq, (heading.sin, heading.cos))
     }
 
     fn mass_matrix(&self, _heading: Heading, q: &SVector<f64, 8>) -> SMatrix<f64, 8, 8> {

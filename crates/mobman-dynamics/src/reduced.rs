@@ -82,7 +82,9 @@ fn add_pose_inertia<const W: usize>(m: &mut SMatrix<f64, W, W>, m_p: &Matrix5) {
 impl<const W: usize> ReducedInertia<W> {
     /// `M_c* = Tᵀ M T` by blocks, from `M` over the body coordinates with the platform's pose
     /// block added (`m`), the kinematics `G` and the platform's mass matrix (its wheel block);
-    /// and `Gᵀ B` with `B = [e4 e5]`, the wheel rows of `G` transposed.
+    /// and `Gᵀ B` with `B = [e4 e5]`, the wheel rows of `G` transposed. Inlined, as
+    /// [`Robot::body_terms`], so that the 8×8 terms are built in place rather than copied.
+    #[inline(always)]
     fn new<const N: usize>(m: &SMatrix<f64, W, W>, g: &Matrix5x3, m_p: &Matrix5) -> Self {
         let (g_p, g_w) = (g.fixed_rows::<3>(0), g.fixed_rows::<2>(3));
         let m_w = m_p.fixed_view::<2, 2>(3, 3);
@@ -206,7 +208,9 @@ impl<const N: usize, const W: usize> Robot<N, W> {
 
     /// What [`Self::reduced`] and [`Self::reduced_plant`] start from at `(q, w)`: the heading's
     /// terms, the body and wheel rates `T w`, and the arm's terms at the body rate with the
-    /// platform's pose inertia added to `M`.
+    /// platform's pose inertia added to `M`. Inlined into both, so that the arm's terms are not
+    /// copied out of it.
+    #[inline(always)]
     fn body_terms(&self, q: &SVector<f64, W>, w: &SVector<f64, W>) -> Body<W> {
         let platform = self.platform();
         let terms = platform.heading_terms(q[2]);
