@@ -339,7 +339,9 @@ def main(argv=None) -> int:
         "--reference", type=Path, default=ref_dir / "paper-circle-reference.csv"
     )
     parser.add_argument(
-        "--model-reference", type=Path, default=ref_dir / "model-default-robot.json"
+        "--model-reference",
+        type=Path,
+        default=here.parent / "crates" / "mobman-dynamics" / "tests" / "data" / "model-default-robot.json",
     )
     parser.add_argument("--mobman", type=Path, help="a mobman trajectory.csv to compare with")
     parser.add_argument("--position-tolerance", type=float, default=1e-5)
