@@ -46,13 +46,6 @@ pub enum OdeError<E> {
         /// End time given.
         t1: f64,
     },
-    /// A sample time is not finite, outside `[t0, t1]`, or smaller than its predecessor.
-    InvalidSample {
-        /// Position in the sample slice.
-        index: usize,
-        /// The offending time.
-        t: f64,
-    },
     /// An option is out of its range.
     InvalidOption {
         /// Field name, e.g. `"rtol"`.
@@ -66,7 +59,7 @@ pub enum OdeError<E> {
 
 impl<E> OdeError<E> {
     /// Time at which the integration failed; `None` for errors found before it started
-    /// (invalid interval, samples, or options).
+    /// (invalid interval or options).
     #[must_use]
     pub fn time(&self) -> Option<f64> {
         match self {
@@ -74,9 +67,7 @@ impl<E> OdeError<E> {
             | Self::NonFinite { t }
             | Self::StepSizeTooSmall { t, .. }
             | Self::TooManySteps { t, .. } => Some(*t),
-            Self::InvalidInterval { .. }
-            | Self::InvalidSample { .. }
-            | Self::InvalidOption { .. } => None,
+            Self::InvalidInterval { .. } | Self::InvalidOption { .. } => None,
         }
     }
 
@@ -92,7 +83,6 @@ impl<E> OdeError<E> {
             Self::StepSizeTooSmall { t, h } => OdeError::StepSizeTooSmall { t, h },
             Self::TooManySteps { t, steps } => OdeError::TooManySteps { t, steps },
             Self::InvalidInterval { t0, t1 } => OdeError::InvalidInterval { t0, t1 },
-            Self::InvalidSample { index, t } => OdeError::InvalidSample { index, t },
             Self::InvalidOption {
                 name,
                 value,
@@ -130,11 +120,6 @@ impl<E> fmt::Display for OdeError<E> {
             Self::InvalidInterval { t0, t1 } => write!(
                 f,
                 "invalid time interval [{t0}, {t1}]: both ends must be finite and t1 > t0"
-            ),
-            Self::InvalidSample { index, t } => write!(
-                f,
-                "sample time #{index} = {t} is not finite, outside the integration interval, \
-                 or smaller than its predecessor: samples must be sorted and within [t0, t1]"
             ),
             Self::InvalidOption {
                 name,

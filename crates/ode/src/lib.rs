@@ -24,8 +24,7 @@
 //! the last step with [`Stepper::interpolate`], ends steps exactly at the times it must stop
 //! at with [`Stepper::set_stop_time`], and [`Stepper::restart`]s after a jump of `f`. A
 //! stepper allocates its history, Jacobian, factorization and scratch once, when it is made;
-//! stepping allocates nothing. [`bdf`] and [`rk4_fixed`] integrate one interval with sample
-//! times and a callback on top of the steppers.
+//! stepping allocates nothing.
 //!
 //! Failures are values, never panics: [`OdeError`] says when and why (bad options, model
 //! error, divergence, step size collapse). [`Stats`] counts the work.
@@ -79,7 +78,6 @@ mod lu;
 mod ndf;
 mod options;
 mod rk4;
-mod solve;
 mod support;
 mod system;
 
@@ -88,7 +86,6 @@ pub use dopri::{EmbeddedRk, Pair};
 pub use error::OdeError;
 pub use options::{BdfOptions, MIN_RTOL, Stats, Tolerances};
 pub use rk4::Rk4;
-pub use solve::{RK4_MAX_STEPS, bdf, rk4_fixed};
 pub use system::{FnSystem, OdeSystem, finite_difference_jacobian};
 
 /// What a driver needs of a one-step method: [`Bdf`] and [`Rk4`] implement it (as inherent

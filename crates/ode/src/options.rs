@@ -62,7 +62,7 @@ impl Default for Tolerances {
     }
 }
 
-/// Options of the BDF integrator [`Bdf`](crate::Bdf) (and [`bdf`](crate::bdf)).
+/// Options of the BDF integrator [`Bdf`](crate::Bdf).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BdfOptions {
     /// Error tolerances.
@@ -195,29 +195,6 @@ pub(crate) fn invalid<E>(name: &'static str, value: f64, expected: &'static str)
     }
 }
 
-/// Checks the interval, the initial state and the sample times of an integrator call.
-pub(crate) fn validate_problem<E>(
-    t0: f64,
-    y0: &[f64],
-    t1: f64,
-    samples: &[f64],
-) -> Result<(), OdeError<E>> {
-    if !(t0.is_finite() && t1.is_finite() && t1 > t0) {
-        return Err(OdeError::InvalidInterval { t0, t1 });
-    }
-    let mut previous = t0;
-    for (index, &t) in samples.iter().enumerate() {
-        if !(t >= previous && t <= t1) {
-            return Err(OdeError::InvalidSample { index, t });
-        }
-        previous = t;
-    }
-    if !y0.iter().all(|y| y.is_finite()) {
-        return Err(OdeError::NonFinite { t: t0 });
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -292,42 +269,6 @@ mod tests {
         for opts in bad {
             assert!(opts.validate::<()>().is_err(), "{opts:?}");
         }
-    }
-
-    #[test]
-    fn problems_are_checked() {
-        let y = [0.0];
-        assert!(validate_problem::<()>(0.0, &y, 1.0, &[0.0, 0.5, 0.5, 1.0]).is_ok());
-        let e = |r: Result<(), Err>| r.unwrap_err();
-        assert_eq!(
-            e(validate_problem(1.0, &y, 1.0, &[])),
-            OdeError::InvalidInterval { t0: 1.0, t1: 1.0 }
-        );
-        assert!(matches!(
-            e(validate_problem(f64::NAN, &y, 1.0, &[])),
-            OdeError::InvalidInterval { .. }
-        ));
-        assert_eq!(
-            e(validate_problem(0.0, &y, 1.0, &[0.5, 0.4])),
-            OdeError::InvalidSample { index: 1, t: 0.4 }
-        );
-        assert!(matches!(
-            e(validate_problem(0.0, &y, 1.0, &[-0.1])),
-            OdeError::InvalidSample { index: 0, .. }
-        ));
-        assert!(matches!(
-            e(validate_problem(0.0, &y, 1.0, &[1.5])),
-            OdeError::InvalidSample { .. }
-        ));
-        assert!(matches!(
-            e(validate_problem(0.0, &y, 1.0, &[f64::NAN])),
-            OdeError::InvalidSample { .. }
-        ));
-        let nan = [f64::NAN];
-        assert_eq!(
-            e(validate_problem(0.0, &nan, 1.0, &[])),
-            OdeError::NonFinite { t: 0.0 }
-        );
     }
 
     #[test]
