@@ -121,15 +121,9 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
         Ok(z)
     }
 
+    /// The outside plant's stability is its own: no advice from mobman's bounds.
     fn diverged(&self, t: f64, q: &[f64], cause: Divergence) -> SimError {
-        SimError::Diverged {
-            t,
-            cause,
-            state: q.to_vec(),
-            coordinates: 5 + N,
-            // The outside plant's stability is its own: no advice from mobman's bounds.
-            advice: crate::simulation::Advice::default(),
-        }
+        crate::simulation::diverged::<N>(t, q, cause)
     }
 
     /// The measured `(q, q̇)` of tick `k`: the noise of `Sensing::measure` on `(q, w)`; the

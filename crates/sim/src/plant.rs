@@ -6,7 +6,7 @@ use mobman_ode::{Bdf, EmbeddedRk, OdeError, OdeSystem, Rk4, Stepper, Tolerances}
 use nalgebra::{SVector, Vector3};
 
 use crate::closed_loop::{ClosedLoop, LoopError};
-use crate::simulation::{Divergence, SimError, Simulation, Solver};
+use crate::simulation::{Divergence, SimError, Simulation, Solver, diverged};
 
 /// The plant under a held command, as an ODE; `replaced` is the command held before it, for the
 /// warm restart's shift of the slope (as in the simulation).
@@ -104,13 +104,8 @@ impl<const N: usize, const W: usize> PlantRun<N, W> {
     }
 
     fn diverged(&self, e: &OdeError<LoopError>) -> SimError {
-        SimError::Diverged {
-            t: e.time().unwrap_or(self.t()),
-            cause: Divergence::Solver(e.clone()),
-            state: self.state.clone(),
-            coordinates: 5 + N,
-            advice: self.sim.advice(),
-        }
+        let cause = Divergence::Solver(e.clone());
+        diverged::<N>(e.time().unwrap_or(self.t()), &self.state, cause).advised(self.sim.advice())
     }
 
     fn rates(&self, z: &[f64]) -> Vec<f64> {

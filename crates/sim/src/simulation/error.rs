@@ -1,0 +1,217 @@
+//! Why a run stops: settings out of range, a divergence with its cause, state and advice, or a
+//! cancellation.
+
+use std::convert::Infallible;
+
+use mobman_ode::OdeError;
+
+use crate::closed_loop::LoopError;
+
+/// A setting of a simulation that is out of range, named as in a scenario file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InvalidSetting {
+    /// The setting (`duration`, `output.sample_period`, `solver.step`, `sensing.rate`, ...).
+    pub name: &'static str,
+    /// The value given.
+    pub value: f64,
+    /// What is allowed.
+    pub allowed: &'static str,
+}
+
+impl std::fmt::Display for InvalidSetting {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let InvalidSetting {
+            name,
+            value,
+            allowed,
+        } = self;
+        write!(f, "`{name}` = {value} is not allowed: it must be {allowed}")
+    }
+}
+
+/// Why a run diverged.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum Divergence {
+    /// The loop could not be evaluated (at a sample or at a controller tick).
+    Loop(LoopError),
+    /// The integrator gave up.
+    Solver(OdeError<LoopError>),
+    /// A plant outside mobman failed ([`crate::ExternalRun`]): what it reported.
+    Plant(String),
+}
+
+/// The cause without its time, which [`SimError::Diverged`] states once, and advice that a
+/// scenario file can follow, by cause.
+impl std::fmt::Display for Divergence {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Divergence::Loop(e) | Divergence::Solver(OdeError::Rhs { source: e, .. }) => {
+                write!(f, "{e}")
+            }
+            Divergence::Solver(OdeError::NonFinite { .. }) => write!(
+                f,
+                "the state became NaN or infinite: the closed loop blows up"
+            ),
+            Divergence::Solver(OdeError::StepSizeTooSmall { h, .. }) => write!(
+                f,
+                "the step size collapsed to {h:e} s: the solution changes faster than a \
+                 double can follow (a blow-up in the making, gains far too high, or a kink of \
+                 the model that no boundary declares); if the state below is still sound, \
+                 loosen `solver.rtol` and `solver.atol`"
+            ),
+            Divergence::Solver(OdeError::TooManySteps { steps, .. }) => write!(
+                f,
+                "the budget of {steps} step attempts (`BdfOptions::max_steps`) ran out"
+            ),
+            Divergence::Solver(e) => write!(f, "{e}"),
+            Divergence::Plant(message) => write!(f, "the plant: {message}"),
+        }
+    }
+}
+
+impl Divergence {
+    /// Whether the closed loop blew up (as opposed to a controller's or the solver's failure
+    /// on a finite state): then the stability limits of the run's setup are what to check.
+    fn blows_up(&self) -> bool {
+        matches!(
+            self,
+            Divergence::Loop(LoopError::BlowUp { .. })
+                | Divergence::Solver(
+                    OdeError::NonFinite { .. }
+                        | OdeError::Rhs {
+                            source: LoopError::BlowUp { .. },
+                            ..
+                        }
+                )
+        )
+    }
+}
+
+/// The stability limits that apply to a run's setup, which the message of a blow-up names:
+/// the sampled-data bound of a controller rate (docs/model.md, The gain K_d) and the step of
+/// RK4; neither for a continuous controller with an adaptive solver.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Advice {
+    /// `sensing.rate` \[Hz\] of a sampled-data controller.
+    pub rate: Option<f64>,
+    /// The run integrates with [`Solver::Rk4`], whose `solver.step` has a stability limit.
+    pub rk4: bool,
+}
+
+impl std::fmt::Display for Advice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some(rate) = self.rate {
+            // The 5R's lightest inertia, docs/model.md: λ_min(M_c*) = 0.0142 kg m².
+            write!(
+                f,
+                "the controller holds each command for T = 1 / `sensing.rate` = {} s, which \
+                 is stable only if kd T / λ_min(M_c*) < 2 with `controller.kd` (the paper's 5R \
+                 has λ_min(M_c*) = 0.0142 kg m²: kd < {} at this rate) and κ T < 2 with \
+                 `controller.kd_inertia` = κ (docs/model.md, The gain K_d): lower the gain or \
+                 raise `sensing.rate`; else unstable gains or initial state",
+                significant(1.0 / rate),
+                significant(2.0 * 0.0142 * rate),
+            )?;
+        } else {
+            write!(f, "unstable gains or initial state")?;
+        }
+        if self.rk4 {
+            write!(
+                f,
+                "; or a `solver.step` above RK4's stability limit (about 1e-4 s for the paper's \
+                 gains in continuous control)"
+            )?;
+        }
+        Ok(())
+    }
+}
+
+/// `v` rounded to four significant digits, for a message (0.001, 28.4, 0.3333).
+fn significant(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let scale = 10f64.powi(3 - v.abs().log10().floor() as i32);
+    (v * scale).round() / scale
+}
+
+/// Why a run stopped.
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub enum SimError {
+    /// A setting is out of range.
+    Invalid(InvalidSetting),
+    /// The solver's options are not valid.
+    Options(OdeError<Infallible>),
+    /// The run diverged or the solver gave up at time `t`.
+    Diverged {
+        /// When.
+        t: f64,
+        /// Why.
+        cause: Divergence,
+        /// The last finite state the loop was evaluated at, `z = (q, w, controller state)`.
+        state: Vec<f64>,
+        /// How many entries of `state` are the generalized coordinates `q`: 5 + the number of
+        /// joints (10 for the 5R). The message shows those.
+        coordinates: usize,
+        /// What the message advises when the loop blew up.
+        advice: Advice,
+    },
+    /// The run was stopped through its [`Cancel`] flag at time `t`.
+    Cancelled {
+        /// The solver's time when it stopped.
+        t: f64,
+    },
+}
+
+impl std::fmt::Display for SimError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SimError::Invalid(e) => write!(f, "invalid simulation setup: {e}"),
+            SimError::Options(e) => write!(f, "invalid solver options: {e}"),
+            SimError::Cancelled { t } => write!(f, "cancelled at t = {t:.6} s"),
+            SimError::Diverged {
+                t,
+                cause,
+                state,
+                coordinates,
+                advice,
+            } => {
+                let q: Vec<String> = state
+                    .iter()
+                    .take(*coordinates)
+                    .map(|v| format!("{v:.4}"))
+                    .collect();
+                write!(f, "diverged at t = {t:.6} s: {cause}")?;
+                if cause.blows_up() {
+                    write!(f, " ({advice})")?;
+                }
+                write!(f, " (q = [{}])", q.join(", "))
+            }
+        }
+    }
+}
+
+impl std::error::Error for SimError {}
+
+impl SimError {
+    /// The same error, with the advice of a divergence set to `advice`.
+    pub(crate) fn advised(mut self, to: Advice) -> Self {
+        if let SimError::Diverged { advice, .. } = &mut self {
+            *advice = to;
+        }
+        self
+    }
+}
+
+/// A divergence at `t` in state `z` of a run with an arm of `N` joints.
+pub(crate) fn diverged<const N: usize>(t: f64, z: &[f64], cause: Divergence) -> SimError {
+    SimError::Diverged {
+        t,
+        cause,
+        state: z.to_vec(),
+        coordinates: 5 + N,
+        advice: Advice::default(),
+    }
+}
