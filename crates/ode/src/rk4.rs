@@ -35,13 +35,7 @@ impl Rk4 {
     /// [`OdeError::InvalidOption`] for `dt` not finite and `> 0`; [`OdeError::InvalidInterval`]
     /// for a `t0` that is not finite; [`OdeError::NonFinite`] for a `y0` that is not.
     pub fn new<E>(t0: f64, y0: &[f64], dt: f64) -> Result<Self, OdeError<E>> {
-        if !(dt > 0.0 && dt.is_finite()) {
-            return Err(OdeError::InvalidOption {
-                name: "dt",
-                value: dt,
-                expected: "a finite step > 0",
-            });
-        }
+        Self::check_step(dt)?;
         let n = y0.len();
         let mut stepper = Self {
             dt,
@@ -58,6 +52,23 @@ impl Rk4 {
         };
         stepper.start(t0, y0)?;
         Ok(stepper)
+    }
+
+    /// Checks the step `dt` of [`new`](Rk4::new) alone (for a caller that checks its settings
+    /// before it makes the stepper).
+    ///
+    /// # Errors
+    /// [`OdeError::InvalidOption`] named `dt` for `dt` not finite and `> 0`.
+    pub fn check_step<E>(dt: f64) -> Result<(), OdeError<E>> {
+        if dt > 0.0 && dt.is_finite() {
+            Ok(())
+        } else {
+            Err(OdeError::InvalidOption {
+                name: "dt",
+                value: dt,
+                expected: "a finite step > 0",
+            })
+        }
     }
 
     fn start<E>(&mut self, t: f64, y: &[f64]) -> Result<(), OdeError<E>> {

@@ -9,15 +9,12 @@ use std::sync::Arc;
 use arm5r_model::ArmParams;
 use mobman_controllers as ctl;
 use mobman_dynamics::{Arm5R, Robot};
-use mobman_ode::OdeError;
-use mobman_sim::{
-    Controllers, Initial, InvalidSetting, Noise, Pair, References, Run, Sensing, SimError,
-    Simulation, Solver,
-};
+use mobman_sim::{Controllers, Initial, Noise, Pair, References, Run, Sensing, Simulation, Solver};
 use mobman_urdf::{Chain, ChainSpec, LoadedFiveR, Payload, UrdfArm};
 use nalgebra::SVector;
 use rex_model::{CoulombTerrain, PlatformParams, Terrain};
 
+use crate::check::setting;
 use crate::error::Number;
 use crate::sections::overridden;
 use crate::{
@@ -480,25 +477,6 @@ fn limits<const N: usize>(s: &Scenario) -> Result<ctl::Limits<N>, Error> {
     }
     .checked()
     .map_err(keyed("limits"))
-}
-
-/// An error of the simulation's settings, keyed as in the scenario file (the names of
-/// [`mobman_sim::InvalidSetting`] are the scenario's keys; the solver's options are keys of
-/// `[solver]`).
-pub(crate) fn setting(e: SimError) -> Error {
-    match e {
-        SimError::Invalid(InvalidSetting {
-            name,
-            value,
-            allowed,
-        }) => Error::invalid(name, Number(value), allowed),
-        SimError::Options(OdeError::InvalidOption {
-            name,
-            value,
-            expected,
-        }) => Error::invalid(format!("solver.{name}"), Number(value), expected),
-        other => Error::invalid("solver", "(this choice)", &other.to_string()),
-    }
 }
 
 /// A controller library's error, keyed under `table`.

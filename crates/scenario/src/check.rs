@@ -1,10 +1,14 @@
-//! The checks of values that no library makes (the name, finite references and initial state,
-//! the scenario's ranges of the tolerances, noise without a rate); the libraries check the rest
-//! when [`crate::build`] builds them, the simulation's settings (duration, sampling, step,
-//! controller rate) included.
+//! The checks of values that no library makes (the name, the package folders, finite
+//! references, the animation's frames, noise without a rate), and the scenario's keys of the
+//! simulation's settings: the libraries check the rest when [`crate::build`] builds them (the
+//! solver's tolerances, the duration, sampling, step, controller rate and noise, the initial
+//! state), each once, and [`setting`] names their errors as the scenario file does.
+
+use mobman_ode::OdeError;
+use mobman_sim::{InvalidSetting, SimError};
 
 use crate::error::Number;
-use crate::{ArmTrajectory, Error, Output, Scenario, SensingSection, SolverSection};
+use crate::{ArmTrajectory, Error, Output, Scenario, SensingSection};
 
 fn check(key: &str, value: f64, ok: bool, allowed: &str) -> Result<(), Error> {
     if value.is_finite() && ok {
@@ -12,10 +16,6 @@ fn check(key: &str, value: f64, ok: bool, allowed: &str) -> Result<(), Error> {
     } else {
         Err(Error::invalid(key, Number(value), allowed))
     }
-}
-
-fn positive(key: &str, value: f64) -> Result<(), Error> {
-    check(key, value, value > 0.0, "a finite number > 0")
 }
 
 /// Each entry of `values` finite, an error keyed `key.i`.
@@ -70,29 +70,6 @@ pub(crate) fn values(s: &Scenario) -> Result<(), Error> {
         finite_all("arm_trajectory.amplitude", written(amplitude))?;
         finite_all("arm_trajectory.frequency", written(frequency))?;
     }
-    finite_all("initial.pose", &s.initial.pose)?;
-    finite_all("initial.arm", written(&s.initial.arm))?;
-    if let SolverSection::Bdf {
-        rtol,
-        atol,
-        max_step,
-    }
-    | SolverSection::Dopri5 {
-        rtol,
-        atol,
-        max_step,
-    }
-    | SolverSection::Rk43 {
-        rtol,
-        atol,
-        max_step,
-    } = s.solver
-    {
-        let rtol_ok = (1e-13..1.0).contains(&rtol);
-        check("solver.rtol", rtol, rtol_ok, "a number in [1e-13, 1)")?;
-        positive("solver.atol", atol)?;
-        positive("solver.max_step", max_step)?;
-    }
     let frames = s.output.animation_frames;
     if !Output::ANIMATION_FRAMES.contains(&frames) {
         let allowed = "an integer in [2, 100000]";
@@ -101,24 +78,60 @@ pub(crate) fn values(s: &Scenario) -> Result<(), Error> {
     sensing(&s.sensing)
 }
 
+/// Noise is drawn at the controller's ticks: without a rate there is none (its ranges are the
+/// simulation's, [`mobman_sim::Sensing::check`]).
 fn sensing(s: &SensingSection) -> Result<(), Error> {
-    let noise = [
-        ("position", s.position),
-        ("heading", s.heading),
-        ("joints", s.joints),
-        ("velocities", s.velocities),
-    ];
-    for (name, v) in noise {
-        check(
-            &format!("sensing.{name}"),
-            v,
-            v >= 0.0,
-            "a finite number ≥ 0",
-        )?;
-    }
-    if s.rate.is_none() && noise.iter().any(|&(_, v)| v != 0.0) {
+    let noise = [s.position, s.heading, s.joints, s.velocities];
+    if s.rate.is_none() && noise.iter().any(|&v| v != 0.0) {
         let allowed = "0 unless `sensing.rate` is given: noise is drawn at the controller's ticks";
         return Err(Error::invalid("sensing", "(noise without a rate)", allowed));
     }
     Ok(())
+}
+
+/// An error of the simulation's settings, keyed as in the scenario file: the paths of
+/// [`mobman_sim::Simulation`] are the scenario's keys, but for `output.sample_period` and the
+/// noise, which `[sensing]` holds directly; the initial coordinates `q` are `initial.pose` and
+/// `initial.arm`; the solver's options are keys of `[solver]` (RK4's `dt` is `solver.step`).
+pub(crate) fn setting(e: SimError) -> Error {
+    match e {
+        SimError::Invalid(InvalidSetting::Range {
+            name,
+            value,
+            allowed,
+        }) => {
+            let key = match name {
+                "sample_period" => "output.sample_period".to_string(),
+                _ => name
+                    .strip_prefix("sensing.noise.")
+                    .map_or(name.to_string(), |group| format!("sensing.{group}")),
+            };
+            Error::invalid(key, Number(value), allowed)
+        }
+        SimError::Invalid(InvalidSetting::Initial { name, index, value }) => {
+            let key = match (name, index) {
+                ("q", 0..3) => format!("initial.pose.{index}"),
+                ("q", _) => format!("initial.arm.{}", index - 3),
+                _ => format!("initial.{name}.{index}"),
+            };
+            Error::invalid(key, Number(value), "a finite number")
+        }
+        SimError::Invalid(InvalidSetting::TooManySamples { duration }) => {
+            let allowed = "at most 1e7 times `output.sample_period` (1e7 samples)";
+            Error::invalid("duration", Number(duration), allowed)
+        }
+        SimError::Invalid(InvalidSetting::TooManyTicks { rate }) => {
+            let allowed = "at most 1e8 / `duration` (1e8 controller ticks)";
+            Error::invalid("sensing.rate", Number(rate), allowed)
+        }
+        SimError::Options(OdeError::InvalidOption {
+            name,
+            value,
+            expected,
+        }) => {
+            let name = if name == "dt" { "step" } else { name };
+            Error::invalid(format!("solver.{name}"), Number(value), expected)
+        }
+        other => Error::invalid("solver", "(this choice)", &other.to_string()),
+    }
 }

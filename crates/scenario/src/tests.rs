@@ -308,7 +308,7 @@ fn bad_values_are_named_with_what_is_allowed() {
         assert_error(&edited(from, to), needles);
     }
     let extra: [(&str, &[&str]); 7] = [
-        ("[solver]\nrtol = 2.0", &["solver.rtol", "[1e-13, 1)"]),
+        ("[solver]\nrtol = 2.0", &["solver.rtol", "[2.2e-14, 1)"]),
         (
             "[solver]\nmethod = \"rk4\"\nstep = 0.0",
             &["`solver.step` = 0", "> 0"],

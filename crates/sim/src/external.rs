@@ -94,11 +94,12 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
     /// [`SimError::Invalid`] naming `sensing.rate` without sensing.
     pub fn new(sim: Simulation<N, W>, extra: Vec<String>) -> Result<Self, SimError> {
         if sim.sensing.is_none() {
-            return Err(SimError::Invalid(InvalidSetting {
+            return Err(InvalidSetting::Range {
                 name: "sensing.rate",
                 value: f64::NAN,
                 allowed: "given: an outside plant is driven at the controller's ticks",
-            }));
+            }
+            .into());
         }
         Ok(Self {
             state: sim.controller.initial_state(),
@@ -176,7 +177,7 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
     /// Bad input of the caller's: lengths, a sample before the first tick.
     fn check(&self, q: &[f64], dq: &[f64], extra: Option<&[f64]>) -> Result<(), SimError> {
         let wrong = |name, len: usize, allowed| {
-            SimError::Invalid(InvalidSetting {
+            SimError::Invalid(InvalidSetting::Range {
                 name,
                 value: len as f64,
                 allowed,

@@ -150,14 +150,14 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
 
     fn advance(&mut self, u: [f64; 2], tau: &[f64], t_next: f64) -> Result<(), SimError> {
         if tau.len() != N {
-            return Err(SimError::Invalid(crate::InvalidSetting {
+            return Err(SimError::Invalid(crate::InvalidSetting::Range {
                 name: "tau",
                 value: tau.len() as f64,
                 allowed: "one torque per joint",
             }));
         }
         if !(t_next > self.t() && t_next.is_finite()) {
-            return Err(SimError::Invalid(crate::InvalidSetting {
+            return Err(SimError::Invalid(crate::InvalidSetting::Range {
                 name: "t_next",
                 value: t_next,
                 allowed: "a finite time after the plant's current time",

@@ -39,29 +39,22 @@ pub fn standard_normal(rng: &mut impl Rng) -> f64 {
 }
 
 impl Sensing {
-    /// Checks the rate and the deviations.
+    /// Checks the rate and the deviations, named by their paths in a
+    /// [`Simulation`](crate::Simulation) (`sensing.rate`, `sensing.noise.joints`, ...).
+    ///
+    /// # Errors
+    /// The first value out of its range.
     pub fn check(&self) -> Result<(), InvalidSetting> {
-        if !(self.rate.is_finite() && self.rate > 0.0) {
-            return Err(InvalidSetting {
-                name: "sensing.rate",
-                value: self.rate,
-                allowed: "a finite number > 0 [Hz]",
-            });
-        }
+        let rate = self.rate;
+        InvalidSetting::check("sensing.rate", rate, rate > 0.0, "a finite number > 0 [Hz]")?;
         let n = &self.noise;
         for (name, std) in [
-            ("sensing.position", n.position),
-            ("sensing.heading", n.heading),
-            ("sensing.joints", n.joints),
-            ("sensing.velocities", n.velocities),
+            ("sensing.noise.position", n.position),
+            ("sensing.noise.heading", n.heading),
+            ("sensing.noise.joints", n.joints),
+            ("sensing.noise.velocities", n.velocities),
         ] {
-            if !(std.is_finite() && std >= 0.0) {
-                return Err(InvalidSetting {
-                    name,
-                    value: std,
-                    allowed: "a finite number ≥ 0",
-                });
-            }
+            InvalidSetting::check(name, std, std >= 0.0, "a finite number ≥ 0")?;
         }
         Ok(())
     }

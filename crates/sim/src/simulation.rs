@@ -10,11 +10,12 @@ use std::time::Instant;
 
 use mobman_controllers::Controller;
 use mobman_dynamics::Robot;
-use mobman_ode::{BdfOptions, Pair, Stats, Tolerances};
+use mobman_ode::{BdfOptions, Pair, Rk4, Stats, Tolerances};
 use nalgebra::SVector;
 
 pub(crate) use self::error::diverged;
 pub use self::error::{Advice, Divergence, InvalidSetting, SimError};
+use self::error::{MAX_SAMPLES, MAX_TICKS};
 use self::integrate::finish;
 use crate::Cancel;
 use crate::closed_loop::{ClosedLoop, Sample};
@@ -75,20 +76,6 @@ impl Default for Solver {
             max_step: Self::DEFAULT_MAX_STEP,
         }
     }
-}
-
-/// Most samples a run writes (`trajectory.csv` takes about 1 kB a sample).
-const MAX_SAMPLES: f64 = 1e7;
-
-/// Most controller ticks in a run (each restarts the integration).
-const MAX_TICKS: f64 = 1e8;
-
-fn invalid(name: &'static str, value: f64, allowed: &'static str) -> SimError {
-    SimError::Invalid(InvalidSetting {
-        name,
-        value,
-        allowed,
-    })
 }
 
 /// The initial state of the plant: body coordinates, wheel angles and reduced velocities. The
@@ -174,39 +161,38 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         z
     }
 
-    /// Checks every setting, naming the first bad one as a scenario file does; [`Self::run`]
+    /// Checks every setting, naming the first bad one by its path in this struct; [`Self::run`]
     /// checks them too, before it starts.
     ///
     /// # Errors
-    /// [`SimError::Invalid`] or [`SimError::Options`].
+    /// [`SimError::Invalid`], or [`SimError::Options`] for the solver's.
     pub fn validate(&self) -> Result<(), SimError> {
         let (duration, sp) = (self.duration, self.sample_period);
-        if !(sp.is_finite() && sp > 0.0) {
-            return Err(invalid("output.sample_period", sp, "a finite number > 0"));
-        }
-        if !(duration.is_finite() && duration > 0.0) {
-            return Err(invalid("duration", duration, "a finite number > 0"));
-        }
+        let positive = "a finite number > 0";
+        InvalidSetting::check("sample_period", sp, sp > 0.0, positive)?;
+        InvalidSetting::check("duration", duration, duration > 0.0, positive)?;
         if duration / sp > MAX_SAMPLES {
-            let allowed = "at most 1e7 times `output.sample_period` (1e7 samples)";
-            return Err(invalid("duration", duration, allowed));
+            return Err(InvalidSetting::TooManySamples { duration }.into());
         }
         self.options().validate().map_err(SimError::Options)?;
         if let Solver::Rk4 { step } = self.solver {
-            if !(step.is_finite() && step > 0.0) {
-                return Err(invalid("solver.step", step, "a finite number > 0"));
-            }
+            Rk4::check_step(step).map_err(SimError::Options)?;
         }
         if let Some(sensing) = &self.sensing {
-            sensing.check().map_err(SimError::Invalid)?;
+            sensing.check()?;
             if self.duration * sensing.rate > MAX_TICKS {
-                let allowed = "at most 1e8 / `duration` (1e8 controller ticks)";
-                return Err(invalid("sensing.rate", sensing.rate, allowed));
+                return Err(InvalidSetting::TooManyTicks { rate: sensing.rate }.into());
             }
         }
-        let initial = self.initial.q.iter().chain(&self.initial.w);
-        if let Some(&v) = initial.chain(&self.initial.wheels).find(|v| !v.is_finite()) {
-            return Err(invalid("initial", v, "finite numbers"));
+        let parts: [(_, &[f64]); 3] = [
+            ("q", self.initial.q.as_slice()),
+            ("wheels", &self.initial.wheels),
+            ("w", self.initial.w.as_slice()),
+        ];
+        for (name, values) in parts {
+            if let Some((index, &value)) = values.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(InvalidSetting::Initial { name, index, value }.into());
+            }
         }
         Ok(())
     }

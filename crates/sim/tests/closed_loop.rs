@@ -6,7 +6,7 @@ mod common;
 use common::paper;
 use mobman_controllers::{Circle, Square};
 use mobman_ode::OdeError;
-use mobman_sim::{Advice, Divergence, Sample, SimError, Solver};
+use mobman_sim::{Advice, Divergence, InvalidSetting, Sample, SimError, Solver};
 
 fn run(sim: &common::Paper) -> Vec<Sample<5, 8>> {
     let mut samples = Vec::new();
@@ -192,7 +192,9 @@ fn bad_setups_are_errors() {
     let mut sim = paper(Box::new(Circle::new(10.0, 0.1).unwrap()), Solver::default());
     sim.sample_period = 0.0;
     match sim.run(|_| {}) {
-        Err(SimError::Invalid(e)) => assert_eq!(e.name, "output.sample_period"),
+        Err(SimError::Invalid(InvalidSetting::Range { name, .. })) => {
+            assert_eq!(name, "sample_period")
+        }
         other => panic!("expected an invalid sample period, got {other:?}"),
     }
     sim.sample_period = 0.01;
@@ -204,7 +206,7 @@ fn bad_setups_are_errors() {
     assert!(matches!(sim.run(|_| {}), Err(SimError::Options(_))));
     sim.solver = Solver::Rk4 { step: f64::NAN };
     match sim.run(|_| {}) {
-        Err(SimError::Invalid(e)) => assert_eq!(e.name, "solver.step"),
+        Err(SimError::Options(OdeError::InvalidOption { name, .. })) => assert_eq!(name, "dt"),
         other => panic!("expected an invalid step, got {other:?}"),
     }
 }

@@ -7,25 +7,93 @@ use mobman_ode::OdeError;
 
 use crate::closed_loop::LoopError;
 
-/// A setting of a simulation that is out of range, named as in a scenario file.
+/// A setting of a simulation out of its range, named by its path in [`crate::Simulation`]
+/// (`duration`, `sample_period`, `sensing.rate`, `sensing.noise.joints`, ...) or, for a call of
+/// [`crate::ExternalStep`] or [`crate::PlantStep`], by its argument; a scenario file names it by
+/// its own key.
 #[derive(Clone, Debug, PartialEq)]
-pub struct InvalidSetting {
-    /// The setting (`duration`, `output.sample_period`, `solver.step`, `sensing.rate`, ...).
-    pub name: &'static str,
-    /// The value given.
-    pub value: f64,
-    /// What is allowed.
-    pub allowed: &'static str,
+#[non_exhaustive]
+pub enum InvalidSetting {
+    /// A value outside its range.
+    Range {
+        /// The setting.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// What is allowed.
+        allowed: &'static str,
+    },
+    /// An entry of the initial state that is not finite.
+    Initial {
+        /// The part of [`crate::Initial`]: `q`, `wheels` or `w`.
+        name: &'static str,
+        /// The entry, from 0.
+        index: usize,
+        /// The value given.
+        value: f64,
+    },
+    /// More than 1e7 samples: `duration` over `sample_period`.
+    TooManySamples {
+        /// The duration given.
+        duration: f64,
+    },
+    /// More than 1e8 controller ticks: `sensing.rate` times `duration`.
+    TooManyTicks {
+        /// The rate given.
+        rate: f64,
+    },
+}
+
+/// Most samples a run writes (`trajectory.csv` takes about 1 kB a sample).
+pub(crate) const MAX_SAMPLES: f64 = 1e7;
+
+/// Most controller ticks in a run (each restarts the integration).
+pub(crate) const MAX_TICKS: f64 = 1e8;
+
+impl InvalidSetting {
+    /// `Ok` if `value` is finite and `ok`, else [`InvalidSetting::Range`].
+    pub(crate) fn check(
+        name: &'static str,
+        value: f64,
+        ok: bool,
+        allowed: &'static str,
+    ) -> Result<(), Self> {
+        if value.is_finite() && ok {
+            Ok(())
+        } else {
+            Err(InvalidSetting::Range {
+                name,
+                value,
+                allowed,
+            })
+        }
+    }
 }
 
 impl std::fmt::Display for InvalidSetting {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let InvalidSetting {
-            name,
-            value,
-            allowed,
-        } = self;
-        write!(f, "`{name}` = {value} is not allowed: it must be {allowed}")
+        let rule = "is not allowed: it must be";
+        match self {
+            InvalidSetting::Range {
+                name,
+                value,
+                allowed,
+            } => write!(f, "`{name}` = {value} {rule} {allowed}"),
+            InvalidSetting::Initial { name, index, value } => {
+                write!(
+                    f,
+                    "`initial.{name}.{index}` = {value} {rule} a finite number"
+                )
+            }
+            InvalidSetting::TooManySamples { duration } => write!(
+                f,
+                "`duration` = {duration} {rule} at most 1e7 times `sample_period` (1e7 samples)"
+            ),
+            InvalidSetting::TooManyTicks { rate } => write!(
+                f,
+                "`sensing.rate` = {rate} {rule} at most 1e8 / `duration` (1e8 controller ticks)"
+            ),
+        }
     }
 }
 
@@ -194,6 +262,12 @@ impl std::fmt::Display for SimError {
 }
 
 impl std::error::Error for SimError {}
+
+impl From<InvalidSetting> for SimError {
+    fn from(e: InvalidSetting) -> Self {
+        SimError::Invalid(e)
+    }
+}
 
 impl SimError {
     /// The same error, with the advice of a divergence set to `advice`.
