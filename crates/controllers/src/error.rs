@@ -1,12 +1,11 @@
 //! Errors of the controllers.
 
-use std::fmt;
-
 /// What can go wrong when building or running a controller.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// A parameter is not finite or outside its range.
+    #[error("`{name}` = {value} is not allowed: it must be {allowed}")]
     InvalidParameter {
         /// The parameter's name, as in the scenario file.
         name: &'static str,
@@ -16,6 +15,10 @@ pub enum Error {
         allowed: &'static str,
     },
     /// A diagonal `K_d` whose length is not the number of reduced velocities.
+    #[error(
+        "`kd` has {got} entries: a diagonal K_d needs {expected}, one per reduced velocity (3 + \
+         the arm's joints)"
+    )]
     GainLength {
         /// Entries given.
         got: usize,
@@ -23,8 +26,13 @@ pub enum Error {
         expected: usize,
     },
     /// `B_e*` is singular at the current state.
+    #[error("B_e* is singular at this state")]
     SingularInput,
     /// A measurement handed to [`crate::Controller::step`] has the wrong length.
+    #[error(
+        "`{name}` has {got} entries, expected {expected} (5 + the arm's joints: x, y, θ, φ1, φ2, \
+         q1..qn)"
+    )]
     InputLength {
         /// `q` or `qdot`.
         name: &'static str,
@@ -34,6 +42,7 @@ pub enum Error {
         expected: usize,
     },
     /// A measurement or the time handed to [`crate::Controller::step`] is NaN or infinite.
+    #[error("`{name}` entry {index} is NaN or infinite")]
     NotFinite {
         /// `t`, `q` or `qdot`.
         name: &'static str,
@@ -41,6 +50,9 @@ pub enum Error {
         index: usize,
     },
     /// [`crate::Controller::step`] was called at a time before its last call.
+    #[error(
+        "`t` = {t} goes backwards: the last call was at t = {last} (call `reset` to start again)"
+    )]
     TimeBackwards {
         /// The time given.
         t: f64,
@@ -48,11 +60,16 @@ pub enum Error {
         last: f64,
     },
     /// The factitious input cannot be held at zero: `β · M_c* e3` vanished (docs/model.md, Controllers: Factitious force).
+    #[error(
+        "the factitious input cannot be held at zero: β·M_c*·e3 = {value:e} (the solvability \
+         condition of docs/model.md, Controllers: Factitious force)"
+    )]
     NotSolvable {
         /// The value of `β · M_c* e3`.
         value: f64,
     },
     /// A path or table has fewer samples than interpolation needs.
+    #[error("{got} samples: at least {needed} are needed")]
     TooFewSamples {
         /// Samples given.
         got: usize,
@@ -60,6 +77,10 @@ pub enum Error {
         needed: usize,
     },
     /// A table's times (or a path's knots) do not increase strictly.
+    #[error(
+        "time {value} of sample {index} does not come after {previous}: times must increase \
+         strictly"
+    )]
     NotIncreasing {
         /// The sample, from 0.
         index: usize,
@@ -69,6 +90,7 @@ pub enum Error {
         previous: f64,
     },
     /// A sample holds NaN or an infinite number.
+    #[error("sample {index} has NaN or an infinite number in column {column}")]
     NotFiniteSample {
         /// The sample, from 0.
         index: usize,
@@ -76,21 +98,36 @@ pub enum Error {
         column: usize,
     },
     /// Two consecutive waypoints are the same point.
+    #[error("point {index} repeats the point before it: consecutive points must differ")]
     RepeatedPoint {
         /// The second of the two, from 0.
         index: usize,
     },
     /// The path's heading is undefined: its speed vanishes (a table without θ stops).
+    #[error(
+        "the path stops at {at} (its speed vanishes), where its heading is undefined: give the \
+         heading θ as a fourth column"
+    )]
     Stops {
         /// Where \[s of the table, or m along the waypoints\].
         at: f64,
     },
     /// The path turns by half a turn or more between two samples.
+    #[error(
+        "the path turns by half a turn or more between samples {piece} and {}: add samples in \
+         between",
+        .piece + 1
+    )]
     TurnsTooFast {
         /// The piece, from 0 (between samples `piece` and `piece + 1`).
         piece: usize,
     },
     /// The waypoints are too close together to speed up and slow down at the acceleration.
+    #[error(
+        "the path is {length:.3} m long, but speeding up from rest and slowing down to rest \
+         need {needed:.3} m at this speed and acceleration: lower the speed or raise the \
+         acceleration"
+    )]
     TooShort {
         /// The path's length \[m\].
         length: f64,
@@ -98,86 +135,3 @@ pub enum Error {
         needed: f64,
     },
 }
-
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::InvalidParameter {
-                name,
-                value,
-                allowed,
-            } => {
-                write!(f, "`{name}` = {value} is not allowed: it must be {allowed}")
-            }
-            Error::GainLength { got, expected } => write!(
-                f,
-                "`kd` has {got} entries: a diagonal K_d needs {expected}, one per reduced \
-                 velocity (3 + the arm's joints)"
-            ),
-            Error::SingularInput => write!(f, "B_e* is singular at this state"),
-            Error::InputLength {
-                name,
-                got,
-                expected,
-            } => write!(
-                f,
-                "`{name}` has {got} entries, expected {expected} (5 + the arm's joints: x, y, θ, \
-                 φ1, φ2, q1..qn)"
-            ),
-            Error::NotFinite { name, index } => {
-                write!(f, "`{name}` entry {index} is NaN or infinite")
-            }
-            Error::TimeBackwards { t, last } => write!(
-                f,
-                "`t` = {t} goes backwards: the last call was at t = {last} (call `reset` to start \
-                 again)"
-            ),
-            Error::NotSolvable { value } => write!(
-                f,
-                "the factitious input cannot be held at zero: β·M_c*·e3 = {value:e} \
-                 (the solvability condition of docs/model.md, Controllers: Factitious force)"
-            ),
-            Error::TooFewSamples { got, needed } => {
-                write!(f, "{got} samples: at least {needed} are needed")
-            }
-            Error::NotIncreasing {
-                index,
-                value,
-                previous,
-            } => write!(
-                f,
-                "time {value} of sample {index} does not come after {previous}: times must \
-                 increase strictly"
-            ),
-            Error::NotFiniteSample { index, column } => {
-                write!(
-                    f,
-                    "sample {index} has NaN or an infinite number in column {column}"
-                )
-            }
-            Error::RepeatedPoint { index } => write!(
-                f,
-                "point {index} repeats the point before it: consecutive points must differ"
-            ),
-            Error::Stops { at } => write!(
-                f,
-                "the path stops at {at} (its speed vanishes), where its heading is undefined: \
-                 give the heading θ as a fourth column"
-            ),
-            Error::TurnsTooFast { piece } => write!(
-                f,
-                "the path turns by half a turn or more between samples {piece} and {}: add \
-                 samples in between",
-                piece + 1
-            ),
-            Error::TooShort { length, needed } => write!(
-                f,
-                "the path is {length:.3} m long, but speeding up from rest and slowing down to \
-                 rest need {needed:.3} m at this speed and acceleration: lower the speed or \
-                 raise the acceleration"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for Error {}

@@ -29,7 +29,6 @@ mod stl;
 mod xml;
 
 use std::collections::HashMap;
-use std::fmt;
 use std::path::{Path, PathBuf};
 
 /// A triangle mesh: vertices with unit normals, triangles indexing them, and groups of
@@ -59,22 +58,30 @@ pub struct Group {
 }
 
 /// Why a mesh file could not be read.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// The file could not be opened or read.
+    #[error("cannot read mesh file {}: {io}", .file.display())]
     Read {
         /// The file.
         file: PathBuf,
-        /// The operating system's reason.
-        source: std::io::Error,
+        /// The operating system's reason, in the message (not a `source`: a chain printer,
+        /// anyhow's `{:#}`, would say it twice).
+        io: std::io::Error,
     },
     /// The file's name does not end in a format this crate reads.
+    #[error(
+        "mesh file {}: not a format that is read; allowed: .stl (binary or ASCII), .obj, .dae \
+         (COLLADA)",
+        .file.display()
+    )]
     Format {
         /// The file.
         file: PathBuf,
     },
     /// The file's content is not what its format allows, or uses what is not read.
+    #[error("mesh file {}: {message}", .file.display())]
     Invalid {
         /// The file.
         file: PathBuf,
@@ -83,26 +90,6 @@ pub enum Error {
     },
 }
 
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::Read { file, source } => {
-                write!(f, "cannot read mesh file {}: {source}", file.display())
-            }
-            Error::Format { file } => write!(
-                f,
-                "mesh file {}: not a format that is read; allowed: .stl (binary or ASCII), .obj, .dae (COLLADA)",
-                file.display()
-            ),
-            Error::Invalid { file, message } => {
-                write!(f, "mesh file {}: {message}", file.display())
-            }
-        }
-    }
-}
-
-impl std::error::Error for Error {}
-
 /// Reads the mesh file `path`, its format told by its extension (`.stl`, `.obj`, `.dae`, in any
 /// case).
 pub fn read(path: &Path) -> Result<TriMesh, Error> {
@@ -110,9 +97,9 @@ pub fn read(path: &Path) -> Result<TriMesh, Error> {
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     let bytes = || {
-        std::fs::read(path).map_err(|source| Error::Read {
+        std::fs::read(path).map_err(|io| Error::Read {
             file: path.to_path_buf(),
-            source,
+            io,
         })
     };
     let invalid = |message: String| Error::Invalid {

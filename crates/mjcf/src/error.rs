@@ -1,16 +1,19 @@
 //! What keeps a scenario's robot out of MJCF.
 
-use std::fmt;
-
 use mobman_scenario::ScenarioError;
 
 /// Why a scenario cannot be written as MJCF.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// The scenario itself is invalid (its checks, as `mobman run` makes them).
+    #[error("{0}")]
     Scenario(ScenarioError),
     /// A valid scenario that MuJoCo cannot represent.
+    #[error(
+        "{}`{key}` = {value} cannot be represented in MuJoCo: it must be {reason}",
+        file_prefix(.file)
+    )]
     NotRepresentable {
         /// The scenario file, if the scenario came from one.
         file: Option<std::path::PathBuf>,
@@ -22,6 +25,10 @@ pub enum Error {
         reason: String,
     },
     /// A name of the arm's URDF is one the exporter gives its own elements.
+    #[error(
+        "`arm.urdf`: {element} is named \"{name}\", a name the MJCF export gives the platform, a \
+         wheel or the floor; rename it in the URDF"
+    )]
     NameClash {
         /// The URDF element (`link "platform"`, say).
         element: String,
@@ -30,34 +37,12 @@ pub enum Error {
     },
 }
 
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::Scenario(e) => write!(f, "{e}"),
-            Error::NotRepresentable {
-                file,
-                key,
-                value,
-                reason,
-            } => {
-                if let Some(file) = file {
-                    write!(f, "in scenario file {}: ", file.display())?;
-                }
-                write!(
-                    f,
-                    "`{key}` = {value} cannot be represented in MuJoCo: it must be {reason}"
-                )
-            }
-            Error::NameClash { element, name } => write!(
-                f,
-                "`arm.urdf`: {element} is named \"{name}\", a name the MJCF export gives the \
-                 platform, a wheel or the floor; rename it in the URDF"
-            ),
-        }
-    }
+/// `in scenario file F: ` for a scenario that came from the file `F`.
+fn file_prefix(file: &Option<std::path::PathBuf>) -> String {
+    file.as_ref().map_or(String::new(), |file| {
+        format!("in scenario file {}: ", file.display())
+    })
 }
-
-impl std::error::Error for Error {}
 
 impl From<ScenarioError> for Error {
     fn from(e: ScenarioError) -> Self {

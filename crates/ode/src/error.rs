@@ -1,30 +1,37 @@
 //! The error type [`OdeError`] shared by all integrators of this crate.
 
-use std::error::Error;
-use std::fmt;
-
 /// Why an integration stopped before reaching its end time, or never started.
 ///
 /// `E` is the [`OdeSystem::Error`](crate::OdeSystem::Error) of the system being integrated.
 /// Every variant raised during the integration carries the time `t` at which it happened
 /// ([`OdeError::time`]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum OdeError<E> {
     /// The right-hand side (or the Jacobian) returned an error when called at time `t`.
+    #[error("the right-hand side failed at t = {t} s")]
     Rhs {
         /// Time argument of the failing call (a trial point, not necessarily accepted).
         t: f64,
-        /// The model's error, also available through [`Error::source`].
+        /// The model's error, also available through [`std::error::Error::source`].
         source: E,
     },
     /// The state or its derivative became NaN or infinite at time `t` (the last accepted
     /// time for the adaptive methods, where every shorter trial step failed the same way).
+    #[error(
+        "the solution became NaN or infinite after t = {t} s: the model diverges there \
+         (blow-up, division by zero, or an invalid state)"
+    )]
     NonFinite {
         /// Time of the last finite state.
         t: f64,
     },
     /// The adaptive step size fell below its floor at time `t`.
+    #[error(
+        "step size {h:e} s fell below its floor at t = {t} s: the solution may blow up, have a \
+         discontinuity that was not declared to the driver, or the tolerances are too tight \
+         for f64"
+    )]
     StepSizeTooSmall {
         /// Time of the last accepted step.
         t: f64,
@@ -32,6 +39,10 @@ pub enum OdeError<E> {
         h: f64,
     },
     /// The step budget [`BdfOptions::max_steps`](crate::BdfOptions::max_steps) ran out.
+    #[error(
+        "gave up at t = {t} s after {steps} step attempts: the budget `BdfOptions::max_steps` \
+         ran out; raise it, or loosen the tolerances if the steps are needlessly small"
+    )]
     TooManySteps {
         /// Time of the last accepted step.
         t: f64,
@@ -40,6 +51,7 @@ pub enum OdeError<E> {
     },
     /// The interval `[t0, t1]` is empty or not finite; for a stepper, `t0` is its time and `t1`
     /// its stop time, which the step would go past, or a start time that is not finite.
+    #[error("invalid time interval [{t0}, {t1}]: both ends must be finite and t1 > t0")]
     InvalidInterval {
         /// Start time given.
         t0: f64,
@@ -47,6 +59,7 @@ pub enum OdeError<E> {
         t1: f64,
     },
     /// An option is out of its range.
+    #[error("invalid option {name} = {value}: expected {expected}")]
     InvalidOption {
         /// Field name, e.g. `"rtol"`.
         name: &'static str,
@@ -96,54 +109,11 @@ impl<E> OdeError<E> {
     }
 }
 
-impl<E> fmt::Display for OdeError<E> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Self::Rhs { t, .. } => write!(f, "the right-hand side failed at t = {t} s"),
-            Self::NonFinite { t } => write!(
-                f,
-                "the solution became NaN or infinite after t = {t} s: the model diverges there \
-                 (blow-up, division by zero, or an invalid state)"
-            ),
-            Self::StepSizeTooSmall { t, h } => write!(
-                f,
-                "step size {h:e} s fell below its floor at t = {t} s: the solution may blow up, \
-                 have a discontinuity that was not declared to the driver, or the tolerances \
-                 are too tight for f64"
-            ),
-            Self::TooManySteps { t, steps } => write!(
-                f,
-                "gave up at t = {t} s after {steps} step attempts: the budget \
-                 `BdfOptions::max_steps` ran out; raise it, or loosen the tolerances if the \
-                 steps are needlessly small"
-            ),
-            Self::InvalidInterval { t0, t1 } => write!(
-                f,
-                "invalid time interval [{t0}, {t1}]: both ends must be finite and t1 > t0"
-            ),
-            Self::InvalidOption {
-                name,
-                value,
-                expected,
-            } => {
-                write!(f, "invalid option {name} = {value}: expected {expected}")
-            }
-        }
-    }
-}
-
-impl<E: Error + 'static> Error for OdeError<E> {
-    fn source(&self) -> Option<&(dyn Error + 'static)> {
-        match self {
-            Self::Rhs { source, .. } => Some(source),
-            _ => None,
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::error::Error;
+    use std::fmt;
 
     #[derive(Debug, PartialEq)]
     struct Singular;

@@ -1,5 +1,5 @@
 //! Stepping integrators for systems `y' = f(t, y)` whose state size is known only at run time,
-//! stiff or not. Usable alone: it depends on nalgebra only.
+//! stiff or not. Usable alone: it depends on nalgebra (and thiserror for its error type) only.
 //!
 //! * [`Bdf`]: variable-order (1–5), variable-step NDF/BDF method with error control, for
 //!   stiff systems. A port of SciPy's `solve_ivp(method="BDF")`

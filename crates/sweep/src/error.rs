@@ -3,16 +3,16 @@
 //! `in sweep file s.toml: base scenario: in scenario file b.toml: ...` (anyhow's `{:#}`, or
 //! [`Error::chain`]).
 
-use std::fmt;
 use std::path::PathBuf;
 
 use mobman_scenario::{ScenarioError, abridged, abridged_lines};
 
 /// What can be wrong with a sweep or a swept key.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// The sweep file cannot be read.
+    #[error("cannot read sweep file {}", .path.display())]
     ReadSweep {
         /// The sweep file.
         path: PathBuf,
@@ -20,6 +20,7 @@ pub enum Error {
         source: std::io::Error,
     },
     /// An error inside the sweep file `path`.
+    #[error("in sweep file {}", .path.display())]
     InFile {
         /// The sweep file.
         path: PathBuf,
@@ -27,8 +28,10 @@ pub enum Error {
         source: Box<Error>,
     },
     /// The text is not TOML or not a sweep (toml's message: unknown tables, a missing `base`).
+    #[error("{}", abridged_lines(&.0.to_string()))]
     Syntax(toml::de::Error),
     /// The base scenario file cannot be read.
+    #[error("cannot read base scenario {}", .path.display())]
     ReadBase {
         /// The base scenario file.
         path: PathBuf,
@@ -36,8 +39,13 @@ pub enum Error {
         source: std::io::Error,
     },
     /// The base scenario is not a valid scenario.
-    Base(ScenarioError),
+    #[error("base scenario")]
+    Base(#[source] ScenarioError),
     /// A `[grid]` entry is not a non-empty array.
+    #[error(
+        "[grid] `{key}` = {} is not allowed: it must be a non-empty array{hint}",
+        abridged(.value)
+    )]
     Grid {
         /// The dotted key.
         key: String,
@@ -47,6 +55,12 @@ pub enum Error {
         hint: String,
     },
     /// A `[random]` entry is not a distribution.
+    #[error(
+        "[random] `{key}` = {} is not allowed: it must be {{ min = a, max = b }} with finite \
+         a < b, {{ mean = m, std = s }} with finite m and s ≥ 0, or {{ median = m, log_std = s }} \
+         (log-normal) with finite m > 0 and s ≥ 0{hint}",
+        abridged(.value)
+    )]
     Draw {
         /// The dotted key.
         key: String,
@@ -56,15 +70,19 @@ pub enum Error {
         hint: String,
     },
     /// `[random] count` is not an integer ≥ 1.
+    #[error("[random] `count` = {0} is not allowed: it must be an integer ≥ 1")]
     Count(i64),
     /// `[random] seed` is not an integer ≥ 0.
+    #[error("[random] `seed` = {0} is not allowed: it must be an integer ≥ 0")]
     Seed(i64),
     /// A key is both in `[grid]` and `[random]`.
+    #[error("`{key}` is both in [grid] and in [random]")]
     Both {
         /// The dotted key.
         key: String,
     },
     /// A dotted key that the scenario does not have.
+    #[error("unknown key `{key}` (no `{part}` there)")]
     UnknownKey {
         /// The dotted key.
         key: String,
@@ -72,11 +90,13 @@ pub enum Error {
         part: String,
     },
     /// A dotted key that names a table, not a value.
+    #[error("`{key}` is a table, not a key")]
     IsTable {
         /// The dotted key.
         key: String,
     },
     /// An array index past the array's end (or not a number).
+    #[error("`{key}`: index {index} is out of range (the array has {len} entries)")]
     OutOfRange {
         /// The dotted key.
         key: String,
@@ -85,9 +105,12 @@ pub enum Error {
         /// The number of entries of the array.
         len: usize,
     },
-    /// The scenario with the swept values set is not valid.
+    /// The scenario with the swept values set is not valid (transparent: the scenario's own
+    /// text and source).
+    #[error(transparent)]
     Scenario(ScenarioError),
     /// An error of run `index` of a sweep.
+    #[error("run {index} ({assignments})")]
     Run {
         /// The run index.
         index: usize,
@@ -134,76 +157,6 @@ impl Error {
             Error::Count(_) => Some("count"),
             Error::Seed(_) => Some("seed"),
             Error::ReadSweep { .. } | Error::Syntax(_) | Error::ReadBase { .. } => None,
-        }
-    }
-}
-
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::ReadSweep { path, .. } => {
-                write!(f, "cannot read sweep file {}", path.display())
-            }
-            Error::InFile { path, .. } => write!(f, "in sweep file {}", path.display()),
-            Error::Syntax(e) => write!(f, "{}", abridged_lines(&e.to_string())),
-            Error::ReadBase { path, .. } => {
-                write!(f, "cannot read base scenario {}", path.display())
-            }
-            Error::Base(_) => write!(f, "base scenario"),
-            Error::Grid { key, value, hint } => write!(
-                f,
-                "[grid] `{key}` = {} is not allowed: it must be a non-empty array{hint}",
-                abridged(value)
-            ),
-            Error::Draw { key, value, hint } => write!(
-                f,
-                "[random] `{key}` = {} is not allowed: it must be {{ min = a, max = b }} \
-                 with finite a < b, {{ mean = m, std = s }} with finite m and s ≥ 0, or \
-                 {{ median = m, log_std = s }} (log-normal) with finite m > 0 and s ≥ 0{hint}",
-                abridged(value)
-            ),
-            Error::Count(count) => write!(
-                f,
-                "[random] `count` = {count} is not allowed: it must be an integer ≥ 1"
-            ),
-            Error::Seed(seed) => write!(
-                f,
-                "[random] `seed` = {seed} is not allowed: it must be an integer ≥ 0"
-            ),
-            Error::Both { key } => write!(f, "`{key}` is both in [grid] and in [random]"),
-            Error::UnknownKey { key, part } => {
-                write!(f, "unknown key `{key}` (no `{part}` there)")
-            }
-            Error::IsTable { key } => write!(f, "`{key}` is a table, not a key"),
-            Error::OutOfRange { key, index, len } => write!(
-                f,
-                "`{key}`: index {index} is out of range (the array has {len} entries)"
-            ),
-            Error::Scenario(e) => e.fmt(f),
-            Error::Run {
-                index, assignments, ..
-            } => write!(f, "run {index} ({assignments})"),
-        }
-    }
-}
-
-impl std::error::Error for Error {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            Error::ReadSweep { source, .. } | Error::ReadBase { source, .. } => Some(source),
-            Error::InFile { source, .. } | Error::Run { source, .. } => Some(source.as_ref()),
-            Error::Base(e) => Some(e),
-            // Transparent: the scenario's own text and source.
-            Error::Scenario(e) => e.source(),
-            Error::Syntax(_)
-            | Error::Grid { .. }
-            | Error::Draw { .. }
-            | Error::Count(_)
-            | Error::Seed(_)
-            | Error::Both { .. }
-            | Error::UnknownKey { .. }
-            | Error::IsTable { .. }
-            | Error::OutOfRange { .. } => None,
         }
     }
 }

@@ -98,9 +98,9 @@ pub fn pose(xyz: [f64; 3], rpy: [f64; 3]) -> Isometry3<f64> {
 impl Chain {
     /// Reads the URDF file `path` and extracts the chain of `spec`.
     pub fn load(path: &Path, spec: &ChainSpec) -> Result<Chain, Error> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
+        let text = std::fs::read_to_string(path).map_err(|io| Error::Read {
             file: path.to_path_buf(),
-            source,
+            io,
         })?;
         Self::parse(&text, path, spec)
     }

@@ -1,22 +1,28 @@
 //! Errors of reading a URDF file into an arm.
 
-use std::fmt;
 use std::path::PathBuf;
 
 /// What can go wrong between a URDF file and an arm. Every variant names the file (or
 /// `(text)` for a string), the element, and what is allowed.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// The file could not be read.
+    #[error("cannot read URDF file {}: {io}", .file.display())]
     Read {
         /// The file.
         file: PathBuf,
-        /// The operating system's reason.
-        source: std::io::Error,
+        /// The operating system's reason, in the message (not a `source`: a chain printer,
+        /// anyhow's `{:#}`, would say it twice).
+        io: std::io::Error,
     },
     /// The text is not a URDF robot (not XML, no `<robot>` root, a missing attribute, a number
     /// that does not parse).
+    #[error(
+        "in URDF file {}: not a URDF robot: {message} (a URDF file has one <robot> element of \
+         <link> and <joint> elements; expand xacro files first)",
+        .file.display()
+    )]
     NotUrdf {
         /// The file.
         file: PathBuf,
@@ -24,6 +30,11 @@ pub enum Error {
         message: String,
     },
     /// The document uses xacro: it must be expanded into a URDF first.
+    #[error(
+        "in URDF file {}: line {line}: unexpanded xacro: {found}; expand xacro files first \
+         (`xacro arm.urdf.xacro > arm.urdf`)",
+        .file.display()
+    )]
     Xacro {
         /// The file.
         file: PathBuf,
@@ -33,6 +44,7 @@ pub enum Error {
         found: String,
     },
     /// An element of the robot is not allowed here.
+    #[error("in URDF file {}: {element}: {message}", .file.display())]
     Invalid {
         /// The file.
         file: PathBuf,
@@ -42,6 +54,10 @@ pub enum Error {
         message: String,
     },
     /// The chain has a number of movable joints this build cannot take.
+    #[error(
+        "in URDF file {}: the chain {chain} has {found} movable joints; allowed: {allowed}",
+        .file.display()
+    )]
     JointCount {
         /// The file.
         file: PathBuf,
@@ -62,44 +78,4 @@ impl Error {
             message,
         }
     }
-}
-
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::Read { file, source } => {
-                write!(f, "cannot read URDF file {}: {source}", file.display())
-            }
-            Error::NotUrdf { file, message } => write!(
-                f,
-                "in URDF file {}: not a URDF robot: {message} (a URDF file has one <robot> element of <link> and <joint> elements; expand xacro files first)",
-                file.display()
-            ),
-            Error::Xacro { file, line, found } => write!(
-                f,
-                "in URDF file {}: line {line}: unexpanded xacro: {found}; expand xacro files first (`xacro arm.urdf.xacro > arm.urdf`)",
-                file.display()
-            ),
-            Error::Invalid {
-                file,
-                element,
-                message,
-            } => write!(f, "in URDF file {}: {element}: {message}", file.display()),
-            Error::JointCount {
-                file,
-                chain,
-                found,
-                allowed,
-            } => write!(
-                f,
-                "in URDF file {}: the chain {chain} has {found} movable joints; allowed: {allowed}",
-                file.display()
-            ),
-        }
-    }
-}
-
-impl std::error::Error for Error {
-    // No `source`: the message of `Read` already ends with the read error's, and a chain
-    // printer (anyhow's `{:#}`) would say it twice.
 }

@@ -11,10 +11,11 @@ use crate::closed_loop::LoopError;
 /// (`duration`, `sample_period`, `sensing.rate`, `sensing.noise.joints`, ...) or, for a call of
 /// [`crate::ExternalStep`] or [`crate::PlantStep`], by its argument; a scenario file names it by
 /// its own key.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum InvalidSetting {
     /// A value outside its range.
+    #[error("`{name}` = {value} is not allowed: it must be {allowed}")]
     Range {
         /// The setting.
         name: &'static str,
@@ -24,6 +25,7 @@ pub enum InvalidSetting {
         allowed: &'static str,
     },
     /// An entry of the initial state that is not finite.
+    #[error("`initial.{name}.{index}` = {value} is not allowed: it must be a finite number")]
     Initial {
         /// The part of [`crate::Initial`]: `q`, `wheels` or `w`.
         name: &'static str,
@@ -33,11 +35,19 @@ pub enum InvalidSetting {
         value: f64,
     },
     /// More than 1e7 samples: `duration` over `sample_period`.
+    #[error(
+        "`duration` = {duration} is not allowed: it must be at most 1e7 times `sample_period` \
+         (1e7 samples)"
+    )]
     TooManySamples {
         /// The duration given.
         duration: f64,
     },
     /// More than 1e8 controller ticks: `sensing.rate` times `duration`.
+    #[error(
+        "`sensing.rate` = {rate} is not allowed: it must be at most 1e8 / `duration` (1e8 \
+         controller ticks)"
+    )]
     TooManyTicks {
         /// The rate given.
         rate: f64,
@@ -66,33 +76,6 @@ impl InvalidSetting {
                 value,
                 allowed,
             })
-        }
-    }
-}
-
-impl std::fmt::Display for InvalidSetting {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let rule = "is not allowed: it must be";
-        match self {
-            InvalidSetting::Range {
-                name,
-                value,
-                allowed,
-            } => write!(f, "`{name}` = {value} {rule} {allowed}"),
-            InvalidSetting::Initial { name, index, value } => {
-                write!(
-                    f,
-                    "`initial.{name}.{index}` = {value} {rule} a finite number"
-                )
-            }
-            InvalidSetting::TooManySamples { duration } => write!(
-                f,
-                "`duration` = {duration} {rule} at most 1e7 times `sample_period` (1e7 samples)"
-            ),
-            InvalidSetting::TooManyTicks { rate } => write!(
-                f,
-                "`sensing.rate` = {rate} {rule} at most 1e8 / `duration` (1e8 controller ticks)"
-            ),
         }
     }
 }
@@ -205,14 +188,20 @@ fn significant(v: f64) -> f64 {
 }
 
 /// Why a run stopped.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SimError {
     /// A setting is out of range.
+    #[error("invalid simulation setup: {0}")]
     Invalid(InvalidSetting),
     /// The solver's options are not valid.
+    #[error("invalid solver options: {0}")]
     Options(OdeError<Infallible>),
     /// The run diverged or the solver gave up at time `t`.
+    #[error(
+        "diverged at t = {t:.6} s: {cause}{}",
+        diverged_tail(.cause, .advice, .state, *.coordinates)
+    )]
     Diverged {
         /// When.
         t: f64,
@@ -226,42 +215,29 @@ pub enum SimError {
         /// What the message advises when the loop blew up.
         advice: Advice,
     },
-    /// The run was stopped through its [`Cancel`] flag at time `t`.
+    /// The run was stopped through its [`Cancel`](crate::Cancel) flag at time `t`.
+    #[error("cancelled at t = {t:.6} s")]
     Cancelled {
         /// The solver's time when it stopped.
         t: f64,
     },
 }
 
-impl std::fmt::Display for SimError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            SimError::Invalid(e) => write!(f, "invalid simulation setup: {e}"),
-            SimError::Options(e) => write!(f, "invalid solver options: {e}"),
-            SimError::Cancelled { t } => write!(f, "cancelled at t = {t:.6} s"),
-            SimError::Diverged {
-                t,
-                cause,
-                state,
-                coordinates,
-                advice,
-            } => {
-                let q: Vec<String> = state
-                    .iter()
-                    .take(*coordinates)
-                    .map(|v| format!("{v:.4}"))
-                    .collect();
-                write!(f, "diverged at t = {t:.6} s: {cause}")?;
-                if cause.blows_up() {
-                    write!(f, " ({advice})")?;
-                }
-                write!(f, " (q = [{}])", q.join(", "))
-            }
-        }
-    }
+/// The end of the message of a divergence: the advice when the loop blew up, and the
+/// coordinates of the last finite state.
+fn diverged_tail(cause: &Divergence, advice: &Advice, state: &[f64], coordinates: usize) -> String {
+    let advice = if cause.blows_up() {
+        format!(" ({advice})")
+    } else {
+        String::new()
+    };
+    let q: Vec<String> = state
+        .iter()
+        .take(coordinates)
+        .map(|v| format!("{v:.4}"))
+        .collect();
+    format!("{advice} (q = [{}])", q.join(", "))
 }
-
-impl std::error::Error for SimError {}
 
 impl From<InvalidSetting> for SimError {
     fn from(e: InvalidSetting) -> Self {
