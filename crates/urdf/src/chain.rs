@@ -140,121 +140,16 @@ impl Chain {
 }
 
 impl Tree<'_> {
+    /// The chain of `spec`: its base and tip links, its movable joints with the bodies that ride
+    /// on them, and the links' visuals.
     pub(crate) fn chain(&self, spec: &ChainSpec) -> Result<Chain, Error> {
-        let invalid =
-            |element: String, message: String| Error::invalid(self.file, element, message);
-        let base = match &spec.base_link {
-            Some(name) => self.link(name, "base_link")?,
-            None => self.root,
-        };
-        let above_base = self
-            .path_up(base, self.root)
-            .expect("the root is above every link");
-        if let Some(&j) = above_base
-            .iter()
-            .find(|&&j| self.robot.joints[j].joint_type != JointType::Fixed)
-        {
-            let joint = &self.robot.joints[j];
-            return Err(invalid(
-                format!("joint \"{}\"", joint.name),
-                format!(
-                    "is `{}` but lies between the root link \"{}\" and base_link \"{}\"; base_link must hang from the root by fixed joints",
-                    type_name(&joint.joint_type),
-                    self.name(self.root),
-                    self.name(base)
-                ),
-            ));
-        }
-        let tip = match &spec.tip_link {
-            Some(name) => {
-                let tip = self.link(name, "tip_link")?;
-                if self.path_up(tip, base).is_none() {
-                    return Err(invalid(
-                        format!("tip_link \"{name}\""),
-                        format!("is not below base_link \"{}\"", self.name(base)),
-                    ));
-                }
-                tip
-            }
-            None => {
-                let mut leaves = Vec::new();
-                self.walk(base, &mut |l| {
-                    if self.child_joints[l].is_empty() {
-                        leaves.push(l);
-                    }
-                });
-                match leaves[..] {
-                    [leaf] => leaf,
-                    _ => {
-                        let names: Vec<String> = leaves
-                            .iter()
-                            .map(|&l| format!("\"{}\"", self.name(l)))
-                            .collect();
-                        return Err(invalid(
-                            "tip_link (missing)".into(),
-                            format!(
-                                "the tree below base_link \"{}\" has several leaves ({}): name the chain's end as tip_link",
-                                self.name(base),
-                                names.join(", ")
-                            ),
-                        ));
-                    }
-                }
-            }
-        };
+        let (base, above_base) = self.base(spec)?;
+        let tip = self.tip(spec, base)?;
         let chain_name = format!("\"{}\" → \"{}\"", self.name(base), self.name(tip));
-        let mut on_chain = self.path_up(tip, base).expect("checked above");
-        on_chain.reverse();
-        // Which body each link rides on: `Some(k)` the k-th movable chain joint's, `None` the
-        // platform's; and the link's frame in that body's frame.
-        let mut movable = Vec::new();
-        for &j in &on_chain {
-            let joint = &self.robot.joints[j];
-            let element = || format!("joint \"{}\"", joint.name);
-            match joint.joint_type {
-                JointType::Fixed => continue,
-                JointType::Revolute | JointType::Continuous | JointType::Prismatic => {}
-                ref other => {
-                    return Err(invalid(
-                        element(),
-                        format!(
-                            "is `{}` on the chain {chain_name}; allowed on the chain: revolute, continuous, prismatic, fixed",
-                            type_name(other)
-                        ),
-                    ));
-                }
-            }
-            if let Some(mimic) = &joint.mimic {
-                return Err(invalid(
-                    element(),
-                    format!(
-                        "mimics joint \"{}\" on the chain {chain_name}; mimic joints are allowed only off the chain (where they are locked at zero)",
-                        mimic.joint
-                    ),
-                ));
-            }
-            let axis = Vector3::from(joint.axis.xyz.0);
-            if !(finite(&axis.data.0[0]) && axis.norm() > 0.0) {
-                return Err(invalid(
-                    element(),
-                    format!(
-                        "<axis xyz> {:?} is not allowed: it must be finite and non-zero",
-                        axis.data.0[0]
-                    ),
-                ));
-            }
-            movable.push(j);
-        }
-        if movable.is_empty() || movable.len() > MAX_JOINTS {
-            return Err(Error::JointCount {
-                file: self.file.to_path_buf(),
-                chain: chain_name,
-                found: movable.len(),
-                allowed: format!("1 to {MAX_JOINTS}"),
-            });
-        }
+        let movable = self.movable(base, tip, &chain_name)?;
         if !(finite(&spec.mount) && finite(&spec.mount_rpy)) {
-            return Err(invalid(
+            return Err(Error::invalid(
+                self.file,
                 "mount".into(),
                 format!(
                     "{:?} / mount_rpy {:?}: both must be finite",
@@ -268,7 +163,158 @@ impl Tree<'_> {
             .iter()
             .rev()
             .fold(Isometry3::identity(), |t, &j| t * self.origin(j));
-        let root_frame = mount * base_in_root.inverse();
+        let (owner, frame) = self.riders(mount * base_in_root.inverse(), &movable);
+        let mut platform_body = Inertia::ZERO;
+        let mut bodies = vec![Inertia::ZERO; movable.len()];
+        let mut total_mass = 0.0;
+        for (l, frame) in frame.iter().enumerate() {
+            let inertia = self.inertia(l).transformed(frame);
+            total_mass += inertia.mass;
+            match owner[l] {
+                Some(k) => bodies[k] += inertia,
+                None => platform_body += inertia,
+            }
+        }
+        let joints = movable
+            .iter()
+            .zip(bodies)
+            .map(|(&j, body)| self.chain_joint(j, &frame, body))
+            .collect();
+        Ok(Chain {
+            visuals: self.visuals(&owner, &frame)?,
+            file: self.file.to_path_buf(),
+            base_link: self.name(base).to_string(),
+            tip_link: self.name(tip).to_string(),
+            mount,
+            platform_body,
+            joints,
+            tip: frame[tip],
+            total_mass,
+        })
+    }
+
+    /// The base link of `spec` (the root if none is named) and the joints above it, which must
+    /// all be fixed.
+    fn base(&self, spec: &ChainSpec) -> Result<(usize, Vec<usize>), Error> {
+        let base = match &spec.base_link {
+            Some(name) => self.link(name, "base_link")?,
+            None => self.root,
+        };
+        let above_base = self
+            .path_up(base, self.root)
+            .expect("the root is above every link");
+        if let Some(&j) = above_base
+            .iter()
+            .find(|&&j| self.robot.joints[j].joint_type != JointType::Fixed)
+        {
+            let joint = &self.robot.joints[j];
+            return Err(Error::invalid(
+                self.file,
+                format!("joint \"{}\"", joint.name),
+                format!(
+                    "is `{}` but lies between the root link \"{}\" and base_link \"{}\"; base_link must hang from the root by fixed joints",
+                    type_name(&joint.joint_type),
+                    self.name(self.root),
+                    self.name(base)
+                ),
+            ));
+        }
+        Ok((base, above_base))
+    }
+
+    /// The tip link of `spec` below `base`, or the one leaf of the tree below it.
+    fn tip(&self, spec: &ChainSpec, base: usize) -> Result<usize, Error> {
+        let invalid =
+            |element: String, message: String| Error::invalid(self.file, element, message);
+        if let Some(name) = &spec.tip_link {
+            let tip = self.link(name, "tip_link")?;
+            if self.path_up(tip, base).is_none() {
+                return Err(invalid(
+                    format!("tip_link \"{name}\""),
+                    format!("is not below base_link \"{}\"", self.name(base)),
+                ));
+            }
+            return Ok(tip);
+        }
+        let mut leaves = Vec::new();
+        self.walk(base, &mut |l| {
+            if self.child_joints[l].is_empty() {
+                leaves.push(l);
+            }
+        });
+        match leaves[..] {
+            [leaf] => Ok(leaf),
+            _ => {
+                let names: Vec<String> = leaves
+                    .iter()
+                    .map(|&l| format!("\"{}\"", self.name(l)))
+                    .collect();
+                Err(invalid(
+                    "tip_link (missing)".into(),
+                    format!(
+                        "the tree below base_link \"{}\" has several leaves ({}): name the chain's end as tip_link",
+                        self.name(base),
+                        names.join(", ")
+                    ),
+                ))
+            }
+        }
+    }
+
+    /// The movable joints from `base` to `tip`, in order, each checked: a kind the model has,
+    /// no mimic, a finite non-zero axis; 1 to [`MAX_JOINTS`] of them.
+    fn movable(&self, base: usize, tip: usize, chain_name: &str) -> Result<Vec<usize>, Error> {
+        let mut on_chain = self.path_up(tip, base).expect("checked in tip");
+        on_chain.reverse();
+        let mut movable = Vec::new();
+        for &j in &on_chain {
+            let joint = &self.robot.joints[j];
+            let invalid = |message: String| {
+                Error::invalid(self.file, format!("joint \"{}\"", joint.name), message)
+            };
+            match joint.joint_type {
+                JointType::Fixed => continue,
+                JointType::Revolute | JointType::Continuous | JointType::Prismatic => {}
+                ref other => {
+                    return Err(invalid(format!(
+                        "is `{}` on the chain {chain_name}; allowed on the chain: revolute, continuous, prismatic, fixed",
+                        type_name(other)
+                    )));
+                }
+            }
+            if let Some(mimic) = &joint.mimic {
+                return Err(invalid(format!(
+                    "mimics joint \"{}\" on the chain {chain_name}; mimic joints are allowed only off the chain (where they are locked at zero)",
+                    mimic.joint
+                )));
+            }
+            let axis = Vector3::from(joint.axis.xyz.0);
+            if !(finite(&axis.data.0[0]) && axis.norm() > 0.0) {
+                return Err(invalid(format!(
+                    "<axis xyz> {:?} is not allowed: it must be finite and non-zero",
+                    axis.data.0[0]
+                )));
+            }
+            movable.push(j);
+        }
+        if movable.is_empty() || movable.len() > MAX_JOINTS {
+            return Err(Error::JointCount {
+                file: self.file.to_path_buf(),
+                chain: chain_name.to_string(),
+                found: movable.len(),
+                allowed: format!("1 to {MAX_JOINTS}"),
+            });
+        }
+        Ok(movable)
+    }
+
+    /// Which body each link rides on (`Some(k)` the k-th of the `movable` joints', `None` the
+    /// platform's) and the link's frame in that body's frame, the root's being `root_frame`.
+    fn riders(
+        &self,
+        root_frame: Isometry3<f64>,
+        movable: &[usize],
+    ) -> (Vec<Option<usize>>, Vec<Isometry3<f64>>) {
         let n_links = self.robot.links.len();
         let mut owner: Vec<Option<usize>> = vec![None; n_links];
         let mut frame = vec![Isometry3::identity(); n_links];
@@ -288,59 +334,34 @@ impl Tree<'_> {
                 }
             }
         }
-        let mut platform_body = Inertia::ZERO;
-        let mut bodies = vec![Inertia::ZERO; movable.len()];
-        let mut total_mass = 0.0;
-        for l in 0..n_links {
-            let inertia = self.inertia(l).transformed(&frame[l]);
-            total_mass += inertia.mass;
-            match owner[l] {
-                Some(k) => bodies[k] += inertia,
-                None => platform_body += inertia,
-            }
+        (owner, frame)
+    }
+
+    /// The chain joint of URDF joint `j`, carrying `body`, the links' frames being `frame`.
+    fn chain_joint(&self, j: usize, frame: &[Isometry3<f64>], body: Inertia) -> ChainJoint {
+        let joint = &self.robot.joints[j];
+        let (parent, child) = self.ends[j];
+        let kind = match joint.joint_type {
+            JointType::Revolute => JointKind::Revolute,
+            JointType::Continuous => JointKind::Continuous,
+            _ => JointKind::Prismatic,
+        };
+        let limit = &joint.limit;
+        let limits = (kind != JointKind::Continuous
+            && limit.lower.is_finite()
+            && limit.upper.is_finite()
+            && limit.lower < limit.upper)
+            .then_some((limit.lower, limit.upper));
+        let effort = (limit.effort.is_finite() && limit.effort > 0.0).then_some(limit.effort);
+        ChainJoint {
+            name: joint.name.clone(),
+            kind,
+            origin: frame[parent] * self.origin(j),
+            axis: Unit::new_normalize(Vector3::from(joint.axis.xyz.0)),
+            limits,
+            effort,
+            link: self.name(child).to_string(),
+            body,
         }
-        let joints = movable
-            .iter()
-            .zip(bodies)
-            .map(|(&j, body)| {
-                let joint = &self.robot.joints[j];
-                let (parent, child) = self.ends[j];
-                let kind = match joint.joint_type {
-                    JointType::Revolute => JointKind::Revolute,
-                    JointType::Continuous => JointKind::Continuous,
-                    _ => JointKind::Prismatic,
-                };
-                let limit = &joint.limit;
-                let limits = (kind != JointKind::Continuous
-                    && limit.lower.is_finite()
-                    && limit.upper.is_finite()
-                    && limit.lower < limit.upper)
-                    .then_some((limit.lower, limit.upper));
-                let effort =
-                    (limit.effort.is_finite() && limit.effort > 0.0).then_some(limit.effort);
-                ChainJoint {
-                    name: joint.name.clone(),
-                    kind,
-                    origin: frame[parent] * self.origin(j),
-                    axis: Unit::new_normalize(Vector3::from(joint.axis.xyz.0)),
-                    limits,
-                    effort,
-                    link: self.name(child).to_string(),
-                    body,
-                }
-            })
-            .collect();
-        let visuals = self.visuals(&owner, &frame)?;
-        Ok(Chain {
-            visuals,
-            file: self.file.to_path_buf(),
-            base_link: self.name(base).to_string(),
-            tip_link: self.name(tip).to_string(),
-            mount,
-            platform_body,
-            joints,
-            tip: frame[tip],
-            total_mass,
-        })
     }
 }
