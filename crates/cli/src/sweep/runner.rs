@@ -152,8 +152,9 @@ fn with_progress<T>(
 /// Runs `mobman sweep`; returns whether every run succeeded.
 pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     let sweep = Sweep::load(path)?;
-    let total = sweep.len();
-    let mine: Vec<usize> = (opts.shard.k - 1..total).step_by(opts.shard.n).collect();
+    let mine: Vec<usize> = (opts.shard.k - 1..sweep.len())
+        .step_by(opts.shard.n)
+        .collect();
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(jobs) = opts.jobs {
         pool = pool.num_threads(jobs);
@@ -168,67 +169,23 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         .unwrap_or_else(|| Path::new("out").join(stem));
     let (results, partial) = (dir.join("results.csv"), dir.join("results.partial.csv"));
     let header = mobman_sweep::header(&sweep.keys(), &metric_names(sweep.joints()));
-    let keys = sweep.keys();
-    let (grid_keys, random_keys) = keys.split_at(sweep.grid_dims());
-    let mut manifest = Manifest {
-        fingerprint: sweep.fingerprint.clone(),
-        sweep: path.display().to_string(),
-        runs: total,
-        shard: [opts.shard.k, opts.shard.n],
-        grid_keys: grid_keys.to_vec(),
-        random_keys: random_keys.to_vec(),
-        complete: false,
-        ok: 0,
-        diverged: 0,
-        failed: 0,
-    };
-
-    let mut done: Vec<Row> = Vec::new();
-    let mut valid_bytes = 0;
-    if opts.resume {
-        let old = Manifest::read(&dir)?;
-        if old.fingerprint != manifest.fingerprint || old.shard != manifest.shard {
-            bail!(
-                "{} holds a different sweep or shard; resume it with the same sweep file and --shard",
-                dir.display()
-            );
-        }
-        if old.complete {
-            // Left by a crash after the manifest was written, its rows are in results.csv.
-            let _ = std::fs::remove_file(&partial);
-            report(&old, opts.quiet);
-            return Ok(old.ok == old.runs_in_shard());
-        }
-        match std::fs::read(&partial) {
-            Ok(bytes) => {
-                let found = table::finished_rows(&bytes, &header, &mine)?;
-                // Said also with --quiet: finished results are being dropped.
-                if !found.dropped.is_empty() {
-                    let lines: Vec<String> = found.dropped.iter().map(u64::to_string).collect();
-                    eprintln!(
-                        "warning: {}: {} not valid (line {}), dropped; {} done again, the other \
-                         finished rows kept",
-                        partial.display(),
-                        count(found.dropped.len(), "row"),
-                        lines.join(", "),
-                        if found.dropped.len() == 1 {
-                            "its run is"
-                        } else {
-                            "their runs are"
-                        },
-                    );
-                }
-                (valid_bytes, done) = (found.end, found.rows);
+    let mut manifest = new_manifest(&sweep, path, opts.shard);
+    let (done, valid_bytes) = if opts.resume {
+        match resumed(&dir, &partial, &header, &mine, &manifest)? {
+            Resumed::Complete(old) => {
+                report(&old, opts.quiet);
+                return Ok(old.ok == old.runs_in_shard());
             }
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-            Err(e) => return Err(e).with_context(|| format!("cannot read {}", partial.display())),
+            Resumed::Partial { rows, end } => (rows, end),
         }
     } else if results.exists() || partial.exists() {
         bail!(
             "{} already holds sweep results: pass --resume to continue them, or choose another --out",
             dir.display()
         );
-    }
+    } else {
+        (Vec::new(), 0)
+    };
     Manifest::refuse_foreign(&dir, &manifest.fingerprint)?;
     let mut finished: Vec<usize> = done.iter().map(|r| r.run).collect();
     finished.sort_unstable();
@@ -265,19 +222,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         manifest.count(&row.status);
     }
     manifest.write(&dir)?;
-
-    let mut file = OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(&partial)
-        .with_context(|| format!("cannot open {}", partial.display()))?;
-    // Drop a row a crash cut short, then continue after the finished ones.
-    file.set_len(valid_bytes as u64)?;
-    if valid_bytes == 0 {
-        let mut w = table::writer(&mut file);
-        w.write_record(&header)?;
-        w.flush()?;
-    }
+    let mut file = open_partial(&partial, valid_bytes, &header)?;
     let counter = AtomicUsize::new(done.len());
     let start = Instant::now();
     with_progress(
@@ -308,23 +253,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
         },
     )?;
     drop(file);
-    // The rows, in the order the runs finished, go to results.csv in run order.
-    let bytes =
-        std::fs::read(&partial).with_context(|| format!("cannot read {}", partial.display()))?;
-    let rows = table::finished_rows(&bytes, &header, &mine)?;
-    if rows.rows.len() != mine.len() {
-        bail!(
-            "{} holds {} of the {} runs of the shard",
-            partial.display(),
-            rows.rows.len(),
-            mine.len()
-        );
-    }
-    write_atomic(&results, |out| table::write_ordered(&bytes, &rows, out))?;
-    manifest.complete = true;
-    manifest.write(&dir)?;
-    std::fs::remove_file(&partial)
-        .with_context(|| format!("cannot remove {}", partial.display()))?;
+    finish(&dir, &header, &mine, &mut manifest)?;
     if !opts.no_plots {
         super::plots::write_all(&dir, &manifest)?;
     }
@@ -340,6 +269,130 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     }
     report(&manifest, opts.quiet);
     Ok(manifest.ok == manifest.runs_in_shard())
+}
+
+/// The manifest of shard `shard` of `sweep` (read from `path`) before any run.
+fn new_manifest(sweep: &Sweep, path: &Path, shard: Shard) -> Manifest {
+    let keys = sweep.keys();
+    let (grid_keys, random_keys) = keys.split_at(sweep.grid_dims());
+    Manifest {
+        fingerprint: sweep.fingerprint.clone(),
+        sweep: path.display().to_string(),
+        runs: sweep.len(),
+        shard: [shard.k, shard.n],
+        grid_keys: grid_keys.to_vec(),
+        random_keys: random_keys.to_vec(),
+        complete: false,
+        ok: 0,
+        diverged: 0,
+        failed: 0,
+    }
+}
+
+/// What `--resume` finds in the output directory.
+enum Resumed {
+    /// The shard was complete: its manifest.
+    Complete(Manifest),
+    /// The finished rows of the partial results (none without that file) and the length of
+    /// their valid part.
+    Partial { rows: Vec<Row>, end: usize },
+}
+
+/// The state of the sweep `manifest` (the runs `mine`) that `--resume` continues in `dir`; an
+/// error if `dir` holds another sweep or shard.
+fn resumed(
+    dir: &Path,
+    partial: &Path,
+    header: &[String],
+    mine: &[usize],
+    manifest: &Manifest,
+) -> anyhow::Result<Resumed> {
+    let old = Manifest::read(dir)?;
+    if old.fingerprint != manifest.fingerprint || old.shard != manifest.shard {
+        bail!(
+            "{} holds a different sweep or shard; resume it with the same sweep file and --shard",
+            dir.display()
+        );
+    }
+    if old.complete {
+        // Left by a crash after the manifest was written, its rows are in results.csv.
+        let _ = std::fs::remove_file(partial);
+        return Ok(Resumed::Complete(old));
+    }
+    let bytes = match std::fs::read(partial) {
+        Ok(bytes) => bytes,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Ok(Resumed::Partial {
+                rows: Vec::new(),
+                end: 0,
+            });
+        }
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", partial.display())),
+    };
+    let found = table::finished_rows(&bytes, header, mine)?;
+    // Said also with --quiet: finished results are being dropped.
+    if !found.dropped.is_empty() {
+        let lines: Vec<String> = found.dropped.iter().map(u64::to_string).collect();
+        eprintln!(
+            "warning: {}: {} not valid (line {}), dropped; {} done again, the other finished \
+             rows kept",
+            partial.display(),
+            count(found.dropped.len(), "row"),
+            lines.join(", "),
+            if found.dropped.len() == 1 {
+                "its run is"
+            } else {
+                "their runs are"
+            },
+        );
+    }
+    Ok(Resumed::Partial {
+        rows: found.rows,
+        end: found.end,
+    })
+}
+
+/// The partial results file, opened to append after its first `valid_bytes` (a row a crash cut
+/// short is dropped), the header written when it is new.
+fn open_partial(partial: &Path, valid_bytes: usize, header: &[String]) -> anyhow::Result<File> {
+    let mut file = OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(partial)
+        .with_context(|| format!("cannot open {}", partial.display()))?;
+    file.set_len(valid_bytes as u64)?;
+    if valid_bytes == 0 {
+        let mut w = table::writer(&mut file);
+        w.write_record(header)?;
+        w.flush()?;
+    }
+    Ok(file)
+}
+
+/// The rows of the partial results, in the order the runs finished, go to results.csv in run
+/// order; the manifest says the shard is complete, and the partial file goes.
+fn finish(
+    dir: &Path,
+    header: &[String],
+    mine: &[usize],
+    manifest: &mut Manifest,
+) -> anyhow::Result<()> {
+    let (results, partial) = (dir.join("results.csv"), dir.join("results.partial.csv"));
+    let bytes =
+        std::fs::read(&partial).with_context(|| format!("cannot read {}", partial.display()))?;
+    let rows = table::finished_rows(&bytes, header, mine)?;
+    if rows.rows.len() != mine.len() {
+        bail!(
+            "{} holds {} of the {} runs of the shard",
+            partial.display(),
+            rows.rows.len(),
+            mine.len()
+        );
+    }
+    write_atomic(&results, |out| table::write_ordered(&bytes, &rows, out))?;
+    manifest.complete = true;
+    manifest.write(dir)?;
+    std::fs::remove_file(&partial).with_context(|| format!("cannot remove {}", partial.display()))
 }
 
 /// The final line: how many runs of the shard succeeded and failed.
