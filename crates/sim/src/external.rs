@@ -1,7 +1,8 @@
 //! The scenario's controller on a plant outside mobman (a contact-physics engine such as
 //! MuJoCo): its ticks on that plant's state with the scenario's sensing noise, and its samples
 //! as the rows of `trajectory.csv` and the run's metrics, computed as the simulation computes
-//! its own.
+//! its own. Its divergences carry no advice from mobman's stability bounds: the outside plant's
+//! stability is its own.
 
 use std::time::Instant;
 
@@ -11,7 +12,7 @@ use nalgebra::SVector;
 
 use crate::closed_loop::{ClosedLoop, LoopError};
 use crate::metrics::Metrics;
-use crate::simulation::{Divergence, SimError, Simulation};
+use crate::simulation::{Divergence, SimError, Simulation, diverged};
 use crate::{InvalidSetting, columns};
 
 /// The columns an outside plant adds to `trajectory.csv` before its own: each side's
@@ -122,11 +123,6 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
         Ok(z)
     }
 
-    /// The outside plant's stability is its own: no advice from mobman's bounds.
-    fn diverged(&self, t: f64, q: &[f64], cause: Divergence) -> SimError {
-        crate::simulation::diverged::<N>(t, q, cause)
-    }
-
     /// The measured `(q, q̇)` of tick `k`: the noise of `Sensing::measure` on `(q, w)`; the
     /// rates are the exact ones with the part the model explains, `G(θ) η`, replaced by the
     /// measured `G(θ̃) η̃`, so that what the model cannot explain (slip) stays in them.
@@ -158,13 +154,13 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
         let control = |e| Divergence::Loop(LoopError::Control(e));
         let z = self
             .reduced(q, dq)
-            .map_err(|e| self.diverged(t, q, control(e)))?;
+            .map_err(|e| diverged::<N>(t, q, control(e)))?;
         let (q_m, dq_m) = self.measure(&z, dq);
         let command = self
             .sim
             .controller
             .step(&mut self.state, t, &q_m, &dq_m)
-            .map_err(|e| self.diverged(t, q, control(e)))?;
+            .map_err(|e| diverged::<N>(t, q, control(e)))?;
         self.held = Some(command);
         self.ticks += 1;
         Ok(StepOutput {
@@ -176,26 +172,14 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
 
     /// Bad input of the caller's: lengths, a sample before the first tick.
     fn check(&self, q: &[f64], dq: &[f64], extra: Option<&[f64]>) -> Result<(), SimError> {
-        let wrong = |name, len: usize, allowed| {
-            SimError::Invalid(InvalidSetting::Range {
-                name,
-                value: len as f64,
-                allowed,
-            })
-        };
-        if q.len() != N + 5 {
-            return Err(wrong("q", q.len(), "5 + n entries"));
-        }
-        if dq.len() != N + 5 {
-            return Err(wrong("qdot", dq.len(), "5 + n entries"));
-        }
+        let entries = "5 + n entries";
+        InvalidSetting::check("q", q.len() as f64, q.len() == N + 5, entries)?;
+        InvalidSetting::check("qdot", dq.len() as f64, dq.len() == N + 5, entries)?;
         if let Some(extra) = extra {
-            if extra.len() != self.extra.len() {
-                return Err(wrong("extra", extra.len(), "one value per extra column"));
-            }
-            if self.held.is_none() && self.failure.is_none() {
-                return Err(wrong("t", 0, "a sample after the first tick"));
-            }
+            let (n, columns) = (extra.len(), "one value per extra column");
+            InvalidSetting::check("extra", n as f64, n == self.extra.len(), columns)?;
+            let ticked = self.held.is_some() || self.failure.is_some();
+            InvalidSetting::check("t", 0.0, ticked, "a sample after the first tick")?;
         }
         Ok(())
     }
@@ -210,13 +194,13 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
         let control = |e| Divergence::Loop(LoopError::Control(e));
         let z = self
             .reduced(q, dq)
-            .map_err(|e| self.diverged(t, q, control(e)))?;
+            .map_err(|e| diverged::<N>(t, q, control(e)))?;
         let command = self.held.as_ref().expect("checked: a tick came first");
         let closed_loop = ClosedLoop::new(&self.sim.plant, &self.sim.controller, true);
         let piece = self.sim.controller.piece(t);
         let sample = closed_loop
             .sample(t, &z, piece, Some((command, self.state.state())))
-            .map_err(|e| self.diverged(t, q, Divergence::Loop(e)))?;
+            .map_err(|e| diverged::<N>(t, q, Divergence::Loop(e)))?;
         self.metrics.add(&sample);
         let mut row = Vec::new();
         sample.write_row(&self.sim.plant.tool_point(&sample.q), &mut row);
@@ -283,7 +267,7 @@ impl<const N: usize, const W: usize> ExternalStep for ExternalRun<N, W> {
 
     fn fail(&mut self, t: f64, message: String, q: &[f64]) {
         if self.failure.is_none() {
-            self.failure = Some(self.diverged(t, q, Divergence::Plant(message)));
+            self.failure = Some(diverged::<N>(t, q, Divergence::Plant(message)));
         }
     }
 

@@ -6,7 +6,7 @@ use mobman_ode::{Bdf, EmbeddedRk, OdeError, OdeSystem, Rk4, Stepper, Tolerances}
 use nalgebra::{SVector, Vector3};
 
 use crate::closed_loop::{ClosedLoop, LoopError};
-use crate::simulation::{Divergence, SimError, Simulation, Solver, diverged};
+use crate::simulation::{Divergence, InvalidSetting, SimError, Simulation, Solver, diverged};
 
 /// The plant under a held command, as an ODE; `replaced` is the command held before it, for the
 /// warm restart's shift of the slope (as in the simulation).
@@ -149,20 +149,10 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
     }
 
     fn advance(&mut self, u: [f64; 2], tau: &[f64], t_next: f64) -> Result<(), SimError> {
-        if tau.len() != N {
-            return Err(SimError::Invalid(crate::InvalidSetting::Range {
-                name: "tau",
-                value: tau.len() as f64,
-                allowed: "one torque per joint",
-            }));
-        }
-        if !(t_next > self.t() && t_next.is_finite()) {
-            return Err(SimError::Invalid(crate::InvalidSetting::Range {
-                name: "t_next",
-                value: t_next,
-                allowed: "a finite time after the plant's current time",
-            }));
-        }
+        let (n, torques) = (tau.len() as f64, "one torque per joint");
+        InvalidSetting::check("tau", n, tau.len() == N, torques)?;
+        let after = "a finite time after the plant's current time";
+        InvalidSetting::check("t_next", t_next, t_next > self.t(), after)?;
         let replaced = self.method.as_ref().map(|_| self.command);
         self.command.u = Vector3::new(u[0], u[1], 0.0);
         self.command.tau = SVector::from_column_slice(tau);
