@@ -146,7 +146,7 @@ impl Divergence {
 pub struct Advice {
     /// `sensing.rate` \[Hz\] of a sampled-data controller.
     pub rate: Option<f64>,
-    /// The run integrates with [`Solver::Rk4`], whose `solver.step` has a stability limit.
+    /// The run integrates with [`Solver::Rk4`](crate::Solver::Rk4), whose `solver.step` has a stability limit.
     pub rk4: bool,
 }
 

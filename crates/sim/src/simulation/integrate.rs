@@ -160,7 +160,7 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         Ok((solver.stats(), restarts + 1))
     }
 
-    /// At a controller tick, [`Controller::step`] on the measured state `z` gives the command
+    /// At a controller tick, [`Controller::step`](mobman_controllers::Controller::step) on the measured state `z` gives the command
     /// that is held until the next tick; whether `b` is a tick.
     fn tick(
         &self,
