@@ -8,7 +8,10 @@ use mobman_ode::OdeError;
 use mobman_sim::{InvalidSetting, SimError};
 
 use crate::error::Number;
-use crate::{ArmTrajectory, Error, Output, Scenario, SensingSection};
+use crate::{ArmTrajectory, Error, Output, Scenario, SensingSection, SolverSection};
+
+/// What a scenario's `solver.max_step` may be.
+const MAX_STEP: &str = "a finite number > 0";
 
 fn check(key: &str, value: f64, ok: bool, allowed: &str) -> Result<(), Error> {
     if value.is_finite() && ok {
@@ -70,6 +73,14 @@ pub(crate) fn values(s: &Scenario) -> Result<(), Error> {
         finite_all("arm_trajectory.amplitude", written(amplitude))?;
         finite_all("arm_trajectory.frequency", written(frequency))?;
     }
+    // The solver may step without a limit, but summary.json records the scenario, and JSON has
+    // no infinity: a scenario's largest step is finite (its range, > 0, is the solver's).
+    if let SolverSection::Bdf { max_step, .. }
+    | SolverSection::Dopri5 { max_step, .. }
+    | SolverSection::Rk43 { max_step, .. } = s.solver
+    {
+        check("solver.max_step", max_step, true, MAX_STEP)?;
+    }
     let frames = s.output.animation_frames;
     if !Output::ANIMATION_FRAMES.contains(&frames) {
         let allowed = "an integer in [2, 100000]";
@@ -92,7 +103,8 @@ fn sensing(s: &SensingSection) -> Result<(), Error> {
 /// An error of the simulation's settings, keyed as in the scenario file: the paths of
 /// [`mobman_sim::Simulation`] are the scenario's keys, but for `output.sample_period` and the
 /// noise, which `[sensing]` holds directly; the initial coordinates `q` are `initial.pose` and
-/// `initial.arm`; the solver's options are keys of `[solver]` (RK4's `dt` is `solver.step`).
+/// `initial.arm`; the solver's options are keys of `[solver]` (RK4's `dt` is `solver.step`, and
+/// `max_step` is finite, [`values`]).
 pub(crate) fn setting(e: SimError) -> Error {
     match e {
         SimError::Invalid(InvalidSetting::Range {
@@ -129,7 +141,11 @@ pub(crate) fn setting(e: SimError) -> Error {
             value,
             expected,
         }) => {
-            let name = if name == "dt" { "step" } else { name };
+            let (name, expected) = match name {
+                "dt" => ("step", expected),
+                "max_step" => (name, MAX_STEP),
+                _ => (name, expected),
+            };
             Error::invalid(format!("solver.{name}"), Number(value), expected)
         }
         other => Error::invalid("solver", "(this choice)", &other.to_string()),

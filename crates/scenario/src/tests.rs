@@ -307,8 +307,17 @@ fn bad_values_are_named_with_what_is_allowed() {
     for (from, to, needles) in cases {
         assert_error(&edited(from, to), needles);
     }
-    let extra: [(&str, &[&str]); 7] = [
+    let extra: [(&str, &[&str]); 9] = [
         ("[solver]\nrtol = 2.0", &["solver.rtol", "[2.2e-14, 1)"]),
+        // Finite for summary.json, which records the scenario; > 0 for the solver.
+        (
+            "[solver]\nmax_step = inf",
+            &["`solver.max_step` = inf", "a finite number > 0"],
+        ),
+        (
+            "[solver]\nmax_step = -1.0",
+            &["`solver.max_step` = -1", "a finite number > 0"],
+        ),
         (
             "[solver]\nmethod = \"rk4\"\nstep = 0.0",
             &["`solver.step` = 0", "> 0"],
