@@ -67,7 +67,7 @@ impl Scenario {
         let text = std::fs::read_to_string(&path).map_err(|source| {
             value_error(&ScenarioError::Read {
                 file: path.clone(),
-                source,
+                cause: source,
             })
         })?;
         Self::read(&text, Some(&path))

@@ -1,14 +1,13 @@
 //! Errors of the states given to [`crate::terms_at`].
 
-use std::fmt;
-
 use mobman_scenario::ScenarioError;
 
 /// What can be wrong with a state or the scenario of its robot.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// `q` or `w` has the wrong number of entries.
+    #[error("`{name}` has {got} numbers; it must have exactly {expected}{what}")]
     Length {
         /// `q` or `w`.
         name: &'static str,
@@ -20,6 +19,7 @@ pub enum Error {
         what: String,
     },
     /// An entry is not a finite number.
+    #[error("`{name}[{index}]` = {value} is not a finite number")]
     NotFinite {
         /// `q` or `w`.
         name: &'static str,
@@ -30,53 +30,17 @@ pub enum Error {
     },
     /// A term at a state is not finite (the state is far out of the model's range): the
     /// first such term in docs/cli.md's order.
+    #[error(
+        "the term `{term}` is not finite at this state (`{term}{at}` is infinite or NaN): the \
+         state is out of the model's range"
+    )]
     TermNotFinite {
         /// The term's key (`M`, `C_c`, ...).
         term: &'static str,
         /// The entry's index, `[i]` or `[i][j]`.
         at: String,
     },
-    /// The scenario's robot cannot be built.
-    Scenario(ScenarioError),
-}
-
-impl From<ScenarioError> for Error {
-    fn from(e: ScenarioError) -> Self {
-        Error::Scenario(e)
-    }
-}
-
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::Length {
-                name,
-                got,
-                expected,
-                what,
-            } => write!(
-                f,
-                "`{name}` has {got} numbers; it must have exactly {expected}{what}"
-            ),
-            Error::NotFinite { name, index, value } => {
-                write!(f, "`{name}[{index}]` = {value} is not a finite number")
-            }
-            Error::TermNotFinite { term, at } => write!(
-                f,
-                "the term `{term}` is not finite at this state (`{term}{at}` is infinite or NaN): \
-                 the state is out of the model's range"
-            ),
-            Error::Scenario(e) => e.fmt(f),
-        }
-    }
-}
-
-impl std::error::Error for Error {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            // Transparent: the scenario error's own text and source.
-            Error::Scenario(e) => e.source(),
-            Error::Length { .. } | Error::NotFinite { .. } | Error::TermNotFinite { .. } => None,
-        }
-    }
+    /// The scenario's robot cannot be built (its own text and source).
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
 }

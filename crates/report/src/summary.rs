@@ -55,11 +55,8 @@ pub struct RunSummary {
     pub actuator_limits: Option<BTreeMap<String, ActuatorLimit>>,
     /// The dynamic controller's own state at the end of the run by name (`eta3r`; an adaptive
     /// controller's final estimates `mu_hat`, `f_hat`).
-    #[serde(
-        default,
-        skip_serializing_if = "Option::is_none",
-        deserialize_with = "numbers"
-    )]
+    #[serde(default, deserialize_with = "numbers")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub controller_state_final: Option<Numbers>,
     /// A URDF arm's joints against their URDF limits.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -68,11 +65,8 @@ pub struct RunSummary {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub message: Option<String>,
     /// The tracking metrics by [`metric_fields`]' names.
-    #[serde(
-        default,
-        skip_serializing_if = "Option::is_none",
-        deserialize_with = "numbers"
-    )]
+    #[serde(default, deserialize_with = "numbers")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub metrics: Option<Numbers>,
     /// The plant outside mobman that integrated the run (Python's `ExternalRun`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -205,11 +199,6 @@ impl SolverStats {
     }
 }
 
-/// The metrics by name.
-fn metrics(m: &Metrics) -> Numbers {
-    metric_fields(m).into_iter().collect()
-}
-
 /// The actuators with a limit (`[limits]`), by column name; `None` without limits.
 fn actuator_limits(m: &Metrics) -> Option<BTreeMap<String, ActuatorLimit>> {
     let joints = m.limits.len().saturating_sub(2);
@@ -300,7 +289,7 @@ impl RunSummary {
                         .collect(),
                 ),
                 joint_limits: chain.map(|chain| JointLimits::new(chain, &run.metrics)),
-                metrics: Some(metrics(&run.metrics)),
+                metrics: Some(metric_fields(&run.metrics).into_iter().collect()),
                 solver: Some(SolverStats::new(run)),
                 status: Status::Ok,
                 ..diverged

@@ -71,29 +71,17 @@ impl Default for Arm {
 #[derive(Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct ArmKeys {
-    #[serde(
-        default,
-        deserialize_with = "some_exact",
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(default, deserialize_with = "some_exact")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     mount: Option<[f64; 3]>,
-    #[serde(
-        default,
-        deserialize_with = "some_exact",
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(default, deserialize_with = "some_exact")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     link_lengths: Option<[f64; 4]>,
-    #[serde(
-        default,
-        deserialize_with = "some_exact",
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(default, deserialize_with = "some_exact")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     link_masses: Option<[f64; 4]>,
-    #[serde(
-        default,
-        deserialize_with = "some_exact",
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(default, deserialize_with = "some_exact")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     gripper_box: Option<[f64; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     urdf: Option<String>,
@@ -101,11 +89,8 @@ struct ArmKeys {
     base_link: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     tip_link: Option<String>,
-    #[serde(
-        default,
-        deserialize_with = "some_exact",
-        skip_serializing_if = "Option::is_none"
-    )]
+    #[serde(default, deserialize_with = "some_exact")]
+    #[serde(skip_serializing_if = "Option::is_none")]
     mount_rpy: Option<[f64; 3]>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     package_dirs: Option<Vec<String>>,

@@ -68,7 +68,7 @@ fn urdf_arm<const N: usize, const W: usize>(
         file: None,
         key: format!("{prefix}arm.urdf"),
         urdf: file,
-        source: Box::new(source),
+        cause: Box::new(source),
     })?;
     Ok(Arc::new(arm))
 }
@@ -141,7 +141,7 @@ pub(crate) fn arm_model(arm: &Arm, prefix: &str) -> Result<ArmModel, Error> {
             file: None,
             key: format!("{prefix}arm.urdf"),
             urdf: urdf.into(),
-            source: Box::new(source),
+            cause: Box::new(source),
         })
 }
 

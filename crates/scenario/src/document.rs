@@ -133,16 +133,11 @@ pub(crate) fn keyed(mut path: Vec<String>, fault: Fault, doc: &Table) -> Error {
             (value.map(Value::to_string), message)
         }
     };
-    Error::Schema {
-        file: None,
-        key: if path.is_empty() {
-            "(top level)".into()
-        } else {
-            path.join(".")
-        },
-        value,
-        message,
-    }
+    let key = match path.is_empty() {
+        true => "(top level)".into(),
+        false => path.join("."),
+    };
+    Error::schema(key, value, message)
 }
 
 /// Names as serde lists them: "`a`", "`a` or `b`", "one of `a`, `b`, `c`".

@@ -4,18 +4,22 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-/// What can be wrong with a scenario.
-#[derive(Debug)]
+/// What can be wrong with a scenario. Each message already ends with its cause's (the read
+/// error, the URDF error), so no `source` is given: a chain printer (anyhow's `{:#}`) would say
+/// each cause twice.
+#[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// The file cannot be read.
+    #[error("cannot read scenario file {}: {cause}", .file.display())]
     Read {
         /// The scenario file.
         file: PathBuf,
         /// Why not.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// The text is not TOML (toml's message, with line, column and the line itself).
+    #[error("{}{}", at(.file), abridged_lines(.message))]
     Syntax {
         /// The scenario file, if the text came from one.
         file: Option<PathBuf>,
@@ -24,6 +28,9 @@ pub enum Error {
     },
     /// The TOML is not a scenario: an unknown key or kind, a missing key, a wrong type or an
     /// array of the wrong length.
+    #[error("{}{}{}: {}", at(.file), shown_key(.key),
+        .value.as_ref().map(|v| format!(" = {} is not allowed", abridged(v))).unwrap_or_default(),
+        abridged_quotes(.message))]
     Schema {
         /// The scenario file, if the text came from one.
         file: Option<PathBuf>,
@@ -36,6 +43,8 @@ pub enum Error {
         message: String,
     },
     /// A value outside its range.
+    #[error("{}{} = {} is not allowed: it must be {allowed}", at(.file), shown_key(.key),
+        abridged(.value))]
     Invalid {
         /// The scenario file, if the text came from one.
         file: Option<PathBuf>,
@@ -48,6 +57,7 @@ pub enum Error {
     },
     /// The URDF file of `[arm] urdf` cannot be read or does not give an arm (the URDF error
     /// names the file, the element and what is allowed).
+    #[error("{}`{key}`: {cause}", at(.file))]
     Urdf {
         /// The scenario file, if the text came from one.
         file: Option<PathBuf>,
@@ -56,10 +66,12 @@ pub enum Error {
         /// The URDF file as resolved.
         urdf: PathBuf,
         /// What is wrong with it (boxed: it is large and rare).
-        source: Box<mobman_urdf::Error>,
+        cause: Box<mobman_urdf::Error>,
     },
     /// The CSV file of a table (`trajectory.file`, `arm_trajectory.file`) cannot be read or
     /// is not a table of its kind.
+    #[error("{}`{key}`: table {}{}: {message}", at(.file), .table.display(),
+        .line.map(|l| format!(", line {l}")).unwrap_or_default())]
     Table {
         /// The scenario file, if the text came from one.
         file: Option<PathBuf>,
@@ -72,6 +84,18 @@ pub enum Error {
         /// What is wrong and what is allowed.
         message: String,
     },
+}
+
+/// The message's opening that names the scenario file, if there is one.
+fn at(file: &Option<PathBuf>) -> String {
+    file.as_ref()
+        .map(|f| format!("in scenario file {}: ", f.display()))
+        .unwrap_or_default()
+}
+
+/// A dotted key in backquotes, cut when it is long.
+fn shown_key(key: &str) -> String {
+    abridged_quotes(&format!("`{key}`"))
 }
 
 impl Error {
@@ -98,6 +122,15 @@ impl Error {
             | Error::Urdf { key, .. }
             | Error::Table { key, .. } => Some(key),
             Error::Read { .. } | Error::Syntax { .. } => None,
+        }
+    }
+
+    pub(crate) fn schema(key: impl Into<String>, value: Option<String>, message: String) -> Self {
+        Error::Schema {
+            file: None,
+            key: key.into(),
+            value,
+            message,
         }
     }
 
@@ -244,72 +277,3 @@ pub fn abridged_lines(text: &str) -> String {
     }
     out.join("\n")
 }
-
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let file = match self {
-            Error::Read { file, source } => {
-                return write!(f, "cannot read scenario file {}: {source}", file.display());
-            }
-            Error::Syntax { file, .. }
-            | Error::Schema { file, .. }
-            | Error::Invalid { file, .. }
-            | Error::Urdf { file, .. }
-            | Error::Table { file, .. } => file,
-        };
-        if let Some(file) = file {
-            write!(f, "in scenario file {}: ", file.display())?;
-        }
-        match self {
-            Error::Read { .. } => Ok(()),
-            Error::Syntax { message, .. } => write!(f, "{}", abridged_lines(message)),
-            Error::Schema {
-                key,
-                value: Some(value),
-                message,
-                ..
-            } => write!(
-                f,
-                "{} = {} is not allowed: {}",
-                abridged_quotes(&format!("`{key}`")),
-                abridged(value),
-                abridged_quotes(message)
-            ),
-            Error::Schema { key, message, .. } => write!(
-                f,
-                "{}: {}",
-                abridged_quotes(&format!("`{key}`")),
-                abridged_quotes(message)
-            ),
-            Error::Invalid {
-                key,
-                value,
-                allowed,
-                ..
-            } => write!(
-                f,
-                "{} = {} is not allowed: it must be {allowed}",
-                abridged_quotes(&format!("`{key}`")),
-                abridged(value)
-            ),
-            Error::Urdf { key, source, .. } => write!(f, "`{key}`: {source}"),
-            Error::Table {
-                key,
-                table,
-                line,
-                message,
-                ..
-            } => {
-                write!(f, "`{key}`: table {}", table.display())?;
-                if let Some(line) = line {
-                    write!(f, ", line {line}")?;
-                }
-                write!(f, ": {message}")
-            }
-        }
-    }
-}
-
-/// The messages already end with their causes' (the read error, the URDF error), so no
-/// `source` is given: a chain printer (anyhow's `{:#}`) would say each cause twice.
-impl std::error::Error for Error {}

@@ -142,7 +142,7 @@ impl Scenario {
     pub fn load(path: &Path) -> Result<Self, Error> {
         let text = std::fs::read_to_string(path).map_err(|source| Error::Read {
             file: path.to_path_buf(),
-            source,
+            cause: source,
         })?;
         let mut scenario = Self::parse(&text).map_err(|e| e.in_file(path))?;
         scenario.resolve_paths(path.parent().unwrap_or(Path::new("")));

@@ -37,17 +37,14 @@ pub(crate) fn platform(s: &Scenario) -> Result<Box<dyn ctl::PlatformTrajectory>,
             .map_err(|e| waypoints_error(e, *speed))?;
             let (_, end) = path.span();
             if end < s.duration {
-                return Err(Error::Schema {
-                    file: None,
-                    key: "trajectory.end_at_rest".into(),
-                    value: Some("false".into()),
-                    message: format!(
-                        "the path through the points ends at t = {} s at this speed, before \
-                         the duration {} s: end at rest (true), or lower the speed or add points",
-                        Number(end),
-                        Number(s.duration)
-                    ),
-                });
+                let message = format!(
+                    "the path through the points ends at t = {} s at this speed, before the \
+                     duration {} s: end at rest (true), or lower the speed or add points",
+                    Number(end),
+                    Number(s.duration)
+                );
+                let value = Some("false".into());
+                return Err(Error::schema("trajectory.end_at_rest", value, message));
             }
             Box::new(path)
         }
@@ -70,12 +67,6 @@ pub(crate) fn platform(s: &Scenario) -> Result<Box<dyn ctl::PlatformTrajectory>,
 
 /// An error of the path through `trajectory.points`, keyed where it is.
 fn waypoints_error(e: ctl::Error, speed: f64) -> Error {
-    let schema = |key: String, value: Option<String>, message: String| Error::Schema {
-        file: None,
-        key,
-        value,
-        message,
-    };
     match e {
         ctl::Error::NotFiniteSample { index, column } => Error::invalid(
             format!("trajectory.points.{index}.{column}"),
@@ -83,20 +74,20 @@ fn waypoints_error(e: ctl::Error, speed: f64) -> Error {
             "a finite number",
         ),
         ctl::Error::RepeatedPoint { index } => {
-            schema(format!("trajectory.points.{index}"), None, e.to_string())
+            Error::schema(format!("trajectory.points.{index}"), None, e.to_string())
         }
-        ctl::Error::TooShort { .. } => schema(
-            "trajectory.speed".into(),
+        ctl::Error::TooShort { .. } => Error::schema(
+            "trajectory.speed",
             Some(Number(speed).to_string()),
             e.to_string(),
         ),
-        ctl::Error::TooFewSamples { got, needed } => schema(
-            "trajectory.points".into(),
+        ctl::Error::TooFewSamples { got, needed } => Error::schema(
+            "trajectory.points",
             None,
             format!("{got} points: at least {needed} are needed (a quintic spline through them)"),
         ),
         ctl::Error::InvalidParameter { .. } => keyed("trajectory")(e),
-        other => schema("trajectory.points".into(), None, other.to_string()),
+        other => Error::schema("trajectory.points", None, other.to_string()),
     }
 }
 

@@ -847,12 +847,8 @@ where
         if table == "terrain" && key == "patch" {
             let message = "the controller believes the ground alone (a `[[terrain.patch]]` is \
                            the plant's only): set the ground's keys here";
-            return Err(crate::Error::Schema {
-                file: None,
-                key: format!("controller_model.{table}.{key}"),
-                value: None,
-                message: message.into(),
-            });
+            let key = format!("controller_model.{table}.{key}");
+            return Err(crate::Error::schema(key, None, message.into()));
         }
         // One key at a time, so that a fault of the table as a whole (a key of the other kind
         // of arm) is named by the key that made it.
