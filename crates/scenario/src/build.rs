@@ -65,7 +65,7 @@ fn urdf_arm<const N: usize, const W: usize>(
         file: None,
         key: format!("{prefix}arm.urdf"),
         urdf: file,
-        source: Box::new(source),
+        cause: Box::new(source),
     })?;
     Ok(Arc::new(arm))
 }
@@ -138,7 +138,7 @@ pub(crate) fn arm_model(arm: &Arm, prefix: &str) -> Result<ArmModel, Error> {
             file: None,
             key: format!("{prefix}arm.urdf"),
             urdf: urdf.into(),
-            source: Box::new(source),
+            cause: Box::new(source),
         })
 }
 
