@@ -37,6 +37,7 @@ pub mod compare;
 pub mod figures;
 mod frames;
 mod plot;
+pub mod rundir;
 pub mod sweep;
 
 pub use figures::Rows;
