@@ -5,6 +5,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+use mobman_draw::Rows;
 use mobman_report::{OutsidePlant, RunSummary};
 use mobman_sim::ExternalStep;
 use numpy::PyArray1;
@@ -24,12 +25,10 @@ use crate::scenario::Scenario;
 #[pyclass(module = "mobman")]
 pub struct ExternalRun {
     inner: Box<dyn ExternalStep>,
-    scenario: mobman_scenario::Scenario,
-    /// The arm's URDF chain, for summary.json's `joint_limits`.
-    chain: Option<mobman_scenario::mobman_urdf::Chain>,
-    columns: Vec<String>,
-    /// The rows so far, one after another.
-    rows: Vec<f64>,
+    /// The scenario, and its arm's URDF chain for summary.json's `joint_limits`.
+    scenario: Scenario,
+    /// The rows so far.
+    rows: Rows,
 }
 
 /// Writes `path` through a buffer; an error names the file.
@@ -55,11 +54,9 @@ impl ExternalRun {
             .external(extra)
             .map_err(|e| value_error(&e))?;
         Ok(Self {
-            columns: inner.columns(),
+            rows: Rows::new(inner.columns(), 0),
             inner,
-            scenario: scenario.inner.clone(),
-            chain: scenario.built.chain().cloned(),
-            rows: Vec::new(),
+            scenario: scenario.clone(),
         })
     }
 
@@ -95,7 +92,7 @@ impl ExternalRun {
             .inner
             .sample(t, &q, &qdot, &extra)
             .map_err(|e| value_error(&e))?;
-        Ok(row.map(|row| self.rows.extend_from_slice(&row)).is_some())
+        Ok(row.map(|row| self.rows.push(&row)).is_some())
     }
 
     /// Ends the run at `t` as diverged: the plant failed, `message` says how, at `q`.
@@ -112,7 +109,7 @@ impl ExternalRun {
     /// The columns of a row: trajectory.csv's, slip1, slip2, then the extra ones.
     #[getter]
     fn columns(&self) -> Vec<String> {
-        self.columns.clone()
+        self.rows.columns().to_vec()
     }
 
     /// The controller's rate [Hz].
@@ -141,13 +138,13 @@ impl ExternalRun {
         out: Option<PathBuf>,
     ) -> PyResult<RunResult> {
         let result = self.inner.finish(steps);
-        let mut summary = RunSummary::new(&self.scenario, self.chain.as_ref(), &result);
+        let scenario = &self.scenario;
+        let mut summary = RunSummary::new(&scenario.inner, scenario.built.chain(), &result);
         summary.plant = Some(OutsidePlant {
             engine,
             timestep,
             version,
         });
-        let width = self.columns.len();
         if let Some(dir) = out {
             let fail = |e: std::io::Error| {
                 PyOSError::new_err(format!("cannot create {}: {e}", dir.display()))
@@ -156,7 +153,7 @@ impl ExternalRun {
             let trajectory = dir.join("trajectory.csv");
             if result.is_ok() {
                 write_file(&trajectory, |w| {
-                    mobman_report::write_trajectory(w, &self.columns, self.rows.chunks(width))
+                    mobman_report::write_trajectory(w, self.rows.columns(), self.rows.iter())
                 })?;
             } else if trajectory.exists() {
                 // An earlier run's trajectory must not pass for this one's.
@@ -168,11 +165,13 @@ impl ExternalRun {
                 mobman_report::write_summary(w, &summary)
             })?;
         }
-        let samples = self.rows.len() / width.max(1);
-        let data = (0..width)
-            .map(|c| (0..samples).map(|k| self.rows[k * width + c]).collect())
-            .collect();
-        RunResult::new(py, &summary, self.columns.clone(), data)
+        // `finish` may be called again: the result gets a copy of the rows.
+        let mut rows = Rows::new(self.rows.columns().to_vec(), self.rows.len());
+        for row in self.rows.iter() {
+            rows.push(row);
+        }
+        let expected = self.inner.sample_times().len();
+        RunResult::new(py, scenario, summary, rows, expected, &result)
     }
 
     fn __repr__(&self) -> String {
@@ -180,7 +179,7 @@ impl ExternalRun {
             "ExternalRun(joints={}, rate={}, samples={})",
             self.inner.joints(),
             self.inner.rate(),
-            self.rows.len() / self.columns.len().max(1)
+            self.rows.len()
         )
     }
 }

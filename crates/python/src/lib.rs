@@ -28,6 +28,7 @@ fn _mobman(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<controller::Plant>()?;
     m.add_class::<external::ExternalRun>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(run::compare, m)?)?;
     m.add_function(wrap_pyfunction!(run::inspect, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
     Ok(())

@@ -1,7 +1,15 @@
-//! `mobman.run` and its result, and `mobman.inspect`.
+//! `mobman.run` and its result (its files written and drawn as the CLI's), `mobman.compare`
+//! and `mobman.inspect`.
 
-use mobman_report::RunSummary;
+use std::path::PathBuf;
+
+use mobman_draw::atomic::create_output_dir;
+use mobman_draw::rundir::RunWriter;
+use mobman_draw::{Rows, Thinning, animation};
+use mobman_report::{RunSummary, Status};
+use mobman_sim::{SimError, Summary};
 use numpy::PyArray1;
+use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde::Serialize;
@@ -13,29 +21,50 @@ use crate::scenario::Scenario;
 
 /// The result of a run: `status` "ok" or "diverged", the CLI's `summary.json` `message`,
 /// `metrics`, `solver`, `controller_state` (its `controller_state_final`), `joint_limits`
-/// (URDF arms), and the
-/// `trajectory.csv` columns.
-#[pyclass(module = "mobman", frozen, get_all)]
+/// (URDF arms), and the `trajectory.csv` columns; with the scenario, the summary and the rows
+/// kept, it writes and draws what `mobman run` does.
+#[pyclass(module = "mobman", frozen)]
 pub struct RunResult {
     /// "ok" when the run finished, "diverged" when the integration did not.
+    #[pyo3(get)]
     status: String,
     /// Why the run did not finish; None when it did.
+    #[pyo3(get)]
     message: Option<String>,
     /// summary.json's metrics (empty for a diverged run).
+    #[pyo3(get)]
     metrics: Py<PyDict>,
     /// summary.json's solver statistics (empty for a diverged run).
+    #[pyo3(get)]
     solver: Py<PyDict>,
     /// summary.json's controller_state_final: the dynamic controller's state at the end by
     /// name (eta3r; an adaptive controller's estimates mu_hat, f_hat); empty for a diverged
     /// run.
+    #[pyo3(get)]
     controller_state: Py<PyDict>,
     /// summary.json's joint_limits for an arm from a URDF file: each joint's sampled range
     /// against its position limits and its peak |τ| against its effort limit, and the two
     /// verdicts; empty for the 5R or a diverged run.
+    #[pyo3(get)]
     joint_limits: Py<PyDict>,
     /// trajectory.csv's columns by name, 1-D float64 arrays (for a diverged run, the samples
     /// before it diverged).
+    #[pyo3(get)]
     columns: Py<PyDict>,
+    /// What the run's files are written from: the scenario that ran, summary.json and the
+    /// rows of trajectory.csv (the columns above may be changed by the caller; these are not).
+    scenario: Scenario,
+    summary: RunSummary,
+    rows: Rows,
+    /// The number of samples the run was to have, which sets the frames drawn (as the CLI's).
+    expected: usize,
+    /// The time the run diverged at, marked in its animation.
+    diverged_at: Option<f64>,
+}
+
+/// An error of writing or drawing, as an OSError with its causes.
+fn os_error(err: anyhow::Error) -> PyErr {
+    PyOSError::new_err(format!("{err:#}"))
 }
 
 #[pymethods]
@@ -46,16 +75,61 @@ impl RunResult {
         pandas.getattr("DataFrame")?.call1((self.columns.bind(py),))
     }
 
-    fn __repr__(&self, py: Python<'_>) -> String {
-        let samples = self
-            .columns
-            .bind(py)
-            .values()
-            .iter()
-            .next()
-            .and_then(|c| c.len().ok())
-            .unwrap_or(0);
-        format!("RunResult(status={:?}, samples={samples})", self.status)
+    /// Writes into `dir` what `mobman run` writes for the scenario, byte for byte but the wall
+    /// time: trajectory.csv, summary.json, the figures and the animation (a diverged run: its
+    /// summary and the animation up to the divergence), removing an earlier run's files.
+    fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
+        py.detach(|| {
+            let scenario = &self.scenario.inner;
+            let keep = Some((self.expected, animation::frame_count(scenario)));
+            let mut writer = RunWriter::create(&dir, self.rows.columns().to_vec(), keep)?;
+            for row in self.rows.iter() {
+                writer.push(row);
+            }
+            match self.summary.status {
+                Status::Ok => writer.finish(scenario, &self.summary),
+                Status::Diverged => writer.fail(scenario, &self.summary, self.diverged_at),
+            }
+        })
+        .map_err(os_error)
+    }
+
+    /// The page `animation.html` that `mobman run` writes, as a string.
+    fn animation_html(&self, py: Python<'_>) -> PyResult<String> {
+        py.detach(|| {
+            let scenario = &self.scenario.inner;
+            let mut thinning = Thinning::new(
+                self.rows.columns().to_vec(),
+                self.expected,
+                animation::frame_count(scenario),
+            );
+            for row in self.rows.iter() {
+                thinning.push(row);
+            }
+            // The page is written with its GIF, atomically, into a directory of its own.
+            let dir = tempfile::tempdir()?;
+            animation::write(dir.path(), scenario, &thinning.finish(), self.diverged_at)?;
+            Ok(std::fs::read_to_string(dir.path().join(animation::FILE))?)
+        })
+        .map_err(os_error)
+    }
+
+    /// The animation inline in Jupyter: the page in an iframe's `srcdoc`, where its scripts
+    /// run, self-contained as the file.
+    fn _repr_html_(&self, py: Python<'_>) -> PyResult<String> {
+        let page = self.animation_html(py)?;
+        let quoted = page.replace('&', "&amp;").replace('"', "&quot;");
+        Ok(format!(
+            "<iframe srcdoc=\"{quoted}\" style=\"width: 100%; height: 600px; border: 0\"></iframe>"
+        ))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "RunResult(status={:?}, samples={})",
+            self.status,
+            self.rows.len()
+        )
     }
 }
 
@@ -68,21 +142,13 @@ pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
     let inner = &scenario.inner;
     let built = &scenario.built;
     let sim = built.run();
-    // The columns are allocated here, not on the run's thread: glibc gives a new thread an
-    // arena of its own, where every run's large columns would be fresh pages (+7 % on a 600 s
-    // run, measured).
-    let columns = built.columns();
-    let samples = sim.sample_times().len();
-    let mut data: Vec<Vec<f64>> = columns
-        .iter()
-        .map(|_| Vec::with_capacity(samples))
-        .collect();
+    // The rows are allocated here, not on the run's thread: glibc gives a new thread an arena
+    // of its own, where every run's large rows would be fresh pages (+7 % on a 600 s run,
+    // measured).
+    let expected = sim.sample_times().len();
+    let mut rows = Rows::new(built.columns(), expected);
     let result = interruptible(py, |cancel| {
-        sim.run_rows_cancellable(cancel, &mut |row| {
-            for (column, &v) in data.iter_mut().zip(row) {
-                column.push(v);
-            }
-        })
+        sim.run_rows_cancellable(cancel, &mut |row| rows.push(row))
     })?;
     if let Err(err) = &result
         && mobman_report::is_bad_input(err)
@@ -93,17 +159,19 @@ pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
         )));
     }
     let summary = RunSummary::new(inner, built.chain(), &result);
-    RunResult::new(py, &summary, columns, data)
+    RunResult::new(py, scenario, summary, rows, expected, &result)
 }
 
 impl RunResult {
-    /// The result of a run from its `summary.json` and its `trajectory.csv` columns `names`
-    /// with their values `data` (one vector per column).
+    /// The result of a run of `scenario` from its `summary.json`, the rows of its
+    /// `trajectory.csv` (`expected` of them if it finished) and how it ended.
     pub fn new(
         py: Python<'_>,
-        summary: &RunSummary,
-        names: Vec<String>,
-        data: Vec<Vec<f64>>,
+        scenario: &Scenario,
+        summary: RunSummary,
+        rows: Rows,
+        expected: usize,
+        result: &Result<Summary, SimError>,
     ) -> PyResult<Self> {
         // A part that the run does not have is an empty dict.
         fn dict<T: Serialize>(py: Python<'_>, part: Option<&T>) -> PyResult<Py<PyDict>> {
@@ -114,8 +182,9 @@ impl RunResult {
             Ok(json_to_py(py, &json)?.cast_into::<PyDict>()?.unbind())
         }
         let table = PyDict::new(py);
-        for (name, values) in names.into_iter().zip(data) {
-            table.set_item(name, PyArray1::from_vec(py, values))?;
+        for (c, name) in rows.columns().iter().enumerate() {
+            let column: Vec<f64> = rows.iter().map(|row| row[c]).collect();
+            table.set_item(name, PyArray1::from_vec(py, column))?;
         }
         Ok(RunResult {
             status: summary.status.as_str().to_string(),
@@ -125,8 +194,57 @@ impl RunResult {
             controller_state: dict(py, summary.controller_state_final.as_ref())?,
             joint_limits: dict(py, summary.joint_limits.as_ref())?,
             columns: table.unbind(),
+            scenario: scenario.clone(),
+            summary,
+            rows,
+            expected,
+            diverged_at: match result {
+                Err(SimError::Diverged { t, .. }) => Some(*t),
+                _ => None,
+            },
         })
     }
+}
+
+/// `mobman compare` of `results` into `out`: the overlays of two or more runs that finished,
+/// each named by its scenario (and its place in `results`, 1 first, where two share a name).
+#[pyfunction]
+pub fn compare(py: Python<'_>, results: Vec<Py<RunResult>>, out: PathBuf) -> PyResult<()> {
+    if results.len() < 2 {
+        return Err(PyValueError::new_err(format!(
+            "compare needs at least two results, got {}",
+            results.len()
+        )));
+    }
+    let runs: Vec<&RunResult> = results.iter().map(Py::get).collect();
+    fn name(run: &RunResult) -> &str {
+        &run.scenario.inner.name
+    }
+    let mut names = Vec::with_capacity(runs.len());
+    for (i, run) in runs.iter().enumerate() {
+        if run.summary.status != Status::Ok {
+            return Err(PyValueError::new_err(format!(
+                "results[{i}]: the run of {} diverged and has no whole trajectory",
+                name(run)
+            )));
+        }
+        let shared = runs.iter().filter(|r| name(r) == name(run)).count() > 1;
+        names.push(if shared {
+            format!("{} ({})", name(run), i + 1)
+        } else {
+            name(run).to_string()
+        });
+    }
+    py.detach(|| {
+        create_output_dir(&out)?;
+        let named: Vec<(&str, &Rows)> = names
+            .iter()
+            .zip(&runs)
+            .map(|(name, run)| (name.as_str(), &run.rows))
+            .collect();
+        mobman_draw::compare::write_all(&out, &named)
+    })
+    .map_err(os_error)
 }
 
 /// Every model term of `mobman inspect` at the state `q` (x, y, θ, φ1, φ2 and the joints)

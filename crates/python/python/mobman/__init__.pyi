@@ -68,6 +68,14 @@ class RunResult:
         """trajectory.csv's columns by name, 1-D float64 arrays."""
     def to_pandas(self) -> Any:
         """The columns as a pandas DataFrame (needs pandas)."""
+    def write(self, dir: Union[str, PathLike[str]]) -> None:
+        """Writes what `mobman run` writes for the scenario: trajectory.csv, summary.json, the
+        figures and the animation (a diverged run: summary.json and the animation up to the
+        divergence); an earlier run's files that this one does not write are removed."""
+    def animation_html(self) -> str:
+        """The page animation.html of `mobman run`, self-contained."""
+    def _repr_html_(self) -> str:
+        """The animation inline in Jupyter: the page in an iframe's srcdoc."""
 
 class Command:
     """What Controller.step commands, after the scenario's [limits]."""
@@ -191,6 +199,11 @@ class ExternalRun:
 def run(scenario: Scenario) -> RunResult:
     """Runs the scenario as `mobman run` does, without files and without the GIL; Ctrl-C
     stops it with KeyboardInterrupt."""
+
+def compare(results: Sequence[RunResult], out: Union[str, PathLike[str]]) -> None:
+    """Writes what `mobman compare` writes for the runs: the overlays of two or more finished
+    results, named by their scenarios (and their place in the list where two share a name).
+    ValueError for fewer than two results or a diverged one."""
 
 def inspect(
     scenario: Scenario, q: Sequence[float], w: Sequence[float]
