@@ -1,15 +1,12 @@
 //! `mobman.ExternalRun`: the scenario's controller, sensing and report for a plant that Python
 //! steps (MuJoCo in `mobman.contact`), its files written by mobman-report as the CLI's.
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use mobman_draw::Rows;
 use mobman_report::{OutsidePlant, RunSummary};
 use mobman_sim::ExternalStep;
 use numpy::PyArray1;
-use pyo3::exceptions::PyOSError;
 use pyo3::prelude::*;
 
 use crate::controller::{Command, floats};
@@ -29,18 +26,6 @@ pub struct ExternalRun {
     scenario: Scenario,
     /// The rows so far.
     rows: Rows,
-}
-
-/// Writes `path` through a buffer; an error names the file.
-fn write_file(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-) -> PyResult<()> {
-    let fail =
-        |e: std::io::Error| PyOSError::new_err(format!("cannot write {}: {e}", path.display()));
-    let mut out = BufWriter::new(File::create(path).map_err(fail)?);
-    write(&mut out).map_err(fail)?;
-    out.flush().map_err(fail)
 }
 
 #[pymethods]
@@ -145,33 +130,17 @@ impl ExternalRun {
             timestep,
             version,
         });
-        if let Some(dir) = out {
-            let fail = |e: std::io::Error| {
-                PyOSError::new_err(format!("cannot create {}: {e}", dir.display()))
-            };
-            std::fs::create_dir_all(&dir).map_err(fail)?;
-            let trajectory = dir.join("trajectory.csv");
-            if result.is_ok() {
-                write_file(&trajectory, |w| {
-                    mobman_report::write_trajectory(w, self.rows.columns(), self.rows.iter())
-                })?;
-            } else if trajectory.exists() {
-                // An earlier run's trajectory must not pass for this one's.
-                std::fs::remove_file(&trajectory).map_err(|e| {
-                    PyOSError::new_err(format!("cannot remove {}: {e}", trajectory.display()))
-                })?;
-            }
-            write_file(&dir.join("summary.json"), |w| {
-                mobman_report::write_summary(w, &summary)
-            })?;
-        }
         // `finish` may be called again: the result gets a copy of the rows.
         let mut rows = Rows::new(self.rows.columns().to_vec(), self.rows.len());
         for row in self.rows.iter() {
             rows.push(row);
         }
         let expected = self.inner.sample_times().len();
-        RunResult::new(py, scenario, summary, rows, expected, &result)
+        let run = RunResult::new(py, scenario, summary, rows, expected, &result)?;
+        if let Some(dir) = out {
+            run.write_files(py, &dir, false)?;
+        }
+        Ok(run)
     }
 
     fn __repr__(&self) -> String {

@@ -1,7 +1,7 @@
 //! `mobman.run` and its result (its files written and drawn as the CLI's), `mobman.compare`
 //! and `mobman.inspect`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use mobman_draw::atomic::create_output_dir;
 use mobman_draw::rundir::RunWriter;
@@ -79,19 +79,7 @@ impl RunResult {
     /// time: trajectory.csv, summary.json, the figures and the animation (a diverged run: its
     /// summary and the animation up to the divergence), removing an earlier run's files.
     fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
-        py.detach(|| {
-            let scenario = &self.scenario.inner;
-            let keep = Some((self.expected, animation::frame_count(scenario)));
-            let mut writer = RunWriter::create(&dir, self.rows.columns().to_vec(), keep)?;
-            for row in self.rows.iter() {
-                writer.push(row);
-            }
-            match self.summary.status {
-                Status::Ok => writer.finish(scenario, &self.summary),
-                Status::Diverged => writer.fail(scenario, &self.summary, self.diverged_at),
-            }
-        })
-        .map_err(os_error)
+        self.write_files(py, &dir, true)
     }
 
     /// The page `animation.html` that `mobman run` writes, as a string.
@@ -163,6 +151,24 @@ pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
 }
 
 impl RunResult {
+    /// Writes `mobman run`'s files into `dir`, without the figures and the animation unless
+    /// `plots`.
+    pub fn write_files(&self, py: Python<'_>, dir: &Path, plots: bool) -> PyResult<()> {
+        py.detach(|| {
+            let scenario = &self.scenario.inner;
+            let keep = plots.then(|| (self.expected, animation::frame_count(scenario)));
+            let mut writer = RunWriter::create(dir, self.rows.columns().to_vec(), keep)?;
+            for row in self.rows.iter() {
+                writer.push(row);
+            }
+            match self.summary.status {
+                Status::Ok => writer.finish(scenario, &self.summary),
+                Status::Diverged => writer.fail(scenario, &self.summary, self.diverged_at),
+            }
+        })
+        .map_err(os_error)
+    }
+
     /// The result of a run of `scenario` from its `summary.json`, the rows of its
     /// `trajectory.csv` (`expected` of them if it finished) and how it ended.
     pub fn new(
