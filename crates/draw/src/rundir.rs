@@ -99,29 +99,22 @@ impl RunWriter {
     /// with plots the figures and the animation (an earlier run's figure that this one does
     /// not draw, the estimates, removed).
     pub fn finish(self, scenario: &Scenario, summary: &RunSummary) -> anyhow::Result<()> {
-        let Self {
-            dir,
-            file,
-            samples,
-            error,
-            ..
-        } = self;
-        if let Some(e) = error {
+        if let Some(e) = self.error {
             return Err(e)
-                .with_context(|| format!("cannot write {}", dir.join(TRAJECTORY).display()));
+                .with_context(|| format!("cannot write {}", self.dir.join(TRAJECTORY).display()));
         }
         remove_stale(
-            &dir,
+            &self.dir,
             figures::file_names().chain(animation::FILES.map(String::from)),
         );
-        file.commit()?;
-        write_json(&dir.join(SUMMARY), summary)?;
-        if let Some(samples) = samples {
+        self.file.commit()?;
+        write_json(&self.dir.join(SUMMARY), summary)?;
+        if let Some(samples) = self.samples {
             let drawn = samples.finish();
             // The plant's terrain; the simulation was built from it, so it is valid.
             let terrain = scenario.terrain.plant().context("the scenario's terrain")?;
-            figures::write_all(&dir, &scenario.name, &drawn.rows, &terrain)?;
-            animation::write(&dir, scenario, &drawn, None)?;
+            figures::write_all(&self.dir, &scenario.name, &drawn.rows, &terrain)?;
+            animation::write(&self.dir, scenario, &drawn, None)?;
         }
         Ok(())
     }
@@ -136,26 +129,21 @@ impl RunWriter {
         summary: &RunSummary,
         diverged_at: Option<f64>,
     ) -> anyhow::Result<()> {
-        let Self {
-            dir,
-            samples,
-            error,
-            ..
-        } = self;
-        let animated = samples
+        let error = self.error.is_some();
+        let animated = (self.samples)
             .map(Thinning::finish)
-            .filter(|s| !s.rows.is_empty() && error.is_none())
+            .filter(|s| !s.rows.is_empty() && !error)
             .zip(diverged_at);
         let stale_animation = animation::FILES.iter().filter(|_| animated.is_none());
         remove_stale(
-            &dir,
+            &self.dir,
             figures::file_names()
                 .chain(stale_animation.map(|f| f.to_string()))
                 .chain([TRAJECTORY.into()]),
         );
         if let Some((samples, t)) = &animated {
-            animation::write(&dir, scenario, samples, Some(*t))?;
+            animation::write(&self.dir, scenario, samples, Some(*t))?;
         }
-        write_json(&dir.join(SUMMARY), summary)
+        write_json(&self.dir.join(SUMMARY), summary)
     }
 }
