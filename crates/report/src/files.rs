@@ -24,25 +24,6 @@ pub fn push_csv_numbers(line: &mut Vec<u8>, values: &[f64]) {
     line.push(b'\n');
 }
 
-/// `trajectory.csv`: the header `columns`, then one line per row ([`push_csv_numbers`]).
-///
-/// # Errors
-/// The writer's.
-pub fn write_trajectory<'r>(
-    out: &mut dyn Write,
-    columns: &[String],
-    rows: impl IntoIterator<Item = &'r [f64]>,
-) -> io::Result<()> {
-    writeln!(out, "{}", columns.join(","))?;
-    let mut line = Vec::with_capacity(1024);
-    for row in rows {
-        line.clear();
-        push_csv_numbers(&mut line, row);
-        out.write_all(&line)?;
-    }
-    Ok(())
-}
-
 /// `summary.json`: the summary as pretty-printed JSON.
 ///
 /// # Errors
@@ -90,14 +71,5 @@ mod tests {
         let mut empty = Vec::new();
         push_csv_numbers(&mut empty, &[]);
         assert_eq!(empty, b"\n");
-    }
-
-    #[test]
-    fn a_trajectory_is_its_header_and_its_rows() {
-        let mut out = Vec::new();
-        let columns = ["t".to_string(), "x".to_string()];
-        let rows: [&[f64]; 2] = [&[0.0, 0.5], &[0.01, f64::NAN]];
-        write_trajectory(&mut out, &columns, rows).unwrap();
-        assert_eq!(String::from_utf8(out).unwrap(), "t,x\n0.0,0.5\n0.01,NaN\n");
     }
 }

@@ -1,6 +1,6 @@
 //! What mobman reports, computed once for the command-line tool and the Python package: a
 //! run's `summary.json` (its status, metrics and solver statistics, [`RunSummary`]), its
-//! files' text ([`write_trajectory`], [`write_summary`]) and the model's terms at a state
+//! files' text ([`push_csv_numbers`], [`write_summary`]) and the model's terms at a state
 //! (`mobman inspect`, [`terms_at`]).
 //!
 //! The metrics are named once, in a fixed order ([`metric_fields`]): the same names are the
@@ -40,7 +40,7 @@ mod inspect;
 mod summary;
 
 pub use error::Error;
-pub use files::{push_csv_numbers, write_summary, write_trajectory};
+pub use files::{push_csv_numbers, write_summary};
 pub use inspect::{terms, terms_at};
 pub use summary::{
     ActuatorLimit, JointLimit, JointLimits, Numbers, OutsidePlant, RunSummary, SolverStats, Status,
