@@ -15,7 +15,7 @@ use crate::rundir::RunDir;
 pub fn animate(dir: &Path, quiet: bool) -> anyhow::Result<()> {
     let run = RunDir::load(dir)?;
     let drawn = Thinning::of(&run.rows, animation::frame_count(&run.scenario));
-    animation::write(dir, &run.scenario, &drawn, None)
+    animation::write(dir, &run.scenario, &run.built, &drawn, None)
         .with_context(|| format!("run directory {}", dir.display()))?;
     if !quiet {
         for file in animation::FILES {

@@ -36,15 +36,15 @@ struct TrajectoryWriter {
 }
 
 impl TrajectoryWriter {
-    /// Starts a temporary `path` with the header `columns`; keeps the samples to draw if `keep`
-    /// is the number expected and the number to draw.
+    /// Starts a temporary `path` with the header of `columns`; keeps the samples to draw if
+    /// `keep` is the number expected and the number to draw.
     fn create(
         path: &Path,
-        columns: Vec<String>,
+        columns: mobman_sim::Columns,
         keep: Option<(usize, usize)>,
     ) -> anyhow::Result<Self> {
         let mut file = AtomicFile::create(path)?;
-        writeln!(file, "{}", columns.join(","))
+        writeln!(file, "{}", columns.names().join(","))
             .with_context(|| format!("cannot write {}", path.display()))?;
         Ok(Self {
             file,
@@ -114,7 +114,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
     let trajectory_path = dir.join(TRAJECTORY);
     let keep =
         (!opts.no_plots).then(|| (sim.sample_times().len(), animation::frame_count(&scenario)));
-    let mut writer = TrajectoryWriter::create(&trajectory_path, sim.columns(), keep)?;
+    let mut writer = TrajectoryWriter::create(&trajectory_path, built.layout(), keep)?;
     let mut write_error = None;
     let duration = sim.duration();
     let cancel = Cancel::new();
@@ -152,7 +152,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
                     .chain([TRAJECTORY.into()]),
             );
             if let Some((samples, t)) = &animated {
-                animation::write(&dir, &scenario, samples, Some(*t))?;
+                animation::write(&dir, &scenario, &built, samples, Some(*t))?;
             }
             write_json(&dir.join(SUMMARY), &report)?;
             eprintln!("error: scenario {}: {err}", scenario.name);
@@ -180,7 +180,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         // The plant's terrain; the simulation was built from it, so it is valid.
         let terrain = scenario.terrain.plant().context("the scenario's terrain")?;
         figures::write_all(&dir, &scenario.name, &drawn.rows, &terrain)?;
-        animation::write(&dir, &scenario, &drawn, None)?;
+        animation::write(&dir, &scenario, &built, &drawn, None)?;
     }
     if !opts.quiet {
         let m = &summary.metrics;

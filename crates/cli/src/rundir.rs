@@ -1,18 +1,21 @@
-//! A finished run read back from its output directory: the scenario in `summary.json` and the
-//! samples in `trajectory.csv` (for `mobman animate` and `mobman compare`).
+//! A finished run read back from its output directory: the scenario in `summary.json`, built
+//! once, and the samples in `trajectory.csv` (for `mobman animate` and `mobman compare`).
 
 use std::path::Path;
 
 use anyhow::{Context, bail};
 use mobman_draw::Rows;
 use mobman_report::{RunSummary, Status};
-use mobman_scenario::Scenario;
+use mobman_scenario::{Built, Scenario};
+use mobman_sim::Columns;
 use serde_json::error::Category;
 
 /// The scenario and samples of a run that finished.
 pub struct RunDir {
-    /// The scenario, as `summary.json` records it, checked.
+    /// The scenario, as `summary.json` records it.
     pub scenario: Scenario,
+    /// The scenario built (which checks it): what its drawings need of the robot.
+    pub built: Built,
     /// The rows of `trajectory.csv`.
     pub rows: Rows,
 }
@@ -60,31 +63,22 @@ impl RunDir {
             .build()
             .with_context(|| format!("{}: `scenario`", summary_path.display()))?;
         let trajectory = dir.join("trajectory.csv");
-        let rows = read_trajectory(&trajectory)?;
-        complete(
-            &trajectory,
-            &rows,
-            &scenario,
-            built.layout().t(),
-            &summary_path,
-        )?;
-        Ok(Self { scenario, rows })
+        let rows = read_trajectory(&trajectory, built.layout())?;
+        complete(&trajectory, &rows, &scenario, &summary_path)?;
+        Ok(Self {
+            scenario,
+            built,
+            rows,
+        })
     }
 }
 
 /// A `trajectory.csv` of a run that finished starts at 0, ends at its scenario's duration and
 /// has a row at every multiple of `output.sample_period`: a file cut short (copied in part, a
-/// disk that filled up) is named as such, not drawn as the whole run. The time is the entry
-/// `t` of each row.
-fn complete(
-    path: &Path,
-    rows: &Rows,
-    scenario: &Scenario,
-    t: usize,
-    summary: &Path,
-) -> anyhow::Result<()> {
+/// disk that filled up) is named as such, not drawn as the whole run.
+fn complete(path: &Path, rows: &Rows, scenario: &Scenario, summary: &Path) -> anyhow::Result<()> {
     let duration = scenario.duration;
-    let t: Vec<f64> = rows.iter().map(|row| row[t]).collect();
+    let t = rows.signal(rows.columns().t());
     let (first, last) = (t.first().copied(), t.last().copied());
     let ends = last.is_some_and(|last| (last - duration).abs() <= 1e-9 * duration.max(1.0));
     // As the simulation's sample times: k · period up to the duration (and the duration).
@@ -101,18 +95,23 @@ fn complete(
     )
 }
 
-/// Reads `trajectory.csv` into rows.
-fn read_trajectory(path: &Path) -> anyhow::Result<Rows> {
+/// Reads `trajectory.csv` into rows laid out as `layout`, the layout of its scenario's run.
+fn read_trajectory(path: &Path, layout: Columns) -> anyhow::Result<Rows> {
     let mut reader = csv::ReaderBuilder::new()
         .from_path(path)
         .with_context(|| format!("cannot read {}", path.display()))?;
-    let columns: Vec<String> = reader
+    let columns = layout.names();
+    let header = reader
         .headers()
-        .with_context(|| format!("cannot read {}", path.display()))?
-        .iter()
-        .map(str::to_owned)
-        .collect();
-    let mut rows = Rows::new(columns.clone(), 0);
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    if !header.iter().eq(&columns) {
+        bail!(
+            "{}: its header is not that of the run of its summary.json, which is `{}`",
+            path.display(),
+            columns.join(",")
+        );
+    }
+    let mut rows = Rows::new(layout, 0);
     let mut row = Vec::with_capacity(columns.len());
     for (line, record) in reader.records().enumerate() {
         let record = record.with_context(|| format!("cannot read {}", path.display()))?;

@@ -3,7 +3,8 @@
 
 use std::path::Path;
 
-use crate::figures::{Rows, range_from, settled};
+use crate::figures::{range_from, settled};
+use crate::frames::Rows;
 use crate::plot::{self, LineChart, Panel, Panels, Series};
 
 /// What is compared of one run.
@@ -22,26 +23,33 @@ struct Signals {
 
 impl Signals {
     fn of(rows: &Rows) -> Self {
-        let e = |name: &str| rows.signal(name);
-        let (x_e, y_e) = (e("x_e"), e("y_e"));
-        let n = rows.joints();
-        let norm = |prefix: &str| -> Vec<f64> {
-            let columns: Vec<Vec<f64>> = (1..=n).map(|i| e(&format!("{prefix}{i}"))).collect();
-            (0..rows.len())
-                .map(|k| columns.iter().map(|c| c[k] * c[k]).sum::<f64>().sqrt())
+        let c = rows.columns();
+        let e = |k: usize| rows.signal(k);
+        // The norm over the joints of the signal `column(i)` of joint i.
+        let norm = |column: &dyn Fn(usize) -> usize| -> Vec<f64> {
+            rows.iter()
+                .map(|row| {
+                    (1..=c.joints())
+                        .map(|i| row[column(i)] * row[column(i)])
+                        .sum::<f64>()
+                        .sqrt()
+                })
                 .collect()
         };
         Self {
-            t: e("t"),
-            x: e("x"),
-            y: e("y"),
-            x_d: e("x_d"),
-            y_d: e("y_d"),
-            position: x_e.iter().zip(&y_e).map(|(a, b)| a.hypot(*b)).collect(),
-            joints: norm("e_q"),
-            u1: e("u1"),
-            u2: e("u2"),
-            tau: norm("tau"),
+            t: e(c.t()),
+            x: e(c.x()),
+            y: e(c.y()),
+            x_d: e(c.x_d()),
+            y_d: e(c.y_d()),
+            position: rows
+                .iter()
+                .map(|row| row[c.x_e()].hypot(row[c.y_e()]))
+                .collect(),
+            joints: norm(&|i| c.e_q(i)),
+            u1: e(c.u(1)),
+            u2: e(c.u(2)),
+            tau: norm(&|i| c.tau(i)),
         }
     }
 }

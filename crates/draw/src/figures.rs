@@ -5,73 +5,8 @@ use std::path::Path;
 
 use rex_model::PatchedTerrain;
 
+use crate::frames::Rows;
 use crate::plot::{self, LineChart, Panel, Panels, Series};
-
-/// The samples of a run as rows of named columns (those of `trajectory.csv`).
-pub struct Rows {
-    columns: Vec<String>,
-    values: Vec<f64>,
-}
-
-impl Rows {
-    /// No rows yet, room for `capacity` of them.
-    pub fn new(columns: Vec<String>, capacity: usize) -> Self {
-        let values = Vec::with_capacity(columns.len() * capacity);
-        Self { columns, values }
-    }
-
-    /// Appends a row, one value per column.
-    pub fn push(&mut self, row: &[f64]) {
-        debug_assert_eq!(row.len(), self.columns.len());
-        self.values.extend_from_slice(row);
-    }
-
-    /// The number of rows.
-    pub fn len(&self) -> usize {
-        self.values
-            .len()
-            .checked_div(self.columns.len())
-            .unwrap_or(0)
-    }
-
-    /// Whether there are no rows.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// The names of the columns.
-    pub fn columns(&self) -> &[String] {
-        &self.columns
-    }
-
-    /// The position of column `name`.
-    pub fn index(&self, name: &str) -> Option<usize> {
-        self.columns.iter().position(|c| c == name)
-    }
-
-    /// The rows, in order.
-    pub fn iter(&self) -> impl Iterator<Item = &[f64]> {
-        self.values.chunks_exact(self.columns.len().max(1))
-    }
-
-    /// The column `name` over all rows; empty if there is no such column.
-    pub fn signal(&self, name: &str) -> Vec<f64> {
-        let Some(k) = self.columns.iter().position(|c| c == name) else {
-            return Vec::new();
-        };
-        self.values
-            .chunks_exact(self.columns.len())
-            .map(|row| row[k])
-            .collect()
-    }
-
-    /// The number of arm joints: the columns `q1, q2, ...`.
-    pub fn joints(&self) -> usize {
-        (1..)
-            .take_while(|i| self.columns.iter().any(|c| *c == format!("q{i}")))
-            .count()
-    }
-}
 
 fn solid<'a>(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Series<'a> {
     Series {
@@ -136,10 +71,10 @@ pub(crate) fn range_from(from: usize, signals: &[&[f64]]) -> (Range<f64>, bool) 
     if lo > hi {
         return (-1.0..1.0, false);
     }
-    let pad = 0.05
-        * (hi - lo)
-            .max(1e-12 * lo.abs().max(hi.abs()))
-            .max(f64::MIN_POSITIVE);
+    let pad = 0.05 * (hi - lo).max(1e-12 * lo.abs().max(hi.abs()));
+    // A span of zero (or subnormal) is widened to ±1, as the other axes are at zero: plotters'
+    // tick search never ends on a subnormal span.
+    let pad = if pad.is_normal() { pad } else { 1.0 };
     let range = lo - pad..hi + pad;
     let off = signals
         .iter()
@@ -156,234 +91,289 @@ pub fn write_all(
     rows: &Rows,
     terrain: &PatchedTerrain,
 ) -> anyhow::Result<()> {
-    let title = |what: &str| format!("{name}: {what}");
-    let t = rows.signal("t");
-    let (x, y) = (rows.signal("x"), rows.signal("y"));
-    let (x_d, y_d) = (rows.signal("x_d"), rows.signal("y_d"));
-    let joints = rows.joints();
-    plot::line_chart(
-        dir,
-        "path",
-        &LineChart {
-            title: &title("platform path (paper Figs. 5, 7)"),
-            x_label: "x [m]",
-            y_label: "y [m]",
-            series: vec![solid("platform", &x, &y), dashed("desired", &x_d, &y_d)],
-            equal_aspect: true,
-            log_y: false,
-        },
-    )?;
+    let run = Run::of(name, rows);
+    run.path(dir)?;
+    run.joint_angles(dir)?;
+    run.joint_errors(dir)?;
+    run.errors(dir)?;
+    run.torques(dir)?;
+    run.eta3(dir)?;
+    run.estimates(dir, terrain)?;
+    run.factitious_force(dir)
+}
 
-    let q: Vec<Vec<f64>> = (1..=joints)
-        .map(|i| rows.signal(&format!("q{i}")))
-        .collect();
-    let e_q: Vec<Vec<f64>> = (1..=joints)
-        .map(|i| rows.signal(&format!("e_q{i}")))
-        .collect();
-    // e_q = q − q_rd (docs/model.md, Controllers: Slotine-Li), so the reference is q − e_q.
-    let q_ref: Vec<Vec<f64>> = q
-        .iter()
-        .zip(&e_q)
-        .map(|(q, e)| q.iter().zip(e).map(|(q, e)| q - e).collect())
-        .collect();
-    let angle_labels: Vec<String> = (1..=joints).map(|i| format!("q{i} [rad]")).collect();
-    plot::panels(
-        dir,
-        "joint_angles",
-        &Panels {
-            title: &title("joint angles and their references"),
-            x_label: "t [s]",
-            panels: (0..joints)
-                .map(|i| Panel {
-                    y_label: &angle_labels[i],
-                    // One legend, beside the top panel: the panels share their series.
-                    series: if i == 0 {
-                        vec![solid("q", &t, &q[i]), dashed("reference", &t, &q_ref[i])]
-                    } else {
-                        vec![solid("", &t, &q[i]), dashed("", &t, &q_ref[i])]
+/// The signals that several figures of one run show.
+struct Run<'a> {
+    name: &'a str,
+    rows: &'a Rows,
+    t: Vec<f64>,
+    /// The joint errors, one signal per joint.
+    e_q: Vec<Vec<f64>>,
+    /// The platform errors x_e, y_e, θ_e.
+    platform: [Vec<f64>; 3],
+    /// The inputs u1, u2, u3.
+    u: [Vec<f64>; 3],
+}
+
+impl<'a> Run<'a> {
+    fn of(name: &'a str, rows: &'a Rows) -> Self {
+        let c = rows.columns();
+        Self {
+            name,
+            rows,
+            t: rows.signal(c.t()),
+            e_q: (1..=c.joints()).map(|i| rows.signal(c.e_q(i))).collect(),
+            platform: [c.x_e(), c.y_e(), c.theta_e()].map(|k| rows.signal(k)),
+            u: [1, 2, 3].map(|i| rows.signal(c.u(i))),
+        }
+    }
+
+    fn title(&self, what: &str) -> String {
+        format!("{}: {what}", self.name)
+    }
+
+    /// The joint signals `column(i)` for every joint i.
+    fn per_joint(&self, column: impl Fn(usize) -> usize) -> Vec<Vec<f64>> {
+        (1..=self.e_q.len())
+            .map(|i| self.rows.signal(column(i)))
+            .collect()
+    }
+
+    fn path(&self, dir: &Path) -> anyhow::Result<()> {
+        let (c, rows) = (self.rows.columns(), self.rows);
+        let (x, y) = (rows.signal(c.x()), rows.signal(c.y()));
+        let (x_d, y_d) = (rows.signal(c.x_d()), rows.signal(c.y_d()));
+        plot::line_chart(
+            dir,
+            "path",
+            &LineChart {
+                title: &self.title("platform path (paper Figs. 5, 7)"),
+                x_label: "x [m]",
+                y_label: "y [m]",
+                series: vec![solid("platform", &x, &y), dashed("desired", &x_d, &y_d)],
+                equal_aspect: true,
+                log_y: false,
+            },
+        )
+    }
+
+    fn joint_angles(&self, dir: &Path) -> anyhow::Result<()> {
+        let (t, c) = (&self.t, self.rows.columns());
+        let q = self.per_joint(|i| c.q(i));
+        // e_q = q − q_rd (docs/model.md, Controllers: Slotine-Li), so the reference is q − e_q.
+        let q_ref: Vec<Vec<f64>> = q
+            .iter()
+            .zip(&self.e_q)
+            .map(|(q, e)| q.iter().zip(e).map(|(q, e)| q - e).collect())
+            .collect();
+        let labels: Vec<String> = (1..=q.len()).map(|i| format!("q{i} [rad]")).collect();
+        plot::panels(
+            dir,
+            "joint_angles",
+            &Panels {
+                title: &self.title("joint angles and their references"),
+                x_label: "t [s]",
+                panels: (0..q.len())
+                    .map(|i| Panel {
+                        y_label: &labels[i],
+                        // One legend, beside the top panel: the panels share their series.
+                        series: if i == 0 {
+                            vec![solid("q", t, &q[i]), dashed("reference", t, &q_ref[i])]
+                        } else {
+                            vec![solid("", t, &q[i]), dashed("", t, &q_ref[i])]
+                        },
+                        y_range: None,
+                    })
+                    .collect(),
+            },
+        )
+    }
+
+    fn joint_errors(&self, dir: &Path) -> anyhow::Result<()> {
+        let labels: Vec<String> = (1..=self.e_q.len())
+            .map(|i| format!("e_q{i} [rad]"))
+            .collect();
+        plot::panels(
+            dir,
+            "joint_errors",
+            &Panels {
+                title: &self.title("joint errors (paper Figs. 6, 8)"),
+                x_label: "t [s]",
+                panels: labels
+                    .iter()
+                    .zip(&self.e_q)
+                    .map(|(label, e)| Panel {
+                        y_label: label,
+                        series: vec![solid("", &self.t, e)],
+                        y_range: None,
+                    })
+                    .collect(),
+            },
+        )
+    }
+
+    /// `errors_log` and `platform_errors`.
+    fn errors(&self, dir: &Path) -> anyhow::Result<()> {
+        let t = &self.t;
+        let joint_norm: Vec<f64> = (0..t.len())
+            .map(|k| self.e_q.iter().map(|e| e[k] * e[k]).sum::<f64>().sqrt())
+            .collect();
+        let [x_e, y_e, _] = &self.platform;
+        let position: Vec<f64> = x_e.iter().zip(y_e).map(|(a, b)| a.hypot(*b)).collect();
+        plot::line_chart(
+            dir,
+            "errors_log",
+            &LineChart {
+                title: &self
+                    .title("|e_q| and position error (a line where they decay like exp(−λt))"),
+                x_label: "t [s]",
+                y_label: "|e_q| [rad], position error [m]",
+                series: vec![
+                    solid("|e_q| [rad]", t, &joint_norm),
+                    solid("position error [m]", t, &position),
+                ],
+                equal_aspect: false,
+                log_y: true,
+            },
+        )?;
+        plot::panels(
+            dir,
+            "platform_errors",
+            &Panels {
+                title: &self.title("platform errors in the platform frame"),
+                x_label: "t [s]",
+                panels: ["x_e [m]", "y_e [m]", "θ_e [rad]"]
+                    .iter()
+                    .zip(&self.platform)
+                    .map(|(label, e)| Panel {
+                        y_label: label,
+                        series: vec![solid("", t, e)],
+                        y_range: None,
+                    })
+                    .collect(),
+            },
+        )
+    }
+
+    fn torques(&self, dir: &Path) -> anyhow::Result<()> {
+        let (t, u, c) = (&self.t, &self.u, self.rows.columns());
+        let tau = self.per_joint(|i| c.tau(i));
+        let labels: Vec<String> = (1..=tau.len()).map(|i| format!("τ{i}")).collect();
+        let from = settled(t);
+        let (side_range, side_off) = range_from(from, &[&u[0], &u[1]]);
+        let tau_refs: Vec<&[f64]> = tau.iter().map(Vec::as_slice).collect();
+        let (tau_range, tau_off) = range_from(from, &tau_refs);
+        let start = t.get(from).copied().unwrap_or(0.0);
+        let title = if side_off || tau_off {
+            self.title(&format!(
+                "side and joint torques (t < {start:.2} s off scale)"
+            ))
+        } else {
+            self.title("side and joint torques")
+        };
+        plot::panels(
+            dir,
+            "torques",
+            &Panels {
+                title: &title,
+                x_label: "t [s]",
+                panels: vec![
+                    Panel {
+                        y_label: "side torque [N·m]",
+                        series: vec![solid("u1 (left)", t, &u[0]), solid("u2 (right)", t, &u[1])],
+                        y_range: Some(side_range),
                     },
-                    y_range: None,
-                })
-                .collect(),
-        },
-    )?;
+                    Panel {
+                        y_label: "joint torque [N·m]",
+                        series: labels
+                            .iter()
+                            .zip(&tau)
+                            .map(|(label, tau)| solid(label, t, tau))
+                            .collect(),
+                        y_range: Some(tau_range),
+                    },
+                ],
+            },
+        )
+    }
 
-    let labels: Vec<String> = (1..=joints).map(|i| format!("e_q{i} [rad]")).collect();
-    plot::panels(
-        dir,
-        "joint_errors",
-        &Panels {
-            title: &title("joint errors (paper Figs. 6, 8)"),
-            x_label: "t [s]",
-            panels: (0..joints)
-                .map(|i| Panel {
-                    y_label: &labels[i],
-                    series: vec![solid("", &t, &e_q[i])],
-                    y_range: None,
-                })
-                .collect(),
-        },
-    )?;
+    fn eta3(&self, dir: &Path) -> anyhow::Result<()> {
+        let (t, c) = (&self.t, self.rows.columns());
+        let eta3 = self.rows.signal(c.eta(3));
+        // η3r is the factitious force's state; a controller without it has no reference to show.
+        let eta3r = c.state("eta3r").map(|k| self.rows.signal(k));
+        let mut series = vec![solid("η3", t, &eta3)];
+        let what = match &eta3r {
+            None => "lateral velocity η3",
+            Some(eta3r) => {
+                series.push(dashed("η3r", t, eta3r));
+                "lateral velocity η3 and its reference η3r"
+            }
+        };
+        plot::line_chart(
+            dir,
+            "eta3",
+            &LineChart {
+                title: &self.title(what),
+                x_label: "t [s]",
+                y_label: "η3 [m/s]",
+                series,
+                equal_aspect: false,
+                log_y: false,
+            },
+        )
+    }
 
-    let errors: Vec<Vec<f64>> = ["x_e", "y_e", "theta_e"]
-        .iter()
-        .map(|name| rows.signal(name))
-        .collect();
-    let joint_norm: Vec<f64> = (0..t.len())
-        .map(|k| e_q.iter().map(|e| e[k] * e[k]).sum::<f64>().sqrt())
-        .collect();
-    let position: Vec<f64> = errors[0]
-        .iter()
-        .zip(&errors[1])
-        .map(|(a, b)| a.hypot(*b))
-        .collect();
-    plot::line_chart(
-        dir,
-        "errors_log",
-        &LineChart {
-            title: &title("|e_q| and position error (a line where they decay like exp(−λt))"),
-            x_label: "t [s]",
-            y_label: "|e_q| [rad], position error [m]",
-            series: vec![
-                solid("|e_q| [rad]", &t, &joint_norm),
-                solid("position error [m]", &t, &position),
-            ],
-            equal_aspect: false,
-            log_y: true,
-        },
-    )?;
-
-    plot::panels(
-        dir,
-        "platform_errors",
-        &Panels {
-            title: &title("platform errors in the platform frame"),
-            x_label: "t [s]",
-            panels: ["x_e [m]", "y_e [m]", "θ_e [rad]"]
-                .iter()
-                .zip(&errors)
-                .map(|(label, e)| Panel {
-                    y_label: label,
-                    series: vec![solid("", &t, e)],
-                    y_range: None,
-                })
-                .collect(),
-        },
-    )?;
-
-    let u: Vec<Vec<f64>> = ["u1", "u2", "u3"]
-        .iter()
-        .map(|name| rows.signal(name))
-        .collect();
-    let tau: Vec<Vec<f64>> = (1..=joints)
-        .map(|i| rows.signal(&format!("tau{i}")))
-        .collect();
-    let tau_labels: Vec<String> = (1..=joints).map(|i| format!("τ{i}")).collect();
-    let from = settled(&t);
-    let (side_range, side_off) = range_from(from, &[&u[0], &u[1]]);
-    let tau_refs: Vec<&[f64]> = tau.iter().map(Vec::as_slice).collect();
-    let (tau_range, tau_off) = range_from(from, &tau_refs);
-    let start = t.get(from).copied().unwrap_or(0.0);
-    let torques_title = if side_off || tau_off {
-        title(&format!(
-            "side and joint torques (t < {start:.2} s off scale)"
-        ))
-    } else {
-        title("side and joint torques")
-    };
-    plot::panels(
-        dir,
-        "torques",
-        &Panels {
-            title: &torques_title,
-            x_label: "t [s]",
-            panels: vec![
-                Panel {
-                    y_label: "side torque [N·m]",
-                    series: vec![
-                        solid("u1 (left)", &t, &u[0]),
-                        solid("u2 (right)", &t, &u[1]),
-                    ],
-                    y_range: Some(side_range),
-                },
-                Panel {
-                    y_label: "joint torque [N·m]",
-                    series: (0..joints)
-                        .map(|i| solid(&tau_labels[i], &t, &tau[i]))
-                        .collect(),
-                    y_range: Some(tau_range),
-                },
-            ],
-        },
-    )?;
-
-    let eta3 = rows.signal("eta3");
-    // η3r is the factitious force's state; a controller without it has no reference to show.
-    let eta3r = rows.signal("eta3r");
-    let mut series = vec![solid("η3", &t, &eta3)];
-    let what = if eta3r.is_empty() {
-        "lateral velocity η3"
-    } else {
-        series.push(dashed("η3r", &t, &eta3r));
-        "lateral velocity η3 and its reference η3r"
-    };
-    plot::line_chart(
-        dir,
-        "eta3",
-        &LineChart {
-            title: &title(what),
-            x_label: "t [s]",
-            y_label: "η3 [m/s]",
-            series,
-            equal_aspect: false,
-            log_y: false,
-        },
-    )?;
-
-    let (mu_hat, f_hat) = (rows.signal("mu_hat"), rows.signal("f_hat"));
-    if !mu_hat.is_empty() && !f_hat.is_empty() {
+    /// The terrain estimates, for a controller that has them.
+    fn estimates(&self, dir: &Path, terrain: &PatchedTerrain) -> anyhow::Result<()> {
+        let (t, c, rows) = (&self.t, self.rows.columns(), self.rows);
+        let (Some(mu_hat), Some(f_hat)) = (c.state("mu_hat"), c.state("f_hat")) else {
+            return Ok(());
+        };
+        let (mu_hat, f_hat) = (rows.signal(mu_hat), rows.signal(f_hat));
         // What the estimates converge to where the excitation allows: the coefficients of the
         // ground under the platform at each sample (patches included).
-        let (mu, f): (Vec<f64>, Vec<f64>) = x
+        let (mu, f): (Vec<f64>, Vec<f64>) = rows
             .iter()
-            .zip(&y)
-            .map(|(&x, &y)| terrain.coefficients([x, y]).into())
+            .map(|row| terrain.coefficients([row[c.x()], row[c.y()]]).into())
             .unzip();
         plot::panels(
             dir,
             ESTIMATES,
             &Panels {
-                title: &title("terrain estimates and the plant's terrain under the platform"),
+                title: &self.title("terrain estimates and the plant's terrain under the platform"),
                 x_label: "t [s]",
                 panels: vec![
                     Panel {
                         y_label: "longitudinal friction μ",
-                        series: vec![solid("estimate", &t, &mu_hat), dashed("plant", &t, &mu)],
+                        series: vec![solid("estimate", t, &mu_hat), dashed("plant", t, &mu)],
                         y_range: None,
                     },
                     Panel {
                         y_label: "lateral friction f",
-                        series: vec![solid("estimate", &t, &f_hat), dashed("plant", &t, &f)],
+                        series: vec![solid("estimate", t, &f_hat), dashed("plant", t, &f)],
                         y_range: None,
                     },
                 ],
             },
-        )?;
+        )
     }
 
-    // u3 is a force along B3 = (sin θ, −cos θ, 0, …), a unit vector in the plane.
-    plot::line_chart(
-        dir,
-        "factitious_force",
-        &LineChart {
-            title: &title("factitious input u3 (must stay zero)"),
-            x_label: "t [s]",
-            y_label: "u3 [N]",
-            series: vec![solid("u3", &t, &u[2])],
-            equal_aspect: false,
-            log_y: false,
-        },
-    )
+    fn factitious_force(&self, dir: &Path) -> anyhow::Result<()> {
+        // u3 is a force along B3 = (sin θ, −cos θ, 0, …), a unit vector in the plane.
+        plot::line_chart(
+            dir,
+            "factitious_force",
+            &LineChart {
+                title: &self.title("factitious input u3 (must stay zero)"),
+                x_label: "t [s]",
+                y_label: "u3 [N]",
+                series: vec![solid("u3", &self.t, &self.u[2])],
+                equal_aspect: false,
+                log_y: false,
+            },
+        )
+    }
 }
 
 #[cfg(test)]
@@ -397,7 +387,7 @@ mod tests {
         let terrain = PatchedTerrain::new(Default::default(), Vec::new()).unwrap();
         for state in [&["eta3r"][..], &["eta3r", "mu_hat", "f_hat"]] {
             let dir = tempfile::tempdir().unwrap();
-            let columns = mobman_sim::columns(5, state);
+            let columns = mobman_sim::Columns::new(5, state);
             let mut rows = Rows::new(columns.clone(), 3);
             for t in [0.0, 0.5, 1.0] {
                 let row: Vec<f64> = (0..columns.len()).map(|i| t * i as f64).collect();
@@ -416,6 +406,22 @@ mod tests {
             expected.sort();
             assert_eq!(written, expected, "state {state:?}");
         }
+    }
+
+    /// A run whose every signal is zero is drawn (a zero span once never ended plotters' tick
+    /// search), its torques on ±1.
+    #[test]
+    fn a_run_of_zeros_is_drawn() {
+        let terrain = PatchedTerrain::new(Default::default(), Vec::new()).unwrap();
+        let columns = mobman_sim::Columns::new(2, &["eta3r"]);
+        let mut rows = Rows::new(columns.clone(), 3);
+        for _ in 0..3 {
+            rows.push(&vec![0.0; columns.len()]);
+        }
+        let dir = tempfile::tempdir().unwrap();
+        write_all(dir.path(), "zeros", &rows, &terrain).unwrap();
+        assert!(dir.path().join("errors_log.svg").exists());
+        assert_eq!(range_from(1, &[&[0.0, 0.0]]), (-1.0..1.0, false));
     }
 
     /// The first 1 % of the run does not set the range, and is said to be off scale only if

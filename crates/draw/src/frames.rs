@@ -3,8 +3,52 @@
 //! never held whole), with the corners of the desired path found on every sample.
 
 use mobman_controllers::wrap_angle;
+use mobman_sim::Columns;
 
-use crate::figures::Rows;
+/// The samples of a run as rows laid out as [`Columns`] says (those of `trajectory.csv`).
+pub struct Rows {
+    columns: Columns,
+    values: Vec<f64>,
+}
+
+impl Rows {
+    /// No rows yet, room for `capacity` of them.
+    pub fn new(columns: Columns, capacity: usize) -> Self {
+        let values = Vec::with_capacity(columns.len() * capacity);
+        Self { columns, values }
+    }
+
+    /// Appends a row, one value per column.
+    pub fn push(&mut self, row: &[f64]) {
+        debug_assert_eq!(row.len(), self.columns.len());
+        self.values.extend_from_slice(row);
+    }
+
+    /// The number of rows.
+    pub fn len(&self) -> usize {
+        self.values.len() / self.columns.len()
+    }
+
+    /// Whether there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
+    /// Where each signal sits in a row.
+    pub fn columns(&self) -> &Columns {
+        &self.columns
+    }
+
+    /// The rows, in order.
+    pub fn iter(&self) -> impl Iterator<Item = &[f64]> {
+        self.values.chunks_exact(self.columns.len())
+    }
+
+    /// The entry `k` of every row (`k` from [`Rows::columns`]).
+    pub fn signal(&self, k: usize) -> Vec<f64> {
+        self.iter().map(|row| row[k]).collect()
+    }
+}
 
 /// The index of frame `k` of `frames` spread evenly over `n` samples, the first and the last
 /// included (`n ≥ frames ≥ 2`).
@@ -40,19 +84,14 @@ pub struct Thinning {
     kept: usize,
     /// The last sample seen if it was not kept (a run that ends before its last frame).
     last: Vec<f64>,
-    /// Columns of the time and of the desired heading.
-    t: Option<usize>,
-    theta_d: Option<usize>,
     previous: Option<f64>,
     corners: Vec<f64>,
 }
 
 impl Thinning {
-    /// Keeps at most `frames` (≥ 2) of the `total` samples expected, of the columns `columns`.
-    pub fn new(columns: Vec<String>, total: usize, frames: usize) -> Self {
+    /// Keeps at most `frames` (≥ 2) of the `total` samples expected, laid out as `columns`.
+    pub fn new(columns: Columns, total: usize, frames: usize) -> Self {
         let frames = frames.max(2);
-        let position = |name: &str| columns.iter().position(|c| c == name);
-        let (t, theta_d) = (position("t"), position("theta_d"));
         Self {
             rows: Rows::new(columns, total.min(frames)),
             total,
@@ -61,8 +100,6 @@ impl Thinning {
             next: 0,
             kept: 0,
             last: Vec::new(),
-            t,
-            theta_d,
             previous: None,
             corners: Vec::new(),
         }
@@ -70,7 +107,7 @@ impl Thinning {
 
     /// At most `frames` of the rows `rows`, the rest dropped.
     pub fn of(rows: &Rows, frames: usize) -> Drawn {
-        let mut thinning = Self::new(rows.columns().to_vec(), rows.len(), frames);
+        let mut thinning = Self::new(rows.columns().clone(), rows.len(), frames);
         for row in rows.iter() {
             thinning.push(row);
         }
@@ -79,15 +116,14 @@ impl Thinning {
 
     /// Takes the next sample into account.
     pub fn push(&mut self, row: &[f64]) {
-        if let (Some(t), Some(theta_d)) = (self.t, self.theta_d) {
-            if self
-                .previous
-                .is_some_and(|before| is_corner(before, row[theta_d]))
-            {
-                self.corners.push(row[t]);
-            }
-            self.previous = Some(row[theta_d]);
+        let (t, theta_d) = (row[self.rows.columns.t()], row[self.rows.columns.theta_d()]);
+        if self
+            .previous
+            .is_some_and(|before| is_corner(before, theta_d))
+        {
+            self.corners.push(t);
         }
+        self.previous = Some(theta_d);
         if self.seen == self.next {
             self.rows.push(row);
             self.kept += 1;
@@ -120,27 +156,39 @@ impl Thinning {
 mod tests {
     use super::*;
 
+    fn columns() -> Columns {
+        Columns::new(1, &[])
+    }
+
+    /// `n` samples at t = 0, 1, …, with a quarter turn of the desired heading at sample 7.
     fn rows(n: usize) -> Rows {
-        let mut rows = Rows::new(vec!["t".into(), "theta_d".into()], n);
+        let c = columns();
+        let mut rows = Rows::new(c.clone(), n);
         for i in 0..n {
-            // A quarter turn at sample 7.
-            rows.push(&[i as f64, if i < 7 { 0.0 } else { 1.5 }]);
+            rows.push(&row(&c, i as f64, if i < 7 { 0.0 } else { 1.5 }));
         }
         rows
+    }
+
+    fn row(c: &Columns, t: f64, theta_d: f64) -> Vec<f64> {
+        let mut row = vec![0.0; c.len()];
+        row[c.t()] = t;
+        row[c.theta_d()] = theta_d;
+        row
     }
 
     #[test]
     fn a_short_run_is_kept_whole() {
         let drawn = Thinning::of(&rows(10), 20);
         assert_eq!(drawn.rows.len(), 10);
-        assert_eq!(drawn.rows.signal("t"), rows(10).signal("t"));
+        assert_eq!(drawn.rows.signal(0), rows(10).signal(0));
         assert_eq!(drawn.corners, [7.0]);
     }
 
     #[test]
     fn a_long_run_keeps_evenly_spread_frames_and_every_corner() {
         let drawn = Thinning::of(&rows(1001), 11);
-        let t = drawn.rows.signal("t");
+        let t = drawn.rows.signal(0);
         assert_eq!(t, (0..=10).map(|k| 100.0 * k as f64).collect::<Vec<_>>());
         // The corner lies between two kept frames; it is found on every sample.
         assert_eq!(drawn.corners, [7.0]);
@@ -148,11 +196,11 @@ mod tests {
 
     #[test]
     fn a_run_that_ends_early_keeps_its_last_sample() {
-        let mut thinning = Thinning::new(vec!["t".into()], 1001, 11);
+        let mut thinning = Thinning::new(columns(), 1001, 11);
         for i in 0..=250 {
-            thinning.push(&[i as f64]);
+            thinning.push(&row(&columns(), i as f64, 0.0));
         }
-        let t = thinning.finish().rows.signal("t");
+        let t = thinning.finish().rows.signal(0);
         assert_eq!(t, [0.0, 100.0, 200.0, 250.0]);
     }
 

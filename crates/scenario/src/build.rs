@@ -227,7 +227,12 @@ impl Build for Simulate<'_> {
 
     fn build<const N: usize, const W: usize>(self, plant: Plant<N, W>) -> Result<Built, Error> {
         let chain = plant.chain.clone();
-        Ok(Built::new(Box::new(validated(self.0, plant)?), chain))
+        let platform = plant.robot.platform().params().clone();
+        Ok(Built::new(
+            Box::new(validated(self.0, plant)?),
+            chain,
+            platform,
+        ))
     }
 }
 

@@ -3,20 +3,27 @@
 use mobman_sim::{Columns, Run};
 use mobman_urdf::Chain;
 use nalgebra::{Isometry3, Vector3};
+use rex_model::PlatformParams;
 
 /// What [`crate::Scenario::build`] gives: the run, ready to go, and what its consumers need to
-/// know of the robot (the size of its arm, the layout of a sample row, the URDF chain with its
+/// know of the robot (the platform's parameters, the size of its arm, the layout of a sample row, the URDF chain with its
 /// names, limits and visuals, the arm's frames at a configuration), so that none of them
 /// builds the robot again or reads its URDF file a second time.
 pub struct Built {
     run: Box<dyn Run>,
     chain: Option<Chain>,
+    platform: PlatformParams,
 }
 
 impl Built {
-    /// The run `run` of an arm whose URDF chain is `chain` (`None` for the 5R).
-    pub(crate) fn new(run: Box<dyn Run>, chain: Option<Chain>) -> Self {
-        Self { run, chain }
+    /// The run `run` of a platform of parameters `platform` and an arm whose URDF chain is
+    /// `chain` (`None` for the 5R).
+    pub(crate) fn new(run: Box<dyn Run>, chain: Option<Chain>, platform: PlatformParams) -> Self {
+        Self {
+            run,
+            chain,
+            platform,
+        }
     }
 
     /// The simulation.
@@ -48,6 +55,11 @@ impl Built {
     /// visuals; `None` for the 5R.
     pub fn chain(&self) -> Option<&Chain> {
         self.chain.as_ref()
+    }
+
+    /// The platform's parameters (its size, as a drawing shows it).
+    pub fn platform(&self) -> &PlatformParams {
+        &self.platform
     }
 
     /// The arm's link frames in the platform frame at the joint coordinates `joints`.

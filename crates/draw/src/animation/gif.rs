@@ -7,14 +7,13 @@
 use std::path::Path;
 
 use anyhow::Context;
-use mobman_dynamics::Robot;
-use nalgebra::{SVector, Vector3};
+use mobman_scenario::Built;
+use nalgebra::Vector3;
 use plotters::prelude::*;
 
 use super::visuals::{self, Visuals};
 use crate::atomic::write_atomic_via_path;
-use crate::figures::Rows;
-use crate::frames::spread;
+use crate::frames::{Rows, spread};
 use crate::plot::{FONT, register_embedded_font};
 
 /// The file name in a run directory.
@@ -118,27 +117,20 @@ fn outlines(
     out.into_iter().map(|(_, h, c)| (h, c)).collect()
 }
 
-/// Writes `dir/animation.gif` of the run of `robot` whose samples are `rows`, a URDF arm with
+/// Writes `dir/animation.gif` of the run `built` whose samples are `rows`, a URDF arm with
 /// its `visuals` if it has them.
-pub fn write<const N: usize, const W: usize>(
+pub fn write(
     dir: &Path,
     name: &str,
-    robot: &Robot<N, W>,
+    built: &Built,
     visuals: Option<&Visuals>,
     rows: &Rows,
 ) -> anyhow::Result<()> {
     register_embedded_font()?;
-    let get = |c: &str| {
-        let v = rows.signal(c);
-        anyhow::ensure!(v.len() == rows.len(), "the trajectory has no column `{c}`");
-        Ok(v)
-    };
-    let (t, x, y, theta) = (get("t")?, get("x")?, get("y")?, get("theta")?);
-    let (x_d, y_d) = (get("x_d")?, get("y_d")?);
-    let q: Vec<Vec<f64>> = (1..=N)
-        .map(|i| get(&format!("q{i}")))
-        .collect::<anyhow::Result<_>>()?;
-    let p = robot.platform().params();
+    let l = rows.columns();
+    let [t, x, y, theta, x_d, y_d] =
+        [l.t(), l.x(), l.y(), l.theta(), l.x_d(), l.y_d()].map(|k| rows.signal(k));
+    let p = built.platform();
 
     // A square view over both paths and the arm's reach around them.
     let finite = |v: &[f64]| {
@@ -218,12 +210,12 @@ pub fn write<const N: usize, const W: usize>(
                 RGBColor(250, 176, 5).filled(),
             )))?;
             // The arm's projection: its frames' origins and the tool point.
-            let joints = SVector::<f64, N>::from_fn(|k, _| q[k][i]);
-            let arm = robot.arm();
-            let frames = arm.link_frames(&joints);
+            let row = rows.iter().nth(i).expect("a frame is a sample");
+            let joints: Vec<f64> = (1..=l.joints()).map(|j| row[l.q(j)]).collect();
+            let frames = built.link_frames(&joints);
             let mut points: Vec<Vector3<f64>> =
                 frames.iter().map(|f| f.translation.vector).collect();
-            points.push(arm.tool_point(&joints));
+            points.push(built.tool_point(&joints));
             let projected: Vec<(f64, f64)> =
                 points.iter().map(|v| world(pose, (v.x, v.y))).collect();
             let red = RGBColor(201, 42, 42).stroke_width(3);

@@ -17,8 +17,7 @@ mod visuals;
 use std::io::{self, Write};
 use std::path::Path;
 
-use mobman_dynamics::Robot;
-use mobman_scenario::{Scenario, ScenarioError, WithRobot};
+use mobman_scenario::{Built, Scenario};
 use nalgebra::UnitQuaternion;
 use serde::Serialize;
 
@@ -122,63 +121,37 @@ fn write_page(out: &mut dyn Write, title: &str, scene: &impl Serialize) -> anyho
     Ok(())
 }
 
-/// Writes `dir/animation.html` and `dir/animation.gif` of `scenario` from its drawn samples
-/// `drawn`, of a run that diverged at `diverged_at` if it did (the time is marked on the
-/// slider).
+/// Writes `dir/animation.html` and `dir/animation.gif` of `scenario`, built as `built`, from
+/// its drawn samples `drawn`, of a run that diverged at `diverged_at` if it did (the time is
+/// marked on the slider).
 pub fn write(
     dir: &Path,
     scenario: &Scenario,
+    built: &Built,
     drawn: &Drawn,
     diverged_at: Option<f64>,
 ) -> anyhow::Result<()> {
-    scenario.with_robot(Animation {
-        dir,
-        scenario,
+    anyhow::ensure!(
+        *drawn.rows.columns() == built.layout(),
+        "the samples drawn are not laid out as the run's"
+    );
+    // Warnings go to stderr even with --quiet: the page shows less than the URDF says.
+    let visuals = visuals::load(built.chain(), &scenario.arm.package_dirs, &mut |w| {
+        eprintln!("warning: {w}")
+    });
+    let drawing = drawing(scenario);
+    let scene = scene::scene(
+        &scenario.name,
+        built,
+        &drawing,
+        visuals.as_ref(),
         drawn,
         diverged_at,
-    })?
-}
-
-/// [`write()`] for the plant's size of arm.
-struct Animation<'a> {
-    dir: &'a Path,
-    scenario: &'a Scenario,
-    drawn: &'a Drawn,
-    diverged_at: Option<f64>,
-}
-
-impl WithRobot for Animation<'_> {
-    type Output = anyhow::Result<()>;
-
-    fn with<const N: usize, const W: usize>(
-        self,
-        robot: Robot<N, W>,
-    ) -> Result<Self::Output, ScenarioError> {
-        let Animation {
-            dir,
-            scenario,
-            drawn,
-            diverged_at,
-        } = self;
-        let write = || {
-            // Warnings go to stderr even with --quiet: the page shows less than the URDF says.
-            let visuals = visuals::load(scenario, &mut |w| eprintln!("warning: {w}"))?;
-            let drawing = drawing(scenario);
-            let scene = scene::scene(
-                &scenario.name,
-                &robot,
-                &drawing,
-                visuals.as_ref(),
-                drawn,
-                diverged_at,
-            )?;
-            write_atomic(&dir.join(FILE), |out| {
-                write_page(out, &scenario.name, &scene)
-            })?;
-            gif::write(dir, &scenario.name, &robot, visuals.as_ref(), &drawn.rows)
-        };
-        Ok(write())
-    }
+    )?;
+    write_atomic(&dir.join(FILE), |out| {
+        write_page(out, &scenario.name, &scene)
+    })?;
+    gif::write(dir, &scenario.name, built, visuals.as_ref(), &drawn.rows)
 }
 
 /// The number of samples the scenario's animation and plots draw at most

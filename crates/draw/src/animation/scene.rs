@@ -2,14 +2,12 @@
 //! [`crate::frames`]), computed here from the run's samples and the robot, so that the viewer
 //! needs no model of its own.
 
-use anyhow::{Context, bail};
-use mobman_dynamics::Robot;
-use nalgebra::{SVector, UnitQuaternion, Vector3};
-use rex_model::PlatformParams;
+use anyhow::bail;
+use mobman_scenario::Built;
+use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
 
 use super::visuals::Visuals;
-use crate::figures::Rows;
 use crate::frames::Drawn;
 
 /// A primitive shape fixed to one link's frame, as URDF `<visual>` elements give them.
@@ -128,15 +126,6 @@ fn shown_all(values: &[f64]) -> Vec<f64> {
     values.iter().map(|&v| shown(v)).collect()
 }
 
-/// The column `name`, or an error naming it.
-fn column(rows: &Rows, name: &str) -> anyhow::Result<Vec<f64>> {
-    let values = rows.signal(name);
-    if values.is_empty() && !rows.is_empty() {
-        bail!("the trajectory has no column `{name}`");
-    }
-    Ok(values)
-}
-
 /// A planar path: positions and headings, one per frame.
 #[derive(Serialize)]
 struct Path2 {
@@ -217,30 +206,23 @@ pub struct Scene<'a> {
     visuals: Option<&'a Visuals>,
 }
 
-/// The scene of scenario `name` run by `robot`, whose drawn samples are `drawn` (the columns
-/// of `trajectory.csv`), with the arm drawn as `drawing` says and, for a URDF arm, its
+/// The scene of scenario `name` built as `built`, whose drawn samples are `drawn`, with the arm drawn as `drawing` says and, for a URDF arm, its
 /// `visuals` (the scene's `visuals` key, absent without them); a run that diverged at
 /// `diverged_at` has that time marked (at its last sample if the time is later).
-pub fn scene<'a, const N: usize, const W: usize>(
+pub fn scene<'a>(
     name: &'a str,
-    robot: &Robot<N, W>,
+    built: &Built,
     drawing: &'a ArmDrawing,
     visuals: Option<&'a Visuals>,
     drawn: &Drawn,
     diverged_at: Option<f64>,
 ) -> anyhow::Result<Scene<'a>> {
     let rows = &drawn.rows;
-    let t = column(rows, "t")?;
+    let c = rows.columns();
+    let signal = |k: usize| rows.signal(k);
+    let t = signal(c.t());
     let n = t.len();
-    let joints: Vec<usize> = (1..=N)
-        .map(|i| {
-            let name = format!("q{i}");
-            rows.index(&name)
-                .with_context(|| format!("the trajectory has no column `{name}`"))
-        })
-        .collect::<anyhow::Result<_>>()?;
-    let arm = robot.arm();
-    let links = arm.link_frames(&SVector::zeros()).len();
+    let links = built.link_frames(&vec![0.0; c.joints()]).len();
     let parts = visuals.map(|v| v.parts.as_slice()).unwrap_or_default();
     for v in drawing.visuals.iter().chain(parts) {
         if v.link >= links {
@@ -252,29 +234,34 @@ pub fn scene<'a, const N: usize, const W: usize>(
     }
     let mut frames = Vec::with_capacity(7 * links * n);
     let mut tool: [Vec<f64>; 3] = std::array::from_fn(|_| Vec::with_capacity(n));
+    let mut q = vec![0.0; c.joints()];
     for row in rows.iter() {
-        let q = SVector::<f64, N>::from_fn(|k, _| row[joints[k]]);
-        let f = arm.link_frames(&q);
+        for (i, q) in q.iter_mut().enumerate() {
+            *q = row[c.q(i + 1)];
+        }
+        let f = built.link_frames(&q);
         debug_assert_eq!(f.len(), links);
         for frame in &f {
             let p = frame.translation.vector;
             let r = frame.rotation.quaternion();
             frames.extend([p.x, p.y, p.z, r.i, r.j, r.k, r.w].map(visual));
         }
-        let p: Vector3<f64> = arm.tool_point(&q);
+        let p: Vector3<f64> = built.tool_point(&q);
         for (axis, v) in tool.iter_mut().zip(p.iter()) {
             axis.push(*v);
         }
     }
 
-    let x_e = column(rows, "x_e")?;
-    let y_e = column(rows, "y_e")?;
-    let e_q: Vec<Vec<f64>> = (1..=N)
-        .map(|i| column(rows, &format!("e_q{i}")))
-        .collect::<anyhow::Result<_>>()?;
-    let position_error: Vec<f64> = (0..n).map(|i| shown(x_e[i].hypot(y_e[i]))).collect();
-    let joint_error: Vec<f64> = (0..n)
-        .map(|i| shown(e_q.iter().map(|e| e[i] * e[i]).sum::<f64>().sqrt()))
+    let position_error: Vec<f64> = rows
+        .iter()
+        .map(|row| shown(row[c.x_e()].hypot(row[c.y_e()])))
+        .collect();
+    let joint_error: Vec<f64> = rows
+        .iter()
+        .map(|row| {
+            let e = (1..=c.joints()).map(|i| row[c.e_q(i)] * row[c.e_q(i)]);
+            shown(e.sum::<f64>().sqrt())
+        })
         .collect();
     let last = t.last().copied().unwrap_or(0.0);
     let corners = drawn.corners.iter().map(|&t| Mark {
@@ -293,14 +280,12 @@ pub fn scene<'a, const N: usize, const W: usize>(
             label,
         }
     });
-    let p: &PlatformParams = robot.platform().params();
+    let p = built.platform();
     let [tool_x, tool_y, tool_z] = tool;
-    let path = |x: &str, y: &str, theta: &str, round: fn(&[f64]) -> Vec<f64>| {
-        anyhow::Ok(Path2 {
-            x: round(&column(rows, x)?),
-            y: round(&column(rows, y)?),
-            theta: round(&column(rows, theta)?),
-        })
+    let path = |[x, y, theta]: [usize; 3], round: fn(&[f64]) -> Vec<f64>| Path2 {
+        x: round(&signal(x)),
+        y: round(&signal(y)),
+        theta: round(&signal(theta)),
     };
     Ok(Scene {
         version: 1,
@@ -311,16 +296,16 @@ pub fn scene<'a, const N: usize, const W: usize>(
             front_axle_distance: p.front_axle_distance,
             rear_axle_distance: p.rear_axle_distance,
         },
-        platform_path: path("x", "y", "theta", <[f64]>::to_vec)?,
+        platform_path: path([c.x(), c.y(), c.theta()], <[f64]>::to_vec),
         wheels: Wheels {
-            phi1: visual_all(&column(rows, "phi1")?),
-            phi2: visual_all(&column(rows, "phi2")?),
+            phi1: visual_all(&signal(c.phi(1))),
+            phi2: visual_all(&signal(c.phi(2))),
         },
-        desired: path("x_d", "y_d", "theta_d", visual_all)?,
+        desired: path([c.x_d(), c.y_d(), c.theta_d()], visual_all),
         tool_path: Path3 {
-            x: visual_all(&column(rows, "x_ee")?),
-            y: visual_all(&column(rows, "y_ee")?),
-            z: visual_all(&column(rows, "z_ee")?),
+            x: visual_all(&signal(c.tool())),
+            y: visual_all(&signal(c.tool() + 1)),
+            z: visual_all(&signal(c.tool() + 2)),
         },
         arm: ArmScene {
             links,
@@ -335,10 +320,10 @@ pub fn scene<'a, const N: usize, const W: usize>(
         },
         overlay: Overlay {
             position_error,
-            heading_error: shown_all(&column(rows, "theta_e")?),
+            heading_error: shown_all(&signal(c.theta_e())),
             joint_error,
-            u1: shown_all(&column(rows, "u1")?),
-            u2: shown_all(&column(rows, "u2")?),
+            u1: shown_all(&signal(c.u(1))),
+            u2: shown_all(&signal(c.u(2))),
         },
         marks: corners.chain(divergence).collect(),
         visuals,

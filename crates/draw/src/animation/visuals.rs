@@ -10,8 +10,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use mobman_mesh::TriMesh;
-use mobman_scenario::Scenario;
-use mobman_scenario::mobman_urdf::{Geometry, resolve_mesh};
+use mobman_scenario::mobman_urdf::{Chain, Geometry, resolve_mesh};
 use nalgebra::{Isometry3, Point3, Vector3};
 use serde::Serialize;
 
@@ -140,29 +139,26 @@ impl Mesh {
     }
 }
 
-/// The folders where `package://` meshes are looked for: `[arm] package_dirs`, then those of
-/// `ROS_PACKAGE_PATH`.
-fn package_dirs(scenario: &Scenario) -> Vec<PathBuf> {
-    let mut dirs: Vec<PathBuf> = scenario
-        .arm
-        .package_dirs
-        .iter()
-        .map(PathBuf::from)
-        .collect();
+/// The folders where `package://` meshes are looked for: `package_dirs` (`[arm]
+/// package_dirs`), then those of `ROS_PACKAGE_PATH`.
+fn search_path(package_dirs: &[String]) -> Vec<PathBuf> {
+    let mut dirs: Vec<PathBuf> = package_dirs.iter().map(PathBuf::from).collect();
     if let Some(path) = std::env::var_os("ROS_PACKAGE_PATH") {
         dirs.extend(std::env::split_paths(&path).filter(|d| !d.as_os_str().is_empty()));
     }
     dirs
 }
 
-/// The visuals of `scenario`'s URDF arm, `None` for the 5R or an arm whose links have no
-/// `<visual>`; what cannot be drawn is told to `warn`.
-pub fn load(scenario: &Scenario, warn: &mut dyn FnMut(String)) -> anyhow::Result<Option<Visuals>> {
-    let Some(chain) = scenario.urdf_chain() else {
-        return Ok(None);
-    };
+/// The visuals of a URDF arm's `chain` (`None` for the 5R), their `package://` meshes looked
+/// for in `package_dirs` and `ROS_PACKAGE_PATH`; `None` for the 5R or an arm whose links have
+/// no `<visual>`. What cannot be drawn is told to `warn`.
+pub fn load(
+    chain: Option<&Chain>,
+    package_dirs: &[String],
+    warn: &mut dyn FnMut(String),
+) -> Option<Visuals> {
     let chain = chain?;
-    let dirs = package_dirs(scenario);
+    let dirs = search_path(package_dirs);
     let mut visuals = Visuals {
         parts: Vec::new(),
         meshes: Vec::new(),
@@ -221,7 +217,7 @@ pub fn load(scenario: &Scenario, warn: &mut dyn FnMut(String)) -> anyhow::Result
             });
         }
     }
-    Ok((!visuals.parts.is_empty()).then_some(visuals))
+    (!visuals.parts.is_empty()).then_some(visuals)
 }
 
 /// Reads the mesh file `path` and adds it to `visuals` if it fits in the budget: its index;
