@@ -101,6 +101,7 @@ struct TotalMass;
 
 impl mobman_scenario::WithRobot for TotalMass {
     type Output = f64;
+    type Error = mobman_scenario::Error;
 
     fn with<const N: usize, const W: usize>(
         self,

@@ -1,7 +1,7 @@
 //! Every model term at a state, as `mobman inspect` prints it (docs/cli.md).
 
 use mobman_dynamics::Robot;
-use mobman_scenario::{Scenario, ScenarioError, WithRobot};
+use mobman_scenario::{Scenario, WithRobot};
 use nalgebra::{Dim, Matrix, RawStorage, SVector};
 use serde_json::{Value, json};
 
@@ -100,7 +100,7 @@ fn check(name: &'static str, values: &[f64], expected: usize, what: String) -> R
 /// checked, and the terms too: a term with an entry that is not finite (a state far out of the
 /// model's range) is [`Error::TermNotFinite`].
 pub fn terms_at(scenario: &Scenario, q: &[f64], w: &[f64]) -> Result<Value, Error> {
-    scenario.with_robot(TermsAt { q, w })?
+    scenario.with_robot(TermsAt { q, w })
 }
 
 /// [`terms_at`] for the plant's size of arm.
@@ -110,19 +110,13 @@ struct TermsAt<'a> {
 }
 
 impl WithRobot for TermsAt<'_> {
-    type Output = Result<Value, Error>;
+    type Output = Value;
+    type Error = Error;
 
-    fn with<const N: usize, const W: usize>(
-        self,
-        robot: Robot<N, W>,
-    ) -> Result<Self::Output, ScenarioError> {
+    fn with<const N: usize, const W: usize>(self, robot: Robot<N, W>) -> Result<Value, Error> {
         let (q, w) = (self.q, self.w);
-        Ok(
-            check("q", q, N + 5, format!(" (x, y, θ, φ1, φ2 and {N} joints)"))
-                .and_then(|()| check("w", w, N + 3, String::new()))
-                .and_then(|()| {
-                    check_terms(terms(&robot, q, &SVector::<f64, W>::from_column_slice(w)))
-                }),
-        )
+        check("q", q, N + 5, format!(" (x, y, θ, φ1, φ2 and {N} joints)"))?;
+        check("w", w, N + 3, String::new())?;
+        check_terms(terms(&robot, q, &SVector::<f64, W>::from_column_slice(w)))
     }
 }

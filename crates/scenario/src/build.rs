@@ -212,10 +212,13 @@ fn plant<const N: usize, const W: usize>(
 pub(crate) struct Visit<V>(pub(crate) V);
 
 impl<V: WithRobot> Build for Visit<V> {
-    type Output = V::Output;
+    type Output = Result<V::Output, V::Error>;
 
-    fn build<const N: usize, const W: usize>(self, plant: Plant<N, W>) -> Result<V::Output, Error> {
-        self.0.with(plant.robot)
+    fn build<const N: usize, const W: usize>(
+        self,
+        plant: Plant<N, W>,
+    ) -> Result<Self::Output, Error> {
+        Ok(self.0.with(plant.robot))
     }
 }
 

@@ -277,9 +277,9 @@ impl Scenario {
     }
 
     /// Calls `visitor` with the plant (the robot of `[platform]`, `[arm]` and `[terrain]`),
-    /// typed by its arm's number of joints.
-    pub fn with_robot<V: WithRobot>(&self, visitor: V) -> Result<V::Output, Error> {
-        build::dispatch(self, build::Visit(visitor))
+    /// typed by its arm's number of joints; the plant's build error is the visitor's.
+    pub fn with_robot<V: WithRobot>(&self, visitor: V) -> Result<V::Output, V::Error> {
+        build::dispatch(self, build::Visit(visitor))?
     }
 }
 
@@ -353,11 +353,14 @@ pub trait WithRobot {
     /// What the visit gives.
     type Output;
 
+    /// What the visit may fail with, a scenario's [`Error`] (its plant not built) among them.
+    type Error: From<Error>;
+
     /// Does the work on the plant.
     fn with<const N: usize, const W: usize>(
         self,
         robot: Robot<N, W>,
-    ) -> Result<Self::Output, Error>;
+    ) -> Result<Self::Output, Self::Error>;
 }
 
 #[cfg(test)]

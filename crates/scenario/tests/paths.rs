@@ -118,6 +118,7 @@ struct GravityGap {
 
 impl WithRobot for GravityGap {
     type Output = SVector<f64, 8>;
+    type Error = Error;
 
     fn with<const N: usize, const W: usize>(
         self,

@@ -91,6 +91,7 @@ struct Joints;
 
 impl WithRobot for Joints {
     type Output = (usize, f64);
+    type Error = Error;
 
     fn with<const N: usize, const W: usize>(
         self,

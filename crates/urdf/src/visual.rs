@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use nalgebra::Isometry3;
+use serde::Serialize;
 
 use crate::Error;
 use crate::chain::pose;
@@ -28,9 +29,13 @@ pub struct LinkVisual {
     pub color: Option<[f64; 4]>,
 }
 
-/// A visual's shape, as URDF gives it, centred on its origin.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Geometry {
+/// A visual's shape, as URDF gives it, centred on its origin (a mesh: in its file's frame).
+/// A mesh is named by `M`: its file name as written in the URDF file, or, once a viewer has
+/// read it, the viewer's reference to it ([`Geometry::with_mesh`]). It serializes as a viewer
+/// reads it: `{"shape": "box", "size": [...]}`, `{"shape": "mesh", "mesh": ..., "scale": ...}`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "shape", rename_all = "lowercase")]
+pub enum Geometry<M = String> {
     /// Sides along x, y, z \[m\].
     Box {
         /// Sides \[m\].
@@ -55,14 +60,28 @@ pub enum Geometry {
         /// Radius \[m\].
         radius: f64,
     },
-    /// A mesh file, scaled along its x, y, z.
+    /// A mesh, scaled along its x, y, z.
     Mesh {
         /// The file name as written (`package://NAME/...`, `file://...`, or a path relative to
-        /// the URDF file): see [`resolve_mesh`].
-        filename: String,
+        /// the URDF file: see [`resolve_mesh`]), or a viewer's reference to the mesh read.
+        mesh: M,
         /// Scale factors (1 where not given).
         scale: [f64; 3],
     },
+}
+
+impl<M> Geometry<M> {
+    /// The same shape with its mesh, if it is one, named `mesh` instead (the primitives are
+    /// kept as they are).
+    pub fn with_mesh<T>(self, mesh: T) -> Geometry<T> {
+        match self {
+            Geometry::Box { size } => Geometry::Box { size },
+            Geometry::Cylinder { radius, length } => Geometry::Cylinder { radius, length },
+            Geometry::Capsule { radius, length } => Geometry::Capsule { radius, length },
+            Geometry::Sphere { radius } => Geometry::Sphere { radius },
+            Geometry::Mesh { scale, .. } => Geometry::Mesh { mesh, scale },
+        }
+    }
 }
 
 impl Tree<'_> {
@@ -123,7 +142,7 @@ impl Tree<'_> {
                             )));
                         }
                         Geometry::Mesh {
-                            filename: filename.clone(),
+                            mesh: filename.clone(),
                             scale,
                         }
                     }

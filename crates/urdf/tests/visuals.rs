@@ -43,7 +43,7 @@ fn visuals_ride_on_their_bodies() {
     assert_eq!(
         v[1].geometry,
         Geometry::Mesh {
-            filename: "package://p/arm.stl".into(),
+            mesh: "package://p/arm.stl".into(),
             scale: [2.0; 3]
         }
     );

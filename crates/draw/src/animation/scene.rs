@@ -4,6 +4,7 @@
 
 use anyhow::bail;
 use mobman_scenario::Built;
+use mobman_scenario::mobman_urdf::Geometry;
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::Serialize;
 
@@ -26,42 +27,9 @@ pub struct Visual {
     pub color: Option<[f64; 4]>,
 }
 
-/// A shape, centred on its origin (a mesh: in its file's frame).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(tag = "shape", rename_all = "lowercase")]
-pub enum Shape {
-    /// A box of sides `size` along the origin's x, y, z \[m\].
-    Box {
-        /// Sides \[m\].
-        size: [f64; 3],
-    },
-    /// A cylinder along the origin's z axis (URDF's convention).
-    Cylinder {
-        /// Radius \[m\].
-        radius: f64,
-        /// Length \[m\].
-        length: f64,
-    },
-    /// A cylinder along z with hemispherical ends.
-    Capsule {
-        /// Radius \[m\].
-        radius: f64,
-        /// Length of the cylindrical part \[m\].
-        length: f64,
-    },
-    /// A sphere.
-    Sphere {
-        /// Radius \[m\].
-        radius: f64,
-    },
-    /// A mesh of the scene's `visuals.meshes`, scaled along its x, y, z.
-    Mesh {
-        /// Index in `visuals.meshes`.
-        mesh: usize,
-        /// Scale factors.
-        scale: [f64; 3],
-    },
-}
+/// A shape as the page draws it: a URDF visual's geometry, a mesh named by its index in the
+/// scene's `visuals.meshes`.
+pub type Shape = Geometry<usize>;
 
 /// A pose: translation and rotation as a unit quaternion `[x, y, z, w]` (three.js's order).
 #[derive(Clone, Debug, PartialEq, Serialize)]

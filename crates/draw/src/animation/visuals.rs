@@ -174,15 +174,15 @@ pub fn load(
             None => (0, chain.mount.inverse() * v.origin),
         };
         let drawn = match &v.geometry {
-            Geometry::Box { size } => Some((Shape::Box { size: *size }, origin)),
-            &Geometry::Cylinder { radius, length } => {
-                Some((Shape::Cylinder { radius, length }, origin))
-            }
-            &Geometry::Capsule { radius, length } => {
-                Some((Shape::Capsule { radius, length }, origin))
-            }
-            &Geometry::Sphere { radius } => Some((Shape::Sphere { radius }, origin)),
-            Geometry::Mesh { filename, scale } => {
+            // A primitive names no mesh.
+            Geometry::Box { .. }
+            | Geometry::Cylinder { .. }
+            | Geometry::Capsule { .. }
+            | Geometry::Sphere { .. } => Some((v.geometry.clone().with_mesh(0), origin)),
+            Geometry::Mesh {
+                mesh: filename,
+                scale,
+            } => {
                 let where_ = format!("URDF file {}: link \"{}\"", chain.file.display(), v.link);
                 match resolve_mesh(filename, &chain.file, &dirs) {
                     Ok(path) => {
