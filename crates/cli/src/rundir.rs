@@ -104,11 +104,15 @@ fn read_trajectory(path: &Path, layout: Columns) -> anyhow::Result<Rows> {
     let header = reader
         .headers()
         .with_context(|| format!("cannot read {}", path.display()))?;
-    if !header.iter().eq(&columns) {
+    let differs = (0..columns.len().max(header.len()))
+        .find(|&k| columns.get(k).map(String::as_str) != header.get(k));
+    if let Some(k) = differs {
         bail!(
-            "{}: its header is not that of the run of its summary.json, which is `{}`",
+            "{}: has no column `{}` where the run of its summary.json writes it (column {} is `{}`)",
             path.display(),
-            columns.join(",")
+            columns.get(k).map_or("(none)", String::as_str),
+            k + 1,
+            header.get(k).unwrap_or("(none)")
         );
     }
     let mut rows = Rows::new(layout, 0);
