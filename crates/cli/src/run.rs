@@ -36,7 +36,7 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
         .unwrap_or_else(|| Path::new("out").join(&scenario.name));
     let keep =
         (!opts.no_plots).then(|| (sim.sample_times().len(), animation::frame_count(&scenario)));
-    let mut writer = RunWriter::create(&dir, sim.columns(), keep)?;
+    let mut writer = RunWriter::create(&dir, built.layout(), keep)?;
     let duration = sim.duration();
     let cancel = Cancel::new();
     let result = progress::while_running(opts.quiet, duration, &cancel, || {
@@ -54,13 +54,13 @@ pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
                 SimError::Diverged { t, .. } => Some(*t),
                 _ => None,
             };
-            writer.fail(&scenario, &report, diverged_at)?;
+            writer.fail(&scenario, &built, &report, diverged_at)?;
             eprintln!("error: scenario {}: {err}", scenario.name);
             eprintln!("  (summary written to {})", dir.join(SUMMARY).display());
             return Ok(false);
         }
     };
-    writer.finish(&scenario, &report)?;
+    writer.finish(&scenario, &built, &report)?;
     if !opts.quiet {
         let m = &summary.metrics;
         let s = &summary.stats;

@@ -8,7 +8,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use mobman_report::{RunSummary, push_csv_numbers, write_summary};
-use mobman_scenario::Scenario;
+use mobman_scenario::{Built, Scenario};
+use mobman_sim::Columns;
 
 use crate::atomic::{AtomicFile, create_output_dir, remove_stale_temp_files, write_atomic};
 use crate::{Thinning, animation, figures};
@@ -64,14 +65,14 @@ impl RunWriter {
     /// samples to draw if `keep` is the number of samples expected and the number to draw.
     pub fn create(
         dir: &Path,
-        columns: Vec<String>,
+        columns: Columns,
         keep: Option<(usize, usize)>,
     ) -> anyhow::Result<Self> {
         create_output_dir(dir)?;
         remove_stale_temp_files(dir, &output_names());
         let path = dir.join(TRAJECTORY);
         let mut file = AtomicFile::create(&path)?;
-        writeln!(file, "{}", columns.join(","))
+        writeln!(file, "{}", columns.names().join(","))
             .with_context(|| format!("cannot write {}", path.display()))?;
         Ok(Self {
             dir: dir.to_path_buf(),
@@ -95,10 +96,15 @@ impl RunWriter {
         }
     }
 
-    /// Ends the run of `scenario` that finished: `trajectory.csv` into place, `summary`, and
-    /// with plots the figures and the animation (an earlier run's figure that this one does
-    /// not draw, the estimates, removed).
-    pub fn finish(self, scenario: &Scenario, summary: &RunSummary) -> anyhow::Result<()> {
+    /// Ends the run of `scenario` (built as `built`) that finished: `trajectory.csv` into
+    /// place, `summary`, and with plots the figures and the animation (an earlier run's figure
+    /// that this one does not draw, the estimates, removed).
+    pub fn finish(
+        self,
+        scenario: &Scenario,
+        built: &Built,
+        summary: &RunSummary,
+    ) -> anyhow::Result<()> {
         if let Some(e) = self.error {
             return Err(e)
                 .with_context(|| format!("cannot write {}", self.dir.join(TRAJECTORY).display()));
@@ -114,18 +120,19 @@ impl RunWriter {
             // The plant's terrain; the simulation was built from it, so it is valid.
             let terrain = scenario.terrain.plant().context("the scenario's terrain")?;
             figures::write_all(&self.dir, &scenario.name, &drawn.rows, &terrain)?;
-            animation::write(&self.dir, scenario, &drawn, None)?;
+            animation::write(&self.dir, scenario, built, &drawn, None)?;
         }
         Ok(())
     }
 
-    /// Ends the run of `scenario` that did not finish: its `summary`, and with plots the
+    /// Ends the run of `scenario` (built as `built`) that did not finish: its `summary`, and with plots the
     /// animation of the samples up to the divergence at `diverged_at` (its time marked) if it
     /// diverged; the outputs of an earlier run must not pass for this one's, so the rest is
     /// removed.
     pub fn fail(
         self,
         scenario: &Scenario,
+        built: &Built,
         summary: &RunSummary,
         diverged_at: Option<f64>,
     ) -> anyhow::Result<()> {
@@ -142,7 +149,7 @@ impl RunWriter {
                 .chain([TRAJECTORY.into()]),
         );
         if let Some((samples, t)) = &animated {
-            animation::write(&self.dir, scenario, samples, Some(*t))?;
+            animation::write(&self.dir, scenario, built, samples, Some(*t))?;
         }
         write_json(&self.dir.join(SUMMARY), summary)
     }

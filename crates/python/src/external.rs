@@ -39,7 +39,7 @@ impl ExternalRun {
             .external(extra)
             .map_err(|e| value_error(&e))?;
         Ok(Self {
-            rows: Rows::new(inner.columns(), 0),
+            rows: Rows::new(inner.layout(), 0),
             inner,
             scenario: scenario.clone(),
         })
@@ -94,7 +94,7 @@ impl ExternalRun {
     /// The columns of a row: trajectory.csv's, slip1, slip2, then the extra ones.
     #[getter]
     fn columns(&self) -> Vec<String> {
-        self.rows.columns().to_vec()
+        self.rows.columns().names()
     }
 
     /// The controller's rate [Hz].
@@ -131,7 +131,7 @@ impl ExternalRun {
             version,
         });
         // `finish` may be called again: the result gets a copy of the rows.
-        let mut rows = Rows::new(self.rows.columns().to_vec(), self.rows.len());
+        let mut rows = Rows::new(self.rows.columns().clone(), self.rows.len());
         for row in self.rows.iter() {
             rows.push(row);
         }

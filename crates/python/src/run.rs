@@ -87,7 +87,7 @@ impl RunResult {
         py.detach(|| {
             let scenario = &self.scenario.inner;
             let mut thinning = Thinning::new(
-                self.rows.columns().to_vec(),
+                self.rows.columns().clone(),
                 self.expected,
                 animation::frame_count(scenario),
             );
@@ -96,7 +96,13 @@ impl RunResult {
             }
             // The page is written with its GIF, atomically, into a directory of its own.
             let dir = tempfile::tempdir()?;
-            animation::write(dir.path(), scenario, &thinning.finish(), self.diverged_at)?;
+            animation::write(
+                dir.path(),
+                scenario,
+                &self.scenario.built,
+                &thinning.finish(),
+                self.diverged_at,
+            )?;
             Ok(std::fs::read_to_string(dir.path().join(animation::FILE))?)
         })
         .map_err(os_error)
@@ -134,7 +140,7 @@ pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
     // of its own, where every run's large rows would be fresh pages (+7 % on a 600 s run,
     // measured).
     let expected = sim.sample_times().len();
-    let mut rows = Rows::new(built.columns(), expected);
+    let mut rows = Rows::new(built.layout(), expected);
     let result = interruptible(py, |cancel| {
         sim.run_rows_cancellable(cancel, &mut |row| rows.push(row))
     })?;
@@ -157,13 +163,18 @@ impl RunResult {
         py.detach(|| {
             let scenario = &self.scenario.inner;
             let keep = plots.then(|| (self.expected, animation::frame_count(scenario)));
-            let mut writer = RunWriter::create(dir, self.rows.columns().to_vec(), keep)?;
+            let mut writer = RunWriter::create(dir, self.rows.columns().clone(), keep)?;
             for row in self.rows.iter() {
                 writer.push(row);
             }
             match self.summary.status {
-                Status::Ok => writer.finish(scenario, &self.summary),
-                Status::Diverged => writer.fail(scenario, &self.summary, self.diverged_at),
+                Status::Ok => writer.finish(scenario, &self.scenario.built, &self.summary),
+                Status::Diverged => writer.fail(
+                    scenario,
+                    &self.scenario.built,
+                    &self.summary,
+                    self.diverged_at,
+                ),
             }
         })
         .map_err(os_error)
@@ -188,7 +199,7 @@ impl RunResult {
             Ok(json_to_py(py, &json)?.cast_into::<PyDict>()?.unbind())
         }
         let table = PyDict::new(py);
-        for (c, name) in rows.columns().iter().enumerate() {
+        for (c, name) in rows.columns().names().into_iter().enumerate() {
             let column: Vec<f64> = rows.iter().map(|row| row[c]).collect();
             table.set_item(name, PyArray1::from_vec(py, column))?;
         }

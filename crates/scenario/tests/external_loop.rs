@@ -83,7 +83,7 @@ fn an_external_run_on_mobmans_own_plant_gives_the_runs_rows_and_metrics() {
         let mut external = scenario.external(vec!["extra".into()]).unwrap();
         let mut columns = sim.columns();
         columns.extend(["slip1", "slip2", "extra"].map(String::from));
-        assert_eq!(external.columns(), columns);
+        assert_eq!(external.layout().names(), columns);
         let mut plant = scenario.plant().unwrap();
         let period = 1.0 / external.rate();
         let times = external.sample_times();

@@ -13,7 +13,7 @@ use nalgebra::SVector;
 use crate::closed_loop::{ClosedLoop, LoopError};
 use crate::metrics::Metrics;
 use crate::simulation::{Divergence, SimError, Simulation, diverged};
-use crate::{InvalidSetting, columns};
+use crate::{Columns, InvalidSetting};
 
 /// The columns an outside plant adds to `trajectory.csv` before its own: each side's
 /// longitudinal slip `r φ̇_i − (v ∓ c ω)` \[m/s\], which mobman's model holds at zero
@@ -41,8 +41,9 @@ pub trait ExternalStep: Send + Sync {
     /// The number of arm joints n.
     fn joints(&self) -> usize;
 
-    /// The row's columns: `trajectory.csv`'s, then [`SLIP_COLUMNS`], then the caller's own.
-    fn columns(&self) -> Vec<String>;
+    /// The row's layout: `trajectory.csv`'s columns, then [`SLIP_COLUMNS`], then the caller's
+    /// own.
+    fn layout(&self) -> Columns;
 
     /// The controller's rate \[Hz\].
     fn rate(&self) -> f64;
@@ -63,7 +64,7 @@ pub trait ExternalStep: Send + Sync {
     fn tick(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<Option<StepOutput>, SimError>;
 
     /// The sample at `t` of the exact `q`, `q̇` and the caller's `extra` values (one per extra
-    /// column) as a row of [`ExternalStep::columns`], taken into the metrics; `None` once the
+    /// column) as a row of [`ExternalStep::layout`], taken into the metrics; `None` once the
     /// run has failed.
     ///
     /// # Errors
@@ -218,11 +219,10 @@ impl<const N: usize, const W: usize> ExternalStep for ExternalRun<N, W> {
         N
     }
 
-    fn columns(&self) -> Vec<String> {
-        let mut c = columns(N, self.sim.controller.state_names());
-        c.extend(SLIP_COLUMNS.map(String::from));
-        c.extend(self.extra.iter().cloned());
-        c
+    fn layout(&self) -> Columns {
+        let extra = SLIP_COLUMNS.map(String::from).into_iter();
+        Columns::new(N, self.sim.controller.state_names())
+            .with_extra(extra.chain(self.extra.iter().cloned()))
     }
 
     fn rate(&self) -> f64 {

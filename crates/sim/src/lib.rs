@@ -80,7 +80,7 @@ pub use metrics::{ErrorStats, Metrics};
 pub use mobman_controllers::{Controller, Controllers, References};
 pub use mobman_ode::Pair;
 pub use plant::{PlantRun, PlantStep};
-pub use rows::{Columns, columns};
+pub use rows::Columns;
 pub use sensing::{Noise, Sensing, standard_normal};
 pub use simulation::{
     Advice, Divergence, Initial, InvalidSetting, SimError, Simulation, Solver, Summary,

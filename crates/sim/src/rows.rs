@@ -13,6 +13,8 @@ use crate::Sample;
 pub struct Columns {
     joints: usize,
     state: Vec<&'static str>,
+    /// Columns after the tool point: an outside plant's own signals ([`Columns::with_extra`]).
+    extra: Vec<String>,
 }
 
 impl Columns {
@@ -21,7 +23,21 @@ impl Columns {
         Self {
             joints,
             state: state.to_vec(),
+            extra: Vec::new(),
         }
+    }
+
+    /// The same row followed by the columns `names` (the slips and the signals of a plant
+    /// stepped elsewhere, [`crate::ExternalRun`]).
+    pub fn with_extra(mut self, names: impl IntoIterator<Item = String>) -> Self {
+        self.extra.extend(names);
+        self
+    }
+
+    /// Whether `other` has the same signals at the same places up to the tool point (its
+    /// extra columns aside).
+    pub fn same_signals(&self, other: &Columns) -> bool {
+        self.joints == other.joints && self.state == other.state
     }
 
     /// The number of arm joints.
@@ -31,7 +47,7 @@ impl Columns {
 
     /// The number of entries of a row.
     pub fn len(&self) -> usize {
-        self.tool() + 3
+        self.tool() + 3 + self.extra.len()
     }
 
     /// Whether a row is empty (never: it has at least the time).
@@ -153,14 +169,9 @@ impl Columns {
         c.extend(fixed(&["u1", "u2", "u3"]));
         c.extend(names("tau"));
         c.extend(fixed(&["x_ee", "y_ee", "z_ee"]));
+        c.extend(self.extra.iter().cloned());
         c
     }
-}
-
-/// The names of a sample row's entries for an arm of `joints` joints whose dynamic controller
-/// names its state `controller_state` ([`Columns::names`]).
-pub fn columns(joints: usize, controller_state: &[&'static str]) -> Vec<String> {
-    Columns::new(joints, controller_state).names()
 }
 
 impl<const N: usize, const W: usize> Sample<N, W> {
@@ -204,7 +215,7 @@ mod tests {
             tau: nalgebra::SVector::repeat(3.0),
             w_r: nalgebra::SVector::zeros(),
         };
-        let columns = columns(2, &["eta3r"]);
+        let columns = Columns::new(2, &["eta3r"]).names();
         let mut row = Vec::new();
         sample.write_row(&Vector3::new(1.0, 2.0, 3.0), &mut row);
         assert_eq!(row.len(), columns.len());
