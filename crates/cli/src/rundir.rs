@@ -95,26 +95,29 @@ fn complete(path: &Path, rows: &Rows, scenario: &Scenario, summary: &Path) -> an
     )
 }
 
-/// Reads `trajectory.csv` into rows laid out as `layout`, the layout of its scenario's run.
+/// Reads `trajectory.csv` into rows laid out as `layout`, the layout of its scenario's run,
+/// followed by any columns a plant stepped elsewhere added.
 fn read_trajectory(path: &Path, layout: Columns) -> anyhow::Result<Rows> {
     let mut reader = csv::ReaderBuilder::new()
         .from_path(path)
         .with_context(|| format!("cannot read {}", path.display()))?;
-    let columns = layout.names();
+    let own = layout.names();
     let header = reader
         .headers()
         .with_context(|| format!("cannot read {}", path.display()))?;
-    let differs = (0..columns.len().max(header.len()))
-        .find(|&k| columns.get(k).map(String::as_str) != header.get(k));
+    let differs = (0..own.len()).find(|&k| Some(own[k].as_str()) != header.get(k));
     if let Some(k) = differs {
         bail!(
             "{}: has no column `{}` where the run of its summary.json writes it (column {} is `{}`)",
             path.display(),
-            columns.get(k).map_or("(none)", String::as_str),
+            own[k],
             k + 1,
             header.get(k).unwrap_or("(none)")
         );
     }
+    // Columns after the run's own are a plant's stepped elsewhere (slips, normal loads).
+    let layout = layout.with_extra(header.iter().skip(own.len()).map(str::to_owned));
+    let columns = layout.names();
     let mut rows = Rows::new(layout, 0);
     let mut row = Vec::with_capacity(columns.len());
     for (line, record) in reader.records().enumerate() {
