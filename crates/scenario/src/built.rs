@@ -46,11 +46,6 @@ impl Built {
         self.run.layout()
     }
 
-    /// The names of a sample row's entries, the header of `trajectory.csv`.
-    pub fn columns(&self) -> Vec<String> {
-        self.run.columns()
-    }
-
     /// The chain of a URDF arm (`[arm] urdf`): joint names, kinds, limits and the links'
     /// visuals; `None` for the 5R.
     pub fn chain(&self) -> Option<&Chain> {
