@@ -1,23 +1,12 @@
 //! The arm as a chain of bodies, whatever its kind: the 5R from its parameters (docs/model.md,
 //! The arm) in the form a URDF arm already has ([`Chain`]), so that one writer serves both.
 
-use mobman_scenario::Scenario;
 use mobman_scenario::mobman_urdf::{Chain, ChainJoint, Inertia, JointKind};
 use nalgebra::{Isometry3, Matrix3, Unit, Vector3};
 
-use crate::Error;
-
-/// The scenario's arm as a chain: a URDF arm's as read, the 5R's built from `[arm]`.
-pub(crate) fn chain(scenario: &Scenario) -> Result<Chain, Error> {
-    match scenario.urdf_chain() {
-        Some(chain) => Ok(chain?),
-        None => Ok(five_r(&scenario.arm)),
-    }
-}
-
 /// The 5R of docs/model.md, The arm, named as in `robots/rex-5r.urdf` (joints `q1`..`q5`, links
 /// `link1`, `link2`, `link3`, `wrist`, `gripper`, the tool point `tool`).
-fn five_r(arm: &mobman_scenario::Arm) -> Chain {
+pub(crate) fn five_r(arm: &mobman_scenario::Arm) -> Chain {
     let [l1, l2, l3, _] = arm.link_lengths;
     let [m1, m2, m3, m4] = arm.link_masses;
     let [bx, by, bz] = arm.gripper_box;

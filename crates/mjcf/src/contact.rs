@@ -45,8 +45,10 @@ pub struct Contact {
 }
 
 impl Contact {
-    /// The contact of `scenario`'s terrain; an error names a key that MuJoCo cannot represent.
-    pub fn of(scenario: &Scenario) -> Result<Self, Error> {
+    /// The contact of `scenario`'s terrain under its robot of `total_mass` \[kg\]
+    /// ([`mobman_scenario::Built::total_mass`]); an error names a key that MuJoCo cannot
+    /// represent.
+    pub fn of(scenario: &Scenario, total_mass: f64) -> Result<Self, Error> {
         let t = &scenario.terrain;
         if !t.patch.is_empty() {
             return Err(Error::NotRepresentable {
@@ -70,8 +72,7 @@ impl Contact {
             });
         }
         let r = scenario.platform.wheel_radius;
-        let mass = scenario.with_robot(TotalMass)?;
-        let (n_front, n_rear) = t.ground().normal_loads(&scenario.platform, mass);
+        let (n_front, n_rear) = t.ground().normal_loads(&scenario.platform, total_mass);
         let mu = t.longitudinal_friction;
         let timestep = match scenario.sensing.rate {
             Some(rate) => {
@@ -96,21 +97,6 @@ impl Contact {
     }
 }
 
-/// The robot's total mass, platform and arm, as mobman's model has it.
-struct TotalMass;
-
-impl mobman_scenario::WithRobot for TotalMass {
-    type Output = f64;
-    type Error = mobman_scenario::Error;
-
-    fn with<const N: usize, const W: usize>(
-        self,
-        robot: mobman_dynamics::Robot<N, W>,
-    ) -> Result<f64, mobman_scenario::Error> {
-        Ok(robot.total_mass())
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -118,21 +104,22 @@ mod tests {
     #[test]
     fn a_1khz_controller_gets_two_steps_a_tick() {
         let mut s = Scenario::default();
+        let mass = s.build().unwrap().total_mass();
         s.sensing.rate = Some(1000.0);
-        assert_eq!(Contact::of(&s).unwrap().timestep, 5e-4);
+        assert_eq!(Contact::of(&s, mass).unwrap().timestep, 5e-4);
         s.sensing.rate = Some(300.0);
-        let dt = Contact::of(&s).unwrap().timestep;
+        let dt = Contact::of(&s, mass).unwrap().timestep;
         assert!(dt <= MAX_TIMESTEP && ((1.0 / 300.0) / dt - 7.0).abs() < 1e-12);
         s.sensing.rate = Some(20_000.0);
-        assert_eq!(Contact::of(&s).unwrap().timestep, 5e-5);
+        assert_eq!(Contact::of(&s, mass).unwrap().timestep, 5e-5);
         s.sensing.rate = None;
-        assert_eq!(Contact::of(&s).unwrap().timestep, MAX_TIMESTEP);
+        assert_eq!(Contact::of(&s, mass).unwrap().timestep, MAX_TIMESTEP);
     }
 
     #[test]
     fn rolling_resistance_is_mu_n_r_on_each_wheel_hinge() {
         let s = Scenario::default();
-        let c = Contact::of(&s).unwrap();
+        let c = Contact::of(&s, s.build().unwrap().total_mass()).unwrap();
         assert_eq!((c.rolling, c.sliding, c.condim), (0.0, 0.5, 3));
         // REX + 5R: 58.52 kg on four equally loaded wheels (a_f = a_r).
         let n = 58.52 * 9.81 / 4.0;

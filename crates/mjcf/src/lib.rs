@@ -44,8 +44,8 @@ pub use error::Error;
 /// an error names a key that MuJoCo cannot represent (`terrain.patch`, a zero
 /// `terrain.lateral_friction`, a wheel too flat to be a body: `platform.wheel_inertia_z`).
 pub fn to_mjcf(scenario: &Scenario) -> Result<String, Error> {
-    scenario.validate()?;
-    let contact = Contact::of(scenario)?;
+    let built = scenario.build()?;
+    let contact = Contact::of(scenario, built.total_mass())?;
     let p = &scenario.platform;
     let spin = 0.5 * p.wheel_mass * p.wheel_radius * p.wheel_radius;
     // A body's inertias satisfy I_a + I_b ≥ I_c; the wheel's diameters both have I_zz.
@@ -62,7 +62,10 @@ pub fn to_mjcf(scenario: &Scenario) -> Result<String, Error> {
             ),
         });
     }
-    let chain = arm::chain(scenario)?;
+    let chain = built
+        .chain()
+        .cloned()
+        .unwrap_or_else(|| arm::five_r(&scenario.arm));
     let arm_names = std::iter::once(("link", &chain.base_link))
         .chain(std::iter::once(("link", &chain.tip_link)))
         .chain(

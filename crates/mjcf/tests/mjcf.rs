@@ -226,7 +226,8 @@ fn the_ur5_keeps_its_links_joints_and_effort_limits() {
         .collect();
     assert_eq!(ranges[0], [-150.0, 150.0]);
     assert_eq!(ranges[5], [-28.0, 28.0]);
-    let chain = scenario.urdf_chain().unwrap().unwrap();
+    let built = scenario.build().unwrap();
+    let chain = built.chain().unwrap();
     let p = &scenario.platform;
     let expected = p.mass + 4.0 * p.wheel_mass + chain.total_mass;
     assert!((total_mass(&e) - expected).abs() < 1e-12);

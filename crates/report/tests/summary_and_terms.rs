@@ -1,5 +1,6 @@
 //! summary.json's shape for finished and diverged runs, and the checks of `terms_at`.
 
+use mobman_dynamics::Robot5R;
 use mobman_report::{Error, RunSummary, Status, metric_names, terms, terms_at};
 use mobman_scenario::Scenario;
 use nalgebra::SVector;
@@ -41,7 +42,7 @@ fn terms_at_checks_sizes_and_values_and_equals_terms() {
     let q: Vec<f64> = (0..10).map(|i| 0.1 * i as f64 - 0.3).collect();
     let w: Vec<f64> = (0..8).map(|i| 0.05 * i as f64 - 0.2).collect();
     let checked = terms_at(&scenario, &q, &w).unwrap();
-    let robot = scenario.robot().unwrap();
+    let robot = Robot5R::default(); // the default scenario's plant
     assert_eq!(checked, terms(&robot, &q, &SVector::from_column_slice(&w)));
     // M is symmetric.
     let m = checked["M"].as_array().unwrap();
@@ -80,7 +81,7 @@ fn terms_at_refuses_terms_that_are_not_finite() {
     let mut w = vec![0.0; 8];
     q[0] = 1e308;
     w[0] = 1e308;
-    let robot = scenario.robot().unwrap();
+    let robot = Robot5R::default(); // the default scenario's plant
     let unchecked = terms(&robot, &q, &SVector::from_column_slice(&w));
     assert!(unchecked.to_string().contains("null"), "{unchecked}");
     let e = terms_at(&scenario, &q, &w).unwrap_err();

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use arm5r_model::ArmParams;
 use mobman_controllers as ctl;
-use mobman_dynamics::{Arm5R, Robot, Robot5R};
+use mobman_dynamics::{Arm5R, Robot};
 use mobman_sim::{Controllers, Initial, Noise, Pair, References, Sensing, Simulation, Solver};
 use mobman_urdf::{Chain, ChainSpec, LoadedFiveR, Payload, UrdfArm};
 use nalgebra::SVector;
@@ -102,11 +102,6 @@ pub(crate) trait Build: Sized {
         self,
         plant: Plant<N, W>,
     ) -> Result<Self::Output, Error>;
-
-    /// [`Build::build`] for an arm of 5 joints, where the plant has the 5-joint types.
-    fn build_five(self, plant: Plant<5, 8>) -> Result<Self::Output, Error> {
-        self.build(plant)
-    }
 }
 
 /// Reads the arm of `arm`; errors are keyed under `prefix`.
@@ -181,7 +176,7 @@ pub(crate) fn dispatch<B: Build>(s: &Scenario, b: B) -> Result<B::Output, Error>
     macro_rules! sizes {
         ($($n:literal => $w:literal),*) => {
             match arm.joints() {
-                5 => b.build_five(plant(s, arm, chain, five_joint_arm)?),
+                5 => b.build(plant(s, arm, chain, five_joint_arm)?),
                 $($n => b.build(plant::<$n, $w>(s, arm, chain, urdf_arm::<$n, $w>)?),)*
                 n => unreachable!("mobman-urdf gives 1 to {} joints, not {n}", mobman_urdf::MAX_JOINTS),
             }
@@ -228,10 +223,12 @@ impl Build for Simulate<'_> {
     fn build<const N: usize, const W: usize>(self, plant: Plant<N, W>) -> Result<Built, Error> {
         let chain = plant.chain.clone();
         let platform = plant.robot.platform().params().clone();
+        let total_mass = plant.robot.total_mass();
         Ok(Built::new(
             Box::new(validated(self.0, plant)?),
             chain,
             platform,
+            total_mass,
         ))
     }
 }
@@ -294,25 +291,6 @@ impl Build for Joints {
 
     fn build<const N: usize, const W: usize>(self, _: Plant<N, W>) -> Result<usize, Error> {
         Ok(N)
-    }
-}
-
-/// The build of [`Scenario::robot`]: the plant of a 5-joint arm.
-pub(crate) struct FiveJoints;
-
-impl Build for FiveJoints {
-    type Output = Robot5R;
-
-    fn build<const N: usize, const W: usize>(self, _: Plant<N, W>) -> Result<Robot5R, Error> {
-        Err(Error::invalid(
-            "arm",
-            format!("(an arm of {N} joints)"),
-            "an arm of 5 joints for this call; use Scenario::with_robot",
-        ))
-    }
-
-    fn build_five(self, plant: Plant<5, 8>) -> Result<Robot5R, Error> {
-        Ok(plant.robot)
     }
 }
 

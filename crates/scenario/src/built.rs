@@ -13,16 +13,23 @@ pub struct Built {
     run: Box<dyn Run>,
     chain: Option<Chain>,
     platform: PlatformParams,
+    total_mass: f64,
 }
 
 impl Built {
     /// The run `run` of a platform of parameters `platform` and an arm whose URDF chain is
-    /// `chain` (`None` for the 5R).
-    pub(crate) fn new(run: Box<dyn Run>, chain: Option<Chain>, platform: PlatformParams) -> Self {
+    /// `chain` (`None` for the 5R), of `total_mass` in all.
+    pub(crate) fn new(
+        run: Box<dyn Run>,
+        chain: Option<Chain>,
+        platform: PlatformParams,
+        total_mass: f64,
+    ) -> Self {
         Self {
             run,
             chain,
             platform,
+            total_mass,
         }
     }
 
@@ -55,6 +62,12 @@ impl Built {
     /// The platform's parameters (its size, as a drawing shows it).
     pub fn platform(&self) -> &PlatformParams {
         &self.platform
+    }
+
+    /// The mass resting on the wheels, the platform's `m_t` plus the arm's with its payload
+    /// \[kg\].
+    pub fn total_mass(&self) -> f64 {
+        self.total_mass
     }
 
     /// The arm's link frames in the platform frame at the joint coordinates `joints`.

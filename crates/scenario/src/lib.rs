@@ -54,7 +54,7 @@ mod table;
 
 use std::path::Path;
 
-use mobman_dynamics::{Robot, Robot5R};
+use mobman_dynamics::Robot;
 use mobman_sim::Run;
 use rex_model::PlatformParams;
 use serde::{Deserialize, Serialize};
@@ -252,28 +252,10 @@ impl Scenario {
         build::arm_model(&self.arm, "").map(|arm| arm.joints())
     }
 
-    /// The chain of a URDF arm (`[arm] urdf`): joint names, kinds and URDF limits; `None` for
-    /// the 5R.
-    pub fn urdf_chain(&self) -> Option<Result<mobman_urdf::Chain, Error>> {
-        self.arm.urdf.as_ref()?;
-        Some(build::arm_model(&self.arm, "").map(|arm| match arm {
-            build::ArmModel::Urdf(chain) => *chain,
-            build::ArmModel::FiveR(_) | build::ArmModel::LoadedFiveR(_) => {
-                unreachable!("an [arm] with urdf is a chain")
-            }
-        }))
-    }
-
     /// The number of arm joints of the plant, built and checked (an error says what is wrong
     /// with `[platform]`, `[arm]` or `[terrain]`).
     pub fn plant_joints(&self) -> Result<usize, Error> {
         build::dispatch(self, build::Joints)
-    }
-
-    /// The plant of a scenario with a 5-joint arm (the 5R, or a URDF chain of 5 joints); for
-    /// any size use [`Scenario::with_robot`].
-    pub fn robot(&self) -> Result<Robot5R, Error> {
-        build::dispatch(self, build::FiveJoints)
     }
 
     /// Calls `visitor` with the plant (the robot of `[platform]`, `[arm]` and `[terrain]`),

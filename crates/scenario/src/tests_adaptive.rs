@@ -92,17 +92,31 @@ fn patches_parse_build_and_round_trip() {
     assert_eq!(Scenario::parse(&s.to_toml()).unwrap(), s);
     s.validate().unwrap();
     // The plant feels the patch; the ground is the default.
-    let robot = s.robot().unwrap();
-    let resistance = |x: f64| {
-        let h = rex_model::Heading::new(0.0);
-        let v = rex_model::Vector3::new(1.0, 0.0, 0.0);
-        let m = robot.total_mass();
-        robot
-            .terrain()
-            .resistance(robot.platform().params(), m, [x, 0.0], h, &v)[0]
-    };
-    let (on, off) = (resistance(8.0), resistance(0.0));
+    let (on, off) = s.with_robot(Resistance).unwrap();
     assert!((on / off - 0.5).abs() < 1e-9, "{on} vs {off}");
+}
+
+/// The plant's longitudinal resistance at x = 8 (on the patch) and x = 0 (off it).
+struct Resistance;
+
+impl WithRobot for Resistance {
+    type Output = (f64, f64);
+    type Error = Error;
+
+    fn with<const N: usize, const W: usize>(
+        self,
+        robot: mobman_dynamics::Robot<N, W>,
+    ) -> Result<(f64, f64), Error> {
+        let resistance = |x: f64| {
+            let h = rex_model::Heading::new(0.0);
+            let v = rex_model::Vector3::new(1.0, 0.0, 0.0);
+            let m = robot.total_mass();
+            robot
+                .terrain()
+                .resistance(robot.platform().params(), m, [x, 0.0], h, &v)[0]
+        };
+        Ok((resistance(8.0), resistance(0.0)))
+    }
 }
 
 #[test]
