@@ -13,8 +13,10 @@ use toml::{Table, Value};
 
 use crate::Error;
 
-/// A distribution of a random key.
-#[derive(Clone, Debug, PartialEq)]
+/// A distribution of a random key, read from its table: which pair of keys it gives says
+/// which distribution it is.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(untagged, deny_unknown_fields)]
 pub enum Draw {
     /// Uniform on `[min, max)`.
     Uniform {
@@ -63,18 +65,6 @@ struct Random {
     draws: BTreeMap<String, Value>,
 }
 
-/// The keys a distribution may have; which pair it gives says which distribution it is.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct DrawKeys {
-    min: Option<f64>,
-    max: Option<f64>,
-    mean: Option<f64>,
-    std: Option<f64>,
-    median: Option<f64>,
-    log_std: Option<f64>,
-}
-
 /// A loaded and checked sweep file.
 #[derive(Debug)]
 pub struct Sweep {
@@ -107,40 +97,21 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 fn parse_draw(key: &str, v: &Value) -> Result<Draw, Error> {
-    let keys = DrawKeys::deserialize(v.clone()).ok();
-    match keys {
-        Some(DrawKeys {
-            min: Some(min),
-            max: Some(max),
-            mean: None,
-            std: None,
-            median: None,
-            log_std: None,
-        }) if min.is_finite() && max.is_finite() && min < max => Ok(Draw::Uniform { min, max }),
-        Some(DrawKeys {
-            min: None,
-            max: None,
-            mean: Some(mean),
-            std: Some(std),
-            median: None,
-            log_std: None,
-        }) if mean.is_finite() && std.is_finite() && std >= 0.0 => Ok(Draw::Normal { mean, std }),
-        Some(DrawKeys {
-            min: None,
-            max: None,
-            mean: None,
-            std: None,
-            median: Some(median),
-            log_std: Some(log_std),
-        }) if median.is_finite() && median > 0.0 && log_std.is_finite() && log_std >= 0.0 => {
-            Ok(Draw::LogNormal { median, log_std })
+    let valid = |draw: &Draw| match *draw {
+        Draw::Uniform { min, max } => min.is_finite() && max.is_finite() && min < max,
+        Draw::Normal { mean, std } => mean.is_finite() && std.is_finite() && std >= 0.0,
+        Draw::LogNormal { median, log_std } => {
+            median.is_finite() && median > 0.0 && log_std.is_finite() && log_std >= 0.0
         }
-        _ => Err(Error::Draw {
+    };
+    Draw::deserialize(v.clone())
+        .ok()
+        .filter(valid)
+        .ok_or_else(|| Error::Draw {
             key: key.to_string(),
             value: v.to_string(),
             hint: quote_hint(key, v),
-        }),
-    }
+        })
 }
 
 /// When `value` of `key` is a table holding what looks like a swept value deeper down, TOML
@@ -682,6 +653,46 @@ mod tests {
             let x = a[1].as_float().unwrap();
             prop_assert!((0.2..0.8).contains(&x));
             prop_assert_ne!(&a[1], &sweep.values(index + 1)[1]);
+        }
+    }
+
+    /// Which pair of keys a draw gives says its distribution; any other set of keys, or values
+    /// out of range, is refused.
+    #[test]
+    fn draws_are_read_by_their_keys() {
+        let draw = |text: &str| parse_draw("k", &text.parse::<Table>().unwrap().into());
+        assert_eq!(
+            draw("min = 1\nmax = 2.5").unwrap(),
+            Draw::Uniform { min: 1.0, max: 2.5 }
+        );
+        assert_eq!(
+            draw("mean = 1.0\nstd = 0").unwrap(),
+            Draw::Normal {
+                mean: 1.0,
+                std: 0.0
+            }
+        );
+        assert_eq!(
+            draw("median = 2.0\nlog_std = 0.1").unwrap(),
+            Draw::LogNormal {
+                median: 2.0,
+                log_std: 0.1
+            }
+        );
+        for bad in [
+            "min = 1.0\nmax = 2.0\nmean = 1.0",
+            "min = 1.0",
+            "mean = 1.0\nstd = 0.1\nmedian = 1.0\nlog_std = 0.1",
+            "min = 2.0\nmax = 1.0",
+            "mean = 1.0\nstd = -0.1",
+            "median = 0.0\nlog_std = 0.1",
+            "min = 1.0\nmax = \"2\"",
+        ] {
+            assert!(
+                matches!(draw(bad), Err(Error::Draw { .. })),
+                "{bad}: {:?}",
+                draw(bad)
+            );
         }
     }
 
