@@ -8,7 +8,7 @@ use mobman_scenario::ScenarioError;
 pub enum Error {
     /// The scenario itself is invalid (its checks, as `mobman run` makes them).
     #[error("{0}")]
-    Scenario(ScenarioError),
+    Scenario(#[from] ScenarioError),
     /// A valid scenario that MuJoCo cannot represent.
     #[error(
         "{}`{key}` = {value} cannot be represented in MuJoCo: it must be {reason}",
@@ -42,12 +42,6 @@ fn file_prefix(file: &Option<std::path::PathBuf>) -> String {
     file.as_ref().map_or(String::new(), |file| {
         format!("in scenario file {}: ", file.display())
     })
-}
-
-impl From<ScenarioError> for Error {
-    fn from(e: ScenarioError) -> Self {
-        Error::Scenario(e)
-    }
 }
 
 impl Error {
