@@ -10,6 +10,13 @@ use nalgebra::{Isometry3, Vector3};
 use crate::arm::{Group, groups};
 use crate::contact::Contact;
 
+/// `writeln!` into the document, a `String`, which takes any text.
+macro_rules! out {
+    ($w:expr, $($arg:tt)*) => {
+        writeln!($w, $($arg)*).expect("a String takes any text")
+    };
+}
+
 /// The wheels in mobman's contact-point order (docs/model.md, Platform: 1 front-left,
 /// 2 front-right, 3 rear-left, 4 rear-right): name, front (true) or rear, left (true) or right.
 pub(crate) const WHEELS: [(&str, bool, bool); 4] = [
@@ -97,30 +104,26 @@ fn inertial(body: &Inertia) -> Option<String> {
 pub(crate) fn document(scenario: &Scenario, contact: &Contact, chain: &Chain) -> String {
     let p = &scenario.platform;
     let r = p.wheel_radius;
-    let mut x = String::new();
-    let w = &mut x;
+    let mut w = String::new();
     let name = escape(&scenario.name);
-    writeln!(
+    out!(
         w,
         "<!-- The robot of mobman scenario \"{name}\" for MuJoCo, written by `mobman mjcf` \
          (Scenario.to_mjcf() in Python); docs/contact.md gives the mapping and its reasons. -->"
-    )
-    .unwrap();
-    writeln!(w, "<mujoco model=\"{name}\">").unwrap();
+    );
+    out!(w, "<mujoco model=\"{name}\">");
     // Every inertia is given; thin rods have none about their axis and a massless body may be
     // left between joints, which MuJoCo refuses in a moving body: the bounds lift them to 1e-12.
-    writeln!(
+    out!(
         w,
         "  <compiler angle=\"radian\" inertiafromgeom=\"false\" boundmass=\"1e-12\" boundinertia=\"1e-12\"/>"
-    )
-    .unwrap();
-    writeln!(
+    );
+    out!(
         w,
         "  <option timestep=\"{}\" gravity=\"0 0 {}\" integrator=\"implicitfast\" cone=\"elliptic\"/>",
         n(contact.timestep),
         n(-contact.gravity)
-    )
-    .unwrap();
+    );
     let surface = format!(
         "contype=\"1\" conaffinity=\"1\" condim=\"{}\" friction=\"{} {} {}\" solref=\"{} {}\" solimp=\"{}\" group=\"0\"",
         contact.condim,
@@ -131,22 +134,20 @@ pub(crate) fn document(scenario: &Scenario, contact: &Contact, chain: &Chain) ->
         n(contact.solref[1]),
         contact.solimp.map(n).join(" ")
     );
-    writeln!(w, "  <default>").unwrap();
-    writeln!(
+    out!(w, "  <default>");
+    out!(
         w,
         "    <geom contype=\"0\" conaffinity=\"0\" group=\"1\" rgba=\"0.6 0.6 0.7 1\"/>"
-    )
-    .unwrap();
-    writeln!(w, "  </default>").unwrap();
-    writeln!(w, "  <worldbody>").unwrap();
-    writeln!(
+    );
+    out!(w, "  </default>");
+    out!(w, "  <worldbody>");
+    out!(
         w,
         "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\" {surface} rgba=\"0.8 0.8 0.8 1\"/>"
-    )
-    .unwrap();
+    );
     let [x0, y0, theta0] = scenario.initial.pose;
     // The platform frame's origin (the centre of mass) at the wheels' axle height.
-    writeln!(
+    out!(
         w,
         "    <body name=\"platform\" pos=\"{} {} {}\" quat=\"{} 0 0 {}\">",
         n(x0),
@@ -154,80 +155,73 @@ pub(crate) fn document(scenario: &Scenario, contact: &Contact, chain: &Chain) ->
         n(r),
         n((theta0 / 2.0).cos()),
         n((theta0 / 2.0).sin())
-    )
-    .unwrap();
-    writeln!(w, "      <freejoint name=\"platform\"/>").unwrap();
+    );
+    out!(w, "      <freejoint name=\"platform\"/>");
     let [ix, iy] = platform_roll_pitch(scenario);
-    writeln!(
+    out!(
         w,
         "      <inertial pos=\"0 0 0\" mass=\"{}\" diaginertia=\"{} {} {}\"/>",
         n(p.mass),
         n(ix),
         n(iy),
         n(p.inertia_z)
-    )
-    .unwrap();
+    );
     let (af, ar, c) = (p.front_axle_distance, p.rear_axle_distance, p.half_width);
-    writeln!(
+    out!(
         w,
         "      <geom type=\"box\" pos=\"{} 0 0\" size=\"{} {} {}\"/>",
         n((af - ar) / 2.0),
         n((af + ar) / 2.0),
         n((c - r).max(c / 2.0)),
         n(r / 2.0)
-    )
-    .unwrap();
+    );
     // Wheel: spin inertia I_w = ½ m_k r² about the axle (y), I_zz about the vertical and, by
     // the wheel's symmetry about its axle, about the other diameter (x) too.
     let spin = 0.5 * p.wheel_mass * r * r;
     for (wheel, front, left) in WHEELS {
         let xw = if front { af } else { -ar };
         let yw = if left { c } else { -c };
-        writeln!(
+        out!(
             w,
             "      <body name=\"{wheel}\" pos=\"{} {} 0\">",
             n(xw),
             n(yw)
-        )
-        .unwrap();
+        );
         let friction = if front {
             contact.wheel_friction.0
         } else {
             contact.wheel_friction.1
         };
-        writeln!(
+        out!(
             w,
             "        <joint name=\"{wheel}\" type=\"hinge\" axis=\"0 1 0\" frictionloss=\"{}\"/>",
             n(friction)
-        )
-        .unwrap();
-        writeln!(
+        );
+        out!(
             w,
             "        <inertial pos=\"0 0 0\" mass=\"{}\" diaginertia=\"{} {} {}\"/>",
             n(p.wheel_mass),
             n(p.wheel_inertia_z),
             n(spin),
             n(p.wheel_inertia_z)
-        )
-        .unwrap();
-        writeln!(
+        );
+        out!(
             w,
             "        <geom name=\"{wheel}\" type=\"sphere\" size=\"{}\" {surface} rgba=\"0.2 0.2 0.2 1\"/>",
             n(r)
-        )
-        .unwrap();
-        writeln!(w, "      </body>").unwrap();
+        );
+        out!(w, "      </body>");
     }
     if let Some(inertial) = inertial(&chain.platform_body) {
         // The links that ride on the platform (base_link and what is fixed to it).
-        writeln!(w, "      <body name=\"{}\">", escape(&chain.base_link)).unwrap();
-        writeln!(w, "        {inertial}").unwrap();
-        writeln!(w, "      </body>").unwrap();
+        out!(w, "      <body name=\"{}\">", escape(&chain.base_link));
+        out!(w, "        {inertial}");
+        out!(w, "      </body>");
     }
-    arm(w, chain);
-    writeln!(w, "    </body>").unwrap();
-    writeln!(w, "  </worldbody>").unwrap();
-    actuators(w, chain);
+    arm(&mut w, chain);
+    out!(w, "    </body>");
+    out!(w, "  </worldbody>");
+    actuators(&mut w, chain);
     // The scenario's initial state, all at rest: platform (x, y, z, quaternion), the four
     // wheels, the joints.
     let mut qpos = vec![
@@ -243,16 +237,15 @@ pub(crate) fn document(scenario: &Scenario, contact: &Contact, chain: &Chain) ->
     // Validated: an arm that needs `initial.arm` has it (only the 5R may leave it out, and its
     // default is filled in when the file is read).
     qpos.extend(scenario.initial.arm.iter().flatten());
-    writeln!(w, "  <keyframe>").unwrap();
-    writeln!(
+    out!(w, "  <keyframe>");
+    out!(
         w,
         "    <key name=\"initial\" qpos=\"{}\"/>",
         qpos.into_iter().map(n).collect::<Vec<_>>().join(" ")
-    )
-    .unwrap();
-    writeln!(w, "  </keyframe>").unwrap();
-    writeln!(w, "</mujoco>").unwrap();
-    x
+    );
+    out!(w, "  </keyframe>");
+    out!(w, "</mujoco>");
+    w
 }
 
 /// The platform's roll and pitch inertias \[kg m²\], which mobman's planar model never uses: a
@@ -277,53 +270,49 @@ fn arm(w: &mut String, chain: &Chain) {
     for (k, group) in groups.iter().enumerate() {
         let Group { origin, joints } = group;
         let last = group.last();
-        writeln!(
+        out!(
             w,
             "{indent}<body name=\"{}\"{}>",
             escape(&last.link),
             placement(origin)
-        )
-        .unwrap();
+        );
         indent.push_str("  ");
         for joint in joints {
             let kind = match joint.kind {
                 JointKind::Revolute | JointKind::Continuous => "hinge",
                 JointKind::Prismatic => "slide",
             };
-            writeln!(
+            out!(
                 w,
                 "{indent}<joint name=\"{}\" type=\"{kind}\" axis=\"{}\"/>",
                 escape(&joint.name),
                 v3(&joint.axis)
-            )
-            .unwrap();
+            );
         }
         if let Some(inertial) = inertial(&last.body) {
-            writeln!(w, "{indent}{inertial}").unwrap();
+            out!(w, "{indent}{inertial}");
         }
         // A capsule to the next body (or the tool point), to be seen only.
         let next = groups.get(k + 1).map_or(chain.tip.translation.vector, |g| {
             g.origin.translation.vector
         });
         if next.norm() > 1e-9 {
-            writeln!(
+            out!(
                 w,
                 "{indent}<geom type=\"capsule\" fromto=\"0 0 0 {}\" size=\"0.02\"/>",
                 v3(&next)
-            )
-            .unwrap();
+            );
         }
     }
-    writeln!(
+    out!(
         w,
         "{indent}<site name=\"{}\"{}/>",
         escape(&chain.tip_link),
         placement(&chain.tip)
-    )
-    .unwrap();
+    );
     for _ in &groups {
         indent.truncate(indent.len() - 2);
-        writeln!(w, "{indent}</body>").unwrap();
+        out!(w, "{indent}</body>");
     }
 }
 
@@ -331,13 +320,12 @@ fn arm(w: &mut String, chain: &Chain) {
 /// u2 right) and its gear ½ hands half of it to the wheel; a joint's motor has gear 1 and, for
 /// a URDF joint with an effort limit, that limit as its control range.
 fn actuators(w: &mut String, chain: &Chain) {
-    writeln!(w, "  <actuator>").unwrap();
+    out!(w, "  <actuator>");
     for (wheel, _, _) in WHEELS {
-        writeln!(
+        out!(
             w,
             "    <motor name=\"{wheel}\" joint=\"{wheel}\" gear=\"0.5\" ctrllimited=\"false\"/>"
-        )
-        .unwrap();
+        );
     }
     for joint in &chain.joints {
         let name = escape(&joint.name);
@@ -345,11 +333,10 @@ fn actuators(w: &mut String, chain: &Chain) {
             Some(e) => format!("ctrllimited=\"true\" ctrlrange=\"{} {}\"", n(-e), n(e)),
             None => "ctrllimited=\"false\"".into(),
         };
-        writeln!(
+        out!(
             w,
             "    <motor name=\"{name}\" joint=\"{name}\" gear=\"1\" {range}/>"
-        )
-        .unwrap();
+        );
     }
-    writeln!(w, "  </actuator>").unwrap();
+    out!(w, "  </actuator>");
 }
