@@ -18,7 +18,7 @@ use crate::error::Number;
 use crate::sections::overridden;
 use crate::{
     AntiWindupKey, Arm, Built, Dynamic, Error, JointTorque, Kd, Kinematic, Scenario, SolverSection,
-    WithRobot,
+    Tolerances, WithRobot,
 };
 
 /// The arm of an `[arm]` table, read and checked, its number of joints known only at run time.
@@ -431,33 +431,21 @@ fn simulation<const N: usize, const W: usize>(
     q.fixed_rows_mut::<3>(0).copy_from_slice(&s.initial.pose);
     q.fixed_rows_mut::<N>(3).copy_from(&arm_initial);
     let initial = Initial::at_rest(q);
+    let explicit = |pair, t: Tolerances| Solver::Explicit {
+        pair,
+        rtol: t.rtol,
+        atol: t.atol,
+        max_step: t.max_step,
+    };
     let solver = match s.solver {
         SolverSection::Rk4 { step } => Solver::Rk4 { step },
-        SolverSection::Dopri5 {
+        SolverSection::Dopri5(t) => explicit(Pair::DormandPrince54, t),
+        SolverSection::Rk43(t) => explicit(Pair::Rk4Fsal43, t),
+        SolverSection::Bdf(Tolerances {
             rtol,
             atol,
             max_step,
-        } => Solver::Explicit {
-            pair: Pair::DormandPrince54,
-            rtol,
-            atol,
-            max_step,
-        },
-        SolverSection::Rk43 {
-            rtol,
-            atol,
-            max_step,
-        } => Solver::Explicit {
-            pair: Pair::Rk4Fsal43,
-            rtol,
-            atol,
-            max_step,
-        },
-        SolverSection::Bdf {
-            rtol,
-            atol,
-            max_step,
-        } => Solver::Bdf {
+        }) => Solver::Bdf {
             rtol,
             atol,
             max_step,

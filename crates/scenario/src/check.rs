@@ -75,11 +75,8 @@ pub(crate) fn values(s: &Scenario) -> Result<(), Error> {
     }
     // The solver may step without a limit, but summary.json records the scenario, and JSON has
     // no infinity: a scenario's largest step is finite (its range, > 0, is the solver's).
-    if let SolverSection::Bdf { max_step, .. }
-    | SolverSection::Dopri5 { max_step, .. }
-    | SolverSection::Rk43 { max_step, .. } = s.solver
-    {
-        check("solver.max_step", max_step, true, MAX_STEP)?;
+    if let SolverSection::Bdf(t) | SolverSection::Dopri5(t) | SolverSection::Rk43(t) = s.solver {
+        check("solver.max_step", t.max_step, true, MAX_STEP)?;
     }
     let frames = s.output.animation_frames;
     if !Output::ANIMATION_FRAMES.contains(&frames) {

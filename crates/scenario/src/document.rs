@@ -407,7 +407,7 @@ mod tests {
     #[test]
     fn the_optional_tags_default_to_the_default_scenario_s_kinds() {
         let s = parse("[solver]\nrtol = 1e-8\n[controller]\nkd = 100.0\n").unwrap();
-        assert!(matches!(s.solver, crate::SolverSection::Bdf { rtol, .. } if rtol == 1e-8));
+        assert!(matches!(s.solver, crate::SolverSection::Bdf(t) if t.rtol == 1e-8));
         assert_eq!(
             s.controller.dynamic,
             crate::Dynamic::FactitiousForce {

@@ -65,7 +65,7 @@ pub use mobman_urdf;
 pub use sections::{
     AntiWindupKey, Arm, ArmTrajectory, Controller, Dynamic, Initial, JointTorque, Kd, Kinematic,
     LimitsSection, ModelOverrides, Output, Payload, SensingSection, SolverSection, TerrainSection,
-    Trajectory, UrdfWord,
+    Tolerances, Trajectory, UrdfWord,
 };
 
 /// The crate's error under the name the other crates use.

@@ -12,23 +12,21 @@ use crate::document::{Part, replay};
 /// A tagged table's enum (docs/cli.md, Scenario files): `Serialize` writes the tag's value
 /// (`kind = "circle"`) before the kind's keys; `Deserialize` reads the tag first and then the
 /// kind's own keys, each with its path ([`crate::document::tagged`]), through a twin of the
-/// enum that serde reads externally tagged, with `deny_unknown_fields`.
+/// enum that serde reads externally tagged, with `deny_unknown_fields`. A kind's keys are its
+/// variant's fields, or those of the one struct it holds (keys that several kinds share).
 macro_rules! tagged {
     (
         $tag:literal,
         $(#[$meta:meta])*
         pub enum $name:ident {
-            $(
-                $(#[$vmeta:meta])*
-                $variant:ident { $( $(#[$fmeta:meta])* $field:ident : $ty:ty ),* $(,)? }
-            ),* $(,)?
+            $( $(#[$vmeta:meta])* $variant:ident $body:tt ),* $(,)?
         }
     ) => {
         $(#[$meta])*
         #[derive(Serialize)]
         #[serde(tag = $tag)]
         pub enum $name {
-            $( $(#[$vmeta])* $variant { $( $(#[$fmeta])* $field: $ty ),* } ),*
+            $( $(#[$vmeta])* $variant $body ),*
         }
 
         impl<'de> Deserialize<'de> for $name {
@@ -36,13 +34,27 @@ macro_rules! tagged {
                 #[derive(Deserialize)]
                 #[serde(deny_unknown_fields)]
                 enum Kinds {
-                    $( $(#[$vmeta])* $variant { $( $(#[$fmeta])* $field: $ty ),* } ),*
+                    $( $(#[$vmeta])* $variant $body ),*
                 }
                 Ok(match crate::document::tagged(d, &[$tag])? {
-                    $( Kinds::$variant { $($field),* } => $name::$variant { $($field),* } ),*
+                    $(
+                        tagged!(@kind Kinds $variant keys $body)
+                            => tagged!(@kind $name $variant keys $body)
+                    ),*
                 })
             }
         }
+    };
+    // A kind as a pattern and a value: its fields by their names, or the struct it holds as
+    // `keys`.
+    (
+        @kind $enum:ident $variant:ident $keys:ident
+        { $( $(#[$fmeta:meta])* $field:ident : $ty:ty ),* $(,)? }
+    ) => {
+        $enum::$variant { $($field),* }
+    };
+    (@kind $enum:ident $variant:ident $keys:ident ( $ty:ty )) => {
+        $enum::$variant($keys)
     };
 }
 
@@ -547,45 +559,15 @@ tagged! {
 pub enum SolverSection {
     /// `method = "bdf"`: adaptive, stiff-capable.
     #[serde(rename = "bdf")]
-    Bdf {
-        /// Relative tolerance, in [1e-13, 1).
-        #[serde(default = "rtol")]
-        rtol: f64,
-        /// Absolute tolerance, > 0.
-        #[serde(default = "atol")]
-        atol: f64,
-        /// Largest step \[s\], > 0.
-        #[serde(default = "max_step")]
-        max_step: f64,
-    },
+    Bdf(Tolerances),
     /// `method = "dopri5"`: explicit Dormand–Prince 5(4) with error control.
     #[serde(rename = "dopri5")]
-    Dopri5 {
-        /// Relative tolerance, in [1e-13, 1).
-        #[serde(default = "rtol")]
-        rtol: f64,
-        /// Absolute tolerance, > 0.
-        #[serde(default = "atol")]
-        atol: f64,
-        /// Largest step \[s\], > 0.
-        #[serde(default = "max_step")]
-        max_step: f64,
-    },
+    Dopri5(Tolerances),
     /// `method = "rk43"`: classic RK4 with error control (a third-order embedded solution from
     /// an FSAL stage); the default with `[sensing] rate` (the plant alone between two ticks is
     /// not stiff).
     #[serde(rename = "rk43")]
-    Rk43 {
-        /// Relative tolerance, in [1e-13, 1).
-        #[serde(default = "rtol")]
-        rtol: f64,
-        /// Absolute tolerance, > 0.
-        #[serde(default = "atol")]
-        atol: f64,
-        /// Largest step \[s\], > 0.
-        #[serde(default = "max_step")]
-        max_step: f64,
-    },
+    Rk43(Tolerances),
     /// `method = "rk4"`: fixed step, for comparison.
     #[serde(rename = "rk4")]
     Rk4 {
@@ -612,13 +594,34 @@ fn step() -> f64 {
     5e-5
 }
 
-impl Default for SolverSection {
+/// The keys of `[solver]` for a method with error control.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Tolerances {
+    /// Relative tolerance, in [1e-13, 1).
+    #[serde(default = "rtol")]
+    pub rtol: f64,
+    /// Absolute tolerance, > 0.
+    #[serde(default = "atol")]
+    pub atol: f64,
+    /// Largest step \[s\], > 0.
+    #[serde(default = "max_step")]
+    pub max_step: f64,
+}
+
+impl Default for Tolerances {
     fn default() -> Self {
-        SolverSection::Bdf {
+        Self {
             rtol: rtol(),
             atol: atol(),
             max_step: max_step(),
         }
+    }
+}
+
+impl Default for SolverSection {
+    fn default() -> Self {
+        SolverSection::Bdf(Tolerances::default())
     }
 }
 

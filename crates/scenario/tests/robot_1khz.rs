@@ -126,9 +126,9 @@ fn a_sampled_adaptive_controller_keeps_its_estimates_within_their_bounds() {
 fn a_sampled_data_scenario_defaults_to_the_explicit_pair() {
     use mobman_scenario::SolverSection;
     let method = |text: &str| match Scenario::parse(text).unwrap().solver {
-        SolverSection::Bdf { .. } => "bdf",
-        SolverSection::Dopri5 { .. } => "dopri5",
-        SolverSection::Rk43 { .. } => "rk43",
+        SolverSection::Bdf(_) => "bdf",
+        SolverSection::Dopri5(_) => "dopri5",
+        SolverSection::Rk43(_) => "rk43",
         SolverSection::Rk4 { .. } => "rk4",
     };
     assert_eq!(method(""), "bdf");
