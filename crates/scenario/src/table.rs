@@ -32,12 +32,13 @@ pub(crate) fn read(
     file: &str,
     headers: &[Vec<String>],
 ) -> Result<Samples, Error> {
-    let error = |line: Option<u64>, message: String| Error::Table {
-        file: None,
-        key: key.into(),
-        table: file.into(),
-        line,
-        message,
+    let mut samples = Samples {
+        names: Vec::new(),
+        times: Vec::new(),
+        columns: Vec::new(),
+        lines: Vec::new(),
+        file: file.into(),
+        key,
     };
     let allowed = || {
         let names: Vec<String> = headers
@@ -50,29 +51,22 @@ pub(crate) fn read(
         .comment(Some(b'#'))
         .trim(csv::Trim::All)
         .from_path(Path::new(file))
-        .map_err(|e| error(None, format!("cannot be read: {e}")))?;
+        .map_err(|e| samples.failure(None, format!("cannot be read: {e}")))?;
     let header = reader
         .headers()
-        .map_err(|e| error(e.position().map(csv::Position::line), e.to_string()))?;
-    let names: Vec<String> = header.iter().map(str::to_string).collect();
-    if !headers.contains(&names) {
-        return Err(error(
+        .map_err(|e| samples.failure(e.position().map(csv::Position::line), e.to_string()))?;
+    samples.names = header.iter().map(str::to_string).collect();
+    if !headers.contains(&samples.names) {
+        return Err(samples.failure(
             Some(1),
             format!(
                 "the header is `{}`, expected {} (a first line naming the columns)",
-                names.join(", "),
+                samples.names.join(", "),
                 allowed()
             ),
         ));
     }
-    let mut samples = Samples {
-        times: Vec::new(),
-        columns: vec![Vec::new(); names.len() - 1],
-        lines: Vec::new(),
-        names,
-        file: file.into(),
-        key,
-    };
+    samples.columns = vec![Vec::new(); samples.names.len() - 1];
     for record in reader.records() {
         let record = record.map_err(|e| {
             let line = e.position().map(csv::Position::line);
@@ -83,12 +77,12 @@ pub(crate) fn read(
                 ),
                 _ => e.to_string(),
             };
-            error(line, message)
+            samples.failure(line, message)
         })?;
         let line = record.position().map_or(0, csv::Position::line);
         for (k, field) in record.iter().enumerate() {
             let value: f64 = field.parse().map_err(|_| {
-                error(
+                samples.failure(
                     Some(line),
                     format!("`{}` = {field:?} is not a number", samples.names[k]),
                 )
