@@ -207,9 +207,8 @@ fn actuator_limits(m: &Metrics) -> Option<BTreeMap<String, ActuatorLimit>> {
         .chain((1..=joints).map(|i| format!("tau{i}")));
     let map: BTreeMap<String, ActuatorLimit> = names
         .zip(m.limits.iter().zip(&m.at_limit))
-        .filter_map(|(name, (limit, share))| {
+        .filter_map(|(name, (limit, &time_at_limit))| {
             let limit = (*limit)?;
-            let time_at_limit = *share;
             Some((
                 name,
                 ActuatorLimit {
