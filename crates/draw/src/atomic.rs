@@ -31,12 +31,6 @@ fn pending() -> MutexGuard<'static, Vec<PathBuf>> {
     PENDING.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
-fn unregister(pending: &mut Vec<PathBuf>, path: &Path) {
-    if let Some(i) = pending.iter().position(|p| p == path) {
-        pending.swap_remove(i);
-    }
-}
-
 /// Installs a handler of SIGINT, SIGTERM and SIGHUP that removes the temporary files being
 /// written and exits with 128 + the signal's number (130, 143, 129), as a shell reports a
 /// process killed by it. The files already committed stay.
@@ -60,57 +54,15 @@ pub fn remove_temp_files_on_signal() -> Result<()> {
     Ok(())
 }
 
-/// A temporary file, registered from its creation until it is renamed or removed.
-struct Temp {
-    /// `None` once renamed.
-    file: Option<NamedTempFile>,
-}
+/// A temporary file's entry in the registry, which leaves it when dropped.
+struct Registered(PathBuf);
 
-impl Temp {
-    fn file(&self) -> &NamedTempFile {
-        self.file
-            .as_ref()
-            .expect("a temporary file until persisted")
-    }
-
-    fn path(&self) -> &Path {
-        self.file().path()
-    }
-
-    /// Renames the file to `path`, with the registry locked so that a signal finds it either
-    /// registered or renamed.
-    fn persist(mut self, path: &Path) -> io::Result<()> {
-        let file = self.file.take().expect("persisted once");
-        let tmp = file.path().to_path_buf();
-        let mut pending = pending();
-        let renamed = file.persist(path).map(drop).map_err(|e| {
-            // Removes the temporary file.
-            drop(e.file);
-            e.error
-        });
-        unregister(&mut pending, &tmp);
-        renamed
-    }
-}
-
-impl Drop for Temp {
+impl Drop for Registered {
     fn drop(&mut self) {
-        if let Some(file) = self.file.take() {
-            let path = file.path().to_path_buf();
-            // Removed before it is unregistered, so that a signal in between finds it.
-            drop(file);
-            unregister(&mut pending(), &path);
+        let mut pending = pending();
+        if let Some(i) = pending.iter().position(|p| *p == self.0) {
+            pending.swap_remove(i);
         }
-    }
-}
-
-impl Write for Temp {
-    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
-        self.file.as_mut().expect("not persisted").write(buf)
-    }
-
-    fn flush(&mut self) -> io::Result<()> {
-        self.file.as_mut().expect("not persisted").flush()
     }
 }
 
@@ -118,27 +70,93 @@ impl Write for Temp {
 /// [`AtomicFile::commit`] makes it durable and renames it over the target, and dropping it
 /// uncommitted (an error, a diverged run, a panic) removes it and leaves the target untouched.
 pub struct AtomicFile {
-    out: BufWriter<Temp>,
+    /// Declared before `registered`, so dropped first: a signal in between the removal and
+    /// the unregistering finds the file registered, never unregistered but present.
+    out: BufWriter<NamedTempFile>,
+    registered: Registered,
     path: PathBuf,
 }
 
 impl AtomicFile {
-    /// Starts writing `path`.
+    /// Starts writing `path`: a new, empty `.<name>.XXXXXX[.<ext>]` beside it, with the
+    /// permissions of a plain new file (tempfile's own default, 0600, would make results
+    /// unreadable to a group sharing them), locked while it exists (see
+    /// [`remove_stale_temp_files`]).
     pub fn create(path: &Path) -> Result<Self> {
+        let name = path
+            .file_name()
+            .with_context(|| format!("{} does not name a file", path.display()))?
+            .to_string_lossy();
+        let ext = path
+            .extension()
+            .map(|e| format!(".{}", e.to_string_lossy()))
+            .unwrap_or_default();
+        let prefix = format!(".{name}.");
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix).suffix(&ext).rand_bytes(RANDOM_LEN);
+        #[cfg(unix)]
+        builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+        let dir = parent_dir(path);
+        // Registered under the lock it is created under: a signal finds it either absent or
+        // registered.
+        let mut pending = pending();
+        let file = builder
+            .tempfile_in(dir)
+            .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
+        // Best effort: on a file system without locks the file is only not told from a dead one.
+        #[cfg(unix)]
+        try_lock(file.as_file());
+        pending.push(file.path().to_path_buf());
         Ok(Self {
-            out: BufWriter::with_capacity(1 << 16, create_temp(path)?),
+            registered: Registered(file.path().to_path_buf()),
+            out: BufWriter::with_capacity(1 << 16, file),
             path: path.to_path_buf(),
         })
     }
 
+    /// The temporary file's path.
+    fn temp_path(&self) -> &Path {
+        self.out.get_ref().path()
+    }
+
     /// Syncs the content to disk, renames it over the target and makes the rename durable.
     pub fn commit(self) -> Result<()> {
-        let tmp = self
-            .out
+        // `registered` is declared before `tmp`, so an error below drops (removes) the
+        // temporary file before it leaves the registry.
+        let Self {
+            out,
+            registered,
+            path,
+        } = self;
+        let cannot_write = || format!("cannot write {}", path.display());
+        let tmp = out
             .into_inner()
             .map_err(io::IntoInnerError::into_error)
-            .with_context(|| format!("cannot write {}", self.path.display()))?;
-        persist(tmp, &self.path)
+            .with_context(cannot_write)?;
+        tmp.as_file()
+            .sync_all()
+            .with_context(|| format!("cannot flush {} to disk", tmp.path().display()))
+            .with_context(cannot_write)?;
+        // Renaming over a large file frees its blocks inside the rename (3-5 ms for a 4.5 MB
+        // trajectory on this VM's disk); with a handle opened before, the rename only drops a
+        // name, and a thread that closes the handle frees the blocks while the caller goes on.
+        let replaced = File::open(&path)
+            .ok()
+            .filter(|old| old.metadata().is_ok_and(|m| m.len() >= 1 << 20));
+        // A failed rename drops the temporary file with the error, which removes it; the file
+        // leaves the registry once renamed or removed.
+        tmp.persist(&path)
+            .map_err(|e| e.error)
+            .with_context(|| format!("cannot rename a temporary file to {}", path.display()))?;
+        drop(registered);
+        if let Some(old) = replaced {
+            std::thread::spawn(move || drop(old));
+        }
+        // Best effort: the new content is complete either way, and some platforms and file
+        // systems cannot sync a directory.
+        #[cfg(unix)]
+        let _ = File::open(parent_dir(&path)).and_then(|dir| dir.sync_all());
+        Ok(())
     }
 }
 
@@ -191,16 +209,16 @@ pub(crate) fn write_atomic_via_path(
     path: &Path,
     write: impl FnOnce(&Path) -> Result<()>,
 ) -> Result<()> {
-    let tmp = create_temp(path)?;
-    write(tmp.path()).with_context(|| format!("cannot write {}", path.display()))?;
+    let file = AtomicFile::create(path)?;
+    write(file.temp_path()).with_context(|| format!("cannot write {}", path.display()))?;
     // Our handle is on the same file the library wrote, so it can sync it.
-    persist(tmp, path)
+    file.commit()
 }
 
 /// The number of random letters and digits in a temporary file's name.
 const RANDOM_LEN: usize = 6;
 
-/// Whether `file` is the name [`create_temp`] gives a temporary file of the target `name`:
+/// Whether `file` is the name [`AtomicFile::create`] gives a temporary file of the target `name`:
 /// `.<name>.`, [`RANDOM_LEN`] ASCII letters or digits, and the target's extension if it has one.
 fn is_temp_name(file: &str, name: &str) -> bool {
     let ext = Path::new(name)
@@ -262,62 +280,6 @@ fn unlocked(path: &Path) -> bool {
         drop(file);
         true
     }
-}
-
-/// A new, empty `.<name>.XXXXXX[.<ext>]` beside `path`, with the permissions of a plain new file
-/// (tempfile's own default, 0600, would make results unreadable to a group sharing them), locked
-/// while it exists (see [`remove_stale_temp_files`]).
-fn create_temp(path: &Path) -> Result<Temp> {
-    let name = path
-        .file_name()
-        .with_context(|| format!("{} does not name a file", path.display()))?
-        .to_string_lossy();
-    let ext = path
-        .extension()
-        .map(|e| format!(".{}", e.to_string_lossy()))
-        .unwrap_or_default();
-    let prefix = format!(".{name}.");
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(&prefix).suffix(&ext).rand_bytes(RANDOM_LEN);
-    #[cfg(unix)]
-    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
-    let dir = parent_dir(path);
-    // Registered under the lock it is created under: a signal finds it either absent or
-    // registered.
-    let mut pending = pending();
-    let file = builder
-        .tempfile_in(dir)
-        .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
-    // Best effort: on a file system without locks the file is only not told from a dead one.
-    #[cfg(unix)]
-    try_lock(file.as_file());
-    pending.push(file.path().to_path_buf());
-    Ok(Temp { file: Some(file) })
-}
-
-/// Syncs `tmp` to disk, renames it to `path` and syncs the directory.
-fn persist(tmp: Temp, path: &Path) -> Result<()> {
-    tmp.file()
-        .as_file()
-        .sync_all()
-        .with_context(|| format!("cannot flush {} to disk", tmp.path().display()))
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    // Renaming over a large file frees its blocks inside the rename (3-5 ms for a 4.5 MB
-    // trajectory on this VM's disk); with a handle opened before, the rename only drops a name,
-    // and a thread that closes the handle frees the blocks while the caller goes on.
-    let replaced = File::open(path)
-        .ok()
-        .filter(|old| old.metadata().is_ok_and(|m| m.len() >= 1 << 20));
-    tmp.persist(path)
-        .with_context(|| format!("cannot rename a temporary file to {}", path.display()))?;
-    if let Some(old) = replaced {
-        std::thread::spawn(move || drop(old));
-    }
-    // Best effort: the new content is complete either way, and some platforms and file systems
-    // cannot sync a directory.
-    #[cfg(unix)]
-    let _ = File::open(parent_dir(path)).and_then(|dir| dir.sync_all());
-    Ok(())
 }
 
 /// The directory holding `path`, `.` for a bare file name.
@@ -475,9 +437,9 @@ mod tests {
     #[test]
     fn temporary_names_are_recognised_by_their_target() {
         let dir = tempfile::tempdir().unwrap();
-        let temp = create_temp(&dir.path().join("trajectory.csv")).unwrap();
+        let temp = AtomicFile::create(&dir.path().join("trajectory.csv")).unwrap();
         let made = temp
-            .path()
+            .temp_path()
             .file_name()
             .unwrap()
             .to_string_lossy()
