@@ -8,22 +8,6 @@ use rex_model::PatchedTerrain;
 use crate::frames::Rows;
 use crate::plot::{self, LineChart, Panel, Panels, Series};
 
-fn solid<'a>(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Series<'a> {
-    Series {
-        label,
-        x,
-        y,
-        dashed: false,
-    }
-}
-
-fn dashed<'a>(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Series<'a> {
-    Series {
-        dashed: true,
-        ..solid(label, x, y)
-    }
-}
-
 /// The figures [`write_all`] writes, each as `<stem>.png` and `<stem>.svg`.
 const STEMS: [&str; 8] = [
     "path",
@@ -150,7 +134,10 @@ impl<'a> Run<'a> {
                 title: &self.title("platform path (paper Figs. 5, 7)"),
                 x_label: "x [m]",
                 y_label: "y [m]",
-                series: vec![solid("platform", &x, &y), dashed("desired", &x_d, &y_d)],
+                series: vec![
+                    Series::solid("platform", &x, &y),
+                    Series::dashed("desired", &x_d, &y_d),
+                ],
                 equal_aspect: true,
                 log_y: false,
             },
@@ -174,15 +161,15 @@ impl<'a> Run<'a> {
                 title: &self.title("joint angles and their references"),
                 x_label: "t [s]",
                 panels: (0..q.len())
-                    .map(|i| Panel {
-                        y_label: &labels[i],
+                    .map(|i| {
                         // One legend, beside the top panel: the panels share their series.
-                        series: if i == 0 {
-                            vec![solid("q", t, &q[i]), dashed("reference", t, &q_ref[i])]
-                        } else {
-                            vec![solid("", t, &q[i]), dashed("", t, &q_ref[i])]
-                        },
-                        y_range: None,
+                        let (q_label, ref_label) =
+                            if i == 0 { ("q", "reference") } else { ("", "") };
+                        let series = vec![
+                            Series::solid(q_label, t, &q[i]),
+                            Series::dashed(ref_label, t, &q_ref[i]),
+                        ];
+                        Panel::new(&labels[i], series)
                     })
                     .collect(),
             },
@@ -202,11 +189,7 @@ impl<'a> Run<'a> {
                 panels: labels
                     .iter()
                     .zip(&self.e_q)
-                    .map(|(label, e)| Panel {
-                        y_label: label,
-                        series: vec![solid("", &self.t, e)],
-                        y_range: None,
-                    })
+                    .map(|(label, e)| Panel::new(label, vec![Series::solid("", &self.t, e)]))
                     .collect(),
             },
         )
@@ -229,8 +212,8 @@ impl<'a> Run<'a> {
                 x_label: "t [s]",
                 y_label: "|e_q| [rad], position error [m]",
                 series: vec![
-                    solid("|e_q| [rad]", t, &joint_norm),
-                    solid("position error [m]", t, &position),
+                    Series::solid("|e_q| [rad]", t, &joint_norm),
+                    Series::solid("position error [m]", t, &position),
                 ],
                 equal_aspect: false,
                 log_y: true,
@@ -245,11 +228,7 @@ impl<'a> Run<'a> {
                 panels: ["x_e [m]", "y_e [m]", "θ_e [rad]"]
                     .iter()
                     .zip(&self.platform)
-                    .map(|(label, e)| Panel {
-                        y_label: label,
-                        series: vec![solid("", t, e)],
-                        y_range: None,
-                    })
+                    .map(|(label, e)| Panel::new(label, vec![Series::solid("", t, e)]))
                     .collect(),
             },
         )
@@ -280,7 +259,10 @@ impl<'a> Run<'a> {
                 panels: vec![
                     Panel {
                         y_label: "side torque [N·m]",
-                        series: vec![solid("u1 (left)", t, &u[0]), solid("u2 (right)", t, &u[1])],
+                        series: vec![
+                            Series::solid("u1 (left)", t, &u[0]),
+                            Series::solid("u2 (right)", t, &u[1]),
+                        ],
                         y_range: Some(side_range),
                     },
                     Panel {
@@ -288,7 +270,7 @@ impl<'a> Run<'a> {
                         series: labels
                             .iter()
                             .zip(&tau)
-                            .map(|(label, tau)| solid(label, t, tau))
+                            .map(|(label, tau)| Series::solid(label, t, tau))
                             .collect(),
                         y_range: Some(tau_range),
                     },
@@ -302,11 +284,11 @@ impl<'a> Run<'a> {
         let eta3 = self.rows.signal(c.eta(3));
         // η3r is the factitious force's state; a controller without it has no reference to show.
         let eta3r = c.state("eta3r").map(|k| self.rows.signal(k));
-        let mut series = vec![solid("η3", t, &eta3)];
+        let mut series = vec![Series::solid("η3", t, &eta3)];
         let what = match &eta3r {
             None => "lateral velocity η3",
             Some(eta3r) => {
-                series.push(dashed("η3r", t, eta3r));
+                series.push(Series::dashed("η3r", t, eta3r));
                 "lateral velocity η3 and its reference η3r"
             }
         };
@@ -344,16 +326,20 @@ impl<'a> Run<'a> {
                 title: &self.title("terrain estimates and the plant's terrain under the platform"),
                 x_label: "t [s]",
                 panels: vec![
-                    Panel {
-                        y_label: "longitudinal friction μ",
-                        series: vec![solid("estimate", t, &mu_hat), dashed("plant", t, &mu)],
-                        y_range: None,
-                    },
-                    Panel {
-                        y_label: "lateral friction f",
-                        series: vec![solid("estimate", t, &f_hat), dashed("plant", t, &f)],
-                        y_range: None,
-                    },
+                    Panel::new(
+                        "longitudinal friction μ",
+                        vec![
+                            Series::solid("estimate", t, &mu_hat),
+                            Series::dashed("plant", t, &mu),
+                        ],
+                    ),
+                    Panel::new(
+                        "lateral friction f",
+                        vec![
+                            Series::solid("estimate", t, &f_hat),
+                            Series::dashed("plant", t, &f),
+                        ],
+                    ),
                 ],
             },
         )
@@ -368,7 +354,7 @@ impl<'a> Run<'a> {
                 title: &self.title("factitious input u3 (must stay zero)"),
                 x_label: "t [s]",
                 y_label: "u3 [N]",
-                series: vec![solid("u3", &self.t, &self.u[2])],
+                series: vec![Series::solid("u3", &self.t, &self.u[2])],
                 equal_aspect: false,
                 log_y: false,
             },

@@ -177,20 +177,14 @@ fn line(dir: &Path, key: &str, axis: &KeyAxis, metric: &[f64]) -> anyhow::Result
     } else {
         format!("{METRIC_LABEL} against {key}")
     };
-    let mut series = vec![Series {
-        label: "",
-        x: &axis.values,
-        y: metric,
-        dashed: false,
-    }];
+    let mut series = vec![Series::solid("", &axis.values, metric)];
     if any_failed {
         series[0].label = "finished";
-        series.push(Series {
-            label: "diverged or failed",
-            x: &failed_x,
-            y: &failed_at_zero,
-            dashed: false,
-        });
+        series.push(Series::solid(
+            "diverged or failed",
+            &failed_x,
+            &failed_at_zero,
+        ));
     }
     let chart = LineChart {
         title: &title,

@@ -33,6 +33,26 @@ pub struct Series<'a> {
     pub dashed: bool,
 }
 
+impl<'a> Series<'a> {
+    /// A solid curve.
+    pub fn solid(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Self {
+        Self {
+            label,
+            x,
+            y,
+            dashed: false,
+        }
+    }
+
+    /// A dashed curve.
+    pub fn dashed(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Self {
+        Self {
+            dashed: true,
+            ..Self::solid(label, x, y)
+        }
+    }
+}
+
 /// A single set of axes with any number of curves.
 pub struct LineChart<'a> {
     /// Caption above the plot.
@@ -57,6 +77,17 @@ pub struct Panel<'a> {
     pub series: Vec<Series<'a>>,
     /// The y range shown, instead of the data's; what lies beyond is drawn at the edge.
     pub y_range: Option<std::ops::Range<f64>>,
+}
+
+impl<'a> Panel<'a> {
+    /// A panel of `series` over the data's y range.
+    pub fn new(y_label: &'a str, series: Vec<Series<'a>>) -> Self {
+        Self {
+            y_label,
+            series,
+            y_range: None,
+        }
+    }
 }
 
 /// Panels stacked top to bottom sharing one x axis, e.g. the five joint errors.
@@ -190,15 +221,6 @@ mod tests {
         assert_eq!(names, [format!("{stem}.png"), format!("{stem}.svg")]);
     }
 
-    fn series<'a>(label: &'a str, x: &'a [f64], y: &'a [f64]) -> Series<'a> {
-        Series {
-            label,
-            x,
-            y,
-            dashed: false,
-        }
-    }
-
     /// The texts an SVG draws, in order.
     fn texts(svg: &str) -> Vec<&str> {
         svg.split("<text")
@@ -225,9 +247,13 @@ mod tests {
         let t: Vec<f64> = (0..200).map(|i| f64::from(i) * 0.05).collect();
         let q: Vec<f64> = t.iter().map(|t| t.sin()).collect();
         let qd: Vec<f64> = t.iter().map(|t| t.cos()).collect();
-        let mut desired = series("q desired", &t, &qd);
-        desired.dashed = true;
-        line_chart(dir.path(), "q", &chart(vec![series("q", &t, &q), desired])).unwrap();
+        let desired = Series::dashed("q desired", &t, &qd);
+        line_chart(
+            dir.path(),
+            "q",
+            &chart(vec![Series::solid("q", &t, &q), desired]),
+        )
+        .unwrap();
         assert_written(dir.path(), "q");
         let svg = fs::read_to_string(dir.path().join("q.svg")).unwrap();
         for text in ["Title", "t [s]", "q [rad]", "q desired"] {
@@ -248,7 +274,7 @@ mod tests {
         let t = [0.0, 1.0];
         let long = LineChart {
             title: &title,
-            ..chart(vec![series("q", &t, &t)])
+            ..chart(vec![Series::solid("q", &t, &t)])
         };
         line_chart(dir.path(), "long", &long).unwrap();
         let svg = fs::read_to_string(dir.path().join("long.svg")).unwrap();
@@ -284,9 +310,9 @@ mod tests {
             ("zeros", &zeros, &zeros),
         ];
         for (stem, x, y) in cases {
-            line_chart(dir.path(), stem, &chart(vec![series(stem, x, y)])).unwrap();
+            line_chart(dir.path(), stem, &chart(vec![Series::solid(stem, x, y)])).unwrap();
             assert_written(dir.path(), stem);
-            let mut path = chart(vec![series(stem, x, y)]);
+            let mut path = chart(vec![Series::solid(stem, x, y)]);
             path.equal_aspect = true;
             let stem = format!("{stem}-path");
             line_chart(dir.path(), &stem, &path).unwrap();
@@ -302,7 +328,7 @@ mod tests {
         let err = line_chart(
             dir.path(),
             "bad",
-            &chart(vec![series("q", &[1.0, 2.0], &[1.0])]),
+            &chart(vec![Series::solid("q", &[1.0, 2.0], &[1.0])]),
         );
         assert!(format!("{:#}", err.unwrap_err()).contains("2 x values but 1 y values"));
         assert_eq!(fs::read_dir(dir).unwrap().count(), 0);
@@ -321,7 +347,7 @@ mod tests {
             .collect();
         let panel = |j: usize| Panel {
             y_label: "e [rad]",
-            series: vec![series("e", &t, &e[j])],
+            series: vec![Series::solid("e", &t, &e[j])],
             y_range: None,
         };
         let five = Panels {
@@ -340,7 +366,7 @@ mod tests {
             },
             Panel {
                 y_label: "point",
-                series: vec![series("", &[1.0], &[f64::NAN])],
+                series: vec![Series::solid("", &[1.0], &[f64::NAN])],
                 y_range: None,
             },
         ];
