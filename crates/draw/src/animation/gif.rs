@@ -133,23 +133,15 @@ pub fn write(
     let p = built.platform();
 
     // A square view over both paths and the arm's reach around them.
-    let finite = |v: &[f64]| {
-        v.iter()
-            .copied()
-            .filter(|a| a.is_finite())
-            .collect::<Vec<_>>()
-    };
-    let (xs, ys) = (
-        finite(&[x.clone(), x_d.clone()].concat()),
-        finite(&[y.clone(), y_d.clone()].concat()),
-    );
-    let lo_hi = |v: &[f64]| {
-        v.iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &a| {
-                (l.min(a), h.max(a))
+    let lo_hi = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .chain(b)
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+                (l.min(v), h.max(v))
             })
     };
-    let ((x0, x1), (y0, y1)) = (lo_hi(&xs), lo_hi(&ys));
+    let ((x0, x1), (y0, y1)) = (lo_hi(&x, &x_d), lo_hi(&y, &y_d));
     let (x0, x1, y0, y1) = if x0 <= x1 && y0 <= y1 {
         (x0, x1, y0, y1)
     } else {
@@ -176,13 +168,10 @@ pub fn write(
                 .x_labels(0)
                 .y_labels(0)
                 .draw()?;
-            let blue = RGBColor(44, 123, 229);
-            chart.draw_series(std::iter::once(PathElement::new(desired.clone(), blue)))?;
+            let area = chart.plotting_area();
+            area.draw(&PathElement::new(desired.clone(), RGBColor(44, 123, 229)))?;
             let orange = RGBColor(232, 89, 12).stroke_width(2);
-            chart.draw_series(std::iter::once(PathElement::new(
-                travelled[..=i].to_vec(),
-                orange,
-            )))?;
+            area.draw(&PathElement::new(travelled[..=i].to_vec(), orange))?;
             let pose = (x[i], y[i], theta[i]);
             let (front, rear, c, r) = (
                 p.front_axle_distance,
@@ -195,20 +184,16 @@ pub fn write(
                 (0.5 * (front - rear), 0.0),
                 (0.5 * (front + rear + r), c),
             );
-            chart.draw_series(std::iter::once(Polygon::new(
-                body.clone(),
+            area.draw(&Polygon::new(
+                body,
                 RGBColor(92, 102, 112).mix(0.8).filled(),
-            )))?;
+            ))?;
             for (wx, wy) in [(front, c), (front, -c), (-rear, c), (-rear, -c)] {
                 let wheel = rectangle(pose, (wx, wy), (r, 0.3 * r));
-                chart.draw_series(std::iter::once(Polygon::new(wheel, BLACK.filled())))?;
+                area.draw(&Polygon::new(wheel, BLACK.filled()))?;
             }
             let nose = world(pose, (front + 0.5 * r, 0.0));
-            chart.draw_series(std::iter::once(Circle::new(
-                nose,
-                3,
-                RGBColor(250, 176, 5).filled(),
-            )))?;
+            area.draw(&Circle::new(nose, 3, RGBColor(250, 176, 5).filled()))?;
             // The arm's projection: its frames' origins and the tool point.
             let row = rows.iter().nth(i).expect("a frame is a sample");
             let joints: Vec<f64> = (1..=l.joints()).map(|j| row[l.q(j)]).collect();
@@ -220,35 +205,22 @@ pub fn write(
                 points.iter().map(|v| world(pose, (v.x, v.y))).collect();
             let red = RGBColor(201, 42, 42).stroke_width(3);
             match visuals {
-                None => {
-                    chart.draw_series(std::iter::once(PathElement::new(projected.clone(), red)))?;
-                }
+                None => area.draw(&PathElement::new(projected.clone(), red))?,
                 Some(v) => {
                     // Sticks for the links without visuals, under the visuals' outlines.
                     for k in (0..frames.len()).filter(|&k| v.parts.iter().all(|p| p.link != k)) {
-                        let stick = projected[k..k + 2].to_vec();
-                        chart.draw_series(std::iter::once(PathElement::new(stick, red)))?;
+                        area.draw(&PathElement::new(projected[k..k + 2].to_vec(), red))?;
                     }
                     for (outline, colour) in outlines(v, pose, &frames) {
-                        chart.draw_series(std::iter::once(Polygon::new(
-                            outline.clone(),
-                            colour.mix(0.75).filled(),
-                        )))?;
+                        area.draw(&Polygon::new(outline.clone(), colour.mix(0.75).filled()))?;
                         let mut closed = outline;
                         closed.extend(closed.first().copied());
-                        chart.draw_series(std::iter::once(PathElement::new(
-                            closed,
-                            BLACK.mix(0.6),
-                        )))?;
+                        area.draw(&PathElement::new(closed, BLACK.mix(0.6)))?;
                     }
                 }
             }
             if let Some(&tool) = projected.last() {
-                chart.draw_series(std::iter::once(Circle::new(
-                    tool,
-                    4,
-                    RGBColor(47, 158, 68).filled(),
-                )))?;
+                area.draw(&Circle::new(tool, 4, RGBColor(47, 158, 68).filled()))?;
             }
             root.draw(&Text::new(
                 format!("{name}   t = {:.1} s", t[i]),
