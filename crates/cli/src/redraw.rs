@@ -25,25 +25,6 @@ pub fn animate(dir: &Path, quiet: bool) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The legend names: the scenarios' names, with the directory where two runs share one.
-fn names(runs: &[(PathBuf, RunDir)]) -> Vec<String> {
-    runs.iter()
-        .map(|(dir, run)| {
-            let name = &run.scenario.name;
-            let shared = runs
-                .iter()
-                .filter(|(_, r)| r.scenario.name == *name)
-                .count()
-                > 1;
-            if shared {
-                format!("{name} ({})", dir.display())
-            } else {
-                name.clone()
-            }
-        })
-        .collect()
-}
-
 /// `mobman compare`: reads every run directory in `dirs`, writes the overlays into `out`.
 pub fn compare(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> {
     if dirs.len() < 2 {
@@ -52,18 +33,17 @@ pub fn compare(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> 
             dirs.len()
         );
     }
-    let runs: Vec<(PathBuf, RunDir)> = dirs
+    let runs: Vec<RunDir> = dirs
         .iter()
-        .map(|d| Ok((d.clone(), RunDir::load(d)?)))
+        .map(|d| RunDir::load(d))
         .collect::<anyhow::Result<_>>()?;
-    let names = names(&runs);
     create_output_dir(out)?;
-    let named: Vec<(&str, &mobman_draw::Rows)> = names
+    let named: Vec<(&str, &mobman_draw::Rows)> = runs
         .iter()
-        .zip(&runs)
-        .map(|(name, (_, run))| (name.as_str(), &run.rows))
+        .map(|run| (run.scenario.name.as_str(), &run.rows))
         .collect();
-    mobman_draw::compare::write_all(out, &named)?;
+    // Two runs of one scenario are told apart by their directories.
+    mobman_draw::compare::write_all(out, &named, |i| dirs[i].display().to_string())?;
     if !quiet {
         say!("compared {} runs; figures in {}", runs.len(), out.display());
     }

@@ -54,15 +54,6 @@ impl Signals {
     }
 }
 
-fn line<'a>(label: &'a str, x: &'a [f64], y: &'a [f64], dashed: bool) -> Series<'a> {
-    Series {
-        label,
-        x,
-        y,
-        dashed,
-    }
-}
-
 /// A figure's title: what it shows and the runs' names joined by "vs" while that fits the
 /// line (80 characters; a title character is ~11 px of the 1000 px figure), else the number of
 /// runs, which the legend names.
@@ -75,17 +66,32 @@ fn title(what: &str, names: &[String]) -> String {
     }
 }
 
-/// Writes the overlays of `runs` (each its legend name and its rows, those of
+/// Writes the overlays of `runs` (each its scenario's name and its rows, those of
 /// `trajectory.csv`) into the directory `out`: `compare_path`, `compare_position_error`,
-/// `compare_joint_error` and `compare_torques`, each as PNG and SVG.
-pub fn write_all(out: &Path, runs: &[(&str, &Rows)]) -> anyhow::Result<()> {
-    let names: Vec<String> = runs.iter().map(|(name, _)| name.to_string()).collect();
+/// `compare_joint_error` and `compare_torques`, each as PNG and SVG. The legends name the runs
+/// by their scenarios, the run `i` of a name that two runs share as `name (tag(i))`.
+pub fn write_all(
+    out: &Path,
+    runs: &[(&str, &Rows)],
+    tag: impl Fn(usize) -> String,
+) -> anyhow::Result<()> {
+    let names: Vec<String> = runs
+        .iter()
+        .enumerate()
+        .map(|(i, (name, _))| {
+            if runs.iter().filter(|(n, _)| n == name).count() > 1 {
+                format!("{name} ({})", tag(i))
+            } else {
+                name.to_string()
+            }
+        })
+        .collect();
     let signals: Vec<Signals> = runs.iter().map(|(_, rows)| Signals::of(rows)).collect();
 
     // The desired paths once each: runs of one trajectory share theirs.
     let mut series: Vec<Series> = Vec::new();
     for (name, s) in names.iter().zip(&signals) {
-        series.push(line(name, &s.x, &s.y, false));
+        series.push(Series::solid(name, &s.x, &s.y));
     }
     let desired_labels: Vec<String> = names.iter().map(|n| format!("desired ({n})")).collect();
     for (k, s) in signals.iter().enumerate() {
@@ -98,7 +104,7 @@ pub fn write_all(out: &Path, runs: &[(&str, &Rows)]) -> anyhow::Result<()> {
             } else {
                 &desired_labels[k]
             };
-            series.push(line(label, &s.x_d, &s.y_d, true));
+            series.push(Series::dashed(label, &s.x_d, &s.y_d));
         }
     }
     plot::line_chart(
@@ -138,7 +144,7 @@ pub fn write_all(out: &Path, runs: &[(&str, &Rows)]) -> anyhow::Result<()> {
                 series: names
                     .iter()
                     .zip(&signals)
-                    .map(|(n, s)| line(n, &s.t, pick(s), false))
+                    .map(|(n, s)| Series::solid(n, &s.t, pick(s)))
                     .collect(),
                 equal_aspect: false,
                 log_y: true,
@@ -156,7 +162,7 @@ pub fn write_all(out: &Path, runs: &[(&str, &Rows)]) -> anyhow::Result<()> {
             series: names
                 .iter()
                 .zip(&signals)
-                .map(|(n, s)| line(if legend { n } else { "" }, &s.t, pick(s), false))
+                .map(|(n, s)| Series::solid(if legend { n } else { "" }, &s.t, pick(s)))
                 .collect(),
             y_range: Some(range),
         }

@@ -234,32 +234,22 @@ pub fn compare(py: Python<'_>, results: Vec<Py<RunResult>>, out: PathBuf) -> PyR
         )));
     }
     let runs: Vec<&RunResult> = results.iter().map(Py::get).collect();
-    fn name(run: &RunResult) -> &str {
-        &run.scenario.inner.name
-    }
-    let mut names = Vec::with_capacity(runs.len());
     for (i, run) in runs.iter().enumerate() {
         if run.summary.status != Status::Ok {
             return Err(PyValueError::new_err(format!(
                 "results[{i}]: the run of {} diverged and has no whole trajectory",
-                name(run)
+                run.scenario.inner.name
             )));
         }
-        let shared = runs.iter().filter(|r| name(r) == name(run)).count() > 1;
-        names.push(if shared {
-            format!("{} ({})", name(run), i + 1)
-        } else {
-            name(run).to_string()
-        });
     }
     py.detach(|| {
         create_output_dir(&out)?;
-        let named: Vec<(&str, &Rows)> = names
+        let named: Vec<(&str, &Rows)> = runs
             .iter()
-            .zip(&runs)
-            .map(|(name, run)| (name.as_str(), &run.rows))
+            .map(|run| (run.scenario.inner.name.as_str(), &run.rows))
             .collect();
-        mobman_draw::compare::write_all(&out, &named)
+        // Two runs of one scenario are told apart by their places in `results`, 1 first.
+        mobman_draw::compare::write_all(&out, &named, |i| (i + 1).to_string())
     })
     .map_err(os_error)
 }
