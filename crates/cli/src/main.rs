@@ -45,19 +45,7 @@ struct Cli {
 enum Command {
     /// Simulate one scenario: writes trajectory.csv, summary.json, plots, animation.html and
     /// animation.gif.
-    Run {
-        /// Scenario file (TOML); the built-in paper circle when absent.
-        scenario: Option<PathBuf>,
-        /// Output directory [default: out/SCENARIO_NAME, the scenario's `name`].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Do not write PNG/SVG plots nor animation.html and animation.gif.
-        #[arg(long)]
-        no_plots: bool,
-        /// Print nothing but errors.
-        #[arg(long)]
-        quiet: bool,
-    },
+    Run(run::RunOptions),
     /// Check a scenario's values without running it (exit 0 valid, 2 not); nothing is written.
     Check {
         /// Scenario file (TOML).
@@ -89,32 +77,7 @@ enum Command {
         quiet: bool,
     },
     /// Run every scenario of a sweep file, in parallel; resumable and shardable.
-    Sweep {
-        /// Sweep file (TOML): `base`, `[grid]`, `[random]`.
-        sweep: PathBuf,
-        /// Output directory [default: out/SWEEP_STEM, the sweep file's name without extension].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Worker threads [default: all cores].
-        #[arg(long)]
-        jobs: Option<usize>,
-        /// Run only shard K of N: the runs i with i % N == K - 1.
-        #[arg(long, default_value = "1/1")]
-        shard: sweep::Shard,
-        /// Continue an interrupted sweep in the output directory.
-        #[arg(long)]
-        resume: bool,
-        /// When stderr is not a terminal (a cluster's log), a line saying how far the checks
-        /// and the runs are every SECONDS; 0: never.
-        #[arg(long, value_name = "SECONDS", default_value_t = 20.0)]
-        heartbeat: f64,
-        /// Do not write PNG/SVG plots.
-        #[arg(long)]
-        no_plots: bool,
-        /// Print nothing but errors.
-        #[arg(long)]
-        quiet: bool,
-    },
+    Sweep(sweep::Options),
     /// Join the output directories of a sharded sweep into one results.csv.
     Merge {
         /// The shard directories.
@@ -149,47 +112,8 @@ enum Command {
 /// Runs the command; `Ok(false)` when it finished but some run did not succeed.
 fn run() -> anyhow::Result<bool> {
     match Cli::parse().command {
-        Command::Run {
-            scenario,
-            out,
-            no_plots,
-            quiet,
-        } => run::run(&run::RunOptions {
-            scenario: scenario.as_deref(),
-            out,
-            no_plots,
-            quiet,
-        }),
-        Command::Sweep {
-            sweep,
-            out,
-            jobs,
-            shard,
-            resume,
-            heartbeat,
-            no_plots,
-            quiet,
-        } => {
-            if jobs == Some(0) {
-                anyhow::bail!("--jobs must be at least 1");
-            }
-            if !(heartbeat.is_finite() && heartbeat >= 0.0) {
-                anyhow::bail!("--heartbeat {heartbeat} is not allowed: it must be seconds ≥ 0");
-            }
-            sweep::run(
-                &sweep,
-                &sweep::Options {
-                    out,
-                    jobs,
-                    shard,
-                    resume,
-                    no_plots,
-                    quiet,
-                    heartbeat: (heartbeat > 0.0)
-                        .then(|| std::time::Duration::from_secs_f64(heartbeat)),
-                },
-            )
-        }
+        Command::Run(opts) => run::run(&opts),
+        Command::Sweep(opts) => sweep::run(&opts),
         Command::Merge {
             dirs,
             out,

@@ -14,21 +14,27 @@ use mobman_scenario::Scenario;
 use mobman_sim::{Cancel, SimError};
 
 /// Options of `mobman run`.
-pub struct RunOptions<'a> {
-    /// Scenario file; the built-in paper circle when `None`.
-    pub scenario: Option<&'a Path>,
-    /// Output directory; `out/<scenario name>` when `None`.
-    pub out: Option<PathBuf>,
-    /// Skip the PNG/SVG plots and the animation.
-    pub no_plots: bool,
+#[derive(clap::Args)]
+pub struct RunOptions {
+    /// Scenario file (TOML); the built-in paper circle when absent.
+    scenario: Option<PathBuf>,
+    /// Output directory [default: out/SCENARIO_NAME, the scenario's `name`].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Do not write PNG/SVG plots nor animation.html and animation.gif.
+    #[arg(long)]
+    no_plots: bool,
     /// Print nothing but errors.
-    pub quiet: bool,
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// Runs `mobman run`; returns whether the simulation finished.
-pub fn run(opts: &RunOptions<'_>) -> anyhow::Result<bool> {
-    let scenario: Scenario = load_scenario(opts.scenario)?;
-    let built = scenario.build().map_err(in_file(opts.scenario))?;
+pub fn run(opts: &RunOptions) -> anyhow::Result<bool> {
+    let scenario: Scenario = load_scenario(opts.scenario.as_deref())?;
+    let built = scenario
+        .build()
+        .map_err(in_file(opts.scenario.as_deref()))?;
     let sim = built.run();
     let dir = opts
         .out

@@ -6,4 +6,4 @@ mod runner;
 mod table;
 
 pub use merge::run as merge;
-pub use runner::{Options, Shard, run};
+pub use runner::{Options, run};

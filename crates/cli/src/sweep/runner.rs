@@ -43,22 +43,32 @@ impl std::str::FromStr for Shard {
 }
 
 /// Options of `mobman sweep`.
+#[derive(clap::Args)]
 pub struct Options {
-    /// Output directory; `out/<sweep file stem>` when `None`.
-    pub out: Option<PathBuf>,
-    /// Worker threads; all cores when `None`.
-    pub jobs: Option<usize>,
-    /// The share of the runs to do.
-    pub shard: Shard,
-    /// Continue an interrupted sweep in `out`.
-    pub resume: bool,
-    /// Skip the plots.
-    pub no_plots: bool,
-    /// When stderr is not a terminal, a line saying how far the sweep is every this often;
-    /// `None`: never.
-    pub heartbeat: Option<Duration>,
+    /// Sweep file (TOML): `base`, `[grid]`, `[random]`.
+    sweep: PathBuf,
+    /// Output directory [default: out/SWEEP_STEM, the sweep file's name without extension].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Run only shard K of N: the runs i with i % N == K - 1.
+    #[arg(long, default_value = "1/1")]
+    shard: Shard,
+    /// Continue an interrupted sweep in the output directory.
+    #[arg(long)]
+    resume: bool,
+    /// When stderr is not a terminal (a cluster's log), a line saying how far the checks
+    /// and the runs are every SECONDS; 0: never.
+    #[arg(long, value_name = "SECONDS", default_value_t = 20.0)]
+    heartbeat: f64,
+    /// Do not write PNG/SVG plots.
+    #[arg(long)]
+    no_plots: bool,
     /// Print nothing but errors.
-    pub quiet: bool,
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// The longest a finished run's row stays in the page cache only: rows written within it
@@ -150,7 +160,17 @@ fn with_progress<T>(
 }
 
 /// Runs `mobman sweep`; returns whether every run succeeded.
-pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
+pub fn run(opts: &Options) -> anyhow::Result<bool> {
+    if opts.jobs == Some(0) {
+        bail!("--jobs must be at least 1");
+    }
+    let heartbeat = opts.heartbeat;
+    if !(heartbeat.is_finite() && heartbeat >= 0.0) {
+        bail!("--heartbeat {heartbeat} is not allowed: it must be seconds ≥ 0");
+    }
+    // A line every `heartbeat` when stderr is not a terminal; none with --quiet.
+    let heartbeat = (heartbeat > 0.0 && !opts.quiet).then(|| Duration::from_secs_f64(heartbeat));
+    let path = opts.sweep.as_path();
     let sweep = Sweep::load(path)?;
     let mine: Vec<usize> = (opts.shard.k - 1..sweep.len())
         .step_by(opts.shard.n)
@@ -209,7 +229,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     let checked = AtomicUsize::new(0);
     let built = with_progress(
         Progress::new(opts.quiet),
-        opts.heartbeat.filter(|_| !opts.quiet),
+        heartbeat,
         "checked",
         remaining.len(),
         &checked,
@@ -227,7 +247,7 @@ pub fn run(path: &Path, opts: &Options) -> anyhow::Result<bool> {
     let start = Instant::now();
     with_progress(
         Progress::new(opts.quiet),
-        opts.heartbeat.filter(|_| !opts.quiet),
+        heartbeat,
         "runs",
         mine.len(),
         &counter,
