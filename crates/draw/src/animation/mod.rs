@@ -59,17 +59,11 @@ fn drawing(scenario: &Scenario) -> ArmDrawing {
 
 /// Escapes text for an HTML element's content.
 fn escape_html(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            _ => out.push(c),
-        }
-    }
-    out
+    // `&` first, so that the entities added after are not escaped again.
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 /// A writer that passes JSON on with every `<` written as `\u003c`, which means the same in a

@@ -76,10 +76,6 @@ fn visual(v: f64) -> f64 {
     (v * 1e6).round() / 1e6
 }
 
-fn visual_all(values: &[f64]) -> Vec<f64> {
-    values.iter().map(|&v| visual(v)).collect()
-}
-
 /// Numbers shown as text, rounded to 6 significant digits: an error decaying like exp(−λt)
 /// keeps its magnitude (the overlay prints 3).
 fn shown(v: f64) -> f64 {
@@ -88,10 +84,6 @@ fn shown(v: f64) -> f64 {
     } else {
         v
     }
-}
-
-fn shown_all(values: &[f64]) -> Vec<f64> {
-    values.iter().map(|&v| shown(v)).collect()
 }
 
 /// A planar path: positions and headings, one per frame.
@@ -187,8 +179,11 @@ pub fn scene<'a>(
 ) -> anyhow::Result<Scene<'a>> {
     let rows = &drawn.rows;
     let c = rows.columns();
-    let signal = |k: usize| rows.signal(k);
-    let t = signal(c.t());
+    // The entry `k` of every row, rounded as `round` says.
+    let signal = |k: usize, round: fn(f64) -> f64| -> Vec<f64> {
+        rows.iter().map(|row| round(row[k])).collect()
+    };
+    let t = rows.signal(c.t());
     let n = t.len();
     let links = built.link_frames(&vec![0.0; c.joints()]).len();
     let parts = visuals.map(|v| v.parts.as_slice()).unwrap_or_default();
@@ -250,10 +245,10 @@ pub fn scene<'a>(
     });
     let p = built.platform();
     let [tool_x, tool_y, tool_z] = tool;
-    let path = |[x, y, theta]: [usize; 3], round: fn(&[f64]) -> Vec<f64>| Path2 {
-        x: round(&signal(x)),
-        y: round(&signal(y)),
-        theta: round(&signal(theta)),
+    let path = |[x, y, theta]: [usize; 3], round: fn(f64) -> f64| Path2 {
+        x: signal(x, round),
+        y: signal(y, round),
+        theta: signal(theta, round),
     };
     Ok(Scene {
         version: 1,
@@ -264,16 +259,16 @@ pub fn scene<'a>(
             front_axle_distance: p.front_axle_distance,
             rear_axle_distance: p.rear_axle_distance,
         },
-        platform_path: path([c.x(), c.y(), c.theta()], <[f64]>::to_vec),
+        platform_path: path([c.x(), c.y(), c.theta()], std::convert::identity),
         wheels: Wheels {
-            phi1: visual_all(&signal(c.phi(1))),
-            phi2: visual_all(&signal(c.phi(2))),
+            phi1: signal(c.phi(1), visual),
+            phi2: signal(c.phi(2), visual),
         },
-        desired: path([c.x_d(), c.y_d(), c.theta_d()], visual_all),
+        desired: path([c.x_d(), c.y_d(), c.theta_d()], visual),
         tool_path: Path3 {
-            x: visual_all(&signal(c.tool())),
-            y: visual_all(&signal(c.tool() + 1)),
-            z: visual_all(&signal(c.tool() + 2)),
+            x: signal(c.tool(), visual),
+            y: signal(c.tool() + 1, visual),
+            z: signal(c.tool() + 2, visual),
         },
         arm: ArmScene {
             links,
@@ -288,10 +283,10 @@ pub fn scene<'a>(
         },
         overlay: Overlay {
             position_error,
-            heading_error: shown_all(&signal(c.theta_e())),
+            heading_error: signal(c.theta_e(), shown),
             joint_error,
-            u1: shown_all(&signal(c.u(1))),
-            u2: shown_all(&signal(c.u(2))),
+            u1: signal(c.u(1), shown),
+            u2: signal(c.u(2), shown),
         },
         marks: corners.chain(divergence).collect(),
         visuals,
