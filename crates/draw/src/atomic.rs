@@ -243,20 +243,20 @@ pub fn remove_stale_temp_files(dir: &Path, names: &[String]) {
         return;
     };
     for entry in entries.filter_map(io::Result::ok) {
-        let file = entry.file_name();
-        let file = file.to_string_lossy();
-        if !names.iter().any(|name| is_temp_name(&file, name)) {
-            continue;
-        }
+        let file = entry.file_name().to_string_lossy().into_owned();
         let path = entry.path();
-        if !unlocked(&path) {
-            continue;
+        if names.iter().any(|name| is_temp_name(&file, name)) && unlocked(&path) {
+            remove_or_warn(&path);
         }
-        if let Err(e) = std::fs::remove_file(&path) {
-            if e.kind() != io::ErrorKind::NotFound {
-                eprintln!("warning: cannot remove {}: {e}", path.display());
-            }
-        }
+    }
+}
+
+/// Removes the file at `path` if there is one; one that cannot be removed gets a warning.
+pub(crate) fn remove_or_warn(path: &Path) {
+    if let Err(e) = std::fs::remove_file(path)
+        && e.kind() != io::ErrorKind::NotFound
+    {
+        eprintln!("warning: cannot remove {}: {e}", path.display());
     }
 }
 

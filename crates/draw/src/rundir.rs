@@ -11,7 +11,9 @@ use mobman_report::{RunSummary, push_csv_numbers, write_summary};
 use mobman_scenario::{Built, Scenario};
 use mobman_sim::Columns;
 
-use crate::atomic::{AtomicFile, create_output_dir, remove_stale_temp_files, write_atomic};
+use crate::atomic::{
+    AtomicFile, create_output_dir, remove_or_warn, remove_stale_temp_files, write_atomic,
+};
 use crate::{Thinning, animation, figures};
 
 /// The samples, in a run directory.
@@ -33,13 +35,7 @@ fn output_names() -> Vec<String> {
 /// so that they cannot pass for this run's (only mobman's own files, by name).
 fn remove_stale(dir: &Path, names: impl IntoIterator<Item = String>) {
     for name in names {
-        let path = dir.join(name);
-        match std::fs::remove_file(&path) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                eprintln!("warning: cannot remove {}: {e}", path.display());
-            }
-            _ => {}
-        }
+        remove_or_warn(&dir.join(name));
     }
 }
 
