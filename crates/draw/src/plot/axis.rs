@@ -113,11 +113,8 @@ impl<'s> Axis<'s> {
     /// A log axis over `decades` (log10 of the data).
     pub(super) fn log(label: &'s str, decades: Range<f64>) -> Axis<'s> {
         Axis {
-            label,
-            range: decades,
-            exponent: 0,
             log: true,
-            cells: None,
+            ..Axis::with_exponent(label, decades, 0)
         }
     }
 
@@ -185,15 +182,10 @@ pub(super) struct Axes<'s> {
 }
 
 impl Axes<'_> {
-    /// A data point in plot units.
-    pub(super) fn point(&self, (x, y): (f64, f64)) -> (f64, f64) {
-        (self.x.scale(x), self.y.scale(y))
-    }
-
     /// Converts `points` from data to plot units.
     pub(super) fn rescale<'p>(&self, points: impl IntoIterator<Item = &'p mut (f64, f64)>) {
         for p in points {
-            *p = self.point(*p);
+            *p = (self.x.scale(p.0), self.y.scale(p.1));
         }
     }
 }

@@ -144,11 +144,7 @@ impl Figure for LineChart<'_> {
 impl Figure for Panels<'_> {
     fn draw<DB: Backend>(&self, root: &DrawingArea<DB, Shift>) -> Result<()> {
         let area = titled(root, self.title)?;
-        let empty = [Panel {
-            y_label: "",
-            series: Vec::new(),
-            y_range: None,
-        }];
+        let empty = [Panel::new("", Vec::new())];
         let panels = if self.panels.is_empty() {
             &empty[..]
         } else {

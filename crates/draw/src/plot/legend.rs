@@ -64,13 +64,12 @@ fn wrap<DB: Backend>(
 ) -> Result<(Vec<Vec<String>>, u32)> {
     let font = TextStyle::from((FONT, LEGEND_PX));
     let max_w = (area.dim_in_pixel().0 / 3).saturating_sub(SAMPLE_W + 2 * PADDING);
-    let width = |text: &str| -> Result<u32> { Ok(area.estimate_text_size(text, &font)?.0) };
     let mut widest = 0;
     let mut all = Vec::with_capacity(entries.len());
     for entry in entries {
         let lines = text_lines(area, entry.label, &font, max_w)?;
         for line in &lines {
-            widest = widest.max(width(line)?);
+            widest = widest.max(area.estimate_text_size(line, &font)?.0);
         }
         all.push(lines);
     }
