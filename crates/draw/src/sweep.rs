@@ -58,23 +58,18 @@ impl KeyAxis {
 
 fn key_axis(key: &str, texts: Vec<String>) -> KeyAxis {
     let numbers: Option<Vec<f64>> = texts.iter().map(|t| t.parse::<f64>().ok()).collect();
-    match numbers {
+    let (label, values) = match numbers {
         Some(v) => {
             let (lo, hi) = v.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &x| {
                 (lo.min(x), hi.max(x))
             });
             if lo > 0.0 && hi / lo >= 10.0 {
-                KeyAxis {
-                    label: format!("log10({key})"),
-                    values: v.iter().map(|x| x.log10()).collect(),
-                    texts,
-                }
+                (
+                    format!("log10({key})"),
+                    v.iter().map(|x| x.log10()).collect(),
+                )
             } else {
-                KeyAxis {
-                    label: key.to_string(),
-                    values: v,
-                    texts,
-                }
+                (key.to_string(), v)
             }
         }
         None => {
@@ -94,12 +89,13 @@ fn key_axis(key: &str, texts: Vec<String>) -> KeyAxis {
                 .enumerate()
                 .map(|(i, n)| format!("{i} = {n}"))
                 .collect();
-            KeyAxis {
-                label: format!("{key} ({})", legend.join(", ")),
-                values,
-                texts,
-            }
+            (format!("{key} ({})", legend.join(", ")), values)
         }
+    };
+    KeyAxis {
+        label,
+        values,
+        texts,
     }
 }
 
@@ -315,11 +311,10 @@ fn scatters(
     for &k in varying {
         let (key, axis) = (&keys[k], &axes[k]);
         let pairs = axis.values.iter().copied().zip(metric.iter().copied());
-        let finished: Vec<bool> = metric.iter().map(|e| e.is_finite()).collect();
         let group_of: Vec<usize> = group
             .iter()
-            .zip(&finished)
-            .filter(|(_, ok)| **ok)
+            .zip(metric)
+            .filter(|(_, e)| e.is_finite())
             .map(|(g, _)| *g)
             .collect();
         let (points, failed): (Vec<_>, Vec<_>) = pairs.partition(|p| p.1.is_finite());

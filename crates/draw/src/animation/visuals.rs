@@ -21,7 +21,7 @@ use super::scene::{Origin, Shape, Visual};
 pub const BUDGET: usize = 12_000_000;
 
 /// The visuals of a URDF arm: shapes on link frames and the meshes they use.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Default, Serialize)]
 pub struct Visuals {
     /// Every shape drawn, on the index of its link frame.
     pub parts: Vec<Visual>,
@@ -159,11 +159,7 @@ pub fn load(
 ) -> Option<Visuals> {
     let chain = chain?;
     let dirs = search_path(package_dirs);
-    let mut visuals = Visuals {
-        parts: Vec::new(),
-        meshes: Vec::new(),
-        points: Vec::new(),
-    };
+    let mut visuals = Visuals::default();
     // Each file read once (the Panda's two fingers share one), by its index or `None` if it
     // could not be read or is past the budget (then its bounding box, if known).
     let mut files: HashMap<PathBuf, Result<usize, Option<TriMesh>>> = HashMap::new();
