@@ -14,7 +14,8 @@ use crate::rundir::RunDir;
 /// scenario) and `trajectory.csv`.
 pub fn animate(dir: &Path, quiet: bool) -> anyhow::Result<()> {
     let run = RunDir::load(dir)?;
-    let drawn = Thinning::of(&run.rows, animation::frame_count(&run.scenario));
+    let frames = animation::frame_count(&run.scenario);
+    let drawn = Thinning::of(&run.rows, run.rows.len(), frames);
     animation::write(dir, &run.scenario, &run.built, &drawn, None)
         .with_context(|| format!("run directory {}", dir.display()))?;
     if !quiet {

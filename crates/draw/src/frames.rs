@@ -6,6 +6,7 @@ use mobman_controllers::wrap_angle;
 use mobman_sim::Columns;
 
 /// The samples of a run as rows laid out as [`Columns`] says (those of `trajectory.csv`).
+#[derive(Clone)]
 pub struct Rows {
     columns: Columns,
     values: Vec<f64>,
@@ -105,9 +106,10 @@ impl Thinning {
         }
     }
 
-    /// At most `frames` of the rows `rows`, the rest dropped.
-    pub fn of(rows: &Rows, frames: usize) -> Drawn {
-        let mut thinning = Self::new(rows.columns().clone(), rows.len(), frames);
+    /// At most `frames` of the rows `rows` of a run that was to have `total` samples (more
+    /// than `rows` if it ended early), the rest dropped.
+    pub fn of(rows: &Rows, total: usize, frames: usize) -> Drawn {
+        let mut thinning = Self::new(rows.columns().clone(), total, frames);
         for row in rows.iter() {
             thinning.push(row);
         }
@@ -179,7 +181,7 @@ mod tests {
 
     #[test]
     fn a_short_run_is_kept_whole() {
-        let drawn = Thinning::of(&rows(10), 20);
+        let drawn = Thinning::of(&rows(10), 10, 20);
         assert_eq!(drawn.rows.len(), 10);
         assert_eq!(drawn.rows.signal(0), rows(10).signal(0));
         assert_eq!(drawn.corners, [7.0]);
@@ -187,7 +189,7 @@ mod tests {
 
     #[test]
     fn a_long_run_keeps_evenly_spread_frames_and_every_corner() {
-        let drawn = Thinning::of(&rows(1001), 11);
+        let drawn = Thinning::of(&rows(1001), 1001, 11);
         let t = drawn.rows.signal(0);
         assert_eq!(t, (0..=10).map(|k| 100.0 * k as f64).collect::<Vec<_>>());
         // The corner lies between two kept frames; it is found on every sample.

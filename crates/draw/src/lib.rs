@@ -20,7 +20,7 @@
 //!     let row: Vec<f64> = (0..columns.len()).map(|i| t * (i + 1) as f64).collect();
 //!     rows.push(&row);
 //! }
-//! let drawn = Thinning::of(&rows, 2);
+//! let drawn = Thinning::of(&rows, 3, 2);
 //! assert_eq!(drawn.rows.signal(columns.t()), [0.0, 1.0]);
 //!
 //! let dir = tempfile::tempdir()?;

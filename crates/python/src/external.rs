@@ -130,12 +130,9 @@ impl ExternalRun {
             timestep,
             version,
         });
-        // `finish` may be called again: the result gets a copy of the rows.
-        let mut rows = Rows::new(self.rows.columns().clone(), self.rows.len());
-        for row in self.rows.iter() {
-            rows.push(row);
-        }
         let expected = self.inner.sample_times().len();
+        // `finish` may be called again: the result gets a copy of the rows.
+        let rows = self.rows.clone();
         let run = RunResult::new(py, scenario, summary, rows, expected, &result)?;
         if let Some(dir) = out {
             run.write_files(py, &dir, false)?;

@@ -85,24 +85,12 @@ impl RunResult {
     /// The page `animation.html` that `mobman run` writes, as a string.
     fn animation_html(&self, py: Python<'_>) -> PyResult<String> {
         py.detach(|| {
-            let scenario = &self.scenario.inner;
-            let mut thinning = Thinning::new(
-                self.rows.columns().clone(),
-                self.expected,
-                animation::frame_count(scenario),
-            );
-            for row in self.rows.iter() {
-                thinning.push(row);
-            }
+            let (scenario, built) = (&self.scenario.inner, &self.scenario.built);
+            let frames = animation::frame_count(scenario);
+            let drawn = Thinning::of(&self.rows, self.expected, frames);
             // The page is written with its GIF, atomically, into a directory of its own.
             let dir = tempfile::tempdir()?;
-            animation::write(
-                dir.path(),
-                scenario,
-                &self.scenario.built,
-                &thinning.finish(),
-                self.diverged_at,
-            )?;
+            animation::write(dir.path(), scenario, built, &drawn, self.diverged_at)?;
             Ok(std::fs::read_to_string(dir.path().join(animation::FILE))?)
         })
         .map_err(os_error)
@@ -161,20 +149,15 @@ impl RunResult {
     /// `plots`.
     pub fn write_files(&self, py: Python<'_>, dir: &Path, plots: bool) -> PyResult<()> {
         py.detach(|| {
-            let scenario = &self.scenario.inner;
+            let (scenario, built) = (&self.scenario.inner, &self.scenario.built);
             let keep = plots.then(|| (self.expected, animation::frame_count(scenario)));
             let mut writer = RunWriter::create(dir, self.rows.columns().clone(), keep)?;
             for row in self.rows.iter() {
                 writer.push(row);
             }
             match self.summary.status {
-                Status::Ok => writer.finish(scenario, &self.scenario.built, &self.summary),
-                Status::Diverged => writer.fail(
-                    scenario,
-                    &self.scenario.built,
-                    &self.summary,
-                    self.diverged_at,
-                ),
+                Status::Ok => writer.finish(scenario, built, &self.summary),
+                Status::Diverged => writer.fail(scenario, built, &self.summary, self.diverged_at),
             }
         })
         .map_err(os_error)
