@@ -117,7 +117,7 @@ fn write(dirs: &[&Path], first: &Manifest, out: &Path, no_plots: bool) -> anyhow
     }
     let header = header.unwrap_or_default();
     let status_column = table::column(&header, "status")?;
-    let mut w = table::writer(&mut file);
+    let mut w = csv::Writer::from_writer(&mut file);
     let written =
         |e: csv::Error| anyhow::Error::new(e).context(format!("cannot write {}", target.display()));
     w.write_record(&header).map_err(written)?;
@@ -165,7 +165,7 @@ mod tests {
     fn shard(dir: &Path, k: usize, n: usize, messages: &[&str]) {
         std::fs::create_dir_all(dir).unwrap();
         let header = mobman_sweep::header(&["controller.kd".into()], &["m".into()]);
-        let mut w = table::writer(Vec::new());
+        let mut w = csv::Writer::from_writer(Vec::new());
         w.write_record(&header).unwrap();
         for (run, message) in messages.iter().enumerate().skip(k - 1).step_by(n) {
             let run = run.to_string();

@@ -97,7 +97,7 @@ fn append_rows(
         };
         match received {
             Ok(row) => {
-                let mut text = table::writer(Vec::new());
+                let mut text = csv::Writer::from_writer(Vec::new());
                 text.write_record(row.fields(joints))?;
                 file.write_all(&text.into_inner()?)?;
                 manifest.count(row.status.as_str());
@@ -302,10 +302,8 @@ fn new_manifest(sweep: &Sweep, path: &Path, shard: Shard) -> Manifest {
         shard: [shard.k, shard.n],
         grid_keys: grid_keys.to_vec(),
         random_keys: random_keys.to_vec(),
-        complete: false,
-        ok: 0,
-        diverged: 0,
-        failed: 0,
+        // Not complete, and no run counted yet.
+        ..Manifest::default()
     }
 }
 
@@ -382,7 +380,7 @@ fn open_partial(partial: &Path, valid_bytes: usize, header: &[String]) -> anyhow
         .with_context(|| format!("cannot open {}", partial.display()))?;
     file.set_len(valid_bytes as u64)?;
     if valid_bytes == 0 {
-        let mut w = table::writer(&mut file);
+        let mut w = csv::Writer::from_writer(&mut file);
         w.write_record(header)?;
         w.flush()?;
     }

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use mobman_draw::atomic::write_atomic;
 
 /// `sweep.json`: the identity and the state of one sweep directory.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
     /// Identity of the expanded sweep (base scenario, grid, draws); equal for all shards.
     pub fingerprint: String,
@@ -99,14 +99,10 @@ impl Manifest {
     }
 }
 
-/// A CSV writer of `results.csv` rows: RFC 4180 quoting where a field needs it (a comma, a
-/// quote, a line break), `\n` after each row, so that [`reader`] gives back every field exactly.
-pub fn writer<W: Write>(out: W) -> csv::Writer<W> {
-    csv::WriterBuilder::new().from_writer(out)
-}
-
 /// A CSV reader of `results.csv`, header included among the records; rows of any length (the
-/// callers check it).
+/// callers check it). The rows are written by a default [`csv::Writer`] (RFC 4180 quoting
+/// where a field needs it: a comma, a quote, a line break; `\n` after each row), which this
+/// reads back field for field.
 pub fn reader<R: Read>(input: R) -> csv::Reader<R> {
     csv::ReaderBuilder::new()
         .has_headers(false)
@@ -237,7 +233,7 @@ mod tests {
     }
 
     fn rows(rows: &[[&str; 6]]) -> Vec<u8> {
-        let mut w = writer(Vec::new());
+        let mut w = csv::Writer::from_writer(Vec::new());
         w.write_record(header()).unwrap();
         for row in rows {
             w.write_record(row).unwrap();
