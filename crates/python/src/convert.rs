@@ -10,14 +10,10 @@ use toml::Value as Toml;
 /// A `ValueError` with the whole text of `err` and its sources, as the CLI prints it after
 /// `error: `.
 pub fn value_error(err: &dyn std::error::Error) -> PyErr {
-    let mut text = err.to_string();
-    let mut source = err.source();
-    while let Some(e) = source {
-        text.push_str(": ");
-        text.push_str(&e.to_string());
-        source = e.source();
-    }
-    PyValueError::new_err(text)
+    let chain: Vec<String> = std::iter::successors(Some(err), |e| e.source())
+        .map(ToString::to_string)
+        .collect();
+    PyValueError::new_err(chain.join(": "))
 }
 
 /// A Python value as the TOML value of a scenario key: bool, int, float, str, or a list or
@@ -87,53 +83,27 @@ pub fn toml_to_py<'py>(py: Python<'py>, value: &Toml) -> PyResult<Bound<'py, PyA
     })
 }
 
-/// A JSON value as Python: objects as dicts, numbers as int or float, strings, lists.
-pub fn json_to_py<'py>(py: Python<'py>, value: &Json) -> PyResult<Bound<'py, PyAny>> {
-    Ok(match value {
-        Json::Null => py.None().into_bound(py),
-        Json::Bool(b) => PyBool::new(py, *b).to_owned().into_any(),
-        Json::Number(n) => match n.as_i64() {
-            Some(i) => i.into_pyobject(py)?.into_any(),
-            None => n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any(),
-        },
-        Json::String(s) => s.into_pyobject(py)?.into_any(),
-        Json::Array(a) => PyList::new(
-            py,
-            a.iter()
-                .map(|v| json_to_py(py, v))
-                .collect::<PyResult<Vec<_>>>()?,
-        )?
-        .into_any(),
-        Json::Object(o) => {
-            let dict = PyDict::new(py);
-            for (k, v) in o {
-                dict.set_item(k, json_to_py(py, v)?)?;
-            }
-            dict.into_any()
-        }
-    })
+/// JSON text as Python, read by Python's own `json.loads`: objects as dicts, numbers as int or
+/// float, strings, lists, null as None.
+pub fn json_to_py<'py>(py: Python<'py>, json: &str) -> PyResult<Bound<'py, PyAny>> {
+    py.import("json")?.call_method1("loads", (json,))
 }
 
-/// A JSON array of numbers as a 1-D float64 array, an array of rows as a 2-D one; `None` for
-/// anything else.
-pub fn json_to_array<'py>(py: Python<'py>, value: &Json) -> PyResult<Option<Bound<'py, PyAny>>> {
-    let Json::Array(items) = value else {
-        return Ok(None);
-    };
-    let numbers = |row: &Vec<Json>| row.iter().map(Json::as_f64).collect::<Option<Vec<f64>>>();
-    if let Some(v) = numbers(items) {
-        return Ok(Some(PyArray1::from_vec(py, v).into_any()));
+/// A JSON value as Python, an array of numbers as a 1-D float64 array and an array of rows of
+/// numbers as a 2-D one.
+pub fn json_to_numpy<'py>(py: Python<'py>, value: &Json) -> PyResult<Bound<'py, PyAny>> {
+    let numbers =
+        |row: &Json| -> Option<Vec<f64>> { row.as_array()?.iter().map(Json::as_f64).collect() };
+    if let Some(v) = numbers(value) {
+        return Ok(PyArray1::from_vec(py, v).into_any());
     }
-    let rows = items
-        .iter()
-        .map(|r| r.as_array().and_then(numbers))
-        .collect::<Option<Vec<Vec<f64>>>>();
+    let rows: Option<Vec<Vec<f64>>> = value
+        .as_array()
+        .and_then(|r| r.iter().map(numbers).collect());
     match rows {
-        Some(rows) => Ok(Some(
-            PyArray2::from_vec2(py, &rows)
-                .map_err(|e| PyValueError::new_err(e.to_string()))?
-                .into_any(),
-        )),
-        None => Ok(None),
+        Some(rows) => Ok(PyArray2::from_vec2(py, &rows)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?
+            .into_any()),
+        None => json_to_py(py, &value.to_string()),
     }
 }

@@ -15,7 +15,7 @@ use pyo3::types::PyDict;
 use serde::Serialize;
 use serde_json::Value as Json;
 
-use crate::convert::{json_to_array, json_to_py, value_error};
+use crate::convert::{json_to_numpy, json_to_py, value_error};
 use crate::interrupt::interruptible;
 use crate::scenario::Scenario;
 
@@ -178,7 +178,7 @@ impl RunResult {
             let Some(part) = part else {
                 return Ok(PyDict::new(py).unbind());
             };
-            let json = serde_json::to_value(part).map_err(|e| value_error(&e))?;
+            let json = serde_json::to_string(part).map_err(|e| value_error(&e))?;
             Ok(json_to_py(py, &json)?.cast_into::<PyDict>()?.unbind())
         }
         let table = PyDict::new(py);
@@ -256,10 +256,7 @@ pub fn inspect<'py>(
     let out = PyDict::new(py);
     if let Json::Object(map) = &terms {
         for (key, value) in map {
-            match json_to_array(py, value)? {
-                Some(array) => out.set_item(key, array)?,
-                None => out.set_item(key, json_to_py(py, value)?)?,
-            }
+            out.set_item(key, json_to_numpy(py, value)?)?;
         }
     }
     Ok(out)

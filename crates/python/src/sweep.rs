@@ -99,6 +99,7 @@ pub fn sweep<'py>(
 
     let keys = sweep.keys();
     let header = mobman_sweep::header(&keys, &metric_names(sweep.joints()));
+    let metrics = &header[keys.len() + 3..header.len() - 1];
     let list = PyList::empty(py);
     for row in &rows {
         let dict = PyDict::new(py);
@@ -108,18 +109,11 @@ pub fn sweep<'py>(
         }
         dict.set_item("status", row.status.as_str())?;
         dict.set_item("message", &row.message)?;
-        let metrics = &header[keys.len() + 3..header.len() - 1];
         match &row.metrics {
-            Some(values) => {
-                for (name, v) in values {
-                    dict.set_item(name, v)?;
-                }
-            }
-            None => {
-                for name in metrics {
-                    dict.set_item(name, py.None())?;
-                }
-            }
+            Some(values) => values.iter().try_for_each(|(k, v)| dict.set_item(k, v))?,
+            None => metrics
+                .iter()
+                .try_for_each(|k| dict.set_item(k, py.None()))?,
         }
         dict.set_item("wall_s", row.wall_s)?;
         list.append(dict)?;
