@@ -15,7 +15,7 @@ use pyo3::types::PyDict;
 use serde::Serialize;
 use serde_json::Value as Json;
 
-use crate::convert::{json_to_array, json_to_py, value_error};
+use crate::convert::{json_to_numpy, json_to_py, value_error};
 use crate::interrupt::interruptible;
 use crate::scenario::Scenario;
 
@@ -85,24 +85,12 @@ impl RunResult {
     /// The page `animation.html` that `mobman run` writes, as a string.
     fn animation_html(&self, py: Python<'_>) -> PyResult<String> {
         py.detach(|| {
-            let scenario = &self.scenario.inner;
-            let mut thinning = Thinning::new(
-                self.rows.columns().clone(),
-                self.expected,
-                animation::frame_count(scenario),
-            );
-            for row in self.rows.iter() {
-                thinning.push(row);
-            }
+            let (scenario, built) = (&self.scenario.inner, &self.scenario.built);
+            let frames = animation::frame_count(scenario);
+            let drawn = Thinning::of(&self.rows, self.expected, frames);
             // The page is written with its GIF, atomically, into a directory of its own.
             let dir = tempfile::tempdir()?;
-            animation::write(
-                dir.path(),
-                scenario,
-                &self.scenario.built,
-                &thinning.finish(),
-                self.diverged_at,
-            )?;
+            animation::write(dir.path(), scenario, built, &drawn, self.diverged_at)?;
             Ok(std::fs::read_to_string(dir.path().join(animation::FILE))?)
         })
         .map_err(os_error)
@@ -161,20 +149,15 @@ impl RunResult {
     /// `plots`.
     pub fn write_files(&self, py: Python<'_>, dir: &Path, plots: bool) -> PyResult<()> {
         py.detach(|| {
-            let scenario = &self.scenario.inner;
+            let (scenario, built) = (&self.scenario.inner, &self.scenario.built);
             let keep = plots.then(|| (self.expected, animation::frame_count(scenario)));
             let mut writer = RunWriter::create(dir, self.rows.columns().clone(), keep)?;
             for row in self.rows.iter() {
                 writer.push(row);
             }
             match self.summary.status {
-                Status::Ok => writer.finish(scenario, &self.scenario.built, &self.summary),
-                Status::Diverged => writer.fail(
-                    scenario,
-                    &self.scenario.built,
-                    &self.summary,
-                    self.diverged_at,
-                ),
+                Status::Ok => writer.finish(scenario, built, &self.summary),
+                Status::Diverged => writer.fail(scenario, built, &self.summary, self.diverged_at),
             }
         })
         .map_err(os_error)
@@ -195,7 +178,7 @@ impl RunResult {
             let Some(part) = part else {
                 return Ok(PyDict::new(py).unbind());
             };
-            let json = serde_json::to_value(part).map_err(|e| value_error(&e))?;
+            let json = serde_json::to_string(part).map_err(|e| value_error(&e))?;
             Ok(json_to_py(py, &json)?.cast_into::<PyDict>()?.unbind())
         }
         let table = PyDict::new(py);
@@ -234,32 +217,22 @@ pub fn compare(py: Python<'_>, results: Vec<Py<RunResult>>, out: PathBuf) -> PyR
         )));
     }
     let runs: Vec<&RunResult> = results.iter().map(Py::get).collect();
-    fn name(run: &RunResult) -> &str {
-        &run.scenario.inner.name
-    }
-    let mut names = Vec::with_capacity(runs.len());
     for (i, run) in runs.iter().enumerate() {
         if run.summary.status != Status::Ok {
             return Err(PyValueError::new_err(format!(
                 "results[{i}]: the run of {} diverged and has no whole trajectory",
-                name(run)
+                run.scenario.inner.name
             )));
         }
-        let shared = runs.iter().filter(|r| name(r) == name(run)).count() > 1;
-        names.push(if shared {
-            format!("{} ({})", name(run), i + 1)
-        } else {
-            name(run).to_string()
-        });
     }
     py.detach(|| {
         create_output_dir(&out)?;
-        let named: Vec<(&str, &Rows)> = names
+        let named: Vec<(&str, &Rows)> = runs
             .iter()
-            .zip(&runs)
-            .map(|(name, run)| (name.as_str(), &run.rows))
+            .map(|run| (run.scenario.inner.name.as_str(), &run.rows))
             .collect();
-        mobman_draw::compare::write_all(&out, &named)
+        // Two runs of one scenario are told apart by their places in `results`, 1 first.
+        mobman_draw::compare::write_all(&out, &named, |i| (i + 1).to_string())
     })
     .map_err(os_error)
 }
@@ -283,10 +256,7 @@ pub fn inspect<'py>(
     let out = PyDict::new(py);
     if let Json::Object(map) = &terms {
         for (key, value) in map {
-            match json_to_array(py, value)? {
-                Some(array) => out.set_item(key, array)?,
-                None => out.set_item(key, json_to_py(py, value)?)?,
-            }
+            out.set_item(key, json_to_numpy(py, value)?)?;
         }
     }
     Ok(out)
