@@ -15,7 +15,9 @@ use std::sync::Arc;
 use nalgebra::{SMatrix, SVector, Vector2};
 use rex_model::LinearInParameters;
 
-use crate::{ControlInput, ControlOutput, DynamicController, Error, FactitiousForce};
+use crate::{
+    ControlInput, ControlOutput, DynamicController, Error, FactitiousForce, check, non_negative,
+};
 
 /// The width of the projection's boundary layer, as a share of a bound's interval: the update
 /// fades linearly to zero over this layer when it points outwards.
@@ -68,32 +70,18 @@ impl AdaptiveFactitiousForce {
         const INITIAL: [&str; 2] = ["longitudinal_friction", "lateral_friction"];
         let initial: [f64; 2] = terrain.parameters().into();
         for i in 0..2 {
-            let invalid = |name, value, allowed| Error::InvalidParameter {
-                name,
-                value,
-                allowed,
-            };
-            if !(gain[i].is_finite() && gain[i] >= 0.0) {
-                return Err(invalid(GAIN[i], gain[i], "a finite number ≥ 0"));
-            }
+            non_negative(GAIN[i], gain[i])?;
             let [lo, hi] = bounds[i];
-            if !(lo.is_finite() && lo >= 0.0) {
-                return Err(invalid(LOWER[i], lo, "a finite number ≥ 0"));
-            }
-            if !(hi.is_finite() && hi > lo) {
-                return Err(invalid(
-                    UPPER[i],
-                    hi,
-                    "a finite number greater than the lower bound",
-                ));
-            }
-            if !(lo..=hi).contains(&initial[i]) {
-                return Err(invalid(
-                    INITIAL[i],
-                    initial[i],
-                    "within its `estimate_bounds` (the initial estimate)",
-                ));
-            }
+            non_negative(LOWER[i], lo)?;
+            let above = "a finite number greater than the lower bound";
+            check(UPPER[i], hi, hi.is_finite() && hi > lo, above)?;
+            let within = "within its `estimate_bounds` (the initial estimate)";
+            check(
+                INITIAL[i],
+                initial[i],
+                (lo..=hi).contains(&initial[i]),
+                within,
+            )?;
         }
         Ok(Self {
             law,
@@ -110,14 +98,7 @@ impl AdaptiveFactitiousForce {
     /// the studies of docs/adaptive.md. With σ > 0 `V̇ ≤ 0` no longer holds, only ultimate
     /// boundedness.
     pub fn with_leakage(mut self, leakage: f64) -> Result<Self, Error> {
-        if !(leakage.is_finite() && leakage >= 0.0) {
-            return Err(Error::InvalidParameter {
-                name: "leakage",
-                value: leakage,
-                allowed: "a finite number ≥ 0",
-            });
-        }
-        self.leakage = leakage;
+        self.leakage = non_negative("leakage", leakage)?;
         Ok(self)
     }
 

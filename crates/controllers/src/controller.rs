@@ -9,7 +9,7 @@ use rex_model::Vector3;
 
 use crate::{
     ArmReference, ArmReferenceLaw, ControlInput, DynamicController, Error, JointTrajectory,
-    KinematicController, KinematicReference, PlatformTrajectory, Unicycle,
+    KinematicController, KinematicReference, PlatformTrajectory, Unicycle, positive_in,
 };
 
 /// The laws of a controller for an arm of `N` joints, `W = N + 3`.
@@ -56,22 +56,12 @@ pub struct Limits<const N: usize> {
 impl<const N: usize> Limits<N> {
     /// Checks the limits: each finite and > 0.
     pub fn checked(self) -> Result<Self, Error> {
-        let positive = |name, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(Error::InvalidParameter {
-                    name,
-                    value: v,
-                    allowed: "a finite number > 0 [N m]",
-                })
-            }
-        };
+        let allowed = "a finite number > 0 [N m]";
         if let Some(limit) = self.side_torque {
-            positive("side_torque", limit)?;
+            positive_in("side_torque", limit, allowed)?;
         }
         for &limit in self.joint_torque.iter().flatten() {
-            positive("joint_torque", limit)?;
+            positive_in("joint_torque", limit, allowed)?;
         }
         Ok(self)
     }
@@ -396,13 +386,7 @@ pub struct Stepped<const N: usize, const W: usize> {
 impl<const N: usize, const W: usize> Stepped<N, W> {
     /// `controller` at `rate` \[Hz\], finite and > 0, in its initial state.
     pub fn new(controller: Controller<N, W>, rate: f64) -> Result<Self, Error> {
-        if !(rate.is_finite() && rate > 0.0) {
-            return Err(Error::InvalidParameter {
-                name: "rate",
-                value: rate,
-                allowed: "a finite number > 0 [Hz]",
-            });
-        }
+        positive_in("rate", rate, "a finite number > 0 [Hz]")?;
         let state = controller.initial_state();
         Ok(Self {
             controller,

@@ -4,7 +4,7 @@ use mobman_dynamics::{Reduced, Robot};
 use nalgebra::{SMatrix, SVector};
 use rex_model::Vector3;
 
-use crate::{ArmReference, Error, KinematicReference, gain};
+use crate::{ArmReference, Error, KinematicReference, check, gain};
 
 /// Everything a dynamic controller sees at one instant, for an arm of `N` joints and
 /// `W = N + 3` reduced velocities.
@@ -91,13 +91,8 @@ impl Damping {
         match &self {
             Damping::Scalar(kd) => gain("kd", *kd).map(|_| self),
             Damping::Diagonal(kd) => {
-                if kd.is_empty() {
-                    return Err(Error::InvalidParameter {
-                        name: "kd",
-                        value: f64::NAN,
-                        allowed: "a number or a non-empty array of numbers",
-                    });
-                }
+                let allowed = "a number or a non-empty array of numbers";
+                check("kd", f64::NAN, !kd.is_empty(), allowed)?;
                 for &v in kd {
                     gain("kd", v)?;
                 }

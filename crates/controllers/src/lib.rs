@@ -58,17 +58,22 @@ pub use trajectory::{
     Circle, JointReference, JointTrajectory, Line, PlatformTrajectory, SineArm, Square, Unicycle,
 };
 
-/// Checks that a parameter is finite.
-fn finite(name: &'static str, value: f64) -> Result<f64, Error> {
-    if value.is_finite() {
+/// `value` if `ok`, else [`Error::InvalidParameter`] naming `name` and saying what is `allowed`.
+fn check(name: &'static str, value: f64, ok: bool, allowed: &'static str) -> Result<f64, Error> {
+    if ok {
         Ok(value)
     } else {
         Err(Error::InvalidParameter {
             name,
             value,
-            allowed: "a finite number",
+            allowed,
         })
     }
+}
+
+/// Checks that a parameter is finite.
+fn finite(name: &'static str, value: f64) -> Result<f64, Error> {
+    check(name, value, value.is_finite(), "a finite number")
 }
 
 /// The range of every feedback gain (`k1`, `k2`, `kd`, `kd_inertia`, `lambda`), in SI units:
@@ -79,26 +84,26 @@ pub const GAIN_RANGE: std::ops::RangeInclusive<f64> = 1e-6..=1e6;
 
 /// Checks that a gain is within [`GAIN_RANGE`].
 fn gain(name: &'static str, value: f64) -> Result<f64, Error> {
-    if GAIN_RANGE.contains(&value) {
-        Ok(value)
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            allowed: "a number in [1e-6, 1e6]",
-        })
-    }
+    let allowed = "a number in [1e-6, 1e6]";
+    check(name, value, GAIN_RANGE.contains(&value), allowed)
+}
+
+/// Checks that a parameter is finite and > 0 (`allowed` says so, with its unit if any).
+fn positive_in(name: &'static str, value: f64, allowed: &'static str) -> Result<f64, Error> {
+    check(name, value, value.is_finite() && value > 0.0, allowed)
 }
 
 /// Checks that a parameter is finite and > 0.
 fn positive(name: &'static str, value: f64) -> Result<f64, Error> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            allowed: "a finite number > 0",
-        })
-    }
+    positive_in(name, value, "a finite number > 0")
+}
+
+/// Checks that a parameter is finite and ≥ 0.
+fn non_negative(name: &'static str, value: f64) -> Result<f64, Error> {
+    check(
+        name,
+        value,
+        value.is_finite() && value >= 0.0,
+        "a finite number ≥ 0",
+    )
 }

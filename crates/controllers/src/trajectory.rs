@@ -4,7 +4,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::SVector;
 
-use crate::{Error, positive};
+use crate::{Error, check, positive};
 
 /// Desired unicycle motion at one instant: pose, velocities and their rates.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -52,13 +52,8 @@ impl Circle {
     /// drives the same formulas backwards).
     pub fn new(radius: f64, rate: f64) -> Result<Self, Error> {
         positive("radius", radius)?;
-        if !(rate.is_finite() && rate != 0.0) {
-            return Err(Error::InvalidParameter {
-                name: "rate",
-                value: rate,
-                allowed: "a finite number ≠ 0",
-            });
-        }
+        let allowed = "a finite number ≠ 0";
+        check("rate", rate, rate.is_finite() && rate != 0.0, allowed)?;
         Ok(Self { radius, rate })
     }
 }
