@@ -11,6 +11,8 @@
 //! Built once (a block-tridiagonal solve for the knots' first and second derivatives);
 //! evaluated without allocation.
 
+use nalgebra::{Matrix2, Vector2};
+
 use crate::Error;
 
 /// A natural quintic spline; outside its knots it continues its end pieces.
@@ -20,33 +22,6 @@ pub(crate) struct QuinticSpline {
     knots: Vec<f64>,
     /// Per piece, the coefficients of `y(t_i + s) = Σ_k c_k s^k`.
     pieces: Vec<[f64; 6]>,
-}
-
-/// A 2×2 matrix, row-major.
-type M2 = [[f64; 2]; 2];
-
-fn mul(a: &M2, b: &M2) -> M2 {
-    std::array::from_fn(|i| std::array::from_fn(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j]))
-}
-
-fn apply(a: &M2, v: [f64; 2]) -> [f64; 2] {
-    [
-        a[0][0] * v[0] + a[0][1] * v[1],
-        a[1][0] * v[0] + a[1][1] * v[1],
-    ]
-}
-
-/// `a + s b`.
-fn add_scaled(a: &M2, s: f64, b: &M2) -> M2 {
-    std::array::from_fn(|i| std::array::from_fn(|j| a[i][j] + s * b[i][j]))
-}
-
-fn inverse(a: &M2) -> M2 {
-    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-    [
-        [a[1][1] / det, -a[0][1] / det],
-        [-a[1][0] / det, a[0][0] / det],
-    ]
 }
 
 /// The quintic on `[0, h]` with value, slope and curvature `(y0, m0, k0)` at 0 and
@@ -67,33 +42,28 @@ fn hermite(h: f64, [y0, m0, k0]: [f64; 3], [y1, m1, k1]: [f64; 3]) -> [f64; 6] {
 }
 
 /// `(y''', y'''')` at `s` of the piece `c`.
-fn high(c: &[f64; 6], s: f64) -> [f64; 2] {
-    [
+fn high(c: &[f64; 6], s: f64) -> Vector2<f64> {
+    Vector2::new(
         6.0 * c[3] + 24.0 * c[4] * s + 60.0 * c[5] * s * s,
         24.0 * c[4] + 120.0 * c[5] * s,
-    ]
+    )
 }
 
 /// How `(y''', y'''')` at the start (`at_end = false`) or the end of a piece of length `h`
 /// depend on the unknown `(m, k)` at its start and at its end, and what the values alone give.
-fn linear(h: f64, y: [f64; 2], at_end: bool) -> (M2, M2, [f64; 2]) {
+fn linear(h: f64, y: [f64; 2], at_end: bool) -> (Matrix2<f64>, Matrix2<f64>, Vector2<f64>) {
     let s = if at_end { h } else { 0.0 };
     let column = |start: [f64; 3], end: [f64; 3]| high(&hermite(h, start, end), s);
     let base = column([y[0], 0.0, 0.0], [y[1], 0.0, 0.0]);
-    let unit = |start: [f64; 3], end: [f64; 3]| {
-        let c = column(start, end);
-        [c[0] - base[0], c[1] - base[1]]
-    };
-    let (m0, k0) = (
+    let unit = |start, end| column(start, end) - base;
+    let start = Matrix2::from_columns(&[
         unit([y[0], 1.0, 0.0], [y[1], 0.0, 0.0]),
         unit([y[0], 0.0, 1.0], [y[1], 0.0, 0.0]),
-    );
-    let (m1, k1) = (
+    ]);
+    let end = Matrix2::from_columns(&[
         unit([y[0], 0.0, 0.0], [y[1], 1.0, 0.0]),
         unit([y[0], 0.0, 0.0], [y[1], 0.0, 1.0]),
-    );
-    let start = [[m0[0], k0[0]], [m0[1], k0[1]]];
-    let end = [[m1[0], k1[0]], [m1[1], k1[1]]];
+    ]);
     (start, end, base)
 }
 
@@ -106,48 +76,46 @@ impl QuinticSpline {
         let n = knots.len();
         // Row i: y''' and y'''' continuous at interior knot i; rows 0 and n − 1 the natural
         // ends. Unknowns z_i = (y'_i, y''_i); row i is a_i z_{i−1} + b_i z_i + c_i z_{i+1} = r_i.
-        let mut a = vec![[[0.0; 2]; 2]; n];
-        let mut b = vec![[[0.0; 2]; 2]; n];
-        let mut c = vec![[[0.0; 2]; 2]; n];
-        let mut r = vec![[0.0; 2]; n];
+        let mut a = vec![Matrix2::zeros(); n];
+        let mut b = vec![Matrix2::zeros(); n];
+        let mut c = vec![Matrix2::zeros(); n];
+        let mut r = vec![Vector2::zeros(); n];
         for i in 0..n {
             if i > 0 {
                 let h = knots[i] - knots[i - 1];
                 let (start, end, base) = linear(h, [values[i - 1], values[i]], true);
                 a[i] = start;
                 b[i] = end;
-                r[i] = [-base[0], -base[1]];
+                r[i] = -base;
             }
             if i + 1 < n {
                 let h = knots[i + 1] - knots[i];
                 let (start, end, base) = linear(h, [values[i], values[i + 1]], false);
                 // Interior: the left piece's end minus the right piece's start is zero.
                 let sign = if i > 0 { -1.0 } else { 1.0 };
-                b[i] = add_scaled(&b[i], sign, &start);
-                c[i] = add_scaled(&[[0.0; 2]; 2], sign, &end);
-                r[i] = [r[i][0] - sign * base[0], r[i][1] - sign * base[1]];
+                b[i] += start * sign;
+                c[i] = end * sign;
+                r[i] -= base * sign;
             }
         }
-        // Block Thomas: forward elimination, back substitution.
-        let mut cp = vec![[[0.0; 2]; 2]; n];
-        let mut rp = vec![[0.0; 2]; n];
+        // Block Thomas: forward elimination, back substitution. The pivots are singular only
+        // where the knots' spacing under- or overflows; the spline is then NaN.
+        let mut cp = vec![Matrix2::zeros(); n];
+        let mut rp = vec![Vector2::zeros(); n];
         for i in 0..n {
             let (pivot, rhs) = if i == 0 {
                 (b[0], r[0])
             } else {
-                let p = add_scaled(&b[i], -1.0, &mul(&a[i], &cp[i - 1]));
-                let ar = apply(&a[i], rp[i - 1]);
-                (p, [r[i][0] - ar[0], r[i][1] - ar[1]])
+                (b[i] - a[i] * cp[i - 1], r[i] - a[i] * rp[i - 1])
             };
-            let inv = inverse(&pivot);
-            cp[i] = mul(&inv, &c[i]);
-            rp[i] = apply(&inv, rhs);
+            let inv = pivot.try_inverse().unwrap_or(Matrix2::repeat(f64::NAN));
+            cp[i] = inv * c[i];
+            rp[i] = inv * rhs;
         }
-        let mut z = vec![[0.0; 2]; n];
+        let mut z = vec![Vector2::zeros(); n];
         z[n - 1] = rp[n - 1];
         for i in (0..n - 1).rev() {
-            let cz = apply(&cp[i], z[i + 1]);
-            z[i] = [rp[i][0] - cz[0], rp[i][1] - cz[1]];
+            z[i] = rp[i] - cp[i] * z[i + 1];
         }
         let pieces = (0..n - 1)
             .map(|i| {
