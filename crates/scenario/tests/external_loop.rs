@@ -14,7 +14,7 @@ fn the_scenarios_controller_and_plant_in_a_loop_give_the_runs_numbers() {
         );
         let scenario = Scenario::parse(&text).unwrap();
         let sim = scenario.simulation().unwrap();
-        let columns = sim.columns();
+        let columns = sim.layout().names();
         let at = |name: &str| columns.iter().position(|c| c == name).unwrap();
         let mut rows = Vec::new();
         sim.run_rows(&mut |row| rows.push(row.to_vec())).unwrap();
@@ -81,7 +81,7 @@ fn an_external_run_on_mobmans_own_plant_gives_the_runs_rows_and_metrics() {
         let summary = sim.run_rows(&mut |row| rows.push(row.to_vec())).unwrap();
 
         let mut external = scenario.external(vec!["extra".into()]).unwrap();
-        let mut columns = sim.columns();
+        let mut columns = sim.layout().names();
         columns.extend(["slip1", "slip2", "extra"].map(String::from));
         assert_eq!(external.layout().names(), columns);
         let mut plant = scenario.plant().unwrap();

@@ -147,7 +147,7 @@ fn the_applied_commands_stay_within_the_limits() {
     let text = "duration = 2.0\n[limits]\nside_torque = 40.0\njoint_torque = [100.0, 150.0, \
                 50.0, 20.0, 2.0]\n[sensing]\nrate = 1000.0\n[controller]\nkd_inertia = 100.0\n";
     let sim = Scenario::parse(text).unwrap().simulation().unwrap();
-    let columns = sim.columns();
+    let columns = sim.layout().names();
     let at = |name: &str| columns.iter().position(|c| c == name).unwrap();
     let limited = [
         ("u1", 40.0),

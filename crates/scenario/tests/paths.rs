@@ -28,7 +28,7 @@ fn in_scenarios(text: &str) -> Result<Scenario, Error> {
 fn rows(mut s: Scenario, duration: f64) -> (Vec<String>, Vec<Vec<f64>>, mobman_sim::Metrics) {
     s.duration = duration;
     let simulation = s.simulation().unwrap();
-    let columns = simulation.columns();
+    let columns = simulation.layout().names();
     let mut out = Vec::new();
     let summary = simulation
         .run_rows(&mut |row| out.push(row.to_vec()))

@@ -52,7 +52,7 @@ fn limits_that_bind_at_the_start_still_converge() {
     let free = summary(&unlimited).metrics;
 
     let sim = limited.simulation().unwrap();
-    let columns = sim.columns();
+    let columns = sim.layout().names();
     let at = |name: &str| columns.iter().position(|c| c == name).unwrap();
     let joint_limits = match &limited.limits.joint_torque {
         Some(mobman_scenario::JointTorque::Values(v)) => v.clone(),
@@ -104,7 +104,7 @@ fn a_sampled_adaptive_controller_keeps_its_estimates_within_their_bounds() {
     s.limits.side_torque = Some(23.0);
     s.limits.anti_windup = mobman_scenario::AntiWindupKey::Off;
     let sim = s.simulation().unwrap();
-    let columns = sim.columns();
+    let columns = sim.layout().names();
     let at = |name: &str| columns.iter().position(|c| c == name).unwrap();
     let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
     sim.run_rows(&mut |row| {

@@ -19,7 +19,7 @@ fn scenario(name: &str) -> Scenario {
 fn run(mut s: Scenario, duration: f64) -> (Vec<String>, Vec<f64>, mobman_sim::Metrics) {
     s.duration = duration;
     let simulation = s.simulation().unwrap();
-    let columns = simulation.columns();
+    let columns = simulation.layout().names();
     let mut last = Vec::new();
     let summary = simulation.run_rows(&mut |row| last = row.to_vec()).unwrap();
     (columns, last, summary.metrics)

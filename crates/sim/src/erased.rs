@@ -15,11 +15,6 @@ pub trait Run: Send + Sync {
     /// Where each signal sits in a sample row.
     fn layout(&self) -> Columns;
 
-    /// The names of a sample row's entries ([`Columns::names`]).
-    fn columns(&self) -> Vec<String> {
-        self.layout().names()
-    }
-
     /// The plant arm's link frames in the platform frame at the joint coordinates `joints`
     /// ([`mobman_dynamics::Arm::link_frames`]), `joints` holding [`Run::joints`] numbers.
     fn link_frames(&self, joints: &[f64]) -> Vec<Isometry3<f64>>;

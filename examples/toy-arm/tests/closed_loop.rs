@@ -116,7 +116,7 @@ fn the_platform_and_the_joints_track_and_the_cost_is_the_integral_of_the_error()
 #[test]
 fn a_row_names_the_arm_and_the_controller_state() {
     let sim = simulation(0.5, 0.1);
-    let columns = sim.columns();
+    let columns = sim.layout().names();
     for name in ["eta3r", "cost", "q1", "q2", "dq2", "e_q2", "tau2", "x_ee"] {
         assert!(
             columns.iter().any(|c| c == name),
