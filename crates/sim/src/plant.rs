@@ -2,11 +2,11 @@
 //! the next under the command held in between, exactly as the sampled-data simulation does.
 
 use mobman_controllers::Command;
-use mobman_ode::{Bdf, EmbeddedRk, OdeError, OdeSystem, Rk4, Stepper, Tolerances};
+use mobman_ode::{OdeError, OdeSystem, Stepper};
 use nalgebra::{SVector, Vector3};
 
 use crate::closed_loop::{ClosedLoop, LoopError};
-use crate::simulation::{Divergence, InvalidSetting, SimError, Simulation, Solver, diverged};
+use crate::simulation::{Divergence, InvalidSetting, Method, SimError, Simulation, diverged};
 
 /// The plant under a held command, as an ODE; `replaced` is the command held before it, for the
 /// warm restart's shift of the slope (as in the simulation).
@@ -30,15 +30,6 @@ impl<const N: usize, const W: usize> OdeSystem for Held<'_, N, W> {
         self.closed_loop.shift_held(y, &old, self.command, f)?;
         Ok(true)
     }
-}
-
-/// The scenario's integration method, made at the first command (one per plant, never moved
-/// in a loop: the variants' sizes do not matter).
-#[allow(clippy::large_enum_variant)]
-enum Method {
-    Bdf(Bdf),
-    Explicit(EmbeddedRk),
-    Rk4(Rk4),
 }
 
 /// A plant that an outside controller drives: the simulation's robot, initial state, solver and
@@ -157,7 +148,6 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
         self.command.u = Vector3::new(u[0], u[1], 0.0);
         self.command.tau = SVector::from_column_slice(tau);
         let t = self.t();
-        let options = self.sim.options();
         let mut sys = Held {
             closed_loop: ClosedLoop::new(&self.sim.plant, &self.sim.controller, true),
             command: &self.command,
@@ -165,32 +155,14 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
         };
         // As the simulation does: the method is made with the first command and restarted warm
         // at every later tick; no step crosses the next tick.
-        let result = match (&mut self.method, self.sim.solver) {
-            (None, Solver::Bdf { .. }) => Bdf::new(&mut sys, t, &self.state, &options)
-                .map(|m| self.method = Some(Method::Bdf(m))),
-            (
-                None,
-                Solver::Explicit {
-                    pair,
-                    rtol,
-                    atol,
-                    max_step,
-                },
-            ) => EmbeddedRk::new(
-                &mut sys,
-                t,
-                &self.state,
-                pair,
-                Tolerances::new(rtol, atol),
-                max_step,
-            )
-            .map(|m| self.method = Some(Method::Explicit(m))),
-            (None, Solver::Rk4 { step }) => {
-                Rk4::new(t, &self.state, step).map(|m| self.method = Some(Method::Rk4(m)))
-            }
-            (Some(Method::Bdf(m)), _) => m.restart_warm(&mut sys, t, &self.state),
-            (Some(Method::Explicit(m)), _) => m.restart_warm(&mut sys, t, &self.state),
-            (Some(Method::Rk4(m)), _) => m.restart_warm(&mut sys, t, &self.state),
+        let result = match &mut self.method {
+            None => self
+                .sim
+                .method(&mut sys, t, &self.state)
+                .map(|m| self.method = Some(m)),
+            Some(Method::Bdf(m)) => m.restart_warm(&mut sys, t, &self.state),
+            Some(Method::Explicit(m)) => m.restart_warm(&mut sys, t, &self.state),
+            Some(Method::Rk4(m)) => m.restart_warm(&mut sys, t, &self.state),
         }
         .and_then(|()| match &mut self.method {
             Some(Method::Bdf(m)) => step_to(m, &mut sys, t_next, &mut self.state),

@@ -16,6 +16,7 @@ use nalgebra::SVector;
 pub(crate) use self::error::diverged;
 pub use self::error::{Advice, Divergence, InvalidSetting, SimError};
 use self::error::{MAX_SAMPLES, MAX_TICKS};
+pub(crate) use self::integrate::Method;
 use self::integrate::finish;
 use crate::Cancel;
 use crate::closed_loop::{ClosedLoop, Sample};

@@ -61,13 +61,23 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         };
         // The command of the tick at t = 0 is part of f from the start.
         self.tick(&mut sys, &bounds[0], &initial)?;
-        let y0 = initial.as_slice();
-        match self.solver {
-            Solver::Bdf { .. } => {
-                let solver = Bdf::new(&mut sys, 0.0, y0, &self.options())
-                    .map_err(|e| solver_failure(&e, &sys))?;
-                self.drive(solver, &mut sys, &bounds, &mut points, cancel, on_point)
-            }
+        let method = self.method(&mut sys, 0.0, &initial);
+        match method.map_err(|e| solver_failure(&e, &sys))? {
+            Method::Bdf(m) => self.drive(m, &mut sys, &bounds, &mut points, cancel, on_point),
+            Method::Explicit(m) => self.drive(m, &mut sys, &bounds, &mut points, cancel, on_point),
+            Method::Rk4(m) => self.drive(m, &mut sys, &bounds, &mut points, cancel, on_point),
+        }
+    }
+
+    /// The method of [`Self::solver`], started on `sys` at `(t, y0)`.
+    pub(crate) fn method<S: OdeSystem>(
+        &self,
+        sys: &mut S,
+        t: f64,
+        y0: &[f64],
+    ) -> Result<Method, OdeError<S::Error>> {
+        Ok(match self.solver {
+            Solver::Bdf { .. } => Method::Bdf(Bdf::new(sys, t, y0, &self.options())?),
             Solver::Explicit {
                 pair,
                 rtol,
@@ -75,18 +85,13 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
                 max_step,
             } => {
                 let tol = Tolerances::new(rtol, atol);
-                let solver = EmbeddedRk::new(&mut sys, 0.0, y0, pair, tol, max_step)
-                    .map_err(|e| solver_failure(&e, &sys))?;
-                self.drive(solver, &mut sys, &bounds, &mut points, cancel, on_point)
+                Method::Explicit(EmbeddedRk::new(sys, t, y0, pair, tol, max_step)?)
             }
-            Solver::Rk4 { step } => {
-                // Samples come from the steps' continuous extension, as with BDF: steps that
-                // ended at the samples would shrink the step to the sample period and make
-                // the integration depend on the output.
-                let solver = Rk4::new(0.0, y0, step).map_err(|e| solver_failure(&e, &sys))?;
-                self.drive(solver, &mut sys, &bounds, &mut points, cancel, on_point)
-            }
-        }
+            // Samples come from the steps' continuous extension, as with BDF: steps that ended
+            // at the samples would shrink the step to the sample period and make the
+            // integration depend on the output.
+            Solver::Rk4 { step } => Method::Rk4(Rk4::new(t, y0, step)?),
+        })
     }
 
     /// The stepping loop: from boundary to boundary (stop times), the samples after each step
@@ -182,6 +187,15 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         sys.replaced = sys.held.replace(command);
         Ok(true)
     }
+}
+
+/// The integration method of a [`Solver`], one per run (never moved in a loop: the variants'
+/// sizes do not matter).
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum Method {
+    Bdf(Bdf),
+    Explicit(EmbeddedRk),
+    Rk4(Rk4),
 }
 
 /// The state at a sample time, with what is needed to evaluate the loop there.
