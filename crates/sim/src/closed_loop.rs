@@ -20,9 +20,6 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// Where `q` starts.
-    pub const Q: usize = 0;
-
     /// Where `w` starts: after the `5 + N` coordinates.
     pub fn w(&self) -> usize {
         self.joints + 5
@@ -79,42 +76,21 @@ impl<const N: usize, const W: usize> Sample<N, W> {
 }
 
 /// Why the loop cannot be evaluated at a state.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum LoopError {
     /// The plant's `M_c*` is not positive definite.
+    #[error("the plant's M_c* is not positive definite")]
     NotPositiveDefinite,
     /// The controller failed.
-    Control(mobman_controllers::Error),
+    #[error("controller: {0}")]
+    Control(#[source] mobman_controllers::Error),
     /// The state grew beyond any physical meaning.
+    #[error("the state grew to {magnitude:.3e}, beyond {BLOW_UP:e}: the closed loop blows up")]
     BlowUp {
         /// The largest absolute entry of the state.
         magnitude: f64,
     },
-}
-
-impl std::fmt::Display for LoopError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            LoopError::NotPositiveDefinite => {
-                write!(f, "the plant's M_c* is not positive definite")
-            }
-            LoopError::Control(e) => write!(f, "controller: {e}"),
-            LoopError::BlowUp { magnitude } => write!(
-                f,
-                "the state grew to {magnitude:.3e}, beyond {BLOW_UP:e}: the closed loop blows up"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for LoopError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match self {
-            LoopError::Control(e) => Some(e),
-            _ => None,
-        }
-    }
 }
 
 /// The closed loop: the plant and the controller.
@@ -338,4 +314,25 @@ fn body_rates<const W: usize>(body: &SVector<f64, W>, dphi: &Vector2<f64>, dq: &
     dq[..3].copy_from_slice(&body.as_slice()[..3]);
     dq[3..5].copy_from_slice(dphi.as_slice());
     dq[5..].copy_from_slice(&body.as_slice()[3..]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn loop_errors_say_what_failed() {
+        let blow_up = LoopError::BlowUp { magnitude: 2.5e9 };
+        assert_eq!(
+            blow_up.to_string(),
+            "the state grew to 2.500e9, beyond 1e8: the closed loop blows up"
+        );
+        let control = LoopError::Control(mobman_controllers::Error::SingularInput);
+        assert_eq!(
+            control.to_string(),
+            "controller: B_e* is singular at this state"
+        );
+        assert!(std::error::Error::source(&control).is_some());
+        assert!(std::error::Error::source(&blow_up).is_none());
+    }
 }
