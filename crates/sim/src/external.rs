@@ -12,7 +12,7 @@ use nalgebra::SVector;
 
 use crate::closed_loop::{ClosedLoop, LoopError};
 use crate::metrics::Metrics;
-use crate::simulation::{Divergence, SimError, Simulation, diverged};
+use crate::simulation::{Divergence, SimError, Simulation, diverged, finish};
 use crate::{Columns, InvalidSetting};
 
 /// The columns an outside plant adds to `trajectory.csv` before its own: each side's
@@ -115,10 +115,19 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
         })
     }
 
-    /// `z = (q, w)` of the exact state: `w` by least squares from `q̇`, as the controller
-    /// finds it.
-    fn reduced(&self, q: &[f64], dq: &[f64]) -> Result<Vec<f64>, mobman_controllers::Error> {
-        let (_, w) = self.sim.controller.reduced_coordinates(q, dq)?;
+    /// The loop of the simulation's plant and controller, which holds its own state.
+    fn closed_loop(&self) -> ClosedLoop<'_, N, W> {
+        ClosedLoop::new(&self.sim.plant, &self.sim.controller, true)
+    }
+
+    /// `z = (q, w)` of the exact state at `t`: `w` by least squares from `q̇`, as the
+    /// controller finds it.
+    fn reduced(&self, t: f64, q: &[f64], dq: &[f64]) -> Result<Vec<f64>, SimError> {
+        let (_, w) = self
+            .sim
+            .controller
+            .reduced_coordinates(q, dq)
+            .map_err(|e| diverged::<N>(t, q, Divergence::Loop(LoopError::Control(e))))?;
         let mut z = q.to_vec();
         z.extend_from_slice(w.as_slice());
         Ok(z)
@@ -129,10 +138,7 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
     /// measured `G(θ̃) η̃`, so that what the model cannot explain (slip) stays in them.
     fn measure(&self, z: &[f64], dq: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let sensing = self.sim.sensing.as_ref().expect("checked in new");
-        let layout = crate::Layout {
-            joints: N,
-            controller: 0,
-        };
+        let layout = self.closed_loop().layout();
         let mut measured = Vec::with_capacity(z.len());
         sensing.measure(z, layout, self.ticks, &mut measured);
         let w = SVector::<f64, W>::from_column_slice(&z[N + 5..]);
@@ -152,16 +158,13 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
     }
 
     fn try_tick(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<StepOutput, SimError> {
-        let control = |e| Divergence::Loop(LoopError::Control(e));
-        let z = self
-            .reduced(q, dq)
-            .map_err(|e| diverged::<N>(t, q, control(e)))?;
+        let z = self.reduced(t, q, dq)?;
         let (q_m, dq_m) = self.measure(&z, dq);
         let command = self
             .sim
             .controller
             .step(&mut self.state, t, &q_m, &dq_m)
-            .map_err(|e| diverged::<N>(t, q, control(e)))?;
+            .map_err(|e| diverged::<N>(t, q, Divergence::Loop(LoopError::Control(e))))?;
         self.held = Some(command);
         self.ticks += 1;
         Ok(StepOutput {
@@ -192,14 +195,11 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
         dq: &[f64],
         extra: &[f64],
     ) -> Result<Vec<f64>, SimError> {
-        let control = |e| Divergence::Loop(LoopError::Control(e));
-        let z = self
-            .reduced(q, dq)
-            .map_err(|e| diverged::<N>(t, q, control(e)))?;
+        let z = self.reduced(t, q, dq)?;
         let command = self.held.as_ref().expect("checked: a tick came first");
-        let closed_loop = ClosedLoop::new(&self.sim.plant, &self.sim.controller, true);
         let piece = self.sim.controller.piece(t);
-        let sample = closed_loop
+        let sample = self
+            .closed_loop()
             .sample(t, &z, piece, Some((command, self.state.state())))
             .map_err(|e| diverged::<N>(t, q, Divergence::Loop(e)))?;
         self.metrics.add(&sample);
@@ -276,23 +276,13 @@ impl<const N: usize, const W: usize> ExternalStep for ExternalRun<N, W> {
     }
 
     fn finish(&self, steps: usize) -> Result<crate::Summary, SimError> {
-        if let Some(e) = &self.failure {
-            return Err(e.clone());
-        }
-        let names = self.sim.controller.state_names();
-        Ok(crate::Summary {
-            stats: Stats {
-                steps,
-                ..Stats::default()
-            },
-            pieces: 1,
-            wall_s: self.start.elapsed().as_secs_f64(),
-            metrics: self.metrics.clone(),
-            controller_state: names
-                .iter()
-                .copied()
-                .zip(self.state.state().iter().copied())
-                .collect(),
-        })
+        let names = self.sim.controller.state_names().iter().copied();
+        let state = names.zip(self.state.state().iter().copied()).collect();
+        let stats = Stats {
+            steps,
+            ..Stats::default()
+        };
+        let (failure, metrics) = (self.failure.clone(), self.metrics.clone());
+        finish(Ok((stats, 1)), failure, metrics, state, self.start)
     }
 }

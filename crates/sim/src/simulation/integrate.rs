@@ -285,7 +285,7 @@ impl<const N: usize, const W: usize> OdeSystem for PieceSystem<'_, '_, N, W> {
 
 /// The summary of a run from its integration, the first failed sample (which comes before any
 /// later integration failure) and the metrics of the samples.
-pub(super) fn finish(
+pub(crate) fn finish(
     integrated: Result<(Stats, usize), SimError>,
     failure: Option<SimError>,
     metrics: Metrics,
