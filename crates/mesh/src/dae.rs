@@ -9,7 +9,7 @@ use std::collections::HashMap;
 use nalgebra::{Matrix3, Matrix4, Rotation3, Unit, Vector3};
 
 use crate::xml::{self, Element};
-use crate::{Builder, TriMesh, numbers};
+use crate::{Builder, TriMesh, numbers, tokens};
 
 struct Document<'a> {
     by_id: HashMap<&'a str, &'a Element>,
@@ -298,14 +298,7 @@ fn instance(
             Ok((p, n))
         };
         let indices = |p: &Element| -> Result<Vec<usize>, String> {
-            let v = p
-                .text
-                .split_ascii_whitespace()
-                .map(|t| {
-                    t.parse::<usize>()
-                        .map_err(|_| format!("<{name}> <p>: `{t}` is not an index"))
-                })
-                .collect::<Result<Vec<_>, _>>()?;
+            let v: Vec<usize> = tokens(&p.text, &format!("<{name}> <p>"), "an index")?;
             if v.len() % stride != 0 {
                 return Err(format!(
                     "<{name}> <p>: {} indices is not a multiple of {stride} inputs",
@@ -330,15 +323,9 @@ fn instance(
                 }
             }
             "polylist" => {
-                let counts = primitive.child("vcount").map_or(Ok(Vec::new()), |v| {
-                    v.text
-                        .split_ascii_whitespace()
-                        .map(|t| {
-                            t.parse::<usize>()
-                                .map_err(|_| format!("<vcount>: `{t}` is not a count"))
-                        })
-                        .collect::<Result<Vec<_>, _>>()
-                })?;
+                let counts: Vec<usize> = primitive
+                    .child("vcount")
+                    .map_or(Ok(Vec::new()), |v| tokens(&v.text, "<vcount>", "a count"))?;
                 let all = primitive.child("p").map_or(Ok(Vec::new()), indices)?;
                 let mut at = 0;
                 for n in counts {

@@ -30,6 +30,9 @@ mod xml;
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+use nalgebra::Vector3;
 
 /// A triangle mesh: vertices with unit normals, triangles indexing them, and groups of
 /// consecutive triangles sharing one colour.
@@ -187,11 +190,12 @@ impl Builder {
         if self.mesh.groups.is_empty() {
             self.group(None);
         }
-        let (a, _) = corners[0];
+        let a = Vector3::from(corners[0].0);
         for k in 1..corners.len() - 1 {
-            let (b, c) = (corners[k].0, corners[k + 1].0);
-            let face = cross(sub(b, a), sub(c, a));
-            let Some(face) = unit(face) else { continue };
+            let (b, c) = (Vector3::from(corners[k].0), Vector3::from(corners[k + 1].0));
+            let Some(face) = unit((b - a).cross(&(c - a)).into()) else {
+                continue;
+            };
             let mut index = [0; 3];
             for (slot, &(p, n)) in index
                 .iter_mut()
@@ -225,18 +229,6 @@ impl Builder {
     }
 }
 
-fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
 /// `v / |v|`, or `None` for a zero (or not finite) vector.
 fn unit(v: [f32; 3]) -> Option<[f32; 3]> {
     let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
@@ -245,10 +237,16 @@ fn unit(v: [f32; 3]) -> Option<[f32; 3]> {
 
 /// The numbers of whitespace-separated `text`, or an error naming `what`.
 pub(crate) fn numbers(text: &str, what: &str) -> Result<Vec<f32>, String> {
+    tokens(text, what, "a number")
+}
+
+/// The whitespace-separated tokens of `text` as `T`s, or an error naming `what` and saying
+/// what a token must be (`kind`: `a number`, `an index`).
+pub(crate) fn tokens<T: FromStr>(text: &str, what: &str, kind: &str) -> Result<Vec<T>, String> {
     text.split_ascii_whitespace()
         .map(|t| {
-            t.parse::<f32>()
-                .map_err(|_| format!("{what}: `{t}` is not a number"))
+            t.parse()
+                .map_err(|_| format!("{what}: `{t}` is not {kind}"))
         })
         .collect()
 }
