@@ -176,8 +176,7 @@ impl SplinePath {
             &QuinticSpline::natural(&knots, &xs)?,
             &QuinticSpline::natural(&knots, &ys)?,
         )?;
-        let knots = x.knots();
-        let length = knots[knots.len() - 1];
+        let (_, length) = x.span();
         let ramp = |at_rest: bool| {
             if at_rest {
                 PEAK_SLOPE * speed / acceleration
@@ -256,10 +255,7 @@ impl SplinePath {
     /// path then stays there).
     pub fn span(&self) -> (f64, f64) {
         match self.timing {
-            Timing::Clock => {
-                let knots = self.x.knots();
-                (knots[0], knots[knots.len() - 1])
-            }
+            Timing::Clock => self.x.span(),
             Timing::Cruise {
                 speed,
                 length,
@@ -359,15 +355,12 @@ impl PlatformTrajectory for SplinePath {
         else {
             return Vec::new();
         };
-        [ramp_up, brake, brake + ramp_down]
+        let mut ends: Vec<f64> = [ramp_up, brake, brake + ramp_down]
             .into_iter()
             .filter(|&t| t > 0.0 && t <= t_end)
-            .fold(Vec::new(), |mut out, t| {
-                if out.last() != Some(&t) {
-                    out.push(t);
-                }
-                out
-            })
+            .collect();
+        ends.dedup();
+        ends
     }
 }
 
@@ -393,8 +386,7 @@ impl<const N: usize> TableArm<N> {
 
     /// The table's first and last time.
     pub fn span(&self) -> (f64, f64) {
-        let knots = self.joints[0].knots();
-        (knots[0], knots[knots.len() - 1])
+        self.joints[0].span()
     }
 }
 

@@ -138,6 +138,11 @@ impl QuinticSpline {
         &self.knots
     }
 
+    /// The first and the last knot.
+    pub(crate) fn span(&self) -> (f64, f64) {
+        (self.knots[0], self.knots[self.knots.len() - 1])
+    }
+
     /// The piece that holds `t` (the first before the first knot, the last after the last).
     pub(crate) fn piece_of(&self, t: f64) -> usize {
         self.knots[1..self.knots.len() - 1].partition_point(|&k| k <= t)
