@@ -30,37 +30,22 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
             let tick = (tick < self.duration).then_some(tick);
             let jump = jumps.peek().copied();
             let same = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1.0);
-            let next = match (tick, jump) {
+            // (time, whether the references jump there, the tick there).
+            let (t, jump, tick) = match (tick, jump) {
                 (Some(t), Some(j)) if same(t, j) => {
                     jumps.next();
-                    Boundary {
-                        t: j,
-                        jump: true,
-                        tick: Some(k),
-                    }
+                    (j, true, Some(k))
                 }
-                (Some(t), Some(j)) if t < j => Boundary {
-                    t,
-                    jump: false,
-                    tick: Some(k),
-                },
+                (Some(t), Some(j)) if t < j => (t, false, Some(k)),
                 (_, Some(j)) => {
                     jumps.next();
-                    Boundary {
-                        t: j,
-                        jump: true,
-                        tick: None,
-                    }
+                    (j, true, None)
                 }
-                (Some(t), None) => Boundary {
-                    t,
-                    jump: false,
-                    tick: Some(k),
-                },
+                (Some(t), None) => (t, false, Some(k)),
                 (None, None) => break,
             };
-            k += u64::from(next.tick.is_some());
-            bounds.push(next);
+            k += u64::from(tick.is_some());
+            bounds.push(Boundary { t, jump, tick });
         }
         if bounds.last().is_none_or(|b| b.t < self.duration) {
             bounds.push(Boundary {
