@@ -213,10 +213,9 @@ impl<'a, const N: usize, const W: usize> ClosedLoop<'a, N, W> {
         let plant = self.plant.reduced(&q, &w);
         let (reference, command, state) = match held {
             Some((command, state)) => {
-                let reference = match self.own_model(&q, &w) {
-                    Some(model) => self.controller.reference(t, piece, &q, &w, &model),
-                    None => self.controller.reference(t, piece, &q, &w, &plant),
-                };
+                let own = self.own_model(&q, &w);
+                let model = own.as_ref().unwrap_or(&plant);
+                let reference = self.controller.reference(t, piece, &q, &w, model);
                 (reference, *command, state.to_vec())
             }
             None => {
