@@ -146,7 +146,7 @@ impl ExternalRun {
     fn __repr__(&self) -> String {
         format!(
             "ExternalRun(joints={}, rate={}, samples={})",
-            self.inner.joints(),
+            self.inner.layout().joints(),
             self.inner.rate(),
             self.rows.len()
         )

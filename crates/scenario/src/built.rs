@@ -38,7 +38,7 @@ impl Built {
 
     /// The number of arm joints.
     pub fn joints(&self) -> usize {
-        self.run.joints()
+        self.run.layout().joints()
     }
 
     /// Where each signal sits in a sample row.

@@ -9,9 +9,6 @@ use crate::{Cancel, Columns, SimError, Simulation, Summary};
 /// [`Run::layout`] (the columns of `trajectory.csv`). It also gives the plant's arm at a
 /// configuration (its link frames and tool point), for whoever draws a run.
 pub trait Run: Send + Sync {
-    /// The number of arm joints.
-    fn joints(&self) -> usize;
-
     /// Where each signal sits in a sample row.
     fn layout(&self) -> Columns;
 
@@ -51,10 +48,6 @@ pub trait Run: Send + Sync {
 }
 
 impl<const N: usize, const W: usize> Run for Simulation<N, W> {
-    fn joints(&self) -> usize {
-        N
-    }
-
     fn layout(&self) -> Columns {
         Columns::new(N, self.controller.state_names())
     }

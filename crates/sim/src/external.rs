@@ -38,9 +38,6 @@ pub struct ExternalRun<const N: usize, const W: usize> {
 
 /// An [`ExternalRun`] of any arm size.
 pub trait ExternalStep: Send + Sync {
-    /// The number of arm joints n.
-    fn joints(&self) -> usize;
-
     /// The row's layout: `trajectory.csv`'s columns, then [`SLIP_COLUMNS`], then the caller's
     /// own.
     fn layout(&self) -> Columns;
@@ -215,10 +212,6 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
 }
 
 impl<const N: usize, const W: usize> ExternalStep for ExternalRun<N, W> {
-    fn joints(&self) -> usize {
-        N
-    }
-
     fn layout(&self) -> Columns {
         let extra = SLIP_COLUMNS.map(String::from).into_iter();
         Columns::new(N, self.sim.controller.state_names())
