@@ -40,16 +40,24 @@ pub(crate) fn type_name(t: &JointType) -> &'static str {
     }
 }
 
-/// Why a link's finite mass (≥ 0) and inertia `[ixx, ixy, ixz, iyy, iyz, izz]` about its centre
-/// of mass are not a rigid body's, if they are not. A body's principal moments are
+/// Why a link's `<inertial>` is not a rigid body's, if it is not: a finite mass ≥ 0, a finite
+/// origin, and a finite inertia `[ixx, ixy, ixz, iyy, iyz, izz]` about its centre of mass that
+/// a body can have. A body's principal moments are
 /// `I1 = b + c`, `I2 = a + c`, `I3 = a + b` for its second moments `a, b, c ≥ 0` along the
 /// principal axes: each is ≥ 0 and at most the sum of the other two. Zero moments (a point
 /// mass) and equality (a thin rod or plate, as the 5R's links) are bodies too, so the checks
 /// allow a violation of 1e-5 of the moments' sum: a file's rounding (a thin rod turned by 10°,
 /// written to 6 decimals, has a smallest moment of −1.1e-6 of the sum), far below a wrong sign
 /// or a swapped entry.
-fn unphysical_inertia(mass: f64, numbers: &[f64; 6]) -> Option<String> {
-    let [ixx, ixy, ixz, iyy, iyz, izz] = *numbers;
+fn unphysical_inertia(inertial: &urdf_rs::Inertial) -> Option<String> {
+    let (mass, i, origin) = (inertial.mass.value, &inertial.inertia, &inertial.origin);
+    let numbers = [i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz];
+    let finite_origin = finite(&origin.xyz.0) && finite(&origin.rpy.0);
+    if !(mass.is_finite() && mass >= 0.0 && finite(&numbers) && finite_origin) {
+        return Some(format!(
+            "mass {mass} and inertia {numbers:?} are not allowed: the mass must be a finite number >= 0, the inertia and origin finite"
+        ));
+    }
     if numbers.iter().all(|&v| v == 0.0) {
         return None;
     }
@@ -58,8 +66,11 @@ fn unphysical_inertia(mass: f64, numbers: &[f64; 6]) -> Option<String> {
             "mass 0 with inertia {numbers:?} is not allowed: a massless link has zero inertia (give its <mass>, or zeros in <inertia>)"
         ));
     }
-    let matrix = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
-    let mut moments: Vec<f64> = matrix.symmetric_eigenvalues().iter().copied().collect();
+    let mut moments: Vec<f64> = inertia_matrix(i)
+        .symmetric_eigenvalues()
+        .iter()
+        .copied()
+        .collect();
     moments.sort_by(f64::total_cmp);
     let tolerance = 1e-5 * moments.iter().map(|m| m.abs()).sum::<f64>();
     let shown = moments
@@ -82,6 +93,13 @@ fn unphysical_inertia(mass: f64, numbers: &[f64; 6]) -> Option<String> {
     None
 }
 
+/// The symmetric matrix of URDF's six inertia numbers.
+fn inertia_matrix(i: &urdf_rs::Inertia) -> Matrix3<f64> {
+    Matrix3::new(
+        i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+    )
+}
+
 impl<'r> Tree<'r> {
     pub(crate) fn new(robot: &'r urdf_rs::Robot, file: &'r Path) -> Result<Self, Error> {
         let invalid = |element: String, message: String| Error::invalid(file, element, message);
@@ -93,24 +111,7 @@ impl<'r> Tree<'r> {
                     "two links have this name; link names must be unique".into(),
                 ));
             }
-            let inertial = &link.inertial;
-            let i = &inertial.inertia;
-            let numbers = [i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz];
-            let physical = inertial.mass.value.is_finite()
-                && inertial.mass.value >= 0.0
-                && finite(&numbers)
-                && finite(&inertial.origin.xyz.0)
-                && finite(&inertial.origin.rpy.0);
-            if !physical {
-                return Err(invalid(
-                    format!("link \"{}\" <inertial>", link.name),
-                    format!(
-                        "mass {} and inertia {numbers:?} are not allowed: the mass must be a finite number >= 0, the inertia and origin finite",
-                        inertial.mass.value
-                    ),
-                ));
-            }
-            if let Some(message) = unphysical_inertia(inertial.mass.value, &numbers) {
+            if let Some(message) = unphysical_inertia(&link.inertial) {
                 return Err(invalid(
                     format!("link \"{}\" <inertial>", link.name),
                     message,
@@ -250,11 +251,7 @@ impl<'r> Tree<'r> {
     /// The link's own inertia in its frame.
     pub(crate) fn inertia(&self, link: usize) -> Inertia {
         let inertial = &self.robot.links[link].inertial;
-        let i = &inertial.inertia;
-        let about_com = Matrix3::new(
-            i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
-        );
-        Inertia::at_centre(inertial.mass.value, about_com)
+        Inertia::at_centre(inertial.mass.value, inertia_matrix(&inertial.inertia))
             .transformed(&pose(inertial.origin.xyz.0, inertial.origin.rpy.0))
     }
 }
