@@ -203,12 +203,11 @@ impl<const N: usize, const W: usize> Arm<N, W> for UrdfArm<N, W> {
     /// platform frame: N + 2 frames.
     fn link_frames(&self, joints: &SVector<f64, N>) -> Vec<Isometry3<f64>> {
         let frames = self.body_frames(&Isometry3::identity(), joints);
-        let last = frames.last().copied().unwrap_or(self.chain.mount);
-        let mut out = Vec::with_capacity(N + 2);
-        out.push(self.chain.mount);
-        out.extend(frames);
-        out.push(last * self.chain.tip);
-        out
+        let tip = frames.last().copied().unwrap_or(self.chain.mount) * self.chain.tip;
+        std::iter::once(self.chain.mount)
+            .chain(frames)
+            .chain([tip])
+            .collect()
     }
 
     /// The origin of tip_link's frame in the platform frame.
