@@ -116,23 +116,17 @@ impl Tree<'_> {
                         sizes("box", &size.0)?;
                         Geometry::Box { size: size.0 }
                     }
-                    G::Cylinder { radius, length } => {
-                        sizes("cylinder", &[*radius, *length])?;
-                        Geometry::Cylinder {
-                            radius: *radius,
-                            length: *length,
-                        }
+                    &G::Cylinder { radius, length } => {
+                        sizes("cylinder", &[radius, length])?;
+                        Geometry::Cylinder { radius, length }
                     }
-                    G::Capsule { radius, length } => {
-                        sizes("capsule", &[*radius, *length])?;
-                        Geometry::Capsule {
-                            radius: *radius,
-                            length: *length,
-                        }
+                    &G::Capsule { radius, length } => {
+                        sizes("capsule", &[radius, length])?;
+                        Geometry::Capsule { radius, length }
                     }
-                    G::Sphere { radius } => {
-                        sizes("sphere", &[*radius])?;
-                        Geometry::Sphere { radius: *radius }
+                    &G::Sphere { radius } => {
+                        sizes("sphere", &[radius])?;
+                        Geometry::Sphere { radius }
                     }
                     G::Mesh { filename, scale } => {
                         let scale = scale.map_or([1.0; 3], |s| s.0);
