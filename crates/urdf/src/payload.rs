@@ -69,7 +69,7 @@ pub fn five_r_chain(p: &ArmParams) -> Chain {
         )) * (m4 / 12.0),
     )
     .transformed(&Isometry3::from(Translation3::new(bx / 2.0, 0.0, 0.0)));
-    let pitch = -Vector3::y_axis();
+    let (pitch, up, along) = (-Vector3::y_axis(), Vector3::z(), Vector3::x());
     let joint =
         |k: usize, origin: Vector3<f64>, axis: Unit<Vector3<f64>>, body: Inertia| ChainJoint {
             name: format!("q{k}"),
@@ -90,21 +90,12 @@ pub fn five_r_chain(p: &ArmParams) -> Chain {
         platform_body: Inertia::ZERO,
         // The 5R is drawn as its stick figure, not from visuals.
         visuals: Vec::new(),
+        // Joint 2 sits l1 up from joint 1, each next one a link's length along the last.
         joints: vec![
-            joint(1, mount, Vector3::z_axis(), rod(m1, l1, Vector3::z())),
-            joint(
-                2,
-                Vector3::new(0.0, 0.0, l1),
-                pitch,
-                rod(m2, l2, Vector3::x()),
-            ),
-            joint(
-                3,
-                Vector3::new(l2, 0.0, 0.0),
-                pitch,
-                rod(m3, l3, Vector3::x()),
-            ),
-            joint(4, Vector3::new(l3, 0.0, 0.0), pitch, Inertia::ZERO),
+            joint(1, mount, Vector3::z_axis(), rod(m1, l1, up)),
+            joint(2, up * l1, pitch, rod(m2, l2, along)),
+            joint(3, along * l2, pitch, rod(m3, l3, along)),
+            joint(4, along * l3, pitch, Inertia::ZERO),
             joint(5, Vector3::zeros(), Vector3::x_axis(), gripper),
         ],
         tip: Isometry3::from(Translation3::new(bx, 0.0, 0.0)),
