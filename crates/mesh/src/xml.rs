@@ -48,13 +48,12 @@ fn local(name: &[u8]) -> String {
 pub(crate) fn parse(text: &str) -> Result<Element, String> {
     let mut reader = Reader::from_str(text);
     let mut stack: Vec<Element> = vec![Element::default()];
+    let bad = |e: &dyn std::fmt::Display| format!("not well-formed XML: {e}");
     let open = |e: &quick_xml::events::BytesStart<'_>| -> Result<Element, String> {
         let mut attributes = Vec::new();
         for a in e.attributes() {
-            let a = a.map_err(|e| format!("not well-formed XML: {e}"))?;
-            let value = a
-                .unescape_value()
-                .map_err(|e| format!("not well-formed XML: {e}"))?;
+            let a = a.map_err(|e| bad(&e))?;
+            let value = a.unescape_value().map_err(|e| bad(&e))?;
             attributes.push((local(a.key.as_ref()), value.into_owned()));
         }
         Ok(Element {
@@ -65,9 +64,8 @@ pub(crate) fn parse(text: &str) -> Result<Element, String> {
     };
     loop {
         let at = reader.buffer_position();
-        let event = reader
-            .read_event()
-            .map_err(|e| format!("not well-formed XML at byte {at}: {e}"))?;
+        let bad_at = |e: &dyn std::fmt::Display| format!("not well-formed XML at byte {at}: {e}");
+        let event = reader.read_event().map_err(|e| bad_at(&e))?;
         match event {
             Event::Start(e) => stack.push(open(&e)?),
             Event::Empty(e) => {
@@ -80,15 +78,13 @@ pub(crate) fn parse(text: &str) -> Result<Element, String> {
             }
             Event::End(_) => {
                 let done = stack.pop().expect("an open element");
-                let parent = stack.last_mut().ok_or_else(|| {
-                    format!("not well-formed XML at byte {at}: an end tag too many")
-                })?;
+                let parent = stack
+                    .last_mut()
+                    .ok_or_else(|| bad_at(&"an end tag too many"))?;
                 parent.children.push(done);
             }
             Event::Text(t) => {
-                let text = t
-                    .decode()
-                    .map_err(|e| format!("not well-formed XML at byte {at}: {e}"))?;
+                let text = t.decode().map_err(|e| bad_at(&e))?;
                 stack.last_mut().expect("the document").text.push_str(&text);
             }
             Event::Eof => break,
