@@ -8,10 +8,10 @@ use std::time::Instant;
 
 use mobman_controllers::{Command, ControllerState, StepOutput};
 use mobman_ode::Stats;
-use nalgebra::SVector;
 
 use crate::closed_loop::{ClosedLoop, LoopError};
 use crate::metrics::Metrics;
+use crate::plant::rates;
 use crate::simulation::{Divergence, SimError, Simulation, diverged, finish};
 use crate::{Columns, InvalidSetting};
 
@@ -138,13 +138,8 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
         let layout = self.closed_loop().layout();
         let mut measured = Vec::with_capacity(z.len());
         sensing.measure(z, layout, self.ticks, &mut measured);
-        let w = SVector::<f64, W>::from_column_slice(&z[N + 5..]);
-        let w_m = SVector::<f64, W>::from_column_slice(&measured[N + 5..]);
-        let (mut model, mut model_m) = (vec![0.0; N + 5], vec![0.0; N + 5]);
-        self.sim.plant.velocity_into(z[2], &w, &mut model);
-        self.sim
-            .plant
-            .velocity_into(measured[2], &w_m, &mut model_m);
+        let plant = &self.sim.plant;
+        let (model, model_m) = (rates(plant, z), rates(plant, &measured));
         let rates = dq
             .iter()
             .zip(model.iter().zip(&model_m))

@@ -2,6 +2,7 @@
 //! the next under the command held in between, exactly as the sampled-data simulation does.
 
 use mobman_controllers::Command;
+use mobman_dynamics::Robot;
 use mobman_ode::{OdeError, OdeSystem, Stepper};
 use nalgebra::{SVector, Vector3};
 
@@ -98,13 +99,14 @@ impl<const N: usize, const W: usize> PlantRun<N, W> {
         let cause = Divergence::Solver(e.clone());
         diverged::<N>(e.time().unwrap_or(self.t()), &self.state, cause).advised(self.sim.advice())
     }
+}
 
-    fn rates(&self, z: &[f64]) -> Vec<f64> {
-        let w = SVector::<f64, W>::from_column_slice(&z[N + 5..2 * N + 8]);
-        let mut dq = vec![0.0; N + 5];
-        self.sim.plant.velocity_into(z[2], &w, &mut dq);
-        dq
-    }
+/// The generalized velocities `q̇` of `plant` (5 + N entries) at the loop state `z = (q, w, ..)`.
+pub(crate) fn rates<const N: usize, const W: usize>(plant: &Robot<N, W>, z: &[f64]) -> Vec<f64> {
+    let w = SVector::<f64, W>::from_column_slice(&z[N + 5..2 * N + 8]);
+    let mut dq = vec![0.0; N + 5];
+    plant.velocity_into(z[2], &w, &mut dq);
+    dq
 }
 
 impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
@@ -122,7 +124,8 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
     }
 
     fn coordinates(&self) -> (Vec<f64>, Vec<f64>) {
-        (self.state[..N + 5].to_vec(), self.rates(&self.state))
+        let dq = rates(&self.sim.plant, &self.state);
+        (self.state[..N + 5].to_vec(), dq)
     }
 
     fn measure(&self) -> (Vec<f64>, Vec<f64>) {
@@ -136,7 +139,8 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
             self.ticks,
             &mut measured,
         );
-        (measured[..N + 5].to_vec(), self.rates(&measured))
+        let dq = rates(&self.sim.plant, &measured);
+        (measured[..N + 5].to_vec(), dq)
     }
 
     fn advance(&mut self, u: [f64; 2], tau: &[f64], t_next: f64) -> Result<(), SimError> {
