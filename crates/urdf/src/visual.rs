@@ -159,24 +159,14 @@ impl Tree<'_> {
         let Some(material) = material else {
             return Ok(None);
         };
-        let defined = || {
-            self.robot
-                .materials
-                .iter()
-                .find(|m| m.name == material.name)
-        };
+        let materials = &self.robot.materials;
         let rgba = match (&material.color, &material.texture) {
             (Some(c), _) => Some(c.rgba.0),
             (None, Some(_)) => None,
-            (None, None) => match defined() {
+            (None, None) => match materials.iter().find(|m| m.name == material.name) {
                 Some(m) => m.color.as_ref().map(|c| c.rgba.0),
                 None => {
-                    let mut names: Vec<&str> = self
-                        .robot
-                        .materials
-                        .iter()
-                        .map(|m| m.name.as_str())
-                        .collect();
+                    let mut names: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
                     names.sort_unstable();
                     return Err(format!(
                         "<material name=\"{}\"> has no <color> or <texture> and is not defined at the robot's level (defined there: {})",
