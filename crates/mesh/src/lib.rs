@@ -155,11 +155,9 @@ impl Builder {
     pub(crate) fn group(&mut self, color: Option<[f32; 4]>) {
         let start = self.mesh.triangles.len();
         match self.mesh.groups.last_mut() {
-            Some(g) if g.count == 0 || g.color == color => {
-                if g.count == 0 {
-                    g.color = color;
-                }
-            }
+            // An empty group takes the new colour instead.
+            Some(g) if g.count == 0 => g.color = color,
+            Some(g) if g.color == color => {}
             _ => self.mesh.groups.push(Group {
                 start,
                 count: 0,
