@@ -43,22 +43,12 @@ pub struct AdaptiveFactitiousForce {
 }
 
 impl AdaptiveFactitiousForce {
-    /// The law with gain `kd`, the believed terrain `terrain` (its regressor, and its
-    /// parameters as the initial estimate), adaptation gains `Γ = diag(gain)` (finite, ≥ 0; 0
-    /// freezes that estimate) and `bounds` `[[μ_min, μ_max], [f_min, f_max]]` (finite,
-    /// `0 ≤ min < max`, holding the initial estimate).
+    /// The factitious-force law `law` (any gain, [`FactitiousForce::with_damping`]) on the
+    /// believed terrain `terrain` (its regressor, and its parameters as the initial estimate),
+    /// with adaptation gains `Γ = diag(gain)` (finite, ≥ 0; 0 freezes that estimate) and
+    /// `bounds` `[[μ_min, μ_max], [f_min, f_max]]` (finite, `0 ≤ min < max`, holding the
+    /// initial estimate).
     pub fn new(
-        kd: f64,
-        terrain: Arc<dyn LinearInParameters<2>>,
-        gain: [f64; 2],
-        bounds: [[f64; 2]; 2],
-    ) -> Result<Self, Error> {
-        Self::with_law(FactitiousForce::new(kd)?, terrain, gain, bounds)
-    }
-
-    /// [`Self::new`] on the factitious-force law `law`, whatever its gain
-    /// ([`FactitiousForce::with_damping`]).
-    pub fn with_law(
         law: FactitiousForce,
         terrain: Arc<dyn LinearInParameters<2>>,
         gain: [f64; 2],
@@ -76,12 +66,8 @@ impl AdaptiveFactitiousForce {
             let above = "a finite number greater than the lower bound";
             check(UPPER[i], hi, hi.is_finite() && hi > lo, above)?;
             let within = "within its `estimate_bounds` (the initial estimate)";
-            check(
-                INITIAL[i],
-                initial[i],
-                (lo..=hi).contains(&initial[i]),
-                within,
-            )?;
+            let start = initial[i];
+            check(INITIAL[i], start, (lo..=hi).contains(&start), within)?;
         }
         Ok(Self {
             law,

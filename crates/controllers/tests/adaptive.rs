@@ -35,7 +35,13 @@ fn robot(truth: &CoulombTerrain) -> Robot5R {
 }
 
 fn adaptive(belief: CoulombTerrain, gain: [f64; 2]) -> AdaptiveFactitiousForce {
-    AdaptiveFactitiousForce::new(KD, Arc::new(belief), gain, [[0.0, 2.0], [0.0, 2.0]]).unwrap()
+    AdaptiveFactitiousForce::new(
+        FactitiousForce::new(KD).unwrap(),
+        Arc::new(belief),
+        gain,
+        [[0.0, 2.0], [0.0, 2.0]],
+    )
+    .unwrap()
 }
 
 /// A state of the robot and references, from proptest's numbers.
@@ -203,7 +209,13 @@ fn the_projection_keeps_the_estimates_within_their_bounds() {
 #[test]
 fn bad_parameters_are_named() {
     let make = |gain: [f64; 2], bounds: [[f64; 2]; 2], belief: CoulombTerrain| {
-        AdaptiveFactitiousForce::new(KD, Arc::new(belief), gain, bounds).unwrap_err()
+        AdaptiveFactitiousForce::new(
+            FactitiousForce::new(KD).unwrap(),
+            Arc::new(belief),
+            gain,
+            bounds,
+        )
+        .unwrap_err()
     };
     let ok = [[0.0, 2.0], [0.0, 2.0]];
     let name = |e: Error| match e {

@@ -682,9 +682,7 @@ fn adaptive<const N: usize, const W: usize>(
     let overrides = s.controller_model.as_ref().and_then(|o| o.terrain.as_ref());
     let terrain = overridden(&s.terrain.ground(), overrides, "terrain")?;
     let controller = ctl::FactitiousForce::with_damping(damping)
-        .and_then(|law| {
-            ctl::AdaptiveFactitiousForce::with_law(law, Arc::new(terrain), gain, bounds)
-        })
+        .and_then(|law| ctl::AdaptiveFactitiousForce::new(law, Arc::new(terrain), gain, bounds))
         .and_then(|c| c.with_leakage(leakage));
     controller
         .map(|c| Box::new(c) as Box<dyn ctl::DynamicController<N, W>>)

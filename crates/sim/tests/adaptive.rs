@@ -71,8 +71,13 @@ fn frozen_at_the_truth_it_is_the_factitious_force_over_a_run() {
     let truth = CoulombTerrain::default();
     let both = Arc::new(Both {
         plain: FactitiousForce::new(KD).unwrap(),
-        adaptive: AdaptiveFactitiousForce::new(KD, Arc::new(truth.clone()), [0.0; 2], bounds())
-            .unwrap(),
+        adaptive: AdaptiveFactitiousForce::new(
+            FactitiousForce::new(KD).unwrap(),
+            Arc::new(truth.clone()),
+            [0.0; 2],
+            bounds(),
+        )
+        .unwrap(),
         truth: [truth.longitudinal_friction, truth.lateral_friction],
         calls: AtomicUsize::new(0),
         differences: AtomicUsize::new(0),
@@ -116,8 +121,15 @@ fn v_does_not_increase_on_the_exact_plant() {
         ..CoulombTerrain::default()
     };
     let truth = [0.1, 0.5];
-    sim.controller.laws.dynamic =
-        Box::new(AdaptiveFactitiousForce::new(KD, Arc::new(belief), gain, bounds()).unwrap());
+    sim.controller.laws.dynamic = Box::new(
+        AdaptiveFactitiousForce::new(
+            FactitiousForce::new(KD).unwrap(),
+            Arc::new(belief),
+            gain,
+            bounds(),
+        )
+        .unwrap(),
+    );
     let mut samples: Vec<Sample<5, 8>> = Vec::new();
     sim.run(|s| samples.push(s.clone())).unwrap();
     let lyapunov = |s: &Sample<5, 8>| {
