@@ -13,7 +13,7 @@ pub trait Run: Send + Sync {
     fn layout(&self) -> Columns;
 
     /// The plant arm's link frames in the platform frame at the joint coordinates `joints`
-    /// ([`mobman_dynamics::Arm::link_frames`]), `joints` holding [`Run::joints`] numbers.
+    /// ([`mobman_dynamics::Arm::link_frames`]), `joints` holding [`Columns::joints`] numbers.
     fn link_frames(&self, joints: &[f64]) -> Vec<Isometry3<f64>>;
 
     /// The plant arm's tool point in the platform frame at the joint coordinates `joints`.
