@@ -9,19 +9,11 @@ use crate::{Cancel, Columns, SimError, Simulation, Summary};
 /// [`Run::layout`] (the columns of `trajectory.csv`). It also gives the plant's arm at a
 /// configuration (its link frames and tool point), for whoever draws a run.
 pub trait Run: Send + Sync {
-    /// The number of arm joints.
-    fn joints(&self) -> usize;
-
     /// Where each signal sits in a sample row.
     fn layout(&self) -> Columns;
 
-    /// The names of a sample row's entries ([`Columns::names`]).
-    fn columns(&self) -> Vec<String> {
-        self.layout().names()
-    }
-
     /// The plant arm's link frames in the platform frame at the joint coordinates `joints`
-    /// ([`mobman_dynamics::Arm::link_frames`]), `joints` holding [`Run::joints`] numbers.
+    /// ([`mobman_dynamics::Arm::link_frames`]), `joints` holding [`Columns::joints`] numbers.
     fn link_frames(&self, joints: &[f64]) -> Vec<Isometry3<f64>>;
 
     /// The plant arm's tool point in the platform frame at the joint coordinates `joints`.
@@ -56,10 +48,6 @@ pub trait Run: Send + Sync {
 }
 
 impl<const N: usize, const W: usize> Run for Simulation<N, W> {
-    fn joints(&self) -> usize {
-        N
-    }
-
     fn layout(&self) -> Columns {
         Columns::new(N, self.controller.state_names())
     }

@@ -8,11 +8,11 @@ use std::time::Instant;
 
 use mobman_controllers::{Command, ControllerState, StepOutput};
 use mobman_ode::Stats;
-use nalgebra::SVector;
 
 use crate::closed_loop::{ClosedLoop, LoopError};
 use crate::metrics::Metrics;
-use crate::simulation::{Divergence, SimError, Simulation, diverged};
+use crate::plant::rates;
+use crate::simulation::{Divergence, SimError, Simulation, diverged, finish};
 use crate::{Columns, InvalidSetting};
 
 /// The columns an outside plant adds to `trajectory.csv` before its own: each side's
@@ -38,9 +38,6 @@ pub struct ExternalRun<const N: usize, const W: usize> {
 
 /// An [`ExternalRun`] of any arm size.
 pub trait ExternalStep: Send + Sync {
-    /// The number of arm joints n.
-    fn joints(&self) -> usize;
-
     /// The row's layout: `trajectory.csv`'s columns, then [`SLIP_COLUMNS`], then the caller's
     /// own.
     fn layout(&self) -> Columns;
@@ -115,10 +112,19 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
         })
     }
 
-    /// `z = (q, w)` of the exact state: `w` by least squares from `q̇`, as the controller
-    /// finds it.
-    fn reduced(&self, q: &[f64], dq: &[f64]) -> Result<Vec<f64>, mobman_controllers::Error> {
-        let (_, w) = self.sim.controller.reduced_coordinates(q, dq)?;
+    /// The loop of the simulation's plant and controller, which holds its own state.
+    fn closed_loop(&self) -> ClosedLoop<'_, N, W> {
+        ClosedLoop::new(&self.sim.plant, &self.sim.controller, true)
+    }
+
+    /// `z = (q, w)` of the exact state at `t`: `w` by least squares from `q̇`, as the
+    /// controller finds it.
+    fn reduced(&self, t: f64, q: &[f64], dq: &[f64]) -> Result<Vec<f64>, SimError> {
+        let (_, w) = self
+            .sim
+            .controller
+            .reduced_coordinates(q, dq)
+            .map_err(|e| diverged::<N>(t, q, Divergence::Loop(LoopError::Control(e))))?;
         let mut z = q.to_vec();
         z.extend_from_slice(w.as_slice());
         Ok(z)
@@ -129,19 +135,11 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
     /// measured `G(θ̃) η̃`, so that what the model cannot explain (slip) stays in them.
     fn measure(&self, z: &[f64], dq: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let sensing = self.sim.sensing.as_ref().expect("checked in new");
-        let layout = crate::Layout {
-            joints: N,
-            controller: 0,
-        };
+        let layout = self.closed_loop().layout();
         let mut measured = Vec::with_capacity(z.len());
         sensing.measure(z, layout, self.ticks, &mut measured);
-        let w = SVector::<f64, W>::from_column_slice(&z[N + 5..]);
-        let w_m = SVector::<f64, W>::from_column_slice(&measured[N + 5..]);
-        let (mut model, mut model_m) = (vec![0.0; N + 5], vec![0.0; N + 5]);
-        self.sim.plant.velocity_into(z[2], &w, &mut model);
-        self.sim
-            .plant
-            .velocity_into(measured[2], &w_m, &mut model_m);
+        let plant = &self.sim.plant;
+        let (model, model_m) = (rates(plant, z), rates(plant, &measured));
         let rates = dq
             .iter()
             .zip(model.iter().zip(&model_m))
@@ -152,16 +150,13 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
     }
 
     fn try_tick(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<StepOutput, SimError> {
-        let control = |e| Divergence::Loop(LoopError::Control(e));
-        let z = self
-            .reduced(q, dq)
-            .map_err(|e| diverged::<N>(t, q, control(e)))?;
+        let z = self.reduced(t, q, dq)?;
         let (q_m, dq_m) = self.measure(&z, dq);
         let command = self
             .sim
             .controller
             .step(&mut self.state, t, &q_m, &dq_m)
-            .map_err(|e| diverged::<N>(t, q, control(e)))?;
+            .map_err(|e| diverged::<N>(t, q, Divergence::Loop(LoopError::Control(e))))?;
         self.held = Some(command);
         self.ticks += 1;
         Ok(StepOutput {
@@ -192,14 +187,11 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
         dq: &[f64],
         extra: &[f64],
     ) -> Result<Vec<f64>, SimError> {
-        let control = |e| Divergence::Loop(LoopError::Control(e));
-        let z = self
-            .reduced(q, dq)
-            .map_err(|e| diverged::<N>(t, q, control(e)))?;
+        let z = self.reduced(t, q, dq)?;
         let command = self.held.as_ref().expect("checked: a tick came first");
-        let closed_loop = ClosedLoop::new(&self.sim.plant, &self.sim.controller, true);
         let piece = self.sim.controller.piece(t);
-        let sample = closed_loop
+        let sample = self
+            .closed_loop()
             .sample(t, &z, piece, Some((command, self.state.state())))
             .map_err(|e| diverged::<N>(t, q, Divergence::Loop(e)))?;
         self.metrics.add(&sample);
@@ -215,10 +207,6 @@ impl<const N: usize, const W: usize> ExternalRun<N, W> {
 }
 
 impl<const N: usize, const W: usize> ExternalStep for ExternalRun<N, W> {
-    fn joints(&self) -> usize {
-        N
-    }
-
     fn layout(&self) -> Columns {
         let extra = SLIP_COLUMNS.map(String::from).into_iter();
         Columns::new(N, self.sim.controller.state_names())
@@ -276,23 +264,13 @@ impl<const N: usize, const W: usize> ExternalStep for ExternalRun<N, W> {
     }
 
     fn finish(&self, steps: usize) -> Result<crate::Summary, SimError> {
-        if let Some(e) = &self.failure {
-            return Err(e.clone());
-        }
-        let names = self.sim.controller.state_names();
-        Ok(crate::Summary {
-            stats: Stats {
-                steps,
-                ..Stats::default()
-            },
-            pieces: 1,
-            wall_s: self.start.elapsed().as_secs_f64(),
-            metrics: self.metrics.clone(),
-            controller_state: names
-                .iter()
-                .copied()
-                .zip(self.state.state().iter().copied())
-                .collect(),
-        })
+        let names = self.sim.controller.state_names().iter().copied();
+        let state = names.zip(self.state.state().iter().copied()).collect();
+        let stats = Stats {
+            steps,
+            ..Stats::default()
+        };
+        let (failure, metrics) = (self.failure.clone(), self.metrics.clone());
+        finish(Ok((stats, 1)), failure, metrics, state, self.start)
     }
 }

@@ -2,11 +2,12 @@
 //! the next under the command held in between, exactly as the sampled-data simulation does.
 
 use mobman_controllers::Command;
-use mobman_ode::{Bdf, EmbeddedRk, OdeError, OdeSystem, Rk4, Stepper, Tolerances};
+use mobman_dynamics::Robot;
+use mobman_ode::{OdeError, OdeSystem, Stepper};
 use nalgebra::{SVector, Vector3};
 
 use crate::closed_loop::{ClosedLoop, LoopError};
-use crate::simulation::{Divergence, InvalidSetting, SimError, Simulation, Solver, diverged};
+use crate::simulation::{Divergence, InvalidSetting, Method, SimError, Simulation, diverged};
 
 /// The plant under a held command, as an ODE; `replaced` is the command held before it, for the
 /// warm restart's shift of the slope (as in the simulation).
@@ -30,15 +31,6 @@ impl<const N: usize, const W: usize> OdeSystem for Held<'_, N, W> {
         self.closed_loop.shift_held(y, &old, self.command, f)?;
         Ok(true)
     }
-}
-
-/// The scenario's integration method, made at the first command (one per plant, never moved
-/// in a loop: the variants' sizes do not matter).
-#[allow(clippy::large_enum_variant)]
-enum Method {
-    Bdf(Bdf),
-    Explicit(EmbeddedRk),
-    Rk4(Rk4),
 }
 
 /// A plant that an outside controller drives: the simulation's robot, initial state, solver and
@@ -107,13 +99,14 @@ impl<const N: usize, const W: usize> PlantRun<N, W> {
         let cause = Divergence::Solver(e.clone());
         diverged::<N>(e.time().unwrap_or(self.t()), &self.state, cause).advised(self.sim.advice())
     }
+}
 
-    fn rates(&self, z: &[f64]) -> Vec<f64> {
-        let w = SVector::<f64, W>::from_column_slice(&z[N + 5..2 * N + 8]);
-        let mut dq = vec![0.0; N + 5];
-        self.sim.plant.velocity_into(z[2], &w, &mut dq);
-        dq
-    }
+/// The generalized velocities `q̇` of `plant` (5 + N entries) at the loop state `z = (q, w, ..)`.
+pub(crate) fn rates<const N: usize, const W: usize>(plant: &Robot<N, W>, z: &[f64]) -> Vec<f64> {
+    let w = SVector::<f64, W>::from_column_slice(&z[N + 5..2 * N + 8]);
+    let mut dq = vec![0.0; N + 5];
+    plant.velocity_into(z[2], &w, &mut dq);
+    dq
 }
 
 impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
@@ -131,7 +124,8 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
     }
 
     fn coordinates(&self) -> (Vec<f64>, Vec<f64>) {
-        (self.state[..N + 5].to_vec(), self.rates(&self.state))
+        let dq = rates(&self.sim.plant, &self.state);
+        (self.state[..N + 5].to_vec(), dq)
     }
 
     fn measure(&self) -> (Vec<f64>, Vec<f64>) {
@@ -145,7 +139,8 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
             self.ticks,
             &mut measured,
         );
-        (measured[..N + 5].to_vec(), self.rates(&measured))
+        let dq = rates(&self.sim.plant, &measured);
+        (measured[..N + 5].to_vec(), dq)
     }
 
     fn advance(&mut self, u: [f64; 2], tau: &[f64], t_next: f64) -> Result<(), SimError> {
@@ -157,7 +152,6 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
         self.command.u = Vector3::new(u[0], u[1], 0.0);
         self.command.tau = SVector::from_column_slice(tau);
         let t = self.t();
-        let options = self.sim.options();
         let mut sys = Held {
             closed_loop: ClosedLoop::new(&self.sim.plant, &self.sim.controller, true),
             command: &self.command,
@@ -165,32 +159,14 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
         };
         // As the simulation does: the method is made with the first command and restarted warm
         // at every later tick; no step crosses the next tick.
-        let result = match (&mut self.method, self.sim.solver) {
-            (None, Solver::Bdf { .. }) => Bdf::new(&mut sys, t, &self.state, &options)
-                .map(|m| self.method = Some(Method::Bdf(m))),
-            (
-                None,
-                Solver::Explicit {
-                    pair,
-                    rtol,
-                    atol,
-                    max_step,
-                },
-            ) => EmbeddedRk::new(
-                &mut sys,
-                t,
-                &self.state,
-                pair,
-                Tolerances::new(rtol, atol),
-                max_step,
-            )
-            .map(|m| self.method = Some(Method::Explicit(m))),
-            (None, Solver::Rk4 { step }) => {
-                Rk4::new(t, &self.state, step).map(|m| self.method = Some(Method::Rk4(m)))
-            }
-            (Some(Method::Bdf(m)), _) => m.restart_warm(&mut sys, t, &self.state),
-            (Some(Method::Explicit(m)), _) => m.restart_warm(&mut sys, t, &self.state),
-            (Some(Method::Rk4(m)), _) => m.restart_warm(&mut sys, t, &self.state),
+        let result = match &mut self.method {
+            None => self
+                .sim
+                .method(&mut sys, t, &self.state)
+                .map(|m| self.method = Some(m)),
+            Some(Method::Bdf(m)) => m.restart_warm(&mut sys, t, &self.state),
+            Some(Method::Explicit(m)) => m.restart_warm(&mut sys, t, &self.state),
+            Some(Method::Rk4(m)) => m.restart_warm(&mut sys, t, &self.state),
         }
         .and_then(|()| match &mut self.method {
             Some(Method::Bdf(m)) => step_to(m, &mut sys, t_next, &mut self.state),

@@ -16,7 +16,7 @@ use nalgebra::SVector;
 pub(crate) use self::error::diverged;
 pub use self::error::{Advice, Divergence, InvalidSetting, SimError};
 use self::error::{MAX_SAMPLES, MAX_TICKS};
-use self::integrate::finish;
+pub(crate) use self::integrate::{Method, finish};
 use crate::Cancel;
 use crate::closed_loop::{ClosedLoop, Sample};
 use crate::grid::{METRICS_PERIOD, grid};

@@ -116,23 +116,17 @@ impl Tree<'_> {
                         sizes("box", &size.0)?;
                         Geometry::Box { size: size.0 }
                     }
-                    G::Cylinder { radius, length } => {
-                        sizes("cylinder", &[*radius, *length])?;
-                        Geometry::Cylinder {
-                            radius: *radius,
-                            length: *length,
-                        }
+                    &G::Cylinder { radius, length } => {
+                        sizes("cylinder", &[radius, length])?;
+                        Geometry::Cylinder { radius, length }
                     }
-                    G::Capsule { radius, length } => {
-                        sizes("capsule", &[*radius, *length])?;
-                        Geometry::Capsule {
-                            radius: *radius,
-                            length: *length,
-                        }
+                    &G::Capsule { radius, length } => {
+                        sizes("capsule", &[radius, length])?;
+                        Geometry::Capsule { radius, length }
                     }
-                    G::Sphere { radius } => {
-                        sizes("sphere", &[*radius])?;
-                        Geometry::Sphere { radius: *radius }
+                    &G::Sphere { radius } => {
+                        sizes("sphere", &[radius])?;
+                        Geometry::Sphere { radius }
                     }
                     G::Mesh { filename, scale } => {
                         let scale = scale.map_or([1.0; 3], |s| s.0);
@@ -165,24 +159,14 @@ impl Tree<'_> {
         let Some(material) = material else {
             return Ok(None);
         };
-        let defined = || {
-            self.robot
-                .materials
-                .iter()
-                .find(|m| m.name == material.name)
-        };
+        let materials = &self.robot.materials;
         let rgba = match (&material.color, &material.texture) {
             (Some(c), _) => Some(c.rgba.0),
             (None, Some(_)) => None,
-            (None, None) => match defined() {
+            (None, None) => match materials.iter().find(|m| m.name == material.name) {
                 Some(m) => m.color.as_ref().map(|c| c.rgba.0),
                 None => {
-                    let mut names: Vec<&str> = self
-                        .robot
-                        .materials
-                        .iter()
-                        .map(|m| m.name.as_str())
-                        .collect();
+                    let mut names: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
                     names.sort_unstable();
                     return Err(format!(
                         "<material name=\"{}\"> has no <color> or <texture> and is not defined at the robot's level (defined there: {})",
