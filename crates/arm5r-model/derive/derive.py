@@ -217,13 +217,20 @@ def trig_name(func, arg):
     return ("s_" if func is sp.sin else "c_") + "_".join(names)
 
 
-def to_polynomials(exprs):
+def to_polynomials(exprs, table=None):
     """Replace sin/cos atoms by named symbols and collect every expression by its monomials in
     those symbols and the rates, with factored parameter coefficients: the parameter
-    combinations (m2 + 2 m3, ...) then appear once and CSE shares them."""
+    combinations (m2 + 2 m3, ...) then appear once and CSE shares them.
+
+    With `table` (a dict, filled as it goes), each coefficient, up to its sign, is replaced by a
+    symbol `k<n>` instead, a number that `coefficients` computes once per arm, and each
+    expression is collected by the rates and gravity, which shares its trigonometric factors
+    among the entries (762 operations for M, C, D become 447)."""
     atoms = sorted({a for e in exprs for a in e.atoms(sp.sin, sp.cos)}, key=sp.default_sort_key)
     trig = {a: sp.Symbol(trig_name(type(a), a.args[0]), real=True) for a in atoms}
     gens = [trig[a] for a in atoms] + list(RATES)
+    if table is not None:
+        gens.append(GRAVITY)
     out = []
     for e in exprs:
         e = e.xreplace(trig)
@@ -231,12 +238,24 @@ def to_polynomials(exprs):
             out.append(e)
             continue
         poly = sp.Poly(e, *gens)
-        terms = [
-            compact(coeff, sp.Mul(*[g**k for g, k in zip(gens, monom)]))
-            for monom, coeff in poly.terms()
-        ]
-        out.append(sp.Add(*terms))
+        terms = []
+        for monom, coeff in poly.terms():
+            monomial = sp.Mul(*[g**k for g, k in zip(gens, monom)])
+            if table is None:
+                terms.append(compact(coeff, monomial))
+            else:
+                terms.append(coefficient(sp.factor(coeff.as_expr()), table) * monomial)
+        e = sp.Add(*terms)
+        out.append(e if table is None else sp.collect(e, [*RATES, GRAVITY]))
     return out, {trig[a]: a for a in atoms}
+
+
+def coefficient(coeff, table):
+    """`coeff` as ± the symbol of its table entry (a new one for a new coefficient)."""
+    if coeff.is_Number:
+        return coeff
+    sign = -1 if coeff.as_coeff_Mul()[0] < 0 else 1
+    return sign * table.setdefault(sign * coeff, sp.Symbol(f"k{len(table)}"))
 
 
 def compact(coeff, monomial):
@@ -367,13 +386,15 @@ def trig_pairs(symbol_to_atom):
     return sorted(pairs, key=key)
 
 
-def emit_function(signature, outputs, finish, given=()):
+def emit_function(signature, outputs, finish, given=(), table=None):
     """A Rust function computing `outputs` [(target, expr)] with shared subexpressions.
 
     `finish` holds the lines after the assignments (mirroring, the return value); a single
     output with target None is returned directly. The sine and cosine of the angles in `given`
-    are arguments of the function (named as `bindings` would name them)."""
-    exprs, symbol_to_atom = to_polynomials([e for _, e in outputs])
+    are arguments of the function (named as `bindings` would name them). With `table`, the
+    parameters enter through the coefficients `k` of `to_polynomials`, read from the argument
+    `k`."""
+    exprs, symbol_to_atom = to_polynomials([e for _, e in outputs], table)
     replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("t"), order="canonical")
     used = set()
     for _, e in replacements:
@@ -381,6 +402,10 @@ def emit_function(signature, outputs, finish, given=()):
     for e in reduced:
         used |= e.free_symbols
     lines = [signature + " {"]
+    if table is not None:
+        names = {str(s) for s in used}
+        pattern = [str(k) if str(k) in names else "_" for k in table.values()]
+        lines.append(f"let [{', '.join(pattern)}] = *k;")
     lines += bindings(used, trig_pairs(symbol_to_atom), with_rates="dq:" in signature, given=given)
     lines += [f"let {s} = {rust_expr(e)};" for s, e in replacements]
     for (target, _), e in zip(outputs, reduced):
@@ -390,6 +415,25 @@ def emit_function(signature, outputs, finish, given=()):
     lines.append("}")
     ops = sum(sp.count_ops(e) for _, e in replacements) + sum(sp.count_ops(e) for e in reduced)
     return lines, ops
+
+
+def emit_coefficients(table):
+    """The Rust function computing the coefficients `k` of `table` from the parameters."""
+    replacements, reduced = sp.cse(
+        list(table), symbols=sp.numbered_symbols("t"), order="canonical"
+    )
+    used = set()
+    for _, e in replacements:
+        used |= e.free_symbols
+    for e in reduced:
+        used |= e.free_symbols
+    lines = [f"pub(crate) fn coefficients(p: &ArmParams) -> [f64; COEFFICIENTS] {{"]
+    lines += bindings(used, [], with_rates=False)
+    lines += [f"let {s} = {rust_expr(e)};" for s, e in replacements]
+    lines.append("[" + ", ".join(rust_expr(e) for e in reduced) + "]")
+    lines.append("}")
+    doc = "/// The coefficients `k` of the arm of parameters `p`."
+    return [f"pub(crate) const COEFFICIENTS: usize = {len(table)};", "", doc, *lines]
 
 
 def matrix_outputs(name, matrix, symmetric):
@@ -417,7 +461,8 @@ HEADER = f"""\
 //! The arm's M, C and D (docs/model.md, The arm, Full and reduced model) as straight-line code with shared subexpressions.
 //!
 //! Coordinates q = (x, y, θ, q1..q5); `s_a`/`c_a` are the sine and cosine of the sum of
-//! the coordinates named in `a` (`s_q2_q3` = sin(q2 + q3)), `t<n>` are common subexpressions.
+//! the coordinates named in `a` (`s_q2_q3` = sin(q2 + q3)), `t<n>` are common subexpressions,
+//! `k<n>` the coefficients: the combinations of the parameters the terms are linear in.
 
 use crate::{{ArmParams, ArmTerms, Matrix8, Vector8}};
 """
@@ -432,41 +477,48 @@ def generate():
     c_out, _ = matrix_outputs("c", coriolis, symmetric=False)
     d_out = vector_outputs("d", gravity_vector)
 
-    mass_fn, mass_ops = emit_function(
-        "pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector8) -> Matrix8",
-        m_out,
-        m_mirror + ["m"],
-    )
-    mass_fn[1:1] = ["let mut m = Matrix8::zeros();"]
+    # The coefficients of M, C and D, shared by `mass_matrix` and `dynamics`.
+    table = {}
     # The heading's sine and cosine come from the caller, who needs them for the platform too.
     theta = COORDS[2]
     dyn_fn, dyn_ops = emit_function(
-        "pub(crate) fn dynamics(p: &ArmParams, gravity: f64, q: &Vector8, dq: &Vector8,"
+        "pub(crate) fn dynamics(k: &[f64; COEFFICIENTS], gravity: f64, q: &Vector8, dq: &Vector8,"
         f" ({trig_name(sp.sin, theta)}, {trig_name(sp.cos, theta)}): (f64, f64)) -> ArmTerms",
         m_out + c_out + d_out,
         m_mirror + ["ArmTerms { m, c, d }"],
         given=(theta,),
+        table=table,
     )
     dyn_fn[1:1] = [
         "let mut m = Matrix8::zeros();",
         "let mut c = Matrix8::zeros();",
         "let mut d = Vector8::zeros();",
     ]
+    mass_fn, mass_ops = emit_function(
+        "pub(crate) fn mass_matrix(k: &[f64; COEFFICIENTS], q: &Vector8) -> Matrix8",
+        m_out,
+        m_mirror + ["m"],
+        table=table,
+    )
+    mass_fn[1:1] = ["let mut m = Matrix8::zeros();"]
+    coefficients_fn = emit_coefficients(table)
     pot_fn, pot_ops = emit_function(
         "pub(crate) fn potential_energy(p: &ArmParams, gravity: f64, q: &Vector8) -> f64",
         [(None, potential)],
         [],
     )
     docs = {
+        "coefficients": "/// The number of coefficients `k`: the combinations of the arm's parameters that M, C and D\n"
+        "/// are linear in, computed once per arm by `coefficients`.",
         "mass": "/// M_arm(q), docs/model.md, Full and reduced model: the upper triangle, then mirrored.",
         "dyn": "/// M_arm(q), C(q, q̇) (Christoffel, docs/model.md, Full and reduced model) and D(q) = ∂V/∂q in one pass, given\n"
         "/// (sin θ, cos θ) of the heading q[2].",
         "pot": "/// The arm's potential energy V(q) (gravity along -z, docs/model.md, Frames and coordinates).",
     }
     text = "\n".join(
-        [HEADER, docs["mass"], *mass_fn, "", docs["dyn"], *dyn_fn, "", docs["pot"], *pot_fn, ""]
+        [HEADER, docs["coefficients"], *coefficients_fn, "", docs["mass"], *mass_fn, "", docs["dyn"], *dyn_fn, "", docs["pot"], *pot_fn, ""]
     )
-    stats = {"M entries": len(m_out), "C entries": len(c_out), "D entries": len(d_out),
+    stats = {"coefficients": len(table), "M entries": len(m_out), "C entries": len(c_out), "D entries": len(d_out),
              "ops mass_matrix": mass_ops, "ops dynamics": dyn_ops, "ops potential": pot_ops}
     return text, stats
 

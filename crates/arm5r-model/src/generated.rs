@@ -7,17 +7,137 @@
 //! The arm's M, C and D (docs/model.md, The arm, Full and reduced model) as straight-line code with shared subexpressions.
 //!
 //! Coordinates q = (x, y, θ, q1..q5); `s_a`/`c_a` are the sine and cosine of the sum of
-//! the coordinates named in `a` (`s_q2_q3` = sin(q2 + q3)), `t<n>` are common subexpressions.
+//! the coordinates named in `a` (`s_q2_q3` = sin(q2 + q3)), `t<n>` are common subexpressions,
+//! `k<n>` the coefficients: the combinations of the parameters the terms are linear in.
 
 use crate::{ArmParams, ArmTerms, Matrix8, Vector8};
 
-/// M_arm(q), docs/model.md, Full and reduced model: the upper triangle, then mirrored.
-pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector8) -> Matrix8 {
-    let mut m = Matrix8::zeros();
+/// The number of coefficients `k`: the combinations of the arm's parameters that M, C and D
+/// are linear in, computed once per arm by `coefficients`.
+pub(crate) const COEFFICIENTS: usize = 35;
+
+/// The coefficients `k` of the arm of parameters `p`.
+pub(crate) fn coefficients(p: &ArmParams) -> [f64; COEFFICIENTS] {
     let [p0x, p0y, _] = p.mount;
     let [_, l2, l3, _] = p.link_lengths;
     let [m1, m2, m3, m4] = p.link_masses;
     let [bx, by, bz] = p.gripper_box;
+    let t0 = m1 + m2 + m3 + m4;
+    let t1 = 2.0 * m4;
+    let t2 = l2 * (m2 + 2.0 * m3 + t1);
+    let t3 = 0.5 * t2;
+    let t4 = l3 * (m3 + t1);
+    let t5 = 0.5 * t4;
+    let t6 = bx * m4;
+    let t7 = 0.5 * t6;
+    let t8 = l2.powi(2);
+    let t9 = 3.0 * m4;
+    let t10 = 0.08333333333333333 * m4;
+    let t11 = l3.powi(2);
+    let t12 = 2.0 * bx;
+    let t13 = by.powi(2);
+    let t14 = m4 * t13;
+    let t15 = bz.powi(2);
+    let t16 = m4 * t15;
+    let t17 = p0x.powi(2);
+    let t18 = 12.0 * m1;
+    let t19 = p0y.powi(2);
+    let t20 = 12.0 * m2;
+    let t21 = 12.0 * m3;
+    let t22 = 12.0 * m4;
+    let t23 = 4.0 * bx.powi(2);
+    let t24 = 4.0 * m3 * t11 + m4 * t23 + t11 * t22 + t14;
+    [
+        t0,
+        p0x * t0,
+        t3,
+        t5,
+        t7,
+        p0y * t0,
+        p0y * t2,
+        p0y * t4,
+        p0y * t6,
+        p0x * t2,
+        p0x * t4,
+        p0x * t6,
+        0.3333333333333333 * t8 * (m2 + 3.0 * m3 + t9),
+        l2 * t4,
+        l2 * t6,
+        t10 * (by - bz) * (by + bz),
+        0.3333333333333333 * t11 * (m3 + t9),
+        l3 * t6,
+        t10 * (-by + t12) * (by + t12),
+        0.08333333333333333 * t14
+            + 0.08333333333333333 * t16
+            + 0.08333333333333333 * t17 * t18
+            + 0.08333333333333333 * t17 * t20
+            + 0.08333333333333333 * t17 * t21
+            + 0.08333333333333333 * t17 * t22
+            + 0.08333333333333333 * t18 * t19
+            + 0.08333333333333333 * t19 * t20
+            + 0.08333333333333333 * t19 * t21
+            + 0.08333333333333333 * t19 * t22,
+        p0y * t3,
+        p0y * t5,
+        p0y * t7,
+        p0x * t3,
+        p0x * t5,
+        p0x * t7,
+        t10 * (t13 + t15),
+        0.3333333333333333 * m2 * t8
+            + 0.08333333333333333 * t21 * t8
+            + 0.08333333333333333 * t22 * t8
+            + 0.08333333333333333 * t24,
+        l2 * t5,
+        l2 * t7,
+        0.08333333333333333 * t24,
+        l3 * t7,
+        t10 * (t13 + t23),
+        0.08333333333333333 * t16,
+        0.08333333333333333 * t14,
+    ]
+}
+
+/// M_arm(q), docs/model.md, Full and reduced model: the upper triangle, then mirrored.
+pub(crate) fn mass_matrix(k: &[f64; COEFFICIENTS], q: &Vector8) -> Matrix8 {
+    let mut m = Matrix8::zeros();
+    let [
+        k0,
+        k1,
+        k2,
+        k3,
+        k4,
+        k5,
+        k6,
+        k7,
+        k8,
+        k9,
+        k10,
+        k11,
+        k12,
+        k13,
+        k14,
+        k15,
+        k16,
+        k17,
+        k18,
+        k19,
+        k20,
+        k21,
+        k22,
+        k23,
+        k24,
+        k25,
+        k26,
+        k27,
+        k28,
+        k29,
+        k30,
+        k31,
+        k32,
+        _,
+        _,
+    ] = *k;
     let (s_theta, c_theta) = q[2].sin_cos();
     let (s_q1, c_q1) = q[3].sin_cos();
     let (s_q2, c_q2) = q[4].sin_cos();
@@ -26,126 +146,75 @@ pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector8) -> Matrix8 {
     let c_theta_q1 = c_theta * c_q1 - s_theta * s_q1;
     let (s_q2_q3, c_q2_q3) = (q[4] + q[5]).sin_cos();
     let (s_q2_q3_q4, c_q2_q3_q4) = (q[4] + q[5] + q[6]).sin_cos();
-    let t0 = m1 + m2 + m3 + m4;
-    let t1 = c_theta * t0;
-    let t2 = s_theta * t0;
-    let t3 = 0.5 * s_theta_q1;
-    let t4 = bx * m4;
-    let t5 = c_q2_q3_q4 * t4;
-    let t6 = 2.0 * m4;
-    let t7 = l3 * (m3 + t6);
-    let t8 = c_q2_q3 * t7;
-    let t9 = m2 + 2.0 * m3 + t6;
-    let t10 = c_q2 * l2;
-    let t11 = t10 * t9;
-    let t12 = t11 * t3 + t3 * t5 + t3 * t8;
-    let t13 = 0.5 * c_theta_q1;
-    let t14 = l2 * s_q2;
-    let t15 = t14 * t9;
-    let t16 = s_q2_q3_q4 * t4;
-    let t17 = t13 * t16;
-    let t18 = s_q2_q3 * t7;
-    let t19 = t13 * t18 + t17;
-    let t20 = t11 * t13 + t13 * t5 + t13 * t8;
-    let t21 = t16 * t3;
-    let t22 = t18 * t3 + t21;
-    let t23 = p0x.powi(2);
-    let t24 = p0y.powi(2);
-    let t25 = t23 + t24;
-    let t26 = by.powi(2);
-    let t27 = bz.powi(2) + t26;
-    let t28 = 0.08333333333333333 * m4;
-    let t29 = c_q1 * p0x;
-    let t30 = t11 * t29;
-    let t31 = t29 * t8;
-    let t32 = t29 * t5;
-    let t33 = p0y * s_q1;
-    let t34 = t11 * t33;
-    let t35 = t33 * t8;
-    let t36 = t33 * t5;
-    let t37 = c_q2_q3 * l3 * t5;
-    let t38 = 3.0 * m4;
-    let t39 = l2.powi(2);
-    let t40 = 0.3333333333333333 * t39;
-    let t41 = l3.powi(2);
-    let t42 = 2.0 * bx;
-    let t43 = c_q2_q3_q4.powi(2) * t28;
-    let t44 = by + bz;
-    let t45 = by - bz;
-    let t46 = c_q5.powi(2) * t44 * t45;
-    let t47 = t10 * t8;
-    let t48 = t10 * t5;
-    let t49 = t47 + t48;
-    let t50 = c_q2.powi(2) * t40 * (m2 + 3.0 * m3 + t38)
-        + 0.3333333333333333 * c_q2_q3.powi(2) * t41 * (m3 + t38)
-        + t37
-        + t43 * t46
-        + t43 * (-by + t42) * (by + t42)
-        + t49;
-    let t51 = t27 * t28;
-    let t52 = t50 + t51;
-    let t53 = 0.5 * t15;
-    let t54 = c_q1 * p0y;
-    let t55 = p0x * s_q1;
-    let t56 = 0.5 * t54;
-    let t57 = 0.5 * t55;
-    let t58 = c_q2_q3_q4 * c_q5 * s_q5 * t28 * t44 * t45;
-    let t59 = t16 * t56 - t16 * t57 + t58;
-    let t60 = t18 * t56 - t18 * t57 + t59;
-    let t61 = s_q2_q3_q4 * t51;
-    let t62 = 0.3333333333333333 * m3;
-    let t63 = 4.0 * bx.powi(2) + t26;
-    let t64 = 12.0 * t41 + t63;
-    let t65 = t14 * t18;
-    let t66 = t14 * t16;
-    let t67 = t28 * t46;
-    let t68 = -t67;
-    let t69 = l3 * s_q2_q3 * t16;
-    let t70 = t37 + t68 + t69;
-    let t71 = t28 * t64 + t41 * t62 + t70;
-    let t72 = 0.5 * t48 + 0.5 * t66;
-    let t73 = t28 * t63 + 0.5 * t37 + t68 + 0.5 * t69;
-    m[(0, 0)] = t0;
-    m[(0, 2)] = -p0x * t2 - p0y * t1 - t12;
-    m[(0, 3)] = -t12;
-    m[(0, 4)] = -t13 * t15 - t19;
-    m[(0, 5)] = -t19;
-    m[(0, 6)] = -t17;
-    m[(1, 1)] = t0;
-    m[(1, 2)] = p0x * t1 - p0y * t2 + t20;
-    m[(1, 3)] = t20;
-    m[(1, 4)] = -t15 * t3 - t22;
-    m[(1, 5)] = -t22;
-    m[(1, 6)] = -t21;
-    m[(2, 2)] = m1 * t25
-        + m2 * t25
-        + m3 * t25
-        + t28 * (12.0 * t23 + 12.0 * t24 + t27)
-        + t30
-        + t31
-        + t32
-        + t34
-        + t35
-        + t36
-        + t50;
-    m[(2, 3)] = 0.5 * t30 + 0.5 * t31 + 0.5 * t32 + 0.5 * t34 + 0.5 * t35 + 0.5 * t36 + t52;
-    m[(2, 4)] = t53 * t54 - t53 * t55 + t60;
-    m[(2, 5)] = t60;
-    m[(2, 6)] = t59;
-    m[(2, 7)] = t61;
-    m[(3, 3)] = t52;
-    m[(3, 4)] = t58;
-    m[(3, 5)] = t58;
-    m[(3, 6)] = t58;
-    m[(3, 7)] = t61;
-    m[(4, 4)] =
-        m2 * t40 + t28 * (12.0 * t39 + t64) + t49 + t62 * (3.0 * t39 + t41) + t65 + t66 + t70;
-    m[(4, 5)] = 0.5 * t47 + 0.5 * t65 + t71 + t72;
-    m[(4, 6)] = t72 + t73;
-    m[(5, 5)] = t71;
-    m[(5, 6)] = t73;
-    m[(6, 6)] = 0.08333333333333333 * m4 * t63 - t67;
-    m[(7, 7)] = t51;
+    let t0 = c_q2 * k2;
+    let t1 = c_q2_q3 * k3;
+    let t2 = c_q2_q3_q4 * k4;
+    let t3 = s_theta_q1 * t0 + s_theta_q1 * t1 + s_theta_q1 * t2;
+    let t4 = k2 * s_q2;
+    let t5 = k3 * s_q2_q3;
+    let t6 = k4 * s_q2_q3_q4;
+    let t7 = c_theta_q1 * t6;
+    let t8 = c_theta_q1 * t5 + t7;
+    let t9 = c_theta_q1 * t0 + c_theta_q1 * t1 + c_theta_q1 * t2;
+    let t10 = s_theta_q1 * t6;
+    let t11 = s_theta_q1 * t5 + t10;
+    let t12 = c_q1 * c_q2_q3;
+    let t13 = c_q1 * c_q2_q3_q4;
+    let t14 = c_q2 * s_q1;
+    let t15 = c_q2_q3 * s_q1;
+    let t16 = c_q2_q3_q4 * s_q1;
+    let t17 = c_q1 * c_q2;
+    let t18 = c_q2_q3 * c_q2_q3_q4;
+    let t19 = k17 * t18;
+    let t20 = c_q2_q3_q4.powi(2);
+    let t21 = c_q5.powi(2) * k15;
+    let t22 = c_q2 * c_q2_q3;
+    let t23 = c_q2 * c_q2_q3_q4;
+    let t24 = k13 * t22 + k14 * t23;
+    let t25 = c_q2.powi(2) * k12 + c_q2_q3.powi(2) * k16 + k18 * t20 + t19 + t20 * t21 + t24;
+    let t26 = k26 + t25;
+    let t27 = c_q2_q3_q4 * c_q5 * k15 * s_q5;
+    let t28 = c_q1 * k22 * s_q2_q3_q4 - k25 * s_q1 * s_q2_q3_q4 + t27;
+    let t29 = c_q1 * k21 * s_q2_q3 - k24 * s_q1 * s_q2_q3 + t28;
+    let t30 = k26 * s_q2_q3_q4;
+    let t31 = s_q2 * s_q2_q3;
+    let t32 = s_q2 * s_q2_q3_q4;
+    let t33 = -t21;
+    let t34 = s_q2_q3 * s_q2_q3_q4;
+    let t35 = k17 * t34 + t19 + t33;
+    let t36 = k30 + t35;
+    let t37 = k29 * t23 + k29 * t32;
+    let t38 = k31 * t18 + k31 * t34 + k32 + t33;
+    m[(0, 0)] = k0;
+    m[(0, 2)] = -c_theta * k5 - k1 * s_theta - t3;
+    m[(0, 3)] = -t3;
+    m[(0, 4)] = -c_theta_q1 * t4 - t8;
+    m[(0, 5)] = -t8;
+    m[(0, 6)] = -t7;
+    m[(1, 1)] = k0;
+    m[(1, 2)] = c_theta * k1 - k5 * s_theta + t9;
+    m[(1, 3)] = t9;
+    m[(1, 4)] = -s_theta_q1 * t4 - t11;
+    m[(1, 5)] = -t11;
+    m[(1, 6)] = -t10;
+    m[(2, 2)] = k10 * t12 + k11 * t13 + k19 + k6 * t14 + k7 * t15 + k8 * t16 + k9 * t17 + t25;
+    m[(2, 3)] = k20 * t14 + k21 * t15 + k22 * t16 + k23 * t17 + k24 * t12 + k25 * t13 + t26;
+    m[(2, 4)] = c_q1 * k20 * s_q2 - k23 * s_q1 * s_q2 + t29;
+    m[(2, 5)] = t29;
+    m[(2, 6)] = t28;
+    m[(2, 7)] = t30;
+    m[(3, 3)] = t26;
+    m[(3, 4)] = t27;
+    m[(3, 5)] = t27;
+    m[(3, 6)] = t27;
+    m[(3, 7)] = t30;
+    m[(4, 4)] = k13 * t31 + k14 * t32 + k27 + t24 + t35;
+    m[(4, 5)] = k28 * t22 + k28 * t31 + t36 + t37;
+    m[(4, 6)] = t37 + t38;
+    m[(5, 5)] = t36;
+    m[(5, 6)] = t38;
+    m[(6, 6)] = k32 - t21;
+    m[(7, 7)] = k26;
     m[(2, 0)] = m[(0, 2)];
     m[(3, 0)] = m[(0, 3)];
     m[(4, 0)] = m[(0, 4)];
@@ -174,7 +243,7 @@ pub(crate) fn mass_matrix(p: &ArmParams, q: &Vector8) -> Matrix8 {
 /// M_arm(q), C(q, q̇) (Christoffel, docs/model.md, Full and reduced model) and D(q) = ∂V/∂q in one pass, given
 /// (sin θ, cos θ) of the heading q[2].
 pub(crate) fn dynamics(
-    p: &ArmParams,
+    k: &[f64; COEFFICIENTS],
     gravity: f64,
     q: &Vector8,
     dq: &Vector8,
@@ -183,10 +252,43 @@ pub(crate) fn dynamics(
     let mut m = Matrix8::zeros();
     let mut c = Matrix8::zeros();
     let mut d = Vector8::zeros();
-    let [p0x, p0y, _] = p.mount;
-    let [_, l2, l3, _] = p.link_lengths;
-    let [m1, m2, m3, m4] = p.link_masses;
-    let [bx, by, bz] = p.gripper_box;
+    let [
+        k0,
+        k1,
+        k2,
+        k3,
+        k4,
+        k5,
+        k6,
+        k7,
+        k8,
+        k9,
+        k10,
+        k11,
+        k12,
+        k13,
+        k14,
+        k15,
+        k16,
+        k17,
+        k18,
+        k19,
+        k20,
+        k21,
+        k22,
+        k23,
+        k24,
+        k25,
+        k26,
+        k27,
+        k28,
+        k29,
+        k30,
+        k31,
+        k32,
+        k33,
+        k34,
+    ] = *k;
     let (s_q1, c_q1) = q[3].sin_cos();
     let (s_q2, c_q2) = q[4].sin_cos();
     let (s_q5, c_q5) = q[7].sin_cos();
@@ -200,402 +302,219 @@ pub(crate) fn dynamics(
     let dq3 = dq[5];
     let dq4 = dq[6];
     let dq5 = dq[7];
-    let t0 = m1 + m2 + m3 + m4;
-    let t1 = c_theta * t0;
-    let t2 = p0y * t1;
-    let t3 = s_theta * t0;
-    let t4 = p0x * t3;
-    let t5 = 0.5 * s_theta_q1;
-    let t6 = bx * m4;
-    let t7 = c_q2_q3_q4 * t6;
-    let t8 = t5 * t7;
-    let t9 = 2.0 * m4;
-    let t10 = m3 + t9;
-    let t11 = l3 * t10;
-    let t12 = c_q2_q3 * t11;
-    let t13 = t12 * t5;
-    let t14 = m2 + 2.0 * m3 + t9;
-    let t15 = c_q2 * l2;
-    let t16 = t14 * t15;
-    let t17 = t16 * t5;
-    let t18 = t13 + t17 + t8;
-    let t19 = 0.5 * c_theta_q1;
-    let t20 = l2 * s_q2;
-    let t21 = t14 * t20;
-    let t22 = t19 * t21;
-    let t23 = s_q2_q3_q4 * t6;
-    let t24 = t19 * t23;
-    let t25 = s_q2_q3 * t11;
-    let t26 = t19 * t25;
-    let t27 = t24 + t26;
-    let t28 = p0x * t1;
-    let t29 = t19 * t7;
-    let t30 = t12 * t19;
-    let t31 = t16 * t19;
-    let t32 = t29 + t30 + t31;
-    let t33 = t23 * t5;
-    let t34 = t25 * t5 + t33;
-    let t35 = p0x.powi(2);
-    let t36 = p0y.powi(2);
-    let t37 = t35 + t36;
-    let t38 = by.powi(2);
-    let t39 = bz.powi(2);
-    let t40 = t38 + t39;
-    let t41 = 0.08333333333333333 * m4;
-    let t42 = c_q1 * p0x;
-    let t43 = t16 * t42;
-    let t44 = t12 * t42;
-    let t45 = t42 * t7;
-    let t46 = p0y * s_q1;
-    let t47 = t16 * t46;
-    let t48 = t12 * t46;
-    let t49 = t46 * t7;
-    let t50 = c_q2_q3 * l3;
-    let t51 = t50 * t7;
-    let t52 = 3.0 * m4;
-    let t53 = l2.powi(2);
-    let t54 = 0.3333333333333333 * t53;
-    let t55 = t54 * (m2 + 3.0 * m3 + t52);
-    let t56 = l3.powi(2);
-    let t57 = 0.3333333333333333 * t56 * (m3 + t52);
-    let t58 = c_q2_q3_q4.powi(2) * t41;
-    let t59 = 2.0 * bx;
-    let t60 = (-by + t59) * (by + t59);
-    let t61 = c_q5.powi(2);
-    let t62 = by + bz;
-    let t63 = by - bz;
-    let t64 = t62 * t63;
-    let t65 = t61 * t64;
-    let t66 = t12 * t15;
-    let t67 = t15 * t7;
-    let t68 = t66 + t67;
-    let t69 = c_q2.powi(2) * t55 + c_q2_q3.powi(2) * t57 + t51 + t58 * t60 + t58 * t65 + t68;
-    let t70 = t40 * t41;
-    let t71 = t69 + t70;
-    let t72 = 0.5 * t21;
-    let t73 = c_q1 * p0y;
-    let t74 = p0x * s_q1;
-    let t75 = 0.5 * t73;
-    let t76 = 0.5 * t74;
-    let t77 = c_q2_q3_q4 * t41;
-    let t78 = c_q5 * s_q5 * t64;
-    let t79 = t77 * t78;
-    let t80 = t23 * t75 - t23 * t76 + t79;
-    let t81 = t25 * t75 - t25 * t76 + t80;
-    let t82 = s_q2_q3_q4 * t70;
-    let t83 = 0.3333333333333333 * m3;
-    let t84 = 4.0 * bx.powi(2) + t38;
-    let t85 = 12.0 * t56 + t84;
-    let t86 = t20 * t25;
-    let t87 = t20 * t23;
-    let t88 = t41 * t65;
+    let t0 = c_q2 * k2;
+    let t1 = c_q2_q3 * k3;
+    let t2 = c_q2_q3_q4 * k4;
+    let t3 = s_theta_q1 * t2;
+    let t4 = s_theta_q1 * t1 + t3;
+    let t5 = s_theta_q1 * t0 + t4;
+    let t6 = -c_theta * k5 - k1 * s_theta - t5;
+    let t7 = -t5;
+    let t8 = k2 * s_q2;
+    let t9 = k3 * s_q2_q3;
+    let t10 = k4 * s_q2_q3_q4;
+    let t11 = c_theta_q1 * t10;
+    let t12 = c_theta_q1 * t9 + t11;
+    let t13 = -c_theta_q1 * t8 - t12;
+    let t14 = -t12;
+    let t15 = c_theta_q1 * t2;
+    let t16 = c_theta_q1 * t1 + t15;
+    let t17 = c_theta_q1 * t0 + t16;
+    let t18 = c_theta * k1 - k5 * s_theta + t17;
+    let t19 = s_theta_q1 * t10;
+    let t20 = s_theta_q1 * t9 + t19;
+    let t21 = s_theta_q1 * t8 + t20;
+    let t22 = c_q1 * c_q2_q3;
+    let t23 = c_q1 * c_q2_q3_q4;
+    let t24 = c_q2 * s_q1;
+    let t25 = c_q2_q3 * s_q1;
+    let t26 = c_q2_q3_q4 * s_q1;
+    let t27 = c_q1 * c_q2;
+    let t28 = c_q2_q3 * c_q2_q3_q4;
+    let t29 = k17 * t28;
+    let t30 = c_q2_q3_q4.powi(2);
+    let t31 = c_q5.powi(2) * k15;
+    let t32 = c_q2 * c_q2_q3;
+    let t33 = c_q2 * c_q2_q3_q4;
+    let t34 = k13 * t32 + k14 * t33;
+    let t35 = c_q2.powi(2) * k12 + c_q2_q3.powi(2) * k16 + k18 * t30 + t29 + t30 * t31 + t34;
+    let t36 = k26 + t35;
+    let t37 = k20 * s_q2;
+    let t38 = k23 * s_q2;
+    let t39 = k21 * s_q2_q3;
+    let t40 = k24 * s_q2_q3;
+    let t41 = k22 * s_q2_q3_q4;
+    let t42 = k25 * s_q2_q3_q4;
+    let t43 = c_q5 * k15 * s_q5;
+    let t44 = c_q2_q3_q4 * t43;
+    let t45 = c_q1 * t41 - s_q1 * t42 + t44;
+    let t46 = c_q1 * t39 - s_q1 * t40 + t45;
+    let t47 = k26 * s_q2_q3_q4;
+    let t48 = s_q2 * s_q2_q3;
+    let t49 = s_q2 * s_q2_q3_q4;
+    let t50 = -t31;
+    let t51 = s_q2_q3 * s_q2_q3_q4;
+    let t52 = k17 * t51 + t29 + t50;
+    let t53 = k30 + t52;
+    let t54 = k29 * t33 + k29 * t49;
+    let t55 = k31 * t28 + k31 * t51 + k32 + t50;
+    let t56 = -t17;
+    let t57 = dq1 * t56 + dq2 * t21 + dq3 * t20 + dq4 * t19;
+    let t58 = -t16;
+    let t59 = dq4 * t15;
+    let t60 = dq3 * t58 - t59;
+    let t61 = dq1 * t7 + dq2 * t13 + dq3 * t14 - dq4 * t11;
+    let t62 = -t4;
+    let t63 = dq4 * t3;
+    let t64 = dq3 * t62 - t63;
+    let t65 = dq5 * t43;
+    let t66 = -t30 * t65;
+    let t67 = k20 * t27;
+    let t68 = k21 * t22;
+    let t69 = k22 * t23;
+    let t70 = k23 * t24;
+    let t71 = k24 * t25;
+    let t72 = k25 * t26;
+    let t73 = t67 + t68 + t69 - t70 - t71 - t72;
+    let t74 = c_q2 * k29 * s_q2_q3_q4;
+    let t75 = c_q2_q3 * k31 * s_q2_q3_q4;
+    let t76 = c_q2_q3_q4 * s_q2_q3_q4;
+    let t77 = k18 * t76 + t31 * t76 + t74 + t75;
+    let t78 = c_q1 * t42 + s_q1 * t41 + t77;
+    let t79 = -t78;
+    let t80 = c_q2 * k28 * s_q2_q3;
+    let t81 = c_q2_q3_q4 * k31 * s_q2_q3;
+    let t82 = c_q2_q3 * k16 * s_q2_q3 + t80 + t81;
+    let t83 = c_q1 * t40 + s_q1 * t39 + t78 + t82;
+    let t84 = -t83;
+    let t85 = c_q2_q3 * k28 * s_q2;
+    let t86 = c_q2_q3_q4 * k29 * s_q2;
+    let t87 = c_q2 * k12 * s_q2 + t85 + t86;
+    let t88 = c_q1 * t38 + s_q1 * t37 + t83 + t87;
     let t89 = -t88;
-    let t90 = l3 * s_q2_q3;
-    let t91 = t23 * t90;
-    let t92 = t51 + t89 + t91;
-    let t93 = t41 * t85 + t56 * t83 + t92;
-    let t94 = 0.5 * t67 + 0.5 * t87;
-    let t95 = t41 * t84 + 0.5 * t51 + t89 + 0.5 * t91;
-    let t96 = -0.5 * bx * dq2 * m4 * s_q2_q3_q4 * s_theta_q1
-        - 0.5 * bx * dq3 * m4 * s_q2_q3_q4 * s_theta_q1
-        - 0.5 * bx * dq4 * m4 * s_q2_q3_q4 * s_theta_q1
-        + dq1 * t29
-        + dq1 * t30
-        + dq1 * t31
-        - 0.5 * dq2 * l2 * s_q2 * s_theta_q1 * t14
-        - 0.5 * dq2 * l3 * s_q2_q3 * s_theta_q1 * t10
-        - 0.5 * dq3 * l3 * s_q2_q3 * s_theta_q1 * t10
-        + dtheta * t29
-        + dtheta * t30
-        + dtheta * t31;
-    let t97 = -0.5 * bx * dq1 * m4 * s_q2_q3_q4 * s_theta_q1
-        - 0.5 * bx * dtheta * m4 * s_q2_q3_q4 * s_theta_q1
-        + dq2 * t29
-        + dq3 * t29
-        + dq4 * t29;
-    let t98 = -0.5 * dq1 * l3 * s_q2_q3 * s_theta_q1 * t10 + dq2 * t30 + dq3 * t30
-        - 0.5 * dtheta * l3 * s_q2_q3 * s_theta_q1 * t10
-        + t97;
-    let t99 = dq1 * t13
-        + dq1 * t17
-        + dq1 * t8
-        + dq2 * t22
-        + dq2 * t24
-        + dq2 * t26
-        + dq3 * t24
-        + dq3 * t26
-        + dq4 * t24
-        + dtheta * t13
-        + dtheta * t17
-        + dtheta * t8;
-    let t100 = dq1 * t24 + dq2 * t8 + dq3 * t8 + dq4 * t8 + dtheta * t24;
-    let t101 = dq1 * t26 + dq2 * t13 + dq3 * t13 + dtheta * t26 + t100;
-    let t102 = dq2 * t42;
-    let t103 = 0.5 * t102;
-    let t104 = 0.5 * t42;
-    let t105 = dq3 * t104;
-    let t106 = dq4 * t23;
-    let t107 = dq1 * t76;
-    let t108 = t46 * t72;
-    let t109 = 0.5 * dq2;
-    let t110 = t109 * t46;
-    let t111 = 0.5 * dq3;
-    let t112 = t111 * t46;
-    let t113 = 0.5 * t106;
-    let t114 = 0.5 * t15;
-    let t115 = dq2 * t114;
-    let t116 = t115 * t25;
-    let t117 = t115 * t23;
-    let t118 = t109 * t20;
-    let t119 = t118 * t12;
-    let t120 = t118 * t7;
-    let t121 = c_q2 * s_q2 * t55;
-    let t122 = c_q2_q3 * s_q2_q3 * t57;
-    let t123 = dq3 * t114;
-    let t124 = t123 * t25;
-    let t125 = t123 * t23;
-    let t126 = t106 * t114;
-    let t127 = t113 * t50;
-    let t128 = dq2 * s_q2_q3_q4;
-    let t129 = t60 * t77;
-    let t130 = s_q2_q3_q4 * t129;
-    let t131 = c_q2_q3_q4 * t88;
-    let t132 = dq3 * t131;
-    let t133 = dq4 * t131;
-    let t134 = t58 * t78;
-    let t135 = t23 * t50;
-    let t136 = t109 * t135;
-    let t137 = t111 * t135;
-    let t138 = t136 + t137;
-    let t139 = t7 * t90;
-    let t140 = t109 * t139;
-    let t141 = t111 * t139;
-    let t142 = t140 + t141;
-    let t143 = dq2 * t121
-        + dq2 * t122
-        + dq3 * t122
-        + dq3 * t130
-        + dq4 * t130
-        + dq5 * t134
-        + s_q2_q3_q4 * t132
-        + s_q2_q3_q4 * t133
-        + t116
-        + t117
-        + t119
-        + t120
-        + t124
-        + t125
-        + t126
-        + t127
-        + t128 * t129
-        + t128 * t131
-        + t138
-        + t142;
-    let t144 = -0.5 * bx * c_q1 * c_q2_q3_q4 * dq1 * m4 * p0y
-        - 0.5 * c_q1 * c_q2 * dq1 * l2 * p0y * t14
-        - 0.5 * c_q1 * c_q2_q3 * dq1 * l3 * p0y * t10
-        + dq2 * t108
-        + t102 * t72
-        + t103 * t23
-        + t103 * t25
-        + t104 * t106
-        + t105 * t23
-        + t105 * t25
-        + t107 * t12
-        + t107 * t16
-        + t107 * t7
-        + t110 * t23
-        + t110 * t25
-        + t112 * t23
-        + t112 * t25
-        + t113 * t46
-        + t143;
-    let t145 = dtheta * t76;
-    let t146 = t145 * t16;
-    let t147 = t12 * t145;
-    let t148 = t145 * t7;
-    let t149 = dtheta * t75;
-    let t150 = t149 * t16;
-    let t151 = t12 * t149;
-    let t152 = t149 * t7;
-    let t153 = t42 * t72;
-    let t154 = dq2 * t76;
-    let t155 = t41 * t78;
-    let t156 = dq3 * t155;
-    let t157 = dq4 * t155;
-    let t158 = dq1 * t114;
-    let t159 = dtheta * t114;
-    let t160 = 0.5 * dq1;
-    let t161 = 0.5 * dtheta;
-    let t162 = dq1 * t131;
-    let t163 = dtheta * t131;
-    let t164 = dq1 * t130
-        + dtheta * t130
-        + s_q2_q3_q4 * t162
-        + s_q2_q3_q4 * t163
-        + t135 * t160
-        + t135 * t161
-        + t158 * t23
-        + t159 * t23;
-    let t165 = -0.08333333333333333 * c_q2_q3_q4 * dq5 * m4 * t39
-        - 0.08333333333333333 * c_q2_q3_q4 * dq5 * m4 * t61 * t62 * t63
-        + s_q2_q3_q4 * t156
-        + s_q2_q3_q4 * t157
-        + t128 * t155
-        + t164;
-    let t166 = dq1 * t122 + dtheta * t122 + t139 * t160 + t139 * t161 + t158 * t25 + t159 * t25;
-    let t167 = t165 + t166;
-    let t168 = t12 * t20;
-    let t169 = t20 * t7;
-    let t170 = dq1 * t121 + dtheta * t121 + t160 * t168 + t160 * t169 + t161 * t168 + t161 * t169;
-    let t171 = t167 + t170;
-    let t172 = dtheta * t108 + dtheta * t153;
-    let t173 = dq1 * t104;
-    let t174 = dq3 * t76;
-    let t175 = t160 * t46;
-    let t176 = dtheta * t104;
-    let t177 = t161 * t46;
-    let t178 = t176 * t25 + t177 * t25;
-    let t179 = dq4 * t7;
-    let t180 = t176 * t23 + t177 * t23;
-    let t181 = -0.5 * bx * c_q1 * c_q2_q3_q4 * dq2 * m4 * p0y
-        - 0.5 * bx * c_q1 * c_q2_q3_q4 * dq3 * m4 * p0y
-        - 0.5 * bx * c_q1 * c_q2_q3_q4 * dq4 * m4 * p0y
-        + t154 * t7
-        + t173 * t23
-        + t174 * t7
-        + t175 * t23
-        + t179 * t76
-        + t180;
-    let t182 = -0.5 * c_q1 * c_q2_q3 * dq2 * l3 * p0y * t10
-        - 0.5 * c_q1 * c_q2_q3 * dq3 * l3 * p0y * t10
-        + t12 * t154
-        + t12 * t174
-        + t173 * t25
-        + t175 * t25
-        + t178
-        + t181;
-    let t183 = t39 * t77;
-    let t184 = dq2 * t131;
-    let t185 = dq1 * t134;
-    let t186 = dtheta * t134;
-    let t187 = dq2 * t183 + dq3 * t183 + dq4 * t183 + t132 + t133 + t184 - t185 - t186;
-    let t188 = t38 * t77;
-    let t189 = dq5 * t131 - dq5 * t188 + t164;
-    let t190 = t180 + t189;
-    let t191 = t166 + t178 + t190;
-    let t192 = t166 + t189;
-    let t193 = dq5 * t155;
-    let t194 = 0.5 * dq4 * t139 - t127 + t193;
-    let t195 = t111 * t169 - t125 - t126 + 0.5 * t179 * t20;
-    let t196 = t111 * t168 - t124 + t194 + t195;
-    let t197 = -t117 + t120;
-    let t198 = -t136 - t137 + t142 + t194;
-    let t199 = -dq1 * t188 + dq2 * t155 - dtheta * t188 + t156 + t157 + t162 + t163;
-    let t200 = t117 - t120;
-    let t201 = t138 - t140 - t141 + t193;
-    let t202 = dq2 * t188 + dq3 * t188 + dq4 * t188 - t132 - t133 - t184 + t185 + t186;
-    let t203 = -t199;
-    let t204 = 0.5 * gravity;
-    let t205 = t204 * t7;
-    let t206 = t12 * t204 + t205;
-    m[(0, 0)] = t0;
-    m[(0, 2)] = -t18 - t2 - t4;
-    m[(0, 3)] = -t18;
-    m[(0, 4)] = -t22 - t27;
-    m[(0, 5)] = -t27;
-    m[(0, 6)] = -t24;
-    m[(1, 1)] = t0;
-    m[(1, 2)] = -p0y * t3 + t28 + t32;
-    m[(1, 3)] = t32;
-    m[(1, 4)] = -t21 * t5 - t34;
-    m[(1, 5)] = -t34;
-    m[(1, 6)] = -t33;
-    m[(2, 2)] = m1 * t37
-        + m2 * t37
-        + m3 * t37
-        + t41 * (12.0 * t35 + 12.0 * t36 + t40)
-        + t43
-        + t44
-        + t45
-        + t47
-        + t48
-        + t49
-        + t69;
-    m[(2, 3)] = 0.5 * t43 + 0.5 * t44 + 0.5 * t45 + 0.5 * t47 + 0.5 * t48 + 0.5 * t49 + t71;
-    m[(2, 4)] = t72 * t73 - t72 * t74 + t81;
-    m[(2, 5)] = t81;
-    m[(2, 6)] = t80;
-    m[(2, 7)] = t82;
-    m[(3, 3)] = t71;
-    m[(3, 4)] = t79;
-    m[(3, 5)] = t79;
-    m[(3, 6)] = t79;
-    m[(3, 7)] = t82;
-    m[(4, 4)] =
-        m2 * t54 + t41 * (12.0 * t53 + t85) + t68 + t83 * (3.0 * t53 + t56) + t86 + t87 + t92;
-    m[(4, 5)] = 0.5 * t66 + 0.5 * t86 + t93 + t94;
-    m[(4, 6)] = t94 + t95;
-    m[(5, 5)] = t93;
-    m[(5, 6)] = t95;
-    m[(6, 6)] = 0.08333333333333333 * m4 * t84 - t88;
-    m[(7, 7)] = t70;
-    c[(0, 2)] = dtheta * p0y * s_theta * t0 - dtheta * t28 - t96;
-    c[(0, 3)] = -t96;
-    c[(0, 4)] = 0.5 * dq1 * l2 * s_q2 * s_theta_q1 * t14 - dq2 * t31
-        + 0.5 * dtheta * l2 * s_q2 * s_theta_q1 * t14
-        - t98;
-    c[(0, 5)] = -t98;
-    c[(0, 6)] = -t97;
-    c[(1, 2)] = -dtheta * t2 - dtheta * t4 - t99;
-    c[(1, 3)] = -t99;
-    c[(1, 4)] = -dq1 * t22 - dq2 * t17 - dtheta * t22 - t101;
-    c[(1, 5)] = -t101;
-    c[(1, 6)] = -t100;
-    c[(2, 2)] = -t144;
-    c[(2, 3)] = -t144 - t146 - t147 - t148 + t150 + t151 + t152;
-    c[(2, 4)] = 0.5 * c_q1 * c_q2 * dq2 * l2 * p0y * t14
-        - dq1 * t108
-        - dq1 * t153
-        - t154 * t16
-        - t171
-        - t172
-        - t182;
-    c[(2, 5)] = -t167 - t182;
-    c[(2, 6)] = -t165 - t181;
-    c[(2, 7)] = t187;
-    c[(3, 2)] = -t143 + t146 + t147 + t148 - t150 - t151 - t152;
-    c[(3, 3)] = -t143;
-    c[(3, 4)] = -t171;
-    c[(3, 5)] = -t167;
-    c[(3, 6)] = -t165;
-    c[(3, 7)] = t187;
-    c[(4, 2)] = t170 + t172 + t191;
-    c[(4, 3)] = t170 + t192;
-    c[(4, 4)] = t196;
-    c[(4, 5)] = -t116 + t119 + t196 + t197;
-    c[(4, 6)] = t195 + t197 + t198;
-    c[(4, 7)] = t199;
-    c[(5, 2)] = t191;
-    c[(5, 3)] = t192;
-    c[(5, 4)] = t116 - t119 + t194 + t200;
-    c[(5, 5)] = t194;
-    c[(5, 6)] = t198;
-    c[(5, 7)] = t199;
-    c[(6, 2)] = t190;
-    c[(6, 3)] = t189;
-    c[(6, 4)] = t200 + t201;
-    c[(6, 5)] = t201;
-    c[(6, 6)] = t193;
-    c[(6, 7)] = t199;
-    c[(7, 2)] = t202;
-    c[(7, 3)] = t202;
-    c[(7, 4)] = t203;
-    c[(7, 5)] = t203;
-    c[(7, 6)] = t203;
-    d[4] = t16 * t204 + t206;
-    d[5] = t206;
-    d[6] = t205;
+    let t90 = dq1 * t73 + dq2 * t89 + dq3 * t84 + dq4 * t79 + t66;
+    let t91 = s_q2_q3_q4 * t43;
+    let t92 = -t69 + t72 + t91;
+    let t93 = -t68 + t71 + t92;
+    let t94 = -t93;
+    let t95 = -t92;
+    let t96 = c_q2_q3_q4 * t31;
+    let t97 = c_q2_q3_q4 * k33 + t96;
+    let t98 = dq4 * t95 + dq5 * t97;
+    let t99 = dq3 * t94 + t98;
+    let t100 = t30 * t43;
+    let t101 = dq1 * t100;
+    let t102 = dtheta * t100;
+    let t103 = dq2 * t97 + dq3 * t97 + dq4 * t97 - t101 - t102;
+    let t104 = -t77;
+    let t105 = t77 + t82;
+    let t106 = -t105;
+    let t107 = t105 + t87;
+    let t108 = -t107;
+    let t109 = dq2 * t108 + dq3 * t106 + dq4 * t104 + t66;
+    let t110 = dq2 * t91 + dq3 * t91 + dq4 * t91 - dq5 * t97;
+    let t111 = -c_q2_q3_q4 * k34 + t96;
+    let t112 = dq5 * t111;
+    let t113 = dq1 * t107 + t112;
+    let t114 = t74 - t86;
+    let t115 = t114 + t80 - t85;
+    let t116 = -t115;
+    let t117 = t75 - t81;
+    let t118 = t114 + t117;
+    let t119 = -t118;
+    let t120 = dq4 * t119 + t65;
+    let t121 = dq3 * t116 + t120;
+    let t122 = dq2 * t43 + dq3 * t43 + dq4 * t43;
+    let t123 = dq1 * t111 + dtheta * t111 + t122;
+    let t124 = dq1 * t105 + t112;
+    let t125 = -t117;
+    let t126 = dq4 * t125 + t65;
+    let t127 = dq1 * t77 + t112;
+    let t128 = dq3 * t117 + t65;
+    let t129 = -t111;
+    let t130 = dq2 * t129 + dq3 * t129 + dq4 * t129 + t101 + t102;
+    let t131 = dq1 * t129 + dtheta * t129 - t122;
+    let t132 = t1 + t2;
+    m[(0, 0)] = k0;
+    m[(0, 2)] = t6;
+    m[(0, 3)] = t7;
+    m[(0, 4)] = t13;
+    m[(0, 5)] = t14;
+    m[(0, 6)] = -t11;
+    m[(1, 1)] = k0;
+    m[(1, 2)] = t18;
+    m[(1, 3)] = t17;
+    m[(1, 4)] = -t21;
+    m[(1, 5)] = -t20;
+    m[(1, 6)] = -t19;
+    m[(2, 2)] = k10 * t22 + k11 * t23 + k19 + k6 * t24 + k7 * t25 + k8 * t26 + k9 * t27 + t35;
+    m[(2, 3)] = k20 * t24 + k21 * t25 + k22 * t26 + k23 * t27 + k24 * t22 + k25 * t23 + t36;
+    m[(2, 4)] = c_q1 * t37 - s_q1 * t38 + t46;
+    m[(2, 5)] = t46;
+    m[(2, 6)] = t45;
+    m[(2, 7)] = t47;
+    m[(3, 3)] = t36;
+    m[(3, 4)] = t44;
+    m[(3, 5)] = t44;
+    m[(3, 6)] = t44;
+    m[(3, 7)] = t47;
+    m[(4, 4)] = k13 * t48 + k14 * t49 + k27 + t34 + t52;
+    m[(4, 5)] = k28 * t32 + k28 * t48 + t53 + t54;
+    m[(4, 6)] = t54 + t55;
+    m[(5, 5)] = t53;
+    m[(5, 6)] = t55;
+    m[(6, 6)] = k32 - t31;
+    m[(7, 7)] = k26;
+    c[(0, 2)] = -dtheta * t18 + t57;
+    c[(0, 3)] = dtheta * t56 + t57;
+    c[(0, 4)] = dq1 * t21 + dq2 * t56 + dtheta * t21 + t60;
+    c[(0, 5)] = dq1 * t20 + dq2 * t58 + dtheta * t20 + t60;
+    c[(0, 6)] = dq1 * k4 * s_q2_q3_q4 * s_theta_q1 - dq2 * t15 - dq3 * t15
+        + dtheta * k4 * s_q2_q3_q4 * s_theta_q1
+        - t59;
+    c[(1, 2)] = dtheta * t6 + t61;
+    c[(1, 3)] = dtheta * t7 + t61;
+    c[(1, 4)] = dq1 * t13 + dq2 * t7 + dtheta * t13 + t64;
+    c[(1, 5)] = dq1 * t14 + dq2 * t62 + dtheta * t14 + t64;
+    c[(1, 6)] = -dq1 * t11 - dq2 * t3 - dq3 * t3 - dtheta * t11 - t63;
+    c[(2, 2)] = t90;
+    c[(2, 3)] = dtheta * t73 + t90;
+    c[(2, 4)] = dq1 * t89 + dq2 * (t67 - t70 - t93) + dtheta * t89 + t99;
+    c[(2, 5)] = dq1 * t84 + dq2 * t94 + dtheta * t84 + t99;
+    c[(2, 6)] = dq1 * t79 + dq2 * t95 + dq3 * t95 + dtheta * t79 + t98;
+    c[(2, 7)] = t103;
+    c[(3, 2)] = -dtheta * t73 + t109;
+    c[(3, 3)] = t109;
+    c[(3, 4)] = dq1 * t108 + dtheta * t108 - t110;
+    c[(3, 5)] = dq1 * t106 + dtheta * t106 - t110;
+    c[(3, 6)] = dq1 * t104 + dtheta * t104 - t110;
+    c[(3, 7)] = t103;
+    c[(4, 2)] = dtheta * t88 + t113;
+    c[(4, 3)] = dtheta * t107 + t113;
+    c[(4, 4)] = t121;
+    c[(4, 5)] = dq2 * t116 + t121;
+    c[(4, 6)] = dq2 * t119 + dq3 * t119 + t120;
+    c[(4, 7)] = t123;
+    c[(5, 2)] = dtheta * t83 + t124;
+    c[(5, 3)] = dtheta * t105 + t124;
+    c[(5, 4)] = dq2 * t115 + t126;
+    c[(5, 5)] = t126;
+    c[(5, 6)] = dq2 * t125 + dq3 * t125 + t126;
+    c[(5, 7)] = t123;
+    c[(6, 2)] = dtheta * t78 + t127;
+    c[(6, 3)] = dtheta * t77 + t127;
+    c[(6, 4)] = dq2 * t118 + t128;
+    c[(6, 5)] = dq2 * t117 + t128;
+    c[(6, 6)] = t65;
+    c[(6, 7)] = t123;
+    c[(7, 2)] = t130;
+    c[(7, 3)] = t130;
+    c[(7, 4)] = t131;
+    c[(7, 5)] = t131;
+    c[(7, 6)] = t131;
+    d[4] = gravity * (t0 + t132);
+    d[5] = gravity * t132;
+    d[6] = gravity * t2;
     m[(2, 0)] = m[(0, 2)];
     m[(3, 0)] = m[(0, 3)];
     m[(4, 0)] = m[(0, 4)];

@@ -4,7 +4,7 @@
 //! the arm's share of the equations of motion `M(q) q̈ + C(q, q̇) q̇ + D(q) = …` in the arm's
 //! own eight coordinates `q = (x, y, θ, q1, …, q5)`: the pose of the base it stands on
 //! (docs/model.md, Frames and coordinates) and its five joints. The mass matrix is [`mass_matrix`]; the Christoffel-form Coriolis
-//! matrix and the gravity vector come with it from [`dynamics`] (or [`dynamics_with_heading`]),
+//! matrix and the gravity vector come with it from [`dynamics`] (or [`Coefficients::dynamics`]),
 //! and [`potential_energy`] gives `V`. The arm itself, described by [`ArmParams`], is the one of
 //! docs/model.md, The arm: a vertical rod turned by joint 1 about the platform's z axis, two rods and a
 //! massless wrist pitching about their local −y axes, and a box-shaped gripper rolling about
@@ -109,36 +109,60 @@ pub struct ArmTerms<const W: usize = 8> {
     pub d: nalgebra::SVector<f64, W>,
 }
 
+/// An arm's parameters combined, once, into the coefficients its M, C and D are linear in (the
+/// generated code's `k<n>`: masses times lengths, the box's inertias, ...), so that evaluating
+/// the terms at a state does not redo that arithmetic: 447 operations for M, C and D instead
+/// of 762. Build it when the parameters are set, evaluate it at every state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Coefficients {
+    k: [f64; generated::COEFFICIENTS],
+}
+
+impl Coefficients {
+    /// The coefficients of the arm of `p`.
+    pub fn new(p: &ArmParams) -> Self {
+        Self {
+            k: generated::coefficients(p),
+        }
+    }
+
+    /// The arm's mass matrix `M_arm(q)`, as [`mass_matrix`].
+    pub fn mass_matrix(&self, q: &Vector8) -> Matrix8 {
+        generated::mass_matrix(&self.k, q)
+    }
+
+    /// [`dynamics`] for a caller that has the sine and cosine of the base heading already (a
+    /// platform model needs them too): `sin_cos_theta` must be `q[2].sin_cos()`.
+    ///
+    /// Inlined, so that the generated code writes its terms where the caller keeps them.
+    #[inline]
+    pub fn dynamics(
+        &self,
+        gravity: f64,
+        q: &Vector8,
+        dq: &Vector8,
+        sin_cos_theta: (f64, f64),
+    ) -> ArmTerms {
+        debug_assert_eq!(
+            sin_cos_theta,
+            q[2].sin_cos(),
+            "the trigonometry of another heading"
+        );
+        generated::dynamics(&self.k, gravity, q, dq, sin_cos_theta)
+    }
+}
+
 /// The arm's mass matrix `M_arm(q)` (docs/model.md, Full and reduced model). It depends on θ and q1..q5 only.
 pub fn mass_matrix(p: &ArmParams, q: &Vector8) -> Matrix8 {
-    generated::mass_matrix(p, q)
+    Coefficients::new(p).mass_matrix(q)
 }
 
 /// `M_arm(q)`, `C(q, q̇)` and `D(q)` in one pass that shares their subexpressions.
 ///
 /// `gravity` is the magnitude of the gravitational acceleration, which points along −z.
+/// [`Coefficients::dynamics`] does the same without combining the parameters at every call.
 pub fn dynamics(p: &ArmParams, gravity: f64, q: &Vector8, dq: &Vector8) -> ArmTerms {
-    generated::dynamics(p, gravity, q, dq, q[2].sin_cos())
-}
-
-/// [`dynamics`] for a caller that has the sine and cosine of the base heading already (a
-/// platform model needs them too): `sin_cos_theta` must be `q[2].sin_cos()`.
-///
-/// Inlined, so that the generated code writes its terms where the caller keeps them.
-#[inline]
-pub fn dynamics_with_heading(
-    p: &ArmParams,
-    gravity: f64,
-    q: &Vector8,
-    dq: &Vector8,
-    sin_cos_theta: (f64, f64),
-) -> ArmTerms {
-    debug_assert_eq!(
-        sin_cos_theta,
-        q[2].sin_cos(),
-        "the trigonometry of another heading"
-    );
-    generated::dynamics(p, gravity, q, dq, sin_cos_theta)
+    Coefficients::new(p).dynamics(gravity, q, dq, q[2].sin_cos())
 }
 
 /// The arm's potential energy `V(q)`, zero at the height of the platform frame's origin.
@@ -162,7 +186,7 @@ mod tests {
             let mut q = Vector8::from_fn(|i, _| 0.3 * i as f64 - 1.0);
             q[2] = theta;
             let dq = Vector8::from_fn(|i, _| 0.7 - 0.2 * i as f64);
-            let given = dynamics_with_heading(&p, 9.81, &q, &dq, theta.sin_cos());
+            let given = Coefficients::new(&p).dynamics(9.81, &q, &dq, theta.sin_cos());
             assert_eq!(given, dynamics(&p, 9.81, &q, &dq));
         }
     }

@@ -2,8 +2,8 @@
 
 use std::fmt::Debug;
 
-use arm5r_model::ArmParams;
 pub use arm5r_model::ArmTerms;
+use arm5r_model::{ArmParams, Coefficients};
 use nalgebra::{Isometry3, SMatrix, SVector, Vector3};
 use rex_model::Heading;
 
@@ -55,13 +55,17 @@ pub trait Arm<const N: usize, const W: usize>: Debug + Send + Sync {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Arm5R {
     params: ArmParams,
+    /// The parameters combined into the coefficients of the generated terms, once.
+    coefficients: Coefficients,
 }
 
 impl Default for Arm5R {
     /// The arm of the paper.
     fn default() -> Self {
+        let params = ArmParams::default();
         Self {
-            params: ArmParams::default(),
+            coefficients: Coefficients::new(&params),
+            params,
         }
     }
 }
@@ -104,7 +108,10 @@ impl Arm5R {
                 allowed,
             });
         }
-        Ok(Self { params })
+        Ok(Self {
+            coefficients: Coefficients::new(&params),
+            params,
+        })
     }
 
     /// The arm's parameters.
@@ -122,11 +129,12 @@ impl Arm<5, 8> for Arm5R {
         q: &SVector<f64, 8>,
         dq: &SVector<f64, 8>,
     ) -> ArmTerms<8> {
-        arm5r_model::dynamics_with_heading(&self.params, gravity, q, dq, (heading.sin, heading.cos))
+        self.coefficients
+            .dynamics(gravity, q, dq, (heading.sin, heading.cos))
     }
 
     fn mass_matrix(&self, _heading: Heading, q: &SVector<f64, 8>) -> SMatrix<f64, 8, 8> {
-        arm5r_model::mass_matrix(&self.params, q)
+        self.coefficients.mass_matrix(q)
     }
 
     fn potential_energy(&self, gravity: f64, q: &SVector<f64, 8>) -> f64 {
