@@ -207,10 +207,14 @@ impl<const N: usize, const W: usize> Controller<N, W> {
         w: &SVector<f64, W>,
         model: &Reduced<W>,
     ) -> Reference<N> {
-        let desired = self.references.platform.desired(t, piece);
+        let (desired, sin_cos_d) = self.references.platform.desired_with_heading(t, piece);
         let pose = [q[0], q[1], q[2]];
         let velocity = [model.dq[0], model.dq[1], model.dq[2]];
-        let platform = self.laws.kinematic.reference(&desired, &pose, &velocity);
+        let sin_cos = (model.heading.sin, model.heading.cos);
+        let platform = self
+            .laws
+            .kinematic
+            .reference_with_heading(&desired, sin_cos_d, &pose, sin_cos, &velocity);
         let q_r = q.fixed_rows::<N>(3).into_owned();
         let dq_r = w.fixed_rows::<N>(3).into_owned();
         let arm = self

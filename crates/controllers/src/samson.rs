@@ -25,6 +25,21 @@ pub trait KinematicController: Send + Sync {
         pose: &[f64; 3],
         velocity: &[f64; 3],
     ) -> KinematicReference;
+
+    /// [`Self::reference`] for a caller that has `sin_cos_d = desired.theta.sin_cos()` and
+    /// `sin_cos = pose[2].sin_cos()` already (the desired motion and the reduced model compute
+    /// them); a law that needs them overrides it.
+    fn reference_with_heading(
+        &self,
+        desired: &Unicycle,
+        sin_cos_d: (f64, f64),
+        pose: &[f64; 3],
+        sin_cos: (f64, f64),
+        velocity: &[f64; 3],
+    ) -> KinematicReference {
+        let _ = (sin_cos_d, sin_cos);
+        self.reference(desired, pose, velocity)
+    }
 }
 
 /// Samson's law: `v_r = k1 x_e + v_d cos θ_e`, `ω_r = ω_d + k2 θ_e + v_d y_e sinc θ_e`.
@@ -69,10 +84,19 @@ fn sinc(x: f64, (s, c): (f64, f64)) -> (f64, f64) {
 
 impl KinematicController for Samson {
     fn reference(&self, d: &Unicycle, pose: &[f64; 3], velocity: &[f64; 3]) -> KinematicReference {
+        self.reference_with_heading(d, d.theta.sin_cos(), pose, pose[2].sin_cos(), velocity)
+    }
+
+    fn reference_with_heading(
+        &self,
+        d: &Unicycle,
+        (sd, cd): (f64, f64),
+        pose: &[f64; 3],
+        (s, c): (f64, f64),
+        velocity: &[f64; 3],
+    ) -> KinematicReference {
         let [x, y, theta] = *pose;
         let [dx, dy, dtheta] = *velocity;
-        let (s, c) = theta.sin_cos();
-        let (sd, cd) = d.theta.sin_cos();
         let (ex, ey) = (d.x - x, d.y - y);
         let (dex, dey) = (d.v * cd - dx, d.v * sd - dy);
         let x_e = c * ex + s * ey;

@@ -32,6 +32,13 @@ pub trait PlatformTrajectory: Send + Sync {
     /// formulas.
     fn desired(&self, t: f64, piece: usize) -> Unicycle;
 
+    /// [`Self::desired`] with `(sin θ_d, cos θ_d)`, for a kinematic law that needs them. A
+    /// motion that computes them anyway (the circle's `Ωt`) overrides it.
+    fn desired_with_heading(&self, t: f64, piece: usize) -> (Unicycle, (f64, f64)) {
+        let desired = self.desired(t, piece);
+        (desired, desired.theta.sin_cos())
+    }
+
     /// The times in `(0, t_end]` at which the motion jumps; an integrator restarts there, and
     /// a sample at such a time (even at `t_end`) belongs to the new piece.
     fn discontinuities(&self, t_end: f64) -> Vec<f64> {
@@ -59,17 +66,22 @@ impl Circle {
 }
 
 impl PlatformTrajectory for Circle {
-    fn desired(&self, t: f64, _piece: usize) -> Unicycle {
+    fn desired(&self, t: f64, piece: usize) -> Unicycle {
+        self.desired_with_heading(t, piece).0
+    }
+
+    fn desired_with_heading(&self, t: f64, _piece: usize) -> (Unicycle, (f64, f64)) {
         let (r, w) = (self.radius, self.rate);
         let (s, c) = (w * t).sin_cos();
-        Unicycle {
+        let desired = Unicycle {
             x: r * s,
             y: r * (1.0 - c),
             theta: w * t,
             v: r * w,
             omega: w,
             ..Default::default()
-        }
+        };
+        (desired, (s, c))
     }
 }
 

@@ -1,7 +1,7 @@
 //! The reduced model in auxiliary velocities (docs/model.md, Full and reduced model).
 
 use nalgebra::{DMatrix, SMatrix, SVector, Vector2};
-use rex_model::{HeadingTerms, Matrix3, Matrix5, Matrix5x3};
+use rex_model::{Heading, HeadingTerms, Matrix3, Matrix5, Matrix5x3};
 
 use crate::{ArmTerms, Robot};
 
@@ -26,6 +26,8 @@ pub struct Reduced<const W: usize> {
     pub dq: SVector<f64, W>,
     /// The wheel rates `(φ̇1, φ̇2) = G_w η`.
     pub dphi: Vector2<f64>,
+    /// The heading θ = `q[2]` with its sine and cosine, which a kinematic law needs too.
+    pub heading: Heading,
 }
 
 /// What the plant's forward dynamics needs of the reduced model at `(q, w)`:
@@ -159,6 +161,7 @@ impl<const N: usize, const W: usize> Robot<N, W> {
             real_input: inertia.real_input,
             dq,
             dphi,
+            heading: terms.heading,
         }
     }
 
