@@ -220,9 +220,16 @@ impl<'a, const N: usize, const W: usize> ClosedLoop<'a, N, W> {
             }
             None => {
                 let state = z[self.layout.controller_start()..].to_vec();
-                let mut rate = vec![0.0; state.len()];
-                let (reference, command) =
-                    self.control(t, piece, &q, &w, &plant, &state, &mut rate)?;
+                // The state's rate is no signal: on the stack for the usual few entries.
+                let (mut stack, mut heap) = ([0.0; 8], Vec::new());
+                let rate = match stack.get_mut(..state.len()) {
+                    Some(rate) => rate,
+                    None => {
+                        heap.resize(state.len(), 0.0);
+                        &mut heap[..]
+                    }
+                };
+                let (reference, command) = self.control(t, piece, &q, &w, &plant, &state, rate)?;
                 (reference, command, state)
             }
         };

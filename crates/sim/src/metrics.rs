@@ -103,8 +103,10 @@ impl Metrics {
         self.samples += 1;
         let commands = s.u.iter().take(2).chain(s.tau.iter());
         for (i, (command, limit)) in commands.zip(&self.limits).enumerate() {
+            // An unlimited actuator's share stays 0.
+            let Some(limit) = limit else { continue };
             // A clamped command is the limit itself.
-            if limit.is_some_and(|limit| command.abs() >= limit) {
+            if command.abs() >= *limit {
                 self.at_limit_count[i] += 1;
             }
             self.at_limit[i] = self.at_limit_count[i] as f64 / self.samples as f64;
