@@ -55,8 +55,9 @@ pub trait Arm<const N: usize, const W: usize>: Debug + Send + Sync {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Arm5R {
     params: ArmParams,
-    /// The parameters combined into the coefficients of the generated terms, once.
-    coefficients: Coefficients,
+    /// The parameters combined into the coefficients of the generated terms, once; boxed, so
+    /// that whoever holds an arm by value stays small.
+    coefficients: Box<Coefficients>,
 }
 
 impl Default for Arm5R {
@@ -64,7 +65,7 @@ impl Default for Arm5R {
     fn default() -> Self {
         let params = ArmParams::default();
         Self {
-            coefficients: Coefficients::new(&params),
+            coefficients: Box::new(Coefficients::new(&params)),
             params,
         }
     }
@@ -109,7 +110,7 @@ impl Arm5R {
             });
         }
         Ok(Self {
-            coefficients: Coefficients::new(&params),
+            coefficients: Box::new(Coefficients::new(&params)),
             params,
         })
     }
