@@ -182,6 +182,25 @@ fn the_5r_on_rex_has_its_bodies_joints_and_motors() {
     }
 }
 
+/// The gripper body of the 5R carries its payload (a point mass at the tool point here): the
+/// plant MuJoCo simulates is the one mobman's dynamics integrate.
+#[test]
+fn the_5r_gripper_carries_the_payload() {
+    let loaded = Scenario::parse("[arm]\npayload = { mass = 1.0 }\n").unwrap();
+    let e = elements(&to_mjcf(&loaded).unwrap());
+    let plain = elements(&to_mjcf(&Scenario::default()).unwrap());
+    assert!((total_mass(&e) - total_mass(&plain) - 1.0).abs() < 1e-12);
+    let gripper = |e: &[Element]| -> (f64, Vec<f64>) {
+        let inertial = named(e, "inertial").into_iter().last().unwrap();
+        assert_eq!(inertial.bodies.last().unwrap(), "gripper");
+        let mass = inertial.attributes["mass"].parse().unwrap();
+        (mass, numbers(&inertial.attributes["pos"]))
+    };
+    // The box (1 kg, centre 0.25 m along) and the payload (1 kg at the tool, 0.5 m).
+    assert_eq!(gripper(&plain), (1.0, vec![0.25, 0.0, 0.0]));
+    assert_eq!(gripper(&e), (2.0, vec![0.375, 0.0, 0.0]));
+}
+
 #[test]
 fn the_ur5_keeps_its_links_joints_and_effort_limits() {
     let scenario = ur5();

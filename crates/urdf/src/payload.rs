@@ -49,7 +49,8 @@ impl Chain {
 
 /// The 5R of `p` (docs/model.md, The arm) as a chain: the joints of
 /// [`arm5r_model::link_frames`], the rods and the gripper box as its bodies, the tip at the
-/// gripper's far end.
+/// gripper's far end; named as in `robots/rex-5r.urdf` (joints `q1`..`q5`, links `link1`,
+/// `link2`, `link3`, `wrist`, `gripper`, the tool point `tool`).
 pub fn five_r_chain(p: &ArmParams) -> Chain {
     let [l1, l2, l3, _] = p.link_lengths;
     let [m1, m2, m3, m4] = p.link_masses;
@@ -78,14 +79,14 @@ pub fn five_r_chain(p: &ArmParams) -> Chain {
             axis,
             limits: None,
             effort: None,
-            link: format!("body{k}"),
+            link: ["link1", "link2", "link3", "wrist", "gripper"][k - 1].into(),
             body,
         };
     let mount = Vector3::from(p.mount);
     Chain {
         file: "(the 5R arm)".into(),
         base_link: "mount".into(),
-        tip_link: "gripper tip".into(),
+        tip_link: "tool".into(),
         mount: Isometry3::from(Translation3::from(mount)),
         platform_body: Inertia::ZERO,
         // The 5R is drawn as its stick figure, not from visuals.
