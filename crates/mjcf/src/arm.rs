@@ -1,27 +1,9 @@
-//! The arm as a chain of bodies, whatever its kind: the 5R from its parameters (docs/model.md,
-//! The arm) in the form a URDF arm already has ([`Chain`]), so that one writer serves both.
+//! The arm's chain of bodies as the bodies of the MJCF tree, whatever its kind (the 5R's from
+//! `Arm::five_r_chain`, a URDF arm's from its file: both a [`Chain`]), so that one writer serves
+//! both.
 
-use arm5r_model::ArmParams;
-use mobman_scenario::mobman_urdf::{Chain, ChainJoint, Inertia, Payload, five_r_chain};
+use mobman_scenario::mobman_urdf::{Chain, ChainJoint, Inertia};
 use nalgebra::Isometry3;
-
-/// The 5R of `[arm]` with its payload: the chain its dynamics are built from
-/// ([`five_r_chain`], which names it as `robots/rex-5r.urdf` does).
-pub(crate) fn five_r(arm: &mobman_scenario::Arm) -> Chain {
-    let chain = five_r_chain(&ArmParams {
-        mount: arm.mount,
-        link_lengths: arm.link_lengths,
-        link_masses: arm.link_masses,
-        gripper_box: arm.gripper_box,
-    });
-    match arm.payload {
-        Some(p) => chain.with_payload(&Payload {
-            mass: p.mass,
-            com: p.com,
-        }),
-        None => chain,
-    }
-}
 
 /// Bodies of the MJCF tree: consecutive chain joints whose first body is massless and whose
 /// second joint sits at the first's frame (the 5R's wrist pitch and roll) share one body, with
@@ -65,7 +47,7 @@ mod tests {
 
     #[test]
     fn the_5r_wrist_shares_the_grippers_body() {
-        let chain = five_r(&mobman_scenario::Arm::default());
+        let chain = mobman_scenario::Arm::default().five_r_chain().unwrap();
         let groups = groups(&chain);
         let names: Vec<Vec<&str>> = groups
             .iter()

@@ -62,10 +62,10 @@ pub fn to_mjcf(scenario: &Scenario) -> Result<String, Error> {
             ),
         });
     }
-    let chain = built
-        .chain()
-        .cloned()
-        .unwrap_or_else(|| arm::five_r(&scenario.arm));
+    let chain = match built.chain() {
+        Some(chain) => chain.clone(),
+        None => scenario.arm.five_r_chain()?,
+    };
     let arm_names = std::iter::once(("link", &chain.base_link))
         .chain(std::iter::once(("link", &chain.tip_link)))
         .chain(

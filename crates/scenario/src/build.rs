@@ -561,6 +561,19 @@ pub(crate) fn keyed(table: &'static str) -> impl Fn(ctl::Error) -> Error {
     }
 }
 
+impl Arm {
+    /// The 5R of this `[arm]` with its payload as a chain of bodies
+    /// ([`mobman_urdf::five_r_chain`]): what the plant's dynamics integrate, for an exporter
+    /// that needs the bodies (the MJCF). The parameters are checked as a build checks them.
+    pub fn five_r_chain(&self) -> Result<Chain, Error> {
+        let chain = mobman_urdf::five_r_chain(five_r(self, "")?.params());
+        Ok(match payload(self, "")? {
+            Some(p) => chain.with_payload(&p),
+            None => chain,
+        })
+    }
+}
+
 /// The 5R arm of `arm`, checked; errors keyed under `prefix`.
 fn five_r(arm: &Arm, prefix: &str) -> Result<Arm5R, Error> {
     Arm5R::new(ArmParams {
