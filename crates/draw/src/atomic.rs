@@ -87,10 +87,7 @@ impl AtomicFile {
             .file_name()
             .with_context(|| format!("{} does not name a file", path.display()))?
             .to_string_lossy();
-        let ext = path
-            .extension()
-            .map(|e| format!(".{}", e.to_string_lossy()))
-            .unwrap_or_default();
+        let ext = dot_extension(path);
         let prefix = format!(".{name}.");
         let mut builder = tempfile::Builder::new();
         builder.prefix(&prefix).suffix(&ext).rand_bytes(RANDOM_LEN);
@@ -221,10 +218,7 @@ const RANDOM_LEN: usize = 6;
 /// Whether `file` is the name [`AtomicFile::create`] gives a temporary file of the target `name`:
 /// `.<name>.`, [`RANDOM_LEN`] ASCII letters or digits, and the target's extension if it has one.
 fn is_temp_name(file: &str, name: &str) -> bool {
-    let ext = Path::new(name)
-        .extension()
-        .map(|e| format!(".{}", e.to_string_lossy()))
-        .unwrap_or_default();
+    let ext = dot_extension(Path::new(name));
     let random = file
         .strip_prefix('.')
         .and_then(|f| f.strip_prefix(name))
@@ -280,6 +274,14 @@ fn unlocked(path: &Path) -> bool {
         drop(file);
         true
     }
+}
+
+/// `path`'s extension with its dot (`.csv`), empty if it has none: the suffix of its temporary
+/// files.
+fn dot_extension(path: &Path) -> String {
+    path.extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default()
 }
 
 /// The directory holding `path`, `.` for a bare file name.
