@@ -154,10 +154,21 @@ impl Scenario {
     /// `""`), so that the scenario written back (`to_toml`, summary.json) finds the same file
     /// from anywhere.
     pub fn resolve_paths(&mut self, dir: &Path) {
-        // Through the table, so that the paths are listed once, in [`resolve_table_paths`].
-        let mut table = toml::Table::try_from(&*self).expect("a scenario is a TOML table");
-        resolve_table_paths(&mut table, dir);
-        *self = Self::from_toml(&table).expect("a scenario reads back, its paths changed");
+        if let Some(urdf) = &mut self.arm.urdf {
+            *urdf = resolve_path(urdf, dir);
+        }
+        for folder in &mut self.arm.package_dirs {
+            *folder = resolve_path(folder, dir);
+        }
+        if let Trajectory::Table { file } = &mut self.trajectory {
+            *file = resolve_path(file, dir);
+        }
+        if let ArmTrajectory::Table { file } = &mut self.arm_trajectory {
+            *file = resolve_path(file, dir);
+        }
+        if let Some(arm) = self.controller_model.as_mut().and_then(|o| o.arm.as_mut()) {
+            resolve_arm(arm, dir);
+        }
     }
 
     /// Reads a scenario from TOML text and checks its schema: known keys and kinds, types,
