@@ -13,7 +13,7 @@ use mobman_urdf::{Chain, ChainSpec, LoadedFiveR, Payload, UrdfArm};
 use nalgebra::SVector;
 use rex_model::{CoulombTerrain, PlatformParams, Terrain};
 
-use crate::check::setting;
+use crate::check::{advice, setting};
 use crate::error::Number;
 use crate::sections::overridden;
 use crate::{
@@ -472,6 +472,7 @@ fn simulation<const N: usize, const W: usize>(
         solver,
         sample_period: s.output.sample_period,
         sensing,
+        advice: advice(sensing.as_ref(), &solver),
     })
 }
 

@@ -2,10 +2,11 @@
 //! references, the animation's frames, noise without a rate), and the scenario's keys of the
 //! simulation's settings: the libraries check the rest when [`crate::build`] builds them (the
 //! solver's tolerances, the duration, sampling, step, controller rate and noise, the initial
-//! state), each once, and [`setting`] names their errors as the scenario file does.
+//! state), each once, and [`setting`] names their errors as the scenario file does, as
+//! [`advice`] words what a divergence's message advises.
 
 use mobman_ode::OdeError;
-use mobman_sim::{InvalidSetting, SimError};
+use mobman_sim::{Advice, InvalidSetting, Sensing, SimError, Solver};
 
 use crate::error::Number;
 use crate::{ArmTrajectory, Error, Output, Scenario, SensingSection, SolverSection};
@@ -95,6 +96,47 @@ fn sensing(s: &SensingSection) -> Result<(), Error> {
         return Err(Error::invalid("sensing", "(noise without a rate)", allowed));
     }
     Ok(())
+}
+
+/// What the message of a divergence of a run with `sensing` and `solver` advises: after a
+/// blow-up, the stability limits of this setup (the sampled-data bound of the controller's
+/// rate, docs/model.md, The gain K_d, and RK4's step); after a collapsed step, the tolerances.
+pub(crate) fn advice(sensing: Option<&Sensing>, solver: &Solver) -> Advice {
+    let mut blow_up = match sensing {
+        // The 5R's lightest inertia, docs/model.md: λ_min(M_c*) = 0.0142 kg m².
+        Some(&Sensing { rate, .. }) => format!(
+            " (the controller holds each command for T = 1 / `sensing.rate` = {} s, which is \
+             stable only if kd T / λ_min(M_c*) < 2 with `controller.kd` (the paper's 5R has \
+             λ_min(M_c*) = 0.0142 kg m²: kd < {} at this rate) and κ T < 2 with \
+             `controller.kd_inertia` = κ (docs/model.md, The gain K_d): lower the gain or raise \
+             `sensing.rate`; else unstable gains or initial state",
+            significant(1.0 / rate),
+            significant(2.0 * 0.0142 * rate),
+        ),
+        None => " (unstable gains or initial state".to_string(),
+    };
+    if matches!(solver, Solver::Rk4 { .. }) {
+        blow_up.push_str(
+            "; or a `solver.step` above RK4's stability limit (about 1e-4 s for the paper's \
+             gains in continuous control)",
+        );
+    }
+    blow_up.push(')');
+    Advice {
+        blow_up,
+        step_collapse: "; if the state below is still sound, loosen `solver.rtol` and \
+                        `solver.atol`"
+            .to_string(),
+    }
+}
+
+/// `v` rounded to four significant digits, for a message (0.001, 28.4, 0.3333).
+fn significant(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return v;
+    }
+    let scale = 10f64.powi(3 - v.abs().log10().floor() as i32);
+    (v * scale).round() / scale
 }
 
 /// An error of the simulation's settings, keyed as in the scenario file: the paths of

@@ -436,3 +436,41 @@ fn a_loaded_file_s_errors_name_it() {
     let e = Scenario::load(&dir.join("none.toml")).unwrap_err();
     assert!(e.to_string().contains("none.toml"), "{e}");
 }
+
+/// The advice of a divergence names the scenario's keys, right after the cause: its words in
+/// full where no sampled-data bound applies (tests/divergence.rs runs the bounds).
+#[test]
+fn a_divergence_advises_in_the_scenario_s_keys() {
+    use mobman_ode::OdeError;
+    use mobman_sim::{Divergence, SimError, Solver};
+    let message = |cause, solver| {
+        let cause = Divergence::Solver(cause);
+        SimError::Diverged {
+            t: 1.25,
+            advice: check::advice(None, &solver).on(&cause).to_string(),
+            cause,
+            state: vec![0.5, 1.0],
+            coordinates: 1,
+        }
+        .to_string()
+    };
+    let collapsed = OdeError::StepSizeTooSmall { t: 1.25, h: 1e-15 };
+    assert_eq!(
+        message(collapsed, Solver::default()),
+        "diverged at t = 1.250000 s: the step size collapsed to 1e-15 s: the solution changes \
+         faster than a double can follow (a blow-up in the making, gains far too high, or a kink \
+         of the model that no boundary declares); if the state below is still sound, loosen \
+         `solver.rtol` and `solver.atol` (q = [0.5000])"
+    );
+    let blown = |solver| message(OdeError::NonFinite { t: 1.25 }, solver);
+    let cause = "diverged at t = 1.250000 s: the state became NaN or infinite: the closed loop \
+                 blows up (unstable gains or initial state";
+    assert_eq!(
+        blown(Solver::Rk4 { step: 1e-3 }),
+        format!(
+            "{cause}; or a `solver.step` above RK4's stability limit (about 1e-4 s for the \
+             paper's gains in continuous control)) (q = [0.5000])"
+        )
+    );
+    assert_eq!(blown(Solver::default()), format!("{cause}) (q = [0.5000])"));
+}

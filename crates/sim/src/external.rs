@@ -1,8 +1,8 @@
 //! The scenario's controller on a plant outside mobman (a contact-physics engine such as
 //! MuJoCo): its ticks on that plant's state with the scenario's sensing noise, and its samples
 //! as the rows of `trajectory.csv` and the run's metrics, computed as the simulation computes
-//! its own. Its divergences carry no advice from mobman's stability bounds: the outside plant's
-//! stability is its own.
+//! its own. Its divergences carry no [`Simulation::advice`], which words mobman's stability
+//! bounds: the outside plant's stability is its own.
 
 use std::time::Instant;
 

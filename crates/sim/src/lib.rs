@@ -50,6 +50,8 @@
 //!     solver: Solver::default(),
 //!     sample_period: 0.1,
 //!     sensing: None,
+//!     // A divergence would state its cause and state, without advice.
+//!     advice: Default::default(),
 //! };
 //! let mut last = None;
 //! let summary = sim.run(|s| last = Some(s.t)).unwrap();

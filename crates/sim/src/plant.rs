@@ -97,7 +97,7 @@ impl<const N: usize, const W: usize> PlantRun<N, W> {
 
     fn diverged(&self, e: &OdeError<LoopError>) -> SimError {
         let cause = Divergence::Solver(e.clone());
-        diverged::<N>(e.time().unwrap_or(self.t()), &self.state, cause).advised(self.sim.advice())
+        diverged::<N>(e.time().unwrap_or(self.t()), &self.state, cause).advised(&self.sim.advice)
     }
 }
 

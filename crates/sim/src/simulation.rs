@@ -137,6 +137,8 @@ pub struct Simulation<const N: usize, const W: usize> {
     /// exact state. With it, the run calls [`Controller::step`] at every tick, as a robot's loop
     /// would, and the controller holds its own state.
     pub sensing: Option<Sensing>,
+    /// What the message of a divergence advises, by cause (none by default).
+    pub advice: Advice,
 }
 
 impl<const N: usize, const W: usize> Simulation<N, W> {
@@ -290,14 +292,6 @@ impl<const N: usize, const W: usize> Simulation<N, W> {
         let names = self.controller.state_names();
         let controller_state = names.iter().copied().zip(last_state).collect();
         finish(integrated, failure, metrics, controller_state, start)
-            .map_err(|e| e.advised(self.advice()))
-    }
-
-    /// The stability limits of this run's setup, for the message of a blow-up.
-    pub fn advice(&self) -> Advice {
-        Advice {
-            rate: self.sensing.as_ref().map(|s| s.rate),
-            rk4: matches!(self.solver, Solver::Rk4 { .. }),
-        }
+            .map_err(|e| e.advised(&self.advice))
     }
 }

@@ -132,10 +132,9 @@ fn an_explicit_step_beyond_the_stiffness_limit_is_reported_as_divergence() {
             assert!(state.iter().all(|v| v.is_finite()));
             let message = error.to_string();
             assert_eq!(message.matches("t =").count(), 1, "{message}");
-            // The message shows q, the first ten entries of the state, and what to try.
+            // The message shows q, the first ten entries of the state.
             let q = message.split("(q = [").nth(1).expect("the state is shown");
             assert_eq!(q.split(", ").count(), 10, "{message}");
-            assert!(message.contains("solver.step"), "{message}");
         }
         other => panic!("expected divergence, got {other:?}"),
     }
@@ -225,8 +224,8 @@ fn a_long_run_is_not_cut_short_by_a_step_budget() {
     assert!(attempts > 100_000, "{attempts} step attempts");
 }
 
-/// A blow-up, a collapsing step and a spent budget are told apart, each with its own advice,
-/// and the time is said once, by the run's error.
+/// A blow-up, a collapsing step and a spent budget are told apart, each with its own advice
+/// of the builder's right after the cause, and the time is said once, by the run's error.
 #[test]
 fn divergence_messages_differ_by_cause_and_do_not_repeat_the_time() {
     let causes = [
@@ -237,6 +236,10 @@ fn divergence_messages_differ_by_cause_and_do_not_repeat_the_time() {
             steps: 100,
         },
     ];
+    let advice = Advice {
+        blow_up: " (BLOW-UP)".into(),
+        step_collapse: "; COLLAPSE".into(),
+    };
     let messages: Vec<String> = causes
         .into_iter()
         .map(|e| {
@@ -244,13 +247,10 @@ fn divergence_messages_differ_by_cause_and_do_not_repeat_the_time() {
             assert!(!cause.to_string().contains("1.25"), "{cause}");
             SimError::Diverged {
                 t: 1.25,
+                advice: advice.on(&cause).to_string(),
                 cause,
                 state: vec![0.0; 19],
                 coordinates: 10,
-                advice: Advice {
-                    rate: None,
-                    rk4: true,
-                },
             }
             .to_string()
         })
@@ -258,9 +258,16 @@ fn divergence_messages_differ_by_cause_and_do_not_repeat_the_time() {
     for m in &messages {
         assert_eq!(m.matches("1.25").count(), 1, "{m}");
     }
-    assert!(messages[0].contains("NaN or infinite") && messages[0].contains("solver.step"));
-    assert!(messages[1].contains("collapsed") && messages[1].contains("solver.rtol"));
-    assert!(messages[2].contains("max_steps"));
+    let state = " (q = [0.0000, 0.0000, 0.0000, 0.0000, 0.0000, 0.0000, 0.0000, 0.0000, 0.0000, \
+                 0.0000])";
+    let ends = [
+        "NaN or infinite: the closed loop blows up (BLOW-UP)",
+        "or a kink of the model that no boundary declares); COLLAPSE",
+        "(`BdfOptions::max_steps`) ran out",
+    ];
+    for (m, end) in messages.iter().zip(ends) {
+        assert!(m.ends_with(&format!("{end}{state}")), "{m}");
+    }
 }
 
 /// The last sample is at the duration also where the period does not divide it, and the times

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use common::paper;
 use mobman_controllers::{ArtificialConstraint, Circle, Line, PointAhead, Samson};
-use mobman_sim::{Noise, Sample, Sensing, Simulation, Solver};
+use mobman_sim::{Advice, Noise, Sample, Sensing, Simulation, Solver};
 
 fn run(sim: &Simulation<5, 8>) -> Vec<Sample<5, 8>> {
     let mut samples = Vec::new();
@@ -100,6 +100,8 @@ fn the_sampled_controller_converges_to_the_continuous_one() {
     assert!(previous < 1e-4, "gap at 100 kHz {previous:e}");
 }
 
+/// The message of a blow-up states its cause and state, with the builder's advice on a
+/// blow-up between them (a scenario's words, tests of mobman-scenario) and no other.
 #[test]
 fn a_sampled_controller_below_the_stiffness_limit_diverges_and_says_so() {
     let mut sim = circle(1.0);
@@ -108,34 +110,19 @@ fn a_sampled_controller_below_the_stiffness_limit_diverges_and_says_so() {
         noise: Noise::default(),
         seed: 0,
     });
-    let err = sim.run(|_| {}).unwrap_err().to_string();
-    assert!(err.contains("diverged at t ="), "{err}");
-    // The BDF's advice is the sampled-data bound at this rate, not RK4's step.
-    assert!(matches!(sim.solver, Solver::Bdf { .. }));
-    for bound in [
-        "T = 1 / `sensing.rate` = 0.001 s",
-        "kd T / λ_min(M_c*) < 2",
-        "kd < 28.4 ",
-    ] {
-        assert!(err.contains(bound), "{bound}: {err}");
-    }
+    let plain = sim.run(|_| {}).unwrap_err().to_string();
+    assert!(plain.starts_with("diverged at t ="), "{plain}");
+    let (cause, state) = plain.split_once(" (q = [").expect("the state is shown");
     assert!(
-        err.contains("κ T < 2 with `controller.kd_inertia`"),
-        "{err}"
+        cause.contains("beyond 1e8") && !cause.contains('`'),
+        "{plain}"
     );
-    assert!(
-        !err.contains("rk4") && !err.contains("solver.step"),
-        "{err}"
-    );
-}
-
-#[test]
-fn a_blow_up_gives_rk4_step_advice_only_with_rk4() {
-    let mut sim = circle(5.0);
-    sim.solver = Solver::Rk4 { step: 2e-3 };
-    let err = sim.run(|_| {}).unwrap_err().to_string();
-    assert!(err.contains("a `solver.step` above RK4's"), "{err}");
-    assert!(!err.contains("sensing.rate"), "{err}");
+    sim.advice = Advice {
+        blow_up: " (lower the gain)".into(),
+        step_collapse: "; loosen the tolerances".into(),
+    };
+    let advised = sim.run(|_| {}).unwrap_err().to_string();
+    assert_eq!(advised, format!("{cause} (lower the gain) (q = [{state}"));
 }
 
 fn rival(sim: &mut Simulation<5, 8>, x0: f64) {

@@ -43,6 +43,7 @@ fn simulation(duration: f64, sample_period: f64) -> Simulation<2, 5> {
         solver: Solver::default(),
         sample_period,
         sensing: None,
+        advice: Default::default(),
     }
 }
 

@@ -1,5 +1,5 @@
-//! Why a run stops: settings out of range, a divergence with its cause, state and advice, or a
-//! cancellation.
+//! Why a run stops: settings out of range, a divergence with its cause, state and its
+//! builder's advice, or a cancellation.
 
 use std::convert::Infallible;
 
@@ -92,8 +92,7 @@ pub enum Divergence {
     Plant(String),
 }
 
-/// The cause without its time, which [`SimError::Diverged`] states once, and advice that a
-/// scenario file can follow, by cause.
+/// The cause without its time, which [`SimError::Diverged`] states once.
 impl std::fmt::Display for Divergence {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
@@ -108,8 +107,7 @@ impl std::fmt::Display for Divergence {
                 f,
                 "the step size collapsed to {h:e} s: the solution changes faster than a \
                  double can follow (a blow-up in the making, gains far too high, or a kink of \
-                 the model that no boundary declares); if the state below is still sound, \
-                 loosen `solver.rtol` and `solver.atol`"
+                 the model that no boundary declares)"
             ),
             Divergence::Solver(OdeError::TooManySteps { steps, .. }) => write!(
                 f,
@@ -139,52 +137,29 @@ impl Divergence {
     }
 }
 
-/// The stability limits that apply to a run's setup, which the message of a blow-up names:
-/// the sampled-data bound of a controller rate (docs/model.md, The gain K_d) and the step of
-/// RK4; neither for a continuous controller with an adaptive solver.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// What the message of a divergence adds right after its cause ([`Advice::on`]), in the words
+/// of whoever built the [`crate::Simulation`] (a scenario file's keys), each text with its own
+/// separator (` (...)`, `; ...`); empty by default: the simulation states the cause and the
+/// state only.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Advice {
-    /// `sensing.rate` \[Hz\] of a sampled-data controller.
-    pub rate: Option<f64>,
-    /// The run integrates with [`Solver::Rk4`](crate::Solver::Rk4), whose `solver.step` has a stability limit.
-    pub rk4: bool,
+    /// After a blow-up of the closed loop (the stability limits of the run's setup).
+    pub blow_up: String,
+    /// After a collapse of the step size ([`OdeError::StepSizeTooSmall`]).
+    pub step_collapse: String,
 }
 
-impl std::fmt::Display for Advice {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        if let Some(rate) = self.rate {
-            // The 5R's lightest inertia, docs/model.md: λ_min(M_c*) = 0.0142 kg m².
-            write!(
-                f,
-                "the controller holds each command for T = 1 / `sensing.rate` = {} s, which \
-                 is stable only if kd T / λ_min(M_c*) < 2 with `controller.kd` (the paper's 5R \
-                 has λ_min(M_c*) = 0.0142 kg m²: kd < {} at this rate) and κ T < 2 with \
-                 `controller.kd_inertia` = κ (docs/model.md, The gain K_d): lower the gain or \
-                 raise `sensing.rate`; else unstable gains or initial state",
-                significant(1.0 / rate),
-                significant(2.0 * 0.0142 * rate),
-            )?;
-        } else {
-            write!(f, "unstable gains or initial state")?;
+impl Advice {
+    /// The text that follows `cause`: [`Advice::blow_up`] after a blow-up of the closed loop
+    /// (a state beyond its bound or not finite), [`Advice::step_collapse`] after a collapsed
+    /// step, none after another cause.
+    pub fn on(&self, cause: &Divergence) -> &str {
+        match cause {
+            _ if cause.blows_up() => &self.blow_up,
+            Divergence::Solver(OdeError::StepSizeTooSmall { .. }) => &self.step_collapse,
+            _ => "",
         }
-        if self.rk4 {
-            write!(
-                f,
-                "; or a `solver.step` above RK4's stability limit (about 1e-4 s for the paper's \
-                 gains in continuous control)"
-            )?;
-        }
-        Ok(())
     }
-}
-
-/// `v` rounded to four significant digits, for a message (0.001, 28.4, 0.3333).
-fn significant(v: f64) -> f64 {
-    if v == 0.0 || !v.is_finite() {
-        return v;
-    }
-    let scale = 10f64.powi(3 - v.abs().log10().floor() as i32);
-    (v * scale).round() / scale
 }
 
 /// Why a run stopped.
@@ -199,8 +174,8 @@ pub enum SimError {
     Options(OdeError<Infallible>),
     /// The run diverged or the solver gave up at time `t`.
     #[error(
-        "diverged at t = {t:.6} s: {cause}{}",
-        diverged_tail(.cause, .advice, .state, *.coordinates)
+        "diverged at t = {t:.6} s: {cause}{advice} (q = [{}])",
+        coordinates_of(.state, *.coordinates)
     )]
     Diverged {
         /// When.
@@ -212,8 +187,8 @@ pub enum SimError {
         /// How many entries of `state` are the generalized coordinates `q`: 5 + the number of
         /// joints (10 for the 5R). The message shows those.
         coordinates: usize,
-        /// What the message advises when the loop blew up.
-        advice: Advice,
+        /// The builder's advice on `cause` ([`Advice::on`]), which the message adds after it.
+        advice: String,
     },
     /// The run was stopped through its [`Cancel`](crate::Cancel) flag at time `t`.
     #[error("cancelled at t = {t:.6} s")]
@@ -223,20 +198,14 @@ pub enum SimError {
     },
 }
 
-/// The end of the message of a divergence: the advice when the loop blew up, and the
-/// coordinates of the last finite state.
-fn diverged_tail(cause: &Divergence, advice: &Advice, state: &[f64], coordinates: usize) -> String {
-    let advice = if cause.blows_up() {
-        format!(" ({advice})")
-    } else {
-        String::new()
-    };
+/// The first `coordinates` entries of `state`, for the message of a divergence.
+fn coordinates_of(state: &[f64], coordinates: usize) -> String {
     let q: Vec<String> = state
         .iter()
         .take(coordinates)
         .map(|v| format!("{v:.4}"))
         .collect();
-    format!("{advice} (q = [{}])", q.join(", "))
+    q.join(", ")
 }
 
 impl From<InvalidSetting> for SimError {
@@ -246,10 +215,10 @@ impl From<InvalidSetting> for SimError {
 }
 
 impl SimError {
-    /// The same error, with the advice of a divergence set to `advice`.
-    pub(crate) fn advised(mut self, to: Advice) -> Self {
-        if let SimError::Diverged { advice, .. } = &mut self {
-            *advice = to;
+    /// The same error, a divergence with the text of `to` on its cause as its advice.
+    pub(crate) fn advised(mut self, to: &Advice) -> Self {
+        if let SimError::Diverged { advice, cause, .. } = &mut self {
+            *advice = to.on(cause).to_string();
         }
         self
     }
@@ -262,6 +231,6 @@ pub(crate) fn diverged<const N: usize>(t: f64, z: &[f64], cause: Divergence) -> 
         cause,
         state: z.to_vec(),
         coordinates: 5 + N,
-        advice: Advice::default(),
+        advice: String::new(),
     }
 }

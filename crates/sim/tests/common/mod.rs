@@ -41,5 +41,6 @@ pub fn paper(platform: Box<dyn PlatformTrajectory>, solver: Solver) -> Paper {
         solver,
         sample_period: 0.01,
         sensing: None,
+        advice: Default::default(),
     }
 }
