@@ -1,12 +1,11 @@
 //! Errors of the assembled model.
 
-use std::fmt;
-
 /// What can go wrong when building the parts of a [`crate::Robot`].
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
     /// An arm parameter is not finite or outside its physical range.
+    #[error("arm: `{name}[{index}]` = {value} is not allowed: it must be {allowed}")]
     InvalidArmParameter {
         /// The parameter's name, as in the scenario file (`link_masses`, ...).
         name: &'static str,
@@ -19,22 +18,28 @@ pub enum Error {
     },
 }
 
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Error::InvalidArmParameter {
-                name,
-                index,
-                value,
-                allowed,
-            } => {
-                write!(
-                    f,
-                    "arm: `{name}[{index}]` = {value} is not allowed: it must be {allowed}"
-                )
-            }
-        }
+#[cfg(test)]
+mod tests {
+    use crate::Arm5R;
+    use arm5r_model::ArmParams;
+
+    #[test]
+    fn an_invalid_arm_parameter_names_its_key_value_and_range() {
+        let mut params = ArmParams::default();
+        params.link_masses[2] = -1.5;
+        let e = Arm5R::new(params)
+            .err()
+            .expect("a negative mass is refused");
+        assert_eq!(
+            e.to_string(),
+            "arm: `link_masses[2]` = -1.5 is not allowed: it must be a finite number > 0"
+        );
+        params = ArmParams::default();
+        params.mount[1] = f64::NAN;
+        let e = Arm5R::new(params).err().expect("a NaN mount is refused");
+        assert_eq!(
+            e.to_string(),
+            "arm: `mount[1]` = NaN is not allowed: it must be a finite number"
+        );
     }
 }
-
-impl std::error::Error for Error {}
