@@ -8,6 +8,9 @@ use crate::error::Number;
 use crate::table::{self, Samples};
 use crate::{ArmTrajectory, Error, Scenario, Trajectory};
 
+/// The most corners a square may turn in a run, as many as the samples of a run may be.
+const MAX_CORNERS: f64 = 1e7;
+
 /// The desired platform motion of `[trajectory]`.
 pub(crate) fn platform(s: &Scenario) -> Result<Box<dyn ctl::PlatformTrajectory>, Error> {
     Ok(match &s.trajectory {
@@ -15,7 +18,17 @@ pub(crate) fn platform(s: &Scenario) -> Result<Box<dyn ctl::PlatformTrajectory>,
             Box::new(ctl::Circle::new(*radius, *rate).map_err(keyed("trajectory"))?)
         }
         Trajectory::Square { side, speed } => {
-            Box::new(ctl::Square::new(*side, *speed).map_err(keyed("trajectory"))?)
+            let square = ctl::Square::new(*side, *speed).map_err(keyed("trajectory"))?;
+            // Every corner of the run is listed (a discontinuity of the desired motion): a
+            // side driven in no time (1e-300 m at 1e300 m/s) would list them without end.
+            if s.duration / (side / speed) > MAX_CORNERS {
+                return Err(Error::invalid(
+                    "trajectory.speed",
+                    Number(*speed),
+                    "at most 1e7 × `trajectory.side` / `duration` (1e7 corners of the square)",
+                ));
+            }
+            Box::new(square)
         }
         Trajectory::Line { speed } => {
             Box::new(ctl::Line::new(*speed).map_err(keyed("trajectory"))?)

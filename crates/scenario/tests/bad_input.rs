@@ -1,0 +1,71 @@
+//! Bad input found by an audit of the scenario files: each is an error that names the key, the
+//! value and what is allowed, never a value read the wrong way, a hang or a panic.
+
+use mobman_scenario::Scenario;
+
+/// The error of building `text`'s simulation (or of reading it).
+fn error(text: &str) -> String {
+    match Scenario::parse(text) {
+        Err(e) => e.to_string(),
+        Ok(s) => match s.simulation() {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("{text:?} was accepted"),
+        },
+    }
+}
+
+fn assert_error(text: &str, expected: &[&str]) {
+    let message = error(text);
+    for part in expected {
+        assert!(message.contains(part), "missing {part:?} in: {message}");
+    }
+}
+
+/// serde's derived structs read an array field by field: `platform = [1.0, 2.0]` was a mass of
+/// 1 kg and a wheel mass of 2 kg, and `arm = 1` named a Rust type.
+#[test]
+fn a_table_written_as_an_array_or_a_number_is_an_error_of_its_key() {
+    for table in [
+        "platform",
+        "sensing",
+        "output",
+        "limits",
+        "controller_model",
+        "initial",
+    ] {
+        assert_error(
+            &format!("{table} = [1.0, 2.0]\n"),
+            &[
+                &format!("`{table}` = [1.0, 2.0] is not allowed"),
+                "invalid type: sequence, expected a table",
+            ],
+        );
+    }
+    assert_error(
+        "arm = 1\n",
+        &["`arm` = 1 is not allowed: invalid type: integer `1`, expected a table"],
+    );
+    assert_error(
+        "[arm]\npayload = \"x\"\n",
+        &["`arm.payload` = \"x\" is not allowed: invalid type: string \"x\", expected a table"],
+    );
+}
+
+/// A square whose side takes no time at its speed turned corners without end while its
+/// corners were listed: `mobman check` hung.
+#[test]
+fn a_square_of_more_corners_than_samples_is_refused() {
+    assert_error(
+        "duration = 0.2\n[trajectory]\nkind = \"square\"\nside = 1e-300\nspeed = 1e300\n",
+        &[
+            "`trajectory.speed` = 1e300 is not allowed",
+            "at most 1e7 × `trajectory.side` / `duration`",
+        ],
+    );
+    assert_error(
+        "[trajectory]\nkind = \"square\"\nside = 1e-6\nspeed = 10.0\n",
+        &["`trajectory.speed` = 10 is not allowed"],
+    );
+    let fine = "[trajectory]\nkind = \"square\"\nside = 10.0\nspeed = 1.0\n";
+    assert!(Scenario::parse(fine).unwrap().simulation().is_ok());
+}
