@@ -757,3 +757,53 @@ fn sweep_plots_draw_names_as_categories_and_failed_runs_as_dots() {
     let svg = std::fs::read_to_string(d.join("dots/sweep.svg")).unwrap();
     assert!(svg.matches("<circle").count() >= 2, "{svg}");
 }
+
+/// More jobs than runs start no more threads than runs: `--jobs 100000` of two runs took
+/// minutes among idle workers, where the rows are the same as with one job.
+#[test]
+fn more_jobs_than_runs_give_the_same_rows_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    setup(dir.path(), "[grid]\n\"controller.kd\" = [100.0, 300.0]\n");
+    let many = sweep(dir.path(), "many", &["--jobs", "100000", "--no-plots"]);
+    assert!(many.status.success(), "{}", common::stderr(&many));
+    assert!(
+        sweep(dir.path(), "one", &["--jobs", "1", "--no-plots"])
+            .status
+            .success()
+    );
+    assert_eq!(
+        results_without_wall(&dir.path().join("many")),
+        results_without_wall(&dir.path().join("one"))
+    );
+}
+
+/// A grid of 1e10 runs aborted with "memory allocation of 80000000000 bytes failed" and a
+/// backtrace (exit 134): it is bad input, exit 2, and nothing is written.
+#[test]
+fn a_sweep_of_too_many_runs_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let values = "[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0]";
+    let keys = [
+        "controller.k1",
+        "controller.k2",
+        "controller.kd",
+        "controller.lambda",
+        "platform.mass",
+        "platform.wheel_mass",
+        "platform.inertia_z",
+        "terrain.gravity",
+        "terrain.lateral_friction",
+        "terrain.sign_smoothing",
+    ];
+    let grid: String = keys.map(|k| format!("\"{k}\" = {values}\n")).concat();
+    setup(dir.path(), &format!("[grid]\n{grid}"));
+    let out = sweep(dir.path(), "big", &[]);
+    let message = common::stderr(&out);
+    assert_eq!(out.status.code(), Some(2), "{message}");
+    assert!(
+        message.contains("sweep.toml: the sweep has 1e10 runs") && message.contains("at most 1e8"),
+        "{message}"
+    );
+    assert!(!message.contains("panicked") && !message.contains("backtrace"));
+    assert!(!dir.path().join("big").exists());
+}

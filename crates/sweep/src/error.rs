@@ -75,6 +75,15 @@ pub enum Error {
     /// `[random] seed` is not an integer ≥ 0.
     #[error("[random] `seed` = {0} is not allowed: it must be an integer ≥ 0")]
     Seed(i64),
+    /// More than 1e8 runs.
+    #[error(
+        "the sweep has {runs:e} runs (the [grid] points × [random] `count`): at most 1e8 are \
+         allowed"
+    )]
+    TooManyRuns {
+        /// The number of runs.
+        runs: f64,
+    },
     /// A key is both in `[grid]` and `[random]`.
     #[error("`{key}` is both in [grid] and in [random]")]
     Both {
@@ -156,7 +165,10 @@ impl Error {
             | Error::OutOfRange { key, .. } => Some(key),
             Error::Count(_) => Some("count"),
             Error::Seed(_) => Some("seed"),
-            Error::ReadSweep { .. } | Error::Syntax(_) | Error::ReadBase { .. } => None,
+            Error::ReadSweep { .. }
+            | Error::Syntax(_)
+            | Error::ReadBase { .. }
+            | Error::TooManyRuns { .. } => None,
         }
     }
 }

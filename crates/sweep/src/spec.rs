@@ -241,6 +241,10 @@ pub fn with_values<'a>(
     Ok((table, scenario))
 }
 
+/// The most runs a sweep may have: their indices alone take 8 bytes a run (0.8 GB here), and a
+/// larger product of the grid and the draws is a mistake sooner than a plan.
+pub(crate) const MAX_RUNS: f64 = 1e8;
+
 impl Sweep {
     /// Reads a sweep file; its `base` is relative to the sweep file.
     pub fn load(path: &Path) -> Result<Self, Error> {
@@ -293,6 +297,11 @@ impl Sweep {
             for (key, v) in &r.draws {
                 random.push((key.clone(), parse_draw(key, v)?));
             }
+        }
+        // In floating point, so that a product past `usize` is refused too, not wrapped.
+        let runs = grid.iter().map(|(_, v)| v.len() as f64).product::<f64>() * count as f64;
+        if runs > MAX_RUNS {
+            return Err(Error::TooManyRuns { runs });
         }
         if let Some((key, _)) = random
             .iter()

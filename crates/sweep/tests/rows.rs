@@ -126,3 +126,30 @@ fn errors_chain_their_context_first() {
     );
     assert!(chain.contains("cannot read URDF file"), "{chain}");
 }
+
+/// 10 keys of 10 values are 1e10 runs, whose list of indices alone (80 GB) aborted `mobman
+/// sweep` with "memory allocation failed" and a backtrace; past `usize` the count wrapped.
+#[test]
+fn a_sweep_of_more_than_1e8_runs_is_refused_before_anything_is_allocated() {
+    let d = dir();
+    let values = "[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0]";
+    let keys = ["k1", "k2", "kd", "lambda"]
+        .map(|k| format!("controller.{k}"))
+        .into_iter()
+        .chain(["mass", "wheel_mass", "inertia_z"].map(|k| format!("platform.{k}")))
+        .chain(["gravity", "lateral_friction", "sign_smoothing"].map(|k| format!("terrain.{k}")));
+    let grid: String = keys.map(|k| format!("\"{k}\" = {values}\n")).collect();
+    let e = Sweep::parse(d.path(), &format!("base = \"base.toml\"\n[grid]\n{grid}")).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "the sweep has 1e10 runs (the [grid] points × [random] `count`): at most 1e8 are allowed"
+    );
+    let draws =
+        "[random]\ncount = 100000000000\nseed = 1\n\"platform.mass\" = { min = 1.0, max = 2.0 }\n";
+    let e = Sweep::parse(d.path(), &format!("base = \"base.toml\"\n{draws}")).unwrap_err();
+    assert!(e.to_string().contains("has 1e11 runs"), "{e}");
+    let at_most =
+        "[random]\ncount = 100000000\nseed = 1\n\"platform.mass\" = { min = 1.0, max = 2.0 }\n";
+    let sweep = Sweep::parse(d.path(), &format!("base = \"base.toml\"\n{at_most}")).unwrap();
+    assert_eq!(sweep.len(), 100_000_000);
+}

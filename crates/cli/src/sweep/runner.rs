@@ -177,7 +177,9 @@ pub fn run(opts: &Options) -> anyhow::Result<bool> {
         .collect();
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(jobs) = opts.jobs {
-        pool = pool.num_threads(jobs);
+        // No more threads than runs: thousands of idle workers (`--jobs 5000`) took minutes to
+        // run two runs.
+        pool = pool.num_threads(jobs.min(mine.len().max(1)));
     }
     let pool = pool.build().context("cannot start the worker threads")?;
     let stem = path
