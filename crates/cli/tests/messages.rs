@@ -251,3 +251,24 @@ fn animate_and_compare_refuse_a_trajectory_cut_short() {
         }
     }
 }
+
+/// `mobman mjcf` of an invalid scenario said its error twice ("in scenario file s.toml:
+/// `platform.mass` = NaN ...: in scenario file s.toml: `platform.mass` = NaN ..."): the
+/// MJCF error printed its cause and was its source too.
+#[test]
+fn an_invalid_scenario_s_error_is_said_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("s.toml"), "[platform]\nmass = nan\n").unwrap();
+    for command in ["mjcf", "run", "check"] {
+        let out = mobman(&[command, "s.toml"], d);
+        let e = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{command}: {e}");
+        assert_eq!(
+            e,
+            "error: in scenario file s.toml: `platform.mass` = NaN is not allowed: it must be a \
+             finite number > 0\n",
+            "{command}"
+        );
+    }
+}

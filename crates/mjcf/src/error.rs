@@ -6,8 +6,9 @@ use mobman_scenario::ScenarioError;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// The scenario itself is invalid (its checks, as `mobman run` makes them).
-    #[error("{0}")]
+    /// The scenario itself is invalid (its checks, as `mobman run` makes them); transparent, so
+    /// that a chain of causes (anyhow's `{:#}`) does not say it twice.
+    #[error(transparent)]
     Scenario(#[from] ScenarioError),
     /// A valid scenario that MuJoCo cannot represent.
     #[error(
