@@ -431,7 +431,21 @@ impl<const N: usize, const W: usize> StepController for Stepped<N, W> {
     }
 
     fn step(&mut self, t: f64, q: &[f64], dq: &[f64]) -> Result<StepOutput, Error> {
+        let before = self.state.clone();
         let command = self.controller.step(&mut self.state, t, q, dq)?;
+        // A robot's loop would send NaN torques, and a NaN state would make every later
+        // command NaN too: the call fails and the state stays as it was.
+        let s = &self.state;
+        let mut values = command
+            .u
+            .iter()
+            .chain(&command.tau)
+            .chain(&s.state)
+            .chain(&s.rate);
+        if !values.all(|v| v.is_finite()) {
+            self.state = before;
+            return Err(Error::NotFiniteCommand { t });
+        }
         Ok(StepOutput {
             u: [command.u[0], command.u[1]],
             tau: command.tau.as_slice().to_vec(),

@@ -49,6 +49,16 @@ pub enum Error {
         /// The entry.
         index: usize,
     },
+    /// [`crate::StepController::step`] computed a command or a state that is not finite: the
+    /// measurements are far out of the model's range (`q[0] = 1e308`, say).
+    #[error(
+        "the command at t = {t} is not finite: `q` and `qdot` are far out of the model's range \
+         (the controller's state is left as it was)"
+    )]
+    NotFiniteCommand {
+        /// The time of the call.
+        t: f64,
+    },
     /// [`crate::Controller::step`] was called at a time before its last call.
     #[error(
         "`t` = {t} goes backwards: the last call was at t = {last} (call `reset` to start again)"

@@ -135,12 +135,7 @@ fn run_all(
     file: Option<&Path>,
     cancel: &Cancel,
 ) -> PyResult<Vec<RunRow>> {
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(jobs) = jobs {
-        pool = pool.num_threads(jobs);
-    }
-    let pool = pool
-        .build()
+    let pool = mobman_sweep::pool(jobs, sweep.len())
         .map_err(|e| PyValueError::new_err(format!("cannot start the worker threads: {e}")))?;
     let all: Vec<usize> = (0..sweep.len()).collect();
     // Every run is built and checked before the first starts, as in `mobman sweep`.

@@ -312,3 +312,18 @@ def test_a_plant_refuses_bad_input():
         plant.advance([0.0, 0.0], np.zeros(4), 0.001)
     with pytest.raises(ValueError, match="t_next"):
         plant.advance([0.0, 0.0], np.zeros(5), 0.0)
+
+
+def test_a_state_far_out_of_range_raises_and_does_not_poison_the_state():
+    # It returned NaN torques, and the NaN state made every later command NaN as well.
+    controller = mobman.Controller(scenario())
+    controller.step(0.0, *MOVING)
+    state = controller.state
+    far = np.zeros(10)
+    far[0] = 1e308
+    with pytest.raises(ValueError) as error:
+        controller.step(1e-3, far, np.full(10, 1e308))
+    assert str(error.value).startswith("the command at t = 0.001 is not finite"), str(error.value)
+    assert controller.time == 0.0 and controller.state == state
+    command = controller.step(1e-3, *MOVING)
+    assert np.isfinite(command.u).all() and np.isfinite(command.tau).all()

@@ -69,3 +69,34 @@ fn a_square_of_more_corners_than_samples_is_refused() {
     let fine = "[trajectory]\nkind = \"square\"\nside = 10.0\nspeed = 1.0\n";
     assert!(Scenario::parse(fine).unwrap().simulation().is_ok());
 }
+
+/// A stepped controller fed a state far out of the model's range returned NaN torques, and
+/// its state became NaN, so that every later call returned NaN too: the call fails and the
+/// state stays as it was.
+#[test]
+fn a_stepped_controller_refuses_a_command_that_is_not_finite_and_keeps_its_state() {
+    let mut s = Scenario::default();
+    s.sensing.rate = Some(1000.0);
+    let (mut c, mut fresh) = (s.controller().unwrap(), s.controller().unwrap());
+    let q = [0.5, -0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let dq = [0.0; 10];
+    assert_eq!(
+        c.step(0.0, &q, &dq).unwrap(),
+        fresh.step(0.0, &q, &dq).unwrap()
+    );
+    let mut far = q;
+    far[0] = 1e308;
+    let e = c.step(1e-3, &far, &[1e308; 10]).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "the command at t = 0.001 is not finite: `q` and `qdot` are far out of the model's range \
+         (the controller's state is left as it was)"
+    );
+    assert_eq!((c.state(), c.time()), (fresh.state(), fresh.time()));
+    let (next, expected) = (
+        c.step(2e-3, &q, &dq).unwrap(),
+        fresh.step(2e-3, &q, &dq).unwrap(),
+    );
+    assert!(next.u.iter().all(|u| u.is_finite()), "{next:?}");
+    assert_eq!(next, expected);
+}

@@ -32,4 +32,4 @@ mod spec;
 
 pub use error::Error;
 pub use row::{RunRow, Status, header, number_field, value_field};
-pub use spec::{Draw, Sweep, key_base, set_key, with_values};
+pub use spec::{Draw, Sweep, key_base, pool, set_key, with_values};

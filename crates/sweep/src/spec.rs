@@ -241,6 +241,20 @@ pub fn with_values<'a>(
     Ok((table, scenario))
 }
 
+/// The thread pool for `runs` runs: `jobs` threads (all cores when `None`), but no more than
+/// there are runs: thousands of idle workers (`--jobs 5000`) took minutes to run two runs.
+pub fn pool(
+    jobs: Option<usize>,
+    runs: usize,
+) -> Result<rayon::ThreadPool, rayon::ThreadPoolBuildError> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(jobs) = jobs {
+        // At least one: zero threads would be rayon's default, all cores.
+        pool = pool.num_threads(jobs.min(runs.max(1)));
+    }
+    pool.build()
+}
+
 /// The most runs a sweep may have: their indices alone take 8 bytes a run (0.8 GB here), and a
 /// larger product of the grid and the draws is a mistake sooner than a plan.
 pub(crate) const MAX_RUNS: f64 = 1e8;

@@ -175,13 +175,8 @@ pub fn run(opts: &Options) -> anyhow::Result<bool> {
     let mine: Vec<usize> = (opts.shard.k - 1..sweep.len())
         .step_by(opts.shard.n)
         .collect();
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(jobs) = opts.jobs {
-        // No more threads than runs: thousands of idle workers (`--jobs 5000`) took minutes to
-        // run two runs.
-        pool = pool.num_threads(jobs.min(mine.len().max(1)));
-    }
-    let pool = pool.build().context("cannot start the worker threads")?;
+    let pool =
+        mobman_sweep::pool(opts.jobs, mine.len()).context("cannot start the worker threads")?;
     let stem = path
         .file_stem()
         .map_or("sweep".into(), |s| s.to_string_lossy().into_owned());
