@@ -3,26 +3,9 @@
 
 use mobman_scenario::Scenario;
 
-/// The error of building `text`'s simulation (or of reading it).
-fn error(text: &str) -> String {
-    match Scenario::parse(text) {
-        Err(e) => e.to_string(),
-        Ok(s) => match s.simulation() {
-            Err(e) => e.to_string(),
-            Ok(_) => panic!("{text:?} was accepted"),
-        },
-    }
-}
+mod common;
+use common::assert_error;
 
-fn assert_error(text: &str, expected: &[&str]) {
-    let message = error(text);
-    for part in expected {
-        assert!(message.contains(part), "missing {part:?} in: {message}");
-    }
-}
-
-/// serde's derived structs read an array field by field: `platform = [1.0, 2.0]` was a mass of
-/// 1 kg and a wheel mass of 2 kg, and `arm = 1` named a Rust type.
 #[test]
 fn a_table_written_as_an_array_or_a_number_is_an_error_of_its_key() {
     for table in [

@@ -3,23 +3,8 @@
 
 use mobman_scenario::Scenario;
 
-/// The error of building `text`'s simulation (or of reading it).
-fn error(text: &str) -> String {
-    match Scenario::parse(text) {
-        Err(e) => e.to_string(),
-        Ok(s) => match s.simulation() {
-            Err(e) => e.to_string(),
-            Ok(_) => panic!("{text:?} was accepted"),
-        },
-    }
-}
-
-fn assert_error(text: &str, expected: &[&str]) {
-    let message = error(text);
-    for part in expected {
-        assert!(message.contains(part), "missing {part:?} in: {message}");
-    }
-}
+mod common;
+use common::assert_error;
 
 #[test]
 fn a_gain_is_kd_or_kd_inertia_never_both() {
