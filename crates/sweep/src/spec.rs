@@ -241,6 +241,24 @@ pub fn with_values<'a>(
     Ok((table, scenario))
 }
 
+/// The thread pool for `runs` runs: `jobs` threads (all cores when `None`), but no more than
+/// there are runs: thousands of idle workers (`--jobs 5000`) took minutes to run two runs.
+pub fn pool(
+    jobs: Option<usize>,
+    runs: usize,
+) -> Result<rayon::ThreadPool, rayon::ThreadPoolBuildError> {
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(jobs) = jobs {
+        // At least one: zero threads would be rayon's default, all cores.
+        pool = pool.num_threads(jobs.min(runs.max(1)));
+    }
+    pool.build()
+}
+
+/// The most runs a sweep may have: their indices alone take 8 bytes a run (0.8 GB here), and a
+/// larger product of the grid and the draws is a mistake sooner than a plan.
+pub(crate) const MAX_RUNS: f64 = 1e8;
+
 impl Sweep {
     /// Reads a sweep file; its `base` is relative to the sweep file.
     pub fn load(path: &Path) -> Result<Self, Error> {
@@ -293,6 +311,11 @@ impl Sweep {
             for (key, v) in &r.draws {
                 random.push((key.clone(), parse_draw(key, v)?));
             }
+        }
+        // In floating point, so that a product past `usize` is refused too, not wrapped.
+        let runs = grid.iter().map(|(_, v)| v.len() as f64).product::<f64>() * count as f64;
+        if runs > MAX_RUNS {
+            return Err(Error::TooManyRuns { runs });
         }
         if let Some((key, _)) = random
             .iter()
