@@ -9,7 +9,7 @@ use rex_model::Vector3;
 
 use crate::{
     ArmReference, ArmReferenceLaw, ControlInput, DynamicController, Error, JointTrajectory,
-    KinematicController, KinematicReference, PlatformTrajectory, Unicycle, positive_in,
+    KinematicController, KinematicReference, PlatformTrajectory, Unicycle, each, positive_in,
 };
 
 /// The laws of a controller for an arm of `N` joints, `W = N + 3`.
@@ -60,8 +60,10 @@ impl<const N: usize> Limits<N> {
         if let Some(limit) = self.side_torque {
             positive_in("side_torque", limit, allowed)?;
         }
-        for &limit in self.joint_torque.iter().flatten() {
-            positive_in("joint_torque", limit, allowed)?;
+        if let Some(limits) = &self.joint_torque {
+            each("joint_torque", limits.as_slice(), |name, v| {
+                positive_in(name, v, allowed)
+            })?;
         }
         Ok(self)
     }

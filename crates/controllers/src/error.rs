@@ -14,6 +14,18 @@ pub enum Error {
         /// What is allowed.
         allowed: &'static str,
     },
+    /// An entry of an array parameter is not finite or outside its range.
+    #[error("`{name}[{index}]` = {value} is not allowed: it must be {allowed}")]
+    InvalidEntry {
+        /// The parameter's name, as in the scenario file.
+        name: &'static str,
+        /// The entry, from 0.
+        index: usize,
+        /// The value given.
+        value: f64,
+        /// What is allowed.
+        allowed: &'static str,
+    },
     /// A diagonal `K_d` whose length is not the number of reduced velocities.
     #[error(
         "`kd` has {got} entries: a diagonal K_d needs {expected}, one per reduced velocity (3 + \
@@ -144,4 +156,31 @@ pub enum Error {
         /// The length the ramps need \[m\].
         needed: f64,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{AntiWindup, Damping, FactitiousForce, Limits};
+    use nalgebra::SVector;
+
+    /// A bad entry of an array parameter is named by its index.
+    #[test]
+    fn a_bad_entry_names_its_index() {
+        let limits = Limits::<3> {
+            side_torque: None,
+            joint_torque: Some(SVector::from([1.0, -2.0, 1.0])),
+            anti_windup: AntiWindup::Freeze,
+        };
+        assert_eq!(
+            limits.checked().unwrap_err().to_string(),
+            "`joint_torque[1]` = -2 is not allowed: it must be a finite number > 0 [N m]"
+        );
+        let damping = Damping::Diagonal(vec![300.0, 300.0, f64::NAN]);
+        assert_eq!(
+            FactitiousForce::with_damping(damping)
+                .unwrap_err()
+                .to_string(),
+            "`kd[2]` = NaN is not allowed: it must be a number in [1e-6, 1e6]"
+        );
+    }
 }

@@ -4,7 +4,7 @@ use mobman_dynamics::{Reduced, Robot};
 use nalgebra::{SMatrix, SVector};
 use rex_model::Vector3;
 
-use crate::{ArmReference, Error, KinematicReference, check, gain};
+use crate::{ArmReference, Error, KinematicReference, check, each, gain};
 
 /// Everything a dynamic controller sees at one instant, for an arm of `N` joints and
 /// `W = N + 3` reduced velocities.
@@ -93,9 +93,7 @@ impl Damping {
             Damping::Diagonal(kd) => {
                 let allowed = "a number or a non-empty array of numbers";
                 check("kd", f64::NAN, !kd.is_empty(), allowed)?;
-                for &v in kd {
-                    gain("kd", v)?;
-                }
+                each("kd", kd, gain)?;
                 Ok(self)
             }
             Damping::Inertia(kappa) => gain("kd_inertia", *kappa).map(|_| self),

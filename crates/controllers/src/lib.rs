@@ -71,6 +71,31 @@ fn check(name: &'static str, value: f64, ok: bool, allowed: &'static str) -> Res
     }
 }
 
+/// Checks every entry of the array parameter `name` with `check`, naming the first that fails
+/// ([`Error::InvalidEntry`]).
+fn each(
+    name: &'static str,
+    values: &[f64],
+    check: impl Fn(&'static str, f64) -> Result<f64, Error>,
+) -> Result<(), Error> {
+    for (index, &v) in values.iter().enumerate() {
+        check(name, v).map_err(|e| match e {
+            Error::InvalidParameter {
+                name,
+                value,
+                allowed,
+            } => Error::InvalidEntry {
+                name,
+                index,
+                value,
+                allowed,
+            },
+            other => other,
+        })?;
+    }
+    Ok(())
+}
+
 /// Checks that a parameter is finite.
 fn finite(name: &'static str, value: f64) -> Result<f64, Error> {
     check(name, value, value.is_finite(), "a finite number")

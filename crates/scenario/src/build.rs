@@ -558,6 +558,12 @@ pub(crate) fn keyed(table: &'static str) -> impl Fn(ctl::Error) -> Error {
             value,
             allowed,
         } => Error::invalid(format!("{table}.{name}"), Number(value), allowed),
+        ctl::Error::InvalidEntry {
+            name,
+            index,
+            value,
+            allowed,
+        } => Error::invalid(format!("{table}.{name}.{index}"), Number(value), allowed),
         other => Error::invalid(table, "(this choice)", &other.to_string()),
     }
 }

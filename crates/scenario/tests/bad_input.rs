@@ -83,3 +83,17 @@ fn a_stepped_controller_refuses_a_command_that_is_not_finite_and_keeps_its_state
     assert!(next.u.iter().all(|u| u.is_finite()), "{next:?}");
     assert_eq!(next, expected);
 }
+
+/// A bad entry of an array key is named by its index, as a wrong type already was
+/// (`limits.joint_torque.1`): the key alone left the reader to find which of five numbers.
+#[test]
+fn a_bad_entry_of_an_array_is_keyed_by_its_index() {
+    assert_error(
+        "[limits]\njoint_torque = [1.0, 1.0, 1.0, 1.0, nan]\n",
+        &["`limits.joint_torque.4` = NaN is not allowed: it must be a finite number > 0 [N m]"],
+    );
+    assert_error(
+        "[controller]\nkd = [300.0, 300.0, 300.0, 0.0, 300.0, 300.0, 300.0, 300.0]\n",
+        &["`controller.kd.3` = 0 is not allowed: it must be a number in [1e-6, 1e6]"],
+    );
+}
