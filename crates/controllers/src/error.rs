@@ -19,8 +19,9 @@ pub enum Error {
     InvalidEntry {
         /// The parameter's name, as in the scenario file.
         name: &'static str,
-        /// The entry, from 0.
-        index: usize,
+        /// The entry, from 0 (32 bits: the error then takes no more room than
+        /// [`Error::InvalidParameter`], and the errors of a run that hold it stay small).
+        index: u32,
         /// The value given.
         value: f64,
         /// What is allowed.

@@ -78,7 +78,7 @@ fn each(
     values: &[f64],
     check: impl Fn(&'static str, f64) -> Result<f64, Error>,
 ) -> Result<(), Error> {
-    for (index, &v) in values.iter().enumerate() {
+    for (index, &v) in (0..).zip(values) {
         check(name, v).map_err(|e| match e {
             Error::InvalidParameter {
                 name,
