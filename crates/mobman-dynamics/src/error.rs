@@ -27,16 +27,18 @@ mod tests {
     fn an_invalid_arm_parameter_names_its_key_value_and_range() {
         let mut params = ArmParams::default();
         params.link_masses[2] = -1.5;
-        let e = Arm5R::new(params)
-            .err()
-            .expect("a negative mass is refused");
+        let Err(e) = Arm5R::new(params) else {
+            panic!("a negative mass is refused")
+        };
         assert_eq!(
             e.to_string(),
             "arm: `link_masses[2]` = -1.5 is not allowed: it must be a finite number > 0"
         );
         params = ArmParams::default();
         params.mount[1] = f64::NAN;
-        let e = Arm5R::new(params).err().expect("a NaN mount is refused");
+        let Err(e) = Arm5R::new(params) else {
+            panic!("a NaN mount is refused")
+        };
         assert_eq!(
             e.to_string(),
             "arm: `mount[1]` = NaN is not allowed: it must be a finite number"

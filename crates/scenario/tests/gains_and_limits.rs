@@ -26,12 +26,15 @@ fn a_gain_is_kd_or_kd_inertia_never_both() {
     );
     assert_error(
         "[controller]\nkd = [300.0, 300.0, 300.0, 300.0, 300.0, 300.0, 300.0, 0.0]\n",
-        &["`controller.kd` = 0", "a number in [1e-6, 1e6]"],
+        &["`controller.kd.7` = 0", "a number in [1e-6, 1e6]"],
     );
     // Runaway gains are bad input, not a run that hangs or diverges.
     assert_error(
         "[controller]\nkd = [300.0, 300.0, 300.0, 300.0, 300.0, 300.0, 300.0, 1e14]\n",
-        &["`controller.kd` = 1", "a number in [1e-6, 1e6]"],
+        &[
+            "`controller.kd.7` = 100000000000000",
+            "a number in [1e-6, 1e6]",
+        ],
     );
     assert_error(
         "[controller]\nkd_inertia = 1e7\n",
