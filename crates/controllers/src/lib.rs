@@ -71,27 +71,22 @@ fn check(name: &'static str, value: f64, ok: bool, allowed: &'static str) -> Res
     }
 }
 
-/// Checks every entry of the array parameter `name` with `check`, naming the first that fails
-/// ([`Error::InvalidEntry`]).
+/// Checks every entry of the array parameter `name` with `check` (which fails only with
+/// [`Error::InvalidParameter`]), naming the first that fails ([`Error::InvalidEntry`]).
 fn each(
     name: &'static str,
     values: &[f64],
     check: impl Fn(&'static str, f64) -> Result<f64, Error>,
 ) -> Result<(), Error> {
     for (index, &v) in (0..).zip(values) {
-        check(name, v).map_err(|e| match e {
-            Error::InvalidParameter {
-                name,
-                value,
-                allowed,
-            } => Error::InvalidEntry {
+        if let Err(Error::InvalidParameter { value, allowed, .. }) = check(name, v) {
+            return Err(Error::InvalidEntry {
                 name,
                 index,
                 value,
                 allowed,
-            },
-            other => other,
-        })?;
+            });
+        }
     }
     Ok(())
 }

@@ -66,14 +66,15 @@ pub struct ReducedRate {
     pub c_k: DMatrix<f64>,
 }
 
-/// What `Robot::body_terms` gives.
-struct Body<const W: usize> {
-    terms: HeadingTerms,
-    dq: SVector<f64, W>,
-    dphi: Vector2<f64>,
-    arm: ArmTerms<W>,
-    m_p: Matrix5,
-}
+/// What `Robot::body_terms` gives: the heading's terms, the body rates `T w`, the wheel rates,
+/// the arm's terms with the pose inertia added to `M`, and the platform's mass matrix.
+struct Body<const W: usize>(
+    HeadingTerms,
+    SVector<f64, W>,
+    Vector2<f64>,
+    ArmTerms<W>,
+    Matrix5,
+);
 
 /// Adds the platform's pose inertia (its x, y, θ block) to `M` over the body coordinates.
 fn add_pose_inertia<const W: usize>(m: &mut SMatrix<f64, W, W>, m_p: &Matrix5) {
@@ -117,13 +118,7 @@ impl<const N: usize, const W: usize> Robot<N, W> {
     /// `G_wᵀ M_w G_w` and `G_wᵀ M_w Ġ_w` in the η block. [`Self::reduced_rate`] forms the
     /// dense products instead, and the property tests compare the two.
     pub fn reduced(&self, q: &SVector<f64, W>, w: &SVector<f64, W>) -> Reduced<W> {
-        let Body {
-            terms,
-            dq,
-            dphi,
-            arm,
-            m_p,
-        } = self.body_terms(q, w);
+        let Body(terms, dq, dphi, arm, m_p) = self.body_terms(q, w);
         let g_p = terms.g.fixed_rows::<3>(0);
         let g_w = terms.g.fixed_rows::<2>(3);
         let g_dot = terms.dg_dtheta * dq[2];
@@ -170,13 +165,7 @@ impl<const N: usize, const W: usize> Robot<N, W> {
     /// which skips forming `C_c*` and `B_e*`. The property tests compare it with
     /// [`Self::reduced`].
     pub fn reduced_plant(&self, q: &SVector<f64, W>, w: &SVector<f64, W>) -> ReducedPlant<W> {
-        let Body {
-            terms,
-            dq,
-            dphi,
-            arm,
-            m_p,
-        } = self.body_terms(q, w);
+        let Body(terms, dq, dphi, arm, m_p) = self.body_terms(q, w);
         let (g_p, g_w) = (terms.g.fixed_rows::<3>(0), terms.g.fixed_rows::<2>(3));
         // Ġ η = ∂G/∂θ η θ̇.
         let g_dot_eta = terms.dg_dtheta * w.fixed_rows::<3>(0) * dq[2];
@@ -227,13 +216,7 @@ impl<const N: usize, const W: usize> Robot<N, W> {
             .dynamics(self.terrain().gravity(), terms.heading, q, &dq);
         let m_p = platform.mass_matrix();
         add_pose_inertia(&mut arm.m, &m_p);
-        Body {
-            terms,
-            dq,
-            dphi,
-            arm,
-            m_p,
-        }
+        Body(terms, dq, dphi, arm, m_p)
     }
 
     /// `Ṁ_c*` and `C_K` at `(q, w)`. The closed loop does not need them: `C_K` vanishes

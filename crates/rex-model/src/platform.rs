@@ -3,8 +3,6 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use nalgebra::SMatrix;
-
 use crate::{
     Error, FactitiousColumns, Heading, Matrix2x5, Matrix3, Matrix5, Matrix5x2, Matrix5x3,
     PaperColumns, PlatformParams, Vector3, Vector5,
@@ -193,10 +191,5 @@ impl Platform {
     /// `B_e* = Gᵀ B_e`, square and invertible for an admissible choice of columns.
     pub fn b_e_star(&self, theta: f64) -> Matrix3 {
         self.kinematics(theta).transpose() * self.extended_input_matrix(theta)
-    }
-
-    /// `Gᵀ B`: how the two real side torques act on the auxiliary velocities.
-    pub fn real_input_map(&self, theta: f64) -> SMatrix<f64, 3, 2> {
-        self.kinematics(theta).transpose() * self.input_matrix()
     }
 }

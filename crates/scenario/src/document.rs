@@ -265,7 +265,10 @@ impl<'de, E: de::Error> Deserializer<'de> for ValueDe<E> {
         // error would name the Rust type: "expected struct ArmKeys").
         let t = match self.0 {
             Value::Table(t) => t,
-            other => return Err(de::Error::invalid_type(unexpected(&other), &"a table")),
+            other => {
+                let found = Unexpected::Other(other.type_str());
+                return Err(de::Error::invalid_type(found, &"a table"));
+            }
         };
         let mut entries: Vec<(String, Value)> = t.into_iter().collect();
         entries.sort_by_key(|(k, _)| fields.iter().position(|f| f == k).unwrap_or(fields.len()));
@@ -275,19 +278,6 @@ impl<'de, E: de::Error> Deserializer<'de> for ValueDe<E> {
     serde::forward_to_deserialize_any! {
         bool i8 i16 i32 i64 i128 u8 u16 u32 u64 u128 f32 f64 char str string bytes byte_buf
         unit unit_struct newtype_struct seq tuple tuple_struct map identifier ignored_any
-    }
-}
-
-/// `value` as serde names a value of the wrong type.
-fn unexpected(value: &Value) -> Unexpected<'_> {
-    match value {
-        Value::String(s) => Unexpected::Str(s),
-        Value::Integer(i) => Unexpected::Signed(*i),
-        Value::Float(x) => Unexpected::Float(*x),
-        Value::Boolean(b) => Unexpected::Bool(*b),
-        Value::Datetime(_) => Unexpected::Other("a date"),
-        Value::Array(_) => Unexpected::Seq,
-        Value::Table(_) => Unexpected::Map,
     }
 }
 

@@ -20,17 +20,17 @@ fn a_table_written_as_an_array_or_a_number_is_an_error_of_its_key() {
             &format!("{table} = [1.0, 2.0]\n"),
             &[
                 &format!("`{table}` = [1.0, 2.0] is not allowed"),
-                "invalid type: sequence, expected a table",
+                "invalid type: array, expected a table",
             ],
         );
     }
     assert_error(
         "arm = 1\n",
-        &["`arm` = 1 is not allowed: invalid type: integer `1`, expected a table"],
+        &["`arm` = 1 is not allowed: invalid type: integer, expected a table"],
     );
     assert_error(
         "[arm]\npayload = \"x\"\n",
-        &["`arm.payload` = \"x\" is not allowed: invalid type: string \"x\", expected a table"],
+        &["`arm.payload` = \"x\" is not allowed: invalid type: string, expected a table"],
     );
 }
 
