@@ -31,10 +31,15 @@ pub(crate) fn finite_all(key: &str, values: &[f64]) -> Result<(), Error> {
 }
 
 /// The name names the default output directory `out/<name>`: a plain file name keeps every
-/// output inside `out/` (a downloaded scenario cannot write elsewhere).
+/// output inside `out/` (a downloaded scenario cannot write elsewhere), and one that every file
+/// system takes (255 bytes, no control characters) fails here rather than when a run writes.
 fn plain_name(name: &str) -> Result<(), Error> {
-    let plain =
-        !name.is_empty() && name != "." && name != ".." && !name.contains(['/', '\\', '\0']);
+    let plain = !name.is_empty()
+        && name.len() <= 255
+        && name != "."
+        && name != ".."
+        && !name.contains(['/', '\\'])
+        && !name.contains(char::is_control);
     if plain {
         Ok(())
     } else {
@@ -42,7 +47,7 @@ fn plain_name(name: &str) -> Result<(), Error> {
             "name",
             format!("{name:?}"),
             "a plain file name (it names the output directory out/<name>): not empty, not `.` \
-             or `..`, without `/`, `\\` or NUL",
+             or `..`, at most 255 bytes, without `/`, `\\`, NUL or other control characters",
         ))
     }
 }

@@ -356,6 +356,9 @@ fn a_name_must_be_a_plain_file_name() {
         "a/b",
         "a\\\\b",
         "a\\u0000b",
+        "a\\nb",
+        "a\\u001bb",
+        &"a".repeat(256),
     ] {
         let text = edited("name = \"paper-circle\"", &format!("name = \"{bad}\""));
         let e = Scenario::parse(&text)
@@ -366,7 +369,7 @@ fn a_name_must_be_a_plain_file_name() {
         assert_eq!(e.key(), Some("name"), "{bad}: {e}");
         assert!(e.to_string().contains("a plain file name"), "{e}");
     }
-    for good in ["x", "paper circle", "a.b", "...", "ünï"] {
+    for good in ["x", "paper circle", "a.b", "...", "ünï", &"a".repeat(255)] {
         let text = edited("name = \"paper-circle\"", &format!("name = \"{good}\""));
         assert!(Scenario::parse(&text).unwrap().validate().is_ok(), "{good}");
     }
