@@ -40,6 +40,18 @@ pub(crate) fn type_name(t: &JointType) -> &'static str {
     }
 }
 
+/// Why a movable joint's `<limit>` is not one, if it is not: finite bounds with `lower` at most
+/// `upper` (both 0, URDF's default, is no position limit) and a finite `effort` ≥ 0 (0: none).
+fn unphysical_limit(limit: &urdf_rs::JointLimit) -> Option<String> {
+    let (lower, upper, effort) = (limit.lower, limit.upper, limit.effort);
+    let bounds = lower.is_finite() && upper.is_finite() && lower <= upper;
+    (!(bounds && effort.is_finite() && effort >= 0.0)).then(|| {
+        format!(
+            "lower = {lower}, upper = {upper}, effort = {effort} are not allowed: the bounds must be finite numbers with lower <= upper, the effort a finite number >= 0"
+        )
+    })
+}
+
 /// Why a link's `<inertial>` is not a rigid body's, if it is not: a finite mass ≥ 0, a finite
 /// origin, and a finite inertia `[ixx, ixy, ixz, iyy, iyz, izz]` about its centre of mass that
 /// a body can have. A body's principal moments are
@@ -138,6 +150,10 @@ impl<'r> Tree<'r> {
                     )
                 })
             };
+            let movable = !matches!(joint.joint_type, JointType::Fixed);
+            if let Some(message) = unphysical_limit(&joint.limit).filter(|_| movable) {
+                return Err(invalid(format!("{} <limit>", element()), message));
+            }
             let parent = link(&joint.parent.link, "parent")?;
             let child = link(&joint.child.link, "child")?;
             if let Some(other) = parent_joint[child] {

@@ -291,3 +291,41 @@ fn inertias_on_the_boundary_load() {
         assert!(chain.is_ok(), "{inertia:?}: {}", chain.unwrap_err());
     }
 }
+
+/// A movable joint's `<limit>` with bounds the wrong way round, NaN, or a negative effort was
+/// read as "no limit"; a fixed joint's is ignored, and URDF's default (all 0) is no limit.
+#[test]
+fn limits_that_no_joint_has() {
+    let limit = |attributes: &str| {
+        two_joints(
+            "revolute",
+            &format!(r#"<axis xyz="0 0 1"/><limit {attributes} velocity="1"/>"#),
+        )
+    };
+    for bad in [
+        r#"lower="1" upper="-1" effort="1""#,
+        r#"lower="nan" upper="1" effort="1""#,
+        r#"lower="-1" upper="1" effort="-10""#,
+    ] {
+        assert_contains(
+            &error(&limit(bad), &tip("b")),
+            &[
+                "joint \"jb\" <limit>",
+                "lower <= upper",
+                "effort a finite number >= 0",
+            ],
+        );
+    }
+    for good in [
+        r#"lower="0" upper="0" effort="0""#,
+        r#"lower="1" upper="1" effort="2""#,
+    ] {
+        let chain = Chain::parse(&limit(good), Path::new(FILE), &tip("b"));
+        assert!(chain.is_ok(), "{good}: {}", chain.unwrap_err());
+    }
+    let fixed = two_joints(
+        "fixed",
+        r#"<limit lower="1" upper="-1" effort="-1" velocity="1"/>"#,
+    );
+    assert!(Chain::parse(&fixed, Path::new(FILE), &tip("b")).is_ok());
+}
