@@ -17,6 +17,27 @@ fn count(n: usize, noun: &str) -> String {
     }
 }
 
+/// An error if the output directory `out` is one of the input directories `dirs`, whose files
+/// the command would replace (`why` says what it would do).
+fn out_is_no_input(
+    out: &std::path::Path,
+    dirs: &[std::path::PathBuf],
+    why: &str,
+) -> anyhow::Result<()> {
+    if let Ok(target) = out.canonicalize()
+        && let Some(dir) = dirs
+            .iter()
+            .find(|d| d.canonicalize().is_ok_and(|d| d == target))
+    {
+        anyhow::bail!(
+            "--out {} is the input {}: {why}; choose another --out",
+            out.display(),
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
 mod check;
 mod inspect;
 mod mjcf;

@@ -38,6 +38,7 @@ pub fn compare(dirs: &[PathBuf], out: &Path, quiet: bool) -> anyhow::Result<()> 
         .iter()
         .map(|d| RunDir::load(d))
         .collect::<anyhow::Result<_>>()?;
+    crate::out_is_no_input(out, dirs, "its figures would mix with the run's own")?;
     create_output_dir(out)?;
     let named: Vec<(&str, &mobman_draw::Rows)> = runs
         .iter()

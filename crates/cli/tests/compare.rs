@@ -86,6 +86,11 @@ fn compare_refuses_bad_input_with_exit_2() {
             &["compare", "one", "one/summary.json"],
             "not a run directory",
         ),
+        // Into an input run, whose directory would mix the overlays with its own figures.
+        (
+            &["compare", "one", "./one", "--out", "one"],
+            "--out one is the input one: its figures would mix with the run's own",
+        ),
     ] {
         let out = mobman(args, d);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
@@ -93,4 +98,5 @@ fn compare_refuses_bad_input_with_exit_2() {
         assert!(err.contains(says), "{args:?}: {err}");
         assert!(!d.join("out").exists(), "{args:?} wrote something");
     }
+    assert_eq!(names(&d.join("one")), ["summary.json", "trajectory.csv"]);
 }

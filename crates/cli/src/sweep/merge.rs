@@ -16,18 +16,7 @@ pub fn run(dirs: &[PathBuf], out: &Path, no_plots: bool) -> anyhow::Result<bool>
         .iter()
         .map(|d| Manifest::read(d))
         .collect::<anyhow::Result<_>>()?;
-    if let Ok(target) = out.canonicalize()
-        && let Some(dir) = dirs
-            .iter()
-            .find(|d| d.canonicalize().is_ok_and(|d| d == target))
-    {
-        bail!(
-            "--out {} is the input {}: merging into a shard would replace its results; choose \
-             another --out",
-            out.display(),
-            dir.display()
-        );
-    }
+    crate::out_is_no_input(out, dirs, "merging into a shard would replace its results")?;
     let first = manifests.first().context("no shard directories given")?;
     let n = first.shard[1];
     let mut by_shard: Vec<Option<usize>> = vec![None; n];
