@@ -123,10 +123,17 @@ fn read_trajectory(path: &Path, layout: Columns) -> anyhow::Result<Rows> {
     for (line, record) in reader.records().enumerate() {
         let record = record.with_context(|| format!("cannot read {}", path.display()))?;
         row.clear();
-        for (value, name) in record.iter().zip(&columns) {
-            let v: f64 = value.trim().parse().map_err(|_| {
+        for (k, (value, name)) in record.iter().zip(&columns).enumerate() {
+            // The run's own signals are finite (a run stops at its last finite state); the
+            // columns of a plant stepped elsewhere may mark a missing value with NaN.
+            let v = value
+                .trim()
+                .parse()
+                .ok()
+                .filter(|v: &f64| k >= own.len() || v.is_finite());
+            let v = v.ok_or_else(|| {
                 anyhow::anyhow!(
-                    "{}: row {}, column `{name}`: `{value}` is not a number",
+                    "{}: row {}, column `{name}`: `{value}` is not a finite number",
                     path.display(),
                     line + 1
                 )

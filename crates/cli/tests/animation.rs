@@ -245,19 +245,24 @@ fn animate_refuses_what_is_not_a_finished_run() {
         }
     });
     refuse("badscenario", "wheel_radius");
-    copy("badnumber", &|f, t| {
-        if f == "trajectory.csv" {
-            // Data row 3's second field, x.
-            let mut lines: Vec<String> = t.lines().map(str::to_owned).collect();
-            let mut fields: Vec<&str> = lines[3].split(',').collect();
-            fields[1] = "oops";
-            lines[3] = fields.join(",");
-            lines.join("\n")
-        } else {
-            t
-        }
-    });
-    refuse("badnumber", "row 3, column `x`: `oops");
+    for (name, x) in [("badnumber", "oops"), ("nan", "NaN")] {
+        copy(name, &|f, t| {
+            if f == "trajectory.csv" {
+                // Data row 3's second field, x.
+                let mut lines: Vec<String> = t.lines().map(str::to_owned).collect();
+                let mut fields: Vec<&str> = lines[3].split(',').collect();
+                fields[1] = x;
+                lines[3] = fields.join(",");
+                lines.join("\n")
+            } else {
+                t
+            }
+        });
+        refuse(
+            name,
+            &format!("row 3, column `x`: `{x}` is not a finite number"),
+        );
+    }
     copy("nocolumn", &|f, t| {
         if f == "trajectory.csv" {
             t.replacen(",x_ee,", ",x_tool,", 1)
