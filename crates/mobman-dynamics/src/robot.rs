@@ -116,9 +116,6 @@ impl<const N: usize, const W: usize> Robot<N, W> {
         self.total_mass
     }
 
-    /// The number of generalized coordinates, `5 + N`.
-    pub const COORDINATES: usize = N + 5;
-
     /// The body coordinates `(x, y, θ, q1..qN)` of generalized coordinates
     /// `q = (x, y, θ, φ1, φ2, q1..qN)` (a slice of `5 + N` entries or more).
     pub fn body(q: &[f64]) -> SVector<f64, W> {

@@ -441,14 +441,10 @@ fn simulation<const N: usize, const W: usize>(
         SolverSection::Rk4 { step } => Solver::Rk4 { step },
         SolverSection::Dopri5(t) => explicit(Pair::DormandPrince54, t),
         SolverSection::Rk43(t) => explicit(Pair::Rk4Fsal43, t),
-        SolverSection::Bdf(Tolerances {
-            rtol,
-            atol,
-            max_step,
-        }) => Solver::Bdf {
-            rtol,
-            atol,
-            max_step,
+        SolverSection::Bdf(t) => Solver::Bdf {
+            rtol: t.rtol,
+            atol: t.atol,
+            max_step: t.max_step,
         },
     };
     let n = &s.sensing;
