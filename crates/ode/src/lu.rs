@@ -8,21 +8,13 @@
 //! unit test cross-checks them against nalgebra's.
 
 /// `P A = L U` with unit lower-triangular `L` and upper-triangular `U`, of a column-major
-/// `n × n` matrix.
-///
-/// The strict triangles are kept in two full column-major matrices, so that the substitutions
-/// run over contiguous pieces of columns.
+/// `n × n` matrix, both kept in place: column `j` holds `U`'s rows `..=j` and `L`'s strict
+/// rows below, so that the substitutions run over contiguous pieces of columns.
 #[derive(Debug, Clone)]
 pub(crate) struct Lu {
     n: usize,
-    /// The matrix being factorized (column-major), then its factors in place.
+    /// The matrix being factorized (column-major), then its factors.
     work: Vec<f64>,
-    /// The strict lower triangle of `L`.
-    lower: Vec<f64>,
-    /// The strict upper triangle of `U`.
-    upper: Vec<f64>,
-    /// The diagonal of `U`.
-    diagonal: Vec<f64>,
     /// `perm[i]` is the row of `A` that ended up in row `i`.
     perm: Vec<usize>,
 }
@@ -33,9 +25,6 @@ impl Lu {
         Self {
             n,
             work: vec![0.0; n * n],
-            lower: vec![0.0; n * n],
-            upper: vec![0.0; n * n],
-            diagonal: vec![0.0; n],
             perm: (0..n).collect(),
         }
     }
@@ -101,17 +90,6 @@ impl Lu {
                 }
             }
         }
-        let columns = a
-            .chunks_exact(n.max(1))
-            .zip(self.lower.chunks_exact_mut(n.max(1)))
-            .zip(self.upper.chunks_exact_mut(n.max(1)));
-        for (j, ((a_j, lower_j), upper_j)) in columns.enumerate() {
-            lower_j[..=j].fill(0.0);
-            lower_j[j + 1..].copy_from_slice(&a_j[j + 1..]);
-            upper_j[..j].copy_from_slice(&a_j[..j]);
-            upper_j[j..].fill(0.0);
-            self.diagonal[j] = a_j[j];
-        }
         true
     }
 
@@ -132,7 +110,7 @@ impl Lu {
         let x = &mut x[..n];
         let mut j = 0;
         while j + 1 < n {
-            let (l_a, l_b) = (&self.lower[j * n..], &self.lower[(j + 1) * n..]);
+            let (l_a, l_b) = (&self.work[j * n..], &self.work[(j + 1) * n..]);
             let x_a = x[j];
             x[j + 1] -= l_a[j + 1] * x_a;
             let x_b = x[j + 1];
@@ -145,11 +123,11 @@ impl Lu {
         let mut j = n;
         while j >= 2 {
             let (a, b) = (j - 1, j - 2);
-            let (u_a, u_b) = (&self.upper[a * n..], &self.upper[b * n..]);
-            x[a] /= self.diagonal[a];
+            let (u_a, u_b) = (&self.work[a * n..], &self.work[b * n..]);
+            x[a] /= u_a[a];
             let x_a = x[a];
             x[b] -= u_a[b] * x_a;
-            x[b] /= self.diagonal[b];
+            x[b] /= u_b[b];
             let x_b = x[b];
             let (x_rest, u_a, u_b) = (&mut x[..b], &u_a[..b], &u_b[..b]);
             for i in 0..b {
@@ -158,7 +136,7 @@ impl Lu {
             j -= 2;
         }
         if j == 1 {
-            x[0] /= self.diagonal[0];
+            x[0] /= self.work[0];
         }
     }
 }
@@ -188,13 +166,13 @@ mod tests {
         let mut x: Vec<f64> = lu.perm.iter().map(|&p| b[p]).collect();
         for j in 0..n {
             for i in j + 1..n {
-                x[i] -= lu.lower[j * n + i] * x[j];
+                x[i] -= lu.work[j * n + i] * x[j];
             }
         }
         for j in (0..n).rev() {
-            x[j] /= lu.diagonal[j];
+            x[j] /= lu.work[j * n + j];
             for i in 0..j {
-                x[i] -= lu.upper[j * n + i] * x[j];
+                x[i] -= lu.work[j * n + i] * x[j];
             }
         }
         x
