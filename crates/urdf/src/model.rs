@@ -50,6 +50,17 @@ impl<const N: usize, const W: usize> UrdfArm<N, W> {
             });
         }
         let j = &chain.joints;
+        // A joint that moves no mass is a zero row of M: M_c* would be singular at every q.
+        if let Some(k) = (0..N).find(|&k| j[k..].iter().all(|b| b.body.mass == 0.0)) {
+            return Err(Error::invalid(
+                &chain.file,
+                format!("joint \"{}\"", j[k].name),
+                format!(
+                    "the links it moves, \"{}\" to tip_link \"{}\", have no mass, so the mass matrix is singular; give one of them an <inertial> with a mass > 0",
+                    j[k].link, chain.tip_link
+                ),
+            ));
+        }
         Ok(Self {
             origins: std::array::from_fn(|k| j[k].origin),
             axes: std::array::from_fn(|k| j[k].axis.into_inner()),

@@ -329,3 +329,25 @@ fn limits_that_no_joint_has() {
     );
     assert!(Chain::parse(&fixed, Path::new(FILE), &tip("b")).is_ok());
 }
+
+/// A joint that moves no mass would make the mass matrix singular: the outermost such joint
+/// is named, found when the arm is built, not when it runs.
+#[test]
+fn joints_that_move_no_mass() {
+    let mass = |link: &str| {
+        let body = r#"<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#;
+        two_joints("continuous", r#"<axis xyz="0 1 0"/>"#).replace(
+            &format!(r#"<link name="{link}"/>"#),
+            &format!(r#"<link name="{link}">{body}</link>"#),
+        )
+    };
+    let arm = |text: String| UrdfArm::<2, 5>::new(Chain::parse(&text, Path::new(FILE), &tip("b"))?);
+    for (text, joint, link) in [(mass("none"), "ja", "a"), (mass("a"), "jb", "b")] {
+        let e = arm(text).unwrap_err().to_string();
+        let what = format!(
+            "joint \"{joint}\": the links it moves, \"{link}\" to tip_link \"b\", have no mass"
+        );
+        assert_contains(&e, &[FILE, &what]);
+    }
+    assert!(arm(mass("b")).is_ok());
+}

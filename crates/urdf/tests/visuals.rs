@@ -12,7 +12,7 @@ const ARM: &str = r#"<robot name="v">
   <material name="blue"><color rgba="0 0 1 1"/></material>
   <link name="base"><visual><origin xyz="0 0 0.1"/><geometry><cylinder radius="0.1" length="0.2"/></geometry>
     <material name="blue"/></visual></link>
-  <link name="arm"><visual><origin xyz="0.25 0 0" rpy="0 1.5707963267948966 0"/>
+  <link name="arm"><inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial><visual><origin xyz="0.25 0 0" rpy="0 1.5707963267948966 0"/>
     <geometry><mesh filename="package://p/arm.stl" scale="2 2 2"/></geometry></visual></link>
   <link name="tool"><visual><geometry><box size="0.1 0.2 0.3"/></geometry>
     <material name="red"><color rgba="1 0 0 1"/></material></visual></link>
