@@ -632,8 +632,9 @@ fn resume_keeps_the_rows_after_a_corrupt_one() {
     }
 }
 
-/// `merge --out` and `sweep --out` refuse a directory that holds a run or another sweep, and
-/// leave it as it was; merging the same sweep again into its merged directory is allowed.
+/// `merge --out` and `sweep --out` refuse a directory that holds a run or another sweep, `run
+/// --out` one that holds a sweep, and leave it as it was; merging the same sweep again into its
+/// merged directory is allowed.
 #[test]
 fn merge_and_sweep_refuse_a_directory_of_another_result() {
     let dir = tempfile::tempdir().unwrap();
@@ -696,6 +697,13 @@ fn merge_and_sweep_refuse_a_directory_of_another_result() {
     let e = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{e}");
     assert!(e.contains("holds a run"), "{e}");
+    // And the reverse: a run into a sweep's directory.
+    let before = names(&d.join("other"));
+    let out = mobman(&["run", "base.toml", "--out", "other", "--quiet"], d);
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{e}");
+    assert!(e.contains("other holds a sweep (its sweep.json)"), "{e}");
+    assert_eq!(names(&d.join("other")), before);
 }
 
 /// With stderr not a terminal (a cluster's log), a sweep says how far it is every

@@ -57,13 +57,25 @@ pub struct RunWriter {
 }
 
 impl RunWriter {
-    /// Creates `dir` and starts its `trajectory.csv` with the header `columns`; keeps the
-    /// samples to draw if `keep` is the number of samples expected and the number to draw.
+    /// Creates `dir` (refusing one that holds a sweep) and starts its `trajectory.csv` with the
+    /// header `columns`; keeps the samples to draw if `keep` is the number of samples expected
+    /// and the number to draw.
     pub fn create(
         dir: &Path,
         columns: Columns,
         keep: Option<(usize, usize)>,
     ) -> anyhow::Result<Self> {
+        // As `mobman sweep` refuses a run's directory: the two results' files would mix.
+        if let Some(f) = ["sweep.json", "results.csv"]
+            .iter()
+            .find(|f| dir.join(f).exists())
+        {
+            anyhow::bail!(
+                "{} holds a sweep (its {f}): writing a run there would mix their files; choose \
+                 another output directory",
+                dir.display()
+            );
+        }
         create_output_dir(dir)?;
         remove_stale_temp_files(dir, &output_names());
         let path = dir.join(TRAJECTORY);
