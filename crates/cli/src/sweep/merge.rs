@@ -134,6 +134,17 @@ fn write(dirs: &[&Path], first: &Manifest, out: &Path, no_plots: bool) -> anyhow
         merged.count(status);
         w.write_record(&row).map_err(written)?;
     }
+    for (k, r) in readers.iter_mut().enumerate() {
+        if let Some(row) = r.next() {
+            let row = row.with_context(|| format!("cannot read {}", shard(k)))?;
+            bail!(
+                "{}: line {}, `{}`: a row after the shard's last run; a shard's results.csv holds its runs' rows alone",
+                shard(k),
+                row.position().map_or(0, csv::Position::line),
+                row.iter().collect::<Vec<_>>().join(",")
+            );
+        }
+    }
     w.flush()
         .with_context(|| format!("cannot write {}", target.display()))?;
     drop(w);
@@ -206,5 +217,17 @@ mod tests {
         let back: Vec<&str> = rows[1..].iter().map(|r| &r[3]).collect();
         assert_eq!(back, messages);
         assert_eq!(Manifest::read(&out).unwrap().diverged, messages.len());
+        // A row after a shard's last run is refused, named by file and line.
+        let results = shards[1].join("results.csv");
+        let mut text = std::fs::read_to_string(&results).unwrap();
+        text += "garbage,1\n";
+        std::fs::write(&results, text).unwrap();
+        let e = format!(
+            "{:#}",
+            run(&shards, &dir.path().join("m2"), true).unwrap_err()
+        );
+        let line = format!("{}: line 5, `garbage,1`: a row after", results.display());
+        assert!(e.contains(&line), "{e}");
+        assert!(!dir.path().join("m2").exists());
     }
 }
