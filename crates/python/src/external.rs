@@ -31,13 +31,30 @@ pub struct ExternalRun {
 #[pymethods]
 impl ExternalRun {
     /// The run of `scenario` with the columns `extra` after mobman's and the slips; ValueError
-    /// without `sensing.rate` or for a value the scenario's checks refuse.
+    /// without `sensing.rate`, for a value the scenario's checks refuse, or for an extra name
+    /// given twice or that is one of mobman's.
     #[new]
     fn new(scenario: &Scenario, extra: Vec<String>) -> PyResult<Self> {
+        let n = extra.len();
         let inner = scenario
             .inner
             .external(extra)
             .map_err(|e| value_error(&e))?;
+        // A column is found by its name: each extra one must be new.
+        let names = inner.layout().names();
+        let own = names.len() - n;
+        if let Some(k) = (own..names.len()).find(|&k| names[..k].contains(&names[k])) {
+            let clash = if names[..own].contains(&names[k]) {
+                "one of mobman's columns (trajectory.csv's, slip1, slip2)"
+            } else {
+                "given twice"
+            };
+            let text = format!(
+                "extra column `{}` is {clash}: extra names must be new",
+                names[k]
+            );
+            return Err(pyo3::exceptions::PyValueError::new_err(text));
+        }
         Ok(Self {
             rows: Rows::new(inner.layout(), 0),
             inner,

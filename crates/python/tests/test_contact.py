@@ -111,6 +111,12 @@ def test_without_a_rate_or_with_a_step_that_does_not_divide_the_tick_it_says_whi
         mobman.contact.run(circle(duration=0.1), timestep=-1.0)
 
 
+def test_extra_columns_are_new_and_distinct_names():
+    for extra, name in [(["a", "b", "a"], "a"), (["q1"], "q1"), (["slip2"], "slip2")]:
+        with pytest.raises(ValueError, match=f"extra column `{name}` is "):
+            mobman.ExternalRun(circle(duration=0.1), extra)
+
+
 def test_a_run_that_blows_up_is_a_diverged_result(tmp_path):
     pytest.importorskip("mujoco")
     # kd_inertia T = 20 at 1 kHz: ten times the zero-order hold's bound.
