@@ -146,8 +146,15 @@ pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<RunResult> {
 
 impl RunResult {
     /// Writes `mobman run`'s files into `dir`, without the figures and the animation unless
-    /// `plots`.
+    /// `plots`; ValueError for an empty `dir`.
     pub fn write_files(&self, py: Python<'_>, dir: &Path, plots: bool) -> PyResult<()> {
+        // As the CLI's `--out ''`: an empty path is no directory (the files would land in the
+        // working directory).
+        if dir.as_os_str().is_empty() {
+            return Err(pyo3::exceptions::PyValueError::new_err(
+                "the output directory is empty: give a directory (\".\" for the current one)",
+            ));
+        }
         py.detach(|| {
             let (scenario, built) = (&self.scenario.inner, &self.scenario.built);
             let keep = plots.then(|| (self.expected, animation::frame_count(scenario)));

@@ -50,6 +50,18 @@ def test_write_is_the_clis_run_directory(cli, tmp_path):
     )
 
 
+def test_write_refuses_an_empty_path_and_a_sweeps_directory(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    result = mobman.run(mobman.Scenario.from_toml(short_circle(0.1)))
+    with pytest.raises(ValueError, match="the output directory is empty"):
+        result.write("")
+    (tmp_path / "sweep").mkdir()
+    (tmp_path / "sweep" / "sweep.json").write_text("{}")
+    with pytest.raises(OSError, match=r"holds a sweep \(its sweep.json\)"):
+        result.write(tmp_path / "sweep")
+    assert sorted(p.name for p in tmp_path.rglob("*")) == ["sweep", "sweep.json"]
+
+
 def test_write_of_a_urdf_arm_is_the_clis(cli, tmp_path):
     # The loaded scenario holds the URDF's resolved path, so its TOML runs from anywhere.
     scenario = mobman.Scenario.load(SCENARIOS / "ur5-circle.toml").with_values({"duration": 1.0})
