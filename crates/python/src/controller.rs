@@ -179,7 +179,7 @@ impl Plant {
 
     /// Holds the side torques `u` (2) and the joint torques `tau` (n) [N m] from now to
     /// `t_next` [s]. ValueError for wrong lengths or a `t_next` not after now; RuntimeError if
-    /// the plant diverges.
+    /// the plant diverges, now or at an earlier call.
     fn advance(
         &mut self,
         u: &Bound<'_, PyAny>,

@@ -154,3 +154,25 @@ fn an_external_run_needs_a_rate_and_says_what_is_wrong_with_its_input() {
     let failure = external.finish(0).unwrap_err().to_string();
     assert!(failure.contains("diverged at t = 0"), "{failure}");
 }
+
+/// A plant that diverged stays diverged, at its last state before it, and says when it did:
+/// a method's state after a failed step is no start for another (RK43 took its poisoned slope
+/// on, saying "diverged at t = 0.002 s" of a plant at 0.001 s, then 0.0025 s, ...).
+#[test]
+fn a_plant_stepped_after_it_diverged_names_the_time_it_did() {
+    let text = "[sensing]\nrate = 1000.0\n[solver]\nmethod = \"rk43\"\n";
+    let mut plant = Scenario::parse(text).unwrap().plant().unwrap();
+    plant.advance([0.0; 2], &[0.0; 5], 0.001).unwrap();
+    let first = plant.advance([1e308; 2], &[1e308; 5], 0.002).unwrap_err();
+    assert!(
+        first.to_string().starts_with("diverged at t = 0.001500 s"),
+        "{first}"
+    );
+    for t_next in [0.003, 0.004] {
+        assert_eq!(
+            plant.advance([0.0; 2], &[0.0; 5], t_next).unwrap_err(),
+            first
+        );
+        assert_eq!(plant.t(), 0.001);
+    }
+}

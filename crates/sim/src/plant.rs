@@ -45,6 +45,9 @@ pub struct PlantRun<const N: usize, const W: usize> {
     command: Command<N, W>,
     /// Commands applied so far: the index of the next tick (its noise stream).
     ticks: u64,
+    /// The divergence that ended the plant, which every later advance returns: the method's
+    /// state after a failed step is no start for another.
+    diverged: Option<SimError>,
 }
 
 /// A [`PlantRun`] of any arm size.
@@ -67,7 +70,8 @@ pub trait PlantStep: Send + Sync {
     ///
     /// # Errors
     /// A `tau` of the wrong length or a `t_next` not after now ([`SimError::Invalid`]), or a
-    /// divergence of the plant ([`SimError::Diverged`]).
+    /// divergence of the plant ([`SimError::Diverged`]), now or at an earlier call (a plant
+    /// that diverged stays at its last state before it).
     fn advance(&mut self, u: [f64; 2], tau: &[f64], t_next: f64) -> Result<(), SimError>;
 }
 
@@ -87,6 +91,7 @@ impl<const N: usize, const W: usize> PlantRun<N, W> {
                 saturated: false,
             },
             ticks: 0,
+            diverged: None,
             sim,
         }
     }
@@ -144,6 +149,9 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
     }
 
     fn advance(&mut self, u: [f64; 2], tau: &[f64], t_next: f64) -> Result<(), SimError> {
+        if let Some(e) = &self.diverged {
+            return Err(e.clone());
+        }
         let (n, torques) = (tau.len() as f64, "one torque per joint");
         InvalidSetting::check("tau", n, tau.len() == N, torques)?;
         let after = "a finite time after the plant's current time";
@@ -174,7 +182,9 @@ impl<const N: usize, const W: usize> PlantStep for PlantRun<N, W> {
             Some(Method::Rk4(m)) => step_to(m, &mut sys, t_next, &mut self.state),
             None => unreachable!("the method was made above"),
         });
-        result.map_err(|e| self.diverged(&e))?;
+        if let Err(e) = result {
+            return Err(self.diverged.insert(self.diverged(&e)).clone());
+        }
         self.ticks += 1;
         Ok(())
     }

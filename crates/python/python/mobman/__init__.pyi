@@ -141,7 +141,7 @@ class Plant:
         t_next: float,
     ) -> None:
         """Holds u (2) and tau (n) [N m] from now to t_next [s]; ValueError for wrong lengths
-        or a t_next not after now, RuntimeError if the plant diverges."""
+        or a t_next not after now, RuntimeError if the plant diverges (now or before)."""
     @property
     def t(self) -> float:
         """The plant's time [s]."""
