@@ -4,6 +4,7 @@
 use mobman_controllers as ctl;
 
 use crate::build::{keyed, per_joint};
+use crate::check::check;
 use crate::error::Number;
 use crate::table::{self, Samples};
 use crate::{ArmTrajectory, Error, Scenario, Trajectory};
@@ -40,6 +41,18 @@ pub(crate) fn platform(s: &Scenario) -> Result<Box<dyn ctl::PlatformTrajectory>,
             end_at_rest,
             acceleration,
         } => {
+            // Far beyond any floor, the spline through the points overflows (1e300 m did).
+            for (i, point) in points.iter().enumerate() {
+                for (j, &v) in point.iter().enumerate() {
+                    let allowed = "a number of magnitude at most 1e6 (m)";
+                    check(
+                        &format!("trajectory.points.{i}.{j}"),
+                        v,
+                        v.abs() <= 1e6,
+                        allowed,
+                    )?;
+                }
+            }
             let path = ctl::SplinePath::waypoints(
                 points,
                 *speed,

@@ -253,6 +253,13 @@ fn bad_waypoints_and_payloads_are_named() {
             vec!["`trajectory.points.2`", "repeats"],
         ),
         (
+            path("points = [[0, 0], [1e300, 1], [2, 0]]"),
+            vec![
+                "`trajectory.points.1.0` = 1e300",
+                "magnitude at most 1e6 (m)",
+            ],
+        ),
+        (
             path("points = [[0, 0], [1, 0, 3], [2, 0]]"),
             vec!["`trajectory.points`", "point 1 has 3 numbers"],
         ),
