@@ -4,7 +4,7 @@ use mobman_controllers::StepController;
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{IntoPyDict, PyDict};
 
 use crate::convert::value_error;
 use crate::scenario::Scenario;
@@ -107,11 +107,8 @@ impl Controller {
     /// adaptive controller), as of the last call.
     #[getter]
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let dict = PyDict::new(py);
-        for (name, value) in self.inner.state_names().iter().zip(self.inner.state()) {
-            dict.set_item(name, value)?;
-        }
-        Ok(dict)
+        let state = self.inner.state_names().iter().zip(self.inner.state());
+        state.into_py_dict(py)
     }
 
     /// The rate the controller runs at [Hz] (the scenario's `sensing.rate`).

@@ -3,7 +3,7 @@
 use numpy::{PyArray1, PyArray2, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use pyo3::types::{IntoPyDict, PyBool, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde_json::Value as Json;
 use toml::Value as Toml;
 
@@ -72,13 +72,12 @@ pub fn toml_to_py<'py>(py: Python<'py>, value: &Toml) -> PyResult<Bound<'py, PyA
                 .collect::<PyResult<Vec<_>>>()?,
         )?
         .into_any(),
-        Toml::Table(t) => {
-            let dict = PyDict::new(py);
-            for (k, v) in t {
-                dict.set_item(k, toml_to_py(py, v)?)?;
-            }
-            dict.into_any()
-        }
+        Toml::Table(t) => t
+            .iter()
+            .map(|(k, v)| Ok((k, toml_to_py(py, v)?)))
+            .collect::<PyResult<Vec<_>>>()?
+            .into_py_dict(py)?
+            .into_any(),
         Toml::Datetime(d) => d.to_string().into_pyobject(py)?.into_any(),
     })
 }

@@ -11,9 +11,8 @@ use mobman_sim::{SimError, Summary};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{IntoPyDict, PyDict};
 use serde::Serialize;
-use serde_json::Value as Json;
 
 use crate::convert::{json_to_numpy, json_to_py, value_error};
 use crate::interrupt::interruptible;
@@ -181,11 +180,10 @@ impl RunResult {
             let json = serde_json::to_string(part).map_err(|e| value_error(&e))?;
             Ok(json_to_py(py, &json)?.cast_into::<PyDict>()?.unbind())
         }
-        let table = PyDict::new(py);
-        for (c, name) in rows.columns().names().into_iter().enumerate() {
-            let column: Vec<f64> = rows.iter().map(|row| row[c]).collect();
-            table.set_item(name, PyArray1::from_vec(py, column))?;
-        }
+        let names = rows.columns().names().into_iter().enumerate();
+        let table = names
+            .map(|(c, name)| (name, PyArray1::from_iter(py, rows.iter().map(|row| row[c]))))
+            .into_py_dict(py)?;
         Ok(RunResult {
             status: summary.status.as_str().to_string(),
             message: summary.message.clone(),
@@ -253,11 +251,9 @@ pub fn inspect<'py>(
     let terms = py
         .detach(|| mobman_report::terms_at(inner, &q, &w))
         .map_err(|e| value_error(&e))?;
-    let out = PyDict::new(py);
-    if let Json::Object(map) = &terms {
-        for (key, value) in map {
-            out.set_item(key, json_to_numpy(py, value)?)?;
-        }
-    }
-    Ok(out)
+    // The terms are an object: its keys and values as a dict.
+    (terms.as_object().into_iter().flatten())
+        .map(|(key, value)| Ok((key, json_to_numpy(py, value)?)))
+        .collect::<PyResult<Vec<_>>>()?
+        .into_py_dict(py)
 }

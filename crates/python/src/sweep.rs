@@ -9,7 +9,7 @@ use mobman_sim::Cancel;
 use mobman_sweep::{RunRow, Sweep};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyInt, PyList, PyString};
+use pyo3::types::{IntoPyDict, PyBool, PyDict, PyInt, PyList, PyString};
 
 use crate::convert::{toml_to_py, value_error};
 use crate::interrupt::interruptible;
@@ -120,8 +120,7 @@ pub fn sweep<'py>(
     }
     if dataframe {
         let pandas = py.import("pandas")?;
-        let kwargs = PyDict::new(py);
-        kwargs.set_item("columns", header)?;
+        let kwargs = [("columns", header)].into_py_dict(py)?;
         return pandas.getattr("DataFrame")?.call((list,), Some(&kwargs));
     }
     Ok(list.into_any())
