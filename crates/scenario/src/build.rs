@@ -312,14 +312,10 @@ pub(crate) fn per_joint<const N: usize>(
     values: Option<&[f64]>,
 ) -> Result<SVector<f64, N>, Error> {
     let Some(values) = values else {
-        return Err(Error::Schema {
-            file: None,
-            key: key.into(),
-            value: None,
-            message: format!(
-                "required for this arm of {N} joints: an array of {N} numbers, one per joint (only the 5R's per-joint keys have defaults)"
-            ),
-        });
+        let message = format!(
+            "required for this arm of {N} joints: an array of {N} numbers, one per joint (only the 5R's per-joint keys have defaults)"
+        );
+        return Err(Error::schema(key, None, message));
     };
     if values.len() == N {
         return Ok(SVector::from_column_slice(values));
@@ -334,12 +330,8 @@ pub(crate) fn per_joint<const N: usize>(
 /// The array `values` of `key` has the wrong length: what was written and what is `expected`.
 fn wrong_length(key: &str, values: &[f64], expected: &str) -> Error {
     let written: Vec<String> = values.iter().map(|v| Number(*v).to_string()).collect();
-    Error::Schema {
-        file: None,
-        key: key.into(),
-        value: Some(format!("[{}]", written.join(", "))),
-        message: format!("invalid length {}, expected {expected}", values.len()),
-    }
+    let message = format!("invalid length {}, expected {expected}", values.len());
+    Error::schema(key, Some(format!("[{}]", written.join(", "))), message)
 }
 
 /// The closed-loop simulation of a scenario whose other values [`crate::check`] has checked,
