@@ -33,6 +33,11 @@ pub struct References<const N: usize> {
 /// What the integrated states of a controller do while an actuator is at its limit
 /// (docs/model.md, Controllers: Actuator limits).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "lowercase")
+)]
 pub enum AntiWindup {
     /// Conditional integration: the controller's state (η3r, the adaptive estimates) is held
     /// while any command is clamped.

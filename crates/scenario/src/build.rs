@@ -17,8 +17,8 @@ use crate::check::{advice, setting};
 use crate::error::Number;
 use crate::sections::overridden;
 use crate::{
-    AntiWindupKey, Arm, Built, Dynamic, Error, JointTorque, Kd, Kinematic, Scenario, SolverSection,
-    Tolerances, WithRobot,
+    Arm, Built, Dynamic, Error, JointTorque, Kd, Kinematic, Scenario, SolverSection, Tolerances,
+    WithRobot,
 };
 
 /// The arm of an `[arm]` table, read and checked, its number of joints known only at run time.
@@ -525,14 +525,10 @@ fn limits<const N: usize>(s: &Scenario, chain: Option<&Chain>) -> Result<ctl::Li
             Some(efforts)
         }
     };
-    let anti_windup = match l.anti_windup {
-        AntiWindupKey::Freeze => ctl::AntiWindup::Freeze,
-        AntiWindupKey::Off => ctl::AntiWindup::Off,
-    };
     ctl::Limits {
         side_torque: l.side_torque,
         joint_torque,
-        anti_windup,
+        anti_windup: l.anti_windup,
     }
     .checked()
     .map_err(keyed("limits"))

@@ -63,9 +63,9 @@ pub use built::Built;
 pub use error::{Error, abridged, abridged_lines};
 pub use mobman_urdf;
 pub use sections::{
-    AntiWindupKey, Arm, ArmTrajectory, Controller, Dynamic, Initial, JointTorque, Kd, Kinematic,
-    LimitsSection, ModelOverrides, Output, Payload, SensingSection, SolverSection, TerrainSection,
-    Tolerances, Trajectory, UrdfWord,
+    Arm, ArmTrajectory, Controller, Dynamic, Initial, JointTorque, Kd, Kinematic, LimitsSection,
+    ModelOverrides, Output, Payload, SensingSection, SolverSection, TerrainSection, Tolerances,
+    Trajectory, UrdfWord,
 };
 
 /// The crate's error under the name the other crates use.

@@ -656,8 +656,9 @@ pub struct LimitsSection {
     /// `|τ_i| ≤` one limit per joint [N m], or `"urdf"`: the URDF arm's effort limits.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub joint_torque: Option<JointTorque>,
-    /// What the controller's integrated states do while a command is clamped.
-    pub anti_windup: AntiWindupKey,
+    /// What the controller's integrated states do while a command is clamped: `"freeze"`
+    /// (held) or `"off"`.
+    pub anti_windup: mobman_controllers::AntiWindup,
 }
 
 impl LimitsSection {
@@ -713,18 +714,6 @@ impl<'de> Deserialize<'de> for JointTorque {
 
         d.deserialize_any(Visitor)
     }
-}
-
-/// `limits.anti_windup`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum AntiWindupKey {
-    /// `"freeze"`: the controller's state is held while a command is clamped.
-    #[default]
-    #[serde(rename = "freeze")]
-    Freeze,
-    /// `"off"`: no anti-windup, for comparison.
-    #[serde(rename = "off")]
-    Off,
 }
 
 /// `[output]`: sampling of the written trajectory, and how many of its samples the animation

@@ -102,7 +102,7 @@ fn a_sampled_adaptive_controller_keeps_its_estimates_within_their_bounds() {
     s.duration = 5.0;
     s.initial.pose = [3.0, -3.0, 1.0];
     s.limits.side_torque = Some(23.0);
-    s.limits.anti_windup = mobman_scenario::AntiWindupKey::Off;
+    s.limits.anti_windup = mobman_controllers::AntiWindup::Off;
     let sim = s.simulation().unwrap();
     let columns = sim.layout().names();
     let at = |name: &str| columns.iter().position(|c| c == name).unwrap();
