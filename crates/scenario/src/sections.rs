@@ -578,43 +578,28 @@ pub enum SolverSection {
 }
 }
 
-fn rtol() -> f64 {
-    Solver::DEFAULT_RTOL
-}
-
-fn atol() -> f64 {
-    Solver::DEFAULT_ATOL
-}
-
-fn max_step() -> f64 {
-    Solver::DEFAULT_MAX_STEP
-}
-
 fn step() -> f64 {
     5e-5
 }
 
 /// The keys of `[solver]` for a method with error control.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, default)]
 pub struct Tolerances {
     /// Relative tolerance, in [1e-13, 1).
-    #[serde(default = "rtol")]
     pub rtol: f64,
     /// Absolute tolerance, > 0.
-    #[serde(default = "atol")]
     pub atol: f64,
     /// Largest step \[s\], > 0.
-    #[serde(default = "max_step")]
     pub max_step: f64,
 }
 
 impl Default for Tolerances {
     fn default() -> Self {
         Self {
-            rtol: rtol(),
-            atol: atol(),
-            max_step: max_step(),
+            rtol: Solver::DEFAULT_RTOL,
+            atol: Solver::DEFAULT_ATOL,
+            max_step: Solver::DEFAULT_MAX_STEP,
         }
     }
 }
