@@ -45,9 +45,6 @@ pub trait ExternalStep: Send + Sync {
     /// The controller's rate \[Hz\].
     fn rate(&self) -> f64;
 
-    /// The simulated time \[s\].
-    fn duration(&self) -> f64;
-
     /// The times of the samples, as the simulation's.
     fn sample_times(&self) -> Vec<f64>;
 
@@ -215,10 +212,6 @@ impl<const N: usize, const W: usize> ExternalStep for ExternalRun<N, W> {
 
     fn rate(&self) -> f64 {
         self.sim.sensing.map_or(f64::NAN, |s| s.rate)
-    }
-
-    fn duration(&self) -> f64 {
-        self.sim.duration
     }
 
     fn sample_times(&self) -> Vec<f64> {
