@@ -300,8 +300,7 @@ impl<'a> Run<'a> {
                 x_label: "t [s]",
                 y_label: "η3 [m/s]",
                 series,
-                equal_aspect: false,
-                log_y: false,
+                ..Default::default()
             },
         )
     }
@@ -355,8 +354,7 @@ impl<'a> Run<'a> {
                 x_label: "t [s]",
                 y_label: "u3 [N]",
                 series: vec![Series::solid("u3", &self.t, &self.u[2])],
-                equal_aspect: false,
-                log_y: false,
+                ..Default::default()
             },
         )
     }

@@ -187,8 +187,7 @@ fn line(dir: &Path, key: &str, axis: &KeyAxis, metric: &[f64]) -> anyhow::Result
         x_label: &axis.label,
         y_label: METRIC_LABEL,
         series,
-        equal_aspect: false,
-        log_y: false,
+        ..Default::default()
     };
     plot::line_chart(dir, "sweep", &chart)
 }

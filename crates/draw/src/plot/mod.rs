@@ -54,6 +54,7 @@ impl<'a> Series<'a> {
 }
 
 /// A single set of axes with any number of curves.
+#[derive(Default)]
 pub struct LineChart<'a> {
     /// Caption above the plot.
     pub title: &'a str,
