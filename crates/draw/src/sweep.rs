@@ -74,15 +74,8 @@ fn key_axis(key: &str, texts: Vec<String>) -> KeyAxis {
         }
         None => {
             let mut names: Vec<&String> = Vec::new();
-            let values = texts
-                .iter()
-                .map(|t| {
-                    let i = names.iter().position(|n| *n == t).unwrap_or_else(|| {
-                        names.push(t);
-                        names.len() - 1
-                    });
-                    i as f64
-                })
+            let values = (texts.iter())
+                .map(|t| first_index(&mut names, t) as f64)
                 .collect();
             let legend: Vec<String> = names
                 .iter()
@@ -97,6 +90,15 @@ fn key_axis(key: &str, texts: Vec<String>) -> KeyAxis {
         values,
         texts,
     }
+}
+
+/// The index of `item` in `seen`, where it is appended if it is new: the order of first
+/// appearance.
+fn first_index<T: PartialEq>(seen: &mut Vec<T>, item: T) -> usize {
+    seen.iter().position(|s| *s == item).unwrap_or_else(|| {
+        seen.push(item);
+        seen.len() - 1
+    })
 }
 
 /// Sorted distinct finite values.
@@ -293,18 +295,16 @@ fn scatters(
     let group: Vec<usize> = (0..metric.len())
         .map(|r| {
             let point: Vec<u64> = grid.iter().map(|&k| axes[k].values[r].to_bits()).collect();
-            grid_points
-                .iter()
-                .position(|p| *p == point)
-                .unwrap_or_else(|| {
-                    grid_points.push(point);
-                    let text: Vec<String> = grid
-                        .iter()
-                        .map(|&k| format!("{} = {}", keys[k], axes[k].texts[r]))
-                        .collect();
-                    labels.push(text.join(", "));
-                    grid_points.len() - 1
-                })
+            let group = first_index(&mut grid_points, point);
+            // A new grid point: its label.
+            if group == labels.len() {
+                let text: Vec<String> = grid
+                    .iter()
+                    .map(|&k| format!("{} = {}", keys[k], axes[k].texts[r]))
+                    .collect();
+                labels.push(text.join(", "));
+            }
+            group
         })
         .collect();
     for &k in varying {
