@@ -89,10 +89,9 @@ pub fn write_all(
     let signals: Vec<Signals> = runs.iter().map(|(_, rows)| Signals::of(rows)).collect();
 
     // The desired paths once each: runs of one trajectory share theirs.
-    let mut series: Vec<Series> = Vec::new();
-    for (name, s) in names.iter().zip(&signals) {
-        series.push(Series::solid(name, &s.x, &s.y));
-    }
+    let mut series: Vec<Series> = (names.iter().zip(&signals))
+        .map(|(name, s)| Series::solid(name, &s.x, &s.y))
+        .collect();
     let desired_labels: Vec<String> = names.iter().map(|n| format!("desired ({n})")).collect();
     for (k, s) in signals.iter().enumerate() {
         let seen = signals[..k]
