@@ -142,14 +142,11 @@ impl Error {
     /// The whole message: this error's text and each of its sources', joined by `: ` (as the
     /// command-line tool prints it).
     pub fn chain(&self) -> String {
-        let mut text = self.to_string();
-        let mut source = std::error::Error::source(self);
-        while let Some(e) = source {
-            text.push_str(": ");
-            text.push_str(&e.to_string());
-            source = e.source();
-        }
-        text
+        let first: &dyn std::error::Error = self;
+        let texts: Vec<String> = std::iter::successors(Some(first), |e| e.source())
+            .map(ToString::to_string)
+            .collect();
+        texts.join(": ")
     }
 
     /// The dotted key the error is about, if any (of the innermost error that has one).
