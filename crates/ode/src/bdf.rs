@@ -145,22 +145,8 @@ impl Bdf {
             initial: InitialStepScratch::new(n),
             change: vec![0.0; (MAX_ORDER + 1) * n],
         };
-        solver.start(sys, t0, y0)?;
+        solver.restart(sys, t0, y0)?;
         Ok(solver)
-    }
-
-    /// Order-1 start at `(t0, y0)`: `f0`, the Jacobian there, and a fresh history.
-    fn start<S: OdeSystem>(
-        &mut self,
-        sys: &mut S,
-        t0: f64,
-        y0: &[f64],
-    ) -> Result<(), OdeError<S::Error>> {
-        self.start_keeping_jacobian(sys, t0, y0)?;
-        self.stats.jacobian_evals += 1;
-        self.y_predict.copy_from_slice(y0);
-        sys.jacobian(t0, &mut self.y_predict, &self.f0, &mut self.jac)
-            .map_err(|source| OdeError::Rhs { t: t0, source })
     }
 
     /// Order-1 start at `(t0, y0)` with `f0` and a fresh history, the Jacobian left as it is.
@@ -270,10 +256,11 @@ impl Bdf {
 }
 
 impl Stepper for Bdf {
-    /// Starts the method afresh at `(t, y)`, as [`new`](Bdf::new) does, keeping the buffers,
-    /// the stop time and the statistics: for a jump of `f` (a new smooth piece), where the
-    /// history of differences no longer describes the solution. Costs a right-hand side, a
-    /// Jacobian and, at the next step, the automatic first step's extra call.
+    /// Starts the method afresh at `(t, y)` at order 1 (`f0`, the Jacobian there, a fresh
+    /// history), as [`new`](Bdf::new) does, keeping the buffers, the stop time and the
+    /// statistics: for a jump of `f` (a new smooth piece), where the history of differences no
+    /// longer describes the solution. Costs a right-hand side, a Jacobian and, at the next step,
+    /// the automatic first step's extra call.
     ///
     /// # Errors
     /// As for [`new`](Bdf::new), but for the options.
@@ -286,7 +273,11 @@ impl Stepper for Bdf {
         t: f64,
         y: &[f64],
     ) -> Result<(), OdeError<S::Error>> {
-        self.start(sys, t, y)
+        self.start_keeping_jacobian(sys, t, y)?;
+        self.stats.jacobian_evals += 1;
+        self.y_predict.copy_from_slice(y);
+        sys.jacobian(t, &mut self.y_predict, &self.f0, &mut self.jac)
+            .map_err(|source| OdeError::Rhs { t, source })
     }
 
     /// A cheaper restart at `(t, y)` for a small jump of `f`: [`restart`](Bdf::restart) but for
