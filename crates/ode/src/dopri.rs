@@ -3,6 +3,7 @@
 //! between two ticks of a sampled-data controller). The code is written for any FSAL pair;
 //! Bogacki–Shampine 3(2) was measured and not kept (docs/performance.md).
 
+use crate::options::invalid;
 use crate::support::{
     InitialStepScratch, all_finite, check_before_stop, check_start, check_step, eval, rms_scaled,
     select_initial_step, step_floor,
@@ -155,11 +156,7 @@ impl EmbeddedRk {
     ) -> Result<Self, OdeError<S::Error>> {
         tol.validate()?;
         if !(max_step > 0.0) {
-            return Err(OdeError::InvalidOption {
-                name: "max_step",
-                value: max_step,
-                expected: "a step > 0",
-            });
+            return Err(invalid("max_step", max_step, "a step > 0"));
         }
         let n = y0.len();
         let zeros = || vec![0.0; n];

@@ -1,6 +1,7 @@
 //! The fixed-step classic Runge–Kutta stepper [`Rk4`], for non-stiff problems and comparisons:
 //! on a stiff system its step is bounded by stability, not accuracy.
 
+use crate::options::invalid;
 use crate::support::{all_finite, check_before_stop, check_start, eval};
 use crate::{OdeError, OdeSystem, Stats, Stepper};
 
@@ -63,11 +64,7 @@ impl Rk4 {
         if dt > 0.0 && dt.is_finite() {
             Ok(())
         } else {
-            Err(OdeError::InvalidOption {
-                name: "dt",
-                value: dt,
-                expected: "a finite step > 0",
-            })
+            Err(invalid("dt", dt, "a finite step > 0"))
         }
     }
 
