@@ -43,30 +43,27 @@ impl Default for PlatformParams {
     }
 }
 
-/// Checks that `value` is finite and strictly positive.
-pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), Error> {
-    if value.is_finite() && value > 0.0 {
+/// `Ok` if `value` is finite and `ok`, else [`Error::InvalidParameter`] saying what is `allowed`.
+fn check(name: &'static str, value: f64, ok: bool, allowed: &'static str) -> Result<(), Error> {
+    if value.is_finite() && ok {
         Ok(())
     } else {
         Err(Error::InvalidParameter {
             name,
             value,
-            allowed: "a finite number > 0",
+            allowed,
         })
     }
 }
 
+/// Checks that `value` is finite and strictly positive.
+pub(crate) fn positive(name: &'static str, value: f64) -> Result<(), Error> {
+    check(name, value, value > 0.0, "a finite number > 0")
+}
+
 /// Checks that `value` is finite and not negative.
 pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), Error> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            allowed: "a finite number ≥ 0",
-        })
-    }
+    check(name, value, value >= 0.0, "a finite number ≥ 0")
 }
 
 /// Checks that `value` is > 0 and within [`PARAMETER_RANGE`]: far beyond, products of the parameters
@@ -74,15 +71,8 @@ pub(crate) fn non_negative(name: &'static str, value: f64) -> Result<(), Error> 
 /// point), and the column checks would fail with a message that names no parameter.
 fn size(name: &'static str, value: f64) -> Result<(), Error> {
     positive(name, value)?;
-    if PARAMETER_RANGE.contains(&value) {
-        Ok(())
-    } else {
-        Err(Error::InvalidParameter {
-            name,
-            value,
-            allowed: "a number in [1e-6, 1e6] (SI units)",
-        })
-    }
+    let allowed = "a number in [1e-6, 1e6] (SI units)";
+    check(name, value, PARAMETER_RANGE.contains(&value), allowed)
 }
 
 /// The range of every platform parameter, in SI units: twelve orders of magnitude.
