@@ -75,18 +75,22 @@ impl Arm5R {
     /// The arm of `params`, checked: lengths, masses and box sides finite and > 0, the mount
     /// finite.
     pub fn new(params: ArmParams) -> Result<Self, Error> {
-        let positive = [
-            ("link_lengths", &params.link_lengths[..]),
-            ("link_masses", &params.link_masses[..]),
-            ("gripper_box", &params.gripper_box[..]),
+        // What each array's entries must be, besides finite.
+        type Rule = (fn(f64) -> bool, &'static str);
+        let positive: Rule = (|v| v > 0.0, "a finite number > 0");
+        let finite: Rule = (|_| true, "a finite number");
+        let checks: [(_, &[f64], Rule); 4] = [
+            ("link_lengths", &params.link_lengths, positive),
+            ("link_masses", &params.link_masses, positive),
+            ("gripper_box", &params.gripper_box, positive),
+            ("mount", &params.mount, finite),
         ];
-        for (name, values) in positive {
-            if let Some((index, &value)) = values
+        for (name, values, (ok, allowed)) in checks {
+            let bad = values
                 .iter()
                 .enumerate()
-                .find(|(_, v)| !(v.is_finite() && **v > 0.0))
-            {
-                let allowed = "a finite number > 0";
+                .find(|(_, v)| !(v.is_finite() && ok(**v)));
+            if let Some((index, &value)) = bad {
                 return Err(Error::InvalidArmParameter {
                     name,
                     index,
@@ -94,20 +98,6 @@ impl Arm5R {
                     allowed,
                 });
             }
-        }
-        if let Some((index, &value)) = params
-            .mount
-            .iter()
-            .enumerate()
-            .find(|(_, v)| !v.is_finite())
-        {
-            let allowed = "a finite number";
-            return Err(Error::InvalidArmParameter {
-                name: "mount",
-                index,
-                value,
-                allowed,
-            });
         }
         Ok(Self {
             coefficients: Box::new(Coefficients::new(&params)),
