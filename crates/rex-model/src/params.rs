@@ -44,7 +44,12 @@ impl Default for PlatformParams {
 }
 
 /// `Ok` if `value` is finite and `ok`, else [`Error::InvalidParameter`] saying what is `allowed`.
-fn check(name: &'static str, value: f64, ok: bool, allowed: &'static str) -> Result<(), Error> {
+pub(crate) fn check(
+    name: &'static str,
+    value: f64,
+    ok: bool,
+    allowed: &'static str,
+) -> Result<(), Error> {
     if value.is_finite() && ok {
         Ok(())
     } else {

@@ -1,7 +1,7 @@
 //! Terrain that changes under the robot: rectangular patches of other friction on the
 //! smooth Coulomb terrain, blended smoothly at their edges (docs/model.md, Platform, "Terrain patches").
 
-use crate::params::{non_negative, positive};
+use crate::params::{check, non_negative, positive};
 use crate::{CoulombTerrain, Error, Heading, PlatformParams, Terrain, Vector3};
 
 /// A rectangle of the ground with its own friction coefficients. Inside it the coefficients
@@ -45,23 +45,9 @@ impl Patch {
             },
             other => other,
         };
-        for (name, [lo, hi]) in [("x", self.x), ("y", self.y)] {
-            if !lo.is_finite() {
-                return Err(Error::InvalidPatch {
-                    index,
-                    name: if name == "x" { "x.0" } else { "y.0" },
-                    value: lo,
-                    allowed: "a finite number",
-                });
-            }
-            if !(hi.is_finite() && hi > lo) {
-                return Err(Error::InvalidPatch {
-                    index,
-                    name: if name == "x" { "x.1" } else { "y.1" },
-                    value: hi,
-                    allowed: "a finite number greater than the minimum",
-                });
-            }
+        for (min, max, [lo, hi]) in [("x.0", "x.1", self.x), ("y.0", "y.1", self.y)] {
+            check(min, lo, true, "a finite number").map_err(at)?;
+            check(max, hi, hi > lo, "a finite number greater than the minimum").map_err(at)?;
         }
         non_negative("longitudinal_friction", self.longitudinal_friction).map_err(at)?;
         non_negative("lateral_friction", self.lateral_friction).map_err(at)?;
