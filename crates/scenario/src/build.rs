@@ -13,7 +13,7 @@ use mobman_urdf::{Chain, ChainSpec, LoadedFiveR, Payload, UrdfArm};
 use nalgebra::SVector;
 use rex_model::{CoulombTerrain, PlatformParams, Terrain};
 
-use crate::check::{advice, setting};
+use crate::check::{advice, check, setting};
 use crate::error::Number;
 use crate::sections::overridden;
 use crate::{
@@ -144,19 +144,10 @@ fn payload(arm: &Arm, prefix: &str) -> Result<Option<Payload>, Error> {
         return Ok(None);
     };
     let key = format!("{prefix}arm.payload");
-    if !(p.mass.is_finite() && p.mass >= 0.0) {
-        return Err(Error::invalid(
-            format!("{key}.mass"),
-            Number(p.mass),
-            "a finite number ≥ 0 [kg]",
-        ));
-    }
-    if let Some((i, v)) = p.com.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(Error::invalid(
-            format!("{key}.com.{i}"),
-            Number(*v),
-            "a finite number [m]",
-        ));
+    let allowed = "a finite number ≥ 0 [kg]";
+    check(&format!("{key}.mass"), p.mass, p.mass >= 0.0, allowed)?;
+    for (i, &v) in p.com.iter().enumerate() {
+        check(&format!("{key}.com.{i}"), v, true, "a finite number [m]")?;
     }
     Ok((p.mass > 0.0).then_some(Payload {
         mass: p.mass,

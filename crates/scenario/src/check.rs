@@ -14,7 +14,8 @@ use crate::{ArmTrajectory, Error, Output, Scenario, SensingSection, SolverSectio
 /// What a scenario's `solver.max_step` may be.
 const MAX_STEP: &str = "a finite number > 0";
 
-fn check(key: &str, value: f64, ok: bool, allowed: &str) -> Result<(), Error> {
+/// `value` finite and `ok`, else an error keyed `key` saying what is `allowed`.
+pub(crate) fn check(key: &str, value: f64, ok: bool, allowed: &str) -> Result<(), Error> {
     if value.is_finite() && ok {
         Ok(())
     } else {
