@@ -13,12 +13,12 @@ use mobman_urdf::{Chain, ChainSpec, LoadedFiveR, Payload, UrdfArm};
 use nalgebra::SVector;
 use rex_model::{CoulombTerrain, PlatformParams, Terrain};
 
-use crate::check::{advice, setting};
+use crate::check::{advice, check, setting};
 use crate::error::Number;
 use crate::sections::overridden;
 use crate::{
-    AntiWindupKey, Arm, Built, Dynamic, Error, JointTorque, Kd, Kinematic, Scenario, SolverSection,
-    Tolerances, WithRobot,
+    Arm, Built, Dynamic, Error, JointTorque, Kd, Kinematic, Scenario, SolverSection, Tolerances,
+    WithRobot,
 };
 
 /// The arm of an `[arm]` table, read and checked, its number of joints known only at run time.
@@ -144,19 +144,10 @@ fn payload(arm: &Arm, prefix: &str) -> Result<Option<Payload>, Error> {
         return Ok(None);
     };
     let key = format!("{prefix}arm.payload");
-    if !(p.mass.is_finite() && p.mass >= 0.0) {
-        return Err(Error::invalid(
-            format!("{key}.mass"),
-            Number(p.mass),
-            "a finite number ≥ 0 [kg]",
-        ));
-    }
-    if let Some((i, v)) = p.com.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-        return Err(Error::invalid(
-            format!("{key}.com.{i}"),
-            Number(*v),
-            "a finite number [m]",
-        ));
+    let allowed = "a finite number ≥ 0 [kg]";
+    check(&format!("{key}.mass"), p.mass, p.mass >= 0.0, allowed)?;
+    for (i, &v) in p.com.iter().enumerate() {
+        check(&format!("{key}.com.{i}"), v, true, "a finite number [m]")?;
     }
     Ok((p.mass > 0.0).then_some(Payload {
         mass: p.mass,
@@ -312,14 +303,10 @@ pub(crate) fn per_joint<const N: usize>(
     values: Option<&[f64]>,
 ) -> Result<SVector<f64, N>, Error> {
     let Some(values) = values else {
-        return Err(Error::Schema {
-            file: None,
-            key: key.into(),
-            value: None,
-            message: format!(
-                "required for this arm of {N} joints: an array of {N} numbers, one per joint (only the 5R's per-joint keys have defaults)"
-            ),
-        });
+        let message = format!(
+            "required for this arm of {N} joints: an array of {N} numbers, one per joint (only the 5R's per-joint keys have defaults)"
+        );
+        return Err(Error::schema(key, None, message));
     };
     if values.len() == N {
         return Ok(SVector::from_column_slice(values));
@@ -334,12 +321,8 @@ pub(crate) fn per_joint<const N: usize>(
 /// The array `values` of `key` has the wrong length: what was written and what is `expected`.
 fn wrong_length(key: &str, values: &[f64], expected: &str) -> Error {
     let written: Vec<String> = values.iter().map(|v| Number(*v).to_string()).collect();
-    Error::Schema {
-        file: None,
-        key: key.into(),
-        value: Some(format!("[{}]", written.join(", "))),
-        message: format!("invalid length {}, expected {expected}", values.len()),
-    }
+    let message = format!("invalid length {}, expected {expected}", values.len());
+    Error::schema(key, Some(format!("[{}]", written.join(", "))), message)
 }
 
 /// The closed-loop simulation of a scenario whose other values [`crate::check`] has checked,
@@ -533,14 +516,10 @@ fn limits<const N: usize>(s: &Scenario, chain: Option<&Chain>) -> Result<ctl::Li
             Some(efforts)
         }
     };
-    let anti_windup = match l.anti_windup {
-        AntiWindupKey::Freeze => ctl::AntiWindup::Freeze,
-        AntiWindupKey::Off => ctl::AntiWindup::Off,
-    };
     ctl::Limits {
         side_torque: l.side_torque,
         joint_torque,
-        anti_windup,
+        anti_windup: l.anti_windup,
     }
     .checked()
     .map_err(keyed("limits"))
